@@ -1,0 +1,240 @@
+//! What the interpreter produces: moves in absolute machine millimetres and events, in
+//! program order.
+
+use crate::diag::Span;
+use alloc::string::String;
+use alloc::vec::Vec;
+
+/// A position of all six axes: X, Y, Z in mm, A, B, C in degrees, machine coordinates.
+pub type Axes = [f64; 6];
+
+/// Arc plane. The pair is (first, second) axis of the plane; G2 turns clockwise seen from the
+/// positive third axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plane {
+    /// G17: (X, Y), helix along Z.
+    Xy,
+    /// G18: (Z, X), helix along Y.
+    Zx,
+    /// G19: (Y, Z), helix along X.
+    Yz,
+}
+
+impl Plane {
+    /// Axis indices (first, second, normal) into [`Axes`].
+    pub fn axes(self) -> (usize, usize, usize) {
+        match self {
+            Plane::Xy => (0, 1, 2),
+            Plane::Zx => (2, 0, 1),
+            Plane::Yz => (1, 2, 0),
+        }
+    }
+}
+
+/// How the planner treats the junction at the end of a move.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PathControl {
+    /// Stop exactly at the end of every move (G61.1, Siemens G60, Fanuc G61 exact stop mode).
+    ExactStop,
+    /// Follow the programmed path exactly: stop at non-tangent corners, never round them (G61).
+    ExactPath,
+    /// Blend corners within a tolerance.
+    Blend {
+        /// The code that selected blending.
+        kind: BlendKind,
+        /// Largest allowed deviation from the programmed path, mm.
+        tolerance_mm: f64,
+    },
+}
+
+/// Which command selected blending.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BlendKind {
+    /// G64 (LinuxCNC `P` tolerance, Fanuc cutting mode, Siemens continuous path).
+    G64,
+    /// Siemens G641 with `ADIS` rounding distance.
+    G641,
+    /// Siemens G642 axis-tolerance rounding.
+    G642,
+    /// Siemens G645 smoothing of corners and tangential transitions.
+    G645,
+    /// Siemens CYCLE832 high-speed settings.
+    Cycle832,
+}
+
+/// Technology group of the dynamic response (Siemens DYN*), indexing the machine's table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dynamics {
+    /// DYNNORM (default).
+    Norm,
+    /// DYNPOS: positioning, tapping.
+    Pos,
+    /// DYNROUGH: roughing.
+    Rough,
+    /// DYNSEMIFIN: finishing.
+    SemiFinish,
+    /// DYNFINISH: smooth finishing.
+    Finish,
+}
+
+/// Siemens compressor / Fanuc smoothing selection.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Compressor {
+    /// COMPOF (default).
+    Off,
+    /// COMPON.
+    On,
+    /// COMPCURV.
+    Curvature,
+    /// COMPCAD.
+    Cad,
+}
+
+/// Path, tolerance, dynamics and smoothing modes in force for a move.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Modes {
+    /// Junction treatment.
+    pub path: PathControl,
+    /// G9: exact stop at the end of this move only.
+    pub exact_stop_here: bool,
+    /// SOFT (jerk-limited, default) when true, BRISK (acceleration-limited) when false.
+    pub soft: bool,
+    /// Dynamic response table index.
+    pub dynamics: Dynamics,
+    /// Feed-forward (FFWON) requested.
+    pub feed_forward: bool,
+    /// Compressor.
+    pub compressor: Compressor,
+    /// Fanuc high-precision contour control (G05 P10000, G05.1 Q1).
+    pub high_precision: bool,
+    /// LinuxCNC G64 Q naive-CAM merge tolerance, mm (0 = off).
+    pub naive_cam_mm: f64,
+}
+
+/// The feed of a move.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Feed {
+    /// G0: as fast as the axes' rapid limits allow.
+    Rapid,
+    /// Path speed, mm/s (deg/s for rotary-only moves). G94 F/60, G95 F·S/60, converted from
+    /// inches where G20 is active.
+    Velocity(f64),
+    /// G93 inverse time: the move takes this many seconds.
+    Duration(f64),
+}
+
+/// A circular arc or helix. Radius may vary linearly from start to end (spiral) within the
+/// interpreter's accepted tolerance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arc {
+    /// Arc plane.
+    pub plane: Plane,
+    /// Centre in machine coordinates; the plane's normal coordinate is the start's.
+    pub center: Axes,
+    /// G2 (clockwise) when true.
+    pub clockwise: bool,
+    /// Extra full turns beyond the programmed arc (LinuxCNC `P` − 1).
+    pub extra_turns: u32,
+    /// Distance from centre to start in the plane, mm.
+    pub start_radius_mm: f64,
+    /// Distance from centre to end in the plane, mm.
+    pub end_radius_mm: f64,
+}
+
+/// A validated rational B-spline: clamped knots, positive weights.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Nurbs {
+    /// Polynomial degree (order − 1), 1..=7.
+    pub degree: usize,
+    /// Knot vector, `points.len() + degree + 1` values, non-decreasing, clamped.
+    pub knots: Vec<f64>,
+    /// Control points in machine coordinates.
+    pub points: Vec<Axes>,
+    /// Weights, one per control point, all positive.
+    pub weights: Vec<f64>,
+}
+
+/// The geometry of a move.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Geometry {
+    /// Straight line (G0, G1, G28/G30 legs).
+    Line,
+    /// G2/G3 arc or helix.
+    Arc(Arc),
+    /// G5, G5.1, G5.2/G5.3, G6.2 or BSPLINE curve.
+    Nurbs(Nurbs),
+}
+
+/// One motion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Move {
+    /// Source line of the block that ends the move (the first block for multi-block curves).
+    pub line: u32,
+    /// Start, machine coordinates.
+    pub start: Axes,
+    /// End, machine coordinates.
+    pub end: Axes,
+    /// Shape.
+    pub geometry: Geometry,
+    /// Feed.
+    pub feed: Feed,
+    /// Modes in force.
+    pub modes: Modes,
+}
+
+/// Spindle direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpindleDir {
+    /// M3.
+    Clockwise,
+    /// M4.
+    CounterClockwise,
+    /// M5.
+    Off,
+}
+
+/// Things that happen in order with the motion.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Event {
+    /// G4: wait, seconds.
+    Dwell(f64),
+    /// S word: spindle speed, rpm (surface speed under G96).
+    SpindleSpeed(f64),
+    /// M3/M4/M5.
+    Spindle(SpindleDir),
+    /// T word: tool selected for the next M6.
+    ToolSelect(u32),
+    /// M6: tool change (the planner stops exactly before it).
+    ToolChange(u32),
+    /// M7 (mist) / M8 (flood) on, M9 both off.
+    Coolant {
+        /// Mist on.
+        mist: bool,
+        /// Flood on.
+        flood: bool,
+    },
+    /// M0: program stop.
+    Stop,
+    /// M1: optional stop.
+    OptionalStop,
+    /// M2/M30: program end.
+    End,
+    /// `(MSG, ...)` or `MSG("...")`.
+    Message(String),
+}
+
+/// One item of interpreter output.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// A motion.
+    Move(Move),
+    /// An event at `span`.
+    Event {
+        /// Source line.
+        line: u32,
+        /// The block's span.
+        span: Span,
+        /// What happens.
+        event: Event,
+    },
+}

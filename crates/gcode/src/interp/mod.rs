@@ -1,0 +1,1222 @@
+//! The modal interpreter: blocks in, moves in absolute machine millimetres and events out.
+//!
+//! A block either executes completely or not at all: the interpreter works on a copy of its
+//! modal state and commits it, with the block's commands and parameter settings, only when the
+//! whole block is valid. So an error never corrupts what was already accepted.
+
+mod arc;
+mod cfmt;
+mod codes;
+mod curve;
+mod nurbs;
+mod params;
+mod state;
+mod words;
+
+pub use codes::{GCode, Group, g_key};
+pub use nurbs::{MAX_DEGREE, uniform_knots, validate as validate_nurbs};
+pub use params::Params;
+
+use crate::block::{Address, Arg, Block, Keyword, NamedAddress, ParamRef, Procedure};
+use crate::command::{
+    Arc, Axes, BlendKind, Command, Compressor, Dynamics, Event, Feed, Geometry, Move, Plane,
+    SpindleDir,
+};
+use crate::config::InterpConfig;
+use crate::diag::{Code, Diagnostic, Span};
+use crate::dialect::Dialect;
+use alloc::format;
+use alloc::string::String;
+use alloc::vec::Vec;
+use codes::{MGroup, g_group, g_unsupported, m_group, m_key};
+use curve::Curve;
+use params::EvalError;
+use state::{FeedMode, Motion, PathMode, State};
+use words::{At, Slot, Words};
+
+const AXIS_LETTERS: [u8; 6] = *b"XYZABC";
+
+/// Result of one block: an error, or nothing (warnings go to the diagnostics sink).
+type BlockResult = Result<(), Diagnostic>;
+
+/// The G-code interpreter for one program.
+#[derive(Debug)]
+pub struct Interpreter {
+    dialect: Dialect,
+    config: InterpConfig,
+    strict: bool,
+    state: State,
+    params: Params,
+    curve: Option<Curve>,
+    words: Words,
+    out: Vec<Command>,
+    warnings: Vec<Diagnostic>,
+    ended: bool,
+}
+
+impl Interpreter {
+    /// A fresh interpreter at the machine origin with the dialect's start-up modes.
+    pub fn new(dialect: Dialect, config: InterpConfig) -> Self {
+        let state = State::initial(&config);
+        Interpreter {
+            dialect,
+            config,
+            strict: false,
+            state,
+            params: Params::default(),
+            curve: None,
+            words: Words::default(),
+            out: Vec::new(),
+            warnings: Vec::new(),
+            ended: false,
+        }
+    }
+
+    /// Under strict mode, words that no code uses are errors instead of warnings.
+    pub fn set_strict(&mut self, strict: bool) {
+        self.strict = strict;
+    }
+
+    /// The dialect being interpreted.
+    pub fn dialect(&self) -> Dialect {
+        self.dialect
+    }
+
+    /// Current position in machine coordinates (mm, degrees).
+    pub fn position(&self) -> Axes {
+        self.state.pos
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// True after M2/M30 (later blocks are ignored).
+    pub fn ended(&self) -> bool {
+        self.ended
+    }
+
+    /// Executes one block. Commands are appended to `out`; warnings to `diags`. On error the
+    /// block has no effect and the error is returned.
+    pub fn execute(
+        &mut self,
+        block: &Block,
+        out: &mut Vec<Command>,
+        diags: &mut Vec<Diagnostic>,
+    ) -> BlockResult {
+        if self.ended || block.percent {
+            return Ok(());
+        }
+        let mut st = self.state.clone();
+        let mut curve = self.curve.clone();
+        self.out.clear();
+        let result = self.run_block(block, &mut st, &mut curve, diags);
+        match result {
+            Ok(assigns) => {
+                for (target, value) in assigns {
+                    match target {
+                        ParamTarget::Numbered(n) => self.params.set(n, value),
+                        ParamTarget::Named(name) => self.params.set_named(&name, value),
+                    }
+                }
+                self.state = st;
+                self.curve = curve;
+                out.append(&mut self.out);
+                Ok(())
+            }
+            Err(e) => {
+                // A broken curve is dropped as a whole; its remaining blocks are skipped.
+                if let Some(c) = self.curve.as_mut() {
+                    c.poison();
+                } else if let Some(mut c) = curve {
+                    c.poison();
+                    self.curve = Some(c);
+                }
+                Err(e)
+            }
+        }
+    }
+
+    /// Ends the program: closes an open BSPLINE, reports an unfinished G5.2/G6.2 curve.
+    pub fn finish(&mut self, last_line: u32, out: &mut Vec<Command>) -> BlockResult {
+        let Some(curve) = self.curve.take() else {
+            return Ok(());
+        };
+        let span = Span {
+            line: last_line,
+            col: 1,
+            start: 0,
+            end: 0,
+        };
+        match curve.close_at_end() {
+            Ok(Some(mv)) => {
+                self.state.pos = mv.end;
+                out.push(Command::Move(*mv));
+                Ok(())
+            }
+            Ok(None) => Ok(()),
+            Err((code, msg)) => Err(Diagnostic::error(code, span, msg)),
+        }
+    }
+
+    fn run_block(
+        &mut self,
+        block: &Block,
+        st: &mut State,
+        curve: &mut Option<Curve>,
+        diags: &mut Vec<Diagnostic>,
+    ) -> Result<Vec<(ParamTarget, f64)>, Diagnostic> {
+        let ctx = Ctx { block };
+        self.warnings.clear();
+        let assigns = self.collect(block, &ctx)?;
+        self.check_rules(&ctx)?;
+        let mut w = core::mem::take(&mut self.words);
+        let r = self.apply(&ctx, &mut w, st, curve);
+        let mut r = r.map(|()| assigns);
+        if r.is_ok() {
+            diags.append(&mut self.warnings);
+            for (addr, slot) in w.unused() {
+                let name = match addr {
+                    Address::Letter(l) => String::from(l as char),
+                    Address::Named(n) => String::from(n.name()),
+                };
+                let msg = format!("{name} word is not used by any code on this line");
+                let span = ctx.span(At {
+                    offset: slot.offset,
+                    len: slot.len,
+                });
+                if self.strict {
+                    r = Err(Diagnostic::error(Code::UnusedWord, span, msg));
+                    break;
+                }
+                diags.push(Diagnostic::warning(Code::UnusedWord, span, msg));
+            }
+        }
+        self.words = w;
+        r
+    }
+
+    /// Evaluates all words and parameter settings; checks G/M numbers and repeated letters.
+    fn collect(
+        &mut self,
+        block: &Block,
+        ctx: &Ctx<'_>,
+    ) -> Result<Vec<(ParamTarget, f64)>, Diagnostic> {
+        self.words.clear();
+        for word in &block.words {
+            let at = At {
+                offset: word.offset,
+                len: word.len,
+            };
+            let value = self
+                .params
+                .eval(block, word.value)
+                .map_err(|e| ctx.eval_error(at, e))?;
+            match word.addr {
+                Address::Letter(b'G') => {
+                    let g = g_key(value).map_err(|m| ctx.err(Code::BadCode, at, m))?;
+                    if g_group(self.dialect, g).is_none() {
+                        return Err(ctx.err(
+                            Code::UnknownCode,
+                            at,
+                            format!("Unknown g code used: G{}", fmt_code(g)),
+                        ));
+                    }
+                    self.words.g.push((g, at));
+                }
+                Address::Letter(b'M') => {
+                    let m = m_key(value).map_err(|msg| ctx.err(Code::BadCode, at, msg))?;
+                    if m_group(self.dialect, m).is_none() {
+                        return Err(ctx.err(
+                            Code::Unsupported,
+                            at,
+                            format!("M{m} is not supported"),
+                        ));
+                    }
+                    self.words.m.push((m, at));
+                }
+                Address::Letter(l @ (b'U' | b'V' | b'W')) => {
+                    return Err(ctx.err(
+                        Code::Unsupported,
+                        at,
+                        format!(
+                            "axis {} is not supported (contour drives X Y Z A B C)",
+                            l as char
+                        ),
+                    ));
+                }
+                addr => {
+                    let slot = Slot {
+                        value,
+                        offset: word.offset,
+                        len: word.len,
+                    };
+                    if self.words.insert(addr, slot).is_some() {
+                        let name = match addr {
+                            Address::Letter(l) => String::from(l as char),
+                            Address::Named(n) => String::from(n.name()),
+                        };
+                        return Err(ctx.err(
+                            Code::RepeatedWord,
+                            at,
+                            format!("Multiple {name} words on one line"),
+                        ));
+                    }
+                }
+            }
+        }
+        let mut assigns = Vec::with_capacity(block.assigns.len());
+        for a in &block.assigns {
+            let at = At {
+                offset: a.offset,
+                len: 1,
+            };
+            let value = self
+                .params
+                .eval(block, a.value)
+                .map_err(|e| ctx.eval_error(at, e))?;
+            let target = match &a.target {
+                ParamRef::Numbered(v) => {
+                    let n = self
+                        .params
+                        .eval(block, *v)
+                        .map_err(|e| ctx.eval_error(at, e))?;
+                    ParamTarget::Numbered(Params::index(n).map_err(|e| ctx.eval_error(at, e))?)
+                }
+                ParamRef::Named(name) => ParamTarget::Named(name.clone()),
+            };
+            assigns.push((target, value));
+        }
+        Ok(assigns)
+    }
+
+    /// RS274 block rules: one G per modal group, at most four M words, one M per group,
+    /// no axis words claimed by both group 0 and group 1.
+    fn check_rules(&self, ctx: &Ctx<'_>) -> BlockResult {
+        let w = &self.words;
+        for (i, &(g, at)) in w.g.iter().enumerate() {
+            let group = g_group(self.dialect, g);
+            if group == Some(Group::NonModal) {
+                continue;
+            }
+            for &(h, _) in &w.g[..i] {
+                let same = g_group(self.dialect, h) == group;
+                // LinuxCNC lets G80 share the line with another motion code.
+                let g80 = group == Some(Group::Motion) && (g == 800 || h == 800);
+                if same && !g80 {
+                    return Err(ctx.err(
+                        Code::ModalConflict,
+                        at,
+                        format!(
+                            "Two G codes used from same modal group: G{} and G{}",
+                            fmt_code(h),
+                            fmt_code(g)
+                        ),
+                    ));
+                }
+            }
+        }
+        if w.m.len() > 4 {
+            return Err(ctx.err(
+                Code::TooManyM,
+                w.m[4].1,
+                "Too many m codes on line (at most 4)",
+            ));
+        }
+        for (i, &(m, at)) in w.m.iter().enumerate() {
+            for &(n, _) in &w.m[..i] {
+                let gm = m_group(self.dialect, m);
+                let coolant_pair = gm == Some(MGroup::Coolant) && m != 9 && n != 9 && m != n;
+                if gm == m_group(self.dialect, n) && !coolant_pair {
+                    return Err(ctx.err(
+                        Code::ModalConflict,
+                        at,
+                        format!("Two M codes used from same modal group: M{n} and M{m}"),
+                    ));
+                }
+            }
+        }
+        let axis_group0 =
+            w.g.iter()
+                .find(|(g, _)| matches!(g, 100 | 280 | 300 | 520 | 920));
+        let motion =
+            w.g.iter()
+                .find(|(g, _)| g_group(self.dialect, *g) == Some(Group::Motion) && *g != 800);
+        if let (Some(&(g0, at)), Some(&(g1, _))) = (axis_group0, motion)
+            && w.has_axes()
+        {
+            return Err(ctx.err(
+                Code::AxisConflict,
+                at,
+                format!(
+                    "Cannot use axis values with G{} and G{} on one line: both use them",
+                    fmt_code(g0),
+                    fmt_code(g1)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Executes the block's codes in RS274 order on `st`, writing commands to `self.out`.
+    fn apply(
+        &mut self,
+        ctx: &Ctx<'_>,
+        w: &mut Words,
+        st: &mut State,
+        curve: &mut Option<Curve>,
+    ) -> BlockResult {
+        for &(g, at) in &w.g {
+            if let Some(why) = g_unsupported(g) {
+                return Err(ctx.err(Code::Unsupported, at, format!("G{}: {why}", fmt_code(g))));
+            }
+        }
+        let block = ctx.block;
+        // A Siemens B-spline ends before any block that is not one of its points.
+        let explicit =
+            w.g.iter()
+                .find(|(g, _)| g_group(self.dialect, *g) == Some(Group::Motion) && *g != 800)
+                .map(|e| e.0);
+        let bspline_point = block.keywords.iter().any(|k| k.0 == Keyword::Bspline);
+        if curve
+            .as_ref()
+            .is_some_and(|c| c.is_ended_by(w, explicit) && !bspline_point)
+            && let Some(c) = curve.take()
+        {
+            self.close_curve(ctx, st, c)?;
+        }
+        // Comments and messages.
+        if let Some(c) = &block.comment
+            && let Some(text) = message_of(c)
+        {
+            self.event(ctx, Event::Message(text));
+        }
+        for call in &block.calls {
+            match call.procedure {
+                Procedure::Msg => {
+                    let text = call.args.iter().find_map(|a| match a {
+                        Arg::Str(s) => Some(s.clone()),
+                        _ => None,
+                    });
+                    self.event(ctx, Event::Message(text.unwrap_or_default()));
+                }
+                Procedure::Cycle832 => state::cycle832(st, &call.args).map_err(|m| {
+                    ctx.err(
+                        Code::MissingWord,
+                        At {
+                            offset: call.offset,
+                            len: 8,
+                        },
+                        m,
+                    )
+                })?,
+            }
+        }
+        // Feed mode, F, S, T.
+        for &(g, _) in &w.g {
+            match g {
+                930 => st.feed_mode = FeedMode::InverseTime,
+                940 => st.feed_mode = FeedMode::PerMinute,
+                950 => st.feed_mode = FeedMode::PerRevolution,
+                _ => {}
+            }
+        }
+        let siemens_dwell = self.dialect == Dialect::Siemens && w.has_g(40);
+        if !siemens_dwell && let Some(f) = w.take(b'F') {
+            if f < 0.0 {
+                return Err(ctx.err(
+                    Code::MissingWord,
+                    w.at(Address::Letter(b'F')).unwrap_or(ctx.whole()),
+                    "Negative F word found",
+                ));
+            }
+            st.feed = f;
+        }
+        if let Some(s) = w.take(b'S').filter(|_| !siemens_dwell || w.has(b'F')) {
+            if s < 0.0 {
+                return Err(ctx.err(
+                    Code::MissingWord,
+                    w.at(Address::Letter(b'S')).unwrap_or(ctx.whole()),
+                    "Negative spindle speed found",
+                ));
+            }
+            if s != st.spindle_rpm {
+                st.spindle_rpm = s;
+                self.event(ctx, Event::SpindleSpeed(s));
+            }
+        }
+        if let Some(t) = w.take(b'T') {
+            let at = w.at(Address::Letter(b'T')).unwrap_or(ctx.whole());
+            let n = whole_number(t).ok_or_else(|| {
+                ctx.err(
+                    Code::MissingWord,
+                    at,
+                    "T word must be a non-negative integer",
+                )
+            })?;
+            st.tool_selected = n;
+            self.event(ctx, Event::ToolSelect(n));
+        }
+        // M6, spindle, coolant.
+        if w.has_m(6) {
+            st.tool_loaded = st.tool_selected;
+            self.event(ctx, Event::ToolChange(st.tool_selected));
+        }
+        for &(m, _) in &w.m.clone() {
+            match m {
+                3 => self.event(ctx, Event::Spindle(SpindleDir::Clockwise)),
+                4 => self.event(ctx, Event::Spindle(SpindleDir::CounterClockwise)),
+                5 => self.event(ctx, Event::Spindle(SpindleDir::Off)),
+                7..=9 => {
+                    match m {
+                        7 => st.mist = true,
+                        8 => st.flood = true,
+                        _ => (st.mist, st.flood) = (false, false),
+                    }
+                    self.event(
+                        ctx,
+                        Event::Coolant {
+                            mist: st.mist,
+                            flood: st.flood,
+                        },
+                    );
+                }
+                _ => {}
+            }
+        }
+        // Siemens keywords.
+        let mut bspline_kw = false;
+        for &(kw, _) in &block.keywords {
+            match kw {
+                Keyword::Bspline => bspline_kw = true,
+                Keyword::Soft => st.modes.soft = true,
+                Keyword::Brisk => st.modes.soft = false,
+                Keyword::Ffwon => st.modes.feed_forward = true,
+                Keyword::Ffwof => st.modes.feed_forward = false,
+                Keyword::Dynnorm => st.modes.dynamics = Dynamics::Norm,
+                Keyword::Dynpos => st.modes.dynamics = Dynamics::Pos,
+                Keyword::Dynrough => st.modes.dynamics = Dynamics::Rough,
+                Keyword::Dynsemifin => st.modes.dynamics = Dynamics::SemiFinish,
+                Keyword::Dynfinish => st.modes.dynamics = Dynamics::Finish,
+                Keyword::Compon => st.modes.compressor = Compressor::On,
+                Keyword::Compcurv => st.modes.compressor = Compressor::Curvature,
+                Keyword::Compcad => st.modes.compressor = Compressor::Cad,
+                Keyword::Compof => st.modes.compressor = Compressor::Off,
+            }
+        }
+        // Dwell.
+        if w.has_g(40) {
+            let seconds = self.dwell_seconds(ctx, w, st)?;
+            self.event(ctx, Event::Dwell(seconds));
+        }
+        // Modal settings.
+        self.apply_modal_codes(ctx, w, st)?;
+        // Group 0 codes that move or set offsets, then motion.
+        let g53 = w.has_g(530) || (self.dialect != Dialect::LinuxCnc && w.has_g(530));
+        if let Some(&(g, at)) = w.g.iter().find(|(g, _)| matches!(g, 280 | 300)) {
+            self.home(ctx, w, st, g, at)?;
+        } else if let Some(&(_, at)) = w.g.iter().find(|(g, _)| *g == 100) {
+            self.g10(ctx, w, st, at)?;
+        } else if let Some(&(g, at)) = w.g.iter().find(|(g, _)| matches!(g, 920..=922)) {
+            self.set_g92(ctx, w, st, g, at)?;
+        } else {
+            self.motion(ctx, w, st, curve, g53, bspline_kw)?;
+        }
+        // Stops and program end.
+        for &(m, _) in &w.m {
+            match m {
+                0 | 60 => self.event(ctx, Event::Stop),
+                1 => self.event(ctx, Event::OptionalStop),
+                2 | 30 | 17 => {
+                    if let Some(c) = curve.take() {
+                        self.close_curve(ctx, st, c)?;
+                    }
+                    st.program_end_reset(&self.config);
+                    self.ended = true;
+                    self.event(ctx, Event::End);
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    fn apply_modal_codes(&mut self, ctx: &Ctx<'_>, w: &mut Words, st: &mut State) -> BlockResult {
+        let gs = w.g.clone();
+        for &(g, at) in &gs {
+            match g {
+                170 => st.plane = Plane::Xy,
+                180 => st.plane = Plane::Zx,
+                190 => st.plane = Plane::Yz,
+                200 | 700 | 7000 => st.inch = true,
+                210 | 710 | 7100 => st.inch = false,
+                400 => {}
+                430 => {
+                    let h = match w.take(b'H') {
+                        Some(h) => whole_number(h).ok_or_else(|| {
+                            ctx.err(
+                                Code::MissingWord,
+                                w.at(Address::Letter(b'H')).unwrap_or(at),
+                                "H word must be a non-negative integer",
+                            )
+                        })?,
+                        None => st.tool_loaded,
+                    };
+                    let tool = self.config.tools.iter().find(|t| t.number == h);
+                    st.tool_length_mm = match tool {
+                        _ if h == 0 => 0.0,
+                        Some(t) => t.length_mm,
+                        None if self.config.tools.is_empty() => {
+                            self.warnings.push(Diagnostic::warning(
+                                Code::MissingWord,
+                                ctx.span(at),
+                                format!("the machine has no tool table: tool {h} gets length 0"),
+                            ));
+                            0.0
+                        }
+                        None => {
+                            return Err(ctx.err(
+                                Code::MissingWord,
+                                at,
+                                format!("tool {h} is not in the machine's tool table"),
+                            ));
+                        }
+                    };
+                }
+                490 => st.tool_length_mm = 0.0,
+                540..=590 => st.coord = usize::from((g - 540) / 10),
+                5000 => st.coord = usize::MAX,
+                610 => st.path = PathMode::ExactPath,
+                611 | 600 => st.path = PathMode::ExactStop,
+                640 => {
+                    if self.dialect == Dialect::LinuxCnc {
+                        let scale = st.lin_scale();
+                        st.p_tolerance_mm = w.take(b'P').map(|p| p * scale);
+                        st.modes.naive_cam_mm = w
+                            .take(b'Q')
+                            .map_or(st.p_tolerance_mm.unwrap_or(0.0), |q| q * scale);
+                    }
+                    st.path = PathMode::Blend(BlendKind::G64);
+                }
+                6410 => st.path = PathMode::Blend(BlendKind::G641),
+                6420 => st.path = PathMode::Blend(BlendKind::G642),
+                6450 => st.path = PathMode::Blend(BlendKind::G645),
+                900 => st.absolute = true,
+                910 => st.absolute = false,
+                901 => st.arc_absolute = true,
+                911 => st.arc_absolute = false,
+                960 | 970 | 980 | 990 | 6010 | 6020 | 6030 | 690 => {}
+                50 if self.dialect == Dialect::Fanuc => {
+                    let p = w.take(b'P').unwrap_or(0.0);
+                    st.modes.high_precision = p != 0.0;
+                }
+                51 if self.dialect == Dialect::Fanuc => {
+                    let q = w.take(b'Q').unwrap_or(0.0);
+                    st.modes.high_precision = q != 0.0;
+                }
+                _ => {}
+            }
+        }
+        if let Some(adis) = w.take_named(NamedAddress::Adis) {
+            st.adis_mm = adis * st.lin_scale();
+        }
+        w.take_named(NamedAddress::AdisPos);
+        if let Some(ctol) = w.take_named(NamedAddress::Ctol) {
+            st.ctol_mm = (ctol >= 0.0).then(|| ctol * st.lin_scale());
+        }
+        w.take_named(NamedAddress::Otol);
+        w.take_named(NamedAddress::Atol);
+        Ok(())
+    }
+
+    fn dwell_seconds(&self, ctx: &Ctx<'_>, w: &mut Words, st: &State) -> Result<f64, Diagnostic> {
+        let missing = |m: &str| ctx.err(Code::MissingWord, ctx.whole(), String::from(m));
+        let s = match self.dialect {
+            Dialect::LinuxCnc => w
+                .take(b'P')
+                .ok_or_else(|| missing("Dwell time P word missing with G4"))?,
+            Dialect::Fanuc => match (w.take(b'X'), w.take(b'P')) {
+                (Some(x), _) => x,
+                (None, Some(p)) => p / 1000.0,
+                (None, None) => {
+                    return Err(missing(
+                        "Dwell needs X (seconds) or P (milliseconds) with G04",
+                    ));
+                }
+            },
+            Dialect::Siemens => match (w.take(b'F'), w.take(b'S')) {
+                (Some(f), _) => f,
+                (None, Some(rev)) if st.spindle_rpm > 0.0 => rev * 60.0 / st.spindle_rpm,
+                _ => {
+                    return Err(missing(
+                        "Dwell needs F (seconds) or S (spindle revolutions) with G4",
+                    ));
+                }
+            },
+        };
+        if !(s >= 0.0 && s.is_finite()) {
+            return Err(ctx.err(
+                Code::MissingWord,
+                ctx.whole(),
+                "Dwell time must not be negative",
+            ));
+        }
+        Ok(s)
+    }
+
+    /// G28/G30: rapid through the programmed point, then to the stored home position.
+    fn home(
+        &mut self,
+        ctx: &Ctx<'_>,
+        w: &mut Words,
+        st: &mut State,
+        g: GCode,
+        at: At,
+    ) -> BlockResult {
+        let base = if g == 280 { 5161 } else { 5181 };
+        let given: Vec<usize> = (0..6).filter(|&i| w.has(AXIS_LETTERS[i])).collect();
+        let via = self.target(ctx, w, st, false)?;
+        let mut home = via;
+        for (i, h) in home.iter_mut().enumerate() {
+            if given.is_empty() || given.contains(&i) {
+                *h = self.params.get(base + i).unwrap_or(0.0);
+            }
+        }
+        if given.is_empty() {
+            home = core::array::from_fn(|i| self.params.get(base + i).unwrap_or(0.0));
+        }
+        let _ = at;
+        self.straight(ctx, st, via, Feed::Rapid);
+        self.straight(ctx, st, home, Feed::Rapid);
+        st.motion = Motion::Rapid;
+        Ok(())
+    }
+
+    /// G10 L2 (set a work offset) and G10 L20 (set it so that the current point gets the
+    /// given coordinates); P0 is the active system, P1..P6 = G54..G59.
+    fn g10(&mut self, ctx: &Ctx<'_>, w: &mut Words, st: &mut State, at: At) -> BlockResult {
+        let l = w.take(b'L').unwrap_or(-1.0);
+        if l != 2.0 && l != 20.0 {
+            return Err(ctx.err(
+                Code::Unsupported,
+                at,
+                format!("G10 L{l}: only G10 L2 and G10 L20 (work offsets) are supported"),
+            ));
+        }
+        if w.take(b'R').is_some_and(|r| r != 0.0) {
+            return Err(ctx.err(
+                Code::Unsupported,
+                at,
+                "G10 R: coordinate system rotation is not supported",
+            ));
+        }
+        let p = w.take(b'P').unwrap_or(-1.0);
+        let index = match whole_number(p) {
+            Some(0) if st.coord < 6 => st.coord,
+            Some(n @ 1..=6) => n as usize - 1,
+            _ => {
+                return Err(ctx.err(
+                    Code::MissingWord,
+                    at,
+                    "G10 needs P0..P6 (P0 = active system, P1..P6 = G54..G59)",
+                ));
+            }
+        };
+        for (i, &letter) in AXIS_LETTERS.iter().enumerate() {
+            if let Some(v) = w.take(letter) {
+                st.work_offsets[index][i] = if l == 2.0 {
+                    v * st.scale(i)
+                } else {
+                    let tool = if i == 2 { st.tool_length_mm } else { 0.0 };
+                    st.pos[i] - st.g92[i] - tool - v * st.scale(i)
+                };
+            }
+        }
+        Ok(())
+    }
+
+    fn set_g92(
+        &mut self,
+        ctx: &Ctx<'_>,
+        w: &mut Words,
+        st: &mut State,
+        g: GCode,
+        at: At,
+    ) -> BlockResult {
+        if g != 920 {
+            st.g92 = [0.0; 6];
+            return Ok(());
+        }
+        if !w.has_axes() {
+            return Err(ctx.err(Code::MissingWord, at, "All axes missing with G92"));
+        }
+        for (i, &letter) in AXIS_LETTERS.iter().enumerate() {
+            if let Some(v) = w.take(letter) {
+                let base = st.pos[i] - st.fixed_offset(i, &self.config);
+                st.g92[i] = base - v * st.scale(i);
+            }
+        }
+        Ok(())
+    }
+
+    /// Target of the axis words in machine coordinates; unspecified axes stay.
+    fn target(
+        &self,
+        ctx: &Ctx<'_>,
+        w: &mut Words,
+        st: &State,
+        g53: bool,
+    ) -> Result<Axes, Diagnostic> {
+        let mut t = st.pos;
+        if g53 && !st.absolute {
+            return Err(ctx.err(Code::MissingWord, ctx.whole(), "Cannot use G53 incremental"));
+        }
+        for (i, &letter) in AXIS_LETTERS.iter().enumerate() {
+            if let Some(v) = w.take(letter) {
+                t[i] = if g53 {
+                    v * st.scale(i)
+                } else if st.absolute {
+                    v * st.scale(i) + st.offset(i, &self.config)
+                } else {
+                    st.pos[i] + v * st.scale(i)
+                };
+            }
+        }
+        Ok(t)
+    }
+
+    fn motion(
+        &mut self,
+        ctx: &Ctx<'_>,
+        w: &mut Words,
+        st: &mut State,
+        curve: &mut Option<Curve>,
+        g53: bool,
+        bspline_kw: bool,
+    ) -> BlockResult {
+        let explicit =
+            w.g.iter()
+                .find(|(g, _)| g_group(self.dialect, *g) == Some(Group::Motion) && *g != 800)
+                .copied();
+        let g5_3 =
+            w.g.iter()
+                .find(|(g, _)| *g == 53 && self.dialect == Dialect::LinuxCnc)
+                .copied();
+        if w.has_g(800) && explicit.is_none() {
+            st.motion = Motion::None;
+        }
+        // Open multi-block curves decide first what this block means to them.
+        let cue = curve::Cue {
+            explicit: explicit.map(|e| e.0),
+            g5_3: g5_3.is_some(),
+            bspline_kw,
+        };
+        if let Some(c) = curve.as_mut()
+            && c.is_poisoned()
+        {
+            match c.skip_poisoned(&cue, w) {
+                curve::Skip::Inside => return Ok(()),
+                curve::Skip::Ended => {
+                    *curve = None;
+                    return Ok(());
+                }
+                curve::Skip::EndedBefore => *curve = None,
+            }
+        }
+        if let Some(c) = curve.as_mut().filter(|c| !c.is_poisoned()) {
+            match c.accept(ctx, w, st, &self.config, &cue)? {
+                curve::Step::Consumed => return Ok(()),
+                curve::Step::Finished(mv) => {
+                    *curve = None;
+                    self.push_move(st, *mv);
+                    return Ok(());
+                }
+                curve::Step::Closed(mv) => {
+                    *curve = None;
+                    if let Some(mv) = mv {
+                        self.push_move(st, *mv);
+                    }
+                }
+            }
+        }
+        if let Some((_, at)) = g5_3 {
+            if curve.is_none() {
+                return Err(ctx.err(
+                    Code::NurbsNotStarted,
+                    at,
+                    "Cannot use G5.3 without G5.2 first",
+                ));
+            }
+            return Ok(());
+        }
+        if let Some((g, _)) = explicit {
+            st.motion = Motion::from_code(g, self.dialect);
+        }
+        if bspline_kw {
+            st.motion = Motion::Bspline;
+        }
+        let has_axes = w.has_axes();
+        let starts_curve = matches!(st.motion, Motion::Nurbs52 | Motion::Nurbs62)
+            && (explicit.is_some() || has_axes || w.has(b'K'));
+        if !has_axes && !starts_curve && (st.motion != Motion::Bspline || !bspline_kw) {
+            let full_circle = matches!(st.motion, Motion::Arc { .. })
+                && explicit.is_some()
+                && (b"IJK".iter().any(|&l| w.has(l)));
+            if !full_circle {
+                return Ok(());
+            }
+        }
+        let at = explicit.map(|e| e.1).unwrap_or(ctx.whole());
+        match st.motion {
+            Motion::None => Err(ctx.err(
+                Code::NoMotionMode,
+                ctx.whole(),
+                "Cannot use axis values without a g code that uses them",
+            )),
+            Motion::Rapid => {
+                let t = self.target(ctx, w, st, g53)?;
+                self.straight(ctx, st, t, Feed::Rapid);
+                Ok(())
+            }
+            Motion::Linear => {
+                let t = self.target(ctx, w, st, g53)?;
+                let feed = self.feed(
+                    ctx,
+                    w,
+                    st,
+                    "Cannot do g1 with zero feed rate",
+                    "F word missing with inverse time g1 move",
+                )?;
+                self.straight(ctx, st, t, feed);
+                Ok(())
+            }
+            Motion::Arc { clockwise } => self.arc(ctx, w, st, clockwise, at),
+            Motion::Cubic | Motion::Quadratic => {
+                let mv = curve::bezier(ctx, w, st, &self.config, st.motion == Motion::Cubic)?;
+                let feed = self.feed(
+                    ctx,
+                    w,
+                    st,
+                    "Cannot make a spline with zero feed rate",
+                    "F word missing with inverse time spline move",
+                )?;
+                self.push_move(st, Move { feed, ..mv });
+                Ok(())
+            }
+            Motion::Nurbs52 | Motion::Nurbs62 | Motion::Bspline => {
+                if st.feed_mode != FeedMode::PerMinute
+                    && (self.dialect == Dialect::Fanuc || st.motion == Motion::Nurbs62)
+                {
+                    return Err(ctx.err(Code::NurbsOrder, at, "MODE INCOMPATIBLE WITH NURBS INTERPOLATION: G06.2 needs G94 feed per minute"));
+                }
+                let feed = self.feed(
+                    ctx,
+                    w,
+                    st,
+                    "Cannot make a NURBS with 0 feedrate",
+                    "F word missing with inverse time NURBS move",
+                )?;
+                let mut c = Curve::start(ctx, w, st, &self.config, feed)?;
+                match c.accept(
+                    ctx,
+                    w,
+                    st,
+                    &self.config,
+                    &curve::Cue {
+                        explicit: None,
+                        g5_3: false,
+                        bspline_kw,
+                    },
+                )? {
+                    curve::Step::Finished(mv) => self.push_move(st, *mv),
+                    _ => *curve = Some(c),
+                }
+                Ok(())
+            }
+        }
+    }
+
+    fn close_curve(&mut self, ctx: &Ctx<'_>, st: &mut State, c: Curve) -> BlockResult {
+        match c.close_at_end() {
+            Ok(Some(mv)) => {
+                self.push_move(st, *mv);
+                Ok(())
+            }
+            Ok(None) => Ok(()),
+            Err((code, msg)) => Err(ctx.err(code, ctx.whole(), msg)),
+        }
+    }
+
+    fn feed(
+        &self,
+        ctx: &Ctx<'_>,
+        w: &Words,
+        st: &State,
+        zero: &str,
+        inverse: &str,
+    ) -> Result<Feed, Diagnostic> {
+        let scale = st.lin_scale();
+        match st.feed_mode {
+            FeedMode::PerMinute if st.feed > 0.0 => Ok(Feed::Velocity(st.feed * scale / 60.0)),
+            FeedMode::PerMinute => Err(ctx.err(Code::NoFeed, ctx.whole(), String::from(zero))),
+            FeedMode::InverseTime if w.has(b'F') && st.feed > 0.0 => {
+                Ok(Feed::Duration(60.0 / st.feed))
+            }
+            FeedMode::InverseTime => Err(ctx.err(Code::NoFeed, ctx.whole(), String::from(inverse))),
+            FeedMode::PerRevolution if st.feed > 0.0 && st.spindle_rpm > 0.0 => {
+                Ok(Feed::Velocity(st.feed * scale * st.spindle_rpm / 60.0))
+            }
+            FeedMode::PerRevolution => Err(ctx.err(
+                Code::NoFeed,
+                ctx.whole(),
+                "Feed per revolution (G95) needs a non-zero F and spindle speed S",
+            )),
+        }
+    }
+
+    fn arc(
+        &mut self,
+        ctx: &Ctx<'_>,
+        w: &mut Words,
+        st: &mut State,
+        clockwise: bool,
+        at: At,
+    ) -> BlockResult {
+        let (a, b, n) = st.plane.axes();
+        let letters = (AXIS_LETTERS[a] as char, AXIS_LETTERS[b] as char);
+        let off_letter = |axis: usize| b"IJK"[axis];
+        let wrong = [b"IJK"[n]];
+        if w.has(wrong[0]) {
+            let plane = match st.plane {
+                Plane::Xy => "xy",
+                Plane::Zx => "xz",
+                Plane::Yz => "yz",
+            };
+            return Err(ctx.err(
+                Code::ArcGeometry,
+                w.at(Address::Letter(wrong[0])).unwrap_or(at),
+                format!("{} word given for arc in {plane} plane", wrong[0] as char),
+            ));
+        }
+        let has_r = w.has(b'R');
+        let has_offsets = w.has(off_letter(a)) || w.has(off_letter(b));
+        if has_r && has_offsets {
+            return Err(ctx.err(Code::ArcGeometry, at, "Mixed radius ijk format for arc"));
+        }
+        if !has_r && !has_offsets {
+            return Err(ctx.err(Code::ArcGeometry, at, "R i j k words all missing for arc"));
+        }
+        let turns = match w.take(b'P') {
+            None => 1,
+            Some(p) => {
+                let r = libm::round(p);
+                if (p - r).abs() > 0.001 {
+                    return Err(ctx.err(
+                        Code::ArcGeometry,
+                        at,
+                        "P value not an integer with G2 or G3",
+                    ));
+                }
+                if r < 1.0 {
+                    return Err(ctx.err(
+                        Code::ArcGeometry,
+                        at,
+                        "P value should be 1 or greater with G2 or G3",
+                    ));
+                }
+                r as u32
+            }
+        };
+        let start = st.pos;
+        let in_plane_given = w.has(AXIS_LETTERS[a]) || w.has(AXIS_LETTERS[b]);
+        let end = self.target(ctx, w, st, false)?;
+        let feed = self.feed(
+            ctx,
+            w,
+            st,
+            "Cannot make arc with zero feed rate",
+            "F word missing with inverse time arc move",
+        )?;
+        // Geometry in program units of the plane.
+        let scale = st.lin_scale();
+        let to_prog = |p: &Axes, i: usize| (p[i] - st.offset(i, &self.config)) / scale;
+        let s2 = [to_prog(&start, a), to_prog(&start, b)];
+        let e2 = [to_prog(&end, a), to_prog(&end, b)];
+        let tol = arc::ArcTolerances::new(st.inch, self.config.arc_radius_tolerance_mm);
+        let geometry = if has_r {
+            if !in_plane_given {
+                return Err(ctx.err(
+                    Code::ArcGeometry,
+                    at,
+                    format!(
+                        "{} and {} words missing for arc in the plane",
+                        letters.0, letters.1
+                    ),
+                ));
+            }
+            let r = w.take(b'R').unwrap_or(0.0);
+            arc::radius_format(s2, e2, r, clockwise, tol)
+        } else {
+            let (ia, ib) = (w.take(off_letter(a)), w.take(off_letter(b)));
+            let center = if st.arc_absolute {
+                match (ia, ib) {
+                    (Some(i), Some(j)) => [i, j],
+                    (None, _) => {
+                        return Err(ctx.err(
+                            Code::ArcGeometry,
+                            at,
+                            format!(
+                                "{} word missing in absolute center arc",
+                                off_letter(a) as char
+                            ),
+                        ));
+                    }
+                    (_, None) => {
+                        return Err(ctx.err(
+                            Code::ArcGeometry,
+                            at,
+                            format!(
+                                "{} word missing in absolute center arc",
+                                off_letter(b) as char
+                            ),
+                        ));
+                    }
+                }
+            } else {
+                [s2[0] + ia.unwrap_or(0.0), s2[1] + ib.unwrap_or(0.0)]
+            };
+            arc::center_format(s2, e2, center, tol, letters)
+        }
+        .map_err(|(code, msg)| ctx.err(code, at, msg))?;
+        let mut center = start;
+        center[a] = geometry.center[0] * scale + st.offset(a, &self.config);
+        center[b] = geometry.center[1] * scale + st.offset(b, &self.config);
+        let mv = Move {
+            line: ctx.block.line,
+            start,
+            end,
+            geometry: Geometry::Arc(Arc {
+                plane: st.plane,
+                center,
+                clockwise,
+                extra_turns: turns - 1,
+                start_radius_mm: geometry.r1 * scale,
+                end_radius_mm: geometry.r2 * scale,
+            }),
+            feed,
+            modes: st.move_modes(&self.config, ctx.one_shot_stop(self.dialect)),
+        };
+        self.push_move(st, mv);
+        Ok(())
+    }
+
+    fn straight(&mut self, ctx: &Ctx<'_>, st: &mut State, to: Axes, feed: Feed) {
+        let mv = Move {
+            line: ctx.block.line,
+            start: st.pos,
+            end: to,
+            geometry: Geometry::Line,
+            feed,
+            modes: st.move_modes(&self.config, ctx.one_shot_stop(self.dialect)),
+        };
+        self.push_move(st, mv);
+    }
+
+    fn push_move(&mut self, st: &mut State, mv: Move) {
+        st.pos = mv.end;
+        self.out.push(Command::Move(mv));
+    }
+
+    fn event(&mut self, ctx: &Ctx<'_>, event: Event) {
+        self.out.push(Command::Event {
+            line: ctx.block.line,
+            span: ctx.span(ctx.whole()),
+            event,
+        });
+    }
+}
+
+/// Where an assignment goes.
+#[derive(Debug, Clone)]
+enum ParamTarget {
+    Numbered(usize),
+    Named(String),
+}
+
+/// Per-block context for building diagnostics.
+pub(crate) struct Ctx<'a> {
+    pub(crate) block: &'a Block,
+}
+
+impl Ctx<'_> {
+    pub(crate) fn span(&self, at: At) -> Span {
+        let start = self.block.line_start + u64::from(at.offset);
+        Span {
+            line: self.block.line,
+            col: at.offset + 1,
+            start,
+            end: start + u64::from(at.len.max(1)),
+        }
+    }
+
+    pub(crate) fn whole(&self) -> At {
+        let first = self.block.words.first().map_or(0, |w| w.offset);
+        At {
+            offset: first,
+            len: self.block.text_len.saturating_sub(first).max(1),
+        }
+    }
+
+    pub(crate) fn err(&self, code: Code, at: At, msg: impl Into<String>) -> Diagnostic {
+        Diagnostic::error(code, self.span(at), msg)
+    }
+
+    fn eval_error(&self, at: At, e: EvalError) -> Diagnostic {
+        match e {
+            EvalError::Undefined(m) => self.err(Code::ParamUndefined, at, m),
+            EvalError::Range(m) => self.err(Code::ParamRange, at, m),
+            EvalError::Domain(m) => self.err(Code::MathDomain, at, m),
+        }
+    }
+
+    /// G9 on this line (Fanuc, Siemens).
+    fn one_shot_stop(&self, dialect: Dialect) -> bool {
+        dialect != Dialect::LinuxCnc
+            && self.block.words.iter().any(|w| {
+                w.addr == Address::Letter(b'G')
+                    && matches!(w.value, crate::block::Value::Number(v) if v == 9.0)
+            })
+    }
+}
+
+/// `MSG,text` comments (case-insensitive, blanks allowed before the comma).
+fn message_of(comment: &str) -> Option<String> {
+    let t = comment.trim_start();
+    let head: String = t.chars().take(3).collect();
+    if head.eq_ignore_ascii_case("msg") {
+        let rest = t[3..].trim_start();
+        if let Some(text) = rest.strip_prefix(',') {
+            return Some(String::from(text.trim()));
+        }
+    }
+    None
+}
+
+/// A value that must be a non-negative integer (T, H), within LinuxCNC's 1e-4.
+fn whole_number(v: f64) -> Option<u32> {
+    let r = libm::round(v);
+    ((v - r).abs() <= 1e-4 && (0.0..=u32::MAX as f64).contains(&r)).then_some(r as u32)
+}
+
+/// `62` → `6.2`, `10` → `1`.
+fn fmt_code(g: GCode) -> String {
+    if g.is_multiple_of(10) {
+        format!("{}", g / 10)
+    } else {
+        format!("{}.{}", g / 10, g % 10)
+    }
+}
+
+#[cfg(test)]
+mod tests;

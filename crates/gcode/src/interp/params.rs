@@ -1,0 +1,178 @@
+//! Parameters (`#1`..`#5399`, `#<name>`, `#<_global>`) and expression evaluation.
+
+use crate::block::{BinOp, Block, Expr, ExprId, Func, Value};
+use alloc::collections::BTreeMap;
+use alloc::format;
+use alloc::string::String;
+use alloc::vec;
+use alloc::vec::Vec;
+
+/// Highest numbered parameter (RS274/NGC).
+pub const MAX_PARAM: usize = 5399;
+
+/// Equality tolerance of `eq`/`ne` (LinuxCNC).
+const EQ_TOLERANCE: f64 = 1e-6;
+
+/// Why an expression could not be evaluated.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EvalError {
+    /// A parameter read before it was set.
+    Undefined(String),
+    /// A parameter number out of range or not an integer.
+    Range(String),
+    /// Division by zero or a function outside its domain.
+    Domain(String),
+}
+
+/// The parameter store. Numbered parameters start at 0; named ones are undefined until set.
+#[derive(Debug, Clone)]
+pub struct Params {
+    numbered: Vec<f64>,
+    named: BTreeMap<String, f64>,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            numbered: vec![0.0; MAX_PARAM + 1],
+            named: BTreeMap::new(),
+        }
+    }
+}
+
+impl Params {
+    /// Value of `#n`.
+    pub fn get(&self, n: usize) -> Option<f64> {
+        self.numbered.get(n).copied()
+    }
+
+    /// Value of `#<name>`.
+    pub fn get_named(&self, name: &str) -> Option<f64> {
+        self.named.get(name).copied()
+    }
+
+    /// Sets `#n`; `n` must be in 1..=5399.
+    pub fn set(&mut self, n: usize, v: f64) {
+        if (1..=MAX_PARAM).contains(&n) {
+            self.numbered[n] = v;
+        }
+    }
+
+    /// Sets `#<name>`.
+    pub fn set_named(&mut self, name: &str, v: f64) {
+        match self.named.get_mut(name) {
+            Some(slot) => *slot = v,
+            None => {
+                self.named.insert(String::from(name), v);
+            }
+        }
+    }
+
+    /// Checks a parameter index value and returns it as an integer.
+    pub fn index(v: f64) -> Result<usize, EvalError> {
+        let r = libm::round(v);
+        if (v - r).abs() > 1e-4 || !(1.0..=MAX_PARAM as f64).contains(&r) {
+            return Err(EvalError::Range(format!(
+                "Parameter number out of range: #{v} (must be an integer 1..{MAX_PARAM})"
+            )));
+        }
+        Ok(r as usize)
+    }
+
+    /// Evaluates a value of `block`.
+    pub fn eval(&self, block: &Block, v: Value) -> Result<f64, EvalError> {
+        match v {
+            Value::Number(n) => Ok(n),
+            Value::Expr(id) => self.eval_expr(block, id, 0),
+        }
+    }
+
+    fn eval_expr(&self, block: &Block, id: ExprId, depth: usize) -> Result<f64, EvalError> {
+        // The parser bounds nesting, but a malformed arena must not recurse without end.
+        if depth > 4 * crate::parse::MAX_EXPR_DEPTH {
+            return Err(EvalError::Domain(String::from("expression too deep")));
+        }
+        let Some(e) = block.exprs.get(id as usize) else {
+            return Err(EvalError::Domain(String::from("invalid expression")));
+        };
+        let sub = |i: ExprId| self.eval_expr(block, i, depth + 1);
+        let v = match e {
+            Expr::Number(n) => *n,
+            Expr::Param(i) => {
+                let n = Params::index(sub(*i)?)?;
+                self.numbered[n]
+            }
+            Expr::Named(name) => self.get_named(name).ok_or_else(|| {
+                EvalError::Undefined(format!("Named parameter #<{name}> not defined"))
+            })?,
+            Expr::Exists(name) => f64::from(u8::from(self.named.contains_key(name))),
+            Expr::Neg(i) => -sub(*i)?,
+            Expr::Unary(f, i) => unary(*f, sub(*i)?)?,
+            Expr::Atan2(y, x) => libm::atan2(sub(*y)?, sub(*x)?).to_degrees(),
+            Expr::Binary(op, a, b) => binary(*op, sub(*a)?, sub(*b)?)?,
+        };
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(EvalError::Domain(String::from(
+                "expression result is not a finite number",
+            )))
+        }
+    }
+}
+
+fn unary(f: Func, x: f64) -> Result<f64, EvalError> {
+    let domain = |what: &str| {
+        Err(EvalError::Domain(format!(
+            "{what}: argument {x} out of range"
+        )))
+    };
+    Ok(match f {
+        Func::Abs => x.abs(),
+        Func::Acos if !(-1.0..=1.0).contains(&x) => return domain("Argument to acos out of range"),
+        Func::Acos => libm::acos(x).to_degrees(),
+        Func::Asin if !(-1.0..=1.0).contains(&x) => return domain("Argument to asin out of range"),
+        Func::Asin => libm::asin(x).to_degrees(),
+        Func::Cos => libm::cos(x.to_radians()),
+        Func::Exp => libm::exp(x),
+        Func::Fix => libm::floor(x),
+        Func::Fup => libm::ceil(x),
+        Func::Ln if x <= 0.0 => return domain("Zero or negative argument to ln"),
+        Func::Ln => libm::log(x),
+        Func::Round => libm::round(x),
+        Func::Sin => libm::sin(x.to_radians()),
+        Func::Sqrt if x < 0.0 => return domain("Negative argument to sqrt"),
+        Func::Sqrt => libm::sqrt(x),
+        Func::Tan => libm::tan(x.to_radians()),
+    })
+}
+
+fn binary(op: BinOp, a: f64, b: f64) -> Result<f64, EvalError> {
+    let truth = |c: bool| f64::from(u8::from(c));
+    Ok(match op {
+        BinOp::Pow => libm::pow(a, b),
+        BinOp::Mul => a * b,
+        BinOp::Div if b == 0.0 => {
+            return Err(EvalError::Domain(String::from("Attempt to divide by zero")));
+        }
+        BinOp::Div => a / b,
+        BinOp::Mod if b == 0.0 => {
+            return Err(EvalError::Domain(String::from("Attempt to divide by zero")));
+        }
+        BinOp::Mod => {
+            let r = a % b;
+            if r < 0.0 { r + b.abs() } else { r }
+        }
+        BinOp::Add => a + b,
+        BinOp::Sub => a - b,
+        BinOp::Eq => truth((a - b).abs() < EQ_TOLERANCE),
+        BinOp::Ne => truth((a - b).abs() >= EQ_TOLERANCE),
+        BinOp::Gt => truth(a > b),
+        BinOp::Ge => truth(a >= b),
+        BinOp::Lt => truth(a < b),
+        BinOp::Le => truth(a <= b),
+        BinOp::And => truth(a != 0.0 && b != 0.0),
+        BinOp::Or => truth(a != 0.0 || b != 0.0),
+        BinOp::Xor => truth((a != 0.0) != (b != 0.0)),
+    })
+}

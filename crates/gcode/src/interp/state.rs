@@ -1,0 +1,306 @@
+//! The modal state of the interpreter and its unit and offset arithmetic.
+
+use crate::block::Arg;
+use crate::command::{Axes, BlendKind, Compressor, Dynamics, Modes, PathControl, Plane};
+use crate::config::InterpConfig;
+use crate::dialect::Dialect;
+use alloc::format;
+use alloc::string::String;
+
+/// Active motion mode (group 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Motion {
+    /// G80 or start-up: axis words are an error.
+    None,
+    /// G0.
+    Rapid,
+    /// G1.
+    Linear,
+    /// G2 (clockwise) / G3.
+    Arc {
+        /// G2.
+        clockwise: bool,
+    },
+    /// G5 cubic Bézier.
+    Cubic,
+    /// G5.1 quadratic Bézier.
+    Quadratic,
+    /// G5.2 LinuxCNC NURBS.
+    Nurbs52,
+    /// G6.2 NURBS (Fanuc or LinuxCNC form).
+    Nurbs62,
+    /// Siemens BSPLINE.
+    Bspline,
+}
+
+impl Motion {
+    /// The mode of a group-1 G code.
+    pub fn from_code(g: u16, dialect: Dialect) -> Motion {
+        match g {
+            0 => Motion::Rapid,
+            10 => Motion::Linear,
+            20 => Motion::Arc { clockwise: true },
+            30 => Motion::Arc { clockwise: false },
+            50 if dialect != Dialect::Fanuc => Motion::Cubic,
+            51 if dialect != Dialect::Fanuc => Motion::Quadratic,
+            52 => Motion::Nurbs52,
+            62 => Motion::Nurbs62,
+            _ => Motion::None,
+        }
+    }
+}
+
+/// Feed-rate mode (group 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FeedMode {
+    /// G94: units per minute.
+    PerMinute,
+    /// G93: inverse time.
+    InverseTime,
+    /// G95: units per revolution.
+    PerRevolution,
+}
+
+/// Path-control mode (group 13 / Siemens group 10).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PathMode {
+    /// G61.1 / G60.
+    ExactStop,
+    /// G61.
+    ExactPath,
+    /// G64 and the Siemens rounding modes.
+    Blend(BlendKind),
+}
+
+/// Everything modal.
+#[derive(Debug, Clone)]
+pub struct State {
+    /// Current position, machine coordinates.
+    pub pos: Axes,
+    /// Motion mode.
+    pub motion: Motion,
+    /// Arc plane.
+    pub plane: Plane,
+    /// G20 active.
+    pub inch: bool,
+    /// G90 (true) or G91.
+    pub absolute: bool,
+    /// G90.1 (true) or G91.1.
+    pub arc_absolute: bool,
+    /// Feed mode.
+    pub feed_mode: FeedMode,
+    /// Programmed F, program units per minute (or per revolution, or inverse minutes).
+    pub feed: f64,
+    /// Spindle speed, rpm.
+    pub spindle_rpm: f64,
+    /// Tool selected by T.
+    pub tool_selected: u32,
+    /// Tool in the spindle after M6.
+    pub tool_loaded: u32,
+    /// Work offset index 0..6 (G54..G59); `usize::MAX` = none (Siemens G500).
+    pub coord: usize,
+    /// Work offsets G54..G59 (set from the machine, changed by G10 L2/L20), mm.
+    pub work_offsets: [Axes; 6],
+    /// G92 offset, mm.
+    pub g92: Axes,
+    /// G43 tool length along Z, mm.
+    pub tool_length_mm: f64,
+    /// Path mode.
+    pub path: PathMode,
+    /// G64 P, mm.
+    pub p_tolerance_mm: Option<f64>,
+    /// Siemens ADIS, mm.
+    pub adis_mm: f64,
+    /// Siemens CTOL, mm.
+    pub ctol_mm: Option<f64>,
+    /// Tolerance of the last CYCLE832, mm.
+    pub cycle832_mm: Option<f64>,
+    /// Mist coolant on.
+    pub mist: bool,
+    /// Flood coolant on.
+    pub flood: bool,
+    /// Other modes carried on moves.
+    pub modes: Modes,
+    /// P, Q of the last G5 (for tangent continuation when I, J are omitted), program units.
+    pub last_g5_pq: Option<[f64; 2]>,
+}
+
+impl State {
+    /// Start-up state: origin, G17 G21 G90 G91.1 G94 G64 SOFT DYNNORM, no motion mode.
+    pub fn initial(config: &InterpConfig) -> Self {
+        State {
+            pos: [0.0; 6],
+            motion: Motion::None,
+            plane: Plane::Xy,
+            inch: false,
+            absolute: true,
+            arc_absolute: false,
+            feed_mode: FeedMode::PerMinute,
+            feed: 0.0,
+            spindle_rpm: 0.0,
+            tool_selected: 0,
+            tool_loaded: 0,
+            coord: 0,
+            work_offsets: config.work_offsets,
+            g92: [0.0; 6],
+            tool_length_mm: 0.0,
+            path: PathMode::Blend(BlendKind::G64),
+            p_tolerance_mm: None,
+            adis_mm: 0.0,
+            ctol_mm: None,
+            cycle832_mm: None,
+            mist: false,
+            flood: false,
+            modes: Modes {
+                path: PathControl::Blend {
+                    kind: BlendKind::G64,
+                    tolerance_mm: config.path_tolerance_mm,
+                },
+                exact_stop_here: false,
+                soft: true,
+                dynamics: Dynamics::Norm,
+                feed_forward: false,
+                compressor: Compressor::Off,
+                high_precision: false,
+                naive_cam_mm: 0.0,
+            },
+            last_g5_pq: None,
+        }
+    }
+
+    /// M2/M30 reset (RS274 §3.6.1): G54, G92 cleared, G17, G90, G94, M5, M9, motion G1;
+    /// position and parameters stay.
+    pub fn program_end_reset(&mut self, config: &InterpConfig) {
+        let (pos, work) = (self.pos, self.work_offsets);
+        *self = State::initial(config);
+        self.pos = pos;
+        self.work_offsets = work;
+        self.motion = Motion::Linear;
+    }
+
+    /// Factor from program units to mm for linear axes.
+    pub fn lin_scale(&self) -> f64 {
+        if self.inch { 25.4 } else { 1.0 }
+    }
+
+    /// Factor from program units for axis `i` (rotary axes stay in degrees).
+    pub fn scale(&self, i: usize) -> f64 {
+        if i < 3 { self.lin_scale() } else { 1.0 }
+    }
+
+    /// Work offset plus tool length of axis `i`, mm.
+    pub fn fixed_offset(&self, i: usize, _config: &InterpConfig) -> f64 {
+        let work = self.work_offsets.get(self.coord).map_or(0.0, |w| w[i]);
+        work + if i == 2 { self.tool_length_mm } else { 0.0 }
+    }
+
+    /// Program-to-machine offset of axis `i`, mm.
+    pub fn offset(&self, i: usize, config: &InterpConfig) -> f64 {
+        self.fixed_offset(i, config) + self.g92[i]
+    }
+
+    /// The modes to attach to a move, with the tolerance resolved.
+    pub fn move_modes(&self, config: &InterpConfig, one_shot_stop: bool) -> Modes {
+        let default = config.path_tolerance_mm;
+        let path = match self.path {
+            PathMode::ExactStop => PathControl::ExactStop,
+            PathMode::ExactPath => PathControl::ExactPath,
+            PathMode::Blend(kind) => {
+                let tolerance_mm = match kind {
+                    BlendKind::G64 => self.p_tolerance_mm.or(self.ctol_mm).unwrap_or(default),
+                    BlendKind::G641 if self.adis_mm > 0.0 => self.adis_mm,
+                    _ => self.ctol_mm.or(self.cycle832_mm).unwrap_or(default),
+                };
+                PathControl::Blend { kind, tolerance_mm }
+            }
+        };
+        Modes {
+            path,
+            exact_stop_here: one_shot_stop,
+            ..self.modes
+        }
+    }
+}
+
+/// Applies `CYCLE832(tolerance, mode, orientation tolerance)`.
+///
+/// Mode: a symbol (`_OFF`, `_FINISH`, `_SEMIFIN`, `_ROUGH`, optionally with `_ORI_`/`_TOP_`
+/// prefixes or `+` sums) or a number whose units digit selects 0 deselect, 1 finishing
+/// (DYNFINISH), 2 semi-finishing (DYNSEMIFIN), 3 roughing (DYNROUGH), 4 smooth finishing
+/// (DYNFINISH); in the legacy six-digit form the hundred-thousands digit selects the compressor
+/// (0 COMPOF, 1 COMPCAD, 2 COMPCURV), the ten-thousands digit feed-forward (1 FFWON, 2 BRISK)
+/// and the thousands digit the blend (0 G64, 1 G641, 2 G642). `CYCLE832()` deselects.
+/// Selection sets the blend tolerance, COMPCAD and FFWON unless the legacy digits say otherwise.
+pub fn cycle832(st: &mut State, args: &[Arg]) -> Result<(), String> {
+    let tol = match args.first() {
+        None | Some(Arg::Empty) => None,
+        Some(Arg::Number(t)) if *t >= 0.0 => Some(*t * st.lin_scale()),
+        Some(other) => {
+            return Err(format!(
+                "CYCLE832 tolerance must be a non-negative number, got {other:?}"
+            ));
+        }
+    };
+    let (technology, legacy) = match args.get(1) {
+        None | Some(Arg::Empty) => (0, None),
+        Some(Arg::Number(m)) => {
+            let m = libm::round(*m) as i64;
+            ((m % 10) as u8, (m >= 10_000).then_some(m))
+        }
+        Some(Arg::Symbol(s)) => {
+            let t = if s.contains("_SEMIFIN") {
+                2
+            } else if s.contains("_FINISH") {
+                1
+            } else if s.contains("_ROUGH") {
+                3
+            } else if s.contains("_OFF") {
+                0
+            } else {
+                return Err(format!("CYCLE832 mode {s} is not known"));
+            };
+            (t, None)
+        }
+        Some(other) => {
+            return Err(format!(
+                "CYCLE832 mode must be a number or symbol, got {other:?}"
+            ));
+        }
+    };
+    if technology == 0 || tol.is_none() {
+        st.path = PathMode::Blend(BlendKind::G64);
+        st.cycle832_mm = None;
+        st.modes.dynamics = Dynamics::Norm;
+        st.modes.compressor = Compressor::Off;
+        st.modes.feed_forward = false;
+        return Ok(());
+    }
+    st.modes.dynamics = match technology {
+        2 => Dynamics::SemiFinish,
+        3 => Dynamics::Rough,
+        _ => Dynamics::Finish,
+    };
+    st.cycle832_mm = tol;
+    st.path = PathMode::Blend(BlendKind::Cycle832);
+    st.modes.compressor = Compressor::Cad;
+    st.modes.feed_forward = true;
+    if let Some(m) = legacy {
+        st.modes.compressor = match (m / 100_000) % 10 {
+            0 => Compressor::Off,
+            2 => Compressor::Curvature,
+            _ => Compressor::Cad,
+        };
+        match (m / 10_000) % 10 {
+            0 => st.modes.feed_forward = false,
+            2 => st.modes.soft = false,
+            _ => st.modes.feed_forward = true,
+        }
+        st.path = PathMode::Blend(match (m / 1000) % 10 {
+            0 => BlendKind::G64,
+            1 => BlendKind::G641,
+            _ => BlendKind::G642,
+        });
+        st.ctol_mm = tol;
+    }
+    Ok(())
+}

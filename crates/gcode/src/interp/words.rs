@@ -1,0 +1,147 @@
+//! The words of one block after evaluation, with use tracking for the unused-word rule.
+
+use super::codes::GCode;
+use crate::block::{Address, NamedAddress};
+
+/// One evaluated letter or named address.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slot {
+    /// Value.
+    pub value: f64,
+    /// 0-based byte offset in the line.
+    pub offset: u32,
+    /// Length in bytes.
+    pub len: u32,
+}
+
+/// Where a word sits, for diagnostics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct At {
+    /// 0-based byte offset.
+    pub offset: u32,
+    /// Length in bytes.
+    pub len: u32,
+}
+
+const NAMED: [NamedAddress; 9] = [
+    NamedAddress::Sd,
+    NamedAddress::Pl,
+    NamedAddress::Pw,
+    NamedAddress::Adis,
+    NamedAddress::AdisPos,
+    NamedAddress::Ctol,
+    NamedAddress::Otol,
+    NamedAddress::Atol,
+    NamedAddress::Cr,
+];
+
+fn named_index(n: NamedAddress) -> usize {
+    NAMED.iter().position(|&x| x == n).unwrap_or(0)
+}
+
+/// The evaluated words of a block; reused between blocks.
+#[derive(Debug, Clone, Default)]
+pub struct Words {
+    /// G codes with their places.
+    pub g: alloc::vec::Vec<(GCode, At)>,
+    /// M codes with their places.
+    pub m: alloc::vec::Vec<(u16, At)>,
+    letters: [Option<Slot>; 26],
+    named: [Option<Slot>; 9],
+    used: u64,
+}
+
+impl Words {
+    /// Empties the set for the next block.
+    pub fn clear(&mut self) {
+        self.g.clear();
+        self.m.clear();
+        self.letters = [None; 26];
+        self.named = [None; 9];
+        self.used = 0;
+    }
+
+    fn bit(addr: Address) -> u64 {
+        match addr {
+            Address::Letter(l) => 1 << (l - b'A'),
+            Address::Named(n) => 1 << (26 + named_index(n)),
+        }
+    }
+
+    /// Stores a value; returns the earlier slot when the address was already given.
+    pub fn insert(&mut self, addr: Address, slot: Slot) -> Option<Slot> {
+        let place = match addr {
+            Address::Letter(l) => &mut self.letters[usize::from(l - b'A')],
+            Address::Named(n) => &mut self.named[named_index(n)],
+        };
+        place.replace(slot)
+    }
+
+    /// The slot of an address without marking it used.
+    pub fn peek(&self, addr: Address) -> Option<Slot> {
+        match addr {
+            Address::Letter(l) => self.letters[usize::from(l - b'A')],
+            Address::Named(n) => self.named[named_index(n)],
+        }
+    }
+
+    /// True when the letter was given.
+    pub fn has(&self, letter: u8) -> bool {
+        self.letters[usize::from(letter - b'A')].is_some()
+    }
+
+    /// The value of a letter, marking it used.
+    pub fn take(&mut self, letter: u8) -> Option<f64> {
+        self.take_addr(Address::Letter(letter))
+    }
+
+    /// The value of any address, marking it used.
+    pub fn take_addr(&mut self, addr: Address) -> Option<f64> {
+        let v = self.peek(addr)?;
+        self.used |= Self::bit(addr);
+        Some(v.value)
+    }
+
+    /// The value of a named address, marking it used.
+    pub fn take_named(&mut self, n: NamedAddress) -> Option<f64> {
+        self.take_addr(Address::Named(n))
+    }
+
+    /// Place of an address, if given.
+    pub fn at(&self, addr: Address) -> Option<At> {
+        self.peek(addr).map(|s| At {
+            offset: s.offset,
+            len: s.len,
+        })
+    }
+
+    /// Given but never used addresses.
+    pub fn unused(&self) -> impl Iterator<Item = (Address, Slot)> + '_ {
+        let letters = (0..26u8).filter_map(move |i| {
+            let addr = Address::Letter(b'A' + i);
+            let s = self.letters[usize::from(i)]?;
+            (self.used & Self::bit(addr) == 0).then_some((addr, s))
+        });
+        let named = NAMED.iter().filter_map(move |&n| {
+            let addr = Address::Named(n);
+            let s = self.named[named_index(n)]?;
+            (self.used & Self::bit(addr) == 0).then_some((addr, s))
+        });
+        letters.chain(named)
+    }
+
+    /// True when any axis word X Y Z A B C is present.
+    pub fn has_axes(&self) -> bool {
+        b"XYZABC".iter().any(|&l| self.has(l))
+    }
+
+    /// True when the G code is on the line.
+    pub fn has_g(&self, g: GCode) -> bool {
+        self.g.iter().any(|&(x, _)| x == g)
+    }
+
+    /// True when the M code is on the line.
+    pub fn has_m(&self, m: u16) -> bool {
+        self.m.iter().any(|&(x, _)| x == m)
+    }
+}

@@ -1,0 +1,196 @@
+//! Strict G-code numbers: `[+|-] (digits [. digits] | . digits)`, no exponent, no inf/nan.
+//!
+//! Values are exact to the last digit of the source: short numbers (at most 19 significant
+//! digits, mantissa below 2^53, at most 22 decimals) take Clinger's fast path, one correctly
+//! rounded division of two exactly representable values; longer ones go to the standard
+//! library's correctly rounded parser.
+
+use alloc::vec::Vec;
+
+/// Why a number could not be read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NumberError {
+    /// No digit where a number was expected.
+    NoDigits,
+    /// Digits that do not form a finite f64 (e.g. 400 digits before the point).
+    OutOfRange,
+}
+
+/// A number read from the start of a byte slice.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scanned {
+    /// The value.
+    pub value: f64,
+    /// How many bytes it took, including any embedded blanks.
+    pub len: usize,
+    /// Whether the source had a decimal point.
+    pub has_point: bool,
+}
+
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+#[inline]
+fn is_blank(b: u8) -> bool {
+    b == b' ' || b == b'\t'
+}
+
+/// Reads a strict number at the start of `input`.
+///
+/// With `blanks` (RS274/LinuxCNC rule) spaces and tabs may appear between the sign, digits and
+/// point; trailing blanks are not consumed.
+pub fn scan_number(input: &[u8], blanks: bool) -> Result<Scanned, NumberError> {
+    let mut i = 0;
+    let skip = |i: &mut usize| {
+        if blanks {
+            while *i < input.len() && is_blank(input[*i]) {
+                *i += 1;
+            }
+        }
+    };
+    let mut negative = false;
+    if let Some(&c) = input.first()
+        && (c == b'+' || c == b'-')
+    {
+        negative = c == b'-';
+        i = 1;
+        skip(&mut i);
+    }
+    let mut mantissa: u64 = 0;
+    let mut significant = 0u32;
+    let mut digits = 0u32;
+    let mut frac_digits = 0u32;
+    let mut has_point = false;
+    let mut end = i;
+    while let Some(&c) = input.get(i) {
+        if c.is_ascii_digit() {
+            digits += 1;
+            if has_point {
+                frac_digits += 1;
+            }
+            if mantissa != 0 || c != b'0' {
+                significant += 1;
+            }
+            if significant <= 19 {
+                mantissa = mantissa * 10 + u64::from(c - b'0');
+            }
+            i += 1;
+            end = i;
+        } else if c == b'.' && !has_point {
+            has_point = true;
+            i += 1;
+            end = i;
+        } else {
+            break;
+        }
+        skip(&mut i);
+    }
+    if digits == 0 {
+        return Err(NumberError::NoDigits);
+    }
+    let value = if significant <= 19 && mantissa <= (1u64 << 53) && frac_digits <= 22 {
+        mantissa as f64 / POW10[frac_digits as usize]
+    } else {
+        slow_parse(&input[..end])?
+    };
+    Ok(Scanned {
+        value: if negative { -value.abs() } else { value.abs() },
+        len: end,
+        has_point,
+    })
+}
+
+/// Correctly rounded parse of a long number through `core::str::parse`.
+fn slow_parse(text: &[u8]) -> Result<f64, NumberError> {
+    let cleaned: Vec<u8> = text
+        .iter()
+        .copied()
+        .filter(|&b| b.is_ascii_digit() || b == b'.')
+        .collect();
+    let s = core::str::from_utf8(&cleaned).map_err(|_| NumberError::NoDigits)?;
+    let v: f64 = s.parse().map_err(|_| NumberError::NoDigits)?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(NumberError::OutOfRange)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn num(s: &str) -> f64 {
+        scan_number(s.as_bytes(), false).unwrap().value
+    }
+
+    #[test]
+    fn exact_to_the_last_digit() {
+        for s in [
+            "0",
+            "1",
+            "1.",
+            ".5",
+            "-0.001",
+            "+12.3456789",
+            "1234.5678",
+            "0.1",
+            "0.3",
+            "123456789.123456789",
+            "99999999999999999999.5",
+            "0.000000000000000000000000001",
+            "3.14159265358979323846264338327950288",
+        ] {
+            let want: f64 = s.trim_start_matches('+').parse().unwrap();
+            assert_eq!(num(s).to_bits(), want.to_bits(), "{s}");
+        }
+    }
+
+    #[test]
+    fn strict_grammar() {
+        assert_eq!(scan_number(b"1e5", false).unwrap().len, 1);
+        assert_eq!(scan_number(b"inf", false), Err(NumberError::NoDigits));
+        assert_eq!(scan_number(b"nan", false), Err(NumberError::NoDigits));
+        assert_eq!(scan_number(b".", false), Err(NumberError::NoDigits));
+        assert_eq!(scan_number(b"-", false), Err(NumberError::NoDigits));
+        assert_eq!(scan_number(b"1.2.3", false).unwrap().len, 3);
+        let big = alloc::format!("1{}", "0".repeat(400));
+        assert_eq!(
+            scan_number(big.as_bytes(), false),
+            Err(NumberError::OutOfRange)
+        );
+    }
+
+    #[test]
+    fn blanks_inside_numbers_in_rs274_mode() {
+        let s = scan_number(b"+0. 12 34y", true).unwrap();
+        assert_eq!(s.value, 0.1234);
+        assert_eq!(s.len, 9);
+        assert_eq!(scan_number(b"- 1 0 . 5 ", true).unwrap().value, -10.5);
+        assert_eq!(scan_number(b"1 0", false).unwrap().value, 1.0);
+    }
+
+    #[test]
+    fn negative_zero_keeps_its_sign() {
+        assert!(num("-0.0").is_sign_negative());
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn round_trips_shortest_repr(v in proptest::num::f64::NORMAL | proptest::num::f64::ZERO) {
+            let text = alloc::format!("{}", v);
+            if !text.contains('e') {
+                proptest::prop_assert_eq!(num(&text).to_bits(), v.to_bits());
+            }
+        }
+
+        #[test]
+        fn fixed_decimals_match_std(int in 0u64..10_000_000, frac in 0u64..10_000_000, places in 1usize..8) {
+            let text = alloc::format!("{int}.{frac:0places$}");
+            let want: f64 = text.parse().unwrap();
+            proptest::prop_assert_eq!(num(&text).to_bits(), want.to_bits());
+        }
+    }
+}

@@ -1,0 +1,611 @@
+//! The line parser: bytes of one line to a [`Block`], per dialect.
+//!
+//! Built from small nom parsers over `&[u8]` (identifiers, line numbers, comments, names) and
+//! a strict number scanner. The parser reads a line and fills a reused [`Block`]; it never
+//! panics and reports the first syntax error of the line with its byte offset.
+
+mod expr;
+
+use crate::block::{
+    Address, Arg, Assign, Block, Call, Keyword, NamedAddress, OWord, OWordKind, ParamRef,
+    Procedure, Value, Word,
+};
+use crate::diag::Code;
+use crate::dialect::Dialect;
+use crate::number::{NumberError, scan_number};
+use alloc::format;
+use alloc::string::{String, ToString};
+use alloc::vec::Vec;
+use nom::IResult;
+use nom::bytes::complete::{take_till, take_while1};
+use nom::character::complete::digit1;
+
+/// A syntax error: what and where in the line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParseError {
+    /// Diagnostic code.
+    pub code: Code,
+    /// 0-based byte offset in the line.
+    pub offset: usize,
+    /// Message.
+    pub message: String,
+}
+
+impl ParseError {
+    fn new(code: Code, offset: usize, message: impl Into<String>) -> Self {
+        ParseError {
+            code,
+            offset,
+            message: message.into(),
+        }
+    }
+}
+
+/// Maximum nesting depth of `[ ]` expressions.
+pub const MAX_EXPR_DEPTH: usize = 64;
+
+/// Parses lines of one dialect.
+#[derive(Debug, Clone, Copy)]
+pub struct LineParser {
+    dialect: Dialect,
+    blanks: bool,
+}
+
+/// Cursor over one line.
+pub(crate) struct Cursor<'a> {
+    pub(crate) s: &'a [u8],
+    pub(crate) pos: usize,
+    pub(crate) blanks: bool,
+}
+
+impl<'a> Cursor<'a> {
+    pub(crate) fn peek(&self) -> Option<u8> {
+        self.s.get(self.pos).copied()
+    }
+
+    pub(crate) fn rest(&self) -> &'a [u8] {
+        &self.s[self.pos.min(self.s.len())..]
+    }
+
+    /// Skips spaces, tabs and carriage returns.
+    pub(crate) fn skip_blanks(&mut self) {
+        while let Some(b' ' | b'\t' | b'\r') = self.peek() {
+            self.pos += 1;
+        }
+    }
+
+    /// Skips blanks only where the dialect allows them inside words (RS274).
+    pub(crate) fn skip_inner_blanks(&mut self) {
+        if self.blanks {
+            self.skip_blanks();
+        }
+    }
+
+    /// Runs a nom parser at the cursor and advances past what it consumed.
+    pub(crate) fn run<T>(
+        &mut self,
+        mut p: impl FnMut(&'a [u8]) -> IResult<&'a [u8], T>,
+    ) -> Option<T> {
+        let rest = self.rest();
+        match p(rest) {
+            Ok((after, v)) => {
+                self.pos += rest.len() - after.len();
+                Some(v)
+            }
+            Err(_) => None,
+        }
+    }
+
+    pub(crate) fn number(&mut self) -> Result<f64, ParseError> {
+        let start = self.pos;
+        match scan_number(self.rest(), self.blanks) {
+            Ok(n) => {
+                self.pos += n.len;
+                Ok(n.value)
+            }
+            Err(NumberError::NoDigits) => Err(ParseError::new(
+                Code::BadNumber,
+                start,
+                format!("expected a number, found {}", describe(self.peek())),
+            )),
+            Err(NumberError::OutOfRange) => Err(ParseError::new(
+                Code::NumberRange,
+                start,
+                "number out of range (too many digits before the decimal point)",
+            )),
+        }
+    }
+}
+
+/// Describes a byte for messages.
+pub(crate) fn describe(b: Option<u8>) -> String {
+    match b {
+        None => "end of line".to_string(),
+        Some(c) if c.is_ascii_graphic() => format!("'{}'", c as char),
+        Some(0) => "a NUL byte".to_string(),
+        Some(c) => format!("byte 0x{c:02X}"),
+    }
+}
+
+fn alpha(i: &[u8]) -> IResult<&[u8], &[u8]> {
+    take_while1(|b: u8| b.is_ascii_alphabetic() || b == b'_')(i)
+}
+
+fn symbol(i: &[u8]) -> IResult<&[u8], &[u8]> {
+    take_while1(|b: u8| b.is_ascii_alphanumeric() || b == b'_' || b == b'+')(i)
+}
+
+impl LineParser {
+    /// A parser for `dialect`.
+    pub fn new(dialect: Dialect) -> Self {
+        LineParser {
+            dialect,
+            blanks: dialect.blanks_in_numbers(),
+        }
+    }
+
+    /// The dialect this parser reads.
+    pub fn dialect(&self) -> Dialect {
+        self.dialect
+    }
+
+    /// Parses one line (without its line terminator) into `block` (cleared first).
+    pub fn parse(&self, line: &[u8], block: &mut Block) -> Result<(), ParseError> {
+        block.clear();
+        let mut c = Cursor {
+            s: line,
+            pos: 0,
+            blanks: self.blanks,
+        };
+        c.skip_blanks();
+        if c.peek() == Some(b'%') {
+            block.percent = true;
+            return Ok(());
+        }
+        if c.peek() == Some(b'/') {
+            c.pos += 1;
+            let level = match c.peek() {
+                Some(d @ b'0'..=b'9') if self.dialect != Dialect::LinuxCnc => {
+                    c.pos += 1;
+                    d - b'0'
+                }
+                _ => 1,
+            };
+            block.delete_level = Some(level);
+            c.skip_blanks();
+        }
+        self.line_number(&mut c, block)?;
+        loop {
+            c.skip_blanks();
+            let Some(b) = c.peek() else { break };
+            match b {
+                b'(' if self.dialect != Dialect::Siemens => self.paren_comment(&mut c, block)?,
+                b';' => {
+                    let text = &c.rest()[1..];
+                    block.comment = Some(String::from_utf8_lossy(text).trim().to_string());
+                    break;
+                }
+                b'#' if self.dialect != Dialect::Siemens => self.assignment(&mut c, block)?,
+                b'@' | b'^' if self.dialect == Dialect::LinuxCnc => {
+                    return Err(ParseError::new(
+                        Code::Unsupported,
+                        c.pos,
+                        "polar coordinates (@ and ^ words) are not supported",
+                    ));
+                }
+                b if b.is_ascii_alphabetic() => {
+                    if self.dialect == Dialect::Siemens {
+                        self.siemens_item(&mut c, block)?;
+                    } else {
+                        self.word(&mut c, block)?;
+                    }
+                }
+                _ => {
+                    return Err(ParseError::new(
+                        Code::BadChar,
+                        c.pos,
+                        format!("unexpected {}", describe(Some(b))),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// `N123` (LinuxCNC also `N123.4`), Fanuc `O1234` program numbers, Siemens `:123`.
+    fn line_number(&self, c: &mut Cursor<'_>, block: &mut Block) -> Result<(), ParseError> {
+        let start = c.pos;
+        match c.peek().map(|b| b.to_ascii_uppercase()) {
+            Some(b'N') => {
+                c.pos += 1;
+                c.skip_inner_blanks();
+                let Some(digits) = c.run(digit1) else {
+                    return Err(ParseError::new(
+                        Code::BadNumber,
+                        c.pos,
+                        "expected digits after N",
+                    ));
+                };
+                let n = parse_u32(digits).ok_or_else(|| {
+                    ParseError::new(Code::NumberRange, start, "line number too large")
+                })?;
+                if c.peek() == Some(b'.') {
+                    c.pos += 1;
+                    c.run(digit1);
+                }
+                block.number = Some(n);
+            }
+            Some(b':') if self.dialect == Dialect::Siemens => {
+                c.pos += 1;
+                let digits = c.run(digit1).unwrap_or_default();
+                block.number = parse_u32(digits);
+            }
+            Some(b'O') if self.dialect == Dialect::Fanuc => {
+                c.pos += 1;
+                if c.run(digit1).is_some() {
+                    // A program number: the rest of the line is the program's name or comment.
+                    return Ok(());
+                }
+                return Err(ParseError::new(
+                    Code::Unsupported,
+                    start,
+                    "Fanuc macro control flow (O words other than program numbers) is not supported",
+                ));
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn paren_comment(&self, c: &mut Cursor<'_>, block: &mut Block) -> Result<(), ParseError> {
+        let start = c.pos;
+        c.pos += 1;
+        let body = c
+            .run(take_till(|b| {
+                b == b')' || (b == b'(' && self.dialect == Dialect::LinuxCnc)
+            }))
+            .unwrap_or_default();
+        match c.peek() {
+            Some(b')') => {
+                c.pos += 1;
+                block.comment = Some(String::from_utf8_lossy(body).into_owned());
+                Ok(())
+            }
+            Some(_) => Err(ParseError::new(
+                Code::NestedComment,
+                c.pos,
+                "Nested comment found",
+            )),
+            None => Err(ParseError::new(
+                Code::UnterminatedComment,
+                start,
+                "Unclosed comment found",
+            )),
+        }
+    }
+
+    /// `#n=value` or `#<name>=value`.
+    fn assignment(&self, c: &mut Cursor<'_>, block: &mut Block) -> Result<(), ParseError> {
+        let start = c.pos;
+        c.pos += 1;
+        c.skip_inner_blanks();
+        let target = if c.peek() == Some(b'<') {
+            ParamRef::Named(expr::param_name(c)?)
+        } else {
+            ParamRef::Numbered(expr::real_value(c, block, 0)?)
+        };
+        c.skip_blanks();
+        if c.peek() != Some(b'=') {
+            return Err(ParseError::new(
+                Code::ExprSyntax,
+                c.pos,
+                format!(
+                    "expected '=' in parameter setting, found {}",
+                    describe(c.peek())
+                ),
+            ));
+        }
+        c.pos += 1;
+        c.skip_blanks();
+        let value = expr::real_value(c, block, 0)?;
+        block.assigns.push(Assign {
+            target,
+            value,
+            offset: start as u32,
+        });
+        Ok(())
+    }
+
+    /// A letter word of LinuxCNC or Fanuc: `X1.5`, `G1`, `X[#1+2]`, `Y#<y>`.
+    fn word(&self, c: &mut Cursor<'_>, block: &mut Block) -> Result<(), ParseError> {
+        let start = c.pos;
+        let letter = c.peek().unwrap_or(0).to_ascii_uppercase();
+        match letter {
+            b'A'..=b'D'
+            | b'F'
+            | b'G'
+            | b'H'
+            | b'I'
+            | b'J'
+            | b'K'
+            | b'L'
+            | b'M'
+            | b'P'
+            | b'Q'
+            | b'R'
+            | b'S'
+            | b'T'
+            | b'U'
+            | b'V'
+            | b'W'
+            | b'X'
+            | b'Y'
+            | b'Z' => {}
+            b'O' => {
+                c.pos += 1;
+                c.skip_inner_blanks();
+                if c.peek() == Some(b'<') {
+                    expr::param_name(c)?;
+                } else {
+                    c.run(digit1);
+                }
+                c.skip_inner_blanks();
+                let kw = c.run(alpha).unwrap_or_default().to_ascii_lowercase();
+                let kind = match kw.as_slice() {
+                    b"sub" => OWordKind::Sub,
+                    b"endsub" => OWordKind::EndSub,
+                    _ => OWordKind::Other,
+                };
+                block.oword = Some(OWord {
+                    kind,
+                    offset: start as u32,
+                });
+                c.pos = c.s.len();
+                return Ok(());
+            }
+            b'N' => {
+                return Err(ParseError::new(
+                    Code::UnknownWord,
+                    start,
+                    "a line number (N word) must begin the block",
+                ));
+            }
+            _ => {
+                return Err(ParseError::new(
+                    Code::UnknownWord,
+                    start,
+                    format!(
+                        "Unknown word starting with {}",
+                        (letter as char).to_ascii_lowercase()
+                    ),
+                ));
+            }
+        }
+        c.pos += 1;
+        c.skip_inner_blanks();
+        let value = match c.peek() {
+            Some(b'0'..=b'9' | b'.' | b'+' | b'-') if !self.signed_expr_follows(c) => {
+                Value::Number(c.number()?)
+            }
+            None => {
+                return Err(ParseError::new(
+                    Code::MissingValue,
+                    start,
+                    format!("word '{}' has no value", letter as char),
+                ));
+            }
+            _ => expr::real_value(c, block, 0)?,
+        };
+        block.words.push(Word {
+            addr: Address::Letter(letter),
+            value,
+            offset: start as u32,
+            len: (c.pos - start) as u32,
+        });
+        Ok(())
+    }
+
+    /// True at a sign followed by something other than a digit or point (`-[...]`, `-#1`).
+    fn signed_expr_follows(&self, c: &Cursor<'_>) -> bool {
+        let rest = c.rest();
+        if !matches!(rest.first(), Some(b'+' | b'-')) {
+            return false;
+        }
+        let after = rest[1..]
+            .iter()
+            .find(|&&b| !(self.blanks && (b == b' ' || b == b'\t')));
+        !matches!(after, Some(b'0'..=b'9' | b'.'))
+    }
+
+    /// A Siemens item: letter word, `NAME=value`, keyword or call.
+    fn siemens_item(&self, c: &mut Cursor<'_>, block: &mut Block) -> Result<(), ParseError> {
+        let start = c.pos;
+        let name = c.run(alpha).unwrap_or_default();
+        let upper: Vec<u8> = name.iter().map(u8::to_ascii_uppercase).collect();
+        c.skip_blanks();
+        if upper.len() == 1 {
+            let letter = upper[0];
+            if !matches!(
+                letter,
+                b'A'..=b'D'
+                    | b'F'
+                    | b'G'
+                    | b'H'
+                    | b'I'
+                    | b'J'
+                    | b'K'
+                    | b'L'
+                    | b'M'
+                    | b'P'
+                    | b'Q'
+                    | b'S'
+                    | b'T'
+                    | b'X'
+                    | b'Y'
+                    | b'Z'
+            ) {
+                let what = if letter == b'R' {
+                    "Siemens R parameters are not supported"
+                } else {
+                    "unknown address"
+                };
+                return Err(ParseError::new(
+                    if letter == b'R' {
+                        Code::Unsupported
+                    } else {
+                        Code::UnknownWord
+                    },
+                    start,
+                    format!("{what} '{}'", letter as char),
+                ));
+            }
+            if c.peek() == Some(b'=') {
+                c.pos += 1;
+                c.skip_blanks();
+            }
+            let value = self.siemens_value(c)?;
+            block.words.push(Word {
+                addr: Address::Letter(letter),
+                value: Value::Number(value),
+                offset: start as u32,
+                len: (c.pos - start) as u32,
+            });
+            return Ok(());
+        }
+        match c.peek() {
+            Some(b'=') => {
+                let Some(addr) = NamedAddress::from_upper(&upper) else {
+                    return Err(ParseError::new(
+                        Code::Unsupported,
+                        start,
+                        format!(
+                            "address '{}' is not supported",
+                            String::from_utf8_lossy(name)
+                        ),
+                    ));
+                };
+                c.pos += 1;
+                c.skip_blanks();
+                let value = self.siemens_value(c)?;
+                block.words.push(Word {
+                    addr: Address::Named(addr),
+                    value: Value::Number(value),
+                    offset: start as u32,
+                    len: (c.pos - start) as u32,
+                });
+                Ok(())
+            }
+            Some(b'(') => {
+                let procedure = match upper.as_slice() {
+                    b"CYCLE832" => Procedure::Cycle832,
+                    b"MSG" => Procedure::Msg,
+                    _ => {
+                        return Err(ParseError::new(
+                            Code::Unsupported,
+                            start,
+                            format!(
+                                "procedure '{}' is not supported",
+                                String::from_utf8_lossy(name)
+                            ),
+                        ));
+                    }
+                };
+                let args = self.call_args(c)?;
+                block.calls.push(Call {
+                    procedure,
+                    args,
+                    offset: start as u32,
+                });
+                Ok(())
+            }
+            _ => match Keyword::from_upper(&upper) {
+                Some(kw) => {
+                    block.keywords.push((kw, start as u32));
+                    Ok(())
+                }
+                None => Err(ParseError::new(
+                    Code::Unsupported,
+                    start,
+                    format!(
+                        "Siemens keyword '{}' is not supported",
+                        String::from_utf8_lossy(name)
+                    ),
+                )),
+            },
+        }
+    }
+
+    fn siemens_value(&self, c: &mut Cursor<'_>) -> Result<f64, ParseError> {
+        if c.peek().is_some_and(|b| b.is_ascii_alphabetic()) {
+            return Err(ParseError::new(
+                Code::Unsupported,
+                c.pos,
+                "Siemens functions and variables in address values (AC(), IC(), R parameters) are not supported",
+            ));
+        }
+        c.number()
+    }
+
+    /// `( arg, arg, ... )` with numbers, strings and symbols.
+    fn call_args(&self, c: &mut Cursor<'_>) -> Result<Vec<Arg>, ParseError> {
+        let open = c.pos;
+        c.pos += 1;
+        let mut args = Vec::new();
+        loop {
+            c.skip_blanks();
+            let arg = match c.peek() {
+                Some(b'"') => {
+                    c.pos += 1;
+                    let text = c.run(take_till(|b| b == b'"')).unwrap_or_default();
+                    if c.peek() != Some(b'"') {
+                        return Err(ParseError::new(
+                            Code::UnterminatedComment,
+                            open,
+                            "unterminated string",
+                        ));
+                    }
+                    c.pos += 1;
+                    Arg::Str(String::from_utf8_lossy(text).into_owned())
+                }
+                Some(b',' | b')') => Arg::Empty,
+                Some(b) if b.is_ascii_alphabetic() || b == b'_' => {
+                    let s = c.run(symbol).unwrap_or_default();
+                    Arg::Symbol(String::from_utf8_lossy(s).to_ascii_uppercase())
+                }
+                _ => Arg::Number(c.number()?),
+            };
+            c.skip_blanks();
+            match c.peek() {
+                Some(b',') => {
+                    c.pos += 1;
+                    args.push(arg);
+                }
+                Some(b')') => {
+                    c.pos += 1;
+                    if !(arg == Arg::Empty && args.is_empty()) {
+                        args.push(arg);
+                    }
+                    return Ok(args);
+                }
+                other => {
+                    return Err(ParseError::new(
+                        Code::ExprSyntax,
+                        c.pos,
+                        format!("expected ',' or ')' in call, found {}", describe(other)),
+                    ));
+                }
+            }
+        }
+    }
+}
+
+fn parse_u32(digits: &[u8]) -> Option<u32> {
+    let mut n: u32 = 0;
+    for &d in digits {
+        n = n.checked_mul(10)?.checked_add(u32::from(d - b'0'))?;
+    }
+    Some(n)
+}
+
+#[cfg(test)]
+mod tests;

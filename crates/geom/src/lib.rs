@@ -1,0 +1,2 @@
+//! Geometry kernel (work in progress).
+#![no_std]
