@@ -856,7 +856,7 @@ impl Interpreter {
         if bspline_kw {
             st.motion = Motion::Bspline;
         }
-        let has_axes = w.has_axes();
+        let has_axes = w.has_unused_axes();
         let starts_curve = matches!(st.motion, Motion::Nurbs52 | Motion::Nurbs62)
             && (explicit.is_some() || has_axes || w.has(b'K'));
         if !has_axes && !starts_curve && (st.motion != Motion::Bspline || !bspline_kw) {

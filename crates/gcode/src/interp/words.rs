@@ -135,6 +135,13 @@ impl Words {
         b"XYZABC".iter().any(|&l| self.has(l))
     }
 
+    /// True when an axis word is present that no code has used yet.
+    pub fn has_unused_axes(&self) -> bool {
+        b"XYZABC"
+            .iter()
+            .any(|&l| self.has(l) && self.used & Self::bit(Address::Letter(l)) == 0)
+    }
+
     /// True when the G code is on the line.
     pub fn has_g(&self, g: GCode) -> bool {
         self.g.iter().any(|&(x, _)| x == g)

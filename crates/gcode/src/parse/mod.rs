@@ -17,7 +17,7 @@ use alloc::format;
 use alloc::string::{String, ToString};
 use alloc::vec::Vec;
 use nom::IResult;
-use nom::bytes::complete::{take_till, take_while1};
+use nom::bytes::complete::{take_till, take_while, take_while1};
 use nom::character::complete::digit1;
 
 /// A syntax error: what and where in the line.
@@ -420,7 +420,14 @@ impl LineParser {
     /// A Siemens item: letter word, `NAME=value`, keyword or call.
     fn siemens_item(&self, c: &mut Cursor<'_>, block: &mut Block) -> Result<(), ParseError> {
         let start = c.pos;
-        let name = c.run(alpha).unwrap_or_default();
+        let mut name = c.run(alpha).unwrap_or_default();
+        if name.len() > 1 {
+            // A multi-letter name may go on with digits (`CYCLE832`); one letter is an address.
+            let tail = c
+                .run(take_while(|b: u8| b.is_ascii_alphanumeric() || b == b'_'))
+                .unwrap_or_default();
+            name = &c.s[start..start + name.len() + tail.len()];
+        }
         let upper: Vec<u8> = name.iter().map(u8::to_ascii_uppercase).collect();
         c.skip_blanks();
         if upper.len() == 1 {

@@ -1,1 +1,217 @@
+use super::*;
+use crate::block::{BinOp, Expr, Keyword, NamedAddress, Procedure};
+use alloc::vec;
+use alloc::vec::Vec;
 
+fn parse(d: Dialect, s: &str) -> Result<Block, ParseError> {
+    let mut b = Block::default();
+    LineParser::new(d).parse(s.as_bytes(), &mut b).map(|()| b)
+}
+
+fn letters(b: &Block) -> Vec<(char, f64)> {
+    b.words
+        .iter()
+        .map(|w| match (w.addr, w.value) {
+            (Address::Letter(l), Value::Number(v)) => (l as char, v),
+            other => panic!("not a literal letter word: {other:?}"),
+        })
+        .collect()
+}
+
+#[test]
+fn words_case_and_blanks_rs274() {
+    let b = parse(Dialect::LinuxCnc, "g0x +0. 12 34y 7").unwrap();
+    assert_eq!(letters(&b), vec![('G', 0.0), ('X', 0.1234), ('Y', 7.0)]);
+    let b = parse(Dialect::LinuxCnc, "N0010 G01 X-1.5 (comment) Y.5 ; rest").unwrap();
+    assert_eq!(b.number, Some(10));
+    assert_eq!(letters(&b), vec![('G', 1.0), ('X', -1.5), ('Y', 0.5)]);
+    assert_eq!(b.comment.as_deref(), Some("rest"));
+}
+
+#[test]
+fn word_offsets_point_at_the_letter() {
+    let b = parse(Dialect::LinuxCnc, "  G1  X10").unwrap();
+    assert_eq!(
+        (b.words[0].offset, b.words[1].offset, b.words[1].len),
+        (2, 6, 3)
+    );
+}
+
+#[test]
+fn comments_per_dialect() {
+    assert_eq!(
+        parse(Dialect::LinuxCnc, "G1 (a (b) c)").unwrap_err().code,
+        Code::NestedComment
+    );
+    assert_eq!(
+        parse(Dialect::LinuxCnc, "G1 (open").unwrap_err().code,
+        Code::UnterminatedComment
+    );
+    assert_eq!(
+        parse(Dialect::Fanuc, "G1 X1 (a (b)").unwrap().words.len(),
+        2
+    );
+    // In Siemens mode a bracket is not a comment.
+    assert!(parse(Dialect::Siemens, "G1 X1 (a)").is_err());
+    assert_eq!(
+        parse(Dialect::Siemens, "G1 X1 ; note")
+            .unwrap()
+            .comment
+            .as_deref(),
+        Some("note")
+    );
+}
+
+#[test]
+fn strict_numbers_reject_exponents_and_words() {
+    let e = parse(Dialect::LinuxCnc, "G1 X1e400").unwrap_err();
+    assert_eq!((e.code, e.offset), (Code::UnknownWord, 5));
+    assert_eq!(
+        parse(Dialect::LinuxCnc, "G1 X").unwrap_err().code,
+        Code::MissingValue
+    );
+    assert_eq!(
+        parse(Dialect::LinuxCnc, "G1 X.").unwrap_err().code,
+        Code::BadNumber
+    );
+    assert_eq!(
+        parse(Dialect::LinuxCnc, "G1 Xinf").unwrap_err().code,
+        Code::UnknownWord
+    );
+    assert_eq!(
+        parse(Dialect::LinuxCnc, "G1 X1\0").unwrap_err().code,
+        Code::BadChar
+    );
+    assert_eq!(
+        parse(Dialect::LinuxCnc, "G1 X\u{e9}").unwrap_err().code,
+        Code::MissingValue
+    );
+}
+
+#[test]
+fn block_delete_percent_and_line_numbers() {
+    let b = parse(Dialect::LinuxCnc, "/N5 G1 X1").unwrap();
+    assert_eq!((b.delete_level, b.number), (Some(1), Some(5)));
+    assert_eq!(
+        parse(Dialect::Fanuc, "/2 G1 X1").unwrap().delete_level,
+        Some(2)
+    );
+    assert!(parse(Dialect::LinuxCnc, "%").unwrap().percent);
+    assert!(parse(Dialect::Siemens, "%_N_PART_MPF").unwrap().percent);
+    let b = parse(Dialect::Fanuc, "O1234 (PART NAME)").unwrap();
+    assert!(b.is_empty());
+}
+
+#[test]
+fn parameters_and_expressions() {
+    let b = parse(
+        Dialect::LinuxCnc,
+        "#1=2 #<depth> = [#1 * 3] G1 X#1 Y-[1+2] Z sin[30]",
+    )
+    .unwrap();
+    assert_eq!(b.assigns.len(), 2);
+    assert_eq!(b.assigns[1].target, ParamRef::Named("depth".into()));
+    assert_eq!(b.words.len(), 4);
+    assert!(matches!(b.words[1].value, Value::Expr(_)));
+    let b = parse(Dialect::LinuxCnc, "G1 X[1 + 2 * 3 ** 2 - 4 / 2 mod 3]").unwrap();
+    let Value::Expr(root) = b.words[1].value else {
+        panic!()
+    };
+    assert!(matches!(
+        b.exprs[root as usize],
+        Expr::Binary(BinOp::Sub, _, _)
+    ));
+}
+
+#[test]
+fn expression_errors_have_places() {
+    let e = parse(Dialect::LinuxCnc, "G1 X[1+2").unwrap_err();
+    assert_eq!(e.code, Code::ExprSyntax);
+    let deep = format!("G1 X{}1{}", "[".repeat(200), "]".repeat(200));
+    assert_eq!(
+        parse(Dialect::LinuxCnc, &deep).unwrap_err().code,
+        Code::ExprDepth
+    );
+    assert_eq!(
+        parse(Dialect::LinuxCnc, "G1 X#<a").unwrap_err().message,
+        "Named parameter not terminated"
+    );
+    assert_eq!(
+        parse(Dialect::LinuxCnc, "G1 X foo[1]").unwrap_err().code,
+        Code::UnknownWord
+    );
+}
+
+#[test]
+fn siemens_addresses_keywords_and_calls() {
+    let b = parse(
+        Dialect::Siemens,
+        "N10 G641 ADIS=0.5 BSPLINE SD=3 X=10 Y20 PL=1.25 SOFT",
+    )
+    .unwrap();
+    assert_eq!(b.number, Some(10));
+    assert!(
+        b.words
+            .iter()
+            .any(|w| w.addr == Address::Named(NamedAddress::Adis))
+    );
+    assert!(
+        b.words
+            .iter()
+            .any(|w| w.addr == Address::Named(NamedAddress::Pl) && w.value == Value::Number(1.25))
+    );
+    assert_eq!(
+        b.keywords.iter().map(|k| k.0).collect::<Vec<_>>(),
+        vec![Keyword::Bspline, Keyword::Soft]
+    );
+    let b = parse(
+        Dialect::Siemens,
+        "CYCLE832(0.01,_ORI_FINISH,1) MSG(\"hello, world\")",
+    )
+    .unwrap();
+    assert_eq!(b.calls[0].procedure, Procedure::Cycle832);
+    assert_eq!(
+        b.calls[0].args,
+        vec![
+            Arg::Number(0.01),
+            Arg::Symbol("_ORI_FINISH".into()),
+            Arg::Number(1.0)
+        ]
+    );
+    assert_eq!(b.calls[1].args, vec![Arg::Str("hello, world".into())]);
+    assert_eq!(
+        parse(Dialect::Siemens, "CYCLE832()").unwrap().calls[0].args,
+        vec![]
+    );
+    assert_eq!(
+        parse(Dialect::Siemens, "TRAORI").unwrap_err().code,
+        Code::Unsupported
+    );
+    assert_eq!(
+        parse(Dialect::Siemens, "R1=5").unwrap_err().code,
+        Code::Unsupported
+    );
+    assert_eq!(
+        parse(Dialect::Siemens, "X=AC(5)").unwrap_err().code,
+        Code::Unsupported
+    );
+}
+
+#[test]
+fn owords_are_recognised() {
+    let b = parse(Dialect::LinuxCnc, "o100 sub").unwrap();
+    assert_eq!(b.oword.map(|o| o.kind), Some(crate::block::OWordKind::Sub));
+    let b = parse(Dialect::LinuxCnc, "O<probe> call [1]").unwrap();
+    assert_eq!(
+        b.oword.map(|o| o.kind),
+        Some(crate::block::OWordKind::Other)
+    );
+}
+
+#[test]
+fn polar_words_are_unsupported() {
+    assert_eq!(
+        parse(Dialect::LinuxCnc, "G1 @1 ^45").unwrap_err().code,
+        Code::Unsupported
+    );
+}

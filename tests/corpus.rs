@@ -1,0 +1,260 @@
+//! Every program of the shared corpus (`../shared/gcode-corpus`, real programs from LinuxCNC and
+//! CAMotics) goes through the front end:
+//! - programs LinuxCNC accepts give no errors but `unsupported` ones (and what follows them);
+//! - the programs LinuxCNC rejects fail, with the code named in `LINUXCNC_REJECTS`;
+//! - `interp/bad` files fail; the arc ones with exactly the message on their first line;
+//! - `interp/good` files pass, with the arc centre of LinuxCNC's expected canon output.
+
+use contour::gcode::command::{Command, Geometry};
+use contour::gcode::program::detect;
+use contour::gcode::{Code, Diagnostic, Dialect, Output, Program};
+use contour::machine::Machine;
+use std::fs::File;
+use std::io::BufReader;
+use std::path::{Path, PathBuf};
+
+fn corpus() -> PathBuf {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/gcode-corpus");
+    assert!(
+        dir.is_dir(),
+        "the shared corpus is missing at {}",
+        dir.display()
+    );
+    dir
+}
+
+/// Programs that LinuxCNC itself rejects, with the error contour must give.
+const LINUXCNC_REJECTS: &[(&str, Code)] = &[
+    // No F word anywhere before the first G1 (CAMotics assumes a default feed).
+    ("camotics/compass__mt_kazbegi_2013.ngc", Code::NoFeed),
+    ("camotics/compass__sworn_brothers_llc.ngc", Code::NoFeed),
+    // G2.2 is not a G code.
+    (
+        "linuxcnc/nurbs/G5/Curva_Stella_m1_G5.ngc",
+        Code::UnknownCode,
+    ),
+    // Planner diagnostics that program spirals beyond the arc-radius tolerance on purpose.
+    (
+        "linuxcnc/trajectory-planner/diagnostic/bad_spirals_1.ngc",
+        Code::ArcRadius,
+    ),
+    (
+        "linuxcnc/trajectory-planner/diagnostic/bad_spirals_lathe.ngc",
+        Code::ArcRadius,
+    ),
+    (
+        "linuxcnc/trajectory-planner/diagnostic/bad_spirals_comp.ngc",
+        Code::ArcRadius,
+    ),
+    (
+        "linuxcnc/trajectory-planner/diagnostic/spiral_aggressive.ngc",
+        Code::ArcRadius,
+    ),
+];
+
+struct Result {
+    diags: Vec<Diagnostic>,
+    commands: Vec<Command>,
+}
+
+fn run(path: &Path, strict: bool) -> Result {
+    let mut reader = BufReader::with_capacity(64 * 1024, File::open(path).unwrap());
+    let dialect = detect(&mut reader).unwrap();
+    let program = Program::new(reader, dialect, Machine::builtin().interp_config()).strict(strict);
+    let mut r = Result {
+        diags: Vec::new(),
+        commands: Vec::new(),
+    };
+    for item in program {
+        match item {
+            Output::Diagnostic(d) => r.diags.push(d),
+            Output::Command(c) => r.commands.push(c),
+        }
+    }
+    r
+}
+
+fn programs(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.is_dir() {
+            // `auto-test` holds links to the other folders, not programs.
+            if !p.ends_with("auto-test") {
+                out.extend(programs(&p));
+            }
+        } else if matches!(
+            p.extension().and_then(|e| e.to_str()),
+            Some("ngc" | "nc" | "gcode" | "gc")
+        ) {
+            out.push(p);
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn accepted_programs_have_only_unsupported_errors() {
+    let root = corpus();
+    let mut checked = 0;
+    let mut moves = 0;
+    for path in programs(&root) {
+        let rel = path
+            .strip_prefix(&root)
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        if rel.starts_with("linuxcnc/interp/") {
+            continue;
+        }
+        let r = run(&path, false);
+        let errors: Vec<&Diagnostic> = r.diags.iter().filter(|d| d.is_error()).collect();
+        if let Some((_, code)) = LINUXCNC_REJECTS.iter().find(|(f, _)| *f == rel) {
+            assert!(
+                errors.iter().any(|d| d.code == *code),
+                "{rel}: expected {code:?}, got {errors:?}"
+            );
+        } else {
+            // Once a block was rejected as unsupported, the program's state downstream is not
+            // what its author meant (the block's modal settings did not happen), so only errors
+            // before the first unsupported construct count.
+            let first_unsupported = errors
+                .iter()
+                .position(|d| d.code == Code::Unsupported)
+                .unwrap_or(errors.len());
+            let wrong: Vec<_> = errors[..first_unsupported].iter().collect();
+            assert!(
+                wrong.is_empty(),
+                "{rel}: {}",
+                wrong
+                    .iter()
+                    .map(|d| d.to_string())
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            );
+        }
+        moves += r
+            .commands
+            .iter()
+            .filter(|c| matches!(c, Command::Move(_)))
+            .count();
+        checked += 1;
+    }
+    assert!(checked >= 150, "only {checked} programs found");
+    assert!(moves > 300_000, "only {moves} moves");
+}
+
+#[test]
+fn linuxcnc_bad_programs_fail_with_their_arc_message() {
+    let dir = corpus().join("linuxcnc/interp/bad");
+    let mut arcs = 0;
+    for path in programs(&dir) {
+        let first = std::fs::read_to_string(&path)
+            .unwrap()
+            .lines()
+            .next()
+            .unwrap()
+            .to_string();
+        let expected = first
+            .trim_start_matches(';')
+            .trim_start_matches('(')
+            .trim_end_matches(')');
+        let r = run(&path, true);
+        let errors: Vec<&Diagnostic> = r.diags.iter().filter(|d| d.is_error()).collect();
+        assert!(!errors.is_empty(), "{}: accepted", path.display());
+        if expected.starts_with("Radius to end of arc differs") {
+            assert_eq!(errors[0].message, expected, "{}", path.display());
+            assert_eq!(errors[0].code, Code::ArcRadius);
+            arcs += 1;
+        }
+    }
+    assert_eq!(arcs, 6);
+}
+
+#[test]
+fn linuxcnc_good_arcs_pass_with_linuxcnc_centres() {
+    let dir = corpus().join("linuxcnc/interp/good");
+    let mut checked = 0;
+    for path in programs(&dir) {
+        let r = run(&path, true);
+        assert!(
+            r.diags.iter().all(|d| !d.is_error()),
+            "{}: {:?}",
+            path.display(),
+            r.diags
+        );
+        let expected = std::fs::read_to_string(path.with_extension("ngc.expected")).unwrap();
+        let line = expected.lines().find(|l| l.contains("ARC_FEED(")).unwrap();
+        let args: Vec<f64> = line
+            .split('(')
+            .nth(1)
+            .unwrap()
+            .trim_end_matches(')')
+            .split(',')
+            .map(|v| v.trim().parse().unwrap())
+            .collect();
+        let arc = r
+            .commands
+            .iter()
+            .find_map(|c| match c {
+                Command::Move(m) => match &m.geometry {
+                    Geometry::Arc(a) => Some((m.end, a.center)),
+                    _ => None,
+                },
+                _ => None,
+            })
+            .unwrap();
+        let inch = std::fs::read_to_string(&path).unwrap().contains("g20");
+        let scale = if inch { 25.4 } else { 1.0 };
+        // LinuxCNC prints program units with 4 decimals.
+        assert!(
+            (arc.0[0] / scale - args[0]).abs() < 5e-5,
+            "{}: end x",
+            path.display()
+        );
+        assert!(
+            (arc.1[0] / scale - args[2]).abs() < 5e-5,
+            "{}: centre x {} vs {}",
+            path.display(),
+            arc.1[0] / scale,
+            args[2]
+        );
+        assert!((arc.1[1] / scale - args[3]).abs() < 5e-5);
+        checked += 1;
+    }
+    assert_eq!(checked, 6);
+}
+
+#[test]
+fn nurbs_corpus_becomes_curves() {
+    let root = corpus().join("linuxcnc/nurbs");
+    let mut curves = 0;
+    for path in programs(&root) {
+        let r = run(&path, false);
+        for c in &r.commands {
+            if let Command::Move(m) = c
+                && let Geometry::Nurbs(n) = &m.geometry
+            {
+                assert_eq!(n.knots.len(), n.points.len() + n.degree + 1);
+                assert_eq!(m.end, *n.points.last().unwrap());
+                curves += 1;
+            }
+        }
+    }
+    assert!(curves >= 50, "only {curves} NURBS curves");
+}
+
+#[test]
+fn dialect_detection_on_corpus_is_linuxcnc() {
+    // Every corpus program is RS274/LinuxCNC or plain CAM output.
+    for path in programs(&corpus()) {
+        let mut reader = BufReader::with_capacity(64 * 1024, File::open(&path).unwrap());
+        assert_eq!(
+            detect(&mut reader).unwrap(),
+            Dialect::LinuxCnc,
+            "{}",
+            path.display()
+        );
+    }
+}
