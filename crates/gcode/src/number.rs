@@ -37,68 +37,84 @@ fn is_blank(b: u8) -> bool {
     b == b' ' || b == b'\t'
 }
 
+/// Digits and point seen so far.
+#[derive(Default)]
+struct Digits {
+    mantissa: u64,
+    significant: u32,
+    digits: u32,
+    frac_digits: u32,
+    has_point: bool,
+}
+
+impl Digits {
+    /// Consumes a run of digits and at most one point from `i`; returns where it stopped.
+    #[inline]
+    fn run(&mut self, input: &[u8], mut i: usize) -> usize {
+        while let Some(&c) = input.get(i) {
+            if c.is_ascii_digit() {
+                self.digits += 1;
+                self.frac_digits += u32::from(self.has_point);
+                if self.mantissa != 0 || c != b'0' {
+                    self.significant += 1;
+                }
+                if self.significant <= 19 {
+                    self.mantissa = self.mantissa * 10 + u64::from(c - b'0');
+                }
+            } else if c == b'.' && !self.has_point {
+                self.has_point = true;
+            } else {
+                break;
+            }
+            i += 1;
+        }
+        i
+    }
+}
+
 /// Reads a strict number at the start of `input`.
 ///
 /// With `blanks` (RS274/LinuxCNC rule) spaces and tabs may appear between the sign, digits and
 /// point; trailing blanks are not consumed.
 pub fn scan_number(input: &[u8], blanks: bool) -> Result<Scanned, NumberError> {
-    let mut i = 0;
-    let skip = |i: &mut usize| {
-        if blanks {
-            while *i < input.len() && is_blank(input[*i]) {
-                *i += 1;
-            }
+    let skip = |mut i: usize| {
+        while blanks && input.get(i).is_some_and(|&b| is_blank(b)) {
+            i += 1;
         }
+        i
     };
+    let mut i = 0;
     let mut negative = false;
     if let Some(&c) = input.first()
         && (c == b'+' || c == b'-')
     {
         negative = c == b'-';
-        i = 1;
-        skip(&mut i);
+        i = skip(1);
     }
-    let mut mantissa: u64 = 0;
-    let mut significant = 0u32;
-    let mut digits = 0u32;
-    let mut frac_digits = 0u32;
-    let mut has_point = false;
-    let mut end = i;
-    while let Some(&c) = input.get(i) {
-        if c.is_ascii_digit() {
-            digits += 1;
-            if has_point {
-                frac_digits += 1;
-            }
-            if mantissa != 0 || c != b'0' {
-                significant += 1;
-            }
-            if significant <= 19 {
-                mantissa = mantissa * 10 + u64::from(c - b'0');
-            }
-            i += 1;
-            end = i;
-        } else if c == b'.' && !has_point {
-            has_point = true;
-            i += 1;
-            end = i;
-        } else {
+    let mut d = Digits::default();
+    let mut end = d.run(input, i);
+    loop {
+        let next = skip(end);
+        let more = input
+            .get(next)
+            .is_some_and(|&c| c.is_ascii_digit() || c == b'.' && !d.has_point);
+        if next == end || !more {
             break;
         }
-        skip(&mut i);
+        end = d.run(input, next);
     }
-    if digits == 0 {
+    if d.digits == 0 {
         return Err(NumberError::NoDigits);
     }
-    let value = if significant <= 19 && mantissa <= (1u64 << 53) && frac_digits <= 22 {
-        mantissa as f64 / POW10[frac_digits as usize]
+    let value = if d.significant <= 19 && d.mantissa <= (1u64 << 53) && d.frac_digits <= 22 {
+        d.mantissa as f64 / POW10[d.frac_digits as usize]
     } else {
         slow_parse(&input[..end])?
     };
     Ok(Scanned {
-        value: if negative { -value.abs() } else { value.abs() },
+        value: if negative { -value } else { value },
         len: end,
-        has_point,
+        has_point: d.has_point,
     })
 }
 

@@ -37,6 +37,7 @@ pub struct Program<R> {
     diags: Vec<Diagnostic>,
     skip_deleted: bool,
     in_subroutine: bool,
+    closed_by_percent: bool,
     opened_with_percent: Option<bool>,
     last_line: u32,
     done: bool,
@@ -64,6 +65,7 @@ impl<R: BufRead> Program<R> {
             diags: Vec::new(),
             skip_deleted: false,
             in_subroutine: false,
+            closed_by_percent: false,
             opened_with_percent: None,
             last_line: 0,
             done: false,
@@ -148,7 +150,10 @@ impl<R: BufRead> Program<R> {
         if self.block.percent {
             match self.opened_with_percent {
                 None => self.opened_with_percent = Some(true),
-                Some(true) => self.end_of_input(),
+                Some(true) => {
+                    self.closed_by_percent = true;
+                    self.end_of_input();
+                }
                 Some(false) => {}
             }
             return;
@@ -209,7 +214,7 @@ impl<R: BufRead> Program<R> {
         }
         self.queue
             .extend(self.commands.drain(..).map(Output::Command));
-        if !self.interp.ended() {
+        if !self.interp.ended() && !self.closed_by_percent {
             let span = Span {
                 line: self.last_line.max(1),
                 col: 1,

@@ -463,7 +463,8 @@ impl Interpreter {
             st.tool_loaded = st.tool_selected;
             self.event(ctx, Event::ToolChange(st.tool_selected));
         }
-        for &(m, _) in &w.m.clone() {
+        for i in 0..w.m.len() {
+            let m = w.m[i].0;
             match m {
                 3 => self.event(ctx, Event::Spindle(SpindleDir::Clockwise)),
                 4 => self.event(ctx, Event::Spindle(SpindleDir::CounterClockwise)),
@@ -543,8 +544,8 @@ impl Interpreter {
     }
 
     fn apply_modal_codes(&mut self, ctx: &Ctx<'_>, w: &mut Words, st: &mut State) -> BlockResult {
-        let gs = w.g.clone();
-        for &(g, at) in &gs {
+        for i in 0..w.g.len() {
+            let (g, at) = w.g[i];
             match g {
                 170 => st.plane = Plane::Xy,
                 180 => st.plane = Plane::Zx,
@@ -725,7 +726,7 @@ impl Interpreter {
         };
         for (i, &letter) in AXIS_LETTERS.iter().enumerate() {
             if let Some(v) = w.take(letter) {
-                st.work_offsets[index][i] = if l == 2.0 {
+                alloc::rc::Rc::make_mut(&mut st.work_offsets)[index][i] = if l == 2.0 {
                     v * st.scale(i)
                 } else {
                     let tool = if i == 2 { st.tool_length_mm } else { 0.0 };

@@ -5,6 +5,7 @@ use crate::command::{Axes, BlendKind, Compressor, Dynamics, Modes, PathControl, 
 use crate::config::InterpConfig;
 use crate::dialect::Dialect;
 use alloc::format;
+use alloc::rc::Rc;
 use alloc::string::String;
 
 /// Active motion mode (group 1).
@@ -100,7 +101,7 @@ pub struct State {
     /// Work offset index 0..6 (G54..G59); `usize::MAX` = none (Siemens G500).
     pub coord: usize,
     /// Work offsets G54..G59 (set from the machine, changed by G10 L2/L20), mm.
-    pub work_offsets: [Axes; 6],
+    pub work_offsets: Rc<[Axes; 6]>,
     /// G92 offset, mm.
     pub g92: Axes,
     /// G43 tool length along Z, mm.
@@ -141,7 +142,7 @@ impl State {
             tool_selected: 0,
             tool_loaded: 0,
             coord: 0,
-            work_offsets: config.work_offsets,
+            work_offsets: Rc::new(config.work_offsets),
             g92: [0.0; 6],
             tool_length_mm: 0.0,
             path: PathMode::Blend(BlendKind::G64),
@@ -171,7 +172,7 @@ impl State {
     /// M2/M30 reset (RS274 §3.6.1): G54, G92 cleared, G17, G90, G94, M5, M9, motion G1;
     /// position and parameters stay.
     pub fn program_end_reset(&mut self, config: &InterpConfig) {
-        let (pos, work) = (self.pos, self.work_offsets);
+        let (pos, work) = (self.pos, self.work_offsets.clone());
         *self = State::initial(config);
         self.pos = pos;
         self.work_offsets = work;

@@ -1,0 +1,21 @@
+; expect: 18:1: error[nurbs-multiplicity]
+%
+O2001 (BAD)
+G21 G90 G17
+G00 X0. Y0. Z0.
+G05 P10000
+G06.2 X0. Y0. Z0. K0. F1000. P4
+X10. Y5. Z0. K0.
+X20. Y10. Z0. K0.
+X30. Y5. Z0. K0.
+X40. Y0. Z0. K1.
+X50. Y5. Z0. K1.
+X60. Y0. Z0. K1.
+X70. Y5. Z0. K1.
+K2.
+K2.
+K2.
+K2.
+G05 P0
+M30
+%

@@ -1,0 +1,77 @@
+//! `contour check` end to end: diagnostics format with source line and caret, all errors
+//! reported, exit codes, `--json`.
+
+use std::process::Command;
+
+fn contour(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_contour"))
+        .args(args)
+        .output()
+        .expect("run contour");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn write(name: &str, text: &[u8]) -> String {
+    let dir = std::env::temp_dir().join(format!("contour-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+#[test]
+fn reports_every_error_with_line_and_caret() {
+    let p = write(
+        "bad.ngc",
+        b"G21 G90\nG1 X1 F100\nG1 X1.2.3\nG2 X5 Y0\nG1 X[1+\nM2\n",
+    );
+    let (code, _, err) = contour(&["check", &p]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains(&format!(
+            "{p}:3:8: error[bad-char]: unexpected '.'\n    G1 X1.2.3\n           ^"
+        )),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!(
+            "{p}:4:1: error[arc-geometry]: R i j k words all missing for arc"
+        )),
+        "{err}"
+    );
+    assert!(err.contains(&format!("{p}:5:")), "{err}");
+}
+
+#[test]
+fn clean_program_exits_zero_and_json_counts() {
+    let p = write("ok.ngc", b"G21 G90 G1 X1 F100\nG2 X3 Y0 I1 J0\nM2\n");
+    let (code, out, _) = contour(&["check", "--json", &p]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["errors"], 0);
+    assert_eq!(v["files"][0]["moves"], 2);
+    assert_eq!(v["files"][0]["dialect"], "linuxcnc");
+}
+
+#[test]
+fn usage_and_io_errors_exit_two() {
+    assert_eq!(contour(&["check", "/nonexistent/file.ngc"]).0, 2);
+    assert_eq!(contour(&["check"]).0, 2);
+    let p = write("d.ngc", b"G1 X1 F1\nM2\n");
+    assert_eq!(contour(&["check", "--dialect", "heidenhain", &p]).0, 2);
+    let m = write("m.toml", b"[axes.x]\nmax_acel = 5\n");
+    let (code, _, err) = contour(&["check", "--machine", &m, &p]);
+    assert_eq!(code, 2);
+    assert!(err.contains("max_acel"), "{err}");
+}
+
+#[test]
+fn strict_turns_unused_words_into_errors() {
+    let p = write("u.ngc", b"G1 X1 F100 I3\nM2\n");
+    assert_eq!(contour(&["check", &p]).0, 0);
+    assert_eq!(contour(&["check", "--strict", &p]).0, 1);
+}
