@@ -1,6 +1,6 @@
 //! Strict G-code numbers: `[+|-] (digits [. digits] | . digits)`, no exponent, no inf/nan.
 //!
-//! Values are exact to the last digit of the source: short numbers (at most 19 significant
+//! Values are exact to the last digit of the source: short numbers (at most 19
 //! digits, mantissa below 2^53, at most 22 decimals) take Clinger's fast path, one correctly
 //! rounded division of two exactly representable values; longer ones go to the standard
 //! library's correctly rounded parser.
@@ -40,8 +40,8 @@ fn is_blank(b: u8) -> bool {
 /// Digits and point seen so far.
 #[derive(Default)]
 struct Digits {
+    /// The digits as an integer (wraps beyond 19 digits; then the slow path is taken).
     mantissa: u64,
-    significant: u32,
     digits: u32,
     frac_digits: u32,
     has_point: bool,
@@ -52,15 +52,11 @@ impl Digits {
     #[inline]
     fn run(&mut self, input: &[u8], mut i: usize) -> usize {
         while let Some(&c) = input.get(i) {
-            if c.is_ascii_digit() {
+            let d = c.wrapping_sub(b'0');
+            if d < 10 {
                 self.digits += 1;
                 self.frac_digits += u32::from(self.has_point);
-                if self.mantissa != 0 || c != b'0' {
-                    self.significant += 1;
-                }
-                if self.significant <= 19 {
-                    self.mantissa = self.mantissa * 10 + u64::from(c - b'0');
-                }
+                self.mantissa = self.mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
             } else if c == b'.' && !self.has_point {
                 self.has_point = true;
             } else {
@@ -106,7 +102,7 @@ pub fn scan_number(input: &[u8], blanks: bool) -> Result<Scanned, NumberError> {
     if d.digits == 0 {
         return Err(NumberError::NoDigits);
     }
-    let value = if d.significant <= 19 && d.mantissa <= (1u64 << 53) && d.frac_digits <= 22 {
+    let value = if d.digits <= 19 && d.mantissa <= (1u64 << 53) && d.frac_digits <= 22 {
         d.mantissa as f64 / POW10[d.frac_digits as usize]
     } else {
         slow_parse(&input[..end])?

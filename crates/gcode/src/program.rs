@@ -32,8 +32,10 @@ pub struct Program<R> {
     parser: LineParser,
     interp: Interpreter,
     block: Block,
-    queue: VecDeque<Output>,
-    commands: Vec<Command>,
+    /// Diagnostics to give before the interpreter's queued commands (parse errors, warnings).
+    before: VecDeque<Diagnostic>,
+    /// Diagnostics to give after them (the block's execution error).
+    after: VecDeque<Diagnostic>,
     diags: Vec<Diagnostic>,
     skip_deleted: bool,
     in_subroutine: bool,
@@ -60,8 +62,8 @@ impl<R: BufRead> Program<R> {
             parser: LineParser::new(dialect),
             interp: Interpreter::new(dialect, config),
             block: Block::default(),
-            queue: VecDeque::new(),
-            commands: Vec::new(),
+            before: VecDeque::new(),
+            after: VecDeque::new(),
             diags: Vec::new(),
             skip_deleted: false,
             in_subroutine: false,
@@ -103,11 +105,11 @@ impl<R: BufRead> Program<R> {
                     start: 0,
                     end: 0,
                 };
-                self.queue.push_back(Output::Diagnostic(Diagnostic::error(
+                self.before.push_back(Diagnostic::error(
                     Code::BadChar,
                     span,
                     format!("read error: {e}"),
-                )));
+                ));
                 self.done = true;
                 return;
             }
@@ -120,14 +122,14 @@ impl<R: BufRead> Program<R> {
             end: line.start + line.text.len() as u64,
         };
         if let Some(total) = line.too_long {
-            self.queue.push_back(Output::Diagnostic(Diagnostic::error(
+            self.before.push_back(Diagnostic::error(
                 Code::LineTooLong,
                 span,
                 format!(
                     "line is {total} bytes long; the limit is {} bytes",
                     crate::reader::MAX_LINE
                 ),
-            )));
+            ));
             return;
         }
         let (number, start, text) = (line.number, line.start, line.text);
@@ -139,9 +141,8 @@ impl<R: BufRead> Program<R> {
                 start: at,
                 end: at + 1,
             };
-            self.queue.push_back(Output::Diagnostic(Diagnostic::error(
-                e.code, span, e.message,
-            )));
+            self.before
+                .push_back(Diagnostic::error(e.code, span, e.message));
             return;
         }
         self.block.line = number;
@@ -182,24 +183,14 @@ impl<R: BufRead> Program<R> {
             } else {
                 "O-word control flow (calls, loops, conditionals) is not supported"
             };
-            self.queue.push_back(Output::Diagnostic(Diagnostic::error(
-                Code::Unsupported,
-                span,
-                msg,
-            )));
+            self.before
+                .push_back(Diagnostic::error(Code::Unsupported, span, msg));
             return;
         }
-        self.commands.clear();
-        self.diags.clear();
-        let r = self
-            .interp
-            .execute(&self.block, &mut self.commands, &mut self.diags);
-        self.queue
-            .extend(self.diags.drain(..).map(Output::Diagnostic));
-        self.queue
-            .extend(self.commands.drain(..).map(Output::Command));
+        let r = self.interp.execute(&self.block, &mut self.diags);
+        self.before.extend(self.diags.drain(..));
         if let Err(d) = r {
-            self.queue.push_back(Output::Diagnostic(d));
+            self.after.push_back(d);
         }
         if self.interp.ended() {
             self.done = true;
@@ -208,12 +199,9 @@ impl<R: BufRead> Program<R> {
 
     fn end_of_input(&mut self) {
         self.done = true;
-        self.commands.clear();
-        if let Err(d) = self.interp.finish(self.last_line, &mut self.commands) {
-            self.queue.push_back(Output::Diagnostic(d));
+        if let Err(d) = self.interp.finish(self.last_line) {
+            self.after.push_back(d);
         }
-        self.queue
-            .extend(self.commands.drain(..).map(Output::Command));
         if !self.interp.ended() && !self.closed_by_percent {
             let span = Span {
                 line: self.last_line.max(1),
@@ -226,11 +214,8 @@ impl<R: BufRead> Program<R> {
             } else {
                 "File ended with no percent sign or program end (M2/M30)"
             };
-            self.queue.push_back(Output::Diagnostic(Diagnostic::warning(
-                Code::ProgramEnd,
-                span,
-                msg,
-            )));
+            self.after
+                .push_back(Diagnostic::warning(Code::ProgramEnd, span, msg));
         }
     }
 }
@@ -239,9 +224,21 @@ impl<R: BufRead> Iterator for Program<R> {
     type Item = Output;
 
     fn next(&mut self) -> Option<Output> {
-        while self.queue.is_empty() && !self.done {
+        loop {
+            // Per block: its warnings, its commands, then its error, as in the source.
+            if let Some(d) = self.before.pop_front() {
+                return Some(Output::Diagnostic(d));
+            }
+            if let Some(c) = self.interp.pop_command() {
+                return Some(Output::Command(c));
+            }
+            if let Some(d) = self.after.pop_front() {
+                return Some(Output::Diagnostic(d));
+            }
+            if self.done {
+                return None;
+            }
             self.read_block();
         }
-        self.queue.pop_front()
     }
 }

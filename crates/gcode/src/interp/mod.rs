@@ -25,6 +25,8 @@ use crate::command::{
 use crate::config::InterpConfig;
 use crate::diag::{Code, Diagnostic, Span};
 use crate::dialect::Dialect;
+use alloc::boxed::Box;
+use alloc::collections::VecDeque;
 use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -47,9 +49,9 @@ pub struct Interpreter {
     strict: bool,
     state: State,
     params: Params,
-    curve: Option<Curve>,
-    words: Words,
-    out: Vec<Command>,
+    curve: Option<Box<Curve>>,
+    words: Option<Box<Words>>,
+    out: VecDeque<Command>,
     warnings: Vec<Diagnostic>,
     ended: bool,
 }
@@ -65,8 +67,8 @@ impl Interpreter {
             state,
             params: Params::default(),
             curve: None,
-            words: Words::default(),
-            out: Vec::new(),
+            words: Some(Box::default()),
+            out: VecDeque::new(),
             warnings: Vec::new(),
             ended: false,
         }
@@ -97,20 +99,17 @@ impl Interpreter {
         self.ended
     }
 
-    /// Executes one block. Commands are appended to `out`; warnings to `diags`. On error the
-    /// block has no effect and the error is returned.
-    pub fn execute(
-        &mut self,
-        block: &Block,
-        out: &mut Vec<Command>,
-        diags: &mut Vec<Diagnostic>,
-    ) -> BlockResult {
+    /// Executes one block. Its commands are queued (take them with [`Interpreter::pop_command`]
+    /// or [`Interpreter::commands`]); warnings go to `diags`. On error the block has no effect:
+    /// nothing is queued and the error is returned.
+    pub fn execute(&mut self, block: &Block, diags: &mut Vec<Diagnostic>) -> BlockResult {
         if self.ended || block.percent {
             return Ok(());
         }
         let mut st = self.state.clone();
-        let mut curve = self.curve.clone();
-        self.out.clear();
+        // A curve is never rolled back: an error breaks it as a whole, so it is taken, not copied.
+        let mut curve = self.curve.take();
+        let mark = self.out.len();
         let result = self.run_block(block, &mut st, &mut curve, diags);
         match result {
             Ok(assigns) => {
@@ -122,14 +121,12 @@ impl Interpreter {
                 }
                 self.state = st;
                 self.curve = curve;
-                out.append(&mut self.out);
                 Ok(())
             }
             Err(e) => {
+                self.out.truncate(mark);
                 // A broken curve is dropped as a whole; its remaining blocks are skipped.
-                if let Some(c) = self.curve.as_mut() {
-                    c.poison();
-                } else if let Some(mut c) = curve {
+                if let Some(mut c) = curve {
                     c.poison();
                     self.curve = Some(c);
                 }
@@ -138,8 +135,18 @@ impl Interpreter {
         }
     }
 
+    /// The next queued command, in program order.
+    pub fn pop_command(&mut self) -> Option<Command> {
+        self.out.pop_front()
+    }
+
+    /// The queue of executed commands not yet taken.
+    pub fn commands(&mut self) -> &mut VecDeque<Command> {
+        &mut self.out
+    }
+
     /// Ends the program: closes an open BSPLINE, reports an unfinished G5.2/G6.2 curve.
-    pub fn finish(&mut self, last_line: u32, out: &mut Vec<Command>) -> BlockResult {
+    pub fn finish(&mut self, last_line: u32) -> BlockResult {
         let Some(curve) = self.curve.take() else {
             return Ok(());
         };
@@ -152,7 +159,7 @@ impl Interpreter {
         match curve.close_at_end() {
             Ok(Some(mv)) => {
                 self.state.pos = mv.end;
-                out.push(Command::Move(*mv));
+                self.out.push_back(Command::Move(*mv));
                 Ok(())
             }
             Ok(None) => Ok(()),
@@ -164,15 +171,29 @@ impl Interpreter {
         &mut self,
         block: &Block,
         st: &mut State,
-        curve: &mut Option<Curve>,
+        curve: &mut Option<Box<Curve>>,
         diags: &mut Vec<Diagnostic>,
     ) -> Result<Vec<(ParamTarget, f64)>, Diagnostic> {
         let ctx = Ctx { block };
         self.warnings.clear();
-        let assigns = self.collect(block, &ctx)?;
-        self.check_rules(&ctx)?;
-        let mut w = core::mem::take(&mut self.words);
-        let r = self.apply(&ctx, &mut w, st, curve);
+        let mut w = self.words.take().unwrap_or_default();
+        let r = self.run_words(block, &ctx, &mut w, st, curve, diags);
+        self.words = Some(w);
+        r
+    }
+
+    fn run_words(
+        &mut self,
+        block: &Block,
+        ctx: &Ctx<'_>,
+        w: &mut Words,
+        st: &mut State,
+        curve: &mut Option<Box<Curve>>,
+        diags: &mut Vec<Diagnostic>,
+    ) -> Result<Vec<(ParamTarget, f64)>, Diagnostic> {
+        let assigns = self.collect(block, ctx, w)?;
+        self.check_rules(ctx, w)?;
+        let r = self.apply(ctx, w, st, curve);
         let mut r = r.map(|()| assigns);
         if r.is_ok() {
             diags.append(&mut self.warnings);
@@ -193,7 +214,6 @@ impl Interpreter {
                 diags.push(Diagnostic::warning(Code::UnusedWord, span, msg));
             }
         }
-        self.words = w;
         r
     }
 
@@ -202,8 +222,9 @@ impl Interpreter {
         &mut self,
         block: &Block,
         ctx: &Ctx<'_>,
+        w: &mut Words,
     ) -> Result<Vec<(ParamTarget, f64)>, Diagnostic> {
-        self.words.clear();
+        w.clear();
         for word in &block.words {
             let at = At {
                 offset: word.offset,
@@ -223,7 +244,7 @@ impl Interpreter {
                             format!("Unknown g code used: G{}", fmt_code(g)),
                         ));
                     }
-                    self.words.g.push((g, at));
+                    w.g.push((g, at));
                 }
                 Address::Letter(b'M') => {
                     let m = m_key(value).map_err(|msg| ctx.err(Code::BadCode, at, msg))?;
@@ -234,7 +255,7 @@ impl Interpreter {
                             format!("M{m} is not supported"),
                         ));
                     }
-                    self.words.m.push((m, at));
+                    w.m.push((m, at));
                 }
                 Address::Letter(l @ (b'U' | b'V' | b'W')) => {
                     return Err(ctx.err(
@@ -252,7 +273,7 @@ impl Interpreter {
                         offset: word.offset,
                         len: word.len,
                     };
-                    if self.words.insert(addr, slot).is_some() {
+                    if w.insert(addr, slot).is_some() {
                         let name = match addr {
                             Address::Letter(l) => String::from(l as char),
                             Address::Named(n) => String::from(n.name()),
@@ -293,8 +314,7 @@ impl Interpreter {
 
     /// RS274 block rules: one G per modal group, at most four M words, one M per group,
     /// no axis words claimed by both group 0 and group 1.
-    fn check_rules(&self, ctx: &Ctx<'_>) -> BlockResult {
-        let w = &self.words;
+    fn check_rules(&self, ctx: &Ctx<'_>, w: &Words) -> BlockResult {
         for (i, &(g, at)) in w.g.iter().enumerate() {
             let group = g_group(self.dialect, g);
             if group == Some(Group::NonModal) {
@@ -365,7 +385,7 @@ impl Interpreter {
         ctx: &Ctx<'_>,
         w: &mut Words,
         st: &mut State,
-        curve: &mut Option<Curve>,
+        curve: &mut Option<Box<Curve>>,
     ) -> BlockResult {
         for &(g, at) in &w.g {
             if let Some(why) = g_unsupported(g) {
@@ -384,7 +404,7 @@ impl Interpreter {
             .is_some_and(|c| c.is_ended_by(w, explicit) && !bspline_point)
             && let Some(c) = curve.take()
         {
-            self.close_curve(ctx, st, c)?;
+            self.close_curve(ctx, st, *c)?;
         }
         // Comments and messages.
         if let Some(c) = &block.comment
@@ -531,7 +551,7 @@ impl Interpreter {
                 1 => self.event(ctx, Event::OptionalStop),
                 2 | 30 | 17 => {
                     if let Some(c) = curve.take() {
-                        self.close_curve(ctx, st, c)?;
+                        self.close_curve(ctx, st, *c)?;
                     }
                     st.program_end_reset(&self.config);
                     self.ended = true;
@@ -792,7 +812,7 @@ impl Interpreter {
         ctx: &Ctx<'_>,
         w: &mut Words,
         st: &mut State,
-        curve: &mut Option<Curve>,
+        curve: &mut Option<Box<Curve>>,
         g53: bool,
         bspline_kw: bool,
     ) -> BlockResult {
@@ -931,7 +951,7 @@ impl Interpreter {
                     },
                 )? {
                     curve::Step::Finished(mv) => self.push_move(st, *mv),
-                    _ => *curve = Some(c),
+                    _ => *curve = Some(Box::new(c)),
                 }
                 Ok(())
             }
@@ -1126,11 +1146,11 @@ impl Interpreter {
 
     fn push_move(&mut self, st: &mut State, mv: Move) {
         st.pos = mv.end;
-        self.out.push(Command::Move(mv));
+        self.out.push_back(Command::Move(mv));
     }
 
     fn event(&mut self, ctx: &Ctx<'_>, event: Event) {
-        self.out.push(Command::Event {
+        self.out.push_back(Command::Event {
             line: ctx.block.line,
             span: ctx.span(ctx.whole()),
             event,

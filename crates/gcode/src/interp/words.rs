@@ -48,6 +48,7 @@ pub struct Words {
     pub m: alloc::vec::Vec<(u16, At)>,
     letters: [Option<Slot>; 26],
     named: [Option<Slot>; 9],
+    present: u64,
     used: u64,
 }
 
@@ -58,6 +59,7 @@ impl Words {
         self.m.clear();
         self.letters = [None; 26];
         self.named = [None; 9];
+        self.present = 0;
         self.used = 0;
     }
 
@@ -70,6 +72,7 @@ impl Words {
 
     /// Stores a value; returns the earlier slot when the address was already given.
     pub fn insert(&mut self, addr: Address, slot: Slot) -> Option<Slot> {
+        self.present |= Self::bit(addr);
         let place = match addr {
             Address::Letter(l) => &mut self.letters[usize::from(l - b'A')],
             Address::Named(n) => &mut self.named[named_index(n)],
@@ -117,17 +120,20 @@ impl Words {
 
     /// Given but never used addresses.
     pub fn unused(&self) -> impl Iterator<Item = (Address, Slot)> + '_ {
-        let letters = (0..26u8).filter_map(move |i| {
-            let addr = Address::Letter(b'A' + i);
-            let s = self.letters[usize::from(i)]?;
-            (self.used & Self::bit(addr) == 0).then_some((addr, s))
-        });
-        let named = NAMED.iter().filter_map(move |&n| {
-            let addr = Address::Named(n);
-            let s = self.named[named_index(n)]?;
-            (self.used & Self::bit(addr) == 0).then_some((addr, s))
-        });
-        letters.chain(named)
+        let mut left = self.present & !self.used;
+        core::iter::from_fn(move || {
+            if left == 0 {
+                return None;
+            }
+            let bit = left.trailing_zeros() as usize;
+            left &= left - 1;
+            let addr = if bit < 26 {
+                Address::Letter(b'A' + bit as u8)
+            } else {
+                Address::Named(NAMED[bit - 26])
+            };
+            self.peek(addr).map(|s| (addr, s))
+        })
     }
 
     /// True when any axis word X Y Z A B C is present.
