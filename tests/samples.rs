@@ -26,14 +26,9 @@ const GOOD: &[Good] = &[
     ("pocket-arcs.ngc", Dialect::LinuxCnc, &[]),
     ("helical-bore.ngc", Dialect::LinuxCnc, &[]),
     ("fanuc-nurbs.nc", Dialect::Fanuc, &[]),
-    // `T1 D1`: D selects the Siemens tool edge; contour does not use it yet (a gap).
-    (
-        "siemens-bspline.mpf",
-        Dialect::Siemens,
-        &[(10, "unused-word")],
-    ),
+    ("siemens-bspline.mpf", Dialect::Siemens, &[]),
     ("linuxcnc-nurbs.ngc", Dialect::LinuxCnc, &[]),
-    ("siemens-hsc.mpf", Dialect::Siemens, &[(11, "unused-word")]),
+    ("siemens-hsc.mpf", Dialect::Siemens, &[]),
     ("inch-part.ngc", Dialect::LinuxCnc, &[]),
     ("incremental.ngc", Dialect::LinuxCnc, &[]),
     // The built-in machine has no tool table: each G43 warns (intended; clean with
@@ -55,17 +50,7 @@ const KNOWN_GAPS: &[(&str, u32, &str)] = &[];
 
 /// Bad programs whose first error differs from the machinist's expectation in the file's
 /// first line: `(file, actual "LINE:COL: error[CODE]")`. Remove the entry when fixed.
-const KNOWN_BAD_GAPS: &[(&str, &str)] = &[
-    // A non-ASCII byte right after a word letter is reported as a missing value.
-    ("bad-char-utf8.ngc", "3:8: error[missing-value]"),
-    // Exponents are read as a new word `e` instead of a malformed number.
-    ("bad-number-exponent.ngc", "3:6: error[unknown-word]"),
-    // A second decimal point is reported as a bad character (LinuxCNC says the same) although
-    // `bad-number` is documented for "several points".
-    ("bad-number-points.ngc", "3:8: error[bad-char]"),
-    // A sign without digits is reported as a missing value at the end of the line.
-    ("bad-number-sign.ngc", "3:6: error[missing-value]"),
-];
+const KNOWN_BAD_GAPS: &[(&str, &str)] = &[];
 
 /// Error codes without a checked-in `bad/<code>.*` program, and why.
 const NO_BAD_FILE: &[(Code, &str)] = &[

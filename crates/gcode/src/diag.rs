@@ -52,7 +52,7 @@ codes! {
     BadChar => "bad-char",
     /// A line longer than the reader's limit.
     LineTooLong => "line-too-long",
-    /// A malformed number (no digits, exponent, several points...).
+    /// A malformed number (no digits, a sign without digits, an exponent).
     BadNumber => "bad-number",
     /// A number that is out of range (infinite, or an integer word too large).
     NumberRange => "number-range",

@@ -466,6 +466,11 @@ impl Interpreter {
                 self.event(ctx, Event::SpindleSpeed(s));
             }
         }
+        if self.dialect == Dialect::Siemens {
+            // D selects the cutting edge of the active tool; contour has no edge data, and
+            // without radius compensation the edge does not change the path.
+            w.take(b'D');
+        }
         if let Some(t) = w.take(b'T') {
             let at = w.at(Address::Letter(b'T')).unwrap_or(ctx.whole());
             let n = whole_number(t).ok_or_else(|| {

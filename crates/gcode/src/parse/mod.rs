@@ -383,9 +383,29 @@ impl LineParser {
         }
         c.pos += 1;
         c.skip_inner_blanks();
+        let value_start = c.pos;
         let value = match c.peek() {
             Some(b'0'..=b'9' | b'.' | b'+' | b'-') if !self.signed_expr_follows(c) => {
-                Value::Number(c.number()?)
+                let v = c.number()?;
+                self.reject_exponent(c, value_start)?;
+                Value::Number(v)
+            }
+            Some(b'+' | b'-') if !self.sign_starts_value(c) => {
+                return Err(ParseError::new(
+                    Code::BadNumber,
+                    value_start,
+                    format!(
+                        "expected digits after the sign of word '{}'",
+                        letter as char
+                    ),
+                ));
+            }
+            Some(b) if !b.is_ascii() || b.is_ascii_control() => {
+                return Err(ParseError::new(
+                    Code::BadChar,
+                    c.pos,
+                    format!("unexpected {}", describe(Some(b))),
+                ));
             }
             None => {
                 return Err(ParseError::new(
@@ -403,6 +423,34 @@ impl LineParser {
             len: (c.pos - start) as u32,
         });
         Ok(())
+    }
+
+    /// After a number: `1e5` is exponent notation, which G-code does not have. Fanuc keeps `E`
+    /// as a word letter, so there `X1E5` stays two words.
+    fn reject_exponent(&self, c: &Cursor<'_>, start: usize) -> Result<(), ParseError> {
+        let rest = c.rest();
+        let exponent = matches!(rest.first(), Some(b'e' | b'E'))
+            && match rest.get(1) {
+                Some(b'0'..=b'9') => true,
+                Some(b'+' | b'-') => rest.get(2).is_some_and(u8::is_ascii_digit),
+                _ => false,
+            };
+        if exponent && self.dialect != Dialect::Fanuc {
+            return Err(ParseError::new(
+                Code::BadNumber,
+                start,
+                "exponent notation (like 1e5) is not allowed in G-code numbers",
+            ));
+        }
+        Ok(())
+    }
+
+    /// True when what follows a sign can start a value (`-[...]`, `-#1`, `-sin[...]`).
+    fn sign_starts_value(&self, c: &Cursor<'_>) -> bool {
+        let after = c.rest()[1..]
+            .iter()
+            .find(|&&b| !(self.blanks && (b == b' ' || b == b'\t')));
+        matches!(after, Some(b'[' | b'#')) || after.is_some_and(u8::is_ascii_alphabetic)
     }
 
     /// True at a sign followed by something other than a digit or point (`-[...]`, `-#1`).

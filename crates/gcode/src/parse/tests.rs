@@ -65,7 +65,7 @@ fn comments_per_dialect() {
 #[test]
 fn strict_numbers_reject_exponents_and_words() {
     let e = parse(Dialect::LinuxCnc, "G1 X1e400").unwrap_err();
-    assert_eq!((e.code, e.offset), (Code::UnknownWord, 5));
+    assert_eq!((e.code, e.offset), (Code::BadNumber, 4));
     assert_eq!(
         parse(Dialect::LinuxCnc, "G1 X").unwrap_err().code,
         Code::MissingValue
