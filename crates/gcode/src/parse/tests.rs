@@ -84,8 +84,13 @@ fn strict_numbers_reject_exponents_and_words() {
     );
     assert_eq!(
         parse(Dialect::LinuxCnc, "G1 X\u{e9}").unwrap_err().code,
-        Code::MissingValue
+        Code::BadChar
     );
+    assert_eq!(
+        parse(Dialect::LinuxCnc, "G1 X-").unwrap_err().code,
+        Code::BadNumber
+    );
+    assert_eq!(parse(Dialect::Fanuc, "G1 X1E5").unwrap().words.len(), 3);
 }
 
 #[test]
