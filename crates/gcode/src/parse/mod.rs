@@ -425,8 +425,8 @@ impl LineParser {
         Ok(())
     }
 
-    /// After a number: `1e5` is exponent notation, which G-code does not have. Fanuc keeps `E`
-    /// as a word letter, so there `X1E5` stays two words.
+    /// After a number: `1e5` is exponent notation, which G-code does not have (and no dialect
+    /// contour reads has an E word).
     fn reject_exponent(&self, c: &Cursor<'_>, start: usize) -> Result<(), ParseError> {
         let rest = c.rest();
         let exponent = matches!(rest.first(), Some(b'e' | b'E'))
@@ -435,7 +435,7 @@ impl LineParser {
                 Some(b'+' | b'-') => rest.get(2).is_some_and(u8::is_ascii_digit),
                 _ => false,
             };
-        if exponent && self.dialect != Dialect::Fanuc {
+        if exponent {
             return Err(ParseError::new(
                 Code::BadNumber,
                 start,

@@ -90,7 +90,10 @@ fn strict_numbers_reject_exponents_and_words() {
         parse(Dialect::LinuxCnc, "G1 X-").unwrap_err().code,
         Code::BadNumber
     );
-    assert_eq!(parse(Dialect::Fanuc, "G1 X1E5").unwrap().words.len(), 3);
+    assert_eq!(
+        parse(Dialect::Fanuc, "G1 X1E5").unwrap_err().code,
+        Code::BadNumber
+    );
 }
 
 #[test]
