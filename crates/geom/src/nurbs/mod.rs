@@ -1,0 +1,322 @@
+//! Rational B-spline (NURBS) curves of degree 1 to 7 with clamped knots.
+
+mod basis;
+mod eval;
+mod split;
+
+use alloc::vec::Vec;
+
+pub use basis::MAX_DEGREE;
+
+use crate::error::GeomError;
+use crate::param::{Derivs, Parametric};
+use crate::vector::{Point, is_finite};
+
+/// Homogeneous control point, eight lanes so that the weighted sums
+/// vectorise: `[wx, wy, wz, wa, wb, wc, w, 0]` for six-axis curves, or the
+/// compact `[wx, wy, wz, w, 0, 0, 0, 0]` when A, B, C are all zero (half the
+/// work per evaluation).
+pub(crate) type Hpoint = [f64; 8];
+
+/// Lane holding the weight for `lanes` summed lanes (4 or 8).
+#[inline(always)]
+pub(crate) const fn weight_lane(lanes: usize) -> usize {
+    if lanes == 4 { 3 } else { 6 }
+}
+
+type PointFn = fn(&[f64], &[Hpoint], &basis::SpanInv, usize, f64) -> Point;
+type DerivsFn = fn(&[f64], &[Hpoint], &basis::SpanInv, usize, f64) -> Derivs;
+
+/// A clamped rational B-spline curve in up to six axes.
+///
+/// The parameter domain is `[U[p], U[n+1]]` as given by the knots (no
+/// renormalisation). Evaluation is allocation-free; the storage (knots,
+/// homogeneous control points, span table) is allocated once here.
+#[derive(Clone)]
+pub struct Nurbs {
+    degree: usize,
+    knots: Vec<f64>,
+    pw: Vec<Hpoint>,
+    /// Knot index `k` of each non-empty span `[U[k], U[k+1])`.
+    spans: Vec<usize>,
+    /// `U[k]` of each non-empty span (contiguous for the span search).
+    starts: Vec<f64>,
+    /// Per span, the reciprocal knot differences (see `basis`).
+    inv: Vec<basis::SpanInv>,
+    /// Homogeneous lanes in use: 4 (XYZ only) or 8.
+    lanes: usize,
+    point_fn: PointFn,
+    derivs_fn: DerivsFn,
+}
+
+impl core::fmt::Debug for Nurbs {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Nurbs")
+            .field("degree", &self.degree)
+            .field("knots", &self.knots)
+            .field("pw", &self.pw)
+            .finish()
+    }
+}
+
+macro_rules! fn_for_degree {
+    ($p:expr, $lanes:expr, $f:ident) => {
+        match ($p, $lanes == 4) {
+            (1, true) => eval::$f::<1, 4>,
+            (2, true) => eval::$f::<2, 4>,
+            (3, true) => eval::$f::<3, 4>,
+            (4, true) => eval::$f::<4, 4>,
+            (5, true) => eval::$f::<5, 4>,
+            (6, true) => eval::$f::<6, 4>,
+            (_, true) => eval::$f::<7, 4>,
+            (1, false) => eval::$f::<1, 8>,
+            (2, false) => eval::$f::<2, 8>,
+            (3, false) => eval::$f::<3, 8>,
+            (4, false) => eval::$f::<4, 8>,
+            (5, false) => eval::$f::<5, 8>,
+            (6, false) => eval::$f::<6, 8>,
+            (_, false) => eval::$f::<7, 8>,
+        }
+    };
+}
+
+impl Nurbs {
+    /// Builds a NURBS curve from its degree (1..=7), clamped knot vector
+    /// (`points.len() + degree + 1` knots), control points and weights.
+    ///
+    /// Rejects: degree out of range, fewer than `degree + 1` points, wrong
+    /// knot or weight count, non-finite or decreasing knots, unclamped ends,
+    /// interior multiplicity above the degree, empty domain, weights not
+    /// finite and positive, non-finite coordinates.
+    pub fn new(
+        degree: usize,
+        knots: Vec<f64>,
+        points: Vec<Point>,
+        weights: Vec<f64>,
+    ) -> Result<Nurbs, GeomError> {
+        if weights.len() != points.len() {
+            return Err(GeomError::WeightCount);
+        }
+        if weights.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
+            return Err(GeomError::Weight);
+        }
+        if !points.iter().all(is_finite) {
+            return Err(GeomError::NonFinite);
+        }
+        let lanes = if points.iter().all(|p| p[3..].iter().all(|&c| c == 0.0)) {
+            4
+        } else {
+            8
+        };
+        let axes = weight_lane(lanes);
+        let pw = points
+            .iter()
+            .zip(&weights)
+            .map(|(p, &w)| {
+                let mut h = [0.0; 8];
+                for i in 0..axes {
+                    h[i] = w * p[i];
+                }
+                h[axes] = w;
+                h
+            })
+            .collect();
+        Nurbs::from_homogeneous(degree, knots, pw, lanes)
+    }
+
+    /// Builds a non-rational B-spline (all weights 1); see [`Nurbs::new`].
+    pub fn non_rational(
+        degree: usize,
+        knots: Vec<f64>,
+        points: Vec<Point>,
+    ) -> Result<Nurbs, GeomError> {
+        let w = alloc::vec![1.0; points.len()];
+        Nurbs::new(degree, knots, points, w)
+    }
+
+    /// A rational Bézier segment of degree `points.len() - 1` on `u ∈ [0, 1]`
+    /// (G5 cubic and G5.1 quadratic splines pass their four or three control
+    /// points here with unit weights).
+    pub fn bezier(points: Vec<Point>, weights: Vec<f64>) -> Result<Nurbs, GeomError> {
+        if points.len() < 2 {
+            return Err(GeomError::TooFewPoints);
+        }
+        let p = points.len() - 1;
+        let mut knots = alloc::vec![0.0; p + 1];
+        knots.extend(core::iter::repeat_n(1.0, p + 1));
+        Nurbs::new(p, knots, points, weights)
+    }
+
+    pub(crate) fn from_homogeneous(
+        degree: usize,
+        knots: Vec<f64>,
+        pw: Vec<Hpoint>,
+        lanes: usize,
+    ) -> Result<Nurbs, GeomError> {
+        if !(1..=MAX_DEGREE).contains(&degree) {
+            return Err(GeomError::Degree);
+        }
+        if pw.len() < degree + 1 {
+            return Err(GeomError::TooFewPoints);
+        }
+        if knots.len() != pw.len() + degree + 1 {
+            return Err(GeomError::KnotCount);
+        }
+        if knots.iter().any(|k| !k.is_finite()) || knots.windows(2).any(|w| w[1] < w[0]) {
+            return Err(GeomError::KnotOrder);
+        }
+        let n = pw.len() - 1;
+        if knots[degree] >= knots[n + 1] {
+            return Err(GeomError::EmptyDomain);
+        }
+        // Runs of equal knots: the end runs are exactly degree + 1 long,
+        // interior runs at most degree.
+        let runs = knot_runs(&knots);
+        let (first, last) = (runs[0], runs[runs.len() - 1]);
+        if first != degree + 1 || last != degree + 1 {
+            return Err(GeomError::NotClamped);
+        }
+        if runs[1..runs.len() - 1].iter().any(|&r| r > degree) {
+            return Err(GeomError::KnotMultiplicity);
+        }
+        let spans: Vec<usize> = (degree..=n).filter(|&k| knots[k] < knots[k + 1]).collect();
+        let inv = spans
+            .iter()
+            .map(|&k| basis::span_reciprocals(degree, &knots, k))
+            .collect();
+        let starts = spans.iter().map(|&k| knots[k]).collect();
+        Ok(Nurbs {
+            degree,
+            knots,
+            pw,
+            spans,
+            starts,
+            inv,
+            lanes,
+            point_fn: fn_for_degree!(degree, lanes, point),
+            derivs_fn: fn_for_degree!(degree, lanes, derivs),
+        })
+    }
+
+    /// Degree `p`.
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    /// The knot vector.
+    pub fn knots(&self) -> &[f64] {
+        &self.knots
+    }
+
+    /// Number of control points.
+    pub fn control_point_count(&self) -> usize {
+        self.pw.len()
+    }
+
+    /// Control point `i` (Cartesian, weight divided out); panics if
+    /// `i >= control_point_count()`.
+    pub fn control_point(&self, i: usize) -> Point {
+        let h = &self.pw[i];
+        let wl = weight_lane(self.lanes);
+        core::array::from_fn(|a| if a < wl { h[a] / h[wl] } else { 0.0 })
+    }
+
+    /// Weight of control point `i`; panics if `i >= control_point_count()`.
+    pub fn weight(&self, i: usize) -> f64 {
+        self.pw[i][weight_lane(self.lanes)]
+    }
+
+    /// Position at `u` (clamped into the domain); allocation-free.
+    #[inline]
+    pub fn eval(&self, u: f64) -> Point {
+        self.point(u)
+    }
+
+    /// Position and first three derivatives with respect to `u` at `u`
+    /// (clamped into the domain); allocation-free.
+    #[inline]
+    pub fn eval_derivs(&self, u: f64) -> Derivs {
+        self.derivs(u)
+    }
+
+    /// Splits the curve at `u` (strictly inside the domain) by knot
+    /// insertion; the two halves keep the original parametrisation, on
+    /// `[u_start, u]` and `[u, u_end]`.
+    pub fn split(&self, u: f64) -> Result<(Nurbs, Nurbs), GeomError> {
+        split::split(self, u)
+    }
+
+    #[inline(always)]
+    fn span_inv(&self, i: usize) -> &basis::SpanInv {
+        &self.inv[i]
+    }
+
+    pub(crate) fn homogeneous(&self) -> &[Hpoint] {
+        &self.pw
+    }
+
+    pub(crate) fn lanes(&self) -> usize {
+        self.lanes
+    }
+}
+
+impl Parametric for Nurbs {
+    fn domain(&self) -> (f64, f64) {
+        (self.knots[self.degree], self.knots[self.pw.len()])
+    }
+
+    fn piece_count(&self) -> usize {
+        self.spans.len()
+    }
+
+    fn piece_range(&self, i: usize) -> (f64, f64) {
+        let k = self.spans[i];
+        (self.knots[k], self.knots[k + 1])
+    }
+
+    #[inline]
+    fn piece_of(&self, u: f64) -> usize {
+        // Number of spans starting at or before u, minus one.
+        self.starts.partition_point(|&x| x <= u).saturating_sub(1)
+    }
+
+    #[inline]
+    fn point_in(&self, i: usize, u: f64) -> Point {
+        (self.point_fn)(&self.knots, &self.pw, self.span_inv(i), self.spans[i], u)
+    }
+
+    #[inline]
+    fn derivs_in(&self, i: usize, u: f64) -> Derivs {
+        (self.derivs_fn)(&self.knots, &self.pw, self.span_inv(i), self.spans[i], u)
+    }
+
+    #[inline]
+    fn point(&self, u: f64) -> Point {
+        let u = clamp_domain(self, u);
+        self.point_in(self.piece_of(u), u)
+    }
+
+    #[inline]
+    fn derivs(&self, u: f64) -> Derivs {
+        let u = clamp_domain(self, u);
+        self.derivs_in(self.piece_of(u), u)
+    }
+}
+
+/// Lengths of the runs of equal values in a sorted knot vector.
+fn knot_runs(knots: &[f64]) -> Vec<usize> {
+    let mut runs = Vec::new();
+    let mut i = 0;
+    while i < knots.len() {
+        let j = i + knots[i..].iter().take_while(|&&k| k == knots[i]).count();
+        runs.push(j - i);
+        i = j;
+    }
+    runs
+}
+
+#[inline(always)]
+fn clamp_domain(c: &Nurbs, u: f64) -> f64 {
+    let (a, b) = c.domain();
+    u.clamp(a, b)
+}
