@@ -80,6 +80,12 @@ impl<R: BufRead> Program<R> {
         self
     }
 
+    /// Turns the interpreter's fast path for plain straight moves on or off (for tests).
+    pub fn fast_path(mut self, on: bool) -> Self {
+        self.interp.set_fast_path(on);
+        self
+    }
+
     /// With the block-delete switch on, lines starting with `/` are skipped.
     pub fn block_delete(mut self, on: bool) -> Self {
         self.skip_deleted = on;

@@ -144,8 +144,18 @@ fn print(ops: &[Op], style: Style) -> String {
 }
 
 fn moves(text: &str, dialect: Dialect) -> Vec<Move> {
+    let fast = moves_with(text, dialect, true);
+    assert_eq!(
+        fast,
+        moves_with(text, dialect, false),
+        "fast and general paths differ\n{text}"
+    );
+    fast
+}
+
+fn moves_with(text: &str, dialect: Dialect, fast: bool) -> Vec<Move> {
     let mut v = Vec::new();
-    for o in Program::new(text.as_bytes(), dialect, InterpConfig::default()) {
+    for o in Program::new(text.as_bytes(), dialect, InterpConfig::default()).fast_path(fast) {
         match o {
             Output::Command(Command::Move(m)) => v.push(m),
             Output::Command(_) => {}

@@ -8,6 +8,7 @@ mod arc;
 mod cfmt;
 mod codes;
 mod curve;
+mod fast;
 mod nurbs;
 mod params;
 mod state;
@@ -54,6 +55,7 @@ pub struct Interpreter {
     out: VecDeque<Command>,
     warnings: Vec<Diagnostic>,
     ended: bool,
+    fast_path: bool,
 }
 
 impl Interpreter {
@@ -71,12 +73,19 @@ impl Interpreter {
             out: VecDeque::new(),
             warnings: Vec::new(),
             ended: false,
+            fast_path: true,
         }
     }
 
     /// Under strict mode, words that no code uses are errors instead of warnings.
     pub fn set_strict(&mut self, strict: bool) {
         self.strict = strict;
+    }
+
+    /// Turns the fast path for plain `G0`/`G1` blocks off (on by default); the general path
+    /// gives the same commands, which tests check by comparing both.
+    pub fn set_fast_path(&mut self, on: bool) {
+        self.fast_path = on;
     }
 
     /// The dialect being interpreted.
@@ -103,7 +112,7 @@ impl Interpreter {
     /// or [`Interpreter::commands`]); warnings go to `diags`. On error the block has no effect:
     /// nothing is queued and the error is returned.
     pub fn execute(&mut self, block: &Block, diags: &mut Vec<Diagnostic>) -> BlockResult {
-        if self.ended || block.percent {
+        if self.ended || block.percent || self.try_fast(block) {
             return Ok(());
         }
         let mut st = self.state.clone();
