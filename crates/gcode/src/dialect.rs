@@ -54,76 +54,71 @@ pub fn detect(head: &[u8]) -> Dialect {
     let mut siemens = 0u32;
     let mut fanuc = 0u32;
     let mut linuxcnc = 0u32;
+    // One upper-case copy without comments; keywords are then counted over all of it.
+    let mut code = alloc::vec::Vec::with_capacity(head.len());
     for raw in head.split(|&b| b == b'\n') {
         let line = raw.trim_ascii();
         if line.is_empty() {
             continue;
         }
-        let upper: alloc::vec::Vec<u8> = line.iter().map(|b| b.to_ascii_uppercase()).collect();
-        let code = &strip_comment(&upper)[..];
+        let upper: alloc::vec::Vec<u8> = line.iter().map(u8::to_ascii_uppercase).collect();
         if upper.starts_with(b"%_N_") || upper.starts_with(b";$PATH=") {
             siemens += 10;
         }
-        for kw in [
-            &b"BSPLINE"[..],
-            b"CYCLE832",
-            b"SOFT",
-            b"BRISK",
-            b"FFWON",
-            b"FFWOF",
-            b"DYNNORM",
-            b"DYNPOS",
-            b"DYNROUGH",
-            b"DYNSEMIFIN",
-            b"DYNFINISH",
-            b"COMPCAD",
-            b"COMPON",
-            b"COMPCURV",
-            b"COMPOF",
-            b"TRAORI",
-            b"MSG(",
-            b"SD=",
-            b"PL=",
-            b"PW=",
-            b"ADIS=",
-            b"CTOL=",
-            b"G641",
-            b"G642",
-            b"G645",
-        ] {
-            if contains(code, kw) {
-                siemens += 3;
-            }
-        }
-        if code.first() == Some(&b'O') && code.get(1).is_some_and(u8::is_ascii_digit) {
+        let stripped = strip_comment(&upper);
+        let first = stripped.first().copied();
+        if first == Some(b'O') && stripped.get(1).is_some_and(u8::is_ascii_digit) {
             // LinuxCNC O words carry a keyword (sub, call, repeat...); Fanuc program numbers
             // stand alone or with a comment.
-            let after = code[1..]
+            let mut after = stripped[1..]
                 .iter()
                 .skip_while(|b| b.is_ascii_digit() || **b == b' ');
-            if after.clone().next().is_some_and(u8::is_ascii_alphabetic) {
+            if after.next().is_some_and(u8::is_ascii_alphabetic) {
                 linuxcnc += 5;
             } else {
                 fanuc += 3;
             }
         }
-        if contains(code, b"G06.2") || contains(code, b"G05P10000") || contains(code, b"G05 P10000")
-        {
-            fanuc += 3;
-        }
-        if contains(code, b"G05.1") || contains(code, b"M98") || contains(code, b"M99") {
-            fanuc += 2;
-        }
-        if code.first() == Some(&b'K') {
+        if first == Some(b'K') {
             fanuc += 1;
         }
-        if contains(code, b"#<") || contains(code, b"O<") || contains(code, b"G5.2") {
-            linuxcnc += 5;
-        }
-        if contains(code, b"G64P") || contains(code, b"G64 P") {
-            linuxcnc += 2;
-        }
+        code.extend_from_slice(&stripped);
+        code.push(b'\n');
     }
+    let count = |needle: &[u8]| memchr::memmem::find_iter(&code, needle).count() as u32;
+    for kw in [
+        &b"BSPLINE"[..],
+        b"CYCLE832",
+        b"SOFT",
+        b"BRISK",
+        b"FFWON",
+        b"FFWOF",
+        b"DYNNORM",
+        b"DYNPOS",
+        b"DYNROUGH",
+        b"DYNSEMIFIN",
+        b"DYNFINISH",
+        b"COMPCAD",
+        b"COMPON",
+        b"COMPCURV",
+        b"COMPOF",
+        b"TRAORI",
+        b"MSG(",
+        b"SD=",
+        b"PL=",
+        b"PW=",
+        b"ADIS=",
+        b"CTOL=",
+        b"G641",
+        b"G642",
+        b"G645",
+    ] {
+        siemens += 3 * count(kw);
+    }
+    fanuc += 3 * (count(b"G06.2") + count(b"G05P10000") + count(b"G05 P10000"));
+    fanuc += 2 * (count(b"G05.1") + count(b"M98") + count(b"M99"));
+    linuxcnc += 5 * (count(b"#<") + count(b"O<") + count(b"G5.2"));
+    linuxcnc += 2 * (count(b"G64P") + count(b"G64 P"));
     if siemens > fanuc && siemens > linuxcnc {
         Dialect::Siemens
     } else if fanuc > linuxcnc {
@@ -153,10 +148,6 @@ fn strip_comment(line: &[u8]) -> alloc::vec::Vec<u8> {
         i += 1;
     }
     out
-}
-
-fn contains(hay: &[u8], needle: &[u8]) -> bool {
-    hay.windows(needle.len()).any(|w| w == needle)
 }
 
 #[cfg(test)]
