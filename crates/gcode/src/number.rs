@@ -73,6 +73,77 @@ impl Digits {
 /// With `blanks` (RS274/LinuxCNC rule) spaces and tabs may appear between the sign, digits and
 /// point; trailing blanks are not consumed.
 pub fn scan_number(input: &[u8], blanks: bool) -> Result<Scanned, NumberError> {
+    // Blanks inside a number are rare even where they are allowed: read it compactly and take
+    // the general path only when a blank is followed by more of the number.
+    if let Some(n) = scan_compact(input) {
+        let after = &input[n.len..];
+        let continues = blanks
+            && after.first().is_some_and(|&b| is_blank(b))
+            && after
+                .iter()
+                .find(|&&b| !is_blank(b))
+                .is_some_and(|&b| b.is_ascii_digit() || b == b'.' && !n.has_point);
+        if !continues {
+            return Ok(n);
+        }
+    }
+    scan_general(input, blanks)
+}
+
+/// A number without blanks and with at most 19 digits, or `None`.
+#[inline]
+fn scan_compact(input: &[u8]) -> Option<Scanned> {
+    let mut i = 0;
+    let negative = match input.first() {
+        Some(b'-') => {
+            i = 1;
+            true
+        }
+        Some(b'+') => {
+            i = 1;
+            false
+        }
+        _ => false,
+    };
+    let mut mantissa: u64 = 0;
+    let digits_start = i;
+    while let Some(d) = input
+        .get(i)
+        .map(|b| b.wrapping_sub(b'0'))
+        .filter(|d| *d < 10)
+    {
+        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
+        i += 1;
+    }
+    let int_digits = i - digits_start;
+    let mut frac_digits = 0;
+    let has_point = input.get(i) == Some(&b'.');
+    if has_point {
+        i += 1;
+        while let Some(d) = input
+            .get(i)
+            .map(|b| b.wrapping_sub(b'0'))
+            .filter(|d| *d < 10)
+        {
+            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
+            i += 1;
+            frac_digits += 1;
+        }
+    }
+    let digits = int_digits + frac_digits;
+    if digits == 0 || digits > 19 || mantissa > (1u64 << 53) || frac_digits > 22 {
+        return None;
+    }
+    let value = mantissa as f64 / POW10[frac_digits];
+    Some(Scanned {
+        value: if negative { -value } else { value },
+        len: i,
+        has_point,
+    })
+}
+
+/// The general scanner: blanks between the parts (RS274), any number of digits.
+fn scan_general(input: &[u8], blanks: bool) -> Result<Scanned, NumberError> {
     let skip = |mut i: usize| {
         while blanks && input.get(i).is_some_and(|&b| is_blank(b)) {
             i += 1;
