@@ -39,7 +39,7 @@ impl Interpreter {
                 b'G' => 7,
                 _ => return false,
             };
-            if seen & (1 << bit) != 0 {
+            if seen & (1 << bit) != 0 || v.abs() > super::MAX_VALUE {
                 return false;
             }
             seen |= 1 << bit;
@@ -58,7 +58,7 @@ impl Interpreter {
                 }
             }
         }
-        if seen & 0x3f == 0 {
+        if seen & 0x3f == 0 || end.iter().any(|p| p.abs() > super::MAX_POSITION) {
             return false;
         }
         let feed_of_move = match motion {

@@ -39,6 +39,13 @@ use words::{At, Slot, Words};
 
 const AXIS_LETTERS: [u8; 6] = *b"XYZABC";
 
+/// Largest magnitude of a word value (mm, inch, degrees, knots, weights...): far beyond any
+/// machine, small enough that unit scaling and offsets stay finite.
+pub const MAX_VALUE: f64 = 1e9;
+
+/// Largest magnitude of a position, mm or degrees (reachable only by incremental moves).
+pub const MAX_POSITION: f64 = 1e12;
+
 /// Result of one block: an error, or nothing (warnings go to the diagnostics sink).
 type BlockResult = Result<(), Diagnostic>;
 
@@ -119,7 +126,15 @@ impl Interpreter {
         // A curve is never rolled back: an error breaks it as a whole, so it is taken, not copied.
         let mut curve = self.curve.take();
         let mark = self.out.len();
-        let result = self.run_block(block, &mut st, &mut curve, diags);
+        let mut result = self.run_block(block, &mut st, &mut curve, diags);
+        if result.is_ok() && st.pos.iter().any(|p| p.abs() > MAX_POSITION) {
+            let ctx = Ctx { block };
+            result = Err(ctx.err(
+                Code::NumberRange,
+                ctx.whole(),
+                format!("the position would leave the range of {MAX_POSITION:e} mm"),
+            ));
+        }
         match result {
             Ok(assigns) => {
                 for (target, value) in assigns {
@@ -243,6 +258,13 @@ impl Interpreter {
                 .params
                 .eval(block, word.value)
                 .map_err(|e| ctx.eval_error(at, e))?;
+            if value.abs() > MAX_VALUE {
+                return Err(ctx.err(
+                    Code::NumberRange,
+                    at,
+                    format!("value {value} is out of range (at most {MAX_VALUE:e} in magnitude)"),
+                ));
+            }
             match word.addr {
                 Address::Letter(b'G') => {
                     let g = g_key(value).map_err(|m| ctx.err(Code::BadCode, at, m))?;
