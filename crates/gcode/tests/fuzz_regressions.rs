@@ -65,7 +65,7 @@ fn huge_values_are_out_of_range_everywhere() {
     let big = "1".to_string() + &"0".repeat(300);
     for (dialect, src) in [
         (Dialect::LinuxCnc, format!("G20 G1 X{big} F1\nM2\n")),
-        (Dialect::LinuxCnc, format!("G1 X[10**300] F1\nM2\n")),
+        (Dialect::LinuxCnc, "G1 X[10**300] F1\nM2\n".to_string()),
         (
             Dialect::LinuxCnc,
             "G91 G0 X999999999\n".repeat(2000) + "M2\n",
