@@ -570,9 +570,9 @@ impl Interpreter {
         // Modal settings.
         self.apply_modal_codes(ctx, w, st)?;
         // Group 0 codes that move or set offsets, then motion.
-        let g53 = w.has_g(530) || (self.dialect != Dialect::LinuxCnc && w.has_g(530));
-        if let Some(&(g, at)) = w.g.iter().find(|(g, _)| matches!(g, 280 | 300)) {
-            self.home(ctx, w, st, g, at)?;
+        let g53 = w.has_g(530);
+        if let Some(&(g, _)) = w.g.iter().find(|(g, _)| matches!(g, 280 | 300)) {
+            self.home(ctx, w, st, g)?;
         } else if let Some(&(_, at)) = w.g.iter().find(|(g, _)| *g == 100) {
             self.g10(ctx, w, st, at)?;
         } else if let Some(&(g, at)) = w.g.iter().find(|(g, _)| matches!(g, 920..=922)) {
@@ -722,15 +722,10 @@ impl Interpreter {
         Ok(s)
     }
 
-    /// G28/G30: rapid through the programmed point, then to the stored home position.
-    fn home(
-        &mut self,
-        ctx: &Ctx<'_>,
-        w: &mut Words,
-        st: &mut State,
-        g: GCode,
-        at: At,
-    ) -> BlockResult {
+    /// G28/G30: rapid through the programmed point, then to the stored home position (parameters
+    /// 5161-5166 or 5181-5186, machine coordinates) of the axes given, or of all axes when
+    /// none is given. The motion mode does not change (group 0).
+    fn home(&mut self, ctx: &Ctx<'_>, w: &mut Words, st: &mut State, g: GCode) -> BlockResult {
         let base = if g == 280 { 5161 } else { 5181 };
         let given: Vec<usize> = (0..6).filter(|&i| w.has(AXIS_LETTERS[i])).collect();
         let via = self.target(ctx, w, st, false)?;
@@ -740,13 +735,8 @@ impl Interpreter {
                 *h = self.params.get(base + i).unwrap_or(0.0);
             }
         }
-        if given.is_empty() {
-            home = core::array::from_fn(|i| self.params.get(base + i).unwrap_or(0.0));
-        }
-        let _ = at;
         self.straight(ctx, st, via, Feed::Rapid);
         self.straight(ctx, st, home, Feed::Rapid);
-        st.motion = Motion::Rapid;
         Ok(())
     }
 

@@ -464,6 +464,13 @@ fn g28_goes_home_through_the_point() {
     assert_eq!(m.len(), 3);
     assert_eq!(m[1].end, [10.0, 10.0, 10.0, 0.0, 0.0, 0.0]);
     assert_eq!(m[2].end, [10.0, 10.0, 0.0, 0.0, 0.0, 0.0]);
+    let m = ok(L, "G1 X1 F600\nG28\nX5\nM2");
+    assert_eq!(m[2].end[0], 0.0, "G28 without axes homes every axis");
+    assert_eq!(
+        m[3].feed,
+        Feed::Velocity(10.0),
+        "G28 leaves the motion mode (G1)"
+    );
 }
 
 #[test]
