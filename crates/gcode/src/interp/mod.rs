@@ -143,6 +143,7 @@ impl Interpreter {
                         ParamTarget::Named(name) => self.params.set_named(&name, value),
                     }
                 }
+                st.exact_stop_here = false;
                 self.state = st;
                 self.curve = curve;
                 Ok(())
@@ -424,6 +425,7 @@ impl Interpreter {
             }
         }
         let block = ctx.block;
+        st.exact_stop_here = w.has_g(90);
         // A Siemens B-spline ends before any block that is not one of its points.
         let explicit =
             w.g.iter()
@@ -1152,7 +1154,7 @@ impl Interpreter {
                 end_radius_mm: geometry.r2 * scale,
             }),
             feed,
-            modes: st.move_modes(&self.config, ctx.one_shot_stop(self.dialect)),
+            modes: st.move_modes(&self.config),
         };
         self.push_move(st, mv);
         Ok(())
@@ -1165,7 +1167,7 @@ impl Interpreter {
             end: to,
             geometry: Geometry::Line,
             feed,
-            modes: st.move_modes(&self.config, ctx.one_shot_stop(self.dialect)),
+            modes: st.move_modes(&self.config),
         };
         self.push_move(st, mv);
     }
@@ -1225,15 +1227,6 @@ impl Ctx<'_> {
             EvalError::Range(m) => self.err(Code::ParamRange, at, m),
             EvalError::Domain(m) => self.err(Code::MathDomain, at, m),
         }
-    }
-
-    /// G9 on this line (Fanuc, Siemens).
-    fn one_shot_stop(&self, dialect: Dialect) -> bool {
-        dialect != Dialect::LinuxCnc
-            && self.block.words.iter().any(|w| {
-                w.addr == Address::Letter(b'G')
-                    && matches!(w.value, crate::block::Value::Number(v) if v == 9.0)
-            })
     }
 }
 

@@ -122,6 +122,8 @@ pub struct State {
     pub flood: bool,
     /// Other modes carried on moves.
     pub modes: Modes,
+    /// G9 on the block being executed (never set in the committed state).
+    pub exact_stop_here: bool,
     /// P, Q of the last G5 (for tangent continuation when I, J are omitted), program units.
     pub last_g5_pq: Option<[f64; 2]>,
 }
@@ -166,6 +168,7 @@ impl State {
                 naive_cam_mm: 0.0,
             },
             last_g5_pq: None,
+            exact_stop_here: false,
         }
     }
 
@@ -201,7 +204,7 @@ impl State {
     }
 
     /// The modes to attach to a move, with the tolerance resolved.
-    pub fn move_modes(&self, config: &InterpConfig, one_shot_stop: bool) -> Modes {
+    pub fn move_modes(&self, config: &InterpConfig) -> Modes {
         let default = config.path_tolerance_mm;
         let path = match self.path {
             PathMode::ExactStop => PathControl::ExactStop,
@@ -217,7 +220,7 @@ impl State {
         };
         Modes {
             path,
-            exact_stop_here: one_shot_stop,
+            exact_stop_here: self.exact_stop_here,
             ..self.modes
         }
     }

@@ -504,3 +504,14 @@ fn arc_error_cases_one_by_one() {
         assert_eq!(d.first().map(|d| d.message.as_str()), Some(want), "{src:?}");
     }
 }
+
+#[test]
+fn g9_stops_exactly_at_the_end_of_its_block_only() {
+    let m = ok(Dialect::Siemens, "G1 X1 F100\nG9 X2\nX3\nM30\n");
+    assert_eq!(
+        m.iter()
+            .map(|m| m.modes.exact_stop_here)
+            .collect::<Vec<_>>(),
+        vec![false, true, false]
+    );
+}
