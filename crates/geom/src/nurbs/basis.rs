@@ -87,6 +87,8 @@ fn triangle<const P: usize>(
 
 /// The `P + 1` non-zero basis functions on span `k` (`U[k] <= u < U[k+1]`,
 /// with `U[k] < U[k+1]`) at `u`; `inv` is the span's reciprocal table.
+/// (Positions use the power form; this is the tests' reference.)
+#[cfg(test)]
 #[inline(always)]
 pub(crate) fn basis_funs<const P: usize>(knots: &[f64], inv: &SpanInv, k: usize, u: f64) -> Basis {
     let mut out = [0.0; MAX_DEGREE + 1];

@@ -7,9 +7,12 @@
 //! `L` is the number of homogeneous lanes summed: 4 for curves in XYZ only
 //! (`[wx, wy, wz, w]`), 8 for six axes (`[wx .. wc, w, 0]`).
 
-use super::basis::{MAX_DEGREE, SpanInv, basis_funs, basis_levels, idx};
+#[cfg(test)]
+use super::basis::basis_funs;
+use super::basis::{MAX_DEGREE, SpanInv, basis_levels, idx};
 use super::{Hpoint, weight_lane};
 use crate::param::Derivs;
+#[cfg(test)]
 use crate::vector::Point;
 
 #[inline(always)]
@@ -23,7 +26,10 @@ fn combine<const P: usize, const L: usize>(n: &[f64; 8], q: &[Hpoint]) -> Hpoint
     a
 }
 
-/// Position on span `k` at `u` (`inv`: the span's reciprocal knot differences).
+/// Position on span `k` at `u` (`inv`: the span's reciprocal knot
+/// differences) by the basis functions; `point` itself uses the power form
+/// (`power`), this is its reference in the tests.
+#[cfg(test)]
 #[inline(always)]
 pub(super) fn point<const P: usize, const L: usize>(
     knots: &[f64],

@@ -2,6 +2,8 @@
 
 mod basis;
 mod eval;
+mod power;
+mod search;
 mod split;
 
 use alloc::vec::Vec;
@@ -24,7 +26,9 @@ pub(crate) const fn weight_lane(lanes: usize) -> usize {
     if lanes == 4 { 3 } else { 6 }
 }
 
-type PointFn = fn(&[f64], &[Hpoint], &basis::SpanInv, usize, f64) -> Point;
+type PointFn = fn(&[f64], &[power::Local], usize, f64) -> Point;
+#[cfg(test)]
+type BasisPointFn = fn(&[f64], &[Hpoint], &basis::SpanInv, usize, f64) -> Point;
 type DerivsFn = fn(&[f64], &[Hpoint], &basis::SpanInv, usize, f64) -> Derivs;
 
 /// A clamped rational B-spline curve in up to six axes.
@@ -39,10 +43,15 @@ pub struct Nurbs {
     pw: Vec<Hpoint>,
     /// Knot index `k` of each non-empty span `[U[k], U[k+1])`.
     spans: Vec<usize>,
-    /// `U[k]` of each non-empty span (contiguous for the span search).
-    starts: Vec<f64>,
+    /// Span search over the starts `U[k]` of the non-empty spans.
+    search: search::SpanSearch,
     /// Per span, the reciprocal knot differences (see `basis`).
     inv: Vec<basis::SpanInv>,
+    /// Per span, `(degree + 1) * lanes` power-basis coefficients of the
+    /// homogeneous lanes (see `power`), for the position fast path.
+    coef: Vec<f64>,
+    /// Per span, the map to the local parameter of `coef`.
+    local: Vec<power::Local>,
     /// Homogeneous lanes in use: 4 (XYZ only) or 8.
     lanes: usize,
     point_fn: PointFn,
@@ -60,22 +69,22 @@ impl core::fmt::Debug for Nurbs {
 }
 
 macro_rules! fn_for_degree {
-    ($p:expr, $lanes:expr, $f:ident) => {
+    ($m:ident, $p:expr, $lanes:expr, $f:ident) => {
         match ($p, $lanes == 4) {
-            (1, true) => eval::$f::<1, 4>,
-            (2, true) => eval::$f::<2, 4>,
-            (3, true) => eval::$f::<3, 4>,
-            (4, true) => eval::$f::<4, 4>,
-            (5, true) => eval::$f::<5, 4>,
-            (6, true) => eval::$f::<6, 4>,
-            (_, true) => eval::$f::<7, 4>,
-            (1, false) => eval::$f::<1, 8>,
-            (2, false) => eval::$f::<2, 8>,
-            (3, false) => eval::$f::<3, 8>,
-            (4, false) => eval::$f::<4, 8>,
-            (5, false) => eval::$f::<5, 8>,
-            (6, false) => eval::$f::<6, 8>,
-            (_, false) => eval::$f::<7, 8>,
+            (1, true) => $m::$f::<1, 4>,
+            (2, true) => $m::$f::<2, 4>,
+            (3, true) => $m::$f::<3, 4>,
+            (4, true) => $m::$f::<4, 4>,
+            (5, true) => $m::$f::<5, 4>,
+            (6, true) => $m::$f::<6, 4>,
+            (_, true) => $m::$f::<7, 4>,
+            (1, false) => $m::$f::<1, 8>,
+            (2, false) => $m::$f::<2, 8>,
+            (3, false) => $m::$f::<3, 8>,
+            (4, false) => $m::$f::<4, 8>,
+            (5, false) => $m::$f::<5, 8>,
+            (6, false) => $m::$f::<6, 8>,
+            (_, false) => $m::$f::<7, 8>,
         }
     };
 }
@@ -180,21 +189,30 @@ impl Nurbs {
             return Err(GeomError::KnotMultiplicity);
         }
         let spans: Vec<usize> = (degree..=n).filter(|&k| knots[k] < knots[k + 1]).collect();
-        let inv = spans
+        let inv: Vec<basis::SpanInv> = spans
             .iter()
             .map(|&k| basis::span_reciprocals(degree, &knots, k))
             .collect();
-        let starts = spans.iter().map(|&k| knots[k]).collect();
+        let starts: Vec<f64> = spans.iter().map(|&k| knots[k]).collect();
+        let search = search::SpanSearch::new(&starts, knots[n + 1]);
+        let mut coef = Vec::with_capacity(2 * spans.len() * (degree + 1) * lanes);
+        let local = spans
+            .iter()
+            .zip(&inv)
+            .map(|(&k, inv)| power::span_taylor(degree, lanes, &knots, &pw, inv, k, &mut coef))
+            .collect();
         Ok(Nurbs {
             degree,
             knots,
             pw,
             spans,
-            starts,
+            search,
             inv,
+            coef,
+            local,
             lanes,
-            point_fn: fn_for_degree!(degree, lanes, point),
-            derivs_fn: fn_for_degree!(degree, lanes, derivs),
+            point_fn: fn_for_degree!(power, degree, lanes, point),
+            derivs_fn: fn_for_degree!(eval, degree, lanes, derivs),
         })
     }
 
@@ -251,6 +269,15 @@ impl Nurbs {
         &self.inv[i]
     }
 
+    /// Position by the basis functions (the reference for the power form).
+    #[cfg(test)]
+    fn point_by_basis(&self, u: f64) -> Point {
+        let u = clamp_domain(self, u);
+        let i = self.piece_of(u);
+        let f: BasisPointFn = fn_for_degree!(eval, self.degree, self.lanes, point);
+        f(&self.knots, &self.pw, self.span_inv(i), self.spans[i], u)
+    }
+
     pub(crate) fn homogeneous(&self) -> &[Hpoint] {
         &self.pw
     }
@@ -277,12 +304,12 @@ impl Parametric for Nurbs {
     #[inline]
     fn piece_of(&self, u: f64) -> usize {
         // Number of spans starting at or before u, minus one.
-        self.starts.partition_point(|&x| x <= u).saturating_sub(1)
+        self.search.find(u)
     }
 
     #[inline]
     fn point_in(&self, i: usize, u: f64) -> Point {
-        (self.point_fn)(&self.knots, &self.pw, self.span_inv(i), self.spans[i], u)
+        (self.point_fn)(&self.coef, &self.local, i, u)
     }
 
     #[inline]
@@ -319,4 +346,97 @@ fn knot_runs(knots: &[f64]) -> Vec<usize> {
 fn clamp_domain(c: &Nurbs, u: f64) -> f64 {
     let (a, b) = c.domain();
     u.clamp(a, b)
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+
+    use super::*;
+
+    /// xorshift64 in [0, 1).
+    struct Rng(u64);
+    impl Rng {
+        fn unit(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn range(&mut self, a: f64, b: f64) -> f64 {
+            a + (b - a) * self.unit()
+        }
+        fn int(&mut self, a: usize, b: usize) -> usize {
+            a + ((b - a + 1) as f64 * self.unit()) as usize
+        }
+    }
+
+    /// Random clamped rational curve: repeated interior knots, weights in
+    /// [0.3, 3], coordinates in [-50, 50], domain [u0, u0 + width].
+    fn random_curve(rng: &mut Rng, p: usize, axes: usize) -> Nurbs {
+        let n_pts = rng.int(p + 1, p + 12);
+        let u0 = rng.range(-3.0, 3.0);
+        let width = rng.range(0.01, 20.0);
+        let mut interior = Vec::new();
+        while interior.len() < n_pts - p - 1 {
+            let v = rng.range(0.02, 0.98);
+            let rep = if rng.unit() < 0.25 { rng.int(1, p) } else { 1 };
+            for _ in 0..rep.min(n_pts - p - 1 - interior.len()) {
+                interior.push(v);
+            }
+        }
+        interior.sort_by(f64::total_cmp);
+        let mut knots = alloc::vec![u0; p + 1];
+        knots.extend(interior.iter().map(|t| u0 + width * t));
+        knots.extend(core::iter::repeat_n(u0 + width, p + 1));
+        let points = (0..n_pts)
+            .map(|_| {
+                core::array::from_fn(|a| {
+                    if a < axes {
+                        rng.range(-50.0, 50.0)
+                    } else {
+                        0.0
+                    }
+                })
+            })
+            .collect();
+        let weights = (0..n_pts).map(|_| rng.range(0.3, 3.0)).collect();
+        Nurbs::new(p, knots, points, weights).unwrap()
+    }
+
+    fn norm(a: &[f64]) -> f64 {
+        a.iter().map(|x| x * x).sum::<f64>().sqrt()
+    }
+
+    #[test]
+    #[allow(clippy::needless_range_loop)]
+    fn power_form_matches_basis_functions() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut worst = [0.0f64; MAX_DEGREE + 1];
+        for p in 1..=MAX_DEGREE {
+            for trial in 0..300 {
+                let axes = if trial % 2 == 0 { 3 } else { 6 };
+                let c = random_curve(&mut rng, p, axes);
+                let (a, b) = c.domain();
+                for k in 0..200 {
+                    // Knots (span ends, both sides) and random parameters.
+                    let u = if k % 5 == 0 {
+                        c.knots[(k / 5) % c.knots.len()]
+                    } else {
+                        rng.range(a, b)
+                    };
+                    let fast = c.point(u);
+                    let exact = c.point_by_basis(u);
+                    let d: [f64; 6] = core::array::from_fn(|i| fast[i] - exact[i]);
+                    let e = norm(&d) / norm(&exact).max(1.0);
+                    worst[p] = worst[p].max(e);
+                    assert!(
+                        e <= 1e-13,
+                        "degree {p}, u = {u}: {fast:?} vs {exact:?} ({e:e})"
+                    );
+                }
+            }
+        }
+        std::println!("worst relative difference by degree: {worst:?}");
+    }
 }
