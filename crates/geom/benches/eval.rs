@@ -1,6 +1,6 @@
 //! Evaluation benchmarks: degree 3 and 5, 3 and 6 axes.
 //!
-//! Run: `CARGO_TARGET_DIR=/work/target-geom cargo bench -p contour-geom`.
+//! Run: `cargo bench -p contour-geom`.
 
 use std::hint::black_box;
 use std::time::Duration;
