@@ -29,6 +29,9 @@ pub struct LineReader<R> {
     number: u32,
     offset: u64,
     limit: usize,
+    /// Bytes of the input buffer that the last line occupies; consumed on the next call, so
+    /// that a line lying wholly in the input's buffer is handed out without a copy.
+    pending: usize,
 }
 
 impl<R: BufRead> LineReader<R> {
@@ -45,13 +48,40 @@ impl<R: BufRead> LineReader<R> {
             number: 0,
             offset: 0,
             limit,
+            pending: 0,
         }
     }
 
     /// The next line, or `None` at the end of the input.
     pub fn next_line(&mut self) -> io::Result<Option<Line<'_>>> {
-        self.buf.clear();
+        self.input.consume(self.pending);
+        self.pending = 0;
         let start = self.offset;
+        // Fast path: the whole line is in the input's buffer.
+        let chunk = loop {
+            match self.input.fill_buf() {
+                Ok(c) => break c,
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+                Err(e) => return Err(e),
+            }
+        };
+        if chunk.is_empty() {
+            return Ok(None);
+        }
+        if let Some(i) = memchr::memchr(b'\n', chunk).filter(|&i| i <= self.limit) {
+            self.pending = i + 1;
+            self.offset += (i + 1) as u64;
+            self.number = self.number.saturating_add(1);
+            // Re-borrow: `fill_buf` returns the same unconsumed bytes again.
+            let chunk = self.input.fill_buf()?;
+            return Ok(Some(Line {
+                text: &chunk[..i],
+                number: self.number,
+                start,
+                too_long: None,
+            }));
+        }
+        self.buf.clear();
         let mut total: u64 = 0;
         let mut seen_any = false;
         loop {
