@@ -1,0 +1,13 @@
+//! The lookahead planner of contour (under construction: issue 4).
+//!
+//! What exists: [`path`] turns the interpreter's moves into geometry-kernel curves with their
+//! feeds, modes and junctions; [`limits`] describes the machine's per-axis limits.
+#![no_std]
+
+extern crate alloc;
+
+pub mod limits;
+pub mod path;
+
+pub use limits::Limits;
+pub use path::{Junction, Path, PathError, Segment};
