@@ -1,13 +1,17 @@
 //! The lookahead planner of contour (under construction: issue 4).
 //!
 //! What exists: [`path`] turns the interpreter's moves into geometry-kernel curves with their
-//! feeds, modes and junctions; [`limits`] describes the machine's per-axis limits.
+//! feeds, modes and junctions; [`limits`] describes the machine's per-axis limits; [`bound`]
+//! computes the velocity- and acceleration-limited time-optimal traversal that jerk-limited
+//! plans are compared with.
 #![no_std]
 
 extern crate alloc;
 
+pub mod bound;
 pub mod limits;
 pub mod path;
 
+pub use bound::{Bound, lower_bound};
 pub use limits::Limits;
 pub use path::{Junction, Path, PathError, Segment};
