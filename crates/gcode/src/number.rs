@@ -90,6 +90,22 @@ pub fn scan_number(input: &[u8], blanks: bool) -> Result<Scanned, NumberError> {
     scan_general(input, blanks)
 }
 
+/// Appends the digits at `input[*i..]` to `mantissa` (wrapping; callers bound the count) and
+/// returns how many there were.
+#[inline]
+fn digit_run(input: &[u8], i: &mut usize, mantissa: &mut u64) -> usize {
+    let start = *i;
+    while let Some(d) = input
+        .get(*i)
+        .map(|b| b.wrapping_sub(b'0'))
+        .filter(|d| *d < 10)
+    {
+        *mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
+        *i += 1;
+    }
+    *i - start
+}
+
 /// A number without blanks and with at most 19 digits, or `None`.
 #[inline]
 fn scan_compact(input: &[u8]) -> Option<Scanned> {
@@ -106,30 +122,14 @@ fn scan_compact(input: &[u8]) -> Option<Scanned> {
         _ => false,
     };
     let mut mantissa: u64 = 0;
-    let digits_start = i;
-    while let Some(d) = input
-        .get(i)
-        .map(|b| b.wrapping_sub(b'0'))
-        .filter(|d| *d < 10)
-    {
-        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
-        i += 1;
-    }
-    let int_digits = i - digits_start;
-    let mut frac_digits = 0;
+    let int_digits = digit_run(input, &mut i, &mut mantissa);
     let has_point = input.get(i) == Some(&b'.');
-    if has_point {
+    let frac_digits = if has_point {
         i += 1;
-        while let Some(d) = input
-            .get(i)
-            .map(|b| b.wrapping_sub(b'0'))
-            .filter(|d| *d < 10)
-        {
-            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d));
-            i += 1;
-            frac_digits += 1;
-        }
-    }
+        digit_run(input, &mut i, &mut mantissa)
+    } else {
+        0
+    };
     let digits = int_digits + frac_digits;
     if digits == 0 || digits > 19 || mantissa > (1u64 << 53) || frac_digits > 22 {
         return None;

@@ -321,26 +321,7 @@ impl LineParser {
         let start = c.pos;
         let letter = c.peek().unwrap_or(0).to_ascii_uppercase();
         match letter {
-            b'A'..=b'D'
-            | b'F'
-            | b'G'
-            | b'H'
-            | b'I'
-            | b'J'
-            | b'K'
-            | b'L'
-            | b'M'
-            | b'P'
-            | b'Q'
-            | b'R'
-            | b'S'
-            | b'T'
-            | b'U'
-            | b'V'
-            | b'W'
-            | b'X'
-            | b'Y'
-            | b'Z' => {}
+            l if is_word_letter(self.dialect, l) => {}
             b'O' => {
                 c.pos += 1;
                 c.skip_inner_blanks();
@@ -480,25 +461,7 @@ impl LineParser {
         c.skip_blanks();
         if upper.len() == 1 {
             let letter = upper[0];
-            if !matches!(
-                letter,
-                b'A'..=b'D'
-                    | b'F'
-                    | b'G'
-                    | b'H'
-                    | b'I'
-                    | b'J'
-                    | b'K'
-                    | b'L'
-                    | b'M'
-                    | b'P'
-                    | b'Q'
-                    | b'S'
-                    | b'T'
-                    | b'X'
-                    | b'Y'
-                    | b'Z'
-            ) {
+            if !is_word_letter(self.dialect, letter) {
                 let what = if letter == b'R' {
                     "Siemens R parameters are not supported"
                 } else {
@@ -651,6 +614,16 @@ impl LineParser {
                 }
             }
         }
+    }
+}
+
+/// Letters that start a word. R is a Siemens R parameter (unsupported) and U V W are not
+/// Siemens addresses; in the other dialects U V W parse and are rejected as axes later.
+fn is_word_letter(dialect: Dialect, l: u8) -> bool {
+    match l {
+        b'A'..=b'D' | b'F'..=b'M' | b'P' | b'Q' | b'S' | b'T' | b'X'..=b'Z' => true,
+        b'R' | b'U'..=b'W' => dialect != Dialect::Siemens,
+        _ => false,
     }
 }
 
