@@ -11,7 +11,11 @@ extern crate alloc;
 pub mod bound;
 pub mod limits;
 pub mod path;
+pub mod scurve;
 
 pub use bound::{Bound, lower_bound};
 pub use limits::Limits;
 pub use path::{Junction, Path, PathError, Segment};
+pub use scurve::{
+    Kinematics, Profile, reachable_speed, rest_to_rest, speed_change, speed_change_distance,
+};
