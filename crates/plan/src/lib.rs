@@ -12,6 +12,7 @@ pub mod bound;
 pub mod limits;
 pub mod path;
 pub mod scurve;
+pub mod verify;
 
 pub use bound::{Bound, lower_bound};
 pub use limits::Limits;
@@ -19,3 +20,4 @@ pub use path::{Junction, Path, PathError, Segment};
 pub use scurve::{
     Kinematics, Profile, reachable_speed, rest_to_rest, speed_change, speed_change_distance,
 };
+pub use verify::{Check, Peak, Report, Violation, verify};

@@ -1,0 +1,277 @@
+//! The verifier: an exact S-curve trace passes with ratios reaching 1, broken traces fail on
+//! the right bound at the right sample.
+
+use contour_gcode::command::{Command, Move};
+use contour_gcode::config::InterpConfig;
+use contour_gcode::{Dialect, Output, Program};
+use contour_plan::{Check, Kinematics, Limits, Path, Profile, rest_to_rest, verify};
+
+const PERIOD: f64 = 125e-6;
+
+/// X and Y limits: mm/s, mm/s², mm/s³; Z A B C do not exist.
+const V: f64 = 100.0;
+const A: f64 = 2000.0;
+const J: f64 = 50_000.0;
+
+const LIMITS: Limits = Limits {
+    velocity: [V, V, 0.0, 0.0, 0.0, 0.0],
+    rapid: [2.0 * V, 2.0 * V, 0.0, 0.0, 0.0, 0.0],
+    acceleration: [A, A, 0.0, 0.0, 0.0, 0.0],
+    jerk: [J, J, 0.0, 0.0, 0.0, 0.0],
+};
+
+const K: Kinematics = Kinematics {
+    v_max: V,
+    a_max: A,
+    j_max: J,
+};
+
+fn path(src: &str) -> Path {
+    let mut p = Path::default();
+    for o in Program::new(src.as_bytes(), Dialect::LinuxCnc, InterpConfig::default()) {
+        match o {
+            Output::Command(Command::Move(m)) => {
+                let m: Move = m;
+                p.push(&m, 0.028).unwrap();
+            }
+            Output::Command(_) => {}
+            Output::Diagnostic(d) => assert!(!d.is_error(), "{d}"),
+        }
+    }
+    p
+}
+
+/// Samples `profile` along the straight line from `start` in unit direction `dir`, at
+/// `PERIOD`, up to and including the first sample at or after its end.
+fn line_trace(profile: &Profile, start: [f64; 6], dir: [f64; 6]) -> Vec<[f64; 6]> {
+    let n = (profile.duration() / PERIOD).ceil() as usize;
+    (0..=n)
+        .map(|k| {
+            let s = profile.state_at(k as f64 * PERIOD).s;
+            core::array::from_fn(|i| start[i] + s * dir[i])
+        })
+        .collect()
+}
+
+const X: [f64; 6] = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+const ORIGIN: [f64; 6] = [0.0; 6];
+
+fn x_line() -> (Path, Vec<[f64; 6]>) {
+    let p = path("G1 X20 F6000\nM2\n");
+    let profile = rest_to_rest(20.0, &K);
+    (p, line_trace(&profile, ORIGIN, X))
+}
+
+#[test]
+fn exact_s_curve_on_x_passes_with_ratios_reaching_one() {
+    let (p, trace) = x_line();
+    let r = verify(&trace, PERIOD, &p, &LIMITS);
+    let (v, a, j) = (
+        r.velocity[0].ratio,
+        r.acceleration[0].ratio,
+        r.jerk[0].ratio,
+    );
+    assert!((1.0 - 1e-9..=1.0 + 1e-6).contains(&v), "v ratio {v}");
+    assert!((1.0 - 1e-6..=1.0 + 1e-6).contains(&a), "a ratio {a}");
+    assert!((0.99..=1.01).contains(&j), "j ratio {j}");
+    for ax in 1..6 {
+        assert_eq!(r.velocity[ax].ratio, 0.0);
+        assert_eq!(r.acceleration[ax].ratio, 0.0);
+        assert_eq!(r.jerk[ax].ratio, 0.0);
+    }
+    assert!(r.deviation_mm <= 1e-9, "{}", r.deviation_mm);
+    assert!(r.end_error_mm <= 1e-9, "{}", r.end_error_mm);
+    assert_eq!(r.within(1e-6, 1e-6, 0.01, 1e-9, 1e-9), Ok(()));
+    // Tighter than the trace: each kinematic check can fail.
+    let e = r.within(-1e-6, 1.0, 1.0, 1.0, 1.0).unwrap_err();
+    assert_eq!((e.check, e.axis), (Check::Velocity, Some(0)));
+    let e = r.within(1.0, -1e-3, 1.0, 1.0, 1.0).unwrap_err();
+    assert_eq!((e.check, e.axis), (Check::Acceleration, Some(0)));
+    let e = r.within(1.0, 1.0, -0.02, 1.0, 1.0).unwrap_err();
+    assert_eq!((e.check, e.axis), (Check::Jerk, Some(0)));
+}
+
+#[test]
+fn one_sample_displaced_by_a_micron_is_a_jerk_violation_there() {
+    let (p, mut trace) = x_line();
+    let m = trace.len() / 3;
+    trace[m][0] += 1e-3;
+    let r = verify(&trace, PERIOD, &p, &LIMITS);
+    // 3 µm / T³ ≈ 1.5e9 mm/s³ against 5e4.
+    assert!(r.jerk[0].ratio > 1e4, "{}", r.jerk[0].ratio);
+    assert!(r.jerk[0].sample == m || r.jerk[0].sample == m + 1);
+    let e = r.within(1e-6, 1e-6, 0.01, 1e-9, 1e-9).unwrap_err();
+    assert_eq!(e.check, Check::Jerk);
+    assert_eq!(e.axis, Some(0));
+    assert!(e.sample == m || e.sample == m + 1, "{} vs {m}", e.sample);
+    assert!(e.excess() > 1e4);
+}
+
+#[test]
+fn cutting_a_square_corner_is_a_deviation_violation() {
+    let p = path("G1 X10 F600\nY10\nX0\nY0\nM2\n");
+    // Along the first side to (10 − c, 0), a chord to (10, c), on up the second side.
+    let (c, h): (f64, f64) = (0.1, 0.001);
+    let mut trace = Vec::new();
+    let steps = ((10.0 - c) / h).round() as usize;
+    for k in 0..steps {
+        trace.push([k as f64 * h, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    }
+    let chord = 100;
+    let mid = trace.len() + chord / 2;
+    for k in 0..chord {
+        let f = k as f64 / chord as f64;
+        trace.push([10.0 - c + f * c, f * c, 0.0, 0.0, 0.0, 0.0]);
+    }
+    for k in 0..=steps {
+        trace.push([10.0, c + k as f64 * h, 0.0, 0.0, 0.0, 0.0]);
+    }
+    let r = verify(&trace, PERIOD, &p, &LIMITS);
+    // The chord's midpoint (10 − c/2, c/2) is c/2 from both sides (c/√2 from the corner
+    // point itself).
+    assert!(
+        (r.deviation_mm - c / 2.0).abs() <= 1e-6,
+        "{}",
+        r.deviation_mm
+    );
+    assert_eq!(r.deviation_sample, mid);
+    let e = r.within(1e9, 1e9, 1e9, 0.01, 1e9).unwrap_err();
+    assert_eq!(e.check, Check::Deviation);
+    assert_eq!(e.axis, None);
+    assert_eq!(e.sample, mid);
+    assert!((e.excess() - (c / 2.0 - 0.01)).abs() <= 1e-6);
+}
+
+#[test]
+fn stopping_short_is_an_end_point_error() {
+    let p = path("G1 X20 F6000\nM2\n");
+    let profile = rest_to_rest(19.95, &K);
+    let trace = line_trace(&profile, ORIGIN, X);
+    let r = verify(&trace, PERIOD, &p, &LIMITS);
+    assert!((r.end_error_mm - 0.05).abs() <= 1e-9, "{}", r.end_error_mm);
+    assert!(r.deviation_mm <= 1e-9);
+    let e = r.within(1e-6, 1e-6, 0.01, 1e-9, 1e-3).unwrap_err();
+    assert_eq!(e.check, Check::EndPoint);
+    assert_eq!(e.sample, trace.len() - 1);
+}
+
+#[test]
+fn samples_exactly_on_arcs_have_no_deviation() {
+    // A line, a CCW quarter about (10, 10), a CW quarter about (30, 10).
+    let p = path("G1 X10 Y0 F600\nG3 X20 Y10 I0 J10\nG2 X30 Y20 I10 J0\nM2\n");
+    assert_eq!(p.segments.len(), 3);
+    let mut trace = Vec::new();
+    let n = 2000;
+    for k in 0..=n {
+        trace.push([10.0 * k as f64 / n as f64, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    }
+    let quarter = core::f64::consts::FRAC_PI_2;
+    for k in 1..=n {
+        let th = -quarter + quarter * k as f64 / n as f64;
+        trace.push([
+            10.0 + 10.0 * th.cos(),
+            10.0 + 10.0 * th.sin(),
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ]);
+    }
+    for k in 1..=n {
+        let th = 2.0 * quarter - quarter * k as f64 / n as f64;
+        trace.push([
+            30.0 + 10.0 * th.cos(),
+            10.0 + 10.0 * th.sin(),
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ]);
+    }
+    let r = verify(&trace, PERIOD, &p, &LIMITS);
+    assert!(r.deviation_mm <= 1e-9, "{}", r.deviation_mm);
+    assert!(r.end_error_mm <= 1e-9, "{}", r.end_error_mm);
+}
+
+#[test]
+fn diagonal_line_ratios_are_scaled_by_direction_cosines() {
+    let p = path("G1 X30 Y40 F6000\nM2\n");
+    let profile = rest_to_rest(50.0, &K);
+    let dir = [0.6, 0.8, 0.0, 0.0, 0.0, 0.0];
+    let trace = line_trace(&profile, ORIGIN, dir);
+    let r = verify(&trace, PERIOD, &p, &LIMITS);
+    for (ax, cos) in [(0, 0.6), (1, 0.8)] {
+        let (v, a, j) = (
+            r.velocity[ax].ratio,
+            r.acceleration[ax].ratio,
+            r.jerk[ax].ratio,
+        );
+        assert!((v - cos).abs() <= 1e-6, "axis {ax} v {v}");
+        assert!((a - cos).abs() <= 1e-6, "axis {ax} a {a}");
+        assert!((j - cos).abs() <= 0.01 * cos, "axis {ax} j {j}");
+    }
+    assert!(r.deviation_mm <= 1e-9);
+    assert!(r.end_error_mm <= 1e-9);
+}
+
+#[test]
+fn motion_on_an_axis_with_zero_limits_is_an_infinite_ratio() {
+    let p = path("G1 X20 F6000\nM2\n");
+    let profile = rest_to_rest(20.0, &K);
+    let mut trace = line_trace(&profile, ORIGIN, X);
+    let m = trace.len() / 2;
+    trace[m][2] = 1e-6;
+    let r = verify(&trace, PERIOD, &p, &LIMITS);
+    assert_eq!(r.velocity[2].ratio, f64::INFINITY);
+    assert_eq!(r.velocity[2].sample, m);
+    assert_eq!(r.velocity[3].ratio, 0.0);
+    let e = r.within(1e-6, 1e-6, 0.01, 1e-3, 1e-9).unwrap_err();
+    assert_eq!(e.axis, Some(2));
+    assert_eq!(e.value, f64::INFINITY);
+}
+
+#[test]
+fn rapid_segments_use_the_rapid_limit() {
+    let p = path("G0 X20\nM2\n");
+    let k = Kinematics {
+        v_max: 1.5 * V,
+        ..K
+    };
+    let trace = line_trace(&rest_to_rest(20.0, &k), ORIGIN, X);
+    let r = verify(&trace, PERIOD, &p, &LIMITS);
+    assert!(
+        (r.velocity[0].ratio - 0.75).abs() <= 1e-6,
+        "{}",
+        r.velocity[0].ratio
+    );
+}
+
+#[test]
+fn a_trace_jumping_back_along_the_path_is_tracked() {
+    // Out along X and back on a parallel line 1 mm higher, then a trace that jumps from the
+    // start of the first segment to the end of the last: the tracked search must not stay on
+    // the first segment.
+    let p = path("G1 X10 F600\nY1\nX0\nM2\n");
+    let mut trace = Vec::new();
+    for k in 0..=100 {
+        trace.push([k as f64 * 0.01, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    }
+    for k in 0..=100 {
+        trace.push([1.0 - k as f64 * 0.01, 1.0, 0.0, 0.0, 0.0, 0.0]);
+    }
+    let r = verify(&trace, PERIOD, &p, &LIMITS);
+    assert!(r.deviation_mm <= 1e-12, "{}", r.deviation_mm);
+    assert!(r.end_error_mm <= 1e-12);
+}
+
+#[test]
+fn empty_inputs() {
+    let p = path("G1 X20 F6000\nM2\n");
+    let r = verify(&[], PERIOD, &p, &LIMITS);
+    assert_eq!(r.deviation_mm, 0.0);
+    assert_eq!(r.end_error_mm, f64::INFINITY);
+    let e = r.within(0.0, 0.0, 0.0, 0.0, 1.0).unwrap_err();
+    assert_eq!(e.check, Check::EndPoint);
+    let r = verify(&[[0.0; 6]], PERIOD, &Path::default(), &LIMITS);
+    assert_eq!(r.deviation_mm, f64::INFINITY);
+}
