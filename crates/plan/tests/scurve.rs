@@ -97,17 +97,19 @@ fn check_continuity(p: &Profile, k: &Kinematics) {
     for &tb in p.phase_starts() {
         let (l, r) = (p.state_at(tb - eps), p.state_at(tb + eps));
         let gap = 2.0 * eps;
-        let tol = |scale: f64| 1e-9 * scale.max(1.0);
+        // Besides a relative 1e-9, allow the rounding of evaluating the cubic at absolute time
+        // t: a few ulps of (rate x t_end).
+        let tol = |scale: f64, rate: f64| 1e-9 * scale.max(1.0) + 8.0 * f64::EPSILON * rate * t_end;
         assert!(
-            (r.s - l.s).abs() <= gap * k.v_max + tol(l.s.abs()),
+            (r.s - l.s).abs() <= gap * k.v_max + tol(l.s.abs(), k.v_max),
             "s jumps at {tb}: {l:?} {r:?}"
         );
         assert!(
-            (r.v - l.v).abs() <= gap * k.a_max + tol(k.v_max),
+            (r.v - l.v).abs() <= gap * k.a_max + tol(k.v_max, k.a_max),
             "v jumps at {tb}: {l:?} {r:?}"
         );
         assert!(
-            (r.a - l.a).abs() <= gap * k.j_max + tol(k.a_max),
+            (r.a - l.a).abs() <= gap * k.j_max + tol(k.a_max, k.j_max),
             "a jumps at {tb}: {l:?} {r:?}"
         );
     }
