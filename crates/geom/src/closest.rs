@@ -86,13 +86,17 @@ fn refine<G: Parametric>(g: &G, piece: usize, q: &Point, u0: f64, mut lo: f64, m
     let mut u = u0;
     for _ in 0..NEWTON_ITER {
         let (f, fp) = gfun(u);
+        if f == 0.0 {
+            // Exactly stationary (Newton lands here in one step on a line).
+            return u;
+        }
         if f > 0.0 {
             hi = u;
         } else {
             lo = u;
         }
         let mut next = u - f / fp;
-        if !(next > lo && next < hi) {
+        if !(next >= lo && next <= hi) {
             next = 0.5 * (lo + hi);
         }
         if libm::fabs(next - u) <= 4.0 * f64::EPSILON * (libm::fabs(u) + 1.0) {

@@ -432,3 +432,24 @@ fn invalid_nurbs_are_rejected() {
         GeomError::NonFinite
     );
 }
+
+#[test]
+fn closest_point_on_a_line_is_exact_at_and_near_its_samples() {
+    // Query points exactly on the line, at the search's sample parameters and close to them:
+    // the foot must be the point itself (Newton lands exactly; it must not bisect away).
+    let c = Curve::from(Line::new([0.0; 6], [20.0, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap());
+    for x in [
+        0.0,
+        2.5,
+        2.5000001,
+        12.3456,
+        17.5,
+        17.5005485677,
+        19.9999,
+        20.0,
+    ] {
+        let cp = c.closest_point(&[x, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert!(cp.distance <= 1e-12, "x = {x}: distance {:e}", cp.distance);
+        assert!((cp.s - x).abs() <= 1e-12, "x = {x}: s = {}", cp.s);
+    }
+}

@@ -20,9 +20,6 @@ const TRACK_SLACK_MM: f64 = 1e-9;
 /// search (the trace has jumped to another part of the path).
 const JUMP_MM: f64 = 1e-6;
 
-/// Tangent-projection steps after each closest-point query.
-const POLISH_STEPS: usize = 2;
-
 /// The largest value of one quantity on one axis.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Peak {
@@ -180,25 +177,9 @@ fn raise(peak: &mut Peak, r: f64, sample: usize) {
     }
 }
 
-/// Closest distance from `q` to segment `i` of `path`: [`contour_geom::Curve::closest_point`],
-/// polished by up to [`POLISH_STEPS`] tangent projections in arc length (it can stop a few nm
-/// short on a line when the answer lies near one of its sample parameters).
+/// Closest distance from `q` to segment `i` of `path`.
 fn seg_distance(path: &Path, i: usize, q: &Point) -> f64 {
-    let curve = &path.segments[i].curve;
-    let c = curve.closest_point(q);
-    let (mut s, mut d, mut p) = (c.s, c.distance, c.point);
-    for _ in 0..POLISH_STEPS {
-        let t = curve.frame_at_s(s).tangent;
-        let ds: f64 = (0..AXES).map(|k| t[k] * (q[k] - p[k])).sum();
-        let s2 = (s + ds).clamp(0.0, curve.length());
-        let p2 = curve.point_at_s(s2);
-        let d2 = distance(&p2, q);
-        if d2 >= d || d2.is_nan() {
-            break;
-        }
-        (s, d, p) = (s2, d2, p2);
-    }
-    d
+    path.segments[i].curve.closest_point(q).distance
 }
 
 /// Nearest segment to `q` over the whole path: `(index, distance)`.
