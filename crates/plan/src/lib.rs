@@ -3,7 +3,8 @@
 //! What exists: [`path`] turns the interpreter's moves into geometry-kernel curves with their
 //! feeds, modes and junctions; [`limits`] describes the machine's per-axis limits; [`bound`]
 //! computes the velocity- and acceleration-limited time-optimal traversal that jerk-limited
-//! plans are compared with.
+//! plans are compared with; [`stopgo`] is a first, conservative planner that stops at every
+//! non-smooth junction; [`verify`] checks a sampled trace against the limits and the path.
 #![no_std]
 
 extern crate alloc;
@@ -12,6 +13,7 @@ pub mod bound;
 pub mod limits;
 pub mod path;
 pub mod scurve;
+pub mod stopgo;
 pub mod verify;
 
 pub use bound::{Bound, lower_bound};

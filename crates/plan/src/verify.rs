@@ -251,17 +251,32 @@ pub fn verify(samples: &[[f64; 6]], period_s: f64, path: &Path, limits: &Limits)
             let (i, d) = if k == 0 {
                 nearest_all(path, q)
             } else {
+                // The segments the trace can reach in one step: neighbours, and every short
+                // segment it may have skipped within twice the step's length.
+                let step = distance(q, &samples[k - 1]);
+                let reach = 2.0 * step + TRACK_SLACK_MM;
                 let mut best = (cur, seg_distance(path, cur, q));
-                for j in [cur.wrapping_sub(1), cur + 1] {
-                    if j <= last {
-                        let d = seg_distance(path, j, q);
-                        if d < best.1 {
-                            best = (j, d);
-                        }
+                let consider = |j: usize, best: &mut (usize, f64)| {
+                    let d = seg_distance(path, j, q);
+                    if d < best.1 {
+                        *best = (j, d);
                     }
+                };
+                let (mut lo, mut hi, mut back, mut ahead) = (cur, cur, 0.0, 0.0);
+                while lo > 0 && back <= reach {
+                    lo -= 1;
+                    consider(lo, &mut best);
+                    back += path.segments[lo].curve.length();
                 }
-                let lipschitz = prev_d + distance(q, &samples[k - 1]) + TRACK_SLACK_MM;
-                if best.1 <= lipschitz && best.1 <= 2.0 * prev_d + JUMP_MM {
+                while hi < last && ahead <= reach {
+                    hi += 1;
+                    consider(hi, &mut best);
+                    ahead += path.segments[hi].curve.length();
+                }
+                let lipschitz = prev_d + step + TRACK_SLACK_MM;
+                // Anything but a tiny distance is confirmed by the whole-path search, so a lost
+                // tracker can only report too little work, never a false deviation.
+                if best.1 <= lipschitz && best.1 <= 2.0 * prev_d + JUMP_MM && best.1 <= JUMP_MM {
                     best
                 } else {
                     nearest_all(path, q)

@@ -1,0 +1,75 @@
+//! The stop-and-go planner on every sample program: the sampled trace keeps every axis within
+//! its velocity, acceleration and jerk limits, stays on the programmed path and ends exactly.
+
+use contour_gcode::command::{Command, Move};
+use contour_gcode::config::InterpConfig;
+use contour_gcode::{Output, Program};
+use contour_plan::{Limits, Path, stopgo, verify};
+
+const PERIOD: f64 = 125e-6;
+
+fn limits() -> Limits {
+    Limits {
+        velocity: [500.0, 500.0, 500.0, 0.0, 0.0, 0.0],
+        rapid: [500.0, 500.0, 500.0, 0.0, 0.0, 0.0],
+        acceleration: [5000.0, 5000.0, 5000.0, 0.0, 0.0, 0.0],
+        jerk: [100_000.0, 100_000.0, 100_000.0, 0.0, 0.0, 0.0],
+    }
+}
+
+fn moves(text: &[u8]) -> Vec<Move> {
+    let dialect = contour_gcode::dialect::detect(text);
+    Program::new(text, dialect, InterpConfig::default())
+        .filter_map(|o| match o {
+            Output::Command(Command::Move(m)) => Some(m),
+            _ => None,
+        })
+        .collect()
+}
+
+fn trace(path: &Path, plan: &stopgo::Plan) -> Vec<[f64; 6]> {
+    let n = (plan.duration_s / PERIOD).ceil() as usize + 3;
+    let mut cursor = 0;
+    (0..=n)
+        .map(|k| plan.sample(path, k as f64 * PERIOD, &mut cursor).0)
+        .collect()
+}
+
+fn check(text: &[u8], name: &str) -> f64 {
+    let mut path = Path::default();
+    for m in moves(text) {
+        path.push(&m, 0.028).unwrap();
+    }
+    let plan = stopgo::plan(&path, &limits(), PERIOD, 0.001).unwrap();
+    let samples = trace(&path, &plan);
+    let report = verify::verify(&samples, PERIOD, &path, &limits());
+    if let Err(v) = report.within(1e-6, 1e-6, 0.01, 1e-6, 1e-9) {
+        panic!("{name}: {v:?}");
+    }
+    plan.duration_s
+}
+
+#[test]
+fn a_straight_line_takes_the_closed_form_s_curve_time() {
+    // 500 mm along X at F30000 (500 mm/s): a = A/2, j = J/3 by the budgets.
+    let t = check(b"G1 X500 F30000\nM2\n", "line");
+    let (v, a, j) = (500.0f64, 2500.0f64, 100_000.0f64 / 3.0);
+    let closed = 500.0 / v + v / a + a / j;
+    assert!((t - closed).abs() < 1e-9, "{t} vs {closed}");
+}
+
+#[test]
+fn every_sample_keeps_the_limits_and_the_path() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../gcode-samples");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let file = entry.unwrap().path();
+        if !file.is_file() || file.extension().is_some_and(|e| e == "md") {
+            continue;
+        }
+        let t = check(&std::fs::read(&file).unwrap(), &file.display().to_string());
+        assert!(t > 0.0 && t.is_finite());
+        checked += 1;
+    }
+    assert!(checked >= 11);
+}
