@@ -75,3 +75,51 @@ fn strict_turns_unused_words_into_errors() {
     assert_eq!(contour(&["check", &p]).0, 0);
     assert_eq!(contour(&["check", "--strict", &p]).0, 1);
 }
+
+#[test]
+fn simulate_writes_the_trace_contract_and_verifies() {
+    let p = write(
+        "sim.ngc",
+        b"G21 G90 G1 X10 F1200\nG2 X20 Y0 I5 J0\nG0 Z5\nM2\n",
+    );
+    let trace = write("sim.csv", b"");
+    let (code, out, err) = contour(&["simulate", "--verify", "--json", "--trace", &trace, &p]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["blocks"], 3);
+    assert_eq!(v["verify"]["ok"], true);
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t,x,y,z,v,line"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len() as u64, v["samples"].as_u64().unwrap());
+    for (k, r) in rows.iter().enumerate() {
+        assert_eq!(r.len(), 6);
+        assert_eq!(
+            r[0].to_bits(),
+            (k as f64 * 125e-6).to_bits(),
+            "t = k*T from the integer k"
+        );
+    }
+    let last = rows.last().unwrap();
+    assert_eq!((last[1], last[2], last[3], last[4]), (20.0, 0.0, 5.0, 0.0));
+    assert_eq!(rows[0][5], 1.0);
+    assert_eq!(last[5], 3.0);
+}
+
+#[test]
+fn plan_prints_the_summary() {
+    let p = write("plan.ngc", b"G1 X100 F6000\nY100\nM2\n");
+    let (code, out, _) = contour(&["plan", "--json", &p]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["blocks"], 2);
+    assert!((v["path_length_mm"].as_f64().unwrap() - 200.0).abs() < 1e-9);
+    let (t, bound) = (
+        v["duration_s"].as_f64().unwrap(),
+        v["lower_bound_s"].as_f64().unwrap(),
+    );
+    assert!(t >= bound && t < 1.5 * bound, "{t} vs {bound}");
+}

@@ -2,6 +2,7 @@
 
 mod check;
 mod report;
+mod simulate;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -56,6 +57,33 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Plan programs offline and print the summary (duration, length, blocks, stops).
+    Plan {
+        /// The program.
+        file: PathBuf,
+        #[command(flatten)]
+        program: ProgramArgs,
+        /// Print one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Plan and interpolate offline at the machine period; write the trace CSV, verify it.
+    Simulate {
+        /// The program.
+        file: PathBuf,
+        #[command(flatten)]
+        program: ProgramArgs,
+        /// Write the trace (t,x,y,z[,a,b,c],v,line, full-precision floats) to this file.
+        #[arg(long)]
+        trace: Option<PathBuf>,
+        /// Check the trace against the machine limits, the path and the end point; exit 1 on
+        /// a violation.
+        #[arg(long)]
+        verify: bool,
+        /// Print one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 /// Runs the command line and returns the process exit code.
@@ -74,6 +102,18 @@ pub fn main() -> ExitCode {
             json,
             quiet,
         } => check::run(&files, &program, json, quiet),
+        Command::Plan {
+            file,
+            program,
+            json,
+        } => simulate::run_plan(&file, &program, json),
+        Command::Simulate {
+            file,
+            program,
+            trace,
+            verify,
+            json,
+        } => simulate::run_simulate(&file, &program, trace.as_ref(), json, verify),
     };
     ExitCode::from(code)
 }

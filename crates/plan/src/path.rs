@@ -28,6 +28,8 @@ pub struct Segment {
     pub feed: Feed,
     /// Path, dynamics and smoothing modes.
     pub modes: Modes,
+    /// The programmed end point, exactly as the interpreter computed it.
+    pub end: Axes,
 }
 
 /// How the path continues at the end of a segment.
@@ -87,6 +89,7 @@ impl Path {
             line: m.line,
             feed: m.feed,
             modes: m.modes,
+            end: m.end,
         });
         Ok(true)
     }

@@ -216,8 +216,8 @@ impl Plan {
         *cursor = i;
         let st = &self.stretches[i];
         if i == last && t >= self.duration_s {
-            let seg = &path.segments[st.end - 1];
-            return (seg.curve.point_at_s(seg.curve.length()), 0.0, st.end - 1);
+            // The last setpoint is the programmed end point, bit for bit.
+            return (path.segments[st.end - 1].end, 0.0, st.end - 1);
         }
         let state = st.profile.state_at(t - st.t0);
         let k = st
