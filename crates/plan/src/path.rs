@@ -114,10 +114,8 @@ impl Path {
         })
     }
 
-    /// The point at the end of the path (machine coordinates).
+    /// The programmed point at the end of the path (machine coordinates).
     pub fn end(&self) -> Option<Axes> {
-        self.segments
-            .last()
-            .map(|s| s.curve.point_at_s(s.curve.length()))
+        self.segments.last().map(|s| s.end)
     }
 }
