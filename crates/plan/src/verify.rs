@@ -274,9 +274,14 @@ pub fn verify(samples: &[[f64; 6]], period_s: f64, path: &Path, limits: &Limits)
                     ahead += path.segments[hi].curve.length();
                 }
                 let lipschitz = prev_d + step + TRACK_SLACK_MM;
-                // Anything but a tiny distance is confirmed by the whole-path search, so a lost
-                // tracker can only report too little work, never a false deviation.
-                if best.1 <= lipschitz && best.1 <= 2.0 * prev_d + JUMP_MM && best.1 <= JUMP_MM {
+                // Any distance above the tracking slack is confirmed by the whole-path search,
+                // so a lost tracker costs time but never reports a false deviation. (This is
+                // O(samples x segments) on traces that leave the path, such as blended ones: a
+                // better tracker must come with blending.)
+                if best.1 <= lipschitz
+                    && best.1 <= 2.0 * prev_d + JUMP_MM
+                    && best.1 <= TRACK_SLACK_MM
+                {
                     best
                 } else {
                     nearest_all(path, q)

@@ -1,5 +1,6 @@
 //! The stop-and-go planner on every sample program: the sampled trace keeps every axis within
-//! its velocity, acceleration and jerk limits, stays on the programmed path and ends exactly.
+//! its velocity, acceleration and jerk limits, stays on the programmed path (1e-9 mm: nothing
+//! is blended) and ends exactly.
 
 use contour_gcode::command::{Command, Move};
 use contour_gcode::config::InterpConfig;
@@ -43,7 +44,7 @@ fn check(text: &[u8], name: &str) -> f64 {
     let plan = stopgo::plan(&path, &limits(), PERIOD, 0.001).unwrap();
     let samples = trace(&path, &plan);
     let report = verify::verify(&samples, PERIOD, &path, &limits());
-    if let Err(v) = report.within(1e-6, 1e-6, 0.01, 1e-6, 1e-9) {
+    if let Err(v) = report.within(1e-6, 1e-6, 0.01, 1e-9, 1e-9) {
         panic!("{name}: {v:?}");
     }
     plan.duration_s
