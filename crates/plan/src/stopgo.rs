@@ -103,7 +103,8 @@ fn smooth(path: &Path, i: usize) -> bool {
     }
     let ka = a.curve.derivs_at_s(a.curve.length()).d2;
     let kb = b.curve.derivs_at_s(0.0).d2;
-    let scale = norm(&ka).max(norm(&kb)).max(1e-9);
+    // Curvatures agree to 1e-9 relative, or 1e-9 /mm absolute near zero.
+    let scale = norm(&ka).max(norm(&kb)).max(1.0);
     ka.iter()
         .zip(&kb)
         .all(|(x, y)| (x - y).abs() <= 1e-9 * scale)
