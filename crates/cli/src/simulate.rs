@@ -1,8 +1,9 @@
 //! `contour plan` and `contour simulate`: plan a program offline, sample it at the machine
 //! period, write the trace CSV and check it with the verifier.
 //!
-//! The planner behind them is still the conservative stop-and-go planner of `contour-plan`
-//! (it stops at every non-smooth junction); the lookahead planner will replace it.
+//! The planner behind them blends line-line corners within the blend tolerance and carries
+//! speed across smooth junctions with zero acceleration there (`contour_plan::segplan`); the
+//! lookahead planner of issue 4 will replace it.
 
 use crate::check::{machine, open};
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
@@ -10,7 +11,7 @@ use contour_gcode::Severity;
 use contour_gcode::command::Command;
 use contour_gcode::program::Output;
 use contour_machine::Machine;
-use contour_plan::{Limits, Path, lower_bound, stopgo, verify};
+use contour_plan::{Limits, Path, blend, lower_bound, segplan, stopgo, verify};
 use serde_json::json;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -45,6 +46,9 @@ pub fn limits_of(m: &Machine) -> Limits {
 
 /// A planned program.
 struct Planned {
+    /// The path as programmed (what the trace is checked against).
+    programmed: Path,
+    /// The path as executed (corners blended).
     path: Path,
     plan: stopgo::Plan,
     moves: usize,
@@ -92,12 +96,15 @@ fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
     }
     let limits = limits_of(&m);
     let period_s = f64::from(m.interpolator.period_us) * 1e-6;
-    let plan = stopgo::plan(&path, &limits, period_s, m.tolerance.chord_mm).map_err(|e| {
+    let programmed = path;
+    let path = blend::blend_corners(&programmed);
+    let plan = segplan::plan(&path, &limits, period_s, m.tolerance.chord_mm).map_err(|e| {
         eprintln!("{}: error: cannot plan: {e:?}", file.display());
         EXIT_FAILED
     })?;
     let rotary = m.axes.a.is_some() || m.axes.b.is_some() || m.axes.c.is_some();
     Ok(Planned {
+        programmed,
         path,
         plan,
         moves,
@@ -113,15 +120,17 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool) -> u8 {
         Ok(p) => p,
         Err(code) => return code,
     };
+    // The bound is taken on the path as executed (with its blends), as the plan is.
     let bound = lower_bound(&p.path, &p.limits, 0.05);
+    let stops = stops(&p.plan);
     let summary = json!({
         "blocks": p.moves,
         "segments": p.path.segments.len(),
-        "stops": p.plan.stretches.len(),
-        "path_length_mm": p.path.length(),
+        "stops": stops,
+        "path_length_mm": p.programmed.length(),
         "duration_s": p.plan.duration_s,
         "lower_bound_s": bound.duration_s,
-        "planner": "stop-and-go (stops at every non-smooth junction)",
+        "planner": "segment planner: blended corners, zero acceleration at junctions",
     });
     if as_json {
         println!("{summary}");
@@ -130,9 +139,9 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool) -> u8 {
             "{}: {} blocks, {:.3} mm, {:.3} s planned ({} stops; velocity/acceleration bound {:.3} s, ratio {:.2})",
             file.display(),
             p.moves,
-            p.path.length(),
+            p.programmed.length(),
             p.plan.duration_s,
-            p.plan.stretches.len(),
+            stops,
             bound.duration_s,
             p.plan.duration_s / bound.duration_s
         );
@@ -203,10 +212,11 @@ pub fn run_simulate(
     let mut code = 0;
     let mut verdict = serde_json::Value::Null;
     if check {
-        let report = verify(&samples, p.period_s, &p.path, &p.limits);
+        let report = verify(&samples, p.period_s, &p.programmed, &p.limits);
         let worst =
             |peaks: &[contour_plan::Peak; 6]| peaks.iter().map(|x| x.ratio).fold(0.0, f64::max);
-        let result = report.within(1e-6, 1e-6, 0.01, 1e-6, 1e-9);
+        let tolerance = blend::max_tolerance(&p.programmed) + 1e-6;
+        let result = report.within(1e-6, 1e-6, 0.01, tolerance, 1e-9);
         verdict = json!({
             "max_velocity_ratio": worst(&report.velocity),
             "max_acceleration_ratio": worst(&report.acceleration),
@@ -222,7 +232,7 @@ pub fn run_simulate(
     }
     let summary = json!({
         "blocks": p.moves,
-        "path_length_mm": p.path.length(),
+        "path_length_mm": p.programmed.length(),
         "duration_s": p.plan.duration_s,
         "samples": steps + 1,
         "period_us": p.period_s * 1e6,
@@ -235,7 +245,7 @@ pub fn run_simulate(
             "{}: {} blocks, {:.3} mm, {:.3} s, {} samples{}",
             file.display(),
             p.moves,
-            p.path.length(),
+            p.programmed.length(),
             p.plan.duration_s,
             steps + 1,
             if check {
@@ -246,4 +256,14 @@ pub fn run_simulate(
         );
     }
     code
+}
+
+/// Points where the plan comes to rest between its first and last segment.
+fn stops(plan: &stopgo::Plan) -> usize {
+    let n = plan.stretches.len();
+    plan.stretches
+        .iter()
+        .take(n.saturating_sub(1))
+        .filter(|s| s.profile.end_state().v == 0.0)
+        .count()
 }

@@ -1,6 +1,7 @@
 //! The lookahead planner of contour (under construction: issue 4).
 //!
-//! What exists: [`path`] turns the interpreter's moves into geometry-kernel curves with their
+//! What exists: [`blend`] rounds line-line corners inside the blend tolerance; [`segplan`]
+//! carries speed across smooth junctions; [`path`] turns the interpreter's moves into geometry-kernel curves with their
 //! feeds, modes and junctions; [`limits`] describes the machine's per-axis limits; [`bound`]
 //! computes the velocity- and acceleration-limited time-optimal traversal that jerk-limited
 //! plans are compared with; [`stopgo`] is a first, conservative planner that stops at every
@@ -9,10 +10,12 @@
 
 extern crate alloc;
 
+pub mod blend;
 pub mod bound;
 pub mod limits;
 pub mod path;
 pub mod scurve;
+pub mod segplan;
 pub mod stopgo;
 pub mod verify;
 

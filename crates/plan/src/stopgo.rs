@@ -115,7 +115,7 @@ fn norm(p: &Point) -> f64 {
 }
 
 /// The constant path limits of the stretch `[first, end)`.
-fn stretch_kinematics(
+pub(crate) fn stretch_kinematics(
     path: &Path,
     first: usize,
     end: usize,

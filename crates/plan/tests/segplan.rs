@@ -1,0 +1,87 @@
+//! Blending plus the segment planner: inside the blend tolerance of the programmed path, within
+//! every axis limit, faster than stopping at every corner, exact at the end.
+
+use contour_gcode::command::{Command, Move};
+use contour_gcode::config::InterpConfig;
+use contour_gcode::{Output, Program};
+use contour_plan::{Limits, Path, blend, segplan, stopgo, verify};
+
+const PERIOD: f64 = 125e-6;
+
+fn limits() -> Limits {
+    Limits {
+        velocity: [500.0, 500.0, 500.0, 0.0, 0.0, 0.0],
+        rapid: [500.0, 500.0, 500.0, 0.0, 0.0, 0.0],
+        acceleration: [5000.0, 5000.0, 5000.0, 0.0, 0.0, 0.0],
+        jerk: [100_000.0, 100_000.0, 100_000.0, 0.0, 0.0, 0.0],
+    }
+}
+
+fn programmed(text: &[u8]) -> Path {
+    let dialect = contour_gcode::dialect::detect(text);
+    let mut path = Path::default();
+    for o in Program::new(text, dialect, InterpConfig::default()) {
+        if let Output::Command(Command::Move(m)) = o {
+            let m: Move = m;
+            path.push(&m, 0.028).unwrap();
+        }
+    }
+    path
+}
+
+/// Plans with blending, samples, verifies against the programmed path; returns the duration.
+fn run(text: &[u8], name: &str) -> f64 {
+    let prog = programmed(text);
+    let path = blend::blend_corners(&prog);
+    let plan = segplan::plan(&path, &limits(), PERIOD, 0.001).unwrap();
+    let n = (plan.duration_s / PERIOD).ceil() as usize + 3;
+    let mut cursor = 0;
+    let samples: Vec<[f64; 6]> = (0..=n)
+        .map(|k| plan.sample(&path, k as f64 * PERIOD, &mut cursor).0)
+        .collect();
+    let report = verify::verify(&samples, PERIOD, &prog, &limits());
+    let tol = blend::max_tolerance(&prog);
+    if let Err(v) = report.within(1e-6, 1e-6, 0.01, tol + 1e-6, 1e-9) {
+        panic!("{name}: {v:?}");
+    }
+    plan.duration_s
+}
+
+#[test]
+fn blended_dense_polyline_is_much_faster_than_stopping_and_stays_in_tolerance() {
+    // CAM-like: 0.1 mm segments along a wave, turning a few degrees at every block.
+    let mut text = Vec::new();
+    dense_wave(&mut text);
+    let blended = run(&text, "wave");
+    let prog = programmed(&text);
+    let stopping = stopgo::plan(&prog, &limits(), PERIOD, 0.001)
+        .unwrap()
+        .duration_s;
+    assert!(
+        blended < 0.5 * stopping,
+        "blended {blended} s vs stop at every corner {stopping} s"
+    );
+}
+
+#[test]
+fn every_sample_with_blending_keeps_tolerance_and_limits() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../gcode-samples");
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let file = entry.unwrap().path();
+        if !file.is_file() || file.extension().is_some_and(|e| e == "md") {
+            continue;
+        }
+        run(&std::fs::read(&file).unwrap(), &file.display().to_string());
+    }
+}
+
+/// A small dense finishing-like pass: 0.1 mm segments along a wave (600 blocks).
+fn dense_wave(out: &mut Vec<u8>) {
+    out.extend_from_slice(b"G21 G90 G64 P0.01 G1 X0 Y0 Z0 F2400\n");
+    for i in 1..=600 {
+        let x = i as f64 * 0.1;
+        let z = (x / 3.0).sin();
+        out.extend_from_slice(format!("X{x:.4} Z{z:.4}\n").as_bytes());
+    }
+    out.extend_from_slice(b"M2\n");
+}
