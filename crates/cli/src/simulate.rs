@@ -97,7 +97,7 @@ fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
     let limits = limits_of(&m);
     let period_s = f64::from(m.interpolator.period_us) * 1e-6;
     let programmed = path;
-    let path = blend::blend_corners(&programmed);
+    let path = blend::split_curves(&blend::blend_corners(&programmed));
     let plan = segplan::plan(&path, &limits, period_s, m.tolerance.chord_mm).map_err(|e| {
         eprintln!("{}: error: cannot plan: {e:?}", file.display());
         EXIT_FAILED

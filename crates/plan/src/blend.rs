@@ -91,6 +91,64 @@ pub fn blend_corners(path: &Path) -> Path {
     out
 }
 
+/// Most pieces a curve is cut into for planning.
+pub const MAX_PIECES: usize = 32;
+
+/// Cuts every NURBS of `path` at interior knots into at most [`MAX_PIECES`] pieces of about
+/// equal span counts, so that the planner can give each piece its own speed limit instead of
+/// the slowest of the whole curve. The geometry is unchanged (knot insertion).
+pub fn split_curves(path: &Path) -> Path {
+    let mut out = Path::default();
+    for seg in &path.segments {
+        let Geometry::Nurbs(n) = seg.curve.geometry() else {
+            out.segments.push(seg.clone());
+            continue;
+        };
+        let mut interior: Vec<f64> = Vec::new();
+        let knots = n.knots();
+        let (lo, hi) = (knots[0], knots[knots.len() - 1]);
+        for &k in knots {
+            if k > lo && k < hi && interior.last() != Some(&k) {
+                interior.push(k);
+            }
+        }
+        let step = interior.len().div_ceil(MAX_PIECES).max(1);
+        let cuts: Vec<f64> = interior
+            .iter()
+            .copied()
+            .skip(step - 1)
+            .step_by(step)
+            .collect();
+        let mut rest = n.clone();
+        let mut pieces: Vec<Nurbs> = Vec::with_capacity(cuts.len() + 1);
+        for &u in &cuts {
+            match rest.split(u) {
+                Ok((left, right)) => {
+                    pieces.push(left);
+                    rest = right;
+                }
+                Err(_) => break,
+            }
+        }
+        pieces.push(rest);
+        let count = pieces.len();
+        for (i, piece) in pieces.into_iter().enumerate() {
+            let curve = Curve::from(piece);
+            let end = if i + 1 == count {
+                seg.end
+            } else {
+                curve.point_at_s(curve.length())
+            };
+            out.segments.push(Segment {
+                curve,
+                end,
+                ..seg.clone()
+            });
+        }
+    }
+    out
+}
+
 /// The segment as a line, when it is one.
 fn line(s: &Segment) -> Option<Line> {
     match s.curve.geometry() {

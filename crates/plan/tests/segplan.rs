@@ -32,7 +32,7 @@ fn programmed(text: &[u8]) -> Path {
 /// Plans with blending, samples, verifies against the programmed path; returns the duration.
 fn run(text: &[u8], name: &str) -> f64 {
     let prog = programmed(text);
-    let path = blend::blend_corners(&prog);
+    let path = blend::split_curves(&blend::blend_corners(&prog));
     let plan = segplan::plan(&path, &limits(), PERIOD, 0.001).unwrap();
     let n = (plan.duration_s / PERIOD).ceil() as usize + 3;
     let mut cursor = 0;
@@ -84,4 +84,33 @@ fn dense_wave(out: &mut Vec<u8>) {
         out.extend_from_slice(format!("X{x:.4} Z{z:.4}\n").as_bytes());
     }
     out.extend_from_slice(b"M2\n");
+}
+
+#[test]
+fn split_curves_keep_the_geometry() {
+    let text = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../gcode-samples/fanuc-nurbs.nc"
+    ))
+    .unwrap();
+    let prog = programmed(&text);
+    let split = blend::split_curves(&prog);
+    assert!(
+        split.segments.len() > prog.segments.len(),
+        "the curves were cut"
+    );
+    assert!((split.length() - prog.length()).abs() < 1e-9 * prog.length());
+    assert_eq!(split.end(), prog.end());
+    // Every piece lies on the programmed path.
+    for seg in &split.segments {
+        for k in 0..=20 {
+            let p = seg.curve.point_at_s(seg.curve.length() * k as f64 / 20.0);
+            let d = prog
+                .segments
+                .iter()
+                .map(|s| s.curve.closest_point(&p).distance)
+                .fold(f64::INFINITY, f64::min);
+            assert!(d < 1e-9, "{d}");
+        }
+    }
 }
