@@ -56,6 +56,9 @@ pub enum PlanError {
     CornerInsideCurve(u32),
     /// An axis that the machine does not have must move; the source line.
     MissingAxis(u32),
+    /// The limits of a segment leave no motion (a zero or non-finite speed, acceleration or
+    /// jerk limit); the source line.
+    NoMotion(u32),
 }
 
 /// Plans `path` on a machine with `limits`, interpolated at `period_s` with chord error at
@@ -167,7 +170,8 @@ pub(crate) fn stretch_kinematics(
     let (mut a, mut j) = (f64::INFINITY, f64::INFINITY);
     for (t, k, dk) in &samples {
         let kappa = norm(k);
-        if kappa > 0.0 && chord_mm > 0.0 {
+        // Where the radius is below the chord tolerance every chord is within it.
+        if kappa > 0.0 && chord_mm > 0.0 && 1.0 / kappa > chord_mm {
             let rho = 1.0 / kappa;
             let half_chord = libm::sqrt((2.0 * rho * chord_mm - chord_mm * chord_mm).max(0.0));
             v = v.min(2.0 * half_chord / period_s);
@@ -193,11 +197,16 @@ pub(crate) fn stretch_kinematics(
             }
         }
     }
-    Ok(Kinematics {
+    let k = Kinematics {
         v_max: v,
         a_max: a,
         j_max: j,
-    })
+    };
+    let usable = |x: f64| x.is_finite() && x > 0.0;
+    if !(usable(k.v_max) && usable(k.a_max) && usable(k.j_max)) {
+        return Err(PlanError::NoMotion(path.segments[first].line));
+    }
+    Ok(k)
 }
 
 impl Plan {

@@ -114,3 +114,12 @@ fn split_curves_keep_the_geometry() {
         }
     }
 }
+
+#[test]
+fn a_raster_turnaround_with_a_sub_micron_segment_plans_and_verifies() {
+    // From the dense generator: a 0.7 um move right before a 90 degree turn. Its blend has a
+    // radius below the chord tolerance, where no chord limit applies.
+    let text = b"G21 G90 G64 P0.01 G1 X1 Y27.25 Z-4.9 F2400\nX0.0007 Z-4.9999\nX0 Z-5\nY27.3333\nY27.4167\nM2\n";
+    let t = run(text, "turnaround");
+    assert!(t.is_finite() && t > 0.0);
+}
