@@ -11,7 +11,8 @@
 //! - acceleration: `|T_i| s̈ ≤ A_i/2` and `3 |K_i| ṡ s̈ ≤ J_i/3`;
 //! - jerk: `|T_i| s⃛ ≤ J_i/3`.
 //!
-//! Summed, each axis stays within `V_i`, `A_i` and `J_i`.
+//! Summed, each axis stays within `V_i`, `A_i` and `J_i`. A straight stretch (no curvature)
+//! gives the full `A_i` and `J_i` to the path, so a line runs the time-optimal S-curve.
 
 use crate::limits::Limits;
 use crate::path::{Junction, Path};
@@ -167,6 +168,12 @@ pub(crate) fn stretch_kinematics(
             }
         }
     }
+    // Straight stretches (no curvature anywhere) need no share of the budgets for the
+    // curvature terms: the path gets the full per-axis acceleration and jerk.
+    let straight = samples
+        .iter()
+        .all(|(_, k, dk)| k.iter().chain(dk.iter()).all(|x| x.abs() <= 1e-12));
+    let (share_a, share_j) = if straight { (1.0, 1.0) } else { (2.0, 3.0) };
     let (mut a, mut j) = (f64::INFINITY, f64::INFINITY);
     for (t, k, dk) in &samples {
         let kappa = norm(k);
@@ -185,8 +192,8 @@ pub(crate) fn stretch_kinematics(
                 v = v.min(libm::cbrt(ji / (3.0 * dk[i].abs())));
             }
             if t[i].abs() > 1e-12 {
-                a = a.min(ai / (2.0 * t[i].abs()));
-                j = j.min(ji / (3.0 * t[i].abs()));
+                a = a.min(ai / (share_a * t[i].abs()));
+                j = j.min(ji / (share_j * t[i].abs()));
             }
         }
     }

@@ -52,9 +52,9 @@ fn check(text: &[u8], name: &str) -> f64 {
 
 #[test]
 fn a_straight_line_takes_the_closed_form_s_curve_time() {
-    // 500 mm along X at F30000 (500 mm/s): a = A/2, j = J/3 by the budgets.
+    // 500 mm along X at F30000 (500 mm/s) with the full X limits: the time-optimal S-curve.
     let t = check(b"G1 X500 F30000\nM2\n", "line");
-    let (v, a, j) = (500.0f64, 2500.0f64, 100_000.0f64 / 3.0);
+    let (v, a, j) = (500.0f64, 5000.0f64, 100_000.0f64);
     let closed = 500.0 / v + v / a + a / j;
     assert!((t - closed).abs() < 1e-9, "{t} vs {closed}");
 }
