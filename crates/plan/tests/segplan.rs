@@ -1,33 +1,10 @@
 //! Blending plus the segment planner: inside the blend tolerance of the programmed path, within
 //! every axis limit, faster than stopping at every corner, exact at the end.
 
-use contour_gcode::command::{Command, Move};
-use contour_gcode::config::InterpConfig;
-use contour_gcode::{Output, Program};
-use contour_plan::{Limits, Path, blend, segplan, stopgo, verify};
+mod common;
 
-const PERIOD: f64 = 125e-6;
-
-fn limits() -> Limits {
-    Limits {
-        velocity: [500.0, 500.0, 500.0, 0.0, 0.0, 0.0],
-        rapid: [500.0, 500.0, 500.0, 0.0, 0.0, 0.0],
-        acceleration: [5000.0, 5000.0, 5000.0, 0.0, 0.0, 0.0],
-        jerk: [100_000.0, 100_000.0, 100_000.0, 0.0, 0.0, 0.0],
-    }
-}
-
-fn programmed(text: &[u8]) -> Path {
-    let dialect = contour_gcode::dialect::detect(text);
-    let mut path = Path::default();
-    for o in Program::new(text, dialect, InterpConfig::default()) {
-        if let Output::Command(Command::Move(m)) = o {
-            let m: Move = m;
-            path.push(&m, 0.028).unwrap();
-        }
-    }
-    path
-}
+use common::{PERIOD, limits, programmed};
+use contour_plan::{blend, segplan, stopgo, verify};
 
 /// Plans with blending, samples, verifies against the programmed path; returns the duration.
 fn run(text: &[u8], name: &str) -> f64 {

@@ -2,31 +2,10 @@
 //! its velocity, acceleration and jerk limits, stays on the programmed path (1e-9 mm: nothing
 //! is blended) and ends exactly.
 
-use contour_gcode::command::{Command, Move};
-use contour_gcode::config::InterpConfig;
-use contour_gcode::{Output, Program};
-use contour_plan::{Limits, Path, stopgo, verify};
+mod common;
 
-const PERIOD: f64 = 125e-6;
-
-fn limits() -> Limits {
-    Limits {
-        velocity: [500.0, 500.0, 500.0, 0.0, 0.0, 0.0],
-        rapid: [500.0, 500.0, 500.0, 0.0, 0.0, 0.0],
-        acceleration: [5000.0, 5000.0, 5000.0, 0.0, 0.0, 0.0],
-        jerk: [100_000.0, 100_000.0, 100_000.0, 0.0, 0.0, 0.0],
-    }
-}
-
-fn moves(text: &[u8]) -> Vec<Move> {
-    let dialect = contour_gcode::dialect::detect(text);
-    Program::new(text, dialect, InterpConfig::default())
-        .filter_map(|o| match o {
-            Output::Command(Command::Move(m)) => Some(m),
-            _ => None,
-        })
-        .collect()
-}
+use common::{PERIOD, limits, programmed};
+use contour_plan::{Path, stopgo, verify};
 
 fn trace(path: &Path, plan: &stopgo::Plan) -> Vec<[f64; 6]> {
     let n = (plan.duration_s / PERIOD).ceil() as usize + 3;
@@ -37,10 +16,7 @@ fn trace(path: &Path, plan: &stopgo::Plan) -> Vec<[f64; 6]> {
 }
 
 fn check(text: &[u8], name: &str) -> f64 {
-    let mut path = Path::default();
-    for m in moves(text) {
-        path.push(&m, 0.028).unwrap();
-    }
+    let path = programmed(text);
     let plan = stopgo::plan(&path, &limits(), PERIOD, 0.001).unwrap();
     let samples = trace(&path, &plan);
     let report = verify::verify(&samples, PERIOD, &path, &limits());
