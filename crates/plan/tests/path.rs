@@ -1,6 +1,8 @@
 //! Paths built from interpreter moves: curve end points equal the moves' end points, lengths
 //! are right, junctions are classified.
 
+mod common;
+
 use contour_gcode::command::{Command, Move};
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Dialect, Output, Program};
@@ -67,13 +69,7 @@ fn zero_length_moves_are_left_out() {
 
 #[test]
 fn every_sample_becomes_a_path_ending_where_its_moves_end() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../gcode-samples");
-    let mut checked = 0;
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let file = entry.unwrap().path();
-        if !file.is_file() || file.extension().is_some_and(|e| e == "md") {
-            continue;
-        }
+    for file in common::sample_programs() {
         let text = std::fs::read(&file).unwrap();
         let dialect = contour_gcode::dialect::detect(&text);
         let ms = moves(std::str::from_utf8(&text).unwrap(), dialect);
@@ -101,7 +97,5 @@ fn every_sample_becomes_a_path_ending_where_its_moves_end() {
             }
         }
         assert!(!p.segments.is_empty(), "{}", file.display());
-        checked += 1;
     }
-    assert!(checked >= 11);
 }

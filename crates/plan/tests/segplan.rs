@@ -42,12 +42,7 @@ fn blended_dense_polyline_is_much_faster_than_stopping_and_stays_in_tolerance() 
 
 #[test]
 fn every_sample_with_blending_keeps_tolerance_and_limits() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../gcode-samples");
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let file = entry.unwrap().path();
-        if !file.is_file() || file.extension().is_some_and(|e| e == "md") {
-            continue;
-        }
+    for file in common::sample_programs() {
         run(&std::fs::read(&file).unwrap(), &file.display().to_string());
     }
 }

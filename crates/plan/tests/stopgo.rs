@@ -37,16 +37,8 @@ fn a_straight_line_takes_the_closed_form_s_curve_time() {
 
 #[test]
 fn every_sample_keeps_the_limits_and_the_path() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../gcode-samples");
-    let mut checked = 0;
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let file = entry.unwrap().path();
-        if !file.is_file() || file.extension().is_some_and(|e| e == "md") {
-            continue;
-        }
+    for file in common::sample_programs() {
         let t = check(&std::fs::read(&file).unwrap(), &file.display().to_string());
         assert!(t > 0.0 && t.is_finite());
-        checked += 1;
     }
-    assert!(checked >= 11);
 }

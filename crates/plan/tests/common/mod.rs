@@ -1,5 +1,6 @@
-//! Shared by the planner's integration tests: the built-in machine's limits and G-code to a
-//! path.
+//! Shared by the planner's integration tests: the built-in machine's limits, the sample
+//! programs, and G-code to a path. (Not every test file uses every helper.)
+#![allow(dead_code)]
 
 use contour_gcode::command::Command;
 use contour_gcode::config::InterpConfig;
@@ -17,6 +18,19 @@ pub fn limits() -> Limits {
         acceleration: [5000.0, 5000.0, 5000.0, 0.0, 0.0, 0.0],
         jerk: [100_000.0, 100_000.0, 100_000.0, 0.0, 0.0, 0.0],
     }
+}
+
+/// The checked-in sample programs (`gcode-samples/`, without the README and subfolders).
+pub fn sample_programs() -> Vec<std::path::PathBuf> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../gcode-samples");
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file() && p.extension().is_some_and(|e| e != "md"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 11, "samples missing in {dir}");
+    files
 }
 
 /// The program's moves as a path (dialect detected).
