@@ -14,6 +14,7 @@ pub mod blend;
 pub mod bound;
 pub mod limits;
 pub mod path;
+pub mod piece;
 pub mod scurve;
 pub mod segplan;
 pub mod stopgo;
@@ -22,6 +23,7 @@ pub mod verify;
 pub use bound::{Bound, lower_bound};
 pub use limits::Limits;
 pub use path::{Junction, Path, PathError, Segment};
+pub use piece::{Piece, Sample};
 pub use scurve::{
     Kinematics, Profile, reachable_speed, rest_to_rest, speed_change, speed_change_distance,
 };
