@@ -1,0 +1,251 @@
+//! The real-time loop: wake at absolute deadlines, compute every due cycle in order, publish.
+//!
+//! Cycle `k` is due at `start + k·T_ns` (computed from the integer `k`, never accumulated),
+//! with `start` one period after the loop starts. At each wake-up the runner computes all
+//! cycles that are due, oldest first: a late wake-up publishes every missed cycle, so the
+//! published `k` run 0, 1, 2, … without gap or duplicate whatever the scheduling.
+//!
+//! A cycle that starts more than one period after its deadline (that is, after the next
+//! cycle's deadline) is *late*: it carries [`FLAG_LATE`] and counts in
+//! [`Stats::late_cycles`]. An *overrun* is counted each time the loop falls behind like this:
+//! a wake-up later than one period after its deadline, or, within a catch-up burst, a cycle
+//! that is late again after the one before it was not (a cycle whose computation took more
+//! than a period). A late wake-up followed by its catch-up burst is one overrun.
+//!
+//! Per cycle the runner reads the clock twice (vDSO, no system call), calls
+//! [`Sampler::step`], [`Sink::publish`] and the [`Hook`], and records the compute time in a
+//! preallocated [`Histogram`]; per wake-up it records the latency. The only system call is
+//! the sleep (`clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME)`).
+
+use crate::hist::{Histogram, Summary};
+use crate::rt::{RtConfig, RtStatus, monotonic_ns, setup_current_thread, sleep_until};
+use crate::sampler::{FLAG_END, FLAG_LATE, Sampler};
+use crate::sink::Sink;
+use core::sync::atomic::{AtomicBool, Ordering};
+use core::time::Duration;
+use std::boxed::Box;
+use std::sync::Arc;
+use std::thread::{self, JoinHandle};
+
+/// Called after each cycle has been published, inside the measured compute time. The default
+/// method does nothing; with [`NoHook`] the call compiles to nothing.
+pub trait Hook {
+    /// After cycle `k` was published.
+    #[inline(always)]
+    fn after_cycle(&mut self, k: u64) {
+        let _ = k;
+    }
+}
+
+/// The hook that does nothing (zero cost).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoHook;
+
+impl Hook for NoHook {}
+
+/// Test hook: sleeps `delay` after every `every`-th cycle (cycles `every − 1`, `2·every − 1`,
+/// …), making the loop late on purpose.
+#[derive(Debug, Clone, Copy)]
+pub struct DelayHook {
+    /// Period of the delays, in cycles (0 disables them).
+    pub every: u64,
+    /// How long each delay lasts.
+    pub delay: Duration,
+}
+
+impl Hook for DelayHook {
+    fn after_cycle(&mut self, k: u64) {
+        if self.every != 0 && k % self.every == self.every - 1 {
+            thread::sleep(self.delay);
+        }
+    }
+}
+
+/// Why the loop stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub enum StopReason {
+    /// The end of the program was published.
+    #[default]
+    End,
+    /// The stop flag was raised.
+    Stopped,
+}
+
+/// What a run did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Stats {
+    /// Why it stopped.
+    pub stop: StopReason,
+    /// The deadline period, ns.
+    pub period_ns: u64,
+    /// Cycles published (cycles `0..cycles`).
+    pub cycles: u64,
+    /// Wake-ups.
+    pub wakeups: u64,
+    /// Times the loop fell more than one period behind (late wake-ups, and cycles whose
+    /// computation overran; see the module docs).
+    pub overruns: u64,
+    /// Cycles started more than one period after their deadline ([`FLAG_LATE`]).
+    pub late_cycles: u64,
+    /// Most cycles computed in one wake-up.
+    pub max_burst: u64,
+    /// Starved cycles (no piece yet; position held).
+    pub starved_cycles: u64,
+    /// Pieces the sampler had to leak (0 unless the return ring overflowed).
+    pub lost_returns: u64,
+    /// Compute time per cycle (step + publish + hook), ns.
+    pub compute_ns: Summary,
+    /// Wake-up latency (wake-up time minus deadline), ns.
+    pub latency_ns: Summary,
+    /// What the thread setup got.
+    pub rt: RtStatus,
+}
+
+/// The deadline period in ns for a sampling period in s (rounded to the nearest ns).
+pub fn period_ns(period_s: f64) -> u64 {
+    ((period_s * 1e9).round() as u64).max(1)
+}
+
+/// Runs the real-time loop; owns the preallocated histograms, reusable across runs.
+#[derive(Debug, Clone)]
+pub struct Runner {
+    config: RtConfig,
+    compute: Box<Histogram>,
+    latency: Box<Histogram>,
+}
+
+impl Runner {
+    /// A runner that will set its thread up with `config`.
+    pub fn new(config: RtConfig) -> Runner {
+        Runner {
+            config,
+            compute: Box::new(Histogram::new()),
+            latency: Box::new(Histogram::new()),
+        }
+    }
+
+    /// The thread setup asked for.
+    pub fn config(&self) -> &RtConfig {
+        &self.config
+    }
+
+    /// Compute time per cycle of the last run, ns.
+    pub fn compute_histogram(&self) -> &Histogram {
+        &self.compute
+    }
+
+    /// Wake-up latency of the last run, ns.
+    pub fn latency_histogram(&self) -> &Histogram {
+        &self.latency
+    }
+
+    /// Sets the calling thread up (see [`setup_current_thread`]) and runs the loop on it from
+    /// cycle 0 until the end of the program or until `stop` is raised. The thread keeps its
+    /// scheduling afterwards, and memory stays locked.
+    pub fn run<S: Sink>(
+        &mut self,
+        sampler: &mut Sampler,
+        sink: &mut S,
+        stop: &AtomicBool,
+    ) -> Stats {
+        self.run_with_hook(sampler, sink, stop, &mut NoHook)
+    }
+
+    /// [`Runner::run`] with a hook called after each cycle (tests inject delays with it).
+    pub fn run_with_hook<S: Sink, H: Hook>(
+        &mut self,
+        sampler: &mut Sampler,
+        sink: &mut S,
+        stop: &AtomicBool,
+        hook: &mut H,
+    ) -> Stats {
+        let rt = setup_current_thread(&self.config);
+        let period = period_ns(sampler.period_s());
+        self.compute.reset();
+        self.latency.reset();
+        let starved_before = sampler.starved_cycles();
+        let lost_before = sampler.lost_returns();
+
+        let mut stats = Stats {
+            period_ns: period,
+            rt,
+            ..Stats::default()
+        };
+        let start = monotonic_ns() + period;
+        let deadline = |k: u64| start.saturating_add(k.saturating_mul(period));
+        let mut k: u64 = 0;
+        stats.stop = 'run: loop {
+            let target = deadline(k);
+            sleep_until(target);
+            let wake = monotonic_ns();
+            self.latency.record(wake.saturating_sub(target));
+            stats.wakeups += 1;
+            let mut burst = 0;
+            let mut behind = false;
+            let mut now = wake;
+            loop {
+                if stop.load(Ordering::Relaxed) {
+                    break 'run StopReason::Stopped;
+                }
+                let mut flags = 0;
+                let late = now > deadline(k + 1);
+                if late {
+                    flags |= FLAG_LATE;
+                    stats.late_cycles += 1;
+                    if !behind {
+                        stats.overruns += 1;
+                    }
+                }
+                behind = late;
+                let out = sampler.step(k);
+                flags |= out.flags;
+                sink.publish(k, &out.sample, flags);
+                hook.after_cycle(k);
+                let done = monotonic_ns();
+                self.compute.record(done.saturating_sub(now));
+                burst += 1;
+                stats.max_burst = stats.max_burst.max(burst);
+                k += 1;
+                if flags & FLAG_END != 0 {
+                    break 'run StopReason::End;
+                }
+                now = done;
+                if deadline(k) > now {
+                    break;
+                }
+            }
+        };
+        stats.cycles = k;
+        stats.starved_cycles = sampler.starved_cycles() - starved_before;
+        stats.lost_returns = sampler.lost_returns() - lost_before;
+        stats.compute_ns = self.compute.summary();
+        stats.latency_ns = self.latency.summary();
+        stats
+    }
+}
+
+/// Spawns a thread named `contour-rt` that runs the loop on `sampler` and `sink` and hands
+/// everything back when it ends, so that the pieces still held are dropped off the real-time
+/// thread. For a sink that is not `Send` (iceoryx2 ports), spawn a thread yourself, build the
+/// sink in it and call [`Runner::run`] there.
+pub fn spawn<S, H>(
+    config: RtConfig,
+    mut sampler: Sampler,
+    mut sink: S,
+    mut hook: H,
+    stop: Arc<AtomicBool>,
+) -> std::io::Result<JoinHandle<(Stats, Sampler, S)>>
+where
+    S: Sink + Send + 'static,
+    H: Hook + Send + 'static,
+{
+    thread::Builder::new()
+        .name("contour-rt".into())
+        .spawn(move || {
+            let mut runner = Runner::new(config);
+            let stats = runner.run_with_hook(&mut sampler, &mut sink, &stop, &mut hook);
+            (stats, sampler, sink)
+        })
+}

@@ -1,0 +1,341 @@
+//! Sampling planned pieces at `t = k·T`, fed through a wait-free ring.
+//!
+//! # The rings
+//!
+//! [`channel`] creates two single-producer single-consumer rings:
+//!
+//! - the *piece ring* (`Feeder` → `Sampler`) of [`Item`]s: pieces in time order, then
+//!   [`Item::End`] after the last piece of the program;
+//! - the *return ring* (`Sampler` → `Feeder`) of used pieces. A [`Piece`] holds an
+//!   `Arc<Segment>`; dropping it may drop the last reference and free the segment's memory (the
+//!   NURBS tables, the arc-length table), which must never happen on the real-time thread. The
+//!   sampler therefore never drops a piece: it sends it back and the feeder drops it.
+//!
+//! Both rings are [`rtrb`]: wait-free push and pop (one atomic load and one atomic store,
+//! no compare-and-swap loop, no lock, no system call), storage allocated once at construction,
+//! `no_std` + alloc, MIT/Apache, maintained and widely used for audio threads, which have the
+//! same constraints as an interpolator. crossbeam's channels were rejected because waking a
+//! parked receiver takes a mutex.
+//!
+//! # Why the return ring never overflows
+//!
+//! The return ring holds two more slots than the piece ring, and [`Feeder::push`] drains it
+//! before every push. Every piece in the return ring was popped by the sampler after the last
+//! drain, so it was in the piece ring at that drain (at most its capacity) or was the
+//! sampler's current piece (one more). Should it overflow anyway (it cannot through this API),
+//! the sampler leaks the piece rather than dropping it, and counts it in
+//! [`Sampler::lost_returns`].
+//!
+//! # Sampling rule
+//!
+//! For cycle `k`, `t = k as f64 * period_s` (from the integer, never accumulated). Pieces with
+//! `t1_s <= t` are skipped (and returned); the first piece with `t1_s > t` is sampled with
+//! [`Piece::sample`] (pieces are contiguous in time, so it covers `t`; were there a gap, the
+//! next piece would be sampled clamped to its start). When no such piece is in the ring yet (the planner is behind) the cycle
+//! is *starved*: the position is held where the last piece ended (or, before any piece, at the
+//! start position) with zero velocity and acceleration, and [`FLAG_STARVED`] is set. When the
+//! last piece has ended and [`Item::End`] follows it, the cycle is the *end of program*:
+//! `last.sample(t)` is output with [`FLAG_END`] (a final piece with `stops_at_end` gives the
+//! segment's programmed end point exactly), and every later cycle repeats that position at
+//! rest.
+//!
+//! The time base is never shifted: after starvation, sampling resumes at `k·T` on whatever
+//! piece covers it. A planner that may fall behind must end what it has sent with a stop
+//! (`stops_at_end`) and start the next pieces at rest where it stopped, or replan from the
+//! current time.
+
+use contour_geom::Point;
+use contour_plan::{Piece, Sample};
+use core::fmt;
+use rtrb::{Consumer, Producer, PushError, RingBuffer};
+
+/// Flag: this is the end of the program (the last setpoint, and every one after it).
+pub const FLAG_END: u32 = 1 << 0;
+/// Flag: no piece covered this cycle's time; the position is held at rest.
+pub const FLAG_STARVED: u32 = 1 << 1;
+/// Flag (set by the runner): the cycle started more than one period after its deadline (after
+/// the next cycle's deadline), in a catch-up burst.
+pub const FLAG_LATE: u32 = 1 << 2;
+
+/// What travels from the planner to the real-time side.
+#[derive(Debug, Clone)]
+pub enum Item {
+    /// The next piece of the feed profile.
+    Piece(Piece),
+    /// The program ends after the pieces before this item.
+    End,
+}
+
+/// One cycle's result.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Output {
+    /// Cycle index; the setpoint is for `t = k·T`.
+    pub k: u64,
+    /// The setpoint.
+    pub sample: Sample,
+    /// [`FLAG_END`], [`FLAG_STARVED`] (the sampler sets no other flag).
+    pub flags: u32,
+}
+
+impl Output {
+    /// True at the end of the program.
+    pub fn is_end(&self) -> bool {
+        self.flags & FLAG_END != 0
+    }
+
+    /// True when the cycle was starved (position held).
+    pub fn is_starved(&self) -> bool {
+        self.flags & FLAG_STARVED != 0
+    }
+}
+
+/// The piece ring has no free slot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Full;
+
+impl fmt::Display for Full {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("the interpolator's piece ring is full")
+    }
+}
+
+impl core::error::Error for Full {}
+
+/// Creates the rings between the planner and the real-time sampler.
+///
+/// `capacity` is the number of [`Item`]s the piece ring holds (at least 1); `period_s` the
+/// interpolation period T in seconds, computed the same way as the offline simulator's (for
+/// example `period_us as f64 * 1e-6`), since setpoints are sampled at `k as f64 * period_s`;
+/// `start` the position held if the loop starts before the first piece arrives.
+///
+/// # Panics
+///
+/// If `capacity` is 0 or `period_s` is not finite and positive.
+pub fn channel(capacity: usize, period_s: f64, start: Point) -> (Feeder, Sampler) {
+    assert!(capacity > 0, "piece ring capacity must be at least 1");
+    assert!(
+        period_s.is_finite() && period_s > 0.0,
+        "interpolation period must be finite and positive, got {period_s}"
+    );
+    let (input_tx, input_rx) = RingBuffer::new(capacity);
+    let (return_tx, return_rx) = RingBuffer::new(capacity + 2);
+    let feeder = Feeder {
+        input: input_tx,
+        returns: return_rx,
+    };
+    let sampler = Sampler {
+        input: input_rx,
+        returns: return_tx,
+        period_s,
+        current: None,
+        hold: Sample {
+            position: start,
+            ..Sample::default()
+        },
+        ended: false,
+        starved: 0,
+        lost_returns: 0,
+    };
+    (feeder, sampler)
+}
+
+/// The planner's (non-real-time) side of the rings: pushes items, drops used pieces.
+pub struct Feeder {
+    input: Producer<Item>,
+    returns: Consumer<Piece>,
+}
+
+impl fmt::Debug for Feeder {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Feeder")
+            .field("free_slots", &self.input.slots())
+            .field("returned", &self.returns.slots())
+            .finish()
+    }
+}
+
+impl Feeder {
+    /// Queues the next piece (after dropping the pieces the sampler has returned). Gives the
+    /// piece back when the ring is full.
+    pub fn push(&mut self, piece: Piece) -> Result<(), Piece> {
+        self.reclaim();
+        match self.input.push(Item::Piece(piece)) {
+            Ok(()) => Ok(()),
+            Err(PushError::Full(Item::Piece(piece))) => Err(piece),
+            Err(PushError::Full(Item::End)) => unreachable!("a piece was pushed"),
+        }
+    }
+
+    /// Queues the end of the program (after dropping returned pieces).
+    pub fn end(&mut self) -> Result<(), Full> {
+        self.reclaim();
+        self.input.push(Item::End).map_err(|_| Full)
+    }
+
+    /// Drops every piece the sampler has returned; returns how many.
+    pub fn reclaim(&mut self) -> usize {
+        let mut n = 0;
+        while let Ok(piece) = self.returns.pop() {
+            drop(piece);
+            n += 1;
+        }
+        n
+    }
+
+    /// Free slots in the piece ring.
+    pub fn free_slots(&self) -> usize {
+        self.input.slots()
+    }
+
+    /// Capacity of the piece ring.
+    pub fn capacity(&self) -> usize {
+        self.input.buffer().capacity()
+    }
+
+    /// True once the sampler has been dropped.
+    pub fn is_abandoned(&self) -> bool {
+        self.input.is_abandoned()
+    }
+}
+
+/// The real-time side: one setpoint per cycle, without allocating, freeing or locking.
+pub struct Sampler {
+    input: Consumer<Item>,
+    returns: Producer<Piece>,
+    period_s: f64,
+    /// The piece sampled last (it may have expired).
+    current: Option<Piece>,
+    /// Held setpoint when starved or after the end: at rest.
+    hold: Sample,
+    ended: bool,
+    starved: u64,
+    lost_returns: u64,
+}
+
+impl fmt::Debug for Sampler {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Sampler")
+            .field("period_s", &self.period_s)
+            .field("current", &self.current.as_ref().map(|p| (p.t0_s, p.t1_s)))
+            .field("queued", &self.input.slots())
+            .field("ended", &self.ended)
+            .field("starved", &self.starved)
+            .finish()
+    }
+}
+
+/// `sample` with velocity, acceleration and path speed set to zero.
+#[inline]
+fn at_rest(sample: Sample) -> Sample {
+    Sample {
+        position: sample.position,
+        line: sample.line,
+        ..Sample::default()
+    }
+}
+
+impl Sampler {
+    /// The setpoint of cycle `k`, at `t = k as f64 * period_s`.
+    ///
+    /// Call it with `k = 0, 1, 2, …`; the sampler only moves forward through the pieces (a
+    /// smaller `k` than before samples the current piece clamped to its start). Bounded work:
+    /// one curve evaluation plus one ring operation per piece that ended since the last call.
+    #[inline]
+    pub fn step(&mut self, k: u64) -> Output {
+        let t = k as f64 * self.period_s;
+        if self.ended {
+            return Output {
+                k,
+                sample: self.hold,
+                flags: FLAG_END,
+            };
+        }
+        loop {
+            if let Some(piece) = &self.current
+                && piece.t1_s > t
+            {
+                let sample = piece.sample(t);
+                return Output {
+                    k,
+                    sample,
+                    flags: 0,
+                };
+            }
+            // The current piece (if any) has ended at t: look for the next one.
+            match self.input.pop() {
+                Ok(Item::Piece(next)) => {
+                    if let Some(done) = self.current.replace(next) {
+                        self.retire(done);
+                    }
+                }
+                Ok(Item::End) => {
+                    self.ended = true;
+                    let sample = match self.current.take() {
+                        Some(last) => {
+                            let sample = last.sample(t);
+                            self.retire(last);
+                            sample
+                        }
+                        None => self.hold,
+                    };
+                    self.hold = at_rest(sample);
+                    return Output {
+                        k,
+                        sample,
+                        flags: FLAG_END,
+                    };
+                }
+                Err(_) => {
+                    // Planner behind: hold where the last piece ended, at rest.
+                    if let Some(last) = self.current.take() {
+                        self.hold = at_rest(last.sample(t));
+                        self.retire(last);
+                    }
+                    self.starved += 1;
+                    return Output {
+                        k,
+                        sample: self.hold,
+                        flags: FLAG_STARVED,
+                    };
+                }
+            }
+        }
+    }
+
+    /// Sends a used piece back to the feeder, never dropping it here.
+    #[inline]
+    fn retire(&mut self, piece: Piece) {
+        if let Err(PushError::Full(piece)) = self.returns.push(piece) {
+            // Unreachable through `Feeder` (see the module docs). Leaking is the real-time-safe
+            // choice: dropping could free memory here.
+            core::mem::forget(piece);
+            self.lost_returns += 1;
+        }
+    }
+
+    /// The interpolation period T, s.
+    pub fn period_s(&self) -> f64 {
+        self.period_s
+    }
+
+    /// True once the end of the program has been output.
+    pub fn is_ended(&self) -> bool {
+        self.ended
+    }
+
+    /// Number of starved cycles so far.
+    pub fn starved_cycles(&self) -> u64 {
+        self.starved
+    }
+
+    /// Pieces that could not be returned because the return ring was full (and were leaked
+    /// instead of being dropped on the real-time thread). Zero when fed through [`Feeder`].
+    pub fn lost_returns(&self) -> u64 {
+        self.lost_returns
+    }
+
+    /// Items waiting in the piece ring.
+    pub fn queued(&self) -> usize {
+        self.input.slots()
+    }
+}
