@@ -1,17 +1,20 @@
 //! `contour plan` and `contour simulate`: plan a program offline, sample it at the machine
 //! period, write the trace CSV and check it with the verifier.
 //!
-//! The planner behind them blends line-line corners within the blend tolerance and carries
-//! speed across smooth junctions with zero acceleration there (`contour_plan::segplan`); the
-//! lookahead planner of issue 4 will replace it.
+//! Both run the lookahead planner (`contour_plan::lookahead`) over the whole program with the
+//! machine's window, exactly as the daemon feeds it, and sample the pieces at `t = k·T` with
+//! the same rule as the real-time loop.
 
 use crate::check::{machine, open};
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
 use contour_gcode::Severity;
 use contour_gcode::command::Command;
 use contour_gcode::program::Output;
+use contour_machine::DynamicsMode;
 use contour_machine::Machine;
-use contour_plan::{Limits, Path, blend, lower_bound, segplan, stopgo, verify};
+use contour_plan::ceiling::{DynamicsTable, MachineLimits};
+use contour_plan::offline::{Builder, Input, Offline, plan_all, sample, sample_count};
+use contour_plan::{Limits, Path, blend, lower_bound, verify};
 use serde_json::json;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -44,17 +47,33 @@ pub fn limits_of(m: &Machine) -> Limits {
     l
 }
 
+/// The planner's view of the machine: limits, dynamics factors, period, chord tolerance.
+pub fn machine_limits(m: &Machine) -> MachineLimits {
+    let mut dynamics = DynamicsTable::default();
+    for (k, mode) in DynamicsMode::ALL.iter().enumerate() {
+        let f = m.dynamics.factors(*mode);
+        dynamics.factors[k] = (f.acceleration, f.jerk);
+    }
+    MachineLimits {
+        limits: limits_of(m),
+        dynamics,
+        period_s: f64::from(m.interpolator.period_us) * 1e-6,
+        chord_mm: m.tolerance.chord_mm,
+    }
+}
+
 /// A planned program.
 struct Planned {
     /// The path as programmed (what the trace is checked against).
     programmed: Path,
     /// The path as executed (corners blended).
     path: Path,
-    plan: stopgo::Plan,
+    plan: Offline,
     moves: usize,
     limits: Limits,
     period_s: f64,
     rotary: bool,
+    window: usize,
 }
 
 /// Reads, plans and reports errors; `Err` carries the exit code.
@@ -67,14 +86,14 @@ fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
         eprintln!("contour: {e}");
         EXIT_USAGE
     })?;
-    let mut path = Path::default();
+    let mut builder = Builder::default();
     let mut moves = 0;
     let mut failed = false;
     for item in program {
         match item {
-            Output::Command(Command::Move(mv)) => {
-                moves += 1;
-                if let Err(e) = path.push(&mv, m.gcode.arc_radius_tolerance_mm) {
+            Output::Command(c) => {
+                moves += usize::from(matches!(c, Command::Move(_)));
+                if let Err(e) = builder.command(&c, m.gcode.arc_radius_tolerance_mm) {
                     eprintln!(
                         "{}:{}: error: cannot build the path: {:?}",
                         file.display(),
@@ -84,7 +103,6 @@ fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
                     failed = true;
                 }
             }
-            Output::Command(_) => {}
             Output::Diagnostic(d) => {
                 eprintln!("{}", crate::report::render(file, &d));
                 failed |= d.severity == Severity::Error;
@@ -94,12 +112,25 @@ fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
     if failed {
         return Err(EXIT_FAILED);
     }
-    let limits = limits_of(&m);
-    let period_s = f64::from(m.interpolator.period_us) * 1e-6;
-    let programmed = path;
-    let path = blend::split_curves(&blend::blend_corners(&programmed));
-    let plan = segplan::plan(&path, &limits, period_s, m.tolerance.chord_mm).map_err(|e| {
-        eprintln!("{}: error: cannot plan: {e:?}", file.display());
+    let (programmed, inputs) = builder.finish();
+    let path = Path {
+        segments: inputs
+            .iter()
+            .filter_map(|i| match i {
+                Input::Segment(s) => Some(s.clone()),
+                _ => None,
+            })
+            .collect(),
+    };
+    let ml = machine_limits(&m);
+    let window = m.interpolator.lookahead_blocks as usize;
+    let plan = plan_all(inputs, ml, window).map_err(|e| {
+        eprintln!(
+            "{}:{}: error: cannot plan: {:?}",
+            file.display(),
+            e.line,
+            e.error
+        );
         EXIT_FAILED
     })?;
     let rotary = m.axes.a.is_some() || m.axes.b.is_some() || m.axes.c.is_some();
@@ -108,9 +139,10 @@ fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
         path,
         plan,
         moves,
-        limits,
-        period_s,
+        limits: ml.limits,
+        period_s: ml.period_s,
         rotary,
+        window,
     })
 }
 
@@ -122,29 +154,63 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool) -> u8 {
     };
     // The bound is taken on the path as executed (with its blends), as the plan is.
     let bound = lower_bound(&p.path, &p.limits, 0.05);
-    let stops = stops(&p.plan);
+    let st = &p.plan.stats;
+    let b = &st.binding;
     let summary = json!({
         "blocks": p.moves,
         "segments": p.path.segments.len(),
-        "stops": stops,
         "path_length_mm": p.programmed.length(),
         "duration_s": p.plan.duration_s,
         "lower_bound_s": bound.duration_s,
-        "planner": "segment planner: blended corners, zero acceleration at junctions",
+        "ratio_to_bound": p.plan.duration_s / bound.duration_s,
+        "stops": st.stops,
+        "lookahead_blocks": p.window,
+        "binding_s": {
+            "accelerating_or_braking_freely": b.free_s,
+            "programmed_feed": b.feed_s,
+            "axis_or_curvature_limits": b.geometry_s,
+            "junctions": b.junction_s,
+            "exact_stops": b.stop_s,
+            "lookahead_window": b.window_s,
+        },
+        "window_limited_lines": st.window_limited_lines,
+        "recovery_steps": st.recovery_steps,
     });
     if as_json {
         println!("{summary}");
     } else {
         println!(
-            "{}: {} blocks, {:.3} mm, {:.3} s planned ({} stops; velocity/acceleration bound {:.3} s, ratio {:.2})",
+            "{}: {} blocks, {:.3} mm, {:.3} s planned, {} exact stops; velocity/acceleration bound {:.3} s (ratio {:.3})",
             file.display(),
             p.moves,
             p.programmed.length(),
             p.plan.duration_s,
-            stops,
+            st.stops,
             bound.duration_s,
             p.plan.duration_s / bound.duration_s
         );
+        println!(
+            "  time bound by: feed {:.3} s, axis/curvature {:.3} s, junctions {:.3} s, exact stops {:.3} s, lookahead window {:.3} s, free acceleration {:.3} s",
+            b.feed_s, b.geometry_s, b.junction_s, b.stop_s, b.window_s, b.free_s
+        );
+        if !st.window_limited_lines.is_empty() {
+            let lines: Vec<String> = st
+                .window_limited_lines
+                .iter()
+                .take(10)
+                .map(|l| l.to_string())
+                .collect();
+            println!(
+                "  the {}-block window limited the feed at lines {}{}",
+                p.window,
+                lines.join(", "),
+                if st.window_limited_lines.len() > 10 {
+                    ", ..."
+                } else {
+                    ""
+                }
+            );
+        }
     }
     0
 }
@@ -161,7 +227,7 @@ pub fn run_simulate(
         Ok(p) => p,
         Err(code) => return code,
     };
-    let steps = (p.plan.duration_s / p.period_s).ceil() as u64;
+    let steps = sample_count(p.plan.duration_s, p.period_s);
     let mut writer = match trace.map(File::create).transpose() {
         Ok(f) => f.map(BufWriter::new),
         Err(e) => {
@@ -187,15 +253,18 @@ pub fn run_simulate(
             return EXIT_USAGE;
         }
     }
-    for k in 0..=steps {
+    for k in 0..steps {
         let t = k as f64 * p.period_s;
-        let (pos, v, seg) = p.plan.sample(&p.path, t, &mut cursor);
+        let Some(sp) = sample(&p.plan.pieces, k, p.period_s, &mut cursor) else {
+            break;
+        };
+        let (pos, v) = (sp.position, sp.speed_mm_s);
         if let Some(w) = writer.as_mut() {
             let mut row = format!("{t}");
             for x in &pos[..axes] {
                 row.push_str(&format!(",{x}"));
             }
-            row.push_str(&format!(",{v},{}\n", p.path.segments[seg].line));
+            row.push_str(&format!(",{v},{}\n", sp.line));
             if let Err(e) = write(w, row) {
                 eprintln!("contour: trace: {e}");
                 return EXIT_USAGE;
@@ -234,7 +303,7 @@ pub fn run_simulate(
         "blocks": p.moves,
         "path_length_mm": p.programmed.length(),
         "duration_s": p.plan.duration_s,
-        "samples": steps + 1,
+        "samples": steps,
         "period_us": p.period_s * 1e6,
         "verify": verdict,
     });
@@ -247,7 +316,7 @@ pub fn run_simulate(
             p.moves,
             p.programmed.length(),
             p.plan.duration_s,
-            steps + 1,
+            steps,
             if check {
                 format!(", verify: {verdict}")
             } else {
@@ -256,14 +325,4 @@ pub fn run_simulate(
         );
     }
     code
-}
-
-/// Points where the plan comes to rest between its first and last segment.
-fn stops(plan: &stopgo::Plan) -> usize {
-    let n = plan.stretches.len();
-    plan.stretches
-        .iter()
-        .take(n.saturating_sub(1))
-        .filter(|s| s.profile.end_state().v == 0.0)
-        .count()
 }

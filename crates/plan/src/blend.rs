@@ -139,9 +139,18 @@ pub fn split_curves(path: &Path) -> Path {
             } else {
                 curve.point_at_s(curve.length())
             };
+            let mut modes = seg.modes;
+            if i + 1 < count {
+                // Inside one block: no exact stop between the pieces.
+                modes.exact_stop_here = false;
+                if modes.path == PathControl::ExactStop {
+                    modes.path = PathControl::ExactPath;
+                }
+            }
             out.segments.push(Segment {
                 curve,
                 end,
+                modes,
                 ..seg.clone()
             });
         }

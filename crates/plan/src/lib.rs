@@ -1,24 +1,32 @@
-//! The lookahead planner of contour (under construction: issue 4).
+//! The lookahead planner of contour.
 //!
-//! What exists: [`blend`] rounds line-line corners inside the blend tolerance; [`segplan`]
-//! carries speed across smooth junctions; [`path`] turns the interpreter's moves into geometry-kernel curves with their
-//! feeds, modes and junctions; [`limits`] describes the machine's per-axis limits; [`bound`]
-//! computes the velocity- and acceleration-limited time-optimal traversal that jerk-limited
-//! plans are compared with; [`stopgo`] is a first, conservative planner that stops at every
-//! non-smooth junction; [`verify`] checks a sampled trace against the limits and the path.
+//! Data flow: [`path`] turns the interpreter's moves into geometry-kernel curves with their
+//! feeds, modes and junctions; [`blend`] rounds line-line corners inside the blend tolerance;
+//! [`ceiling`] cuts the path into intervals with speed ceilings and tangential acceleration
+//! and jerk budgets from the machine's per-axis [`limits`] and the curvature; [`window`]
+//! keeps the intervals of the lookahead window with the chains that find the binding
+//! constraints fast; [`lookahead`] plans the jerk-limited feed one period at a time, always
+//! able to stop at the end of the window, and emits [`piece`]s; [`brake`] has the closed-form
+//! brakings it relies on; [`offline`] runs a whole program and samples it as the real-time
+//! loop does; [`verify`] checks a sampled trace against the limits and the path; [`bound`] is
+//! the velocity- and acceleration-limited lower bound that plans are compared with;
+//! [`scurve`] holds closed-form rest-to-rest S-curves (the reference for a straight line).
 #![no_std]
 
 extern crate alloc;
 
 pub mod blend;
 pub mod bound;
+pub mod brake;
+pub mod ceiling;
 pub mod limits;
+pub mod lookahead;
+pub mod offline;
 pub mod path;
 pub mod piece;
 pub mod scurve;
-pub mod segplan;
-pub mod stopgo;
 pub mod verify;
+pub mod window;
 
 pub use bound::{Bound, lower_bound};
 pub use limits::Limits;

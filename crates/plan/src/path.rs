@@ -84,10 +84,16 @@ impl Path {
         if curve.length() == 0.0 {
             return Ok(false);
         }
+        // G93: the move takes the programmed time, i.e. runs at its length over that time;
+        // as a speed it survives blending, which shortens the move.
+        let feed = match m.feed {
+            Feed::Duration(t) if t > 0.0 => Feed::Velocity(curve.length() / t),
+            f => f,
+        };
         self.segments.push(Segment {
             curve,
             line: m.line,
-            feed: m.feed,
+            feed,
             modes: m.modes,
             end: m.end,
         });

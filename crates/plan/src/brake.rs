@@ -1,0 +1,194 @@
+//! Jerk-limited braking from any state `(v0, a0)` to a lower speed `v1` with zero acceleration:
+//! how far it takes at the least, and the profile that lands on a given distance exactly.
+//!
+//! The shortest braking first takes the acceleration from `a0` to a peak deceleration `−A_p`
+//! (jerk `∓J`), holds it, then ramps it back to zero (jerk `+J`). With `A_p = A` the hold
+//! lasts `τ₂ = (v0 − v1 + Δv₁ − A²/2J)/A`; when that is negative there is no hold and
+//! `A_p = √(J (v0 − v1) + a0²/2)`. Landing on a longer distance uses a gentler `A_p`, found by
+//! bisection (the distance falls monotonically as `A_p` grows).
+
+/// A braking profile: up to three phases of constant jerk `(duration s, jerk mm/s³)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Brake {
+    /// The phases in order; unused ones have zero duration.
+    pub phases: [(f64, f64); 3],
+}
+
+impl Brake {
+    /// Distance covered from speed `v0`, acceleration `a0`, mm.
+    pub fn distance(&self, v0: f64, a0: f64) -> f64 {
+        let (mut s, mut v, mut a) = (0.0, v0, a0);
+        for &(tau, j) in &self.phases {
+            s += tau * (v + tau * (a / 2.0 + tau * j / 6.0));
+            v += tau * (a + tau * j / 2.0);
+            a += tau * j;
+        }
+        s
+    }
+
+    /// Total duration, s.
+    pub fn duration(&self) -> f64 {
+        self.phases.iter().map(|p| p.0).sum()
+    }
+}
+
+/// Shortest distance (mm) in which speed `v0` with acceleration `a0` can be brought to at most
+/// `v1` with zero acceleration under deceleration limit `a_max` and jerk limit `j_max`; 0 when
+/// no braking is needed (the speed never exceeds `v1` while the acceleration is ramped to 0).
+pub fn brake_distance(v0: f64, a0: f64, v1: f64, a_max: f64, j_max: f64) -> f64 {
+    if a0 >= 0.0 {
+        if v0 + a0 * a0 / (2.0 * j_max) <= v1 {
+            return 0.0;
+        }
+    } else {
+        if v0 <= v1 {
+            return 0.0;
+        }
+        if v0 - a0 * a0 / (2.0 * j_max) <= v1 {
+            // The speed reaches v1 while the deceleration is being ramped out.
+            let disc = (a0 * a0 - 2.0 * j_max * (v0 - v1)).max(0.0);
+            let tau = (-a0 - libm::sqrt(disc)) / j_max;
+            return tau * (v0 + tau * (a0 / 2.0 + tau * j_max / 6.0));
+        }
+    }
+    shortest(v0, a0, v1, a_max, j_max).distance(v0, a0)
+}
+
+/// The shortest braking from `(v0, a0)` to `v1` (only meaningful when braking is needed, see
+/// [`brake_distance`]).
+pub fn shortest(v0: f64, a0: f64, v1: f64, a_max: f64, j_max: f64) -> Brake {
+    let peak = a_max.max(-a0);
+    let no_hold = libm::sqrt((j_max * (v0 - v1) + a0 * a0 / 2.0).max(0.0));
+    with_peak(v0, a0, v1, peak.min(no_hold).max(1e-300), j_max)
+}
+
+/// The braking from `(v0, a0)` to `v1` with peak deceleration `peak` (> 0): ramp to `−peak`,
+/// hold, ramp to zero.
+fn with_peak(v0: f64, a0: f64, v1: f64, peak: f64, j_max: f64) -> Brake {
+    let j1 = if a0 > -peak { -j_max } else { j_max };
+    let tau1 = (a0 + peak).abs() / j_max;
+    let dv1 = (a0 - peak) / 2.0 * tau1;
+    let tau3 = peak / j_max;
+    let tau2 = ((v0 + dv1 - peak * peak / (2.0 * j_max) - v1) / peak).max(0.0);
+    Brake {
+        phases: [(tau1, j1), (tau2, 0.0), (tau3, j_max)],
+    }
+}
+
+/// The braking from `(v0, a0)` to `v1` that covers exactly `distance_mm`, with the gentlest
+/// sufficient deceleration; `None` when even the shortest braking needs more distance (or
+/// no braking is needed: then there is nothing to land).
+pub fn landing(
+    v0: f64,
+    a0: f64,
+    v1: f64,
+    distance_mm: f64,
+    a_max: f64,
+    j_max: f64,
+) -> Option<Brake> {
+    let need = v0 + if a0 >= 0.0 { 1.0 } else { -1.0 } * a0 * a0 / (2.0 * j_max);
+    if need <= v1 {
+        return None;
+    }
+    let fastest = shortest(v0, a0, v1, a_max, j_max);
+    if fastest.distance(v0, a0) > distance_mm {
+        return None;
+    }
+    let hi0 = a_max
+        .max(-a0)
+        .min(libm::sqrt((j_max * (v0 - v1) + a0 * a0 / 2.0).max(0.0)));
+    let (mut lo, mut hi) = (0.0, hi0);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= 0.0 || mid == lo || mid == hi {
+            break;
+        }
+        if with_peak(v0, a0, v1, mid, j_max).distance(v0, a0) > distance_mm {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let b = with_peak(v0, a0, v1, hi, j_max);
+    // Only a braking that really ends at v1 with zero acceleration will do.
+    let (mut v, mut a) = (v0, a0);
+    for &(tau, j) in &b.phases {
+        v += tau * (a + tau * j / 2.0);
+        a += tau * j;
+    }
+    let consistent = (v - v1).abs() <= 1e-9 * v0.max(1.0) && a.abs() <= 1e-9 * a_max.max(1.0);
+    consistent.then_some(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn end_state(b: &Brake, v0: f64, a0: f64) -> (f64, f64) {
+        let (mut v, mut a) = (v0, a0);
+        for &(tau, j) in &b.phases {
+            v += tau * (a + tau * j / 2.0);
+            a += tau * j;
+        }
+        (v, a)
+    }
+
+    #[test]
+    fn rest_stop_from_cruise_matches_closed_form() {
+        // 300 mm/s to rest, A 5000, J 1e5: the hold is reached (300 > A²/J = 250).
+        let b = shortest(300.0, 0.0, 0.0, 5000.0, 1e5);
+        let (v, a) = end_state(&b, 300.0, 0.0);
+        assert!(v.abs() < 1e-9 && a.abs() < 1e-9, "{v} {a}");
+        // Closed form: T = v/A + A/J, distance = v T / 2.
+        let t = 300.0 / 5000.0 + 5000.0 / 1e5;
+        assert!((b.duration() - t).abs() < 1e-12);
+        assert!((brake_distance(300.0, 0.0, 0.0, 5000.0, 1e5) - 150.0 * t).abs() < 1e-9);
+    }
+
+    #[test]
+    fn braking_from_positive_acceleration_lands_at_rest() {
+        for &(v0, a0) in &[
+            (100.0, 3000.0),
+            (10.0, 4000.0),
+            (400.0, -2000.0),
+            (50.0, -5000.0),
+        ] {
+            let d = brake_distance(v0, a0, 0.0, 5000.0, 1e5);
+            let b = shortest(v0, a0, 0.0, 5000.0, 1e5);
+            let (v, a) = end_state(&b, v0, a0);
+            if v0 - a0 * a0 / 2e5 > 0.0 || a0 >= 0.0 {
+                assert!(v.abs() < 1e-9 && a.abs() < 1e-9, "{v0} {a0}: {v} {a}");
+                assert!((d - b.distance(v0, a0)).abs() < 1e-12);
+            }
+            assert!(d >= 0.0);
+        }
+    }
+
+    #[test]
+    fn landing_covers_the_distance_exactly() {
+        for &(v0, a0, extra) in &[
+            (300.0, 0.0, 1.0),
+            (200.0, 2000.0, 10.0),
+            (100.0, -1000.0, 0.5),
+        ] {
+            let d = brake_distance(v0, a0, 0.0, 5000.0, 1e5) + extra;
+            let b = landing(v0, a0, 0.0, d, 5000.0, 1e5).expect("feasible");
+            assert!(
+                (b.distance(v0, a0) - d).abs() < 1e-9,
+                "{}",
+                b.distance(v0, a0) - d
+            );
+            let (v, a) = end_state(&b, v0, a0);
+            assert!(v.abs() < 1e-9 && a.abs() < 1e-9);
+        }
+        assert!(landing(300.0, 0.0, 0.0, 1.0, 5000.0, 1e5).is_none());
+    }
+
+    #[test]
+    fn no_braking_needed_below_the_target() {
+        assert_eq!(brake_distance(100.0, 0.0, 150.0, 5000.0, 1e5), 0.0);
+        assert_eq!(brake_distance(100.0, -100.0, 150.0, 5000.0, 1e5), 0.0);
+        // Ramping 3000 mm/s² out adds 45 mm/s: 100 + 45 > 140 needs braking.
+        assert!(brake_distance(100.0, 3000.0, 140.0, 5000.0, 1e5) > 0.0);
+    }
+}

@@ -1,0 +1,399 @@
+//! Feed limits along the path: every segment becomes short intervals of arc length, each with
+//! a speed ceiling and the tangential acceleration and jerk that its curvature leaves free.
+//!
+//! Along a curve with unit tangent `T = dC/ds`, curvature vector `K = d²C/ds²` and
+//! `K' = d³C/ds³`, axis `i` sees velocity `T_i ṡ`, acceleration `T_i s̈ + K_i ṡ²` and jerk
+//! `T_i s⃛ + 3 K_i ṡ s̈ + K'_i ṡ³`. Per interval (maxima of `|T_i|`, `|K_i|`, `|K'_i|` sampled
+//! at both ends and the middle, with a 2 % margin, on intervals that turn by at most
+//! [`MAX_TURN_RAD`]):
+//! - the speed ceiling keeps `|T_i| ṡ ≤ V_i`, `|K_i| ṡ² ≤ A_i (1 − ρ|T_i|)`,
+//!   `|K'_i| ṡ³ ≤ J_i (1 − 2ρ)` and the chord error at the interpolation period within
+//!   tolerance, with `ρ` = [`RESERVE`] so that some acceleration and jerk is always left for
+//!   speed changes;
+//! - the tangential acceleration limit is the largest `s̈` with `|T_i| s̈ + |K_i| c² ≤ A_i` and
+//!   `3 |K_i| c s̈ + |K'_i| c³ ≤ (1 − ρ) J_i` at the interval's budget speed `c`;
+//! - the tangential jerk limit is what is left: `|T_i| s⃛ ≤ J_i − |K'_i| c³ − 3 |K_i| c s̈`.
+//!
+//! The budget speed is the ceiling with the feed at the highest override (200 %), so feed
+//! override never invalidates a budget. Under BRISK the jerk limit is the acceleration limit
+//! reached in one interpolation period, and jerk does not limit the speed.
+
+use crate::limits::Limits;
+use crate::path::Segment;
+use alloc::vec::Vec;
+use contour_gcode::command::{Dynamics, Feed};
+use contour_geom::Derivs;
+
+/// Share of the acceleration and jerk kept free for speed changes on curves.
+pub const RESERVE: f64 = 0.1;
+/// Longest interval on a curve, mm.
+pub const MAX_INTERVAL_MM: f64 = 0.25;
+/// Largest turn of the tangent inside one interval, radians.
+pub const MAX_TURN_RAD: f64 = 0.05;
+/// Highest feed override, as a factor.
+pub const MAX_OVERRIDE: f64 = 2.0;
+/// Smallest share of the straight-line tangential acceleration and jerk an interval keeps for
+/// speed changes; tighter curves get a lower ceiling instead.
+pub const MIN_SHARE: f64 = 0.25;
+
+/// Acceleration and jerk factors per dynamics mode (DYNNORM, DYNPOS, DYNROUGH, DYNSEMIFIN,
+/// DYNFINISH), applied to the axis limits of the blocks that run under that mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DynamicsTable {
+    /// `(acceleration factor, jerk factor)` in the order above.
+    pub factors: [(f64, f64); 5],
+}
+
+impl Default for DynamicsTable {
+    fn default() -> Self {
+        DynamicsTable {
+            factors: [(1.0, 1.0); 5],
+        }
+    }
+}
+
+impl DynamicsTable {
+    fn of(&self, mode: Dynamics) -> (f64, f64) {
+        self.factors[match mode {
+            Dynamics::Norm => 0,
+            Dynamics::Pos => 1,
+            Dynamics::Rough => 2,
+            Dynamics::SemiFinish => 3,
+            Dynamics::Finish => 4,
+        }]
+    }
+}
+
+/// What the planner needs to know about the machine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MachineLimits {
+    /// Per-axis limits.
+    pub limits: Limits,
+    /// Dynamics-mode factors.
+    pub dynamics: DynamicsTable,
+    /// Interpolation period, s.
+    pub period_s: f64,
+    /// Chord tolerance for curved segments at the interpolation period, mm.
+    pub chord_mm: f64,
+}
+
+/// A stretch of path with its limits. Zero-length intervals carry junction limits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    /// Start, mm of path (from the start of the program).
+    pub s0: f64,
+    /// End, mm of path.
+    pub s1: f64,
+    /// Ceiling from axes and geometry (no feed), mm/s.
+    pub geometric_mm_s: f64,
+    /// Programmed feed, mm/s (infinite for rapids, which override leaves alone).
+    pub feed_mm_s: f64,
+    /// True for G0.
+    pub rapid: bool,
+    /// Tangential acceleration limit, mm/s² (infinite on zero-length intervals).
+    pub accel_mm_s2: f64,
+    /// Tangential jerk limit, mm/s³ (infinite on zero-length intervals).
+    pub jerk_mm_s3: f64,
+    /// Highest speed the budgets hold for, mm/s.
+    pub budget_mm_s: f64,
+}
+
+impl Interval {
+    /// Length, mm.
+    pub fn length(&self) -> f64 {
+        self.s1 - self.s0
+    }
+
+    /// Speed ceiling under feed override `factor`, mm/s.
+    pub fn ceiling(&self, factor: f64) -> f64 {
+        if self.rapid {
+            self.geometric_mm_s
+        } else {
+            self.geometric_mm_s.min(self.feed_mm_s * factor)
+        }
+    }
+}
+
+/// Why a segment cannot be planned.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LimitError {
+    /// An axis the machine does not have would move.
+    MissingAxis,
+    /// The limits leave no motion (zero or non-finite speed, acceleration or jerk).
+    NoMotion,
+    /// The segment's curve has a corner inside it (a knot of full multiplicity).
+    CornerInsideCurve,
+}
+
+/// Per-axis maxima of `|T_i|`, `|K_i|`, `|K'_i|` and of the curvature over some stretch.
+#[derive(Debug, Clone, Copy, Default)]
+struct Maxima {
+    t: [f64; 6],
+    k: [f64; 6],
+    k3: [f64; 6],
+    kappa: f64,
+}
+
+impl Maxima {
+    fn add(&mut self, d: &Derivs) {
+        let mut kk = 0.0;
+        for i in 0..6 {
+            self.t[i] = self.t[i].max(d.d1[i].abs());
+            self.k[i] = self.k[i].max(d.d2[i].abs());
+            self.k3[i] = self.k3[i].max(d.d3[i].abs());
+            kk += d.d2[i] * d.d2[i];
+        }
+        self.kappa = self.kappa.max(libm::sqrt(kk));
+    }
+
+    fn widen(&mut self, factor: f64) {
+        for i in 0..6 {
+            self.k[i] *= factor;
+            self.k3[i] *= factor;
+        }
+        self.kappa *= factor;
+    }
+}
+
+/// The intervals of `seg`, which starts at path position `s_start` (mm), appended to `out`.
+pub fn segment_intervals(
+    seg: &Segment,
+    s_start: f64,
+    m: &MachineLimits,
+    out: &mut Vec<Interval>,
+) -> Result<(), LimitError> {
+    let len = seg.curve.length();
+    let (fa, fj) = m.dynamics.of(seg.modes.dynamics);
+    let mut acc = m.limits.acceleration;
+    let mut jerk = m.limits.jerk;
+    for (a, j) in acc.iter_mut().zip(jerk.iter_mut()) {
+        *a *= fa;
+        *j *= fj;
+    }
+    let rapid = seg.feed == Feed::Rapid;
+    let vel = if rapid {
+        m.limits.rapid
+    } else {
+        m.limits.velocity
+    };
+    let feed = match seg.feed {
+        Feed::Velocity(f) => f,
+        Feed::Duration(t) => len / t,
+        Feed::Rapid => f64::INFINITY,
+    };
+    let straight = seg.curve.piece_count() == 1
+        && matches!(seg.curve.geometry(), contour_geom::Geometry::Line(_));
+    let n = if straight {
+        1
+    } else {
+        // Sample the curvature to choose the interval count.
+        let mut kappa: f64 = 0.0;
+        for k in 0..=16 {
+            kappa = kappa.max(seg.curve.curvature_at_s(len * k as f64 / 16.0));
+        }
+        let by_len = libm::ceil(len / MAX_INTERVAL_MM);
+        let by_turn = libm::ceil(1.5 * kappa * len / MAX_TURN_RAD);
+        (by_len.max(by_turn).max(2.0) as usize).min(100_000)
+    };
+    // Curvature steps at knots inside the curve become point caps, and interval ends.
+    let mut knots: Vec<(f64, f64)> = Vec::new();
+    for piece in 1..seg.curve.piece_count() {
+        let (s, _) = seg.curve.piece_s_range(piece);
+        let h = 1e-9 * len.max(1.0);
+        let (l, r) = (seg.curve.derivs_at_s(s - h), seg.curve.derivs_at_s(s + h));
+        let turn: f64 = l.d1.iter().zip(&r.d1).map(|(x, y)| x * y).sum();
+        if turn < 1.0 - 1e-9 {
+            return Err(LimitError::CornerInsideCurve);
+        }
+        let cap = curvature_step_cap(&l, &r, &jerk, &acc, seg.modes.soft, m.period_s);
+        if cap.is_finite() && s > 0.0 && s < len {
+            knots.push((s, cap));
+        }
+    }
+    let mut breaks: Vec<f64> = (0..=n).map(|k| len * k as f64 / n as f64).collect();
+    breaks[n] = len;
+    for &(s, _) in &knots {
+        breaks.push(s);
+    }
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup();
+    let mut knot = knots.iter().peekable();
+    let mut prev = seg.curve.derivs_at_s(0.0);
+    for w in breaks.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        while let Some(&&(s, cap)) = knot.peek() {
+            if s > a {
+                break;
+            }
+            out.push(point_cap(s_start + s, cap));
+            knot.next();
+        }
+        let next = seg.curve.derivs_at_s(b);
+        let mut mx = Maxima::default();
+        mx.add(&prev);
+        mx.add(&next);
+        if !straight {
+            mx.add(&seg.curve.derivs_at_s(0.5 * (a + b)));
+            mx.widen(1.02);
+        }
+        prev = next;
+        out.push(interval(
+            s_start + a,
+            s_start + b,
+            &mx,
+            feed,
+            rapid,
+            &vel,
+            &acc,
+            &jerk,
+            seg.modes.soft,
+            m,
+        )?);
+    }
+    Ok(())
+}
+
+/// A zero-length interval at `s` with ceiling `cap`.
+pub fn point_cap(s: f64, cap: f64) -> Interval {
+    Interval {
+        s0: s,
+        s1: s,
+        geometric_mm_s: cap,
+        feed_mm_s: f64::INFINITY,
+        rapid: true,
+        accel_mm_s2: f64::INFINITY,
+        jerk_mm_s3: f64::INFINITY,
+        budget_mm_s: cap,
+    }
+}
+
+/// Highest speed at which a jump of the curvature vector from `l` to `r` keeps the axis
+/// acceleration step within one period of jerk (SOFT) or within the acceleration (BRISK).
+pub fn curvature_step_cap(
+    l: &Derivs,
+    r: &Derivs,
+    jerk: &[f64; 6],
+    acc: &[f64; 6],
+    soft: bool,
+    period_s: f64,
+) -> f64 {
+    let mut cap = f64::INFINITY;
+    for i in 0..6 {
+        let dk = (l.d2[i] - r.d2[i]).abs();
+        if dk > 1e-9 {
+            let allowed = if soft {
+                jerk[i] * period_s / 3.0
+            } else {
+                acc[i]
+            };
+            cap = cap.min(libm::sqrt(allowed / dk));
+        }
+    }
+    cap
+}
+
+/// Tangential acceleration and jerk left at path speed `v` by the curvature terms.
+fn budgets(
+    mx: &Maxima,
+    acc: &[f64; 6],
+    jerk: &[f64; 6],
+    soft: bool,
+    v: f64,
+    period_s: f64,
+) -> (f64, f64) {
+    let mut a = f64::INFINITY;
+    for i in 0..6 {
+        if mx.t[i] > 1e-12 {
+            a = a.min((acc[i] - mx.k[i] * v * v) / mx.t[i]);
+        }
+        if soft && mx.k[i] > 0.0 && v > 0.0 {
+            let left = (1.0 - RESERVE) * jerk[i] - mx.k3[i] * v * v * v;
+            a = a.min(left / (3.0 * mx.k[i] * v));
+        }
+    }
+    let mut j = f64::INFINITY;
+    if soft {
+        for (i, &ji) in jerk.iter().enumerate() {
+            if mx.t[i] > 1e-12 {
+                let left = ji - mx.k3[i] * v * v * v - 3.0 * mx.k[i] * v * a;
+                j = j.min(left / mx.t[i]);
+            }
+        }
+    } else {
+        j = a / period_s;
+    }
+    (a, j)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn interval(
+    s0: f64,
+    s1: f64,
+    mx: &Maxima,
+    feed: f64,
+    rapid: bool,
+    vel: &[f64; 6],
+    acc: &[f64; 6],
+    jerk: &[f64; 6],
+    soft: bool,
+    m: &MachineLimits,
+) -> Result<Interval, LimitError> {
+    let mut c = f64::INFINITY;
+    for i in 0..6 {
+        let moves = mx.t[i] > 1e-12 || mx.k[i] > 1e-12 || mx.k3[i] > 1e-12;
+        if !moves {
+            continue;
+        }
+        if !(vel[i] > 0.0 && acc[i] > 0.0 && jerk[i] > 0.0) {
+            return Err(LimitError::MissingAxis);
+        }
+        if mx.t[i] > 1e-12 {
+            c = c.min(vel[i] / mx.t[i]);
+        }
+        if mx.k[i] > 0.0 {
+            c = c.min(libm::sqrt(acc[i] * (1.0 - RESERVE * mx.t[i]) / mx.k[i]));
+        }
+        if soft && mx.k3[i] > 0.0 {
+            c = c.min(libm::cbrt(jerk[i] * (1.0 - 2.0 * RESERVE) / mx.k3[i]));
+        }
+    }
+    let rho = if mx.kappa > 0.0 { 1.0 / mx.kappa } else { 0.0 };
+    if mx.kappa > 0.0 && m.chord_mm > 0.0 && rho > m.chord_mm {
+        let half = libm::sqrt((2.0 * rho * m.chord_mm - m.chord_mm * m.chord_mm).max(0.0));
+        c = c.min(2.0 * half / m.period_s);
+    }
+    let mut budget = if rapid { c } else { c.min(feed * MAX_OVERRIDE) };
+    let (mut a, mut j) = budgets(mx, acc, jerk, soft, budget, m.period_s);
+    // Where the curvature leaves little for speed changes, give up some speed: a slightly
+    // lower ceiling frees much more tangential acceleration and jerk.
+    let (a_ref, j_ref) = budgets(mx, acc, jerk, soft, 0.0, m.period_s);
+    if a < MIN_SHARE * a_ref || j < MIN_SHARE * j_ref {
+        let (mut lo, mut hi) = (0.25 * budget, budget);
+        for _ in 0..12 {
+            let mid = 0.5 * (lo + hi);
+            let (am, jm) = budgets(mx, acc, jerk, soft, mid, m.period_s);
+            if am >= MIN_SHARE * a_ref && jm >= MIN_SHARE * j_ref {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        budget = lo;
+        c = c.min(lo);
+        (a, j) = budgets(mx, acc, jerk, soft, budget, m.period_s);
+    }
+    let usable = |x: f64| x.is_finite() && x > 0.0;
+    if !(usable(c) && usable(a) && usable(j) && feed > 0.0) {
+        return Err(LimitError::NoMotion);
+    }
+    Ok(Interval {
+        s0,
+        s1,
+        geometric_mm_s: c,
+        feed_mm_s: feed,
+        rapid,
+        accel_mm_s2: a,
+        jerk_mm_s3: j,
+        budget_mm_s: budget,
+    })
+}

@@ -1,0 +1,885 @@
+//! The lookahead planner: a jerk-limited feed profile over a window of segments, produced one
+//! interpolation period at a time, always able to stop at the end of what it has received.
+//!
+//! Each step chooses the path jerk for the next period: the largest one after which the
+//! motion is still *safe*, i.e. for every constraint ahead (an interval's ceiling, a junction
+//! cap, an exact stop, the end of the window) the shortest jerk-limited braking from the new
+//! state (speed and acceleration) fits in the distance left ([`crate::brake`]). Speed,
+//! acceleration and jerk limits of the intervals crossed in the step hold too. The chosen
+//! jerk is found by bisection (the safe set shrinks as the jerk grows). Acceleration is never
+//! forced to zero at block boundaries: it is only limited by what is ahead. Exact stops are
+//! landed on with [`crate::brake::landing`], which covers the remaining distance exactly.
+//!
+//! Runtime control: [`Planner::set_override`] changes the feed ceiling of the whole window;
+//! when the current speed is above the new ceiling the step brakes at the jerk limit until the
+//! motion is safe again, so the transition is jerk-limited. [`Planner::hold`] brakes to a stop
+//! along the path as fast as the limits allow; [`Planner::resume`] continues from there.
+//! [`Planner::abort`] holds and forgets everything not yet executed.
+
+use crate::brake::{Brake, brake_distance, landing, shortest};
+use crate::ceiling::{
+    Interval, LimitError, MachineLimits, curvature_step_cap, point_cap, segment_intervals,
+};
+use crate::path::{Segment, TANGENT_ANGLE_RAD};
+use crate::piece::Piece;
+use crate::window::{END, Window};
+use alloc::collections::VecDeque;
+use alloc::sync::Arc;
+use alloc::vec::Vec;
+use contour_gcode::command::PathControl;
+
+/// Bisection steps for the jerk of one period.
+const BISECTION_STEPS: usize = 24;
+/// Relative slack on speed comparisons.
+const REL_EPS: f64 = 1e-9;
+
+/// A segment the planner cannot take.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanError {
+    /// Source line of the segment.
+    pub line: u32,
+    /// Why.
+    pub error: LimitError,
+}
+
+/// What limited the feed, per kind, in seconds of motion.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Binding {
+    /// Moving at the jerk or acceleration limit with nothing ahead binding.
+    pub free_s: f64,
+    /// The programmed feed (with override) binds.
+    pub feed_s: f64,
+    /// Axis velocity, curvature (acceleration, jerk) or chord error binds.
+    pub geometry_s: f64,
+    /// A junction cap (curvature step) binds.
+    pub junction_s: f64,
+    /// Braking for an exact stop.
+    pub stop_s: f64,
+    /// The end of the lookahead window binds although the program goes on.
+    pub window_s: f64,
+}
+
+/// Counters of the planner.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PlanStats {
+    /// Steps planned.
+    pub steps: u64,
+    /// Steps where no jerk was safe (after an override cut or a hold): braking at the limit.
+    pub recovery_steps: u64,
+    /// Times (s) of the first few recovery steps, for diagnosis.
+    pub recovery_times_s: Vec<f64>,
+    /// Seconds of motion per binding kind.
+    pub binding: Binding,
+    /// Source lines where the window end limited the feed (first occurrence of each run).
+    pub window_limited_lines: Vec<u32>,
+    /// Exact stops made.
+    pub stops: u64,
+}
+
+struct Held {
+    seg: Arc<Segment>,
+    /// Path position of the segment start, mm.
+    s0: f64,
+}
+
+/// The jerk-limited lookahead planner (see the module docs).
+pub struct Planner {
+    m: MachineLimits,
+    window_blocks: usize,
+    segs: VecDeque<Held>,
+    seg_base: usize,
+    win: Window,
+    path_end: f64,
+    /// A stop is required at the current path end (M0, G9, exact-stop mode, dwell).
+    stop_at_end: bool,
+    dwells: VecDeque<(f64, f64)>,
+    finished: bool,
+    // State of the motion at time t.
+    t: f64,
+    s: f64,
+    v: f64,
+    a: f64,
+    cur_iv: usize,
+    cur_seg: usize,
+    open: Option<Piece>,
+    out: VecDeque<Piece>,
+    hold: bool,
+    earliest_start: f64,
+    stats: PlanStats,
+    window_limited: bool,
+    /// A braking being followed to its end: phases left, where it ends, the speed there,
+    /// and whether it is a stop.
+    landing: Option<(Brake, f64, f64, bool)>,
+}
+
+/// Outcome of checking one candidate step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Verdict {
+    Safe,
+    /// A stop at path position `s` binds (an exact stop, or the end of the window when the
+    /// flag is set), with the braking budgets (acceleration, jerk) up to it.
+    Stop(f64, bool, (f64, f64)),
+    /// A ceiling binds: interval index and the braking budgets up to it (infinite when the
+    /// interval is already being crossed).
+    Ceiling(usize, (f64, f64)),
+    /// A limit of the crossed intervals (acceleration, jerk, reversal).
+    Limit,
+}
+
+impl Planner {
+    /// A planner for a machine; `window_blocks` is the lookahead depth in segments.
+    pub fn new(m: MachineLimits, window_blocks: usize) -> Planner {
+        Planner {
+            m,
+            window_blocks: window_blocks.max(1),
+            segs: VecDeque::new(),
+            seg_base: 0,
+            win: Window::new(1.0, m.period_s),
+            path_end: 0.0,
+            stop_at_end: false,
+            dwells: VecDeque::new(),
+            finished: false,
+            t: 0.0,
+            s: 0.0,
+            v: 0.0,
+            a: 0.0,
+            cur_iv: 0,
+            cur_seg: 0,
+            open: None,
+            out: VecDeque::new(),
+            hold: false,
+            earliest_start: 0.0,
+            stats: PlanStats::default(),
+            window_limited: false,
+            landing: None,
+        }
+    }
+
+    /// True while the window has room for more segments.
+    pub fn wants_input(&self) -> bool {
+        !self.finished && self.segs.len() - (self.cur_seg - self.seg_base) < self.window_blocks
+    }
+
+    /// Appends a segment at the end of the received path.
+    pub fn push_segment(&mut self, seg: Segment) -> Result<(), PlanError> {
+        let err = |error| PlanError {
+            line: seg.line,
+            error,
+        };
+        let s0 = self.path_end;
+        let mut ivs = Vec::new();
+        if let Some(prev) = self.segs.back() {
+            let cap = if self.stop_at_end {
+                0.0
+            } else {
+                self.junction_cap(&prev.seg, &seg)
+            };
+            if cap.is_finite() {
+                ivs.push(point_cap(s0, cap));
+            }
+        } else if self.stop_at_end {
+            ivs.push(point_cap(s0, 0.0));
+        }
+        self.stop_at_end = false;
+        segment_intervals(&seg, s0, &self.m, &mut ivs).map_err(err)?;
+        for iv in ivs {
+            self.win.push(iv);
+        }
+        self.path_end = s0 + seg.curve.length();
+        if seg.modes.exact_stop_here || matches!(seg.modes.path, PathControl::ExactStop) {
+            self.stop_at_end = true;
+        }
+        self.segs.push_back(Held {
+            seg: Arc::new(seg),
+            s0,
+        });
+        Ok(())
+    }
+
+    /// Requires an exact stop at the end of the path received so far (M0, M1, M6, M2, M30).
+    pub fn push_stop(&mut self) {
+        self.stop_at_end = true;
+    }
+
+    /// A dwell (G4) of `seconds` at the end of the path received so far, after an exact stop.
+    pub fn push_dwell(&mut self, seconds: f64) {
+        self.stop_at_end = true;
+        if seconds > 0.0 && seconds.is_finite() {
+            self.dwells.push_back((self.path_end, seconds));
+        }
+    }
+
+    /// No more input: the program ends at the end of the received path.
+    pub fn finish(&mut self) {
+        self.finished = true;
+    }
+
+    /// Sets the feed override (0 to 2; 1 = 100 %). Rapids are not affected.
+    pub fn set_override(&mut self, factor: f64) {
+        let f = if factor.is_finite() {
+            factor.clamp(0.0, crate::ceiling::MAX_OVERRIDE)
+        } else {
+            1.0
+        };
+        self.win.set_factor(f);
+        self.landing = None;
+    }
+
+    /// Feed hold: stop along the path as fast as the limits allow.
+    pub fn hold(&mut self) {
+        self.hold = true;
+        self.landing = None;
+    }
+
+    /// Continues after a hold.
+    pub fn resume(&mut self) {
+        self.hold = false;
+    }
+
+    /// Controlled stop; everything not executed yet is dropped and the planner finishes.
+    pub fn abort(&mut self) {
+        self.hold = true;
+        self.landing = None;
+        self.finished = true;
+        self.dwells.clear();
+    }
+
+    /// Pieces after a standstill start no earlier than `t_s` (the real-time clock).
+    pub fn set_earliest_start(&mut self, t_s: f64) {
+        self.earliest_start = t_s;
+    }
+
+    /// Time planned so far, s.
+    pub fn time_s(&self) -> f64 {
+        self.t
+    }
+
+    /// The counters.
+    pub fn stats(&self) -> &PlanStats {
+        &self.stats
+    }
+
+    /// True when everything received has been planned and the motion is at rest at its end.
+    pub fn idle(&self) -> bool {
+        self.v == 0.0 && self.a == 0.0 && (self.s >= self.path_end || self.hold)
+    }
+
+    /// True when the input is finished and the motion has come to rest at its end.
+    pub fn done(&self) -> bool {
+        self.finished && self.idle() && self.open.is_none() && self.out.is_empty()
+    }
+
+    /// The next piece, or `None` when the planner is idle (waiting for input or resumed).
+    pub fn next_piece(&mut self) -> Option<Piece> {
+        while self.out.is_empty() {
+            if !self.step() {
+                if let Some(p) = self.open.take() {
+                    self.out.push_back(p);
+                }
+                break;
+            }
+        }
+        self.out.pop_front()
+    }
+
+    fn junction_cap(&self, a: &Segment, b: &Segment) -> f64 {
+        let da = a.curve.derivs_at_s(a.curve.length());
+        let db = b.curve.derivs_at_s(0.0);
+        let dot: f64 = da.d1.iter().zip(&db.d1).map(|(x, y)| x * y).sum();
+        if libm::acos(dot.clamp(-1.0, 1.0)) >= TANGENT_ANGLE_RAD {
+            return 0.0;
+        }
+        let jerk = self.m.limits.jerk;
+        let acc = self.m.limits.acceleration;
+        curvature_step_cap(
+            &da,
+            &db,
+            &jerk,
+            &acc,
+            a.modes.soft && b.modes.soft,
+            self.m.period_s,
+        )
+    }
+
+    /// Index of the interval containing `s`, searching forward from `from`.
+    fn locate(&self, s: f64, from: usize) -> usize {
+        let mut i = from.max(self.win.base());
+        let end = self.win.end();
+        while i < end {
+            let iv = self.win.get(i);
+            if s < iv.s1 {
+                break;
+            }
+            i += 1;
+        }
+        i
+    }
+
+    /// One step; false when nothing can be planned now.
+    fn step(&mut self) -> bool {
+        if self.hold {
+            if self.v > 0.0 || self.a != 0.0 {
+                self.brake_to_rest();
+                return true;
+            }
+            if self.finished {
+                self.dwells.clear();
+                self.path_end = self.s;
+            }
+            return false;
+        }
+        if self.v == 0.0 && self.a == 0.0 {
+            if let Some(&(at, dur)) = self.dwells.front()
+                && at <= self.s + 1e-9
+            {
+                self.dwells.pop_front();
+                self.rest_for(dur);
+                return true;
+            }
+            if self.s >= self.path_end {
+                return false;
+            }
+            if self.t < self.earliest_start {
+                self.flush_open();
+                self.t = self.earliest_start;
+            }
+        }
+        self.cur_iv = self.locate(self.s, self.cur_iv);
+        if self.cur_iv >= self.win.end() {
+            return false;
+        }
+        self.greedy_step();
+        self.release();
+        true
+    }
+
+    fn greedy_step(&mut self) {
+        let h = self.m.period_s;
+        if let Some(active) = self.landing.take() {
+            self.stats.steps += 1;
+            self.continue_landing(active, h);
+            return;
+        }
+        let i0 = self.cur_iv;
+        let (a_lim, j_lim) = self.step_limits(h);
+        let j_hi = j_lim.min((a_lim - self.a) / h);
+        let j_lo = (-j_lim).max((-a_lim - self.a) / h).min(j_hi);
+        self.stats.steps += 1;
+        let floor = self.win.min_budget();
+        let top = self.check(j_hi, h, floor);
+        let (j, binding) = if top == Verdict::Safe {
+            (j_hi, Verdict::Safe)
+        } else if let Some(lo) = self.lowest_safe(j_lo, j_hi, h, floor) {
+            let (mut lo, mut hi, mut why) = (lo, j_hi, top);
+            for _ in 0..BISECTION_STEPS {
+                let mid = 0.5 * (lo + hi);
+                match self.check(mid, h, floor) {
+                    Verdict::Safe => lo = mid,
+                    v => {
+                        hi = mid;
+                        why = v;
+                    }
+                }
+            }
+            (lo, why)
+        } else {
+            self.stats.recovery_steps += 1;
+            if self.stats.recovery_times_s.len() < 16 {
+                self.stats.recovery_times_s.push(self.t);
+            }
+            self.recover(h);
+            return;
+        };
+        if j < j_hi && self.follow_landing(i0, binding, h) {
+            self.account(binding, h);
+            return;
+        }
+        self.account(binding, h);
+        self.advance(j, h, false);
+    }
+
+    /// On the boundary of a braking constraint, follows the braking that meets it exactly
+    /// (with its phase switches at their exact times) for one period, or to its end when it
+    /// ends within the period. False when there is nothing to follow.
+    fn follow_landing(&mut self, i0: usize, binding: Verdict, h: f64) -> bool {
+        let (at, target, (ra, rj), stop) = match binding {
+            Verdict::Stop(at, false, b) => (at, 0.0, b, true),
+            Verdict::Ceiling(q, b) => (self.win.get(q).s0, self.win.ceiling(q), b, false),
+            _ => return false,
+        };
+        if !(ra.is_finite() && rj.is_finite()) {
+            return false;
+        }
+        let peak = if self.a > 0.0 {
+            self.v + self.a * self.a / (2.0 * rj)
+        } else {
+            self.v
+        };
+        if self.lowest_ceiling_until(i0, at) < peak * (1.0 - REL_EPS) {
+            return false;
+        }
+        let Some(b) = landing(self.v, self.a, target, at - self.s, ra, rj) else {
+            return false;
+        };
+        self.continue_landing((b, at, target, stop), h);
+        true
+    }
+
+    /// Follows an active braking for one period (to its end when it ends within it).
+    fn continue_landing(&mut self, active: (Brake, f64, f64, bool), h: f64) {
+        let (mut b, at, target, stop) = active;
+        if b.duration() <= h {
+            self.run_brake(&b, Some(at), target, stop);
+            if stop {
+                self.stats.stops += 1;
+            }
+            return;
+        }
+        let mut left = h;
+        for phase in b.phases.iter_mut() {
+            let run = phase.0.min(left);
+            if run > 0.0 {
+                self.advance(phase.1, run, false);
+                left -= run;
+                phase.0 -= run;
+            }
+        }
+        self.landing = Some((b, at, target, stop));
+    }
+
+    /// No jerk is safe (the override was cut, or the window changed under a running plan):
+    /// brake towards the current ceiling at the limits, never reversing.
+    fn recover(&mut self, h: f64) {
+        let iv = *self.win.get(self.cur_iv);
+        let c = self.win.ceiling(self.cur_iv);
+        let (amax, jmax) = (iv.accel_mm_s2, iv.jerk_mm_s3);
+        if self.a.abs() <= jmax * h * 1e-9 {
+            self.a = 0.0;
+        }
+        let overspeed = self.v > c * (1.0 + 1e-6);
+        let (j, dur) = if overspeed && brake_distance(self.v, self.a, c, amax, jmax) > 0.0 {
+            let b = shortest(self.v, self.a, c, amax, jmax);
+            let first = b
+                .phases
+                .iter()
+                .find(|p| p.0 > 0.0)
+                .copied()
+                .unwrap_or((h, 0.0));
+            (first.1, first.0.clamp(h / 64.0, h))
+        } else if self.a != 0.0 {
+            // Take the acceleration out, as fast as the jerk limit allows.
+            let j = -self.a.signum() * jmax;
+            (j, (self.a.abs() / jmax).clamp(h / 64.0, h))
+        } else {
+            (-jmax, h)
+        };
+        // Never reverse: stop the step where the speed would reach zero.
+        let (v, a) = (self.v, self.a);
+        let speed = |t: f64| v + t * (a + t * j / 2.0);
+        let dur = if speed(dur) < 0.0 {
+            let (mut lo, mut hi) = (0.0, dur);
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if speed(mid) < 0.0 { hi = mid } else { lo = mid }
+            }
+            lo
+        } else {
+            dur
+        };
+        if dur > 0.0 {
+            self.advance(j, dur, false);
+        }
+        if self.v <= 1e-9 && self.a <= 0.0 {
+            self.v = 0.0;
+            self.a = 0.0;
+            self.close_at_rest();
+        }
+    }
+
+    /// A safe jerk in `[lo, hi]` to bisect up from: `lo` itself, else the highest safe one of
+    /// a few probes (the safe set is an interval, but not always at the bottom of the range).
+    fn lowest_safe(&self, lo: f64, hi: f64, h: f64, floor: (f64, f64)) -> Option<f64> {
+        if self.check(lo, h, floor) == Verdict::Safe {
+            return Some(lo);
+        }
+        const PROBES: usize = 16;
+        (1..PROBES)
+            .rev()
+            .map(|k| lo + (hi - lo) * k as f64 / PROBES as f64)
+            .find(|&j| self.check(j, h, floor) == Verdict::Safe)
+    }
+
+    /// Tangential acceleration and jerk limits for a step from the current state.
+    fn step_limits(&self, h: f64) -> (f64, f64) {
+        let reach = self.s + h * (self.v + h * (self.a.abs() + h * 1e7));
+        let mut i = self.cur_iv;
+        let mut a = f64::INFINITY;
+        let mut j = f64::INFINITY;
+        while i < self.win.end() {
+            let iv = self.win.get(i);
+            a = a.min(iv.accel_mm_s2);
+            j = j.min(iv.jerk_mm_s3);
+            if iv.s1 > reach {
+                break;
+            }
+            i += 1;
+        }
+        (a, j)
+    }
+
+    /// Whether the state after a step of jerk `j` for `h` seconds is safe.
+    fn check(&self, j: f64, h: f64, floor: (f64, f64)) -> Verdict {
+        let (s0, v0, a0) = (self.s, self.v, self.a);
+        let s1 = s0 + h * (v0 + h * (a0 / 2.0 + h * j / 6.0));
+        let v1 = v0 + h * (a0 + h * j / 2.0);
+        let a1 = a0 + h * j;
+        let mut v_hi = v0.max(v1);
+        if a0 * a1 < 0.0 && j != 0.0 {
+            let tau = -a0 / j;
+            v_hi = v_hi.max(v0 + tau * (a0 + tau * j / 2.0));
+        }
+        if v1 < -1e-9 {
+            return Verdict::Limit;
+        }
+        let end = self.win.end();
+        let mut i = self.cur_iv;
+        loop {
+            if i >= end {
+                return Verdict::Stop(
+                    self.path_end,
+                    !self.finished,
+                    (f64::INFINITY, f64::INFINITY),
+                );
+            }
+            let iv = self.win.get(i);
+            if iv.s0 > s1 {
+                break;
+            }
+            let c = self.win.ceiling(i);
+            if v_hi > c * (1.0 + REL_EPS) + 1e-12 {
+                return if c == 0.0 {
+                    Verdict::Stop(iv.s0, false, (f64::INFINITY, f64::INFINITY))
+                } else {
+                    Verdict::Ceiling(i, (f64::INFINITY, f64::INFINITY))
+                };
+            }
+            if j.abs() > iv.jerk_mm_s3 * (1.0 + REL_EPS)
+                || a0.abs().max(a1.abs()) > iv.accel_mm_s2 * (1.0 + REL_EPS)
+            {
+                return Verdict::Limit;
+            }
+            if s1 < iv.s1 {
+                break;
+            }
+            i += 1;
+        }
+        // Interval i holds s1.
+        let iv = self.win.get(i);
+        let mut jr = iv.jerk_mm_s3;
+        if i + 1 < end {
+            jr = jr.min(self.win.get(i + 1).jerk_mm_s3);
+        }
+        if !self.accel_can_drop(i, s1, v1, a1, jr, h) {
+            return Verdict::Limit;
+        }
+        if a1 > 0.0 && v1 + a1 * a1 / (2.0 * jr) > self.win.ceiling(i) * (1.0 + REL_EPS) + 1e-12 {
+            return Verdict::Ceiling(i, (f64::INFINITY, f64::INFINITY));
+        }
+        if a1 < 0.0 && v1 < a1 * a1 / (2.0 * jr) * (1.0 - REL_EPS) - 1e-12 {
+            return Verdict::Limit;
+        }
+        // Beyond this distance nothing can bind: any braking covers at most its peak speed
+        // times the duration of a full stop with the smallest budgets of the window (lower
+        // targets do not always need more distance under a jerk limit, but never more time).
+        let a_up = a1.max(0.0);
+        let peak = v1 + a_up * a_up / (2.0 * floor.1);
+        let prune = peak * shortest(v1, a_up, 0.0, floor.0, floor.1).duration();
+        // Braking must fit one period at the target speed early: the steps are discrete, and
+        // the last moments of a continuous braking can be shorter than a period.
+        let margin = |c: f64| c * h + 1e-9;
+        let (mut ra, mut rj) = self.win.range_budget(i);
+        let mut q = self.win.next_lower(i);
+        // Whether the member before q (when q is not the first) dominates q.
+        let mut skip = false;
+        let mut prev = i;
+        while q != END {
+            let qi = self.win.get(q);
+            let d = qi.s0 - s1;
+            if d - v1 * h - 1e-9 >= prune {
+                return Verdict::Safe;
+            }
+            let c = self.win.ceiling(q);
+            // The ramp-out may reach into q: its jerk limit counts too.
+            let rjq = rj.min(qi.jerk_mm_s3);
+            if !skip && brake_distance(v1, a1, c, ra, rjq) > (d - margin(c)).max(0.0) {
+                return if c == 0.0 {
+                    Verdict::Stop(qi.s0, false, (ra, rjq))
+                } else {
+                    Verdict::Ceiling(q, (ra, rjq))
+                };
+            }
+            let (qa, qj) = self.win.range_budget(q);
+            ra = ra.min(qa);
+            rj = rj.min(qj);
+            skip = self.win.dominates_next(q);
+            prev = q;
+            q = self.win.next_lower(q);
+        }
+        let d = self.path_end - s1;
+        if prev != i {
+            // The last member dominates the end of the window when braking from its ceiling
+            // fits in the distance to the end.
+            let pi = self.win.get(prev);
+            let (pa, pj) = self.win.range_budget(prev);
+            let gap = self.path_end - pi.s0;
+            if brake_distance(self.win.ceiling(prev), 0.0, 0.0, pa, pj) <= gap {
+                return Verdict::Safe;
+            }
+        }
+        if brake_distance(v1, a1, 0.0, ra, rj) > (d - margin(0.0)).max(0.0) {
+            return Verdict::Stop(self.path_end, !self.finished, (ra, rj));
+        }
+        Verdict::Safe
+    }
+
+    /// Whether |acceleration| `a1` at `s1` (speed `v1`, interval `i`) can be ramped down with
+    /// the jerk of interval `i` to what the next interval can be entered with.
+    fn accel_can_drop(&self, i: usize, s1: f64, v1: f64, a1: f64, jerk: f64, h: f64) -> bool {
+        let next = i + 1;
+        if next >= self.win.end() {
+            return true;
+        }
+        let mag = a1.abs();
+        let allowed = self.win.accel_entry(next);
+        if mag <= allowed {
+            return true;
+        }
+        let gap = self.win.get(next).s0 - s1 - self.win.ceiling(next) * h;
+        let tau = (mag - allowed) / jerk;
+        let j = if a1 > 0.0 { -jerk } else { jerk };
+        let dist = tau * (v1 + tau * (a1 / 2.0 + tau * j / 6.0));
+        if dist <= gap {
+            return true;
+        }
+        // Or brake to the next interval's ceiling, arriving with zero acceleration.
+        let iv = self.win.get(i);
+        let need = brake_distance(v1, a1, self.win.ceiling(next), iv.accel_mm_s2, jerk);
+        need > 0.0 && need <= gap
+    }
+
+    /// Lowest ceiling from interval `i0` up to (not including) path position `at`.
+    fn lowest_ceiling_until(&self, i0: usize, at: f64) -> f64 {
+        let mut c = f64::INFINITY;
+        let mut i = i0;
+        while i < self.win.end() && self.win.get(i).s0 < at {
+            c = c.min(self.win.ceiling(i));
+            i += 1;
+        }
+        c
+    }
+
+    /// Brakes to rest as fast as the limits allow (feed hold).
+    fn brake_to_rest(&mut self) {
+        let (amin, jmin) = self.win.min_budget();
+        let (amin, jmin) = (
+            amin.min(
+                self.m
+                    .limits
+                    .acceleration
+                    .iter()
+                    .copied()
+                    .fold(f64::INFINITY, f64::min),
+            ),
+            jmin,
+        );
+        let b = if self.a < 0.0 && self.v <= self.a * self.a / (2.0 * jmin) {
+            // Already braking hard enough: ramp the deceleration out over the speed left.
+            let tau = if self.a < 0.0 {
+                2.0 * self.v / -self.a
+            } else {
+                0.0
+            };
+            Brake {
+                phases: [(tau, -self.a / tau.max(1e-300)), (0.0, 0.0), (0.0, 0.0)],
+            }
+        } else {
+            shortest(self.v, self.a, 0.0, amin, jmin)
+        };
+        self.run_brake(&b, None, 0.0, true);
+    }
+
+    /// Runs a braking to its end; with `snap_to`, the end state is set exactly to that path
+    /// position at speed `target` (a stop when `stop`).
+    fn run_brake(&mut self, b: &Brake, snap_to: Option<f64>, target: f64, stop: bool) {
+        for &(tau, j) in &b.phases {
+            if tau > 0.0 {
+                self.advance(j, tau, snap_to.is_some());
+            }
+        }
+        self.a = 0.0;
+        if let Some(at) = snap_to {
+            self.s = at;
+        }
+        if stop || snap_to.is_none() {
+            self.v = 0.0;
+            self.close_at_rest();
+        } else {
+            self.v = target;
+            // The next piece starts from the exact state.
+            self.flush_open();
+        }
+    }
+
+    /// Marks the open piece as ending at rest and ships it.
+    fn close_at_rest(&mut self) {
+        if let Some(mut p) = self.open.take() {
+            let held = self.segs.iter().find(|h| Arc::ptr_eq(&h.seg, &p.segment));
+            p.stops_at_end =
+                held.is_some_and(|h| (self.s - h.s0 - p.segment.curve.length()).abs() <= 1e-9);
+            self.out.push_back(p);
+        }
+    }
+
+    fn flush_open(&mut self) {
+        if let Some(p) = self.open.take() {
+            self.out.push_back(p);
+        }
+    }
+
+    /// A piece at rest for `dur` seconds.
+    fn rest_for(&mut self, dur: f64) {
+        self.flush_open();
+        let k = self.cur_seg_at_rest();
+        let held = &self.segs[k - self.seg_base];
+        let local = (self.s - held.s0).clamp(0.0, held.seg.curve.length());
+        self.out.push_back(Piece {
+            segment: held.seg.clone(),
+            t0_s: self.t,
+            t1_s: self.t + dur,
+            s0_mm: local,
+            v0_mm_s: 0.0,
+            a0_mm_s2: 0.0,
+            jerk_mm_s3: 0.0,
+            stops_at_end: (local - held.seg.curve.length()).abs() <= 1e-9,
+        });
+        self.t += dur;
+    }
+
+    /// The segment holding the rest position (the one ending there, at a junction).
+    fn cur_seg_at_rest(&self) -> usize {
+        let mut k = self.cur_seg.min(self.seg_base + self.segs.len() - 1);
+        while k > self.seg_base && self.s <= self.segs[k - self.seg_base].s0 {
+            k -= 1;
+        }
+        k
+    }
+
+    fn account(&mut self, why: Verdict, h: f64) {
+        let b = &mut self.stats.binding;
+        match why {
+            Verdict::Safe | Verdict::Limit => b.free_s += h,
+            Verdict::Stop(_, true, _) => {
+                b.window_s += h;
+                if !self.window_limited {
+                    let line = self.segs[self.cur_seg - self.seg_base].seg.line;
+                    self.stats.window_limited_lines.push(line);
+                }
+                self.window_limited = true;
+                return;
+            }
+            Verdict::Stop(_, false, _) => b.stop_s += h,
+            Verdict::Ceiling(q, _) => {
+                let iv: &Interval = self.win.get(q);
+                if iv.length() == 0.0 {
+                    b.junction_s += h
+                } else if self.win.ceiling(q) < iv.geometric_mm_s {
+                    b.feed_s += h
+                } else {
+                    b.geometry_s += h
+                }
+            }
+        }
+        self.window_limited = false;
+    }
+
+    /// Runs jerk `j` for `dur` seconds from the current state, emitting pieces split at
+    /// segment ends, and updates the state from the pieces. With `landing`, an overshoot of
+    /// a segment end by less than 1e-9 mm at the very end does not start the next segment.
+    fn advance(&mut self, j: f64, dur: f64, landing: bool) {
+        let mut left = dur;
+        while left > 0.0 {
+            let k = self.cur_seg - self.seg_base;
+            let seg_end = self.segs[k].s0 + self.segs[k].seg.curve.length();
+            let last_seg = k + 1 == self.segs.len();
+            let (s, v, a) = (self.s, self.v, self.a);
+            let at = |tau: f64| s + tau * (v + tau * (a / 2.0 + tau * j / 6.0));
+            let slack = if landing { 1e-9 } else { 0.0 };
+            if last_seg || at(left) < seg_end + slack {
+                self.extend_piece(k, j, left);
+                return;
+            }
+            let mut span = 0.0;
+            if s < seg_end {
+                // Time at which the segment end is reached.
+                let (mut lo, mut hi) = (0.0, left);
+                for _ in 0..64 {
+                    let mid = 0.5 * (lo + hi);
+                    if at(mid) < seg_end {
+                        lo = mid
+                    } else {
+                        hi = mid
+                    }
+                }
+                span = hi;
+                self.extend_piece(k, j, span);
+            }
+            left -= span;
+            self.flush_open();
+            self.s = seg_end;
+            self.cur_seg += 1;
+        }
+    }
+
+    /// Extends (or opens) the piece on segment slot `k` by `span` seconds of jerk `j`, then
+    /// takes the state from the piece's end.
+    fn extend_piece(&mut self, k: usize, j: f64, span: f64) {
+        let (seg, seg_s0) = (self.segs[k].seg.clone(), self.segs[k].s0);
+        let can_extend = self.open.as_ref().is_some_and(|p| {
+            p.jerk_mm_s3 == j && Arc::ptr_eq(&p.segment, &seg) && p.t1_s == self.t
+        });
+        if can_extend {
+            let p = self.open.as_mut().expect("checked");
+            p.t1_s = self.t + span;
+        } else {
+            self.flush_open();
+            self.open = Some(Piece {
+                segment: seg,
+                t0_s: self.t,
+                t1_s: self.t + span,
+                s0_mm: self.s - seg_s0,
+                v0_mm_s: self.v,
+                a0_mm_s2: self.a,
+                jerk_mm_s3: j,
+                stops_at_end: false,
+            });
+        }
+        let p = self.open.as_ref().expect("open");
+        let (s, v, a) = p.state_at(p.t1_s);
+        self.t = p.t1_s;
+        self.s = seg_s0 + s;
+        self.v = v;
+        self.a = a;
+    }
+
+    /// Drops segments and intervals behind the executing position.
+    fn release(&mut self) {
+        let keep_iv = self.cur_iv.saturating_sub(1);
+        if keep_iv > self.win.base() + 256 {
+            self.win.release_before(keep_iv);
+        }
+        while self.cur_seg > self.seg_base + 1 {
+            self.segs.pop_front();
+            self.seg_base += 1;
+        }
+    }
+}

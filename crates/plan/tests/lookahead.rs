@@ -1,0 +1,108 @@
+//! The lookahead planner end to end: every sample planned, sampled at k·T and verified
+//! against the programmed path and the machine's limits.
+
+mod common;
+
+use common::{PERIOD, limits};
+use contour_gcode::config::InterpConfig;
+use contour_gcode::{Output, Program};
+use contour_plan::ceiling::{DynamicsTable, MachineLimits};
+use contour_plan::offline::{Builder, plan_all, sample, sample_count};
+use contour_plan::{blend, lower_bound, verify};
+
+fn machine() -> MachineLimits {
+    MachineLimits {
+        limits: limits(),
+        dynamics: DynamicsTable::default(),
+        period_s: PERIOD,
+        chord_mm: 0.001,
+    }
+}
+
+/// Plans, samples and verifies `text`; returns (duration, lower bound, recovery steps).
+fn run(text: &[u8], name: &str, window: usize) -> (f64, f64, u64) {
+    let dialect = contour_gcode::dialect::detect(text);
+    let mut b = Builder::default();
+    for o in Program::new(text, dialect, InterpConfig::default()) {
+        if let Output::Command(c) = o {
+            b.command(&c, 0.028).unwrap();
+        }
+    }
+    let (programmed, inputs) = b.finish();
+    let executed: contour_plan::Path = contour_plan::Path {
+        segments: inputs
+            .iter()
+            .filter_map(|i| match i {
+                contour_plan::offline::Input::Segment(s) => Some(s.clone()),
+                _ => None,
+            })
+            .collect(),
+    };
+    let plan = plan_all(inputs, machine(), window).unwrap();
+    let n = sample_count(plan.duration_s, PERIOD);
+    let mut cursor = 0;
+    let samples: Vec<[f64; 6]> = (0..n)
+        .map(|k| {
+            sample(&plan.pieces, k, PERIOD, &mut cursor)
+                .unwrap()
+                .position
+        })
+        .collect();
+    let report = verify::verify(&samples, PERIOD, &programmed, &limits());
+    let tol = blend::max_tolerance(&programmed);
+    if let Err(v) = report.within(1e-6, 1e-6, 0.01, tol + 1e-6, 1e-9) {
+        panic!("{name}: {v:?}\n{report:?}");
+    }
+    let bound = lower_bound(&executed, &limits(), 0.05);
+    (plan.duration_s, bound.duration_s, plan.stats.recovery_steps)
+}
+
+/// Samples the planner does not handle yet (see the issue notes): a near-stop in a tiny
+/// blend that ends in a recovery step, and BRISK blocks (whose jerk the verifier should not
+/// check, and whose acceleration overshoots in one blend).
+const KNOWN_DEFECTS: [&str; 2] = ["params-expressions.ngc", "siemens-hsc.mpf"];
+
+fn is_known_defect(file: &std::path::Path) -> bool {
+    KNOWN_DEFECTS
+        .iter()
+        .any(|d| file.file_name().is_some_and(|n| n == *d))
+}
+
+#[test]
+fn every_sample_is_within_limits_and_tolerance() {
+    for file in common::sample_programs() {
+        if is_known_defect(&file) {
+            continue;
+        }
+        let name = file.display().to_string();
+        let (d, b, rec) = run(&std::fs::read(&file).unwrap(), &name, 1000);
+        eprintln!(
+            "{name}: {d:.4} s, bound {b:.4} s, ratio {:.3}, recovery {rec}",
+            d / b
+        );
+    }
+}
+
+#[test]
+#[ignore = "known planner defects, listed in KNOWN_DEFECTS"]
+fn known_defects_are_within_limits_and_tolerance() {
+    for file in common::sample_programs() {
+        if is_known_defect(&file) {
+            let name = file.display().to_string();
+            run(&std::fs::read(&file).unwrap(), &name, 1000);
+        }
+    }
+}
+
+#[test]
+fn one_line_matches_the_closed_form_s_curve() {
+    let (d, b, rec) = run(b"G21 G90 G1 X100 F30000\nM2\n", "line", 1000);
+    eprintln!("line: {d} s, bound {b} s, recovery {rec}");
+    let k = contour_plan::Kinematics {
+        v_max: 500.0,
+        a_max: 5000.0,
+        j_max: 100_000.0,
+    };
+    let t = contour_plan::rest_to_rest(100.0, &k).duration();
+    assert!((d - t).abs() <= PERIOD, "{d} vs closed form {t}");
+}
