@@ -404,7 +404,11 @@ impl Planner {
     fn follow_landing(&mut self, i0: usize, binding: Verdict, h: f64) -> bool {
         let (at, target, (ra, rj), stop) = match binding {
             Verdict::Stop(at, false, b) => (at, 0.0, b, true),
-            Verdict::Ceiling(q, b) => (self.win.get(q).s0, self.win.ceiling(q), b, false),
+            // Arriving at q's ceiling with zero acceleration must leave everything after q
+            // reachable, which is what q dominating its next lower interval means.
+            Verdict::Ceiling(q, b) if self.win.dominates_next(q) => {
+                (self.win.get(q).s0, self.win.ceiling(q), b, false)
+            }
             _ => return false,
         };
         if !(ra.is_finite() && rj.is_finite()) {

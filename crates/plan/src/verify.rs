@@ -225,6 +225,9 @@ fn nearest_all(path: &Path, q: &Point) -> (usize, f64) {
 /// tracked segments without a jump in distance, onto a segment that is not a neighbour, can
 /// be reported too far from the path (never too close).
 ///
+/// **BRISK.** Jerk is only checked where all four samples of the stencil are nearest to
+/// segments run under SOFT.
+///
 /// **End point.** The distance between the last sample and [`Path::end`].
 ///
 /// # Panics
@@ -302,6 +305,9 @@ pub fn verify(samples: &[[f64; 6]], period_s: f64, path: &Path, limits: &Limits)
             .is_some_and(|&i| matches!(path.segments[i].feed, Feed::Rapid))
     };
 
+    // Jerk is limited only under SOFT: BRISK blocks change acceleration in steps.
+    let soft_at = |k: usize| nearest.get(k).is_none_or(|&i| path.segments[i].modes.soft);
+
     let mut velocity = [Peak::default(); AXES];
     let mut acceleration = [Peak::default(); AXES];
     let mut jerk = [Peak::default(); AXES];
@@ -326,7 +332,7 @@ pub fn verify(samples: &[[f64; 6]], period_s: f64, path: &Path, limits: &Limits)
             if k + 1 < n {
                 let a = (x(k + 1) - 2.0 * x(k) + x(k - 1)) / t2;
                 raise(&mut acceleration[ax], ratio(a, limits.acceleration[ax]), k);
-                if k >= 2 {
+                if k >= 2 && (k - 2..=k + 1).all(soft_at) {
                     let j = (x(k + 1) - 3.0 * x(k) + 3.0 * x(k - 1) - x(k - 2)) / t3;
                     raise(&mut jerk[ax], ratio(j, limits.jerk[ax]), k);
                 }

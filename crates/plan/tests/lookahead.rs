@@ -57,10 +57,9 @@ fn run(text: &[u8], name: &str, window: usize) -> (f64, f64, u64) {
     (plan.duration_s, bound.duration_s, plan.stats.recovery_steps)
 }
 
-/// Samples the planner does not handle yet (see the issue notes): a near-stop in a tiny
-/// blend that ends in a recovery step, and BRISK blocks (whose jerk the verifier should not
-/// check, and whose acceleration overshoots in one blend).
-const KNOWN_DEFECTS: [&str; 2] = ["params-expressions.ngc", "siemens-hsc.mpf"];
+/// Samples the planner does not handle yet (see the issue notes): BRISK blocks whose
+/// acceleration overshoots by 8 % in a large blend, with jerk steps the verifier still sees.
+const KNOWN_DEFECTS: [&str; 1] = ["siemens-hsc.mpf"];
 
 fn is_known_defect(file: &std::path::Path) -> bool {
     KNOWN_DEFECTS
