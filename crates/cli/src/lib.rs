@@ -1,7 +1,10 @@
 //! The `contour` command line: wires the kernel's crates to subcommands.
 
+mod axis_sim;
+mod bench;
 mod check;
 mod report;
+mod run;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -84,6 +87,76 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run the real-time loop at the machine period and report compute time and wake-up
+    /// latency (p50, p99, p99.9, p99.99, max), overruns and the share of the period used.
+    ///
+    /// Without FILE the program is built in: a helical ring in XYZ traced as 8 rational
+    /// cubic NURBS (LinuxCNC G5.2 P1 L4 ... G5.3), 100 control points each about 2 mm apart,
+    /// at F6000, so every cycle evaluates a NURBS. A program shorter than --seconds is
+    /// looped (each lap shifted in time by the program's duration); the run always lasts
+    /// --seconds. The loop asks for SCHED_FIFO 80 and mlockall and reports what it got.
+    Bench {
+        /// The program (the built-in dense NURBS program when left out).
+        file: Option<PathBuf>,
+        #[command(flatten)]
+        program: ProgramArgs,
+        /// How long to run the loop, s.
+        #[arg(long, default_value_t = 5.0)]
+        seconds: f64,
+        /// Print one JSON object on stdout (timings in microseconds).
+        #[arg(long)]
+        json: bool,
+    },
+    /// Plan the program, run it through the real-time loop at the machine period and
+    /// publish the setpoints over iceoryx2 to a spawned `contour axis-sim`; print the timing
+    /// statistics and the axis-sim's findings. Exit 1 on a gap or a limit violation.
+    Run {
+        /// The program.
+        file: PathBuf,
+        #[command(flatten)]
+        program: ProgramArgs,
+        /// Print one JSON object on stdout (timings in microseconds).
+        #[arg(long)]
+        json: bool,
+        /// Do not spawn the axis simulator; publish on the machine's service to whoever
+        /// subscribes.
+        #[arg(long)]
+        no_axis_sim: bool,
+        /// Service (machine) name to publish on (tests).
+        #[arg(long, hide = true)]
+        service_name: Option<String>,
+        /// Trace file for the spawned axis-sim (`axis-sim --trace`).
+        #[arg(long, hide = true)]
+        axis_sim_trace: Option<PathBuf>,
+        /// With --no-axis-sim: wait this long for a subscriber before streaming, s.
+        #[arg(long, hide = true, default_value_t = 0.0)]
+        wait_for_consumer_s: f64,
+    },
+    /// The simulated axis process: subscribe to the machine's setpoints, run a servo model
+    /// per axis, check the stream (gaps, duplicates, limits, late setpoints) and print the
+    /// summary at the end of the program. Exit 1 on a gap or a limit violation.
+    AxisSim {
+        /// Machine description (TOML); the built-in default machine when left out.
+        #[arg(long)]
+        machine: Option<PathBuf>,
+        /// Write what was received (t,x,y,z[,a,b,c],v,line as `simulate --trace`, then the
+        /// following errors ex,ey,ez[,ea,eb,ec]).
+        #[arg(long)]
+        trace: Option<PathBuf>,
+        /// Print one JSON object on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Service (machine) name to subscribe to instead of the machine's name (tests).
+        #[arg(long, hide = true)]
+        service_name: Option<String>,
+        /// How long to wait for the publisher and between setpoints, s.
+        #[arg(long, hide = true, default_value_t = 30.0)]
+        timeout_s: f64,
+        /// A setpoint arriving this much later than the earliest one (relative to its
+        /// commanded time) counts as late, us.
+        #[arg(long, hide = true, default_value_t = 2000.0)]
+        late_after_us: f64,
+    },
 }
 
 /// Runs the command line and returns the process exit code.
@@ -114,6 +187,46 @@ pub fn main() -> ExitCode {
             verify,
             json,
         } => simulate::run_simulate(&file, &program, trace.as_ref(), json, verify),
+        Command::Bench {
+            file,
+            program,
+            seconds,
+            json,
+        } => bench::run(file.as_deref(), &program, seconds, json),
+        Command::Run {
+            file,
+            program,
+            json,
+            no_axis_sim,
+            service_name,
+            axis_sim_trace,
+            wait_for_consumer_s,
+        } => run::run(
+            &file,
+            &program,
+            &run::RunArgs {
+                json,
+                no_axis_sim,
+                service_name,
+                axis_sim_trace,
+                wait_for_consumer_s,
+            },
+        ),
+        Command::AxisSim {
+            machine,
+            trace,
+            json,
+            service_name,
+            timeout_s,
+            late_after_us,
+        } => axis_sim::run(&axis_sim::AxisSimArgs {
+            machine,
+            trace,
+            json,
+            service_name,
+            timeout_s,
+            late_after_us,
+        }),
     };
     ExitCode::from(code)
 }

@@ -29,7 +29,7 @@ use alloc::vec::Vec;
 use contour_gcode::command::PathControl;
 
 /// Bisection steps for the jerk of one period.
-const BISECTION_STEPS: usize = 24;
+const BISECTION_STEPS: usize = 18;
 /// Relative slack on speed comparisons.
 const REL_EPS: f64 = 1e-9;
 
@@ -367,8 +367,12 @@ impl Planner {
         self.stats.steps += 1;
         let floor = self.win.min_budget();
         let top = self.check(j_hi, h, floor);
+        let cruising = self.a == 0.0 && self.v >= self.win.ceiling(i0) * (1.0 - 1e-12);
         let (j, binding) = if top == Verdict::Safe {
             (j_hi, Verdict::Safe)
+        } else if cruising && j_lo <= 0.0 && self.check(0.0, h, floor) == Verdict::Safe {
+            // At the ceiling with nothing ahead binding: hold the speed.
+            (0.0, top)
         } else if let Some(lo) = self.lowest_safe(j_lo, j_hi, h, floor) {
             let (mut lo, mut hi, mut why) = (lo, j_hi, top);
             for _ in 0..BISECTION_STEPS {

@@ -1,0 +1,296 @@
+//! `contour axis-sim`: the simulated axis process. Subscribes to the machine's setpoint
+//! service, drives a servo model per axis (`contour-axis-sim`), checks the stream and prints
+//! a summary when the end-of-program setpoint arrives.
+//!
+//! The trace (`--trace`) has the columns of `contour simulate --trace`
+//! (`t,x,y,z[,a,b,c],v,line`, `t = seq·T` from the integer `seq`, shortest-round-trip floats)
+//! followed by the following error per axis (`ex,ey,ez[,ea,eb,ec]`, mm). `v` is the norm of
+//! the setpoint's velocity vector (the setpoint carries no path speed), so it can differ from
+//! the simulator's path speed in the last bits; every other shared column is identical.
+
+use crate::{EXIT_FAILED, EXIT_USAGE};
+use contour_axis_sim::{AxisSim, Report, ServoParams, SimConfig};
+use contour_ipc::{
+    AXES, FLAG_END_OF_PROGRAM, FLAG_FAULT, IpcConfig, PeerState, Setpoint, SetpointSubscriber,
+};
+use contour_machine::Machine;
+use serde_json::{Value, json};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// Options of `contour axis-sim`.
+#[derive(Debug, Clone)]
+pub struct AxisSimArgs {
+    /// Machine file; the built-in machine when `None`.
+    pub machine: Option<PathBuf>,
+    /// Trace CSV to write.
+    pub trace: Option<PathBuf>,
+    /// Print the summary as one JSON object.
+    pub json: bool,
+    /// Service (machine) name to subscribe to instead of the machine's `name`.
+    pub service_name: Option<String>,
+    /// How long to wait for a publisher, and for the next setpoint once streaming, s.
+    pub timeout_s: f64,
+    /// Lateness above which a setpoint counts as late, µs.
+    pub late_after_us: f64,
+}
+
+/// Axis names in setpoint order.
+const NAMES: [&str; AXES] = ["x", "y", "z", "a", "b", "c"];
+
+/// Loads the machine file, or the built-in machine.
+pub(crate) fn load_machine(path: Option<&PathBuf>) -> Result<Machine, String> {
+    match path {
+        Some(p) => Machine::load(p).map_err(|e| e.to_string()),
+        None => Ok(Machine::builtin()),
+    }
+}
+
+/// Whether the machine has rotary axes (the trace then has six position columns).
+pub(crate) fn has_rotary(m: &Machine) -> bool {
+    m.axes.a.is_some() || m.axes.b.is_some() || m.axes.c.is_some()
+}
+
+/// The servo parameters and limits the simulation runs with.
+fn sim_config(m: &Machine, late_after_us: f64) -> SimConfig {
+    let limits = crate::simulate::limits_of(m);
+    let mut max_velocity = [0.0; AXES];
+    for (v, (feed, rapid)) in max_velocity
+        .iter_mut()
+        .zip(limits.velocity.iter().zip(&limits.rapid))
+    {
+        *v = feed.max(*rapid);
+    }
+    SimConfig {
+        period_s: f64::from(m.interpolator.period_us) * 1e-6,
+        axes: if has_rotary(m) { 6 } else { 3 },
+        servo: ServoParams::default(),
+        max_velocity,
+        max_acceleration: limits.acceleration,
+        late_after_ns: (late_after_us * 1e3).max(0.0) as u64,
+    }
+}
+
+/// The JSON summary of a report.
+fn summary(report: &Report, config: &SimConfig, service: &str, fault: Option<&str>) -> Value {
+    let axes: serde_json::Map<String, Value> = report
+        .axes
+        .iter()
+        .zip(NAMES)
+        .map(|(a, name)| {
+            (
+                name.to_owned(),
+                json!({
+                    "following_error_max_mm": a.following_error_max_mm,
+                    "following_error_rms_mm": a.following_error_rms_mm,
+                    "velocity_ratio": a.velocity_ratio,
+                    "acceleration_ratio": a.acceleration_ratio,
+                }),
+            )
+        })
+        .collect();
+    let s = &config.servo;
+    let ok = !report.discontinuous()
+        && !report.limit_violation()
+        && report.end_of_program
+        && fault.is_none();
+    json!({
+        "service": service,
+        "period_us": config.period_s * 1e6,
+        "received": report.received,
+        "first_seq": report.first_seq,
+        "last_seq": report.last_seq,
+        "gaps": report.gaps,
+        "missing": report.missing,
+        "duplicates": report.duplicates,
+        "late": report.late,
+        "max_late_us": report.max_late_ns as f64 * 1e-3,
+        "end_of_program": report.end_of_program,
+        "limit_violation": report.limit_violation(),
+        "fault": fault,
+        "ok": ok,
+        "axes": axes,
+        "servo": {
+            "kp_per_s": s.kp_per_s,
+            "kv_rad_s": s.kv_rad_s,
+            "ti_s": s.ti_s,
+            "inertia_kg": s.inertia_kg,
+            "viscous_n_s_per_m": s.viscous_n_s_per_m,
+            "coulomb_n": s.coulomb_n,
+            "force_limit_n": s.force_limit_n,
+        },
+    })
+}
+
+/// Writes one trace row.
+fn trace_row(
+    w: &mut impl Write,
+    sp: &Setpoint,
+    period_s: f64,
+    axes: usize,
+    errors: &[f64; AXES],
+) -> std::io::Result<()> {
+    let t = sp.seq as f64 * period_s;
+    let mut row = format!("{t}");
+    for x in &sp.pos[..axes] {
+        row.push_str(&format!(",{x}"));
+    }
+    let v = sp.vel[..axes].iter().map(|v| v * v).sum::<f64>().sqrt();
+    row.push_str(&format!(",{v},{}", sp.line));
+    for e in &errors[..axes] {
+        row.push_str(&format!(",{e}"));
+    }
+    row.push('\n');
+    w.write_all(row.as_bytes())
+}
+
+/// `contour axis-sim`: returns the exit code (0 ok, 1 a check failed, 2 usage/IPC error).
+pub fn run(args: &AxisSimArgs) -> u8 {
+    let m = match load_machine(args.machine.as_ref()) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("contour: {e}");
+            return EXIT_USAGE;
+        }
+    };
+    let config = sim_config(&m, args.late_after_us);
+    let service = args.service_name.clone().unwrap_or_else(|| m.name.clone());
+    let mut writer = match args.trace.as_ref().map(File::create).transpose() {
+        Ok(w) => w.map(BufWriter::new),
+        Err(e) => {
+            let path = args.trace.as_ref().map(|p| p.display().to_string());
+            eprintln!("contour: {}: {e}", path.unwrap_or_default());
+            return EXIT_USAGE;
+        }
+    };
+    let mut subscriber = match SetpointSubscriber::new(&service, &IpcConfig::default()) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("contour: axis-sim: {e}");
+            return EXIT_USAGE;
+        }
+    };
+    let axes = config.axes;
+    if let Some(w) = writer.as_mut() {
+        let mut header = String::from("t");
+        for n in &NAMES[..axes] {
+            header.push_str(&format!(",{n}"));
+        }
+        header.push_str(",v,line");
+        for n in &NAMES[..axes] {
+            header.push_str(&format!(",e{n}"));
+        }
+        header.push('\n');
+        if let Err(e) = w.write_all(header.as_bytes()) {
+            eprintln!("contour: trace: {e}");
+            return EXIT_USAGE;
+        }
+    }
+    let timeout = Duration::from_secs_f64(args.timeout_s.max(0.001));
+    if !subscriber.wait_for_publisher(timeout) {
+        eprintln!(
+            "contour: axis-sim: no publisher on {} within {:.1} s",
+            subscriber.service_names().setpoints().as_str(),
+            timeout.as_secs_f64()
+        );
+        return EXIT_USAGE;
+    }
+    let mut sim = AxisSim::new(config);
+    let start = Instant::now();
+    let mut last_setpoint = Instant::now();
+    let mut fault: Option<&str> = None;
+    'stream: loop {
+        let wakeup = match subscriber.wait(Duration::from_millis(10)) {
+            Ok(w) => w,
+            Err(e) => {
+                eprintln!("contour: axis-sim: {e}");
+                return EXIT_USAGE;
+            }
+        };
+        loop {
+            let sp = match subscriber.try_receive() {
+                Ok(Some(sp)) => sp,
+                Ok(None) => break,
+                Err(e) => {
+                    eprintln!("contour: axis-sim: {e}");
+                    return EXIT_USAGE;
+                }
+            };
+            let arrival = u64::try_from(start.elapsed().as_nanos()).unwrap_or(u64::MAX);
+            last_setpoint = Instant::now();
+            let errors = sim.receive(&sp, arrival);
+            if let Some(w) = writer.as_mut()
+                && let Err(e) = trace_row(w, &sp, config.period_s, axes, &errors)
+            {
+                eprintln!("contour: trace: {e}");
+                return EXIT_USAGE;
+            }
+            if sp.flags & FLAG_FAULT != 0 {
+                fault = Some("the interpolator faulted");
+                break 'stream;
+            }
+            if sp.flags & FLAG_END_OF_PROGRAM != 0 {
+                break 'stream;
+            }
+        }
+        if wakeup.publisher_left
+            || (wakeup.is_timeout() && subscriber.check_publisher() == PeerState::Lost)
+        {
+            // Take what is still buffered before giving up.
+            if let Ok(Some(_)) = subscriber.try_receive() {
+                continue;
+            }
+            fault = Some("the publisher left before the end of the program");
+            break;
+        }
+        if last_setpoint.elapsed() > timeout {
+            fault = Some("no setpoint within the timeout");
+            break;
+        }
+    }
+    if let Some(Err(e)) = writer.as_mut().map(Write::flush) {
+        eprintln!("contour: trace: {e}");
+        return EXIT_USAGE;
+    }
+    let report = sim.report();
+    let value = summary(&report, &config, &service, fault);
+    if args.json {
+        println!("{value}");
+    } else {
+        print_table(&report, &value);
+    }
+    if value["ok"] == true { 0 } else { EXIT_FAILED }
+}
+
+/// The human-readable summary.
+fn print_table(report: &Report, value: &Value) {
+    println!(
+        "axis-sim {}: {} setpoints (seq {}..{}), {} gaps ({} missing), {} duplicates, {} late (max {:.0} us){}",
+        value["service"].as_str().unwrap_or(""),
+        report.received,
+        report.first_seq.unwrap_or(0),
+        report.last_seq.unwrap_or(0),
+        report.gaps,
+        report.missing,
+        report.duplicates,
+        report.late,
+        report.max_late_ns as f64 * 1e-3,
+        match value["fault"].as_str() {
+            Some(f) => format!("; fault: {f}"),
+            None => String::new(),
+        }
+    );
+    println!("axis  fe_max_um  fe_rms_um  v_ratio  a_ratio");
+    for (a, name) in report.axes.iter().zip(NAMES) {
+        println!(
+            "{name:>4}  {:>9.3}  {:>9.3}  {:>7.4}  {:>7.4}",
+            a.following_error_max_mm * 1e3,
+            a.following_error_rms_mm * 1e3,
+            a.velocity_ratio,
+            a.acceleration_ratio
+        );
+    }
+    println!("{}", if value["ok"] == true { "ok" } else { "FAILED" });
+}

@@ -1,0 +1,448 @@
+//! `contour run`: plan a program, stream it through the real-time loop over iceoryx2 to a
+//! spawned `contour axis-sim`, and print the combined summary.
+//!
+//! The program is planned completely first (as `contour simulate` plans it) and all pieces
+//! are queued in the interpolator's ring before the loop starts, so the loop never starves.
+//! The loop runs on its own thread (`contour-rt`, SCHED_FIFO and mlockall when permitted),
+//! which also creates the iceoryx2 publisher (its ports are `!Send`). Each cycle `k` is
+//! published as a [`Setpoint`] with `seq = k`, `t_ns = k·T`; the last one carries
+//! [`FLAG_END_OF_PROGRAM`].
+//!
+//! Known limitation: iceoryx2 0.10 allocates one small `Rc` per loaned sample inside
+//! `SetpointPublisher::publish` (see `contour-ipc`), so the loop is not allocation-free while
+//! it publishes over iceoryx2.
+
+use crate::check::{machine, open};
+use crate::simulate::machine_limits;
+use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
+use contour_gcode::Severity;
+use contour_gcode::command::Command;
+use contour_gcode::program::Output;
+use contour_interp::{FLAG_END, RtConfig, Runner, Sample, Sink, Stats, Summary, channel};
+use contour_ipc::{
+    FLAG_END_OF_PROGRAM, IpcConfig, MAX_MACHINE_NAME_LEN, Setpoint, SetpointPublisher,
+};
+use contour_plan::offline::{Builder, plan_all};
+use serde_json::{Value, json};
+use std::path::{Path as FsPath, PathBuf};
+use std::process::Stdio;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+/// Options of `contour run` beyond the program arguments.
+#[derive(Debug, Clone, Default)]
+pub struct RunArgs {
+    /// Print one JSON object.
+    pub json: bool,
+    /// Do not spawn `contour axis-sim`; publish to whoever subscribes.
+    pub no_axis_sim: bool,
+    /// Service (machine) name to publish on; default: `<machine>-run-<pid>` with the spawned
+    /// axis-sim, the machine's name without it.
+    pub service_name: Option<String>,
+    /// Trace file handed to the spawned axis-sim (`--trace`).
+    pub axis_sim_trace: Option<PathBuf>,
+    /// With `no_axis_sim`: wait this long for an external subscriber before streaming, s.
+    pub wait_for_consumer_s: f64,
+}
+
+/// How long to wait for the spawned axis-sim to connect, and for it to finish afterwards.
+const CHILD_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// The sink publishing each cycle over iceoryx2. Failures are counted, never waited on.
+struct IpcSink {
+    publisher: SetpointPublisher,
+    period_ns: u64,
+    errors: u64,
+    unreached: u64,
+}
+
+impl Sink for IpcSink {
+    #[inline]
+    fn publish(&mut self, k: u64, sample: &Sample, flags: u32) {
+        let setpoint = Setpoint {
+            seq: k,
+            t_ns: k.saturating_mul(self.period_ns),
+            pos: sample.position,
+            vel: sample.velocity,
+            acc: sample.acceleration,
+            line: sample.line,
+            flags: if flags & FLAG_END != 0 {
+                FLAG_END_OF_PROGRAM
+            } else {
+                0
+            },
+        };
+        match self.publisher.publish(&setpoint) {
+            Ok(0) => self.unreached += 1,
+            Ok(_) => {}
+            Err(_) => self.errors += 1,
+        }
+    }
+}
+
+/// What the real-time thread reports.
+struct RtResult {
+    stats: Stats,
+    publish_errors: u64,
+    unreached: u64,
+}
+
+/// A planned program.
+struct Planned {
+    blocks: usize,
+    path_length_mm: f64,
+    duration_s: f64,
+    pieces: Vec<contour_plan::Piece>,
+    period_s: f64,
+    period_us: u32,
+    machine_name: String,
+}
+
+/// Reads and plans `file` (the same steps as `contour simulate`); `Err` is the exit code.
+fn plan(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
+    let m = machine(args).map_err(|e| {
+        eprintln!("contour: {e}");
+        EXIT_USAGE
+    })?;
+    let (program, _) = open(file, args, &m).map_err(|e| {
+        eprintln!("contour: {e}");
+        EXIT_USAGE
+    })?;
+    let mut builder = Builder::default();
+    let (mut blocks, mut failed) = (0, false);
+    for item in program {
+        match item {
+            Output::Command(c) => {
+                blocks += usize::from(matches!(c, Command::Move(_)));
+                if let Err(e) = builder.command(&c, m.gcode.arc_radius_tolerance_mm) {
+                    eprintln!(
+                        "{}:{}: error: cannot build the path: {:?}",
+                        file.display(),
+                        e.line,
+                        e.error
+                    );
+                    failed = true;
+                }
+            }
+            Output::Diagnostic(d) => {
+                eprintln!("{}", crate::report::render(file, &d));
+                failed |= d.severity == Severity::Error;
+            }
+        }
+    }
+    if failed {
+        return Err(EXIT_FAILED);
+    }
+    let (programmed, inputs) = builder.finish();
+    let ml = machine_limits(&m);
+    let offline = plan_all(inputs, ml, m.interpolator.lookahead_blocks as usize).map_err(|e| {
+        eprintln!(
+            "{}:{}: error: cannot plan: {:?}",
+            file.display(),
+            e.line,
+            e.error
+        );
+        EXIT_FAILED
+    })?;
+    Ok(Planned {
+        blocks,
+        path_length_mm: programmed.length(),
+        duration_s: offline.duration_s,
+        pieces: offline.pieces,
+        period_s: ml.period_s,
+        period_us: m.interpolator.period_us,
+        machine_name: m.name.clone(),
+    })
+}
+
+/// A service name unique to this process, derived from the machine's.
+fn unique_service(machine: &str) -> String {
+    let suffix = format!("-run-{}", std::process::id());
+    let keep = MAX_MACHINE_NAME_LEN.saturating_sub(suffix.len());
+    let base: String = machine.chars().take(keep).collect();
+    format!("{}{suffix}", base.trim_end())
+}
+
+/// A histogram summary in microseconds.
+fn micros(s: &Summary) -> Value {
+    let us = |ns: u64| ns as f64 * 1e-3;
+    json!({
+        "count": s.count,
+        "min": us(s.min_ns),
+        "mean": s.mean_ns * 1e-3,
+        "p50": us(s.p50_ns),
+        "p99": us(s.p99_ns),
+        "p99_9": us(s.p99_9_ns),
+        "p99_99": us(s.p99_99_ns),
+        "max": us(s.max_ns),
+    })
+}
+
+/// `contour run`: returns the exit code.
+pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
+    let p = match plan(file, args) {
+        Ok(p) => p,
+        Err(code) => return code,
+    };
+    let service = opts.service_name.clone().unwrap_or_else(|| {
+        if opts.no_axis_sim {
+            p.machine_name.clone()
+        } else {
+            unique_service(&p.machine_name)
+        }
+    });
+
+    let mut child = None;
+    if !opts.no_axis_sim {
+        let exe = match std::env::current_exe() {
+            Ok(e) => e,
+            Err(e) => {
+                eprintln!("contour: cannot find the contour executable: {e}");
+                return EXIT_USAGE;
+            }
+        };
+        let mut cmd = std::process::Command::new(exe);
+        cmd.args(["axis-sim", "--json", "--service-name", &service]);
+        if let Some(m) = &args.machine {
+            cmd.arg("--machine").arg(m);
+        }
+        if let Some(t) = &opts.axis_sim_trace {
+            cmd.arg("--trace").arg(t);
+        }
+        match cmd.stdout(Stdio::piped()).stdin(Stdio::null()).spawn() {
+            Ok(c) => child = Some(c),
+            Err(e) => {
+                eprintln!("contour: cannot start axis-sim: {e}");
+                return EXIT_USAGE;
+            }
+        }
+    }
+
+    // Queue the whole program: the loop never starves.
+    let start = p
+        .pieces
+        .first()
+        .map_or([0.0; 6], |piece| piece.sample(piece.t0_s).position);
+    let (mut feeder, mut sampler) = channel(p.pieces.len() + 1, p.period_s, start);
+    for piece in p.pieces {
+        if feeder.push(piece).is_err() {
+            unreachable!("the ring holds every piece");
+        }
+    }
+    if feeder.end().is_err() {
+        unreachable!("the ring holds the end too");
+    }
+
+    let abort = Arc::new(AtomicBool::new(false));
+    let release = Arc::new(AtomicBool::new(false));
+    let (tx, rx) = mpsc::channel::<Result<RtResult, String>>();
+    let wait_for = if opts.no_axis_sim {
+        Duration::from_secs_f64(opts.wait_for_consumer_s.max(0.0))
+    } else {
+        CHILD_TIMEOUT
+    };
+    let need_consumer = !opts.no_axis_sim;
+    let period_ns = u64::from(p.period_us) * 1000;
+    let rt = {
+        let (abort, release, service) = (abort.clone(), release.clone(), service.clone());
+        std::thread::Builder::new()
+            .name("contour-rt".into())
+            .spawn(move || {
+                let publisher = match SetpointPublisher::new(&service, &IpcConfig::default()) {
+                    Ok(p) => p,
+                    Err(e) => {
+                        let _ = tx.send(Err(e.to_string()));
+                        return sampler;
+                    }
+                };
+                let mut sink = IpcSink {
+                    publisher,
+                    period_ns,
+                    errors: 0,
+                    unreached: 0,
+                };
+                let waited = Instant::now();
+                let mut connected = false;
+                while !abort.load(Ordering::Relaxed) {
+                    let slice = Duration::from_millis(50).min(wait_for);
+                    if sink.publisher.wait_for_subscribers(1, slice) {
+                        connected = true;
+                        break;
+                    }
+                    if waited.elapsed() >= wait_for {
+                        break;
+                    }
+                }
+                if need_consumer && !connected {
+                    let _ = tx.send(Err("the axis-sim did not connect".into()));
+                    return sampler;
+                }
+                let mut runner = Runner::new(RtConfig::default());
+                let stats = runner.run(&mut sampler, &mut sink, &AtomicBool::new(false));
+                let _ = sink.publisher.notify();
+                let _ = tx.send(Ok(RtResult {
+                    stats,
+                    publish_errors: sink.errors,
+                    unreached: sink.unreached,
+                }));
+                // Keep the publisher (and its shared memory) until the consumer is done.
+                let kept = Instant::now();
+                while !release.load(Ordering::Relaxed) && kept.elapsed() < CHILD_TIMEOUT {
+                    std::thread::sleep(Duration::from_millis(2));
+                }
+                drop(sink);
+                sampler
+            })
+    };
+    let rt = match rt {
+        Ok(h) => h,
+        Err(e) => {
+            eprintln!("contour: cannot start the real-time thread: {e}");
+            return EXIT_USAGE;
+        }
+    };
+
+    // Watch the child while the loop waits for it and runs.
+    let result = loop {
+        match rx.recv_timeout(Duration::from_millis(10)) {
+            Ok(r) => break r,
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                break Err("the real-time thread ended without a result".into());
+            }
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                if let Some(c) = child.as_mut()
+                    && let Ok(Some(status)) = c.try_wait()
+                {
+                    abort.store(true, Ordering::Relaxed);
+                    // Its result (probably an error) follows at once.
+                    if let Ok(r) = rx.recv_timeout(Duration::from_secs(5)) {
+                        if r.is_err() {
+                            break Err(format!("axis-sim exited early ({status})"));
+                        }
+                        break r;
+                    }
+                    break Err(format!("axis-sim exited early ({status})"));
+                }
+            }
+        }
+    };
+
+    let (child_code, axis_sim) = match child {
+        Some(c) => {
+            if result.is_err() {
+                abort.store(true, Ordering::Relaxed);
+                let mut c = c;
+                let _ = c.kill();
+                let _ = c.wait();
+                (None, Value::Null)
+            } else {
+                match wait_child(c) {
+                    Ok((code, v)) => (code, v),
+                    Err(e) => {
+                        eprintln!("contour: axis-sim: {e}");
+                        (None, Value::Null)
+                    }
+                }
+            }
+        }
+        None => (Some(0), Value::Null),
+    };
+    release.store(true, Ordering::Relaxed);
+    let sampler = rt.join();
+    drop(feeder);
+    drop(sampler);
+
+    let r = match result {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("contour: run: {e}");
+            return EXIT_USAGE;
+        }
+    };
+    let st = &r.stats;
+    let summary = json!({
+        "blocks": p.blocks,
+        "path_length_mm": p.path_length_mm,
+        "duration_s": p.duration_s,
+        "period_us": p.period_us,
+        "service": service,
+        "cycles": st.cycles,
+        "wakeups": st.wakeups,
+        "overruns": st.overruns,
+        "late_cycles": st.late_cycles,
+        "max_burst": st.max_burst,
+        "starved_cycles": st.starved_cycles,
+        "compute_us": micros(&st.compute_ns),
+        "latency_us": micros(&st.latency_ns),
+        "rt": {
+            "fifo_priority": st.rt.fifo_priority,
+            "memory_locked": st.rt.memory_locked,
+            "timer_slack_1ns": st.rt.timer_slack_1ns,
+            "degraded": st.rt.degraded,
+        },
+        "publish_errors": r.publish_errors,
+        "unreached": r.unreached,
+        "axis_sim": axis_sim,
+    });
+    let failed = !opts.no_axis_sim
+        && (child_code != Some(0)
+            || summary["axis_sim"]["ok"] != true
+            || summary["axis_sim"]["received"] != st.cycles);
+    if opts.json {
+        println!("{summary}");
+    } else {
+        println!(
+            "{}: {} blocks, {:.3} mm, {:.3} s, {} cycles at {} us; compute p50 {:.1} us, p99 {:.1} us, max {:.1} us; latency p50 {:.1} us, p99 {:.1} us, max {:.1} us; {} overruns",
+            file.display(),
+            p.blocks,
+            p.path_length_mm,
+            p.duration_s,
+            st.cycles,
+            p.period_us,
+            st.compute_ns.p50_ns as f64 * 1e-3,
+            st.compute_ns.p99_ns as f64 * 1e-3,
+            st.compute_ns.max_ns as f64 * 1e-3,
+            st.latency_ns.p50_ns as f64 * 1e-3,
+            st.latency_ns.p99_ns as f64 * 1e-3,
+            st.latency_ns.max_ns as f64 * 1e-3,
+            st.overruns,
+        );
+        if !axis_sim.is_null() {
+            let a = &summary["axis_sim"];
+            println!(
+                "axis-sim: {} setpoints, {} gaps, {} duplicates, {} late, limit violation: {}, {}",
+                a["received"],
+                a["gaps"],
+                a["duplicates"],
+                a["late"],
+                a["limit_violation"],
+                if a["ok"] == true { "ok" } else { "FAILED" }
+            );
+        }
+    }
+    if failed { EXIT_FAILED } else { 0 }
+}
+
+/// Waits for the axis-sim child (at most [`CHILD_TIMEOUT`]) and parses its JSON summary.
+fn wait_child(mut c: std::process::Child) -> Result<(Option<i32>, Value), String> {
+    let started = Instant::now();
+    loop {
+        match c.try_wait() {
+            Ok(Some(_)) => break,
+            Ok(None) if started.elapsed() < CHILD_TIMEOUT => {
+                std::thread::sleep(Duration::from_millis(5));
+            }
+            Ok(None) => {
+                let _ = c.kill();
+                break;
+            }
+            Err(e) => return Err(e.to_string()),
+        }
+    }
+    let out = c.wait_with_output().map_err(|e| e.to_string())?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let value = serde_json::from_str(text.trim()).map_err(|e| format!("summary: {e}: {text}"))?;
+    Ok((out.status.code(), value))
+}

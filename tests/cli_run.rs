@@ -1,0 +1,170 @@
+//! `contour run` and `contour axis-sim` end to end: the real-time loop publishes every
+//! setpoint over iceoryx2, the axis simulator receives them all without gaps, and what it
+//! received is bit for bit what `contour simulate` computes offline.
+
+use std::process::{Command, Stdio};
+
+fn contour(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_contour"))
+        .args(args)
+        .output()
+        .expect("run contour");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn temp(name: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("contour-cli-run-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name).to_string_lossy().into_owned()
+}
+
+fn write(name: &str, text: &[u8]) -> String {
+    let p = temp(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// The rows of a trace CSV, each split into its columns (as strings).
+fn rows(path: &str) -> Vec<Vec<String>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| l.split(',').map(str::to_owned).collect())
+        .collect()
+}
+
+/// Checks that the axis-sim trace carries the simulator's trace: header, t, positions and
+/// line identical as strings, `v` (the norm of the velocity vector there, the path speed
+/// here) equal to rounding, and the following-error columns appended.
+fn assert_same_trace(axis_sim: &str, simulate: &str) {
+    let (a, s) = (rows(axis_sim), rows(simulate));
+    assert_eq!(a[0].join(","), "t,x,y,z,v,line,ex,ey,ez");
+    assert_eq!(s[0].join(","), "t,x,y,z,v,line");
+    assert_eq!(a.len(), s.len(), "same number of rows");
+    let v = 4; // the speed column
+    for (k, (ra, rs)) in a.iter().zip(&s).enumerate().skip(1) {
+        assert_eq!(ra.len(), 9, "row {k}");
+        for c in 0..6 {
+            if c != v {
+                assert_eq!(ra[c], rs[c], "row {k}, column {}", s[0][c]);
+            }
+        }
+        let (va, vs): (f64, f64) = (ra[v].parse().unwrap(), rs[v].parse().unwrap());
+        assert!(
+            (va - vs).abs() <= 1e-12 * vs.abs().max(1.0),
+            "row {k}: speed {va} vs {vs}"
+        );
+        for e in &ra[6..] {
+            let e: f64 = e.parse().unwrap();
+            assert!(e.abs() < 0.1, "row {k}: following error {e} mm");
+        }
+    }
+}
+
+fn json(text: &str) -> serde_json::Value {
+    serde_json::from_str(text.trim()).unwrap_or_else(|e| panic!("{e}: {text}"))
+}
+
+#[test]
+fn run_streams_every_setpoint_to_the_axis_sim_bit_for_bit() {
+    let program = "gcode-samples/params-expressions.ngc";
+    let trace = temp("run-axis-sim.csv");
+    let (code, out, err) = contour(&["run", program, "--json", "--axis-sim-trace", &trace]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let v = json(&out);
+    let cycles = v["cycles"].as_u64().unwrap();
+    let a = &v["axis_sim"];
+    assert_eq!(a["ok"], true, "{a}");
+    assert_eq!(a["received"].as_u64(), Some(cycles));
+    assert_eq!(
+        (a["gaps"].as_u64(), a["duplicates"].as_u64()),
+        (Some(0), Some(0))
+    );
+    assert_eq!(a["first_seq"].as_u64(), Some(0));
+    assert_eq!(a["last_seq"].as_u64(), Some(cycles - 1));
+    assert_eq!(a["end_of_program"], true);
+    assert_eq!(a["limit_violation"], false);
+    assert_eq!(v["starved_cycles"], 0);
+    assert_eq!(v["publish_errors"], 0);
+    for key in ["blocks", "path_length_mm", "duration_s", "overruns"] {
+        assert!(v[key].is_number(), "{key}: {v}");
+    }
+    assert!(v["compute_us"]["p99"].is_number() && v["latency_us"]["max"].is_number());
+
+    let sim_trace = temp("run-simulate.csv");
+    let (code, out, err) = contour(&["simulate", program, "--json", "--trace", &sim_trace]);
+    assert_eq!(code, 0, "{err}");
+    let s = json(&out);
+    assert_eq!(s["samples"].as_u64(), Some(cycles));
+    assert_eq!(s["blocks"], v["blocks"]);
+    assert_eq!(s["path_length_mm"], v["path_length_mm"]);
+    assert_eq!(s["duration_s"], v["duration_s"]);
+    assert_same_trace(&trace, &sim_trace);
+}
+
+#[test]
+fn axis_sim_alone_receives_from_run_without_axis_sim() {
+    let program = write(
+        "short.ngc",
+        b"G21 G90 G1 X10 Y5 F3000\nG2 X20 Y5 I5 J0\nG0 Z5\nM2\n",
+    );
+    let service = format!("cli-run-test-{}", std::process::id());
+    let trace = temp("alone.csv");
+    let sim = Command::new(env!("CARGO_BIN_EXE_contour"))
+        .args([
+            "axis-sim",
+            "--json",
+            "--service-name",
+            &service,
+            "--trace",
+            &trace,
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (code, out, err) = contour(&[
+        "run",
+        &program,
+        "--no-axis-sim",
+        "--service-name",
+        &service,
+        "--wait-for-consumer-s",
+        "20",
+    ]);
+    let sim = sim.wait_with_output().unwrap();
+    let sim_out = String::from_utf8_lossy(&sim.stdout);
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert_eq!(sim.status.code(), Some(0), "{sim_out}");
+    let a = json(&sim_out);
+    assert_eq!(a["ok"], true);
+    assert_eq!(a["gaps"], 0);
+    assert_eq!(a["service"], service.as_str());
+    assert!(a["axes"]["x"]["following_error_max_mm"].as_f64().unwrap() > 0.0);
+
+    let sim_trace = temp("alone-simulate.csv");
+    let (code, _, err) = contour(&["simulate", &program, "--trace", &sim_trace]);
+    assert_eq!(code, 0, "{err}");
+    assert_same_trace(&trace, &sim_trace);
+    assert_eq!(
+        a["received"].as_u64().unwrap() as usize,
+        rows(&sim_trace).len() - 1
+    );
+}
+
+#[test]
+fn axis_sim_without_publisher_is_an_error() {
+    let (code, _, err) = contour(&[
+        "axis-sim",
+        "--service-name",
+        &format!("cli-run-nobody-{}", std::process::id()),
+        "--timeout-s",
+        "0.2",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no publisher"), "{err}");
+}
