@@ -104,6 +104,7 @@ pub struct Planner {
     open: Option<Piece>,
     out: VecDeque<Piece>,
     hold: bool,
+    aborted: bool,
     earliest_start: f64,
     stats: PlanStats,
     window_limited: bool,
@@ -148,6 +149,7 @@ impl Planner {
             open: None,
             out: VecDeque::new(),
             hold: false,
+            aborted: false,
             earliest_start: 0.0,
             stats: PlanStats::default(),
             window_limited: false,
@@ -239,6 +241,7 @@ impl Planner {
     /// Controlled stop; everything not executed yet is dropped and the planner finishes.
     pub fn abort(&mut self) {
         self.hold = true;
+        self.aborted = true;
         self.landing = None;
         self.finished = true;
         self.dwells.clear();
@@ -264,9 +267,15 @@ impl Planner {
         self.v == 0.0 && self.a == 0.0 && (self.s >= self.path_end || self.hold)
     }
 
-    /// True when the input is finished and the motion has come to rest at its end.
+    /// True when the input is finished and the motion has come to rest at its end (after an
+    /// abort: where it stopped).
     pub fn done(&self) -> bool {
-        self.finished && self.idle() && self.open.is_none() && self.out.is_empty()
+        let at_rest = self.v == 0.0 && self.a == 0.0;
+        self.finished
+            && at_rest
+            && self.s >= self.path_end
+            && self.open.is_none()
+            && self.out.is_empty()
     }
 
     /// The next piece, or `None` when the planner is idle (waiting for input or resumed).
@@ -322,7 +331,7 @@ impl Planner {
                 self.brake_to_rest();
                 return true;
             }
-            if self.finished {
+            if self.aborted {
                 self.dwells.clear();
                 self.path_end = self.s;
             }
@@ -465,7 +474,19 @@ impl Planner {
             self.a = 0.0;
         }
         let overspeed = self.v > c * (1.0 + 1e-6);
-        let (j, dur) = if overspeed && brake_distance(self.v, self.a, c, amax, jmax) > 0.0 {
+        let braking = overspeed && brake_distance(self.v, self.a, c, amax, jmax) > 0.0;
+        if braking && self.v > c * (1.0 + 1e-3) {
+            // Well above the ceiling (an override cut): commit to the shortest braking to it,
+            // followed exactly.
+            let b = shortest(self.v, self.a, c, amax, jmax);
+            let at = self.s + b.distance(self.v, self.a);
+            let clear = self.lowest_ceiling_until(self.cur_iv + 1, at) >= c;
+            if clear {
+                self.continue_landing((b, at, c, false), h);
+                return;
+            }
+        }
+        let (j, dur) = if braking {
             let b = shortest(self.v, self.a, c, amax, jmax);
             let first = b
                 .phases
@@ -688,18 +709,25 @@ impl Planner {
 
     /// Brakes to rest as fast as the limits allow (feed hold).
     fn brake_to_rest(&mut self) {
-        let (amin, jmin) = self.win.min_budget();
-        let (amin, jmin) = (
-            amin.min(
-                self.m
-                    .limits
-                    .acceleration
-                    .iter()
-                    .copied()
-                    .fold(f64::INFINITY, f64::min),
-            ),
-            jmin,
-        );
+        // The budgets of the window, with those of where the motion is; the axis limits when
+        // nothing finite is left (everything ahead already released).
+        let (mut amin, mut jmin) = self.win.min_budget();
+        let here = self.locate(self.s, self.cur_iv);
+        if here >= self.win.base() && here < self.win.end() {
+            let iv = self.win.get(here);
+            amin = amin.min(iv.accel_mm_s2);
+            jmin = jmin.min(iv.jerk_mm_s3);
+        }
+        let axis_min = |x: &[f64; 6]| {
+            x.iter()
+                .copied()
+                .filter(|&v| v > 0.0)
+                .fold(f64::INFINITY, f64::min)
+        };
+        amin = amin.min(axis_min(&self.m.limits.acceleration));
+        if !jmin.is_finite() {
+            jmin = axis_min(&self.m.limits.jerk);
+        }
         let b = if self.a < 0.0 && self.v <= self.a * self.a / (2.0 * jmin) {
             // Already braking hard enough: ramp the deceleration out over the speed left.
             let tau = if self.a < 0.0 {

@@ -1,0 +1,167 @@
+//! Runtime control through the planner API: feed override, feed hold and resume, abort. Every
+//! scenario is sampled at k·T and checked by the same verifier as the programs.
+
+mod common;
+
+use common::{PERIOD, limits, programmed};
+use contour_plan::ceiling::{DynamicsTable, MachineLimits};
+use contour_plan::lookahead::Planner;
+use contour_plan::offline::sample;
+use contour_plan::{Piece, verify};
+
+fn machine() -> MachineLimits {
+    MachineLimits {
+        limits: limits(),
+        dynamics: DynamicsTable::default(),
+        period_s: PERIOD,
+        chord_mm: 0.001,
+    }
+}
+
+/// A planner loaded with `text`'s moves (one 1000-segment window, finished).
+fn loaded(text: &[u8]) -> (Planner, contour_plan::Path) {
+    let path = programmed(text);
+    let mut p = Planner::new(machine(), 1000);
+    for s in &path.segments {
+        p.push_segment(s.clone()).unwrap();
+    }
+    p.finish();
+    (p, path)
+}
+
+/// Pulls pieces until the plan reaches `t_s` (or ends).
+fn pull_until(p: &mut Planner, out: &mut Vec<Piece>, t_s: f64) {
+    while out.last().is_none_or(|q| q.t1_s < t_s) {
+        match p.next_piece() {
+            Some(q) => out.push(q),
+            None => break,
+        }
+    }
+}
+
+fn pull_all(p: &mut Planner, out: &mut Vec<Piece>) {
+    while let Some(q) = p.next_piece() {
+        out.push(q);
+    }
+}
+
+/// Samples all pieces; returns (positions, speeds).
+fn samples(pieces: &[Piece]) -> (Vec<[f64; 6]>, Vec<f64>) {
+    let end = pieces.last().unwrap().t1_s;
+    let n = (end / PERIOD).ceil() as u64 + 1;
+    let mut cursor = 0;
+    let mut pos = Vec::new();
+    let mut v = Vec::new();
+    for k in 0..n {
+        let s = sample(pieces, k, PERIOD, &mut cursor).unwrap();
+        pos.push(s.position);
+        v.push(s.speed_mm_s);
+    }
+    (pos, v)
+}
+
+fn assert_within_limits(pos: &[[f64; 6]], path: &contour_plan::Path, name: &str) {
+    let r = verify::verify(pos, PERIOD, path, &limits());
+    if let Err(v) = r.within(1e-6, 1e-6, 0.01, 1e-6, 1e-9) {
+        panic!("{name}: {v:?}");
+    }
+}
+
+const LINE: &[u8] = b"G21 G90 G1 X200 F6000\nM2\n";
+
+#[test]
+fn override_cut_takes_effect_within_10_ms_and_keeps_the_limits() {
+    let (mut p, path) = loaded(LINE);
+    let mut pieces = Vec::new();
+    pull_until(&mut p, &mut pieces, 0.5);
+    let t_cut = pieces.last().unwrap().t1_s;
+    p.set_override(0.5);
+    pull_all(&mut p, &mut pieces);
+    let (pos, v) = samples(&pieces);
+    assert_within_limits(&pos, &path, "override");
+    let k_cut = (t_cut / PERIOD).ceil() as usize;
+    let v_cut = v[k_cut];
+    // The approach to a ceiling ends a hair below it (bisection on the jerk).
+    assert!(
+        (v_cut - 100.0).abs() < 1e-3,
+        "cruising at F6000 before: {v_cut}"
+    );
+    // Within 10 ms of motion time the speed is already falling.
+    let k10 = k_cut + (0.010 / PERIOD) as usize;
+    assert!(
+        v[k10] < v_cut - 1e-3,
+        "no effect after 10 ms: {} -> {}",
+        v_cut,
+        v[k10]
+    );
+    // It settles at exactly half the feed until the final braking.
+    let k_settled = k_cut + (0.2 / PERIOD) as usize;
+    assert!((v[k_settled] - 50.0).abs() < 1e-3, "{}", v[k_settled]);
+}
+
+#[test]
+fn override_raise_is_jerk_limited_and_capped_by_the_axes() {
+    let (mut p, path) = loaded(LINE);
+    let mut pieces = Vec::new();
+    pull_until(&mut p, &mut pieces, 0.3);
+    p.set_override(2.0);
+    pull_all(&mut p, &mut pieces);
+    let (pos, v) = samples(&pieces);
+    assert_within_limits(&pos, &path, "override 200 %");
+    let top = v.iter().copied().fold(0.0, f64::max);
+    assert!((top - 200.0).abs() < 1e-3, "200 % of F6000: {top}");
+}
+
+#[test]
+fn hold_stops_on_the_path_within_the_limits_and_resume_finishes_exactly() {
+    let (mut p, path) = loaded(LINE);
+    let mut pieces = Vec::new();
+    pull_until(&mut p, &mut pieces, 0.5);
+    p.hold();
+    pull_all(&mut p, &mut pieces);
+    assert!(
+        p.idle() && !p.done(),
+        "held, not finished: idle {} done {}",
+        p.idle(),
+        p.done()
+    );
+    let held_at = pieces.last().unwrap().t1_s;
+    // Standing still: the last piece ends at rest.
+    let last = pieces.last().unwrap();
+    let (_, v_end, a_end) = last.state_at(last.t1_s);
+    assert!(v_end.abs() < 1e-9 && a_end.abs() < 1e-6, "{v_end} {a_end}");
+    p.resume();
+    pull_all(&mut p, &mut pieces);
+    assert!(p.done());
+    assert!(pieces.last().unwrap().t1_s > held_at);
+    let (pos, _) = samples(&pieces);
+    assert_within_limits(&pos, &path, "hold and resume");
+}
+
+#[test]
+fn abort_stops_in_a_controlled_way_and_drops_the_rest() {
+    let (mut p, path) = loaded(LINE);
+    let mut pieces = Vec::new();
+    pull_until(&mut p, &mut pieces, 0.5);
+    p.abort();
+    pull_all(&mut p, &mut pieces);
+    assert!(p.done(), "aborted planner is done");
+    let last = pieces.last().unwrap();
+    let (s, v, _) = last.state_at(last.t1_s);
+    assert!(
+        v.abs() < 1e-9,
+        "{v} at {} (piece {}..{}, j {})",
+        s,
+        last.t0_s,
+        last.t1_s,
+        last.jerk_mm_s3
+    );
+    assert!(s < 200.0 - 1.0, "stopped well before the end: {s}");
+    // Limits hold up to the stop (the end point is not reached, so only the dynamics).
+    let (pos, _) = samples(&pieces);
+    let r = verify::verify(&pos, PERIOD, &path, &limits());
+    let worst = |peaks: &[verify::Peak; 6]| peaks.iter().map(|x| x.ratio).fold(0.0, f64::max);
+    assert!(worst(&r.velocity) <= 1.0 + 1e-6);
+    assert!(worst(&r.acceleration) <= 1.0 + 1e-6);
+    assert!(worst(&r.jerk) <= 1.01);
+}
