@@ -5,7 +5,7 @@ use crate::param::Parametric;
 use crate::vector::{Point, distance, dot, sub};
 
 /// Sample intervals per piece when searching for candidates.
-const SAMPLES_PER_PIECE: usize = 8;
+const SAMPLES_PER_PIECE: usize = 64;
 const NEWTON_ITER: u32 = 30;
 
 /// Result of [`Curve::closest_point`].
@@ -24,7 +24,7 @@ pub struct Closest {
 impl Curve {
     /// Closest point on the curve to `q` (allocation-free).
     ///
-    /// Every piece (knot span) is sampled at 9 equally spaced parameters; each
+    /// Every piece (knot span) is sampled at 65 equally spaced parameters; each
     /// discrete local minimum of the distance is refined by bracketed Newton
     /// on `g(u) = C'(u)·(C(u) − q)` (bisection when a step leaves the
     /// bracket); the best refined point or curve end wins. A minimum narrower

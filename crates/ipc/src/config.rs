@@ -1,7 +1,8 @@
 //! Transport settings shared by both sides.
 
-/// Default number of setpoints a subscriber buffers: about 0.5 s at a 125 µs period.
-pub const DEFAULT_BUFFER_SIZE: usize = 4096;
+/// Default number of setpoints a subscriber buffers: about 4 s at a 125 µs period, so an
+/// axis process starved by a loaded machine for a few seconds loses nothing.
+pub const DEFAULT_BUFFER_SIZE: usize = 32_768;
 
 /// Default maximum number of subscribers per machine (axis process plus monitors).
 pub const DEFAULT_MAX_SUBSCRIBERS: usize = 4;

@@ -8,7 +8,7 @@
 //! * `contour/<machine>/setpoints`, publish-subscribe, payload [`Setpoint`] (`#[repr(C)]`,
 //!   168 bytes, type name `contour::Setpoint/v1`). One publisher at most, a few
 //!   subscribers. **Safe overflow** is on: a subscriber buffers
-//!   [`IpcConfig::buffer_size`] setpoints (4096 by default) and, when it falls further
+//!   [`IpcConfig::buffer_size`] setpoints (32 768 by default, 4 s at 125 µs) and, when it falls further
 //!   behind, loses the oldest, so the real-time publisher never blocks; the consumer sees the
 //!   loss as a gap in `seq` ([`SetpointSubscriber::missed`]).
 //! * `contour/<machine>/wake`, event: the publisher's notifier wakes the consumer after

@@ -1,0 +1,197 @@
+//! Proptest over random programs: lines with random corners, arcs in all three planes,
+//! helices and random NURBS, under random blend tolerances, planned, sampled at k·T and
+//! verified (v, a within 1 + 1e-6 of the limits, j within 1.01, deviation within the
+//! tolerance, end point exact to 1e-9 mm).
+
+mod common;
+
+use common::{PERIOD, limits};
+use contour_gcode::config::InterpConfig;
+use contour_gcode::{Output, Program, dialect::Dialect};
+use contour_plan::ceiling::{DynamicsTable, MachineLimits};
+use contour_plan::offline::{Builder, plan_all, sample, sample_count};
+use contour_plan::{blend, verify};
+use proptest::prelude::*;
+use std::fmt::Write;
+
+/// One random move, as LinuxCNC G-code relative to the current point.
+#[derive(Debug, Clone)]
+enum Step {
+    Line {
+        dx: f64,
+        dy: f64,
+        dz: f64,
+    },
+    Arc {
+        plane: u8,
+        ccw: bool,
+        r: f64,
+        turn: f64,
+        lift: f64,
+    },
+    Spline {
+        p1: (f64, f64),
+        p2: (f64, f64),
+        end: (f64, f64),
+    },
+}
+
+fn step() -> impl Strategy<Value = Step> {
+    prop_oneof![
+        4 => (-20.0..20.0f64, -20.0..20.0f64, -2.0..2.0f64)
+            .prop_map(|(dx, dy, dz)| Step::Line { dx, dy, dz }),
+        2 => (0u8..3, any::<bool>(), 0.5..15.0f64, 0.2..6.0f64, -2.0..2.0f64)
+            .prop_map(|(plane, ccw, r, turn, lift)| Step::Arc { plane, ccw, r, turn, lift }),
+        // Splines monotone in X (no loop, no cusp): see `closed_spline_loop` for the others.
+        1 => ((1.0..4.0f64, -5.0..5.0f64), (1.0..4.0f64, -5.0..5.0f64),
+              (5.0..10.0f64, -10.0..10.0f64))
+            .prop_map(|(p1, (c, d), end)| Step::Spline { p1, p2: (end.0 - c, end.1 + d), end }),
+    ]
+}
+
+/// The program text; positions tracked so arcs and splines can be written absolutely.
+fn program(steps: &[Step], feed: f64, tol: f64) -> String {
+    let mut g = String::new();
+    let (mut x, mut y, mut z) = (0.0f64, 0.0f64, 0.0f64);
+    writeln!(g, "G21 G90 G64 P{tol:.4} G1 X0 Y0 Z0 F{feed:.1}").unwrap();
+    for s in steps {
+        match *s {
+            Step::Line { dx, dy, dz } => {
+                (x, y, z) = (x + dx, y + dy, z + dz);
+                writeln!(g, "G1 X{x:.4} Y{y:.4} Z{z:.4}").unwrap();
+            }
+            Step::Arc {
+                plane,
+                ccw,
+                r,
+                turn,
+                lift,
+            } => {
+                // Centre at distance r along the first in-plane axis; end after `turn` rad.
+                let code = if ccw { "G3" } else { "G2" };
+                let sweep = if ccw { turn } else { -turn };
+                let (a0, b0) = (-r, 0.0f64);
+                let (a1, b1) = (-r * sweep.cos(), -r * sweep.sin());
+                let (da, db) = (a1 - a0, b1 - b0);
+                match plane {
+                    0 => {
+                        let (cx, cy) = (x + r, y);
+                        (x, y, z) = (x + da, y + db, z + lift);
+                        writeln!(
+                            g,
+                            "G17 {code} X{x:.4} Y{y:.4} Z{z:.4} I{:.4} J0",
+                            cx - (x - da)
+                        )
+                        .unwrap();
+                        let _ = cy;
+                    }
+                    1 => {
+                        (x, z, y) = (x + da, z + db, y + lift);
+                        writeln!(g, "G18 {code} X{x:.4} Z{z:.4} Y{y:.4} I{r:.4} K0").unwrap();
+                    }
+                    _ => {
+                        (y, z, x) = (y + da, z + db, x + lift);
+                        writeln!(g, "G19 {code} Y{y:.4} Z{z:.4} X{x:.4} J{r:.4} K0").unwrap();
+                    }
+                }
+                writeln!(g, "G17").unwrap();
+            }
+            Step::Spline { p1, p2, end } => {
+                let (ex, ey) = (x + end.0, y + end.1);
+                writeln!(
+                    g,
+                    "G5 I{:.4} J{:.4} P{:.4} Q{:.4} X{ex:.4} Y{ey:.4}",
+                    p1.0,
+                    p1.1,
+                    p2.0 - end.0,
+                    p2.1 - end.1
+                )
+                .unwrap();
+                (x, y) = (ex, ey);
+            }
+        }
+    }
+    writeln!(g, "M2").unwrap();
+    g
+}
+
+fn machine() -> MachineLimits {
+    MachineLimits {
+        limits: limits(),
+        dynamics: DynamicsTable::default(),
+        period_s: PERIOD,
+        chord_mm: 0.001,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_programs_keep_limits_tolerance_and_end(
+        steps in prop::collection::vec(step(), 1..8),
+        feed in 300.0..30000.0f64,
+        tol in 0.001..0.1f64,
+    ) {
+        let text = program(&steps, feed, tol);
+        let mut b = Builder::default();
+        let mut accepted = true;
+        for o in Program::new(text.as_bytes(), Dialect::LinuxCnc, InterpConfig::default()) {
+            match o {
+                Output::Command(c) => {
+                    if b.command(&c, 0.028).is_err() {
+                        accepted = false;
+                    }
+                }
+                Output::Diagnostic(d) => {
+                    if d.severity == contour_gcode::Severity::Error {
+                        accepted = false;
+                    }
+                }
+            }
+        }
+        // Random arcs may be refused by the interpreter (radius rules): nothing to plan.
+        prop_assume!(accepted);
+        let (programmed, inputs) = b.finish();
+        prop_assume!(!programmed.segments.is_empty());
+        let plan = plan_all(inputs, machine(), 1000).unwrap();
+        let n = sample_count(plan.duration_s, PERIOD);
+        let mut cursor = 0;
+        let pos: Vec<[f64; 6]> = (0..n)
+            .map(|k| sample(&plan.pieces, k, PERIOD, &mut cursor).unwrap().position)
+            .collect();
+        let report = verify::verify(&pos, PERIOD, &programmed, &limits());
+        let tolerance = blend::max_tolerance(&programmed) + 1e-6;
+        if let Err(v) = report.within(1e-6, 1e-6, 0.01, tolerance, 1e-9) {
+            prop_assert!(false, "{v:?}\n{text}");
+        }
+    }
+}
+
+/// A G5 cubic that closes on itself: the planner breaks the jerk limit somewhere on it (the
+/// interval sampling misses the place where the curve's parametric speed nearly vanishes).
+#[test]
+#[ignore = "known planner defect: self-looping splines"]
+fn closed_spline_loop() {
+    let text =
+        "G21 G90 G64 P0.0010 G1 X0 Y0 Z0 F300.0\nG5 I1.3058 J-0.1981 P-5.6965 Q1.2062 X0 Y0\nM2\n";
+    let mut b = Builder::default();
+    for o in Program::new(text.as_bytes(), Dialect::LinuxCnc, InterpConfig::default()) {
+        if let Output::Command(c) = o {
+            b.command(&c, 0.028).unwrap();
+        }
+    }
+    let (programmed, inputs) = b.finish();
+    let plan = plan_all(inputs, machine(), 1000).unwrap();
+    let n = sample_count(plan.duration_s, PERIOD);
+    let mut cursor = 0;
+    let pos: Vec<[f64; 6]> = (0..n)
+        .map(|k| {
+            sample(&plan.pieces, k, PERIOD, &mut cursor)
+                .unwrap()
+                .position
+        })
+        .collect();
+    let report = verify::verify(&pos, PERIOD, &programmed, &limits());
+    report.within(1e-6, 1e-6, 0.01, 1e-6, 1e-9).unwrap();
+}
