@@ -285,7 +285,13 @@ pub fn run_simulate(
         let worst =
             |peaks: &[contour_plan::Peak; 6]| peaks.iter().map(|x| x.ratio).fold(0.0, f64::max);
         let tolerance = blend::max_tolerance(&p.programmed) + 1e-6;
-        let result = report.within(1e-6, 1e-6, 0.01, tolerance, 1e-9);
+        // A program without motion has no end point to reach: only the dynamics count.
+        let end_tolerance = if p.programmed.segments.is_empty() {
+            f64::INFINITY
+        } else {
+            1e-9
+        };
+        let result = report.within(1e-6, 1e-6, 0.01, tolerance, end_tolerance);
         verdict = json!({
             "max_velocity_ratio": worst(&report.velocity),
             "max_acceleration_ratio": worst(&report.acceleration),
