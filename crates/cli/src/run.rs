@@ -12,17 +12,13 @@
 //! `SetpointPublisher::publish` (see `contour-ipc`), so the loop is not allocation-free while
 //! it publishes over iceoryx2.
 
-use crate::check::{machine, open};
 use crate::simulate::machine_limits;
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
-use contour_gcode::Severity;
-use contour_gcode::command::Command;
-use contour_gcode::program::Output;
 use contour_interp::{FLAG_END, RtConfig, Runner, Sample, Sink, Stats, Summary, channel};
 use contour_ipc::{
     FLAG_END_OF_PROGRAM, IpcConfig, MAX_MACHINE_NAME_LEN, Setpoint, SetpointPublisher,
 };
-use contour_plan::offline::{Builder, plan_all};
+use contour_plan::offline::plan_all;
 use serde_json::{Value, json};
 use std::path::{Path as FsPath, PathBuf};
 use std::process::Stdio;
@@ -102,40 +98,12 @@ struct Planned {
 
 /// Reads and plans `file` (the same steps as `contour simulate`); `Err` is the exit code.
 fn plan(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
-    let m = machine(args).map_err(|e| {
-        eprintln!("contour: {e}");
-        EXIT_USAGE
-    })?;
-    let (program, _) = open(file, args, &m).map_err(|e| {
-        eprintln!("contour: {e}");
-        EXIT_USAGE
-    })?;
-    let mut builder = Builder::default();
-    let (mut blocks, mut failed) = (0, false);
-    for item in program {
-        match item {
-            Output::Command(c) => {
-                blocks += usize::from(matches!(c, Command::Move(_)));
-                if let Err(e) = builder.command(&c, m.gcode.arc_radius_tolerance_mm) {
-                    eprintln!(
-                        "{}:{}: error: cannot build the path: {:?}",
-                        file.display(),
-                        e.line,
-                        e.error
-                    );
-                    failed = true;
-                }
-            }
-            Output::Diagnostic(d) => {
-                eprintln!("{}", crate::report::render(file, &d));
-                failed |= d.severity == Severity::Error;
-            }
-        }
-    }
-    if failed {
-        return Err(EXIT_FAILED);
-    }
-    let (programmed, inputs) = builder.finish();
+    let crate::simulate::Read {
+        machine: m,
+        blocks,
+        programmed,
+        inputs,
+    } = crate::simulate::read_program(file, args)?;
     let ml = machine_limits(&m);
     let offline = plan_all(inputs, ml, m.interpolator.lookahead_blocks as usize).map_err(|e| {
         eprintln!(

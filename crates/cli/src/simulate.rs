@@ -76,8 +76,21 @@ struct Planned {
     window: usize,
 }
 
-/// Reads, plans and reports errors; `Err` carries the exit code.
-fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
+/// A program read and turned into planner inputs.
+pub(crate) struct Read {
+    /// The machine it runs on.
+    pub machine: Machine,
+    /// Move blocks read.
+    pub blocks: usize,
+    /// The path as programmed.
+    pub programmed: Path,
+    /// The planner's inputs (blended segments, stops, dwells).
+    pub inputs: Vec<Input>,
+}
+
+/// Reads `file` on the machine of `args` into planner inputs, printing every diagnostic;
+/// `Err` carries the exit code.
+pub(crate) fn read_program(file: &FsPath, args: &ProgramArgs) -> Result<Read, u8> {
     let m = machine(args).map_err(|e| {
         eprintln!("contour: {e}");
         EXIT_USAGE
@@ -87,12 +100,12 @@ fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
         EXIT_USAGE
     })?;
     let mut builder = Builder::default();
-    let mut moves = 0;
+    let mut blocks = 0;
     let mut failed = false;
     for item in program {
         match item {
             Output::Command(c) => {
-                moves += usize::from(matches!(c, Command::Move(_)));
+                blocks += usize::from(matches!(c, Command::Move(_)));
                 if let Err(e) = builder.command(&c, m.gcode.arc_radius_tolerance_mm) {
                     eprintln!(
                         "{}:{}: error: cannot build the path: {:?}",
@@ -113,6 +126,22 @@ fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
         return Err(EXIT_FAILED);
     }
     let (programmed, inputs) = builder.finish();
+    Ok(Read {
+        machine: m,
+        blocks,
+        programmed,
+        inputs,
+    })
+}
+
+/// Reads, plans and reports errors; `Err` carries the exit code.
+fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
+    let Read {
+        machine: m,
+        blocks: moves,
+        programmed,
+        inputs,
+    } = read_program(file, args)?;
     let path = Path {
         segments: inputs
             .iter()
