@@ -1,5 +1,6 @@
 //! `contour check FILE...`: parse and validate, report every diagnostic.
 
+use crate::progress::{Bar, Tracked, Unit};
 use crate::report::render;
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
 use contour_gcode::command::Command;
@@ -19,13 +20,22 @@ pub fn machine(args: &ProgramArgs) -> Result<Machine, String> {
     }
 }
 
-/// Opens a program with the dialect asked for or detected.
+/// A program read from a file.
+pub type Source = Program<BufReader<Tracked<File>>>;
+
+/// Opens a program with the dialect asked for or detected; reading it moves a progress bar
+/// (see [`crate::progress`]).
 pub fn open(
     path: &Path,
     args: &ProgramArgs,
     machine: &Machine,
-) -> Result<(Program<BufReader<File>>, Dialect), String> {
+) -> Result<(Source, Dialect), String> {
     let file = File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let len = file.metadata().map_or(0, |m| m.len());
+    let file = Tracked::new(
+        file,
+        Bar::new(len, &path.display().to_string(), Unit::Bytes),
+    );
     let mut reader = BufReader::with_capacity(contour_gcode::program::DETECT_BYTES, file);
     let dialect = match args.dialect.as_str() {
         "auto" => detect(&mut reader).map_err(|e| format!("{}: {e}", path.display()))?,

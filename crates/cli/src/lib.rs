@@ -3,9 +3,12 @@
 mod axis_sim;
 mod bench;
 mod check;
+mod plot;
+mod progress;
 mod report;
 mod run;
 mod simulate;
+mod style;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -69,6 +72,9 @@ enum Command {
         /// Print one JSON object on stdout.
         #[arg(long)]
         json: bool,
+        /// Print nothing but the diagnostics (no summary, no progress).
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Plan and interpolate offline at the machine period; write the trace CSV, verify it.
     Simulate {
@@ -86,7 +92,16 @@ enum Command {
         /// Print one JSON object on stdout.
         #[arg(long)]
         json: bool,
+        /// Print nothing but the diagnostics (no summary, no progress).
+        #[arg(long, short)]
+        quiet: bool,
     },
+    /// Draw a program's plan, or a recorded trace, as SVG or PNG.
+    ///
+    /// The toolpath in XY and isometric views coloured by path speed; the path speed and the
+    /// per-axis velocity, acceleration and jerk against time with the machine's limits, and
+    /// markers where an axis reaches a limit or the lookahead window limited the feed.
+    Plot(plot::PlotArgs),
     /// Run the real-time loop at the machine period and report compute time and wake-up
     /// latency (p50, p99, p99.9, p99.99, max), overruns and the share of the period used.
     ///
@@ -159,6 +174,20 @@ enum Command {
     },
 }
 
+impl Command {
+    /// True when the command runs with `--quiet` or `--json`: no progress bars, and no human
+    /// summary under `--quiet`.
+    fn quiet(&self) -> bool {
+        match self {
+            Command::Check { quiet, json, .. }
+            | Command::Plan { quiet, json, .. }
+            | Command::Simulate { quiet, json, .. } => *quiet || *json,
+            Command::Plot(args) => args.quiet || args.json,
+            _ => false,
+        }
+    }
+}
+
 /// Runs the command line and returns the process exit code.
 pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -168,6 +197,7 @@ pub fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { EXIT_USAGE } else { 0 });
         }
     };
+    progress::init(cli.command.quiet());
     let code = match cli.command {
         Command::Check {
             files,
@@ -179,6 +209,7 @@ pub fn main() -> ExitCode {
             file,
             program,
             json,
+            quiet: _,
         } => simulate::run_plan(&file, &program, json),
         Command::Simulate {
             file,
@@ -186,7 +217,9 @@ pub fn main() -> ExitCode {
             trace,
             verify,
             json,
+            quiet: _,
         } => simulate::run_simulate(&file, &program, trace.as_ref(), json, verify),
+        Command::Plot(args) => plot::run(&args),
         Command::Bench {
             file,
             program,

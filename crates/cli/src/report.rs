@@ -38,7 +38,7 @@ fn source_line(path: &Path, d: &Diagnostic) -> Option<String> {
 
 /// Formats `PATH:LINE:COL: error[CODE]: message`, the line and a caret under the column.
 pub fn render(path: &Path, d: &Diagnostic) -> String {
-    let mut out = format!("{}:{}", path.display(), d);
+    let mut out = crate::style::severity_label(&format!("{}:{}", path.display(), d), d.severity);
     if d.span.start == 0 && d.span.line > 1 {
         return out;
     }
@@ -50,7 +50,10 @@ pub fn render(path: &Path, d: &Diagnostic) -> String {
             .take(col)
             .map(|c| if c == '\t' { '\t' } else { ' ' })
             .collect();
-        out.push_str(&format!("\n    {shown}\n    {pad}^"));
+        out.push_str(&format!(
+            "\n    {shown}\n    {pad}{}",
+            crate::style::caret()
+        ));
     }
     out
 }

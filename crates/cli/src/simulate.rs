@@ -6,6 +6,7 @@
 //! the same rule as the real-time loop.
 
 use crate::check::{machine, open};
+use crate::progress::{Bar, Unit};
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
 use contour_gcode::Severity;
 use contour_gcode::command::Command;
@@ -63,17 +64,23 @@ pub fn machine_limits(m: &Machine) -> MachineLimits {
 }
 
 /// A planned program.
-struct Planned {
+pub(crate) struct Planned {
     /// The path as programmed (what the trace is checked against).
-    programmed: Path,
+    pub programmed: Path,
     /// The path as executed (corners blended).
-    path: Path,
-    plan: Offline,
-    moves: usize,
-    limits: Limits,
-    period_s: f64,
-    rotary: bool,
-    window: usize,
+    pub path: Path,
+    /// The pieces and the planner's counters.
+    pub plan: Offline,
+    /// Move blocks read.
+    pub moves: usize,
+    /// The machine's axis limits.
+    pub limits: Limits,
+    /// Interpolation period, s.
+    pub period_s: f64,
+    /// The machine has rotary axes (traces carry six positions).
+    pub rotary: bool,
+    /// Lookahead window, segments.
+    pub window: usize,
 }
 
 /// A program read and turned into planner inputs.
@@ -135,7 +142,7 @@ pub(crate) fn read_program(file: &FsPath, args: &ProgramArgs) -> Result<Read, u8
 }
 
 /// Reads, plans and reports errors; `Err` carries the exit code.
-fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
+pub(crate) fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
     let Read {
         machine: m,
         blocks: moves,
@@ -153,7 +160,11 @@ fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
     };
     let ml = machine_limits(&m);
     let window = m.interpolator.lookahead_blocks as usize;
-    let plan = plan_all(inputs, ml, window).map_err(|e| {
+    let planned = {
+        let _planning = crate::progress::busy("planning");
+        plan_all(inputs, ml, window)
+    };
+    let plan = planned.map_err(|e| {
         eprintln!(
             "{}:{}: error: cannot plan: {:?}",
             file.display(),
@@ -207,7 +218,7 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool) -> u8 {
     });
     if as_json {
         println!("{summary}");
-    } else {
+    } else if !crate::progress::quiet() {
         println!(
             "{}: {} blocks, {:.3} mm, {:.3} s planned, {} exact stops; velocity/acceleration bound {:.3} s (ratio {:.3})",
             file.display(),
@@ -282,11 +293,13 @@ pub fn run_simulate(
             return EXIT_USAGE;
         }
     }
+    let mut bar = Bar::new(steps, "sampling", Unit::Samples);
     for k in 0..steps {
         let t = k as f64 * p.period_s;
         let Some(sp) = sample(&p.plan.pieces, k, p.period_s, &mut cursor) else {
             break;
         };
+        bar.inc(1);
         let (pos, v) = (sp.position, sp.speed_mm_s);
         if let Some(w) = writer.as_mut() {
             let mut row = format!("{t}");
@@ -303,6 +316,7 @@ pub fn run_simulate(
             samples.push(pos);
         }
     }
+    drop(bar);
     if let Some(Err(e)) = writer.as_mut().map(|w| w.flush()) {
         eprintln!("contour: trace: {e}");
         return EXIT_USAGE;
@@ -310,7 +324,9 @@ pub fn run_simulate(
     let mut code = 0;
     let mut verdict = serde_json::Value::Null;
     if check {
+        let verifying = crate::progress::busy("verifying");
         let report = verify(&samples, p.period_s, &p.programmed, &p.limits);
+        drop(verifying);
         let worst =
             |peaks: &[contour_plan::Peak; 6]| peaks.iter().map(|x| x.ratio).fold(0.0, f64::max);
         let tolerance = blend::max_tolerance(&p.programmed) + 1e-6;
@@ -344,7 +360,7 @@ pub fn run_simulate(
     });
     if as_json {
         println!("{summary}");
-    } else {
+    } else if !crate::progress::quiet() {
         println!(
             "{}: {} blocks, {:.3} mm, {:.3} s, {} samples{}",
             file.display(),
