@@ -35,6 +35,9 @@ pub struct AxisSimArgs {
     pub timeout_s: f64,
     /// Lateness above which a setpoint counts as late, µs.
     pub late_after_us: f64,
+    /// Programs to receive before exiting (a daemon runs them one after another); one
+    /// summary is printed per program.
+    pub programs: u32,
 }
 
 /// Axis names in setpoint order.
@@ -201,6 +204,7 @@ pub fn run(args: &AxisSimArgs) -> u8 {
     let start = Instant::now();
     let mut last_setpoint = Instant::now();
     let mut fault: Option<&str> = None;
+    let (mut programs_left, mut all_ok) = (args.programs.max(1), true);
     'stream: loop {
         let wakeup = match subscriber.wait(Duration::from_millis(10)) {
             Ok(w) => w,
@@ -232,7 +236,12 @@ pub fn run(args: &AxisSimArgs) -> u8 {
                 break 'stream;
             }
             if sp.flags & FLAG_END_OF_PROGRAM != 0 {
-                break 'stream;
+                programs_left -= 1;
+                if programs_left == 0 {
+                    break 'stream;
+                }
+                all_ok &= print_summary(&sim.report(), &config, &service, None, args.json);
+                sim = AxisSim::new(config);
             }
         }
         if wakeup.publisher_left
@@ -254,14 +263,25 @@ pub fn run(args: &AxisSimArgs) -> u8 {
         eprintln!("contour: trace: {e}");
         return EXIT_USAGE;
     }
-    let report = sim.report();
-    let value = summary(&report, &config, &service, fault);
-    if args.json {
+    all_ok &= print_summary(&sim.report(), &config, &service, fault, args.json);
+    if all_ok { 0 } else { EXIT_FAILED }
+}
+
+/// Prints the summary of one program (JSON or table); returns whether it is ok.
+fn print_summary(
+    report: &Report,
+    config: &SimConfig,
+    service: &str,
+    fault: Option<&str>,
+    json: bool,
+) -> bool {
+    let value = summary(report, config, service, fault);
+    if json {
         println!("{value}");
     } else {
-        print_table(&report, &value);
+        print_table(report, &value);
     }
-    if value["ok"] == true { 0 } else { EXIT_FAILED }
+    value["ok"] == true
 }
 
 /// The human-readable summary.

@@ -3,6 +3,7 @@
 mod axis_sim;
 mod bench;
 mod check;
+mod daemon;
 mod plot;
 mod progress;
 mod report;
@@ -147,6 +148,43 @@ enum Command {
         #[arg(long, hide = true, default_value_t = 0.0)]
         wait_for_consumer_s: f64,
     },
+    /// The motion service: plans programs while they stream in over a Unix socket and runs
+    /// them one after another through the real-time loop, publishing over iceoryx2 (start
+    /// `contour axis-sim` beside it). Protocol: README, "Daemon protocol".
+    Daemon {
+        /// Machine description (TOML); the built-in default machine when left out.
+        #[arg(long)]
+        machine: Option<PathBuf>,
+        /// Socket path (default $XDG_RUNTIME_DIR/contour.sock, else /tmp/contour-UID.sock).
+        #[arg(long)]
+        socket: Option<PathBuf>,
+        /// Service (machine) name to publish on (tests).
+        #[arg(long, hide = true)]
+        service_name: Option<String>,
+    },
+    /// Stream a program (FILE, or - for stdin) into the daemon and wait until it has run.
+    /// Exit 0 when it ran, 1 on a program error or an abort, 2 on a connection error.
+    Send {
+        /// The program, or - for stdin.
+        file: PathBuf,
+        /// The daemon's socket.
+        #[arg(long)]
+        socket: Option<PathBuf>,
+        /// Dialect: auto, linuxcnc, fanuc or siemens.
+        #[arg(long, default_value = "auto")]
+        dialect: String,
+        /// Print the completion report as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Control the running program: override F (percent), hold, resume, abort, status.
+    Ctl {
+        #[command(subcommand)]
+        action: daemon::CtlAction,
+        /// The daemon's socket.
+        #[arg(long, global = true)]
+        socket: Option<PathBuf>,
+    },
     /// The simulated axis process: subscribe to the machine's setpoints, run a servo model
     /// per axis, check the stream (gaps, duplicates, limits, late setpoints) and print the
     /// summary at the end of the program. Exit 1 on a gap or a limit violation.
@@ -171,6 +209,10 @@ enum Command {
         /// commanded time) counts as late, us.
         #[arg(long, hide = true, default_value_t = 2000.0)]
         late_after_us: f64,
+        /// Programs to receive before exiting (from `contour daemon`, which runs them one
+        /// after another); one summary per program.
+        #[arg(long, default_value_t = 1)]
+        programs: u32,
     },
 }
 
@@ -245,6 +287,22 @@ pub fn main() -> ExitCode {
                 wait_for_consumer_s,
             },
         ),
+        Command::Daemon {
+            machine,
+            socket,
+            service_name,
+        } => daemon::run(&daemon::DaemonArgs {
+            machine,
+            socket,
+            service_name,
+        }),
+        Command::Send {
+            file,
+            socket,
+            dialect,
+            json,
+        } => daemon::send(&file, socket.as_deref(), &dialect, json),
+        Command::Ctl { action, socket } => daemon::ctl(&action, socket.as_deref()),
         Command::AxisSim {
             machine,
             trace,
@@ -252,6 +310,7 @@ pub fn main() -> ExitCode {
             service_name,
             timeout_s,
             late_after_us,
+            programs,
         } => axis_sim::run(&axis_sim::AxisSimArgs {
             machine,
             trace,
@@ -259,6 +318,7 @@ pub fn main() -> ExitCode {
             service_name,
             timeout_s,
             late_after_us,
+            programs,
         }),
     };
     ExitCode::from(code)

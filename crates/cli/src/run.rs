@@ -54,22 +54,29 @@ struct IpcSink {
     unreached: u64,
 }
 
+/// The setpoint of cycle `k` (`seq = k`, `t_ns = k·T`), with [`FLAG_END_OF_PROGRAM`] when
+/// the loop's `flags` mark the end of the program.
+#[inline]
+pub(crate) fn to_setpoint(k: u64, period_ns: u64, sample: &Sample, flags: u32) -> Setpoint {
+    Setpoint {
+        seq: k,
+        t_ns: k.saturating_mul(period_ns),
+        pos: sample.position,
+        vel: sample.velocity,
+        acc: sample.acceleration,
+        line: sample.line,
+        flags: if flags & FLAG_END != 0 {
+            FLAG_END_OF_PROGRAM
+        } else {
+            0
+        },
+    }
+}
+
 impl Sink for IpcSink {
     #[inline]
     fn publish(&mut self, k: u64, sample: &Sample, flags: u32) {
-        let setpoint = Setpoint {
-            seq: k,
-            t_ns: k.saturating_mul(self.period_ns),
-            pos: sample.position,
-            vel: sample.velocity,
-            acc: sample.acceleration,
-            line: sample.line,
-            flags: if flags & FLAG_END != 0 {
-                FLAG_END_OF_PROGRAM
-            } else {
-                0
-            },
-        };
+        let setpoint = to_setpoint(k, self.period_ns, sample, flags);
         match self.publisher.publish(&setpoint) {
             Ok(0) => self.unreached += 1,
             Ok(_) => {}
@@ -134,7 +141,7 @@ fn unique_service(machine: &str) -> String {
 }
 
 /// A histogram summary in microseconds.
-fn micros(s: &Summary) -> Value {
+pub(crate) fn micros(s: &Summary) -> Value {
     let us = |ns: u64| ns as f64 * 1e-3;
     json!({
         "count": s.count,

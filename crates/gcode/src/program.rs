@@ -92,6 +92,13 @@ impl<R: BufRead> Program<R> {
         self
     }
 
+    /// Starts at `pos` (machine coordinates) instead of the origin: where the machine stands
+    /// when the program begins (the daemon runs programs one after another).
+    pub fn start_at(mut self, pos: crate::command::Axes) -> Self {
+        self.interp.set_position(pos);
+        self
+    }
+
     /// The interpreter (position, parameters).
     pub fn interpreter(&self) -> &Interpreter {
         &self.interp

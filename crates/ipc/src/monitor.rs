@@ -90,6 +90,12 @@ impl PeerMonitor {
         }
     }
 
+    /// Whether the process was asked to terminate (SIGTERM or SIGINT: iceoryx2's signal
+    /// handler catches them, so a long-running service polls this to shut down).
+    pub fn termination_requested(&self) -> bool {
+        self.node.wait(core::time::Duration::ZERO).is_err()
+    }
+
     /// The service names of the watched machine.
     #[must_use]
     pub fn service_names(&self) -> &ServiceNames {

@@ -25,6 +25,7 @@ pub mod offline;
 pub mod path;
 pub mod piece;
 pub mod scurve;
+pub mod stream;
 pub mod verify;
 pub mod window;
 

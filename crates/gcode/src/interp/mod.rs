@@ -109,6 +109,12 @@ impl Interpreter {
         self.state.pos
     }
 
+    /// Starts the program at `pos` (machine coordinates) instead of the origin, for a
+    /// program that continues where the machine stands.
+    pub fn set_position(&mut self, pos: Axes) {
+        self.state.pos = pos;
+    }
+
     /// The parameters.
     pub fn params(&self) -> &Params {
         &self.params

@@ -1,0 +1,90 @@
+//! `contour daemon`, `contour send`, `contour ctl`: a long-running motion service on a Unix
+//! socket and its clients.
+//!
+//! ```text
+//!  client ─socket─▶ session thread ─inputs (bounded)─▶ motion thread ─pieces (SPSC)─▶ RT thread ─iceoryx2─▶ axis-sim
+//!         (protocol, G-code parsing,     (planner, program queue,      (Runner, publisher)
+//!          path building)                 controls, consumer watch)
+//! ```
+//!
+//! - [`protocol`]: requests, limits and reply lines; [`wire`]: reading lines and program
+//!   bodies off the socket in constant memory;
+//! - [`server`]: the socket (default path, 0600, stale and live sockets); [`session`]: one
+//!   connection; [`motion`]: the planner thread; [`rt`]: the real-time thread;
+//! - [`client`]: `contour send` and `contour ctl`.
+
+mod client;
+mod motion;
+mod protocol;
+mod rt;
+mod server;
+mod session;
+mod wire;
+
+pub use client::{CtlAction, ctl, send};
+pub use server::default_socket_path;
+
+use crate::EXIT_USAGE;
+use crate::axis_sim::load_machine;
+use crate::simulate::machine_limits;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// Options of `contour daemon`.
+#[derive(Debug, Clone, Default)]
+pub struct DaemonArgs {
+    /// Machine file; the built-in machine when `None`.
+    pub machine: Option<PathBuf>,
+    /// Socket path; [`default_socket_path`] when `None`.
+    pub socket: Option<PathBuf>,
+    /// Service (machine) name to publish on instead of the machine's name (tests).
+    pub service_name: Option<String>,
+}
+
+/// `contour daemon`: serves until killed; returns an exit code only when it cannot start.
+pub fn run(args: &DaemonArgs) -> u8 {
+    match start(args) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("contour daemon: {e}");
+            EXIT_USAGE
+        }
+    }
+}
+
+fn start(args: &DaemonArgs) -> Result<(), String> {
+    let m = load_machine(args.machine.as_ref())?;
+    let path = args.socket.clone().unwrap_or_else(default_socket_path);
+    let listener = server::bind(&path)?;
+    let service = args.service_name.clone().unwrap_or_else(|| m.name.clone());
+    let live = Arc::new(rt::Live::default());
+    let period_ns = u64::from(m.interpolator.period_us) * 1000;
+    let rt = rt::spawn(service.clone(), period_ns, live.clone()).inspect_err(|_| {
+        let _ = std::fs::remove_file(&path);
+    })?;
+    let setup = motion::Setup {
+        limits: machine_limits(&m),
+        window_blocks: m.interpolator.lookahead_blocks as usize,
+        period_us: m.interpolator.period_us,
+        service: service.clone(),
+        socket: path.clone(),
+    };
+    let requests = motion::spawn(setup, rt, live).inspect_err(|_| {
+        let _ = std::fs::remove_file(&path);
+    })?;
+    eprintln!(
+        "contour daemon: listening on {} (machine {}, service {service}, {} us)",
+        path.display(),
+        m.name,
+        m.interpolator.period_us
+    );
+    server::accept(
+        listener,
+        session::Context {
+            requests,
+            interp: m.interp_config(),
+            arc_radius_tolerance_mm: m.gcode.arc_radius_tolerance_mm,
+        },
+    );
+    Ok(())
+}

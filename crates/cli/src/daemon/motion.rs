@@ -1,0 +1,645 @@
+//! The motion thread: runs programs one at a time, in the order they were sent, and answers
+//! the control requests.
+//!
+//! The thread asks for `SCHED_FIFO` priority [`PLANNER_PRIORITY`], below the real-time
+//! loop's, so that ordinary load (builds) cannot make the planner fall behind the loop.
+//!
+//! It owns the lookahead [`Planner`] of the running program, the planner's side of the ring
+//! to the real-time thread, and a [`PeerMonitor`] watching the consumer. Per program:
+//!
+//! 1. the program's session is told to start, with the position the machine stands at (the
+//!    interpreter starts there); its planner inputs arrive over a bounded channel, so the
+//!    upload is paced by the planning and memory stays constant;
+//! 2. the planner is topped up before every piece exactly as `contour simulate` tops it up
+//!    (whole window, or the end of the program), and the first [`LEAD_TARGET_S`] of motion
+//!    are queued before the real-time loop starts at cycle 0: with the input keeping up, the
+//!    pieces, hence the setpoints, are those of `contour simulate` bit for bit;
+//! 3. while the loop runs, planning stays [`LEAD_TARGET_S`] ahead of it; when the input falls
+//!    behind and the lead drops under [`LEAD_MIN_S`], the planner plans with what it has
+//!    (its plans always end at rest on the last segment received, so a stalled upload stops
+//!    the machine there, and it goes on when more arrives);
+//! 4. hold, resume, override and abort go to the planner and act on motion not yet queued,
+//!    that is after at most [`LEAD_TARGET_S`]; a consumer that disappears (killed) is a fault
+//!    that holds the program until a consumer is back and `RESUME` is sent.
+
+use super::protocol::{Refusal, err, ok};
+use super::rt::{Live, Phase, RtDone, RtJob, RtThread};
+use crate::run::micros;
+use contour_gcode::command::Axes;
+use contour_interp::{Feeder, Piece, Sampler, channel};
+use contour_ipc::{IpcConfig, PeerMonitor};
+use contour_plan::ceiling::MachineLimits;
+use contour_plan::lookahead::Planner;
+use contour_plan::offline::Input;
+use serde_json::{Value, json};
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender, TryRecvError};
+use std::time::{Duration, Instant};
+
+/// Motion planned ahead of the real-time loop, s.
+pub const LEAD_TARGET_S: f64 = 0.5;
+/// Below this lead the planner stops waiting for a full window, s.
+pub const LEAD_MIN_S: f64 = 0.25;
+/// A program resuming from rest starts at least this long after the loop's present, s.
+const START_MARGIN_S: f64 = 0.02;
+/// `SCHED_FIFO` priority of the motion thread (the real-time loop has 80).
+pub const PLANNER_PRIORITY: i32 = 40;
+/// How often the consumer is checked for (dead-node cleanup included).
+const CONSUMER_CHECK: Duration = Duration::from_millis(20);
+
+/// A request to the motion thread.
+pub enum Request {
+    /// A program to run after those before it.
+    Program(Job),
+    /// A control request and where its reply goes.
+    Control(Control, Sender<Result<String, Refusal>>),
+}
+
+/// A control request.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Control {
+    /// Feed override, percent.
+    Override(f64),
+    /// Feed hold.
+    Hold,
+    /// Continue after a hold.
+    Resume,
+    /// Controlled stop, dropping the rest of the program.
+    Abort,
+    /// The state as JSON.
+    Status,
+}
+
+/// A program as the motion thread sees it.
+pub struct Job {
+    /// Its name.
+    pub name: String,
+    /// Where the session learns its queue position and when to start.
+    pub events: Sender<JobEvent>,
+    /// The planner inputs, then [`Msg::End`].
+    pub inputs: Receiver<Msg>,
+    /// The completion report (one reply line).
+    pub done: Sender<String>,
+}
+
+/// What the motion thread tells a program's session.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum JobEvent {
+    /// Accepted; this many programs run or wait before it.
+    Queued(usize),
+    /// Its turn: the machine stands at this position (machine coordinates, mm/degrees).
+    Go(Axes),
+}
+
+/// What a session sends for its program.
+#[allow(clippy::large_enum_variant)] // inputs are the stream; boxing them would cost more
+pub enum Msg {
+    /// The next planner input.
+    Input(Input),
+    /// The stream is over.
+    End(Received),
+}
+
+/// How a program's stream went.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Received {
+    /// Move blocks read.
+    pub blocks: usize,
+    /// Length of the path as programmed, mm.
+    pub path_length_mm: f64,
+    /// How it ended.
+    pub end: StreamEnd,
+    /// The first warnings (diagnostics as JSON).
+    pub warnings: Vec<Value>,
+    /// Warnings in all.
+    pub warnings_total: usize,
+}
+
+/// How a program's stream ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StreamEnd {
+    /// Its `END` line arrived.
+    Complete,
+    /// A program error (diagnostic as JSON): the program stops after the last valid block.
+    Error(Value),
+    /// The client went away before `END`: the program stops after the last block received.
+    Disconnected,
+}
+
+/// The daemon's machine as the motion thread plans for it.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    /// Limits, dynamics, period and chord tolerance.
+    pub limits: MachineLimits,
+    /// Lookahead depth, segments.
+    pub window_blocks: usize,
+    /// Interpolation period, µs.
+    pub period_us: u32,
+    /// iceoryx2 service (machine) name.
+    pub service: String,
+    /// The daemon's socket, removed when it shuts down.
+    pub socket: std::path::PathBuf,
+}
+
+/// The running program.
+struct Active {
+    name: String,
+    /// `None` once the input is closed (ended, failed or dropped by an abort).
+    inputs: Option<Receiver<Msg>>,
+    done: Sender<String>,
+    planner: Planner,
+    feeder: Feeder,
+    /// Until the real-time loop takes it.
+    sampler: Option<Sampler>,
+    cancel_start: Arc<AtomicBool>,
+    rt_started: bool,
+    pieces: u64,
+    end_t_s: f64,
+    held: bool,
+    aborted: bool,
+    /// The fault holding the program, if any.
+    fault: Option<String>,
+    faults: Vec<String>,
+    received: Option<Received>,
+    plan_error: Option<Value>,
+    last_check: Instant,
+}
+
+struct Motion {
+    setup: Setup,
+    period_s: f64,
+    requests: Receiver<Request>,
+    pending: VecDeque<Job>,
+    rt: RtThread,
+    live: Arc<Live>,
+    monitor: PeerMonitor,
+    override_factor: f64,
+    position: Axes,
+    last_report: Value,
+    last_timing: Value,
+    /// SIGTERM or SIGINT arrived: abort the running program, then exit.
+    terminating: bool,
+    last_signal_check: Instant,
+}
+
+/// Starts the motion thread; requests go to the returned sender.
+pub fn spawn(setup: Setup, rt: RtThread, live: Arc<Live>) -> Result<Sender<Request>, String> {
+    let (tx, requests) = mpsc::channel();
+    let (ready_tx, ready) = mpsc::channel::<Result<(), String>>();
+    std::thread::Builder::new()
+        .name("contour-motion".into())
+        .spawn(move || {
+            contour_interp::rt::setup_current_thread(&contour_interp::RtConfig {
+                fifo_priority: Some(PLANNER_PRIORITY),
+                lock_memory: false,
+                cpu: None,
+                warn: false,
+            });
+            // The monitor's ports are !Send: it is created here.
+            let monitor = match PeerMonitor::new(&setup.service, &IpcConfig::default()) {
+                Ok(m) => m,
+                Err(e) => {
+                    let _ = ready_tx.send(Err(e.to_string()));
+                    return;
+                }
+            };
+            let _ = ready_tx.send(Ok(()));
+            Motion {
+                period_s: f64::from(setup.period_us) * 1e-6,
+                setup,
+                requests,
+                pending: VecDeque::new(),
+                rt,
+                live,
+                monitor,
+                override_factor: 1.0,
+                position: [0.0; 6],
+                last_report: Value::Null,
+                last_timing: Value::Null,
+                terminating: false,
+                last_signal_check: Instant::now(),
+            }
+            .run();
+        })
+        .map_err(|e| format!("cannot start the motion thread: {e}"))?;
+    ready
+        .recv()
+        .map_err(|_| "the motion thread ended at start-up".to_owned())??;
+    Ok(tx)
+}
+
+impl Motion {
+    fn run(mut self) {
+        loop {
+            self.poll(None, Duration::from_millis(20));
+            if self.terminating {
+                let _ = std::fs::remove_file(&self.setup.socket);
+                eprintln!("contour daemon: terminated");
+                std::process::exit(0);
+            }
+            if let Some(job) = self.pending.pop_front() {
+                self.run_job(job);
+            }
+        }
+    }
+
+    /// Handles the requests that arrive within `wait` (and any queued after them).
+    fn poll(&mut self, mut active: Option<&mut Active>, wait: Duration) {
+        if !self.terminating && self.last_signal_check.elapsed() >= CONSUMER_CHECK {
+            self.last_signal_check = Instant::now();
+            if self.monitor.termination_requested() {
+                eprintln!("contour daemon: termination requested: aborting, then exiting");
+                self.terminating = true;
+                let _ = self.control(Control::Abort, active.as_deref_mut());
+            }
+        }
+        let mut request = if wait.is_zero() {
+            self.requests.try_recv().ok()
+        } else {
+            self.requests.recv_timeout(wait).ok()
+        };
+        while let Some(r) = request {
+            match r {
+                Request::Program(job) => {
+                    let ahead = self.pending.len() + usize::from(active.is_some());
+                    if job.events.send(JobEvent::Queued(ahead)).is_ok() {
+                        self.pending.push_back(job);
+                    }
+                }
+                Request::Control(c, reply) => {
+                    let _ = reply.send(self.control(c, active.as_deref_mut()));
+                }
+            }
+            request = self.requests.try_recv().ok();
+        }
+    }
+
+    fn control(&mut self, c: Control, active: Option<&mut Active>) -> Result<String, Refusal> {
+        let idle = || Refusal::new("idle", "no program is running");
+        match c {
+            Control::Override(percent) => {
+                self.override_factor = percent / 100.0;
+                if let Some(a) = active {
+                    a.planner.set_override(self.override_factor);
+                }
+                Ok(format!("override {percent}%"))
+            }
+            Control::Status => Ok(self.status(active.as_deref()).to_string()),
+            Control::Hold => {
+                let a = active.filter(|a| !a.aborted).ok_or_else(idle)?;
+                a.planner.hold();
+                a.held = true;
+                self.live.hold.store(true, Ordering::Relaxed);
+                Ok("hold".into())
+            }
+            Control::Resume => {
+                let a = active.filter(|a| !a.aborted).ok_or_else(idle)?;
+                if !a.held {
+                    return Err(Refusal::new("not-held", "the program is not held"));
+                }
+                if a.rt_started && self.monitor.check().subscribers == 0 {
+                    return Err(Refusal::new(
+                        "no-consumer",
+                        "no consumer is subscribed: start the axis process, then resume",
+                    ));
+                }
+                a.planner.resume();
+                a.held = false;
+                a.fault = None;
+                self.live.hold.store(false, Ordering::Relaxed);
+                Ok("resume".into())
+            }
+            Control::Abort => {
+                let a = active.filter(|a| !a.aborted).ok_or_else(idle)?;
+                a.planner.abort();
+                a.aborted = true;
+                a.held = false;
+                a.inputs = None;
+                a.cancel_start.store(true, Ordering::Relaxed);
+                self.live.hold.store(false, Ordering::Relaxed);
+                Ok("abort".into())
+            }
+        }
+    }
+
+    /// Planned motion minus the real-time loop's present, s.
+    fn lead_s(&self, a: &Active) -> f64 {
+        a.planner.time_s() - self.rt_time_s(a)
+    }
+
+    fn rt_time_s(&self, a: &Active) -> f64 {
+        if a.rt_started {
+            self.live.cycles() as f64 * self.period_s
+        } else {
+            0.0
+        }
+    }
+
+    fn run_job(&mut self, job: Job) {
+        let Job {
+            name,
+            events,
+            inputs,
+            done,
+        } = job;
+        if events.send(JobEvent::Go(self.position)).is_err() {
+            return; // the client left while waiting for its turn
+        }
+        let mut planner = Planner::new(self.setup.limits, self.setup.window_blocks);
+        if self.override_factor != 1.0 {
+            planner.set_override(self.override_factor);
+        }
+        let capacity = (2.0 * LEAD_TARGET_S / self.period_s).ceil() as usize + 64;
+        let (feeder, sampler) = channel(capacity, self.period_s, self.position);
+        let mut a = Active {
+            name,
+            inputs: Some(inputs),
+            done,
+            planner,
+            feeder,
+            sampler: Some(sampler),
+            cancel_start: Arc::new(AtomicBool::new(false)),
+            rt_started: false,
+            pieces: 0,
+            end_t_s: 0.0,
+            held: false,
+            aborted: false,
+            fault: None,
+            faults: Vec::new(),
+            received: None,
+            plan_error: None,
+            last_check: Instant::now(),
+        };
+        eprintln!("contour daemon: program {}: started", a.name);
+        self.plan(&mut a);
+        if !a.rt_started && a.pieces > 0 && !a.aborted {
+            self.start_rt(&mut a);
+        }
+        let ran = if a.rt_started {
+            self.finish_rt(&mut a)
+        } else {
+            None
+        };
+        self.report(a, ran);
+    }
+
+    /// Plans the program to its end (see the module docs).
+    fn plan(&mut self, a: &mut Active) {
+        loop {
+            self.poll(Some(a), Duration::ZERO);
+            self.watch_consumer(a);
+            if a.planner.done() {
+                return;
+            }
+            let lead = self.lead_s(a);
+            if !a.rt_started && lead >= LEAD_TARGET_S {
+                self.start_rt(a);
+            }
+            if lead >= LEAD_TARGET_S || a.feeder.free_slots() == 0 {
+                a.feeder.reclaim();
+                self.poll(Some(a), Duration::from_millis(1));
+                continue;
+            }
+            let urgent = a.rt_started && lead < LEAD_MIN_S;
+            if !self.top_up(a, urgent) {
+                continue;
+            }
+            if a.rt_started {
+                a.planner
+                    .set_earliest_start(self.rt_time_s(a) + START_MARGIN_S);
+            }
+            match a.planner.next_piece() {
+                Some(p) => {
+                    a.end_t_s = p.t1_s;
+                    a.pieces += 1;
+                    self.push(a, p);
+                }
+                None => self.poll(Some(a), Duration::from_millis(1)),
+            }
+        }
+    }
+
+    /// Queues a piece (there is a free slot; should the ring be full, waits for one).
+    fn push(&mut self, a: &mut Active, piece: Piece) {
+        let mut piece = piece;
+        while let Err(back) = a.feeder.push(piece) {
+            piece = back;
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+
+    /// Feeds the planner until its window is full or the input is over. Returns false when
+    /// the next input has not arrived within a millisecond and it is not `urgent` to plan.
+    fn top_up(&mut self, a: &mut Active, urgent: bool) -> bool {
+        while a.planner.wants_input() {
+            let Some(rx) = a.inputs.as_ref() else {
+                a.planner.finish();
+                break;
+            };
+            let msg = if urgent {
+                match rx.try_recv() {
+                    Ok(m) => Some(m),
+                    Err(TryRecvError::Empty) => return true,
+                    Err(TryRecvError::Disconnected) => None,
+                }
+            } else {
+                match rx.recv_timeout(Duration::from_millis(1)) {
+                    Ok(m) => Some(m),
+                    Err(RecvTimeoutError::Timeout) => return false,
+                    Err(RecvTimeoutError::Disconnected) => None,
+                }
+            };
+            match msg {
+                Some(Msg::Input(Input::Segment(s))) => {
+                    if let Err(e) = a.planner.push_segment(s) {
+                        a.plan_error = Some(json!({
+                            "line": e.line, "col": 1, "start": 0, "end": 0,
+                            "severity": "error", "code": "plan",
+                            "message": format!("cannot plan: {:?}", e.error),
+                        }));
+                        a.inputs = None;
+                        a.planner.finish();
+                    }
+                }
+                Some(Msg::Input(Input::Stop)) => a.planner.push_stop(),
+                Some(Msg::Input(Input::Dwell(s))) => a.planner.push_dwell(s),
+                Some(Msg::End(r)) => {
+                    a.received = Some(r);
+                    a.inputs = None;
+                    a.planner.finish();
+                }
+                None => {
+                    // The session went away without a word: as a disconnect.
+                    a.inputs = None;
+                    a.planner.finish();
+                }
+            }
+        }
+        true
+    }
+
+    /// Hands the sampler to the real-time thread (which waits for a consumer first).
+    fn start_rt(&mut self, a: &mut Active) {
+        if let Some(sampler) = a.sampler.take() {
+            let job = RtJob {
+                sampler,
+                cancel: a.cancel_start.clone(),
+            };
+            a.rt_started = self.rt.jobs.send(job).is_ok();
+        }
+    }
+
+    /// Ends the program's ring and waits for the loop to publish its end.
+    fn finish_rt(&mut self, a: &mut Active) -> Option<RtDone> {
+        let mut ended = false;
+        loop {
+            let running = self.live.phase() == Phase::Running;
+            if !ended && (running || !a.cancel_start.load(Ordering::Relaxed)) {
+                ended = a.feeder.end().is_ok();
+            }
+            match self.rt.done.recv_timeout(Duration::from_millis(2)) {
+                Ok(d) => return Some(d),
+                Err(RecvTimeoutError::Timeout) => {
+                    a.feeder.reclaim();
+                    self.poll(Some(a), Duration::ZERO);
+                    self.watch_consumer(a);
+                }
+                Err(RecvTimeoutError::Disconnected) => return None,
+            }
+        }
+    }
+
+    /// Holds the program with a fault when the consumer has gone while the loop runs.
+    fn watch_consumer(&mut self, a: &mut Active) {
+        if self.live.phase() != Phase::Running || a.last_check.elapsed() < CONSUMER_CHECK {
+            return;
+        }
+        a.last_check = Instant::now();
+        if self.monitor.check().subscribers > 0 || a.fault.is_some() {
+            return;
+        }
+        let fault = format!(
+            "consumer lost at line {} (cycle {}): feed hold; resume once a consumer is back",
+            self.live.line(),
+            self.live.cycles()
+        );
+        eprintln!("contour daemon: program {}: {fault}", a.name);
+        a.faults.push(fault.clone());
+        a.fault = Some(fault);
+        if !a.aborted {
+            a.planner.hold();
+            a.held = true;
+            self.live.hold.store(true, Ordering::Relaxed);
+        }
+    }
+
+    /// Sends the completion report and keeps it for status.
+    fn report(&mut self, a: Active, ran: Option<RtDone>) {
+        self.live.hold.store(false, Ordering::Relaxed);
+        let stats = ran.as_ref().and_then(|d| d.stats);
+        if let Some(last) = ran.as_ref().and_then(|d| d.last) {
+            self.position = last.position;
+        }
+        let diagnostic = a.plan_error.clone().or_else(|| match &a.received {
+            Some(Received {
+                end: StreamEnd::Error(d),
+                ..
+            }) => Some(d.clone()),
+            _ => None,
+        });
+        let outcome = if a.aborted {
+            "aborted"
+        } else if diagnostic.is_some() {
+            "error"
+        } else if matches!(
+            a.received,
+            Some(Received {
+                end: StreamEnd::Complete,
+                ..
+            })
+        ) {
+            "completed"
+        } else {
+            "disconnected"
+        };
+        let timing = stats.map_or(Value::Null, |st| {
+            json!({
+                "cycles": st.cycles,
+                "overruns": st.overruns,
+                "late_cycles": st.late_cycles,
+                "max_burst": st.max_burst,
+                "starved_cycles": st.starved_cycles,
+                "compute_us": micros(&st.compute_ns),
+                "latency_us": micros(&st.latency_ns),
+            })
+        });
+        let r = a.received.as_ref();
+        let report = json!({
+            "program": a.name,
+            "outcome": outcome,
+            "blocks": r.map(|r| r.blocks),
+            "path_length_mm": r.map(|r| r.path_length_mm),
+            "duration_s": a.end_t_s,
+            "cycles": stats.map_or(0, |s| s.cycles),
+            "timing": timing,
+            "publish_errors": ran.as_ref().map_or(0, |d| d.publish_errors),
+            "faults": a.faults,
+            "diagnostic": diagnostic,
+            "warnings": r.map_or(Vec::new(), |r| r.warnings.clone()),
+            "warnings_total": r.map_or(0, |r| r.warnings_total),
+            "end_position_mm": self.position,
+        });
+        eprintln!(
+            "contour daemon: program {}: {outcome} ({} cycles)",
+            a.name, report["cycles"]
+        );
+        let text = report.to_string();
+        let line = match outcome {
+            "completed" => ok(&format!("done {text}")),
+            "error" => err(&Refusal::new("program", text)),
+            "aborted" => err(&Refusal::new("aborted", text)),
+            _ => err(&Refusal::new("disconnected", text)),
+        };
+        let _ = a.done.send(line);
+        if !timing.is_null() {
+            self.last_timing = timing;
+        }
+        self.last_report = report;
+        // The pieces still held are dropped here, off the real-time thread.
+        if let Some(d) = ran {
+            drop(d.sampler);
+        }
+    }
+
+    fn status(&self, active: Option<&Active>) -> Value {
+        let state = match active {
+            None => "idle",
+            Some(a) if a.aborted => "aborting",
+            Some(a) if !a.rt_started => "planning",
+            Some(_) if self.live.phase() == Phase::WaitingForConsumer => "waiting_for_consumer",
+            Some(a) if a.held && self.live.speed_mm_s() > 0.0 => "holding",
+            Some(a) if a.held => "held",
+            Some(_) => "running",
+        };
+        json!({
+            "state": state,
+            "program": active.map(|a| a.name.clone()),
+            "line": self.live.line(),
+            "feed_mm_s": self.live.speed_mm_s(),
+            "override_percent": self.override_factor * 100.0,
+            "queue_depth": self.pending.len(),
+            "fault": active.and_then(|a| a.fault.clone()),
+            "faults": active.map_or(Vec::new(), |a| a.faults.clone()),
+            "consumers": self.monitor.counts().subscribers,
+            "cycles": self.live.cycles(),
+            "planned_ahead_s": active.map(|a| self.lead_s(a)),
+            "position_mm": self.position,
+            "service": self.setup.service,
+            "period_us": self.setup.period_us,
+            "timing_us": self.last_timing,
+            "last_program": self.last_report,
+        })
+    }
+}

@@ -1,0 +1,230 @@
+//! Incremental path building for streamed programs: interpreter commands in, planner inputs
+//! out as soon as they are final, in constant memory.
+//!
+//! [`Builder`](crate::offline::Builder) collects every run of moves between stops and
+//! blends it at once. A corner blend needs the move after the corner, and what becomes of a
+//! move depends only on the corners at its two ends, so the output of move `i` is final as
+//! soon as move `i + 1` is known (or the run ends). [`StreamBuilder`] keeps the previous and
+//! the current move, blends the window `previous, current, next` with
+//! [`blend::blend_corners`], keeps what belongs to the current move, and cuts long NURBS with
+//! [`blend::split_curves`], as the builder does. The inputs are the builder's, segment for
+//! segment and bit for bit (tested below), so a streamed program plans exactly as
+//! `contour simulate` plans it.
+
+use crate::blend;
+use crate::offline::Input;
+use crate::path::{Path, PathError, Segment};
+use alloc::collections::VecDeque;
+use alloc::vec::Vec;
+use contour_gcode::command::{Command, Event};
+use contour_geom::Geometry;
+
+/// Turns interpreter commands into planner inputs one move behind the input (see the module
+/// docs). Holds at most two moves plus the inputs not yet taken.
+#[derive(Debug, Default)]
+pub struct StreamBuilder {
+    /// The move before `current` in the same run, when it is a line (only a line can share
+    /// a blended corner with `current`).
+    previous: Option<Segment>,
+    /// The move whose output waits for the next move.
+    current: Option<Segment>,
+    ready: VecDeque<Input>,
+    programmed_mm: f64,
+    moves: usize,
+}
+
+impl StreamBuilder {
+    /// A builder with nothing received.
+    pub fn new() -> StreamBuilder {
+        StreamBuilder::default()
+    }
+
+    /// Takes one command. Moves that go nowhere are skipped.
+    pub fn command(&mut self, c: &Command, arc_radius_tolerance_mm: f64) -> Result<(), PathError> {
+        match c {
+            Command::Move(m) => {
+                let mut one = Path::default();
+                if one.push(m, arc_radius_tolerance_mm)?
+                    && let Some(seg) = one.segments.pop()
+                {
+                    self.programmed_mm += seg.curve.length();
+                    self.moves += 1;
+                    self.next_move(seg);
+                }
+            }
+            Command::Event { event, .. } => match event {
+                Event::Stop | Event::OptionalStop | Event::End | Event::ToolChange(_) => {
+                    self.end_run();
+                    self.ready.push_back(Input::Stop);
+                }
+                Event::Dwell(s) => {
+                    self.end_run();
+                    self.ready.push_back(Input::Dwell(*s));
+                }
+                _ => {}
+            },
+        }
+        Ok(())
+    }
+
+    /// No more commands: the last move is final.
+    pub fn finish(&mut self) {
+        self.end_run();
+    }
+
+    /// The next final input, in order.
+    pub fn pop(&mut self) -> Option<Input> {
+        self.ready.pop_front()
+    }
+
+    /// Length of the path as programmed so far, mm (summed in program order, as
+    /// [`Path::length`] sums it).
+    pub fn programmed_length_mm(&self) -> f64 {
+        self.programmed_mm
+    }
+
+    /// Moves received that go somewhere.
+    pub fn moves(&self) -> usize {
+        self.moves
+    }
+
+    fn next_move(&mut self, next: Segment) {
+        if let Some(current) = self.current.take() {
+            self.emit(&current, Some(&next));
+            self.previous = is_line(&current).then_some(current);
+        }
+        self.current = Some(next);
+    }
+
+    fn end_run(&mut self) {
+        if let Some(current) = self.current.take() {
+            self.emit(&current, None);
+        }
+        self.previous = None;
+    }
+
+    /// Queues what `current` becomes between `self.previous` and `next`.
+    fn emit(&mut self, current: &Segment, next: Option<&Segment>) {
+        let executed = if is_line(current) {
+            blended(self.previous.as_ref(), current, next.filter(|n| is_line(n)))
+        } else {
+            // Only line-line corners are blended: a curve is left as it is.
+            Path {
+                segments: alloc::vec![current.clone()],
+            }
+        };
+        let split = blend::split_curves(&executed);
+        self.ready
+            .extend(split.segments.into_iter().map(Input::Segment));
+    }
+}
+
+/// What `blend_corners` makes of `current` in the window `previous, current, next`. The
+/// window's segments are tagged through their `line` (every output segment copies the line
+/// of the move it comes from; geometry never depends on it), and the lines are restored.
+fn blended(previous: Option<&Segment>, current: &Segment, next: Option<&Segment>) -> Path {
+    const CURRENT: u32 = 1;
+    let tagged = |s: &Segment, tag: u32| Segment {
+        line: tag,
+        ..s.clone()
+    };
+    let mut window = Path::default();
+    window.segments.extend(previous.map(|p| tagged(p, 0)));
+    window.segments.push(tagged(current, CURRENT));
+    window.segments.extend(next.map(|n| tagged(n, 2)));
+    let segments: Vec<Segment> = blend::blend_corners(&window)
+        .segments
+        .into_iter()
+        .filter(|s| s.line == CURRENT)
+        .map(|s| Segment {
+            line: current.line,
+            ..s
+        })
+        .collect();
+    Path { segments }
+}
+
+fn is_line(s: &Segment) -> bool {
+    matches!(s.curve.geometry(), Geometry::Line(_))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::offline::Builder;
+    use contour_gcode::Dialect;
+    use contour_gcode::config::InterpConfig;
+    use contour_gcode::program::{Output, Program};
+
+    fn commands(text: &str) -> Vec<Command> {
+        Program::new(text.as_bytes(), Dialect::LinuxCnc, InterpConfig::default())
+            .filter_map(|o| match o {
+                Output::Command(c) => Some(c),
+                Output::Diagnostic(d) => {
+                    assert!(d.severity < contour_gcode::Severity::Error, "{d}");
+                    None
+                }
+            })
+            .collect()
+    }
+
+    /// Kind, line, length, end and a few points, all as bits.
+    fn key(input: &Input) -> Vec<u64> {
+        match input {
+            Input::Stop => alloc::vec![1],
+            Input::Dwell(s) => alloc::vec![2, s.to_bits()],
+            Input::Segment(s) => {
+                let len = s.curve.length();
+                let mut k = alloc::vec![3, u64::from(s.line), len.to_bits()];
+                k.extend(s.end.iter().map(|x| x.to_bits()));
+                for f in [0.0, 0.25, 0.5, 0.75, 1.0] {
+                    k.extend(s.curve.point_at_s(f * len).iter().map(|x| x.to_bits()));
+                }
+                k
+            }
+        }
+    }
+
+    #[test]
+    fn streamed_inputs_equal_the_builders_bit_for_bit() {
+        let text = "G21 G90 G64 P0.05 F3000\n\
+            G1 X10\nG1 X10 Y10\nG1 X10 Y10\nG1 X20 Y12\nG2 X30 Y12 I5 J0\nG1 X30 Y20\n\
+            G1 X40 Y25\nG4 P0.5\nG1 X45\nG1 X45 Y30\nM0\nG1 X50 Y35\n\
+            G5.2 P1 L4\nX52 Y36 P1\nX54 Y40 P1\nX56 Y36 P1\nX58 Y34 P1\nX60 Y40 P1\nG5.3\n\
+            G1 X70 Y40\nG1 X70 Y50 G9\nG1 X80 Y55\nG1 X90 Y50\nG0 Z5\nM2\n";
+        let mut builder = Builder::default();
+        let mut stream = StreamBuilder::new();
+        let mut streamed = Vec::new();
+        for c in commands(text) {
+            builder.command(&c, 0.01).unwrap();
+            stream.command(&c, 0.01).unwrap();
+            streamed.extend(core::iter::from_fn(|| stream.pop()).map(|i| key(&i)));
+        }
+        stream.finish();
+        streamed.extend(core::iter::from_fn(|| stream.pop()).map(|i| key(&i)));
+        let (programmed, inputs) = builder.finish();
+        let built: Vec<Vec<u64>> = inputs.iter().map(key).collect();
+        assert!(built.len() > 20, "{}", built.len());
+        assert_eq!(streamed, built);
+        assert_eq!(
+            stream.programmed_length_mm().to_bits(),
+            programmed.length().to_bits()
+        );
+        assert_eq!(stream.moves(), programmed.segments.len());
+    }
+
+    #[test]
+    fn a_move_is_given_out_once_the_next_one_is_known() {
+        let mut stream = StreamBuilder::new();
+        for c in commands("G21 G90 G64 P0.1 F600\nG1 X10\nG1 X10 Y10\n") {
+            stream.command(&c, 0.01).unwrap();
+        }
+        // X10 is final (trimmed, then its corner blend); X10 Y10 waits for what follows.
+        assert!(matches!(stream.pop(), Some(Input::Segment(_))));
+        assert!(matches!(stream.pop(), Some(Input::Segment(_))));
+        assert!(stream.pop().is_none());
+        stream.finish();
+        assert!(matches!(stream.pop(), Some(Input::Segment(_))));
+        assert!(stream.pop().is_none());
+    }
+}
