@@ -12,7 +12,7 @@
 use crate::path::{Junction, Path, Segment};
 use alloc::vec;
 use alloc::vec::Vec;
-use contour_gcode::command::PathControl;
+use contour_gcode::command::{BlendKind, PathControl};
 use contour_geom::{Curve, Geometry, Line, Nurbs, Point};
 
 /// A corner to round: corner point, incoming and outgoing unit directions, blend length.
@@ -32,15 +32,21 @@ pub fn blend_corners(path: &Path) -> Path {
         else {
             continue;
         };
-        let PathControl::Blend { tolerance_mm, .. } = a.modes.path else {
+        let PathControl::Blend { kind, tolerance_mm } = a.modes.path else {
             continue;
         };
         if tolerance_mm <= 0.0 || a.modes.exact_stop_here || theta >= 0.99 * core::f64::consts::PI {
             continue;
         }
-        let l = (48.0 * tolerance_mm / (23.0 * libm::sin(theta / 2.0)))
-            .min(0.5 * la.length())
-            .min(0.5 * lb.length());
+        // G641 programs the rounding distance (ADIS): the blend starts that far before the
+        // corner and deviates by 23/48·sin(θ/2) of it. Otherwise the tolerance is the
+        // deviation: the quintic's apex lies 23/48·l·sin(θ/2) off the corner.
+        let l = if kind == BlendKind::G641 {
+            tolerance_mm
+        } else {
+            48.0 * tolerance_mm / (23.0 * libm::sin(theta / 2.0))
+        };
+        let l = l.min(0.5 * la.length()).min(0.5 * lb.length());
         trim_end[i] = l;
         trim_start[i + 1] = l;
         corners[i] = Some((a.end, direction(&la), direction(&lb), l));

@@ -403,7 +403,7 @@ impl Planner {
             self.recover(h);
             return;
         };
-        if j < j_hi && self.follow_landing(i0, binding, h) {
+        if j < j_hi && self.follow_landing(i0, binding, h, floor) {
             self.account(binding, h);
             return;
         }
@@ -414,12 +414,14 @@ impl Planner {
     /// On the boundary of a braking constraint, follows the braking that meets it exactly
     /// (with its phase switches at their exact times) for one period, or to its end when it
     /// ends within the period. False when there is nothing to follow.
-    fn follow_landing(&mut self, i0: usize, binding: Verdict, h: f64) -> bool {
+    fn follow_landing(&mut self, i0: usize, binding: Verdict, h: f64, floor: (f64, f64)) -> bool {
         let (at, target, (ra, rj), stop) = match binding {
             Verdict::Stop(at, false, b) => (at, 0.0, b, true),
             // Arriving at q's ceiling with zero acceleration must leave everything after q
-            // reachable, which is what q dominating its next lower interval means.
-            Verdict::Ceiling(q, b) if self.win.dominates_next(q) => {
+            // reachable: q dominates its next lower interval, or the arrival state is safe.
+            Verdict::Ceiling(q, b)
+                if self.win.dominates_next(q) || self.arrival_is_safe(q, h, floor) =>
+            {
                 (self.win.get(q).s0, self.win.ceiling(q), b, false)
             }
             _ => return false,
@@ -440,6 +442,16 @@ impl Planner {
         };
         self.continue_landing((b, at, target, stop), h);
         true
+    }
+
+    /// Whether arriving at the start of interval `q` at its ceiling with zero acceleration
+    /// leaves a safe step (holding the speed, or braking at the interval's jerk limit).
+    fn arrival_is_safe(&self, q: usize, h: f64, floor: (f64, f64)) -> bool {
+        let iv = self.win.get(q);
+        let state = (iv.s0, self.win.ceiling(q), 0.0);
+        [0.0, -iv.jerk_mm_s3]
+            .into_iter()
+            .any(|j| self.check_from(state, q, j, h, floor) == Verdict::Safe)
     }
 
     /// Follows an active braking for one period (to its end when it ends within it).
@@ -558,7 +570,19 @@ impl Planner {
 
     /// Whether the state after a step of jerk `j` for `h` seconds is safe.
     fn check(&self, j: f64, h: f64, floor: (f64, f64)) -> Verdict {
-        let (s0, v0, a0) = (self.s, self.v, self.a);
+        self.check_from((self.s, self.v, self.a), self.cur_iv, j, h, floor)
+    }
+
+    /// Whether the state after a step of jerk `j` for `h` seconds from `(s0, v0, a0)` (path
+    /// position mm, speed mm/s, acceleration mm/s², in interval `from`) is safe.
+    fn check_from(
+        &self,
+        (s0, v0, a0): (f64, f64, f64),
+        from: usize,
+        j: f64,
+        h: f64,
+        floor: (f64, f64),
+    ) -> Verdict {
         let s1 = s0 + h * (v0 + h * (a0 / 2.0 + h * j / 6.0));
         let v1 = v0 + h * (a0 + h * j / 2.0);
         let a1 = a0 + h * j;
@@ -571,7 +595,7 @@ impl Planner {
             return Verdict::Limit;
         }
         let end = self.win.end();
-        let mut i = self.cur_iv;
+        let mut i = from;
         loop {
             if i >= end {
                 return Verdict::Stop(

@@ -93,6 +93,18 @@ fn known_defects_are_within_limits_and_tolerance() {
     }
 }
 
+/// A rapid runs into a slow feed move on the same line, which ends in a corner stop before a
+/// NURBS (from Curva_Mazatrol_m2.ngc of the corpus): the braking from rapid speed must land
+/// on the feed move's ceiling exactly, not give up the deceleration when it grazes it.
+#[test]
+fn rapid_into_a_slow_feed_move_lands_on_its_ceiling() {
+    let program = b"G21 G90 G94\nG0 Z50\nX0 Y100\nZ1\nG1 Z-1 F100\nF290\n\
+        G6.2 X0 Y100 R1 K0 P4 Q2\nX10 Y100 R1 K0\nX10 Y70.665 R1 K0\nX27.928 Y59.258 R1 K0\n\
+        X34.093 Y56.935 R1 K1\nG6.2 K2\nG6.2 K2\nG6.2 K2\nG6.2 K2\nM2\n";
+    let (_, _, recovery) = run(program, "rapid-into-feed", 1000);
+    assert_eq!(recovery, 0, "the planner lost its braking plan");
+}
+
 #[test]
 fn one_line_matches_the_closed_form_s_curve() {
     let (d, b, rec) = run(b"G21 G90 G1 X100 F30000\nM2\n", "line", 1000);

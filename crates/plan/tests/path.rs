@@ -99,3 +99,22 @@ fn every_sample_becomes_a_path_ending_where_its_moves_end() {
         assert!(!p.segments.is_empty(), "{}", file.display());
     }
 }
+
+#[test]
+fn g641_starts_the_blend_at_the_rounding_distance() {
+    let (p, _) = path("G641 ADIS=0.5 G1 X10 F1000\nG1 Y10\nM30", Dialect::Siemens);
+    let blended = contour_plan::blend::blend_corners(&p);
+    assert_eq!(blended.segments.len(), 3, "line, blend, line");
+    let first = blended.segments[0].curve.length();
+    assert!(
+        (first - 9.5).abs() < 1e-9,
+        "the blend starts 0.5 mm before the corner: {first}"
+    );
+    // The quintic's apex: 23/48 of the distance times sin(45°) off the corner.
+    let apex = blended.segments[1]
+        .curve
+        .point_at_s(0.5 * blended.segments[1].curve.length());
+    let off = ((apex[0] - 10.0).powi(2) + apex[1].powi(2)).sqrt();
+    let expected = 23.0 / 48.0 * 0.5 * core::f64::consts::FRAC_1_SQRT_2;
+    assert!((off - expected).abs() < 1e-3, "{off} vs {expected}");
+}

@@ -133,7 +133,7 @@ impl Interpreter {
                 end_radius_mm: geometry.r2 * scale,
             }),
             feed,
-            modes: st.move_modes(&self.config),
+            modes: st.move_modes(&self.config, false),
         };
         self.push_move(st, mv);
         Ok(())

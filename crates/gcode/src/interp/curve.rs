@@ -113,7 +113,7 @@ impl Curve {
             start: st.pos,
             last: st.pos,
             feed,
-            modes: st.move_modes(config),
+            modes: st.move_modes(config, false),
             points: Vec::new(),
             weights: Vec::new(),
             knots: Vec::new(),
@@ -542,6 +542,6 @@ pub fn bezier(
         end,
         geometry: Geometry::Nurbs(nurbs),
         feed: Feed::Rapid,
-        modes: st.move_modes(config),
+        modes: st.move_modes(config, false),
     })
 }

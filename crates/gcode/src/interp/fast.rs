@@ -74,7 +74,7 @@ impl Interpreter {
             end,
             geometry: Geometry::Line,
             feed: feed_of_move,
-            modes: st.move_modes(&self.config),
+            modes: st.move_modes(&self.config, matches!(feed_of_move, Feed::Rapid)),
         };
         self.state.motion = motion;
         self.state.feed = feed;

@@ -611,7 +611,7 @@ impl Interpreter {
             end: to,
             geometry: Geometry::Line,
             feed,
-            modes: st.move_modes(&self.config),
+            modes: st.move_modes(&self.config, matches!(feed, Feed::Rapid)),
         };
         self.push_move(st, mv);
     }

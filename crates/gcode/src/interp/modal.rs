@@ -88,7 +88,9 @@ impl Interpreter {
         if let Some(adis) = w.take_named(NamedAddress::Adis) {
             st.adis_mm = adis * st.lin_scale();
         }
-        w.take_named(NamedAddress::AdisPos);
+        if let Some(adispos) = w.take_named(NamedAddress::AdisPos) {
+            st.adispos_mm = adispos * st.lin_scale();
+        }
         if let Some(ctol) = w.take_named(NamedAddress::Ctol) {
             st.ctol_mm = (ctol >= 0.0).then(|| ctol * st.lin_scale());
         }

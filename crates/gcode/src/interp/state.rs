@@ -110,8 +110,10 @@ pub struct State {
     pub path: PathMode,
     /// G64 P, mm.
     pub p_tolerance_mm: Option<f64>,
-    /// Siemens ADIS, mm.
+    /// Siemens ADIS (G641 rounding distance of feed moves), mm.
     pub adis_mm: f64,
+    /// Siemens ADISPOS (G641 rounding distance of rapids), mm.
+    pub adispos_mm: f64,
     /// Siemens CTOL, mm.
     pub ctol_mm: Option<f64>,
     /// Tolerance of the last CYCLE832, mm.
@@ -150,6 +152,7 @@ impl State {
             path: PathMode::Blend(BlendKind::G64),
             p_tolerance_mm: None,
             adis_mm: 0.0,
+            adispos_mm: 0.0,
             ctol_mm: None,
             cycle832_mm: None,
             mist: false,
@@ -203,8 +206,12 @@ impl State {
         self.fixed_offset(i, config) + self.g92[i]
     }
 
-    /// The modes to attach to a move, with the tolerance resolved.
-    pub fn move_modes(&self, config: &InterpConfig) -> Modes {
+    /// The modes to attach to a move (a rapid when `rapid`), with the tolerance resolved.
+    ///
+    /// Under G641 the tolerance is the rounding distance (ADIS for feed moves, ADISPOS for
+    /// rapids): the planner starts the blend at most that far before the corner, which also
+    /// bounds the deviation. Without one, G641 rounds like G64.
+    pub fn move_modes(&self, config: &InterpConfig, rapid: bool) -> Modes {
         let default = config.path_tolerance_mm;
         let path = match self.path {
             PathMode::ExactStop => PathControl::ExactStop,
@@ -212,7 +219,10 @@ impl State {
             PathMode::Blend(kind) => {
                 let tolerance_mm = match kind {
                     BlendKind::G64 => self.p_tolerance_mm.or(self.ctol_mm).unwrap_or(default),
-                    BlendKind::G641 if self.adis_mm > 0.0 => self.adis_mm,
+                    BlendKind::G641 => {
+                        let distance = if rapid { self.adispos_mm } else { self.adis_mm };
+                        if distance > 0.0 { distance } else { default }
+                    }
                     _ => self.ctol_mm.or(self.cycle832_mm).unwrap_or(default),
                 };
                 PathControl::Blend { kind, tolerance_mm }

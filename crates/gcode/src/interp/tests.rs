@@ -285,6 +285,22 @@ fn path_control_modes_are_carried() {
 }
 
 #[test]
+fn g641_rounds_feed_moves_by_adis_and_rapids_by_adispos() {
+    let m = ok(
+        Dialect::Siemens,
+        "G641 ADIS=0.5 G1 X1 F100\nG0 X2\nADISPOS=0.2 G0 X3\nG1 X4\nM30",
+    );
+    let tol = |i: usize| match m[i].modes.path {
+        PathControl::Blend { tolerance_mm, .. } => tolerance_mm,
+        _ => f64::NAN,
+    };
+    assert_eq!(tol(0), 0.5, "ADIS for a feed move");
+    assert_eq!(tol(1), 0.01, "no ADISPOS: a rapid rounds like G64");
+    assert_eq!(tol(2), 0.2, "ADISPOS for a rapid");
+    assert_eq!(tol(3), 0.5, "ADIS stays modal");
+}
+
+#[test]
 fn g5_bezier_and_g5_2_nurbs() {
     let m = ok(
         L,
