@@ -106,8 +106,12 @@ fn run_streams_every_setpoint_to_the_axis_sim_bit_for_bit() {
     assert_same_trace(&trace, &sim_trace);
 }
 
+/// `contour run --no-axis-sim` ends and drops its publisher as soon as the last setpoint is
+/// out, often while the separately started axis-sim is still behind, and a stalled real-time
+/// thread makes the axis-sim's wait time out just before the last burst arrives. Everything
+/// published must still be received and checked: this once lost one setpoint now and then
+/// (the axis-sim took a setpoint off the buffer to see whether any were left, and dropped it).
 #[test]
-#[ignore = "flaky under parallel load: one setpoint of ~7 600 goes missing now and then; cause not found yet"]
 fn axis_sim_alone_receives_from_run_without_axis_sim() {
     let program = write(
         "short.ngc",
@@ -155,6 +159,91 @@ fn axis_sim_alone_receives_from_run_without_axis_sim() {
         a["received"].as_u64().unwrap() as usize,
         rows(&sim_trace).len() - 1
     );
+}
+
+/// The real-time thread sleeps 2 ms (16 periods) after every 500th cycle: each sleep is an
+/// overrun followed by a catch-up burst, and what the axis-sim receives is still every
+/// setpoint, bit for bit the simulator's.
+#[test]
+fn forced_overruns_keep_the_stream_bit_identical() {
+    let program = "gcode-samples/params-expressions.ngc";
+    let trace = temp("overrun-axis-sim.csv");
+    let (code, out, err) = contour(&[
+        "run",
+        program,
+        "--json",
+        "--axis-sim-trace",
+        &trace,
+        "--inject-delay-us",
+        "2000",
+        "--inject-every",
+        "500",
+    ]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let v = json(&out);
+    let cycles = v["cycles"].as_u64().unwrap();
+    let overruns = v["overruns"].as_u64().unwrap();
+    assert!(cycles > 2000, "{v}");
+    // Each sleep leaves at least the next 15 cycles starting more than a period late.
+    let delays = cycles / 500;
+    assert!(overruns >= delays, "{overruns} overruns in {cycles} cycles");
+    assert!(v["late_cycles"].as_u64().unwrap() >= 15 * delays, "{v}");
+    assert!(v["max_burst"].as_u64().unwrap() > 16, "{v}");
+    assert_eq!(
+        (v["publish_errors"].as_u64(), v["unreached"].as_u64()),
+        (Some(0), Some(0))
+    );
+    let a = &v["axis_sim"];
+    assert_eq!(a["ok"], true, "{a}");
+    assert_eq!(a["received"].as_u64(), Some(cycles));
+    assert_eq!(
+        (a["gaps"].as_u64(), a["duplicates"].as_u64()),
+        (Some(0), Some(0))
+    );
+
+    let sim_trace = temp("overrun-simulate.csv");
+    let (code, _, err) = contour(&["simulate", program, "--trace", &sim_trace]);
+    assert_eq!(code, 0, "{err}");
+    assert_same_trace(&trace, &sim_trace);
+}
+
+/// The axis-sim runs the servo parameters of the machine file: lower gains, larger
+/// following error, for the same program and the same setpoints.
+#[test]
+fn servo_gains_from_the_machine_file_change_the_following_error() {
+    let program = "gcode-samples/params-expressions.ngc";
+    let soft = write("soft-servo.toml", b"[servo]\nkp_per_s = 6\nkv_rad_s = 60\n");
+    let following_error = |extra: &[&str]| {
+        let mut args = vec!["run", program, "--json"];
+        args.extend_from_slice(extra);
+        let (code, out, err) = contour(&args);
+        assert_eq!(code, 0, "{out}\n{err}");
+        let v = json(&out);
+        let x = &v["axis_sim"]["axes"]["x"];
+        (
+            x["following_error_max_mm"].as_f64().unwrap(),
+            x["servo"]["kp_per_s"].as_f64().unwrap(),
+            v["cycles"].as_u64().unwrap(),
+        )
+    };
+    let (stiff_error, stiff_kp, stiff_cycles) = following_error(&[]);
+    let (soft_error, soft_kp, soft_cycles) = following_error(&["--machine", &soft]);
+    assert_eq!((stiff_kp, soft_kp), (60.0, 6.0));
+    assert_eq!(stiff_cycles, soft_cycles, "same plan");
+    assert!(
+        soft_error > 2.0 * stiff_error,
+        "soft {soft_error} mm vs stiff {stiff_error} mm"
+    );
+}
+
+#[test]
+fn bad_servo_value_is_a_located_error() {
+    let bad = write("bad-servo.toml", b"[servo]\nkp_per_s = 60\nkv_rad_s = 0\n");
+    let (code, _, err) = contour(&["axis-sim", "--machine", &bad, "--timeout-s", "0.2"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("bad-servo.toml:3:1:"), "{err}");
+    assert!(err.contains("'servo.kv_rad_s'"), "{err}");
+    assert!(err.contains("got 0"), "{err}");
 }
 
 #[test]

@@ -19,7 +19,8 @@ use contour_ipc::{AXES, FLAG_END_OF_PROGRAM, Setpoint};
 /// exact landings stays far below it).
 pub const LIMIT_SLACK: f64 = 1e-6;
 
-/// Parameters of one servo axis.
+/// Parameters of one servo axis (the machine file's `[servo]` section,
+/// `contour_machine::ServoParams`, carries the same fields and defaults).
 ///
 /// Units are SI on the plant side (kg, N, s); positions arrive in mm (degrees for rotary
 /// axes, taken numerically as mm) and are converted to m inside the model. The controller:
@@ -143,8 +144,8 @@ pub struct SimConfig {
     pub period_s: f64,
     /// Axes that exist: 3 (X Y Z) or 6 (X Y Z A B C).
     pub axes: usize,
-    /// Servo parameters, the same for every axis.
-    pub servo: ServoParams,
+    /// Servo parameters per axis slot (X, Y, Z, A, B, C).
+    pub servo: [ServoParams; AXES],
     /// Largest commanded velocity per axis (the larger of feed and rapid limits), mm/s.
     pub max_velocity: [f64; AXES],
     /// Largest commanded acceleration per axis, mm/s².
@@ -279,9 +280,9 @@ impl AxisSim {
         };
         r.last_seq = Some(sp.seq);
         let params = self.config.servo;
-        let servos = self
-            .servos
-            .get_or_insert_with(|| sp.pos.map(|p| ServoAxis::new(params, p)));
+        let servos = self.servos.get_or_insert_with(|| {
+            core::array::from_fn(|ax| ServoAxis::new(params[ax], sp.pos[ax]))
+        });
         let mut errors = [0.0; AXES];
         let n = self.config.axes.min(AXES);
         for _ in 0..steps {
@@ -331,7 +332,7 @@ mod tests {
         SimConfig {
             period_s: T,
             axes: 3,
-            servo: ServoParams::default(),
+            servo: [ServoParams::default(); AXES],
             max_velocity: [500.0; AXES],
             max_acceleration: [5000.0; AXES],
             late_after_ns: 2_000_000,
@@ -385,6 +386,34 @@ mod tests {
             servo.position_mm()
         );
         assert!(!r.limit_violation());
+    }
+
+    /// Each axis runs with its own parameters: the same move on X and Y, Y with a ten times
+    /// lower position gain and no feed-forward help from a stiff velocity loop, lags more.
+    #[test]
+    fn each_axis_uses_its_own_parameters() {
+        let mut c = config();
+        c.servo[1] = ServoParams {
+            kp_per_s: 6.0,
+            kv_rad_s: 60.0,
+            ..ServoParams::default()
+        };
+        let mut sim = AxisSim::new(c);
+        let (mut p, mut v) = (0.0f64, 0.0f64);
+        for k in 0..1600u64 {
+            let a = if k < 800 { 2000.0 } else { -2000.0 };
+            let mut sp = setpoint(k, p, v, a);
+            (sp.pos[1], sp.vel[1], sp.acc[1]) = (p, v, a);
+            sim.receive(&sp, k * 125_000);
+            p += v * T + a * T * T / 2.0;
+            v += a * T;
+        }
+        let r = sim.report();
+        let (x, y) = (r.axes[0], r.axes[1]);
+        assert!(
+            y.following_error_max_mm > 2.0 * x.following_error_max_mm,
+            "{x:?} {y:?}"
+        );
     }
 
     #[test]

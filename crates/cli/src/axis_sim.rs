@@ -1,6 +1,7 @@
 //! `contour axis-sim`: the simulated axis process. Subscribes to the machine's setpoint
-//! service, drives a servo model per axis (`contour-axis-sim`), checks the stream and prints
-//! a summary when the end-of-program setpoint arrives.
+//! service, drives a servo model per axis (`contour-axis-sim`, with the parameters of the
+//! machine file's `[servo]` section), checks the stream and prints a summary when the
+//! end-of-program setpoint arrives.
 //!
 //! The trace (`--trace`) has the columns of `contour simulate --trace`
 //! (`t,x,y,z[,a,b,c],v,line`, `t = seq·T` from the integer `seq`, shortest-round-trip floats)
@@ -56,6 +57,19 @@ pub(crate) fn has_rotary(m: &Machine) -> bool {
     m.axes.a.is_some() || m.axes.b.is_some() || m.axes.c.is_some()
 }
 
+/// The servo model's parameters from the machine file's `[servo]` section.
+fn servo_params(p: &contour_machine::ServoParams) -> ServoParams {
+    ServoParams {
+        kp_per_s: p.kp_per_s,
+        kv_rad_s: p.kv_rad_s,
+        ti_s: p.ti_s,
+        inertia_kg: p.inertia_kg,
+        viscous_n_s_per_m: p.viscous_n_s_per_m,
+        coulomb_n: p.coulomb_n,
+        force_limit_n: p.force_limit_n,
+    }
+}
+
 /// The servo parameters and limits the simulation runs with.
 fn sim_config(m: &Machine, late_after_us: f64) -> SimConfig {
     let limits = crate::simulate::limits_of(m);
@@ -69,7 +83,7 @@ fn sim_config(m: &Machine, late_after_us: f64) -> SimConfig {
     SimConfig {
         period_s: f64::from(m.interpolator.period_us) * 1e-6,
         axes: if has_rotary(m) { 6 } else { 3 },
-        servo: ServoParams::default(),
+        servo: m.servo.each_ref().map(servo_params),
         max_velocity,
         max_acceleration: limits.acceleration,
         late_after_ns: (late_after_us * 1e3).max(0.0) as u64,
@@ -82,7 +96,8 @@ fn summary(report: &Report, config: &SimConfig, service: &str, fault: Option<&st
         .axes
         .iter()
         .zip(NAMES)
-        .map(|(a, name)| {
+        .zip(&config.servo)
+        .map(|((a, name), s)| {
             (
                 name.to_owned(),
                 json!({
@@ -90,11 +105,19 @@ fn summary(report: &Report, config: &SimConfig, service: &str, fault: Option<&st
                     "following_error_rms_mm": a.following_error_rms_mm,
                     "velocity_ratio": a.velocity_ratio,
                     "acceleration_ratio": a.acceleration_ratio,
+                    "servo": {
+                        "kp_per_s": s.kp_per_s,
+                        "kv_rad_s": s.kv_rad_s,
+                        "ti_s": s.ti_s,
+                        "inertia_kg": s.inertia_kg,
+                        "viscous_n_s_per_m": s.viscous_n_s_per_m,
+                        "coulomb_n": s.coulomb_n,
+                        "force_limit_n": s.force_limit_n,
+                    },
                 }),
             )
         })
         .collect();
-    let s = &config.servo;
     let ok = !report.discontinuous()
         && !report.limit_violation()
         && report.end_of_program
@@ -115,15 +138,6 @@ fn summary(report: &Report, config: &SimConfig, service: &str, fault: Option<&st
         "fault": fault,
         "ok": ok,
         "axes": axes,
-        "servo": {
-            "kp_per_s": s.kp_per_s,
-            "kv_rad_s": s.kv_rad_s,
-            "ti_s": s.ti_s,
-            "inertia_kg": s.inertia_kg,
-            "viscous_n_s_per_m": s.viscous_n_s_per_m,
-            "coulomb_n": s.coulomb_n,
-            "force_limit_n": s.force_limit_n,
-        },
     })
 }
 
@@ -247,9 +261,16 @@ pub fn run(args: &AxisSimArgs) -> u8 {
         if wakeup.publisher_left
             || (wakeup.is_timeout() && subscriber.check_publisher() == PeerState::Lost)
         {
-            // Take what is still buffered before giving up.
-            if let Ok(Some(_)) = subscriber.try_receive() {
-                continue;
+            // A departed publisher's last setpoints stay readable, and may have arrived
+            // after the drain above (the publisher stalled past the wait, then sent its
+            // last burst and left): take them through the loop above before giving up.
+            match subscriber.has_pending() {
+                Ok(true) => continue,
+                Ok(false) => {}
+                Err(e) => {
+                    eprintln!("contour: axis-sim: {e}");
+                    return EXIT_USAGE;
+                }
             }
             fault = Some("the publisher left before the end of the program");
             break;
@@ -313,4 +334,18 @@ fn print_table(report: &Report, value: &Value) {
         );
     }
     println!("{}", if value["ok"] == true { "ok" } else { "FAILED" });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The machine file's servo defaults are the model's defaults.
+    #[test]
+    fn machine_servo_defaults_are_the_model_defaults() {
+        assert_eq!(
+            servo_params(&contour_machine::ServoParams::default()),
+            ServoParams::default()
+        );
+    }
 }

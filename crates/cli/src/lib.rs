@@ -147,6 +147,13 @@ enum Command {
         /// With --no-axis-sim: wait this long for a subscriber before streaming, s.
         #[arg(long, hide = true, default_value_t = 0.0)]
         wait_for_consumer_s: f64,
+        /// Test hook: sleep this many µs inside the real-time loop every --inject-every
+        /// cycles, to force overruns.
+        #[arg(long, hide = true, default_value_t = 0)]
+        inject_delay_us: u64,
+        /// Test hook: cycles between two --inject-delay-us sleeps (0: never).
+        #[arg(long, hide = true, default_value_t = 0)]
+        inject_every: u64,
     },
     /// The motion service: plans programs while they stream in over a Unix socket and runs
     /// them one after another through the real-time loop, publishing over iceoryx2 (start
@@ -276,6 +283,8 @@ pub fn main() -> ExitCode {
             service_name,
             axis_sim_trace,
             wait_for_consumer_s,
+            inject_delay_us,
+            inject_every,
         } => run::run(
             &file,
             &program,
@@ -285,6 +294,8 @@ pub fn main() -> ExitCode {
                 service_name,
                 axis_sim_trace,
                 wait_for_consumer_s,
+                inject_delay_us,
+                inject_every,
             },
         ),
         Command::Daemon {

@@ -8,13 +8,19 @@
 //! published as a [`Setpoint`] with `seq = k`, `t_ns = k·T`; the last one carries
 //! [`FLAG_END_OF_PROGRAM`].
 //!
+//! Test hook: the hidden options `--inject-delay-us N --inject-every K` make the loop sleep
+//! N µs after every K-th cycle (interp's `DelayHook`), forcing overruns and catch-up bursts;
+//! `tests/cli_run.rs` checks that the stream stays gap-free and bit-identical with them.
+//!
 //! Known limitation: iceoryx2 0.10 allocates one small `Rc` per loaned sample inside
-//! `SetpointPublisher::publish` (see `contour-ipc`), so the loop is not allocation-free while
-//! it publishes over iceoryx2.
+//! `SetpointPublisher::publish` (see `contour-ipc`; `send_copy` and `loan` do the same), so
+//! the loop is not allocation-free while it publishes over iceoryx2.
 
 use crate::simulate::machine_limits;
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
-use contour_interp::{FLAG_END, RtConfig, Runner, Sample, Sink, Stats, Summary, channel};
+use contour_interp::{
+    DelayHook, FLAG_END, RtConfig, Runner, Sample, Sink, Stats, Summary, channel,
+};
 use contour_ipc::{
     FLAG_END_OF_PROGRAM, IpcConfig, MAX_MACHINE_NAME_LEN, Setpoint, SetpointPublisher,
 };
@@ -41,6 +47,12 @@ pub struct RunArgs {
     pub axis_sim_trace: Option<PathBuf>,
     /// With `no_axis_sim`: wait this long for an external subscriber before streaming, s.
     pub wait_for_consumer_s: f64,
+    /// Test hook (hidden `--inject-delay-us`): sleep this long, µs, inside the real-time loop
+    /// after every [`inject_every`](Self::inject_every)-th cycle, to force overruns.
+    pub inject_delay_us: u64,
+    /// Test hook (hidden `--inject-every`): cycles between two injected delays; 0 disables
+    /// them.
+    pub inject_every: u64,
 }
 
 /// How long to wait for the spawned axis-sim to connect, and for it to finish afterwards.
@@ -219,6 +231,10 @@ pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
         CHILD_TIMEOUT
     };
     let need_consumer = !opts.no_axis_sim;
+    let delay = DelayHook {
+        every: opts.inject_every,
+        delay: Duration::from_micros(opts.inject_delay_us),
+    };
     let period_ns = u64::from(p.period_us) * 1000;
     let rt = {
         let (abort, release, service) = (abort.clone(), release.clone(), service.clone());
@@ -255,7 +271,13 @@ pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
                     return sampler;
                 }
                 let mut runner = Runner::new(RtConfig::default());
-                let stats = runner.run(&mut sampler, &mut sink, &AtomicBool::new(false));
+                let stop = AtomicBool::new(false);
+                let stats = if delay.every == 0 {
+                    runner.run(&mut sampler, &mut sink, &stop)
+                } else {
+                    let mut delay = delay;
+                    runner.run_with_hook(&mut sampler, &mut sink, &stop, &mut delay)
+                };
                 let _ = sink.publisher.notify();
                 let _ = tx.send(Ok(RtResult {
                     stats,

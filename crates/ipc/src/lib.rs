@@ -21,7 +21,8 @@
 //!
 //! [`SetpointPublisher::publish`] loans a shared-memory sample, writes the setpoint and
 //! sends it: no lock and no system call in the steady state except the wake-up, and no
-//! allocation by this crate (iceoryx2 0.10 allocates one small `Rc` per loan internally).
+//! allocation by this crate (iceoryx2 0.10 allocates one small `Rc` per loan internally, on
+//! every one of its publish paths, `send_copy` included).
 //! Errors returned on that path do not allocate either.
 //!
 //! # Dead peers

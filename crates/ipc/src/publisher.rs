@@ -103,7 +103,9 @@ impl SetpointPublisher {
     /// system call, which happens only when the consumer has taken the previous wake-up:
     /// no lock and no system call otherwise. One caveat: iceoryx2 0.10 heap-allocates a
     /// small `Rc` for every loaned sample (`SampleMutUninit::new`) and frees it on send;
-    /// this crate allocates nothing itself (`tests/no_alloc.rs` checks both). When a
+    /// this crate allocates nothing itself. Every iceoryx2 0.10 publish path does the same
+    /// (`send_copy`, `loan` and `loan_uninit` all build the sample's shared state), so no
+    /// other path avoids it (`tests/no_alloc.rs` checks all of this). When a
     /// subscriber connects or disconnects, the next call maps or unmaps its shared memory
     /// (iceoryx2 updates connections inside `send`): count it as an expected overrun and
     /// connect the consumer before streaming.

@@ -133,6 +133,24 @@ impl SetpointSubscriber {
         Ok(Some(setpoint))
     }
 
+    /// Whether setpoints are waiting to be taken with [`try_receive`](Self::try_receive).
+    /// Setpoints of a publisher that has left stay readable until taken, so check this
+    /// before treating a lost publisher as the end of the stream: a wake-up can come too
+    /// late for a [`wait`](Self::wait) (for instance when the publisher stalled, then
+    /// published its last setpoints and left while the consumer was looking at its state).
+    ///
+    /// # Errors
+    ///
+    /// [`IpcError::Receive`].
+    pub fn has_pending(&mut self) -> Result<bool, IpcError> {
+        self.subscriber
+            .has_samples()
+            .map_err(|cause| IpcError::Receive {
+                service: self.names.setpoints_label(),
+                cause: cause.into(),
+            })
+    }
+
     /// Waits up to `timeout` for a wake-up from the publisher (or for the publisher to
     /// arrive or leave) and reports what happened. Returns at once when setpoints are
     /// already buffered; `Duration::ZERO` only polls.
@@ -143,13 +161,7 @@ impl SetpointSubscriber {
     /// it returns an empty [`Wakeup`] like a timeout.
     pub fn wait(&mut self, timeout: Duration) -> Result<Wakeup, IpcError> {
         let mut wakeup = Wakeup::default();
-        let buffered = self
-            .subscriber
-            .has_samples()
-            .map_err(|cause| IpcError::Receive {
-                service: self.names.setpoints_label(),
-                cause: cause.into(),
-            })?;
+        let buffered = self.has_pending()?;
         let mut record = |activation: EventActivation| {
             let id = activation.id;
             if id == EVENT_SETPOINTS {

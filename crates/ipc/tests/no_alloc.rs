@@ -1,6 +1,6 @@
 //! Allocations on the real-time path, counted by a global allocator after set-up and the
 //! first connection: none on the receiving side; on the publishing side only the one that
-//! iceoryx2 0.10 makes inside every loan.
+//! iceoryx2 0.10 makes inside every loan, whichever of its publish paths is used.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -107,5 +107,61 @@ fn real_time_path_allocates_only_inside_iceoryx2s_loan() {
     assert!(
         publish_allocations <= N,
         "{publish_allocations} allocations in {N} publishes"
+    );
+}
+
+/// iceoryx2 0.10's other publish paths allocate just the same: `send_copy` is `loan_uninit`,
+/// `write_payload` and `send` inside, and `loan` adds a default write. Every path creates the
+/// sample's `ChunkMutSharedState` (an `Rc` for `ipc::Service`, an `Arc` for the thread-safe
+/// flavour), so switching `SetpointPublisher::publish` to another one would gain nothing.
+#[test]
+fn every_iceoryx2_publish_path_allocates_once_per_sample() {
+    use contour_ipc::iceoryx2::prelude::*;
+
+    let name = format!("contour/test-paths-{}/setpoints", std::process::id());
+    let node = NodeBuilder::new()
+        .config(&contour_ipc::iceoryx2::config::Config::default())
+        .signal_handling_mode(SignalHandlingMode::Disabled)
+        .create::<ipc::Service>()
+        .expect("node");
+    let service = node
+        .service_builder(&name.as_str().try_into().expect("name"))
+        .publish_subscribe::<Setpoint>()
+        .subscriber_max_buffer_size(64)
+        .open_or_create()
+        .expect("service");
+    let subscriber = service.subscriber_builder().create().expect("subscriber");
+    let publisher = service
+        .publisher_builder()
+        .max_loaned_samples(1)
+        .create()
+        .expect("publisher");
+    publisher.send_copy(Setpoint::default()).expect("connect");
+
+    const N: u64 = 1000;
+    let drain = || while subscriber.receive().expect("receive").is_some() {};
+    let mut per_path = [0u64; 3];
+    for seq in 0..N {
+        let sp = Setpoint {
+            seq,
+            ..Setpoint::default()
+        };
+        per_path[0] += allocations_in(|| {
+            publisher.send_copy(sp).expect("send_copy");
+        });
+        per_path[1] += allocations_in(|| {
+            let sample = publisher.loan_uninit().expect("loan_uninit");
+            sample.write_payload(sp).send().expect("send");
+        });
+        per_path[2] += allocations_in(|| {
+            let mut sample = publisher.loan().expect("loan");
+            *sample.payload_mut() = sp;
+            sample.send().expect("send");
+        });
+        drain();
+    }
+    assert_eq!(
+        per_path, [N; 3],
+        "allocations per path (send_copy, loan_uninit, loan)"
     );
 }

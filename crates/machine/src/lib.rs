@@ -1,5 +1,6 @@
 //! The machine description: a TOML file with the interpolator timing, tolerances, axis
-//! limits, dynamics modes, work offsets, tool table and G-code settings of one machine.
+//! limits, dynamics modes, work offsets, tool table, G-code settings and simulated servo
+//! parameters (`[servo]`, see [`ServoParams`]) of one machine.
 //!
 //! ```
 //! use contour_machine::Machine;
@@ -28,6 +29,7 @@ mod locate;
 mod machine;
 mod path;
 mod raw;
+mod servo;
 mod suggest;
 mod validate;
 mod write;
@@ -38,3 +40,4 @@ pub use machine::{
     Axes, AxisLimits, Dynamics, DynamicsFactors, DynamicsMode, GcodeSettings, Interpolator,
     Machine, Tolerance,
 };
+pub use servo::ServoParams;

@@ -2,6 +2,8 @@
 
 use contour_gcode::config::{AXES, DEFAULT_ARC_RADIUS_TOLERANCE_MM, InterpConfig, Tool};
 
+use crate::servo::ServoParams;
+
 /// A complete, validated machine description.
 ///
 /// Loaded with [`Machine::from_toml_str`] or [`Machine::load`], or taken from
@@ -27,6 +29,9 @@ pub struct Machine {
     pub tools: Vec<Tool>,
     /// G-code interpreter settings.
     pub gcode: GcodeSettings,
+    /// Simulated servo parameters per axis slot X, Y, Z, A, B, C (the `[servo]` section;
+    /// [`ServoParams`] lists the keys and defaults).
+    pub servo: [ServoParams; AXES],
 }
 
 /// The `[interpolator]` section.
@@ -217,7 +222,8 @@ impl Machine {
     /// The built-in machine used when no machine file is given: axes X, Y, Z at
     /// 500 mm/s, 5000 mm/s², 100000 mm/s³; period 125 µs; lookahead 1000 blocks;
     /// path tolerance 0.01 mm; chord tolerance 0.001 mm; the default dynamics table;
-    /// zero work offsets; no tools; LinuxCNC's arc radius tolerance.
+    /// zero work offsets; no tools; LinuxCNC's arc radius tolerance; the default servo
+    /// parameters ([`ServoParams::default`]) on every axis.
     pub fn builtin() -> Machine {
         Machine {
             name: defaults::NAME.to_owned(),
@@ -243,6 +249,7 @@ impl Machine {
             gcode: GcodeSettings {
                 arc_radius_tolerance_mm: DEFAULT_ARC_RADIUS_TOLERANCE_MM,
             },
+            servo: [ServoParams::default(); AXES],
         }
     }
 

@@ -17,6 +17,7 @@ pub(crate) struct RawMachine {
     pub work_offsets: Option<RawWorkOffsets>,
     pub tools: Option<Vec<RawTool>>,
     pub gcode: Option<RawGcode>,
+    pub servo: Option<RawServo>,
 }
 
 /// `[interpolator]`; integers are read as `i64` so that range errors can show the value.
@@ -107,4 +108,37 @@ pub(crate) struct RawTool {
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawGcode {
     pub arc_radius_tolerance_mm: Option<f64>,
+}
+
+/// The servo keys of `[servo]` and of `[servo.<axis>]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawServoParams {
+    pub kp_per_s: Option<f64>,
+    pub kv_rad_s: Option<f64>,
+    pub ti_s: Option<f64>,
+    pub inertia_kg: Option<f64>,
+    pub viscous_n_s_per_m: Option<f64>,
+    pub coulomb_n: Option<f64>,
+    pub force_limit_n: Option<f64>,
+}
+
+/// `[servo]`: the keys for every axis, and per-axis overrides (serde's `flatten` does not
+/// work with `deny_unknown_fields`, hence the repeated keys).
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawServo {
+    pub kp_per_s: Option<f64>,
+    pub kv_rad_s: Option<f64>,
+    pub ti_s: Option<f64>,
+    pub inertia_kg: Option<f64>,
+    pub viscous_n_s_per_m: Option<f64>,
+    pub coulomb_n: Option<f64>,
+    pub force_limit_n: Option<f64>,
+    pub x: Option<RawServoParams>,
+    pub y: Option<RawServoParams>,
+    pub z: Option<RawServoParams>,
+    pub a: Option<RawServoParams>,
+    pub b: Option<RawServoParams>,
+    pub c: Option<RawServoParams>,
 }

@@ -38,7 +38,7 @@ pub(crate) struct Problem {
 
 type Result<T> = std::result::Result<T, Problem>;
 
-fn problem(path: &KeyPath, detail: impl Into<String>) -> Problem {
+pub(crate) fn problem(path: &KeyPath, detail: impl Into<String>) -> Problem {
     Problem {
         path: path.clone(),
         detail: detail.into(),
@@ -63,6 +63,7 @@ pub(crate) fn machine(raw: RawMachine) -> Result<Machine> {
         )?,
         tools: tools(&root.key("tools"), raw.tools.unwrap_or_default())?,
         gcode: gcode(&root.key("gcode"), raw.gcode.unwrap_or_default())?,
+        servo: crate::servo::servo(&root.key("servo"), raw.servo.unwrap_or_default())?,
     })
 }
 

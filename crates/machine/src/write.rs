@@ -3,6 +3,7 @@
 use std::fmt::Write;
 
 use crate::machine::{DynamicsMode, Machine};
+use crate::servo::{AXIS_NAMES, KEYS, ServoParams};
 
 impl Machine {
     /// A complete machine file with every key written out, which
@@ -79,8 +80,27 @@ impl Machine {
             out,
             "arc_radius_tolerance_mm = {}",
             num(self.gcode.arc_radius_tolerance_mm)
-        )
+        )?;
+
+        // X's parameters for every axis, then a full table for each axis that differs.
+        let base = self.servo[0];
+        writeln!(out, "\n[servo]")?;
+        write_servo(out, &base)?;
+        for (name, params) in AXIS_NAMES.iter().zip(&self.servo).skip(1) {
+            if *params != base {
+                writeln!(out, "\n[servo.{name}]")?;
+                write_servo(out, params)?;
+            }
+        }
+        Ok(())
     }
+}
+
+fn write_servo(out: &mut String, params: &ServoParams) -> std::fmt::Result {
+    for (key, value) in KEYS.iter().zip(params.values()) {
+        writeln!(out, "{key} = {}", num(value))?;
+    }
+    Ok(())
 }
 
 /// A float as a TOML float that parses back to the same value (`500.0`, `1e-7`).

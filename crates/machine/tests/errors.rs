@@ -35,14 +35,49 @@ fn unknown_top_level_key() {
 }
 
 #[test]
-fn servo_section_is_not_known_yet() {
+fn unknown_servo_key_suggests_the_nearest() {
     let e = check(
-        "[servo]\nkp = 1.0\n",
+        "[servo]\nkp_per_sec = 1.0\n",
         ErrorKind::UnknownKey,
-        "servo",
-        "unknown key 'servo'",
+        "servo.kp_per_sec",
+        "did you mean 'kp_per_s'?",
     );
-    assert_eq!(e.line_col(), Some((1, 2)));
+    assert_eq!(e.line_col(), Some((2, 1)));
+}
+
+#[test]
+fn bad_servo_values_are_located() {
+    let e = check(
+        "[servo]\nkp_per_s = 60\nkv_rad_s = -5\n",
+        ErrorKind::Invalid,
+        "servo.kv_rad_s",
+        "must be a number in (0, 100000], got -5",
+    );
+    assert_eq!(e.line_col(), Some((3, 1)));
+    check(
+        "[servo.z]\ncoulomb_n = -1\n",
+        ErrorKind::Invalid,
+        "servo.z.coulomb_n",
+        "must be a number in [0, 1000000000], got -1",
+    );
+    check(
+        "[servo]\nti_s = nan\n",
+        ErrorKind::Invalid,
+        "servo.ti_s",
+        "got NaN",
+    );
+    check(
+        "[servo.x]\ninertia = 3\n",
+        ErrorKind::UnknownKey,
+        "servo.x.inertia",
+        "did you mean 'inertia_kg'?",
+    );
+    check(
+        "[servo]\nforce_limit_n = \"big\"\n",
+        ErrorKind::WrongType,
+        "servo.force_limit_n",
+        "expected a number",
+    );
 }
 
 #[test]

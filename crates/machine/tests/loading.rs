@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use contour_gcode::config::{DEFAULT_ARC_RADIUS_TOLERANCE_MM, InterpConfig};
-use contour_machine::{AxisLimits, DynamicsMode, Machine, Tool};
+use contour_machine::{AxisLimits, DynamicsMode, Machine, ServoParams, Tool};
 
 fn sample(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -227,4 +227,45 @@ fn written_file_is_complete() {
     ] {
         assert!(text.contains(key), "{key} missing from:\n{text}");
     }
+}
+
+#[test]
+fn servo_section_sets_every_axis_and_overrides_one() {
+    let m = Machine::from_toml_str(
+        "[servo]\nkp_per_s = 20\ncoulomb_n = 0\n[servo.z]\ninertia_kg = 80\n",
+        "m",
+    )
+    .unwrap();
+    let common = ServoParams {
+        kp_per_s: 20.0,
+        coulomb_n: 0.0,
+        ..ServoParams::default()
+    };
+    assert_eq!(m.servo[0], common);
+    assert_eq!(m.servo[1], common);
+    assert_eq!(
+        m.servo[2],
+        ServoParams {
+            inertia_kg: 80.0,
+            ..common
+        }
+    );
+    assert_eq!(m.servo[3..], [common; 3]);
+    assert_eq!(Machine::builtin().servo, [ServoParams::default(); 6]);
+    let d = ServoParams::default();
+    assert_eq!(
+        (d.kp_per_s, d.kv_rad_s, d.ti_s, d.inertia_kg),
+        (60.0, 600.0, 0.005, 50.0)
+    );
+    assert_eq!(
+        (d.viscous_n_s_per_m, d.coulomb_n, d.force_limit_n),
+        (100.0, 20.0, 10_000.0)
+    );
+    let text = m.to_toml_string();
+    assert!(
+        text.contains("[servo]") && text.contains("[servo.z]"),
+        "{text}"
+    );
+    assert!(!text.contains("[servo.y]"), "{text}");
+    assert_eq!(Machine::from_toml_str(&text, "w").unwrap(), m);
 }

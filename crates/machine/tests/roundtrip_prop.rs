@@ -4,8 +4,8 @@ use std::collections::BTreeMap;
 
 use contour_gcode::config::{AXES, DEFAULT_ARC_RADIUS_TOLERANCE_MM};
 use contour_machine::{
-    Axes, AxisLimits, Dynamics, DynamicsFactors, GcodeSettings, Interpolator, Machine, Tolerance,
-    Tool,
+    Axes, AxisLimits, Dynamics, DynamicsFactors, GcodeSettings, Interpolator, Machine, ServoParams,
+    Tolerance, Tool,
 };
 use proptest::prelude::*;
 
@@ -57,6 +57,36 @@ fn tools() -> impl Strategy<Value = Vec<Tool>> {
     )
 }
 
+fn servo_params() -> impl Strategy<Value = ServoParams> {
+    (
+        (
+            1e-3..=1e4_f64,
+            1e-3..=1e5_f64,
+            1e-6..=100.0_f64,
+            1e-3..=1e6_f64,
+        ),
+        (0.0..=1e9_f64, 0.0..=1e9_f64, 1e-3..=1e12_f64),
+    )
+        .prop_map(|((kp, kv, ti, m), (b, fc, f))| ServoParams {
+            kp_per_s: kp,
+            kv_rad_s: kv,
+            ti_s: ti,
+            inertia_kg: m,
+            viscous_n_s_per_m: b,
+            coulomb_n: fc,
+            force_limit_n: f,
+        })
+}
+
+/// The parameters of every axis: a common set, some axes with their own.
+fn servo() -> impl Strategy<Value = [ServoParams; AXES]> {
+    (
+        servo_params(),
+        prop::array::uniform6(prop::option::of(servo_params())),
+    )
+        .prop_map(|(base, own)| own.map(|p| p.unwrap_or(base)))
+}
+
 fn machine() -> impl Strategy<Value = Machine> {
     (
         "[A-Za-z0-9_-]{1,64}",
@@ -72,6 +102,7 @@ fn machine() -> impl Strategy<Value = Machine> {
         prop::array::uniform6(offset()),
         tools(),
         0.001..=DEFAULT_ARC_RADIUS_TOLERANCE_MM,
+        servo(),
     )
         .prop_map(
             |(
@@ -84,6 +115,7 @@ fn machine() -> impl Strategy<Value = Machine> {
                 work_offsets,
                 tools,
                 arc,
+                servo,
             )| {
                 Machine {
                     name,
@@ -105,6 +137,7 @@ fn machine() -> impl Strategy<Value = Machine> {
                     gcode: GcodeSettings {
                         arc_radius_tolerance_mm: arc,
                     },
+                    servo,
                 }
             },
         )
