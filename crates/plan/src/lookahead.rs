@@ -32,6 +32,10 @@ use contour_gcode::command::PathControl;
 const BISECTION_STEPS: usize = 18;
 /// Relative slack on speed comparisons.
 const REL_EPS: f64 = 1e-9;
+/// Longest piece, s: the planner hands out what it planned piece by piece, so this bounds how
+/// far it runs ahead inside one long stretch of constant jerk (a cruise), and with it how
+/// late an override, hold or abort can act on motion not yet handed out.
+const MAX_PIECE_S: f64 = 0.002;
 
 /// A segment the planner cannot take.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -400,10 +404,14 @@ impl Planner {
             if self.stats.recovery_times_s.len() < 16 {
                 self.stats.recovery_times_s.push(self.t);
             }
-            self.recover(h);
+            let braking_ahead = matches!(top, Verdict::Ceiling(..) | Verdict::Stop(..));
+            self.recover(h, braking_ahead.then_some(j_lo));
             return;
         };
-        if j < j_hi && self.follow_landing(i0, binding, h, floor) {
+        if j < j_hi
+            && (self.follow_landing(i0, binding, h, floor)
+                || self.follow_approach(i0, binding, h, floor))
+        {
             self.account(binding, h);
             return;
         }
@@ -444,6 +452,64 @@ impl Planner {
         true
     }
 
+    /// Accelerating into a ceiling from below: follows the fastest profile that reaches it
+    /// exactly with zero acceleration (ramp up, hold, ramp down at the limits), so the speed
+    /// settles on the ceiling instead of hunting around it one period at a time. False when
+    /// the binding constraint is not such a ceiling, or the approach would cross a lower
+    /// ceiling or arrive where holding the speed is not safe.
+    fn follow_approach(&mut self, i0: usize, binding: Verdict, h: f64, floor: (f64, f64)) -> bool {
+        let Verdict::Ceiling(q, _) = binding else {
+            return false;
+        };
+        let c = self.win.ceiling(q);
+        if !(self.v < c && self.a >= 0.0) {
+            return false;
+        }
+        let iv = self.win.get(i0);
+        let (mut amax, mut jmax) = (iv.accel_mm_s2, iv.jerk_mm_s3);
+        for _ in 0..2 {
+            if self.v + self.a * self.a / (2.0 * jmax) >= c {
+                return false;
+            }
+            // The approach is a braking from −v to −c mirrored.
+            let mut b = shortest(-self.v, -self.a, -c, amax, jmax);
+            for phase in b.phases.iter_mut() {
+                phase.1 = -phase.1;
+            }
+            let at = self.s + b.distance(self.v, self.a);
+            let (mut a_in, mut j_in, mut lowest) = (amax, jmax, f64::INFINITY);
+            let mut i = i0;
+            while i < self.win.end() && self.win.get(i).s0 <= at {
+                let x = self.win.get(i);
+                a_in = a_in.min(x.accel_mm_s2);
+                j_in = j_in.min(x.jerk_mm_s3);
+                lowest = lowest.min(self.win.ceiling(i));
+                i += 1;
+            }
+            // Only a ceiling met by the end of the approach: reaching a later one early and
+            // cruising to it would be slower than the braking boundary the greedy rides.
+            if lowest < c * (1.0 - REL_EPS) || at >= self.path_end || self.win.get(q).s0 > at {
+                return false;
+            }
+            if a_in < amax || j_in < jmax {
+                (amax, jmax) = (a_in, j_in);
+                continue;
+            }
+            // Where the ceiling keeps rising (out of a curve), settling on it would waste the
+            // acceleration the greedy steps keep: only flat ceilings are approached.
+            let here = self.locate(at, i0);
+            if here >= self.win.end()
+                || self.win.ceiling(here) > c * (1.0 + REL_EPS)
+                || self.check_from((at, c, 0.0), here, 0.0, h, floor) != Verdict::Safe
+            {
+                return false;
+            }
+            self.continue_landing((b, at, c, false), h);
+            return true;
+        }
+        false
+    }
+
     /// Whether arriving at the start of interval `q` at its ceiling with zero acceleration
     /// leaves a safe step (holding the speed, or braking at the interval's jerk limit).
     fn arrival_is_safe(&self, q: usize, h: f64, floor: (f64, f64)) -> bool {
@@ -476,9 +542,11 @@ impl Planner {
         self.landing = Some((b, at, target, stop));
     }
 
-    /// No jerk is safe (the override was cut, or the window changed under a running plan):
-    /// brake towards the current ceiling at the limits, never reversing.
-    fn recover(&mut self, h: f64) {
+    /// No jerk is safe (the override was cut, the window changed under a running plan, or the
+    /// discrete steps fell off a braking boundary by a hair): brake towards the current
+    /// ceiling at the limits, or, below it with a braking constraint ahead, at `brake_jerk`
+    /// (the most braking jerk the step allows), never reversing.
+    fn recover(&mut self, h: f64, brake_jerk: Option<f64>) {
         let iv = *self.win.get(self.cur_iv);
         let c = self.win.ceiling(self.cur_iv);
         let (amax, jmax) = (iv.accel_mm_s2, iv.jerk_mm_s3);
@@ -498,7 +566,11 @@ impl Planner {
                 return;
             }
         }
-        let (j, dur) = if braking {
+        let (j, dur) = if let (false, Some(j)) = (braking, brake_jerk) {
+            // Keep braking as hard as allowed: giving up deceleration here would overshoot
+            // the constraint ahead by far more than the hair the steps missed it by.
+            (j, h)
+        } else if braking {
             let b = shortest(self.v, self.a, c, amax, jmax);
             let first = b
                 .phases
@@ -905,7 +977,10 @@ impl Planner {
     fn extend_piece(&mut self, k: usize, j: f64, span: f64) {
         let (seg, seg_s0) = (self.segs[k].seg.clone(), self.segs[k].s0);
         let can_extend = self.open.as_ref().is_some_and(|p| {
-            p.jerk_mm_s3 == j && Arc::ptr_eq(&p.segment, &seg) && p.t1_s == self.t
+            p.jerk_mm_s3 == j
+                && Arc::ptr_eq(&p.segment, &seg)
+                && p.t1_s == self.t
+                && p.t1_s + span - p.t0_s <= MAX_PIECE_S
         });
         if can_extend {
             let p = self.open.as_mut().expect("checked");

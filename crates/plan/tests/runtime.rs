@@ -81,9 +81,9 @@ fn override_cut_takes_effect_within_10_ms_and_keeps_the_limits() {
     assert_within_limits(&pos, &path, "override");
     let k_cut = (t_cut / PERIOD).ceil() as usize;
     let v_cut = v[k_cut];
-    // The approach to a ceiling ends a hair below it (bisection on the jerk).
+    // The approach to a flat ceiling settles on it exactly.
     assert!(
-        (v_cut - 100.0).abs() < 1e-3,
+        (v_cut - 100.0).abs() < 1e-9,
         "cruising at F6000 before: {v_cut}"
     );
     // Within 10 ms of motion time the speed is already falling.
@@ -96,7 +96,7 @@ fn override_cut_takes_effect_within_10_ms_and_keeps_the_limits() {
     );
     // It settles at exactly half the feed until the final braking.
     let k_settled = k_cut + (0.2 / PERIOD) as usize;
-    assert!((v[k_settled] - 50.0).abs() < 1e-3, "{}", v[k_settled]);
+    assert!((v[k_settled] - 50.0).abs() < 1e-9, "{}", v[k_settled]);
 }
 
 #[test]
@@ -109,7 +109,7 @@ fn override_raise_is_jerk_limited_and_capped_by_the_axes() {
     let (pos, v) = samples(&pieces);
     assert_within_limits(&pos, &path, "override 200 %");
     let top = v.iter().copied().fold(0.0, f64::max);
-    assert!((top - 200.0).abs() < 1e-3, "200 % of F6000: {top}");
+    assert!((top - 200.0).abs() < 1e-9, "200 % of F6000: {top}");
 }
 
 #[test]
