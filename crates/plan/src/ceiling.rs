@@ -215,6 +215,12 @@ pub fn segment_intervals(
     for &(s, _) in &knots {
         breaks.push(s);
     }
+    // Every knot span starts an interval: the third derivative of a spline (and with it the
+    // jerk from the curvature rate) steps at knots, which sampling inside a longer interval
+    // can miss.
+    for piece in 1..seg.curve.piece_count() {
+        breaks.push(seg.curve.piece_s_range(piece).0);
+    }
     breaks.sort_by(f64::total_cmp);
     breaks.dedup();
     let mut knot = knots.iter().peekable();
@@ -233,7 +239,9 @@ pub fn segment_intervals(
         mx.add(&prev);
         mx.add(&next);
         if !straight {
-            mx.add(&seg.curve.derivs_at_s(0.5 * (a + b)));
+            for f in [0.25, 0.5, 0.75] {
+                mx.add(&seg.curve.derivs_at_s(a + f * (b - a)));
+            }
             mx.widen(1.02);
         }
         prev = next;

@@ -19,6 +19,7 @@ pub mod blend;
 pub mod bound;
 pub mod brake;
 pub mod ceiling;
+pub mod compress;
 pub mod limits;
 pub mod lookahead;
 pub mod offline;

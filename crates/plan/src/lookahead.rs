@@ -404,8 +404,12 @@ impl Planner {
             if self.stats.recovery_times_s.len() < 16 {
                 self.stats.recovery_times_s.push(self.t);
             }
-            let braking_ahead = matches!(top, Verdict::Ceiling(..) | Verdict::Stop(..));
-            self.recover(h, braking_ahead.then_some(j_lo));
+            let ahead = match top {
+                Verdict::Ceiling(q, b) => Some((self.win.ceiling(q), b)),
+                Verdict::Stop(_, _, b) => Some((0.0, b)),
+                _ => None,
+            };
+            self.recover(h, ahead);
             return;
         };
         if j < j_hi
@@ -544,9 +548,10 @@ impl Planner {
 
     /// No jerk is safe (the override was cut, the window changed under a running plan, or the
     /// discrete steps fell off a braking boundary by a hair): brake towards the current
-    /// ceiling at the limits, or, below it with a braking constraint ahead, at `brake_jerk`
-    /// (the most braking jerk the step allows), never reversing.
-    fn recover(&mut self, h: f64, brake_jerk: Option<f64>) {
+    /// ceiling at the limits, or, below it with a braking constraint ahead (`ahead`: its
+    /// target speed and braking budgets), follow the shortest braking to that speed, never
+    /// reversing.
+    fn recover(&mut self, h: f64, ahead: Option<(f64, (f64, f64))>) {
         let iv = *self.win.get(self.cur_iv);
         let c = self.win.ceiling(self.cur_iv);
         let (amax, jmax) = (iv.accel_mm_s2, iv.jerk_mm_s3);
@@ -566,11 +571,19 @@ impl Planner {
                 return;
             }
         }
-        let (j, dur) = if let (false, Some(j)) = (braking, brake_jerk) {
-            // Keep braking as hard as allowed: giving up deceleration here would overshoot
-            // the constraint ahead by far more than the hair the steps missed it by.
-            (j, h)
-        } else if braking {
+        if let (false, Some((target, (ra, rj)))) = (braking, ahead) {
+            // Missed by a hair: the shortest braking to the constraint's speed overshoots its
+            // position by as little as possible and ends with zero acceleration, where giving
+            // up the deceleration would overshoot by far more.
+            let (ra, rj) = (ra.min(amax), rj.min(jmax));
+            if brake_distance(self.v, self.a, target, ra, rj) > 0.0 {
+                let b = shortest(self.v, self.a, target, ra, rj);
+                let at = self.s + b.distance(self.v, self.a);
+                self.continue_landing((b, at, target, target == 0.0), h);
+                return;
+            }
+        }
+        let (j, dur) = if braking {
             let b = shortest(self.v, self.a, c, amax, jmax);
             let first = b
                 .phases

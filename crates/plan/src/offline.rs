@@ -3,6 +3,7 @@
 
 use crate::blend;
 use crate::ceiling::MachineLimits;
+use crate::compress::Compressor;
 use crate::lookahead::{PlanError, PlanStats, Planner};
 use crate::path::{Path, PathError, Segment};
 use crate::piece::{Piece, Sample};
@@ -22,11 +23,13 @@ pub enum Input {
 }
 
 /// Turns interpreter commands into planner inputs: moves are collected into runs between
-/// stops, each run's corners are blended and its long NURBS split.
+/// stops, dense lines fitted with splines, each run's corners blended and its long NURBS
+/// split.
 #[derive(Debug, Default)]
 pub struct Builder {
     /// The path as programmed (what traces are checked against).
     pub programmed: Path,
+    compressor: Compressor,
     run: Path,
     /// The inputs built so far.
     pub inputs: Vec<Input>,
@@ -38,7 +41,11 @@ impl Builder {
         match c {
             Command::Move(m) => {
                 if self.programmed.push(m, arc_radius_tolerance_mm)? {
-                    self.run.push(m, arc_radius_tolerance_mm)?;
+                    let seg = self.programmed.segments.last().expect("pushed").clone();
+                    self.compressor.push(seg);
+                    while let Some(s) = self.compressor.pop() {
+                        self.run.segments.push(s);
+                    }
                 }
             }
             Command::Event { event, .. } => match event {
@@ -57,6 +64,10 @@ impl Builder {
     }
 
     fn flush(&mut self) {
+        self.compressor.flush();
+        while let Some(s) = self.compressor.pop() {
+            self.run.segments.push(s);
+        }
         let run = core::mem::take(&mut self.run);
         let executed = blend::split_curves(&blend::blend_corners(&run));
         self.inputs

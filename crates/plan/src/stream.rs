@@ -12,6 +12,7 @@
 //! `contour simulate` plans it.
 
 use crate::blend;
+use crate::compress::Compressor;
 use crate::offline::Input;
 use crate::path::{Path, PathError, Segment};
 use alloc::collections::VecDeque;
@@ -23,6 +24,7 @@ use contour_geom::Geometry;
 /// docs). Holds at most two moves plus the inputs not yet taken.
 #[derive(Debug, Default)]
 pub struct StreamBuilder {
+    compressor: Compressor,
     /// The move before `current` in the same run, when it is a line (only a line can share
     /// a blended corner with `current`).
     previous: Option<Segment>,
@@ -49,7 +51,10 @@ impl StreamBuilder {
                 {
                     self.programmed_mm += seg.curve.length();
                     self.moves += 1;
-                    self.next_move(seg);
+                    self.compressor.push(seg);
+                    while let Some(s) = self.compressor.pop() {
+                        self.next_move(s);
+                    }
                 }
             }
             Command::Event { event, .. } => match event {
@@ -97,6 +102,10 @@ impl StreamBuilder {
     }
 
     fn end_run(&mut self) {
+        self.compressor.flush();
+        while let Some(s) = self.compressor.pop() {
+            self.next_move(s);
+        }
         if let Some(current) = self.current.take() {
             self.emit(&current, None);
         }
@@ -191,7 +200,9 @@ mod tests {
             G1 X10\nG1 X10 Y10\nG1 X10 Y10\nG1 X20 Y12\nG2 X30 Y12 I5 J0\nG1 X30 Y20\n\
             G1 X40 Y25\nG4 P0.5\nG1 X45\nG1 X45 Y30\nM0\nG1 X50 Y35\n\
             G5.2 P1 L4\nX52 Y36 P1\nX54 Y40 P1\nX56 Y36 P1\nX58 Y34 P1\nX60 Y40 P1\nG5.3\n\
-            G1 X70 Y40\nG1 X70 Y50 G9\nG1 X80 Y55\nG1 X90 Y50\nG0 Z5\nM2\n";
+            G1 X70 Y40\nG1 X70 Y50 G9\nG1 X80 Y55\nG1 X90 Y50\n\
+            X90.05 Y50.001\nX90.1 Y50.003\nX90.15 Y50.006\nX90.2 Y50.01\nX90.25 Y50.015\n\
+            X90.3 Y50.021\nX90.35 Y50.028\nG0 Z5\nM2\n";
         let mut builder = Builder::default();
         let mut stream = StreamBuilder::new();
         let mut streamed = Vec::new();
@@ -205,6 +216,14 @@ mod tests {
         let (programmed, inputs) = builder.finish();
         let built: Vec<Vec<u64>> = inputs.iter().map(key).collect();
         assert!(built.len() > 20, "{}", built.len());
+        let fitted = |i: &Input| {
+            matches!(i, Input::Segment(s)
+                if matches!(s.curve.geometry(), Geometry::Nurbs(_)) && s.end[0] > 90.0)
+        };
+        assert!(
+            inputs.iter().any(fitted),
+            "the dense tail is fitted with a spline"
+        );
         assert_eq!(streamed, built);
         assert_eq!(
             stream.programmed_length_mm().to_bits(),
