@@ -8,17 +8,196 @@
 
 use alloc::vec::Vec;
 use contour_gcode::command::Feed;
-use contour_geom::{AXES, Point, distance};
+use contour_geom::{AXES, Closest, Cursor, Curve, Geometry, Parametric, Point, distance};
 
+use crate::blend;
 use crate::limits::Limits;
 use crate::path::Path;
 
-/// Slack (mm) added to the 1-Lipschitz bound before the tracked local search is distrusted.
-const TRACK_SLACK_MM: f64 = 1e-9;
+/// Slack (mm) of the tracked search: the smallest distance it reports exactly, and the
+/// margin of the bounding boxes.
+const SLACK_MM: f64 = 1e-9;
 
-/// A tracked distance above twice the previous one plus this (mm) also triggers the full
-/// search (the trace has jumped to another part of the path).
-const JUMP_MM: f64 = 1e-6;
+/// Arc-length samples per piece of a curved segment for its bounding box.
+const BOX_SAMPLES_PER_PIECE: usize = 32;
+
+/// How [`verify_with`] finds the distance of each sample from the path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Search {
+    /// Searches the segments near the one the previous sample was nearest to and confirms
+    /// over the whole path only what could matter: the reported deviation is the true distance
+    /// to the whole path whenever it exceeds `exact_above_mm`, and at most `exact_above_mm`
+    /// (an upper bound of the true one) otherwise. See [`verify`].
+    Tracked {
+        /// Below this (mm), a distance to a nearby segment is accepted.
+        exact_above_mm: f64,
+    },
+    /// Every segment for every sample: O(samples × segments), the reference for the tracked
+    /// search.
+    Exhaustive,
+}
+
+/// Axis-aligned box containing every point of a segment, inflated by [`SLACK_MM`].
+#[derive(Debug, Clone, Copy)]
+struct Aabb {
+    lo: Point,
+    hi: Point,
+}
+
+impl Aabb {
+    /// The box of `curve`: exact for lines; for other curves, samples every `h` of arc length
+    /// widened by `h/2` on each axis (a point of the curve is within `h/2` of arc length, so
+    /// within `h/2` per axis, of a sample).
+    fn of(curve: &Curve) -> Aabb {
+        let (mut lo, mut hi) = ([f64::INFINITY; AXES], [f64::NEG_INFINITY; AXES]);
+        let mut grow = |p: &Point| {
+            for i in 0..AXES {
+                lo[i] = lo[i].min(p[i]);
+                hi[i] = hi[i].max(p[i]);
+            }
+        };
+        let pad = match curve.geometry() {
+            Geometry::Line(l) => {
+                grow(&l.start());
+                grow(&l.end());
+                0.0
+            }
+            _ => {
+                let n = BOX_SAMPLES_PER_PIECE * curve.piece_count();
+                let h = curve.length() / n as f64;
+                let mut cursor = Cursor::default();
+                for k in 0..=n {
+                    grow(&curve.point_at_s_cursor(h * k as f64, &mut cursor));
+                }
+                // Arc-length tables are accurate far below 1e-6 of the spacing.
+                0.5 * h * (1.0 + 1e-6)
+            }
+        };
+        let margin = |x: f64| pad + SLACK_MM + 1e-12 * libm::fabs(x);
+        Aabb {
+            lo: core::array::from_fn(|i| lo[i] - margin(lo[i])),
+            hi: core::array::from_fn(|i| hi[i] + margin(hi[i])),
+        }
+    }
+
+    /// Squared distance from `q` to the box (0 inside), a lower bound of the squared distance
+    /// to the segment.
+    #[inline]
+    fn distance2(&self, q: &Point) -> f64 {
+        let mut d2 = 0.0;
+        for ((lo, hi), x) in self.lo.iter().zip(&self.hi).zip(q) {
+            let e = (lo - x).max(x - hi).max(0.0);
+            d2 += e * e;
+        }
+        d2
+    }
+}
+
+/// The nearest point found for a sample: segment, curve parameter, distance (mm).
+#[derive(Debug, Clone, Copy)]
+struct Foot {
+    seg: usize,
+    u: f64,
+    d: f64,
+}
+
+impl Foot {
+    /// Nothing found yet.
+    const NONE: Foot = Foot {
+        seg: 0,
+        u: 0.0,
+        d: f64::INFINITY,
+    };
+
+    /// Replaces `self` by `c` on segment `seg` if nearer.
+    #[inline]
+    fn lower(&mut self, seg: usize, c: Closest) {
+        if c.distance < self.d {
+            *self = Foot {
+                seg,
+                u: c.u,
+                d: c.distance,
+            };
+        }
+    }
+}
+
+/// The path prepared for distance queries: bounding boxes and cumulative lengths.
+struct Finder<'a> {
+    path: &'a Path,
+    boxes: Vec<Aabb>,
+    /// `starts[i]`: arc length of the path at the start of segment `i`; one more entry for
+    /// the end.
+    starts: Vec<f64>,
+}
+
+impl<'a> Finder<'a> {
+    fn new(path: &'a Path) -> Finder<'a> {
+        let boxes = path.segments.iter().map(|s| Aabb::of(&s.curve)).collect();
+        let mut starts = Vec::with_capacity(path.segments.len() + 1);
+        let mut s = 0.0;
+        starts.push(s);
+        for seg in &path.segments {
+            s += seg.curve.length();
+            starts.push(s);
+        }
+        Finder {
+            path,
+            boxes,
+            starts,
+        }
+    }
+
+    /// True when segment `i` may be nearer to `q` than `best` (by its box).
+    #[inline]
+    fn may_beat(&self, i: usize, q: &Point, best: &Foot) -> bool {
+        self.boxes[i].distance2(q) < best.d * best.d
+    }
+
+    /// Nearest point over the whole path ([`Curve::closest_point`] on every segment whose box
+    /// is nearer than the best so far).
+    fn nearest(&self, q: &Point) -> Foot {
+        let mut best = Foot::NONE;
+        for (i, seg) in self.path.segments.iter().enumerate() {
+            if self.may_beat(i, q, &best) {
+                best.lower(i, seg.curve.closest_point(q));
+            }
+        }
+        best
+    }
+
+    /// Nearest point by local searches ([`Curve::closest_point_near`]) on the segment of
+    /// `prev` (from its foot) and on the segments whose ends are within `reach` (mm of path
+    /// length) of it (from their end nearer to it), at least one on each side.
+    fn nearest_around(&self, q: &Point, prev: &Foot, reach: f64) -> Foot {
+        let segs = &self.path.segments;
+        let cur = prev.seg;
+        let mut best = Foot::NONE;
+        best.lower(cur, segs[cur].curve.closest_point_near(q, prev.u));
+        let (start, end) = (self.starts[cur], self.starts[cur + 1]);
+        let mut j = cur;
+        while j > 0 {
+            j -= 1;
+            if self.may_beat(j, q, &best) {
+                let c = &segs[j].curve;
+                best.lower(j, c.closest_point_near(q, c.geometry().domain().1));
+            }
+            if start - self.starts[j] > reach {
+                break;
+            }
+        }
+        for (j, seg) in segs.iter().enumerate().skip(cur + 1) {
+            if self.may_beat(j, q, &best) {
+                let c = &seg.curve;
+                best.lower(j, c.closest_point_near(q, c.geometry().domain().0));
+            }
+            if self.starts[j + 1] - end > reach {
+                break;
+            }
+        }
+        best
+    }
+}
 
 /// The largest value of one quantity on one axis.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -177,21 +356,46 @@ fn raise(peak: &mut Peak, r: f64, sample: usize) {
     }
 }
 
-/// Closest distance from `q` to segment `i` of `path`.
-fn seg_distance(path: &Path, i: usize, q: &Point) -> f64 {
-    path.segments[i].curve.closest_point(q).distance
-}
-
-/// Nearest segment to `q` over the whole path: `(index, distance)`.
-fn nearest_all(path: &Path, q: &Point) -> (usize, f64) {
-    let mut best = (0, f64::INFINITY);
-    for i in 0..path.segments.len() {
-        let d = seg_distance(path, i, q);
-        if d < best.1 {
-            best = (i, d);
+/// The nearest segment of every sample (by `search`), and the largest distance with its
+/// sample. `path` must not be empty.
+fn deviation(samples: &[[f64; 6]], path: &Path, search: Search) -> (Vec<usize>, f64, usize) {
+    let mut nearest: Vec<usize> = Vec::with_capacity(samples.len());
+    let (mut deviation_mm, mut deviation_sample) = (0.0f64, 0usize);
+    let finder = Finder::new(path);
+    let mut prev = Foot::NONE;
+    for (k, q) in samples.iter().enumerate() {
+        let foot = match search {
+            Search::Exhaustive => {
+                let mut best = Foot::NONE;
+                for (i, seg) in path.segments.iter().enumerate() {
+                    best.lower(i, seg.curve.closest_point(q));
+                }
+                best
+            }
+            Search::Tracked { .. } if k == 0 => finder.nearest(q),
+            Search::Tracked { exact_above_mm } => {
+                // The foot on the path moves with the sample, and jumps across a corner by
+                // about twice the distance from the path.
+                let reach = 2.0 * (distance(q, &samples[k - 1]) + prev.d) + SLACK_MM;
+                let local = finder.nearest_around(q, &prev, reach);
+                // An upper bound of the true distance: confirmed over the whole path only
+                // where it could raise the maximum above `exact_above_mm`.
+                if local.d <= exact_above_mm.max(SLACK_MM).max(deviation_mm) {
+                    local
+                } else {
+                    finder.nearest(q)
+                }
+            }
+        };
+        nearest.push(foot.seg);
+        prev = foot;
+        let d = foot.d;
+        if d > deviation_mm || d.is_nan() && !deviation_mm.is_nan() {
+            deviation_mm = d;
+            deviation_sample = k;
         }
     }
-    best
+    (nearest, deviation_mm, deviation_sample)
 }
 
 /// Checks a trace of commanded positions against `limits` and `path`.
@@ -214,16 +418,25 @@ fn nearest_all(path: &Path, q: &Point) -> (usize, f64) {
 /// not exist": no motion on it gives ratio 0, any motion an infinite ratio.
 ///
 /// **Deviation.** The distance of each sample to the nearest curve of the path
-/// ([`contour_geom::Curve::closest_point`]). The search tracks the segment nearest the
-/// previous sample and checks it and its two neighbours; because the distance to the path is
-/// 1-Lipschitz in the sample, the tracked result is certainly wrong when it exceeds the
-/// previous sample's distance plus the step between the samples (plus 1e-9 mm); it is also
-/// distrusted when it exceeds twice the previous distance plus 1e-6 mm (a jump). Either way
-/// the whole path is searched. The first sample is searched over the whole path. On a trace
-/// that follows the path this costs O(samples + segments) closest-point queries (a
-/// deviation growing from zero triggers only a few full searches). A trace that leaves the
-/// tracked segments without a jump in distance, onto a segment that is not a neighbour, can
-/// be reported too far from the path (never too close).
+/// ([`contour_geom::Curve::closest_point`]), searched as [`Search::Tracked`] with
+/// `exact_above_mm` the path's largest blend tolerance ([`blend::max_tolerance`]; at least
+/// 1e-9 mm): the reported deviation is the true distance to the whole path whenever it is
+/// above that, so a check against the tolerance (or anything larger) passes or fails exactly
+/// as the exhaustive search would; below it, it is an upper bound.
+///
+/// The tracked search follows the trace along the path: for each sample it searches the
+/// segment the previous sample was nearest to and the segments whose ends lie within
+/// `2·(step + previous distance)` of path length of it (at least one on each side), each
+/// behind an axis-aligned bounding-box test. A local distance at most `exact_above_mm`, or at
+/// most the largest distance reported so far, is accepted (it is the distance to a point of
+/// the path, so the true distance is no larger, and cannot raise the maximum); otherwise the
+/// whole path is searched, every segment whose box is nearer than the best distance found.
+/// The first sample is searched over the whole path. So a trace that stays within the
+/// tolerance costs a few closest-point queries per sample, and every distance that could be
+/// the reported maximum above the tolerance is exact. (Proof: a value that raises the maximum
+/// above `exact_above_mm` was searched over the whole path, so is exact; the sample of the
+/// true maximum either was searched, or its local value, itself at least the true maximum,
+/// was at most the maximum so far, which then is exact and so equals the true maximum.)
 ///
 /// **BRISK.** Jerk is only checked where all four samples of the stencil are nearest to
 /// segments run under SOFT.
@@ -233,6 +446,27 @@ fn nearest_all(path: &Path, q: &Point) -> (usize, f64) {
 /// # Panics
 /// In debug builds, when `period_s` is not positive and finite.
 pub fn verify(samples: &[[f64; 6]], period_s: f64, path: &Path, limits: &Limits) -> Report {
+    let exact_above_mm = blend::max_tolerance(path);
+    verify_with(
+        samples,
+        period_s,
+        path,
+        limits,
+        Search::Tracked { exact_above_mm },
+    )
+}
+
+/// [`verify`] with the deviation search given.
+///
+/// # Panics
+/// In debug builds, when `period_s` is not positive and finite.
+pub fn verify_with(
+    samples: &[[f64; 6]],
+    period_s: f64,
+    path: &Path,
+    limits: &Limits,
+    search: Search,
+) -> Report {
     debug_assert!(
         period_s > 0.0 && period_s.is_finite(),
         "period must be positive: {period_s}"
@@ -240,65 +474,12 @@ pub fn verify(samples: &[[f64; 6]], period_s: f64, path: &Path, limits: &Limits)
     let n = samples.len();
 
     // Deviation, with the nearest segment of every sample for the velocity limits.
-    let mut nearest: Vec<usize> = Vec::with_capacity(n);
-    let (mut deviation_mm, mut deviation_sample) = (0.0f64, 0usize);
-    if path.segments.is_empty() {
-        if n > 0 {
-            deviation_mm = f64::INFINITY;
-        }
+    let (nearest, deviation_mm, deviation_sample) = if path.segments.is_empty() {
+        let d = if n > 0 { f64::INFINITY } else { 0.0 };
+        (Vec::new(), d, 0)
     } else {
-        let last = path.segments.len() - 1;
-        let mut cur = 0usize;
-        let mut prev_d = 0.0f64;
-        for (k, q) in samples.iter().enumerate() {
-            let (i, d) = if k == 0 {
-                nearest_all(path, q)
-            } else {
-                // The segments the trace can reach in one step: neighbours, and every short
-                // segment it may have skipped within twice the step's length.
-                let step = distance(q, &samples[k - 1]);
-                let reach = 2.0 * step + TRACK_SLACK_MM;
-                let mut best = (cur, seg_distance(path, cur, q));
-                let consider = |j: usize, best: &mut (usize, f64)| {
-                    let d = seg_distance(path, j, q);
-                    if d < best.1 {
-                        *best = (j, d);
-                    }
-                };
-                let (mut lo, mut hi, mut back, mut ahead) = (cur, cur, 0.0, 0.0);
-                while lo > 0 && back <= reach {
-                    lo -= 1;
-                    consider(lo, &mut best);
-                    back += path.segments[lo].curve.length();
-                }
-                while hi < last && ahead <= reach {
-                    hi += 1;
-                    consider(hi, &mut best);
-                    ahead += path.segments[hi].curve.length();
-                }
-                let lipschitz = prev_d + step + TRACK_SLACK_MM;
-                // Any distance above the tracking slack is confirmed by the whole-path search,
-                // so a lost tracker costs time but never reports a false deviation. (This is
-                // O(samples x segments) on traces that leave the path, such as blended ones: a
-                // better tracker must come with blending.)
-                if best.1 <= lipschitz
-                    && best.1 <= 2.0 * prev_d + JUMP_MM
-                    && best.1 <= TRACK_SLACK_MM
-                {
-                    best
-                } else {
-                    nearest_all(path, q)
-                }
-            };
-            nearest.push(i);
-            cur = i;
-            prev_d = d;
-            if d > deviation_mm || d.is_nan() && !deviation_mm.is_nan() {
-                deviation_mm = d;
-                deviation_sample = k;
-            }
-        }
-    }
+        deviation(samples, path, search)
+    };
     let rapid_at = |k: usize| {
         nearest
             .get(k)

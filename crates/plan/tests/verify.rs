@@ -4,7 +4,10 @@
 use contour_gcode::command::{Command, Move};
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Dialect, Output, Program};
-use contour_plan::{Check, Kinematics, Limits, Path, Profile, rest_to_rest, verify};
+mod common;
+
+use contour_plan::verify::{Search, verify_with};
+use contour_plan::{Check, Kinematics, Limits, Path, Profile, blend, rest_to_rest, verify};
 
 const PERIOD: f64 = 125e-6;
 
@@ -274,4 +277,172 @@ fn empty_inputs() {
     assert_eq!(e.check, Check::EndPoint);
     let r = verify(&[[0.0; 6]], PERIOD, &Path::default(), &LIMITS);
     assert_eq!(r.deviation_mm, f64::INFINITY);
+}
+
+/// A raster of `passes` lines of 20 mm along X, 1 mm apart in Y, corners blended within
+/// 0.05 mm; and a trace on the programmed lines every 0.01 mm.
+fn raster(passes: usize) -> (Path, Vec<[f64; 6]>) {
+    let mut src = String::from("G64 P0.05\nG1 X0 Y0 F6000\n");
+    let mut corners = vec![[0.0, 0.0]];
+    for k in 0..passes {
+        let x = if k % 2 == 0 { 20.0 } else { 0.0 };
+        let y = k as f64;
+        src.push_str(&format!("X{x} Y{y}\nY{}\n", y + 1.0));
+        corners.push([x, y]);
+        corners.push([x, y + 1.0]);
+    }
+    src.push_str("M2\n");
+    let mut trace = Vec::new();
+    for w in corners.windows(2) {
+        let len = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+        let steps = (len / 0.01).round() as usize;
+        for k in 0..steps {
+            let f = k as f64 / steps as f64;
+            trace.push([
+                w[0][0] + f * (w[1][0] - w[0][0]),
+                w[0][1] + f * (w[1][1] - w[0][1]),
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ]);
+        }
+    }
+    trace.push([
+        corners.last().unwrap()[0],
+        corners.last().unwrap()[1],
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ]);
+    (path(&src), trace)
+}
+
+#[test]
+fn an_injected_deviation_is_the_true_distance_to_the_whole_path() {
+    let (p, mut trace) = raster(40);
+    assert_eq!(blend::max_tolerance(&p), 0.05);
+    let clean = verify(&trace, PERIOD, &p, &LIMITS);
+    assert!(clean.deviation_mm <= 1e-9, "{}", clean.deviation_mm);
+    // In the middle of pass 30 (along X at y = 30), a sample pushed 0.7 mm up: 0.7 mm from
+    // its own pass, but 0.3 mm from pass 31, which the tracked window does not reach.
+    let m = trace
+        .iter()
+        .position(|q| q[1] == 30.0 && (q[0] - 10.0).abs() < 0.005)
+        .unwrap();
+    trace[m][1] += 0.7;
+    // Later, in pass 35, one sample jumps to 0.2 mm beside pass 2, far behind the tracker.
+    let far = trace
+        .iter()
+        .position(|q| q[1] == 35.0 && (q[0] - 7.0).abs() < 0.005)
+        .unwrap();
+    trace[far] = [5.0, 2.2, 0.0, 0.0, 0.0, 0.0];
+    let fast = verify(&trace, PERIOD, &p, &LIMITS);
+    let exhaustive = verify_with(&trace, PERIOD, &p, &LIMITS, Search::Exhaustive);
+    assert!(
+        (fast.deviation_mm - 0.3).abs() <= 1e-9,
+        "{}",
+        fast.deviation_mm
+    );
+    assert_eq!(fast.deviation_mm, exhaustive.deviation_mm);
+    assert_eq!(fast.deviation_sample, m);
+    assert_eq!(exhaustive.deviation_sample, m);
+    // Without the first one, the jump is the largest deviation: 0.2 mm, found far behind.
+    trace[m][1] -= 0.7;
+    let fast = verify(&trace, PERIOD, &p, &LIMITS);
+    assert!(
+        (fast.deviation_mm - 0.2).abs() <= 1e-9,
+        "{}",
+        fast.deviation_mm
+    );
+    assert_eq!(fast.deviation_sample, far);
+    let e = fast.within(1e9, 1e9, 1e9, 0.05 + 1e-6, 1e9).unwrap_err();
+    assert_eq!((e.check, e.sample), (Check::Deviation, far));
+}
+
+#[test]
+fn a_deviation_growing_along_the_trace_is_exact_at_its_maximum() {
+    // The trace drifts up to 0.12 mm off the raster and back, smoothly: every sample over
+    // the tolerance is confirmed over the whole path.
+    let (p, mut trace) = raster(10);
+    let n = trace.len();
+    for (k, q) in trace.iter_mut().enumerate() {
+        q[2] = 0.12 * (core::f64::consts::PI * k as f64 / n as f64).sin();
+    }
+    let fast = verify(&trace, PERIOD, &p, &LIMITS);
+    let exhaustive = verify_with(&trace, PERIOD, &p, &LIMITS, Search::Exhaustive);
+    assert!(fast.deviation_mm > 0.11, "{}", fast.deviation_mm);
+    assert_eq!(fast.deviation_mm, exhaustive.deviation_mm);
+}
+
+/// Plans, samples (every period) a sample program on the built-in machine.
+fn planned(file: &std::path::Path) -> (Path, Vec<[f64; 6]>) {
+    use contour_plan::ceiling::{DynamicsTable, MachineLimits};
+    use contour_plan::offline::{Builder, plan_all, sample, sample_count};
+    let text = std::fs::read(file).unwrap();
+    let dialect = contour_gcode::dialect::detect(&text);
+    let mut b = Builder::default();
+    for o in Program::new(&text[..], dialect, InterpConfig::default()) {
+        if let Output::Command(c) = o {
+            b.command(&c, 0.028).unwrap();
+        }
+    }
+    let (programmed, inputs) = b.finish();
+    let m = MachineLimits {
+        limits: common::limits(),
+        dynamics: DynamicsTable::default(),
+        period_s: common::PERIOD,
+        chord_mm: 0.001,
+    };
+    let plan = plan_all(inputs, m, 1000).unwrap();
+    let mut cursor = 0;
+    let trace = (0..sample_count(plan.duration_s, common::PERIOD))
+        .map(|k| {
+            sample(&plan.pieces, k, common::PERIOD, &mut cursor)
+                .unwrap()
+                .position
+        })
+        .collect();
+    (programmed, trace)
+}
+
+#[test]
+fn tracked_and_exhaustive_searches_agree_on_sample_programs() {
+    let mut checked = 0;
+    for file in common::sample_programs() {
+        let name = file.file_name().unwrap().to_string_lossy().into_owned();
+        if ![
+            "pocket-arcs.ngc",
+            "helical-bore.ngc",
+            "linuxcnc-nurbs.ngc",
+            "inch-part.ngc",
+        ]
+        .contains(&name.as_str())
+        {
+            continue;
+        }
+        let (p, trace) = planned(&file);
+        // Every 16th sample keeps the exhaustive search short; the trace is still continuous
+        // enough to track.
+        let mut trace: Vec<[f64; 6]> = trace.into_iter().step_by(16).collect();
+        let l = common::limits();
+        let fast = verify(&trace, common::PERIOD, &p, &l);
+        let exhaustive = verify_with(&trace, common::PERIOD, &p, &l, Search::Exhaustive);
+        // Within the tolerance the tracked distance is an upper bound; on these traces the
+        // nearest segment is always among the tracked ones.
+        assert_eq!(fast.deviation_mm, exhaustive.deviation_mm, "{name}");
+        // Off the path by more than the tolerance (a slow wave in Z): exact by construction.
+        let n = trace.len();
+        for (k, q) in trace.iter_mut().enumerate() {
+            q[2] += 0.2 * (7.0 * core::f64::consts::PI * k as f64 / n as f64).sin();
+        }
+        let fast = verify(&trace, common::PERIOD, &p, &l);
+        let exhaustive = verify_with(&trace, common::PERIOD, &p, &l, Search::Exhaustive);
+        assert!(fast.deviation_mm > 0.1, "{name}: {}", fast.deviation_mm);
+        assert_eq!(fast.deviation_mm, exhaustive.deviation_mm, "{name}");
+        eprintln!("{name}: {} samples, max deviation {}", n, fast.deviation_mm);
+        checked += 1;
+    }
+    assert_eq!(checked, 4);
 }
