@@ -35,7 +35,7 @@ pub fn blend_corners(path: &Path) -> Path {
         let PathControl::Blend { kind, tolerance_mm } = a.modes.path else {
             continue;
         };
-        if tolerance_mm <= 0.0 || a.modes.exact_stop_here || theta >= 0.99 * core::f64::consts::PI {
+        if tolerance_mm <= 0.0 || a.modes.exact_stop_here || theta >= REVERSAL_RAD {
             continue;
         }
         // G641 programs the rounding distance (ADIS): the blend starts that far before the
@@ -96,6 +96,11 @@ pub fn blend_corners(path: &Path) -> Path {
     }
     out
 }
+
+/// Corners turning by more than this (171°) are near reversals and stop exactly: a blend
+/// inside the tolerance would pass them at a few mm/s at most, and its extreme curvature
+/// leaves the whole lookahead window with tiny braking budgets.
+pub const REVERSAL_RAD: f64 = 0.95 * core::f64::consts::PI;
 
 /// Most pieces a curve is cut into for planning.
 pub const MAX_PIECES: usize = 32;

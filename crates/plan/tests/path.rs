@@ -118,3 +118,18 @@ fn g641_starts_the_blend_at_the_rounding_distance() {
     let expected = 23.0 / 48.0 * 0.5 * core::f64::consts::FRAC_1_SQRT_2;
     assert!((off - expected).abs() < 1e-3, "{off} vs {expected}");
 }
+
+#[test]
+fn near_reversals_are_not_blended() {
+    // Out and back at 175° and at 170°: the first stops exactly, the second is blended.
+    let (p, _) = path(
+        "G21 G90 G64 P0.01 G1 X10 F1000\nX0 Y0.8749\nM2\n",
+        Dialect::LinuxCnc,
+    );
+    assert_eq!(contour_plan::blend::blend_corners(&p).segments.len(), 2);
+    let (p, _) = path(
+        "G21 G90 G64 P0.01 G1 X10 F1000\nX0 Y1.7633\nM2\n",
+        Dialect::LinuxCnc,
+    );
+    assert_eq!(contour_plan::blend::blend_corners(&p).segments.len(), 3);
+}
