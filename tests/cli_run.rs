@@ -258,3 +258,28 @@ fn axis_sim_without_publisher_is_an_error() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("no publisher"), "{err}");
 }
+
+/// Dense CAM code (the generator's finishing pass, fitted with splines by the planner) runs
+/// through the real-time loop and iceoryx2 without a gap or a duplicate from the first
+/// setpoint to the last, and the axis-sim finds no limit violation.
+#[test]
+fn dense_finishing_pass_streams_without_a_gap() {
+    let mut text = Vec::new();
+    contour_samples::dense_finishing(&mut text, 2000).unwrap();
+    let program = write("run-dense.ngc", &text);
+    let (code, out, err) = contour(&["run", &program, "--json"]);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let v = json(&out);
+    let cycles = v["cycles"].as_u64().unwrap();
+    assert!(cycles > 8_000, "{cycles} cycles");
+    let a = &v["axis_sim"];
+    assert_eq!(a["received"].as_u64(), Some(cycles), "{a}");
+    assert_eq!(
+        (a["gaps"].as_u64(), a["duplicates"].as_u64()),
+        (Some(0), Some(0)),
+        "{a}"
+    );
+    assert_eq!(a["last_seq"].as_u64(), Some(cycles - 1));
+    assert_eq!(a["limit_violation"], false, "{a}");
+    assert_eq!(v["publish_errors"], 0);
+}
