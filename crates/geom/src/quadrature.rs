@@ -61,6 +61,14 @@ impl GaussLegendre {
         scale: f64,
     ) -> f64 {
         let whole = self.rule(f, a, b);
+        // Without a scale, the whole interval's own estimate is one: a tolerance relative to
+        // each ever smaller half would never be met near a cusp of the integrand (a vanishing
+        // parametric speed) and the bisection would fan out to 2^depth intervals.
+        let scale = if scale > 0.0 {
+            scale
+        } else {
+            libm::fabs(whole)
+        };
         self.refine(f, a, b, whole, rel_tol, scale, 0)
     }
 
@@ -90,6 +98,21 @@ impl GaussLegendre {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_cusp_without_a_scale_converges_in_few_evaluations() {
+        // A parametric speed that vanishes like sqrt (a cusp of the curve), no scale given.
+        let gl = GaussLegendre::new();
+        let calls = core::cell::Cell::new(0u64);
+        let f = |x: f64| {
+            calls.set(calls.get() + 1);
+            libm::sqrt(libm::fabs(x - 0.3))
+        };
+        let got = gl.adaptive(&f, 0.0, 1.0, 1e-14, 0.0);
+        let exact = 2.0 / 3.0 * (libm::pow(0.3, 1.5) + libm::pow(0.7, 1.5));
+        assert!((got - exact).abs() < 1e-9, "{got} vs {exact}");
+        assert!(calls.get() < 200_000, "{} evaluations", calls.get());
+    }
 
     #[test]
     fn exact_for_degree_15_and_adaptive_for_smooth() {
