@@ -123,3 +123,30 @@ fn plan_prints_the_summary() {
     );
     assert!(t >= bound && t < 1.5 * bound, "{t} vs {bound}");
 }
+
+/// A reader that stops early (`contour simulate F --trace /dev/stdout | head`) ends the
+/// process by SIGPIPE, as for other command-line tools, not with a panic.
+#[test]
+fn a_closed_pipe_ends_the_output_quietly() {
+    use std::io::Read;
+    use std::os::unix::process::ExitStatusExt;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_contour"))
+        .args([
+            "simulate",
+            "gcode-samples/pocket-arcs.ngc",
+            "--trace",
+            "/dev/stdout",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut head = [0u8; 64];
+    child.stdout.take().unwrap().read_exact(&mut head).unwrap();
+    // The read end is closed here; the trace still has 650 000 rows to write.
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    const SIGPIPE: i32 = 13;
+    assert_eq!(out.status.signal(), Some(SIGPIPE), "{:?}", out.status);
+}

@@ -239,6 +239,7 @@ impl Command {
 
 /// Runs the command line and returns the process exit code.
 pub fn main() -> ExitCode {
+    restore_default_sigpipe();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
@@ -333,4 +334,15 @@ pub fn main() -> ExitCode {
         }),
     };
     ExitCode::from(code)
+}
+
+/// Output piped into a reader that stops early (`contour plan F | head -1`) ends the process
+/// quietly, as for other command-line tools, instead of a panic in `println!`: Rust ignores
+/// SIGPIPE by default, so a write to a closed pipe fails with EPIPE.
+fn restore_default_sigpipe() {
+    // SAFETY: setting a signal's disposition to the default has no preconditions; it runs
+    // first in `main`, before any thread is spawned.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
 }
