@@ -15,7 +15,8 @@ use contour_machine::DynamicsMode;
 use contour_machine::Machine;
 use contour_plan::ceiling::{DynamicsTable, MachineLimits};
 use contour_plan::offline::{Builder, Input, Offline, plan_all, sample, sample_count};
-use contour_plan::{Limits, Path, blend, lower_bound, verify};
+use contour_plan::verify::verify_executed;
+use contour_plan::{Limits, Path, blend, lower_bound};
 use serde_json::json;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -280,6 +281,8 @@ pub fn run_simulate(
     };
     let axes = if p.rotary { 6 } else { 3 };
     let mut samples = Vec::with_capacity(if check { steps as usize + 1 } else { 0 });
+    // Whether each sample's piece ran under SOFT (the verifier checks jerk only there).
+    let mut soft = Vec::with_capacity(samples.capacity());
     let mut cursor = 0;
     let write = |w: &mut BufWriter<File>, row: String| w.write_all(row.as_bytes());
     if let Some(w) = writer.as_mut() {
@@ -314,6 +317,8 @@ pub fn run_simulate(
         }
         if check {
             samples.push(pos);
+            let piece = p.plan.pieces.get(cursor).or(p.plan.pieces.last());
+            soft.push(piece.is_none_or(|piece| piece.segment.modes.soft));
         }
     }
     drop(bar);
@@ -325,7 +330,7 @@ pub fn run_simulate(
     let mut verdict = serde_json::Value::Null;
     if check {
         let verifying = crate::progress::busy("verifying");
-        let report = verify(&samples, p.period_s, &p.programmed, &p.limits);
+        let report = verify_executed(&samples, &soft, p.period_s, &p.programmed, &p.limits);
         drop(verifying);
         let worst =
             |peaks: &[contour_plan::Peak; 6]| peaks.iter().map(|x| x.ratio).fold(0.0, f64::max);

@@ -467,6 +467,38 @@ pub fn verify_with(
     limits: &Limits,
     search: Search,
 ) -> Report {
+    check(samples, None, period_s, path, limits, search)
+}
+
+/// [`verify`] knowing, for every sample, whether the segment it was executed on ran under SOFT
+/// (`soft[k]`, from the plan's pieces): jerk is checked where all four samples of the stencil
+/// ran under SOFT. This is exact at BRISK/SOFT junctions, where a BRISK blend can pass closer
+/// to the next (SOFT) programmed line than to its own.
+///
+/// # Panics
+/// In debug builds, when `period_s` is not positive and finite or `soft` is not one flag per
+/// sample.
+pub fn verify_executed(
+    samples: &[[f64; 6]],
+    soft: &[bool],
+    period_s: f64,
+    path: &Path,
+    limits: &Limits,
+) -> Report {
+    debug_assert_eq!(soft.len(), samples.len(), "one flag per sample");
+    let exact_above_mm = blend::max_tolerance(path);
+    let search = Search::Tracked { exact_above_mm };
+    check(samples, Some(soft), period_s, path, limits, search)
+}
+
+fn check(
+    samples: &[[f64; 6]],
+    executed_soft: Option<&[bool]>,
+    period_s: f64,
+    path: &Path,
+    limits: &Limits,
+    search: Search,
+) -> Report {
     debug_assert!(
         period_s > 0.0 && period_s.is_finite(),
         "period must be positive: {period_s}"
@@ -487,7 +519,10 @@ pub fn verify_with(
     };
 
     // Jerk is limited only under SOFT: BRISK blocks change acceleration in steps.
-    let soft_at = |k: usize| nearest.get(k).is_none_or(|&i| path.segments[i].modes.soft);
+    let soft_at = |k: usize| match executed_soft {
+        Some(soft) => soft.get(k).copied().unwrap_or(true),
+        None => nearest.get(k).is_none_or(|&i| path.segments[i].modes.soft),
+    };
 
     let mut velocity = [Peak::default(); AXES];
     let mut acceleration = [Peak::default(); AXES];

@@ -41,14 +41,18 @@ fn run(text: &[u8], name: &str, window: usize) -> (f64, f64, u64) {
     let plan = plan_all(inputs, machine(), window).unwrap();
     let n = sample_count(plan.duration_s, PERIOD);
     let mut cursor = 0;
+    let mut soft = Vec::new();
     let samples: Vec<[f64; 6]> = (0..n)
         .map(|k| {
-            sample(&plan.pieces, k, PERIOD, &mut cursor)
+            let position = sample(&plan.pieces, k, PERIOD, &mut cursor)
                 .unwrap()
-                .position
+                .position;
+            let piece = plan.pieces.get(cursor).or(plan.pieces.last()).unwrap();
+            soft.push(piece.segment.modes.soft);
+            position
         })
         .collect();
-    let report = verify::verify(&samples, PERIOD, &programmed, &limits());
+    let report = verify::verify_executed(&samples, &soft, PERIOD, &programmed, &limits());
     let tol = blend::max_tolerance(&programmed);
     if let Err(v) = report.within(1e-6, 1e-6, 0.01, tol + 1e-6, 1e-9) {
         panic!("{name}: {v:?}\n{report:?}");
@@ -57,39 +61,15 @@ fn run(text: &[u8], name: &str, window: usize) -> (f64, f64, u64) {
     (plan.duration_s, bound.duration_s, plan.stats.recovery_steps)
 }
 
-/// Samples the planner does not handle yet (see the issue notes): BRISK blocks whose
-/// acceleration overshoots by 8 % in a large blend, with jerk steps the verifier still sees.
-const KNOWN_DEFECTS: [&str; 1] = ["siemens-hsc.mpf"];
-
-fn is_known_defect(file: &std::path::Path) -> bool {
-    KNOWN_DEFECTS
-        .iter()
-        .any(|d| file.file_name().is_some_and(|n| n == *d))
-}
-
 #[test]
 fn every_sample_is_within_limits_and_tolerance() {
     for file in common::sample_programs() {
-        if is_known_defect(&file) {
-            continue;
-        }
         let name = file.display().to_string();
         let (d, b, rec) = run(&std::fs::read(&file).unwrap(), &name, 1000);
         eprintln!(
             "{name}: {d:.4} s, bound {b:.4} s, ratio {:.3}, recovery {rec}",
             d / b
         );
-    }
-}
-
-#[test]
-#[ignore = "known planner defects, listed in KNOWN_DEFECTS"]
-fn known_defects_are_within_limits_and_tolerance() {
-    for file in common::sample_programs() {
-        if is_known_defect(&file) {
-            let name = file.display().to_string();
-            run(&std::fs::read(&file).unwrap(), &name, 1000);
-        }
     }
 }
 

@@ -446,3 +446,22 @@ fn tracked_and_exhaustive_searches_agree_on_sample_programs() {
     }
     assert_eq!(checked, 4);
 }
+
+/// With the executed segments' modes given, jerk counts only where the samples ran under SOFT:
+/// the same acceleration step passes as BRISK motion and fails as SOFT motion.
+#[test]
+fn executed_modes_decide_where_jerk_is_checked() {
+    let p = path("G1 X20 F6000\nM2\n");
+    // Constant acceleration from rest, jumping from 0 to A at sample 10: a jerk step of
+    // A / PERIOD, far above J.
+    let trace: Vec<[f64; 6]> = (0..40)
+        .map(|k| {
+            let t = (k as f64 - 10.0).max(0.0) * PERIOD;
+            [0.5 * A * t * t, 0.0, 0.0, 0.0, 0.0, 0.0]
+        })
+        .collect();
+    let brisk = contour_plan::verify::verify_executed(&trace, &[false; 40], PERIOD, &p, &LIMITS);
+    assert_eq!(brisk.jerk[0].ratio, 0.0, "BRISK: jerk not checked");
+    let soft = contour_plan::verify::verify_executed(&trace, &[true; 40], PERIOD, &p, &LIMITS);
+    assert!(soft.jerk[0].ratio > 10.0, "SOFT: {}", soft.jerk[0].ratio);
+}
