@@ -19,8 +19,11 @@ use contour_ipc::{AXES, FLAG_END_OF_PROGRAM, Setpoint};
 /// exact landings stays far below it).
 pub const LIMIT_SLACK: f64 = 1e-6;
 
-/// Parameters of one servo axis (the machine file's `[servo]` section,
-/// `contour_machine::ServoParams`, carries the same fields and defaults).
+/// Parameters of one servo axis: the machine file's `[servo]` section (its doc lists the
+/// keys, units and defaults).
+pub use contour_machine::ServoParams;
+
+/// One simulated servo axis (state in SI units).
 ///
 /// Units are SI on the plant side (kg, N, s); positions arrive in mm (degrees for rotary
 /// axes, taken numerically as mm) and are converted to m inside the model. The controller:
@@ -35,39 +38,6 @@ pub const LIMIT_SLACK: f64 = 1e-6;
 /// with sticking at rest while the drive force stays within the Coulomb friction. The
 /// integrator stops while the force saturates (anti-windup). The plant is integrated once per
 /// period with semi-implicit Euler (velocity first, then position).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ServoParams {
-    /// Position loop gain kp, 1/s. Default 60.
-    pub kp_per_s: f64,
-    /// Velocity loop gain (bandwidth) kv, rad/s. Default 600.
-    pub kv_rad_s: f64,
-    /// Velocity loop integral time ti, s. Default 0.005.
-    pub ti_s: f64,
-    /// Moved mass (inertia) m, kg; the controller assumes the same value. Default 50.
-    pub inertia_kg: f64,
-    /// Viscous friction b, N·s/m. Default 100.
-    pub viscous_n_s_per_m: f64,
-    /// Coulomb friction fc, N. Default 20.
-    pub coulomb_n: f64,
-    /// Largest drive force, N. Default 10 000.
-    pub force_limit_n: f64,
-}
-
-impl Default for ServoParams {
-    fn default() -> Self {
-        ServoParams {
-            kp_per_s: 60.0,
-            kv_rad_s: 600.0,
-            ti_s: 0.005,
-            inertia_kg: 50.0,
-            viscous_n_s_per_m: 100.0,
-            coulomb_n: 20.0,
-            force_limit_n: 10_000.0,
-        }
-    }
-}
-
-/// One simulated servo axis (state in SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ServoAxis {
     params: ServoParams,

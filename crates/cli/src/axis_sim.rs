@@ -10,7 +10,7 @@
 //! the simulator's path speed in the last bits; every other shared column is identical.
 
 use crate::{EXIT_FAILED, EXIT_USAGE};
-use contour_axis_sim::{AxisSim, Report, ServoParams, SimConfig};
+use contour_axis_sim::{AxisSim, Report, SimConfig};
 use contour_ipc::{
     AXES, FLAG_END_OF_PROGRAM, FLAG_FAULT, IpcConfig, PeerState, Setpoint, SetpointSubscriber,
 };
@@ -57,19 +57,6 @@ pub(crate) fn has_rotary(m: &Machine) -> bool {
     m.axes.a.is_some() || m.axes.b.is_some() || m.axes.c.is_some()
 }
 
-/// The servo model's parameters from the machine file's `[servo]` section.
-fn servo_params(p: &contour_machine::ServoParams) -> ServoParams {
-    ServoParams {
-        kp_per_s: p.kp_per_s,
-        kv_rad_s: p.kv_rad_s,
-        ti_s: p.ti_s,
-        inertia_kg: p.inertia_kg,
-        viscous_n_s_per_m: p.viscous_n_s_per_m,
-        coulomb_n: p.coulomb_n,
-        force_limit_n: p.force_limit_n,
-    }
-}
-
 /// The servo parameters and limits the simulation runs with.
 fn sim_config(m: &Machine, late_after_us: f64) -> SimConfig {
     let limits = crate::simulate::limits_of(m);
@@ -83,7 +70,7 @@ fn sim_config(m: &Machine, late_after_us: f64) -> SimConfig {
     SimConfig {
         period_s: f64::from(m.interpolator.period_us) * 1e-6,
         axes: if has_rotary(m) { 6 } else { 3 },
-        servo: m.servo.each_ref().map(servo_params),
+        servo: m.servo,
         max_velocity,
         max_acceleration: limits.acceleration,
         late_after_ns: (late_after_us * 1e3).max(0.0) as u64,
@@ -334,18 +321,4 @@ fn print_table(report: &Report, value: &Value) {
         );
     }
     println!("{}", if value["ok"] == true { "ok" } else { "FAILED" });
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The machine file's servo defaults are the model's defaults.
-    #[test]
-    fn machine_servo_defaults_are_the_model_defaults() {
-        assert_eq!(
-            servo_params(&contour_machine::ServoParams::default()),
-            ServoParams::default()
-        );
-    }
 }
