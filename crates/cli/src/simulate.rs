@@ -16,7 +16,7 @@ use contour_machine::Machine;
 use contour_plan::ceiling::{DynamicsTable, MachineLimits};
 use contour_plan::offline::{Builder, Input, Offline, plan_all, sample, sample_count};
 use contour_plan::verify::verify_executed;
-use contour_plan::{Limits, Path, blend, lower_bound};
+use contour_plan::{Limits, Path, blend, program_lower_bound};
 use serde_json::json;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -144,12 +144,17 @@ pub(crate) fn read_program(file: &FsPath, args: &ProgramArgs) -> Result<Read, u8
 
 /// Reads, plans and reports errors; `Err` carries the exit code.
 pub(crate) fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
+    plan_read(file, read_program(file, args)?)
+}
+
+/// Plans a program read from `file` and reports errors; `Err` carries the exit code.
+fn plan_read(file: &FsPath, read: Read) -> Result<Planned, u8> {
     let Read {
         machine: m,
         blocks: moves,
         programmed,
         inputs,
-    } = read_program(file, args)?;
+    } = read;
     let path = Path {
         segments: inputs
             .iter()
@@ -189,12 +194,17 @@ pub(crate) fn plan_file(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8
 
 /// `contour plan`: the summary.
 pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool) -> u8 {
-    let p = match plan_file(file, args) {
+    let read = match read_program(file, args) {
+        Ok(r) => r,
+        Err(code) => return code,
+    };
+    // The bound is taken on the planner's inputs: the path as executed (with its blends),
+    // its exact stops and dwells, on the same machine, as the plan is.
+    let bound = program_lower_bound(&read.inputs, &machine_limits(&read.machine), 0.05);
+    let p = match plan_read(file, read) {
         Ok(p) => p,
         Err(code) => return code,
     };
-    // The bound is taken on the path as executed (with its blends), as the plan is.
-    let bound = lower_bound(&p.path, &p.limits, 0.05);
     let st = &p.plan.stats;
     let b = &st.binding;
     let summary = json!({

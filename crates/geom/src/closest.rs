@@ -4,11 +4,19 @@ use crate::arc::Arc;
 use crate::curve::{Curve, Geometry};
 use crate::line::Line;
 use crate::param::Parametric;
-use crate::vector::{Point, axpy, distance, dot, sub};
+use crate::vector::{Point, axpy, distance, dot, norm, sub};
 
 /// Sample intervals per piece when searching for candidates.
 const SAMPLES_PER_PIECE: usize = 64;
 const NEWTON_ITER: u32 = 30;
+/// The global search halves a stretch between two samples whose arc length exceeds its chord
+/// by more than this fraction (the curve turns back or loops between them).
+const SPLIT_EXCESS: f64 = 1e-3;
+/// Stretches shorter than this (mm of arc) are never halved: no point of one is farther than
+/// this from its end samples.
+const MIN_SPLIT_ARC_MM: f64 = 1e-9;
+/// Most halvings of one stretch between two grid samples.
+const MAX_SPLIT_DEPTH: u32 = 30;
 
 /// Result of [`Curve::closest_point`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,17 +31,32 @@ pub struct Closest {
     pub distance: f64,
 }
 
+/// One sample of the global search: parameter, arc length (mm), point, `g = C'·(C − q)`
+/// and distance to the query point (mm).
+#[derive(Debug, Clone, Copy)]
+struct Probe {
+    u: f64,
+    s: f64,
+    p: Point,
+    g: f64,
+    d: f64,
+}
+
 impl Curve {
     /// Closest point on the curve to `q` (allocation-free).
     ///
     /// A line is solved in closed form: the foot of the perpendicular, clamped to the
     /// segment (its parameter is its arc length); so is a circular arc (constant radius, no
     /// axial travel, A B C fixed): the radial projection, or the nearer end when that falls
-    /// outside the sweep. On other curves every piece (knot span) is
-    /// sampled at 65 equally spaced parameters; each discrete local minimum of the distance is refined by bracketed Newton
-    /// on `g(u) = C'(u)·(C(u) − q)` (bisection when a step leaves the
-    /// bracket); the best refined point or curve end wins. A minimum narrower
-    /// than the sample spacing can be missed.
+    /// outside the sweep. On other curves every piece (knot span) is sampled at 65 equally
+    /// spaced parameters; a stretch between two samples whose arc length exceeds the chord by
+    /// more than 0.1 % (the curve turns back or loops in it, as near a vanishing parametric
+    /// speed) is halved until it does not, or until it is shorter than 1e-9 mm. Every
+    /// stretch on which `g(u) = C'(u)·(C(u) − q)` goes from negative to positive holds a
+    /// local minimum of the distance, refined by bracketed Newton (bisection when a step
+    /// leaves the bracket); the nearest refined point or sample wins. Stretches that cannot
+    /// hold a nearer point (the distance changes by at most the arc length along the curve)
+    /// are skipped.
     pub fn closest_point(&self, q: &Point) -> Closest {
         let g = self.geometry();
         if let Some(c) = self.closest_closed_form(q) {
@@ -48,28 +71,91 @@ impl Curve {
         for piece in 0..g.piece_count() {
             let (a, b) = g.piece_range(piece);
             let h = (b - a) / SAMPLES_PER_PIECE as f64;
-            let dist = |k: usize| distance(&g.point_in(piece, a + h * k as f64), q);
-            let (mut d_prev, mut d_cur) = (f64::INFINITY, dist(0));
-            for k in 0..=SAMPLES_PER_PIECE {
-                let d_next = if k < SAMPLES_PER_PIECE {
-                    dist(k + 1)
+            let u_at = |k: usize| {
+                if k == SAMPLES_PER_PIECE {
+                    b
                 } else {
-                    f64::INFINITY
-                };
-                if d_cur <= d_prev && d_cur <= d_next {
-                    let lo = a + h * k.saturating_sub(1) as f64;
-                    let hi = (a + h * (k + 1) as f64).min(b);
-                    let u = refine(g, piece, q, a + h * k as f64, lo, hi);
-                    let d = distance(&g.point_in(piece, u), q);
-                    if d < best.1 {
-                        best = (u, d);
-                    }
+                    a + h * k as f64
                 }
-                d_prev = d_cur;
-                d_cur = d_next;
+            };
+            // The grid's distances first: a stretch whose ends are farther than the best
+            // distance by more than half its arc length cannot hold a nearer point, and no
+            // stretch is longer than the piece.
+            let mut d = [0.0; SAMPLES_PER_PIECE + 1];
+            for (k, dk) in d.iter_mut().enumerate() {
+                *dk = distance(&g.point_in(piece, u_at(k)), q);
+                if *dk < best.1 {
+                    best = (u_at(k), *dk);
+                }
+            }
+            let (sa, sb) = self.piece_s_range(piece);
+            let mut left: Option<Probe> = None;
+            for k in 1..=SAMPLES_PER_PIECE {
+                if 0.5 * (d[k - 1] + d[k] - (sb - sa)) >= best.1 {
+                    left = None;
+                    continue;
+                }
+                let l = left.unwrap_or_else(|| self.probe(piece, u_at(k - 1), q));
+                let r = self.probe(piece, u_at(k), q);
+                self.search_between(piece, q, &l, &r, 0, &mut best);
+                left = Some(r);
             }
         }
         self.closest_at(best)
+    }
+
+    /// The sample of the global search at parameter `u` of `piece`.
+    fn probe(&self, piece: usize, u: f64, q: &Point) -> Probe {
+        let d = self.geometry().derivs_in(piece, u);
+        let r = sub(&d.p, q);
+        Probe {
+            u,
+            s: self.s_at_u(u),
+            p: d.p,
+            g: dot(&d.d1, &r),
+            d: norm(&r),
+        }
+    }
+
+    /// Lowers `best` (parameter, distance) to the nearest point of the stretch of `piece`
+    /// between the samples `l` and `r` (see [`Curve::closest_point`]).
+    fn search_between(
+        &self,
+        piece: usize,
+        q: &Point,
+        l: &Probe,
+        r: &Probe,
+        depth: u32,
+        best: &mut (f64, f64),
+    ) {
+        for p in [l, r] {
+            if p.d < best.1 {
+                *best = (p.u, p.d);
+            }
+        }
+        let arc = r.s - l.s;
+        // No point of the stretch is nearer than this.
+        if 0.5 * (l.d + r.d - arc) >= best.1 {
+            return;
+        }
+        if depth < MAX_SPLIT_DEPTH
+            && arc > MIN_SPLIT_ARC_MM
+            && arc > (1.0 + SPLIT_EXCESS) * distance(&l.p, &r.p)
+        {
+            let m = self.probe(piece, 0.5 * (l.u + r.u), q);
+            self.search_between(piece, q, l, &m, depth + 1, best);
+            self.search_between(piece, q, &m, r, depth + 1, best);
+            return;
+        }
+        if l.g < 0.0 && r.g > 0.0 {
+            let g = self.geometry();
+            let start = if l.d <= r.d { l.u } else { r.u };
+            let u = bracketed_newton(g, piece, q, start, l.u, r.u);
+            let d = distance(&g.point_in(piece, u), q);
+            if d < best.1 {
+                *best = (u, d);
+            }
+        }
     }
 
     /// A closest point near the parameter `u0`, for queries that move along the curve (a
@@ -79,7 +165,10 @@ impl Curve {
     /// Lines and circular arcs are solved in closed form as by [`Curve::closest_point`]. On other curves, from
     /// the point of [`Curve::closest_point`]'s sample grid nearest to `u0` the distance is
     /// followed downhill along the grid (across pieces) to a discrete local minimum, which is
-    /// refined by the same bracketed Newton in the piece on either side of it.
+    /// refined by the same bracketed Newton in the piece on either side of it. Where the curve
+    /// turns back or loops between two grid points of that walk or next to it (arc length
+    /// more than 0.1 % above the chord), those stretches are searched as
+    /// [`Curve::closest_point`] searches them.
     pub fn closest_point_near(&self, q: &Point, u0: f64) -> Closest {
         let g = self.geometry();
         if let Some(c) = self.closest_closed_form(q) {
@@ -102,7 +191,8 @@ impl Curve {
         let piece0 = g.piece_of(u0);
         let (a, b) = g.piece_range(piece0);
         let k0 = libm::round((u0.clamp(a, b) - a) / (b - a) * SAMPLES_PER_PIECE as f64) as usize;
-        let mut i = (piece0 * SAMPLES_PER_PIECE + k0).min(last);
+        let start = (piece0 * SAMPLES_PER_PIECE + k0).min(last);
+        let mut i = start;
         let mut d = dist(i);
         for step in [1usize, usize::MAX] {
             // Downhill forward, then backward.
@@ -143,6 +233,33 @@ impl Curve {
             let dr = distance(&g.point_in(piece, r), q);
             if dr < best.1 {
                 best = (r, dr);
+            }
+        }
+        // Where the curve turns back or loops between two grid points of the walk (near a
+        // vanishing parametric speed), the grid cannot tell its branches apart: then every
+        // stretch of the walk, and one more on each side, is searched as the global search
+        // does.
+        let stretch = |j: usize| {
+            let piece = (j / SAMPLES_PER_PIECE).min(pieces - 1);
+            let ub = if (j + 1).is_multiple_of(SAMPLES_PER_PIECE) {
+                g.piece_range(piece).1
+            } else {
+                at(j + 1).1
+            };
+            (piece, at(j).1, ub)
+        };
+        let (j0, j1) = (start.min(i).saturating_sub(1), start.max(i).min(last - 1));
+        let tangled = (j0..=j1).any(|j| {
+            let (piece, ua, ub) = stretch(j);
+            let arc = self.s_at_u(ub) - self.s_at_u(ua);
+            let chord = distance(&g.point_in(piece, ua), &g.point_in(piece, ub));
+            arc > MIN_SPLIT_ARC_MM && arc > (1.0 + SPLIT_EXCESS) * chord
+        });
+        if tangled {
+            for j in j0..=j1 {
+                let (piece, ua, ub) = stretch(j);
+                let (l, r) = (self.probe(piece, ua, q), self.probe(piece, ub, q));
+                self.search_between(piece, q, &l, &r, 0, &mut best);
             }
         }
         self.closest_at(best)
@@ -223,18 +340,47 @@ fn closest_on_circle(a: &Arc, q: &Point) -> Option<f64> {
     Some(if d0 <= d1 { 0.0 } else { sweep })
 }
 
-/// Bracketed Newton for a stationary point of the distance on `[lo, hi]`.
-fn refine<G: Parametric>(g: &G, piece: usize, q: &Point, u0: f64, mut lo: f64, mut hi: f64) -> f64 {
+/// Bracketed Newton for a local minimum of the distance next to the grid point `u0`, whose
+/// grid neighbours are `lo` and `hi`.
+///
+/// A minimum is where `g(u) = C'(u)·(C(u) − q)` goes from negative to positive: in
+/// `[lo, u0]` when `g(u0) > 0`, in `[u0, hi]` when `g(u0) < 0`. The bracket is that half, not
+/// `[lo, hi]`: where the curve turns back within two grid steps (a hairpin or a small loop),
+/// `[lo, hi]` also holds a maximum of the distance, `g` has the same sign at both of its
+/// ends, and the minimum would be lost.
+fn refine<G: Parametric>(g: &G, piece: usize, q: &Point, u0: f64, lo: f64, hi: f64) -> f64 {
     let gfun = |u: f64| {
         let d = g.derivs_in(piece, u);
         let r = sub(&d.p, q);
         (dot(&d.d1, &r), dot(&d.d2, &r) + dot(&d.d1, &d.d1))
     };
-    let (glo, ghi) = (gfun(lo).0, gfun(hi).0);
-    if !(glo < 0.0 && ghi > 0.0) {
-        // No sign change: the minimum sits at a bracket end.
+    let g0 = gfun(u0).0;
+    if g0 == 0.0 {
         return u0;
     }
+    let (lo, hi) = if g0 > 0.0 { (lo, u0) } else { (u0, hi) };
+    if !(lo < hi && gfun(lo).0 < 0.0 && gfun(hi).0 > 0.0) {
+        // No sign change: the minimum sits at the grid point.
+        return u0;
+    }
+    bracketed_newton(g, piece, q, u0, lo, hi)
+}
+
+/// Newton from `u0` for the root of `g(u) = C'(u)·(C(u) − q)` in `[lo, hi]`, where
+/// `g(lo) < 0 < g(hi)`; a step leaving the bracket is replaced by bisection.
+fn bracketed_newton<G: Parametric>(
+    g: &G,
+    piece: usize,
+    q: &Point,
+    u0: f64,
+    mut lo: f64,
+    mut hi: f64,
+) -> f64 {
+    let gfun = |u: f64| {
+        let d = g.derivs_in(piece, u);
+        let r = sub(&d.p, q);
+        (dot(&d.d1, &r), dot(&d.d2, &r) + dot(&d.d1, &d.d1))
+    };
     let mut u = u0;
     for _ in 0..NEWTON_ITER {
         let (f, fp) = gfun(u);
@@ -366,6 +512,59 @@ mod tests {
             let far = helix.closest_point_near(&q, other);
             assert!(far.distance >= global.distance - 1e-12);
             assert!(far.distance > global.distance + 1.0, "{far:?}");
+        }
+    }
+
+    /// The G5 cubic of `closed_spline_loop` (crates/plan/tests/random_programs.rs): it
+    /// starts and ends at the origin, and its parametric speed nearly vanishes twice, so it
+    /// turns back within a grid step near u = 0.09 and has a near-cusp of radius 0.15 µm at
+    /// u = 0.702, whose branches pass within micrometres of each other.
+    fn hairpin() -> Curve {
+        let p = |x: f64, y: f64| [x, y, 0.0, 0.0, 0.0, 0.0];
+        Curve::from(
+            crate::Nurbs::new(
+                3,
+                alloc::vec![0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0],
+                alloc::vec![
+                    p(0.0, 0.0),
+                    p(1.3058, -0.1981),
+                    p(-5.6965, 1.2062),
+                    p(0.0, 0.0)
+                ],
+                alloc::vec![1.0; 4],
+            )
+            .unwrap(),
+        )
+    }
+
+    #[test]
+    fn points_of_a_curve_that_turns_back_are_found_on_it() {
+        let c = hairpin();
+        assert!(c.curvature_at_s(c.s_at_u(0.702)) > 5000.0);
+        // Points of the curve, densest around the places where it turns back.
+        let us = (0..=2000)
+            .map(|k| k as f64 / 2000.0)
+            .chain((0..=400).map(|k| 0.06 + 0.05 * k as f64 / 400.0))
+            .chain((0..=400).map(|k| 0.68 + 0.05 * k as f64 / 400.0));
+        for u in us {
+            let q = c.geometry().point(u);
+            let global = c.closest_point(&q);
+            assert!(global.distance <= 1e-12, "u = {u}: {global:?}");
+            // From the foot of a nearby point, as the verifier tracks a trace.
+            for near in [u - 1e-3, u + 1e-3] {
+                let local = c.closest_point_near(&q, near.clamp(0.0, 1.0));
+                assert!(local.distance <= 1e-12, "u = {u} from {near}: {local:?}");
+            }
+        }
+        // Off the curve the search still matches a dense one.
+        for q in queries().take(50) {
+            let q = [0.02 * q[0], 0.02 * q[1], 0.0, 0.0, 0.0, 0.0];
+            let shifted = [q[0] - 2.2646, q[1] + 0.7, 0.0, 0.0, 0.0, 0.0];
+            for q in [q, shifted] {
+                let cp = c.closest_point(&q);
+                let d = dense(&c, &q);
+                assert!(cp.distance <= d + 1e-12, "{cp:?} vs {d}");
+            }
         }
     }
 }

@@ -30,7 +30,7 @@ pub mod stream;
 pub mod verify;
 pub mod window;
 
-pub use bound::{Bound, lower_bound};
+pub use bound::{Bound, lower_bound, program_lower_bound};
 pub use limits::Limits;
 pub use path::{Junction, Path, PathError, Segment};
 pub use piece::{Piece, Sample};

@@ -41,6 +41,21 @@ pub enum Junction {
     Corner(f64),
 }
 
+impl Junction {
+    /// The junction from the end of `a` to the start of `b`.
+    pub fn between(a: &Segment, b: &Segment) -> Junction {
+        let t0 = a.curve.frame_at_s(a.curve.length()).tangent;
+        let t1 = b.curve.frame_at_s(0.0).tangent;
+        let dot: f64 = t0.iter().zip(&t1).map(|(x, y)| x * y).sum();
+        let angle = libm::acos(dot.clamp(-1.0, 1.0));
+        if angle < TANGENT_ANGLE_RAD {
+            Junction::Tangent
+        } else {
+            Junction::Corner(angle)
+        }
+    }
+}
+
 /// The whole path, in order.
 #[derive(Debug, Clone, Default)]
 pub struct Path {
@@ -109,15 +124,7 @@ impl Path {
     pub fn junction(&self, i: usize) -> Option<Junction> {
         let a = self.segments.get(i)?;
         let b = self.segments.get(i + 1)?;
-        let t0 = a.curve.frame_at_s(a.curve.length()).tangent;
-        let t1 = b.curve.frame_at_s(0.0).tangent;
-        let dot: f64 = t0.iter().zip(&t1).map(|(x, y)| x * y).sum();
-        let angle = libm::acos(dot.clamp(-1.0, 1.0));
-        Some(if angle < TANGENT_ANGLE_RAD {
-            Junction::Tangent
-        } else {
-            Junction::Corner(angle)
-        })
+        Some(Junction::between(a, b))
     }
 
     /// The programmed point at the end of the path (machine coordinates).

@@ -168,11 +168,10 @@ proptest! {
     }
 }
 
-/// A G5 cubic that closes on itself: the planner breaks the jerk limit somewhere on it (the
-/// interval sampling misses the place where the curve's parametric speed nearly vanishes).
-#[test]
-#[ignore = "known planner defect: self-looping splines"]
-fn closed_spline_loop() {
+/// A G5 cubic that closes on itself and turns back twice where its parametric speed nearly
+/// vanishes (near u = 0.09, and a near-cusp of radius 0.15 µm at u = 0.702): planned,
+/// sampled and verified.
+fn closed_spline_loop_report() -> (verify::Report, verify::Report) {
     let text =
         "G21 G90 G64 P0.0010 G1 X0 Y0 Z0 F300.0\nG5 I1.3058 J-0.1981 P-5.6965 Q1.2062 X0 Y0\nM2\n";
     let mut b = Builder::default();
@@ -192,6 +191,34 @@ fn closed_spline_loop() {
                 .position
         })
         .collect();
-    let report = verify::verify(&pos, PERIOD, &programmed, &limits());
-    report.within(1e-6, 1e-6, 0.01, 1e-6, 1e-9).unwrap();
+    let tracked = verify::verify(&pos, PERIOD, &programmed, &limits());
+    let exhaustive = verify::verify_with(
+        &pos,
+        PERIOD,
+        &programmed,
+        &limits(),
+        verify::Search::Exhaustive,
+    );
+    (tracked, exhaustive)
+}
+
+/// The samples lie on the curve (the pieces are sampled on it), so both deviation searches
+/// must find them there: the grid of the closest-point search used to confuse the branches
+/// where the curve turns back (5.6 µm reported at sample 377).
+#[test]
+fn closed_spline_loop_stays_on_the_path() {
+    let (tracked, exhaustive) = closed_spline_loop_report();
+    assert!(exhaustive.deviation_mm <= 1e-9, "{exhaustive:?}");
+    assert!(tracked.deviation_mm <= 1e-9, "{tracked:?}");
+    assert!(tracked.end_error_mm <= 1e-9, "{tracked:?}");
+}
+
+/// The whole check on the loop. The planner's interval sampling (`ceiling.rs`) misses the
+/// curvature peak of the near-cusp, so the trace passes it at 5 mm/s and breaks the
+/// acceleration and jerk limits (jerk ratio 3116 at sample 4381).
+#[test]
+#[ignore = "known planner defect: intervals miss the near-cusp of self-looping splines"]
+fn closed_spline_loop() {
+    let (tracked, _) = closed_spline_loop_report();
+    tracked.within(1e-6, 1e-6, 0.01, 1e-6, 1e-9).unwrap();
 }
