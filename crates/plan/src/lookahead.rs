@@ -28,8 +28,10 @@ use alloc::sync::Arc;
 use alloc::vec::Vec;
 use contour_gcode::command::PathControl;
 
-/// Bisection steps for the jerk of one period.
+/// Bisection steps for the jerk of one period: the resolution is the jerk range over 2^this.
 const BISECTION_STEPS: usize = 18;
+/// First bracketing step of the warm-started jerk search, in units of the resolution.
+const WARM_START_STEPS: f64 = 4.0;
 /// Relative slack on speed comparisons.
 const REL_EPS: f64 = 1e-9;
 /// Longest piece, s: the planner hands out what it planned piece by piece, so this bounds how
@@ -115,6 +117,8 @@ pub struct Planner {
     /// A braking being followed to its end: phases left, where it ends, the speed there,
     /// and whether it is a stop.
     landing: Option<(Brake, f64, f64, bool)>,
+    /// The jerk the last search chose, mm/s³: where the next search starts.
+    last_jerk: f64,
 }
 
 /// Outcome of checking one candidate step.
@@ -158,6 +162,7 @@ impl Planner {
             stats: PlanStats::default(),
             window_limited: false,
             landing: None,
+            last_jerk: 0.0,
         }
     }
 
@@ -381,24 +386,15 @@ impl Planner {
         let floor = self.win.min_budget();
         let top = self.check(j_hi, h, floor);
         let cruising = self.a == 0.0 && self.v >= self.win.ceiling(i0) * (1.0 - 1e-12);
+        let mut cruise = false;
         let (j, binding) = if top == Verdict::Safe {
             (j_hi, Verdict::Safe)
         } else if cruising && j_lo <= 0.0 && self.check(0.0, h, floor) == Verdict::Safe {
             // At the ceiling with nothing ahead binding: hold the speed.
+            cruise = true;
             (0.0, top)
-        } else if let Some(lo) = self.lowest_safe(j_lo, j_hi, h, floor) {
-            let (mut lo, mut hi, mut why) = (lo, j_hi, top);
-            for _ in 0..BISECTION_STEPS {
-                let mid = 0.5 * (lo + hi);
-                match self.check(mid, h, floor) {
-                    Verdict::Safe => lo = mid,
-                    v => {
-                        hi = mid;
-                        why = v;
-                    }
-                }
-            }
-            (lo, why)
+        } else if let Some(found) = self.highest_safe(j_lo, j_hi, top, h, floor) {
+            found
         } else {
             self.stats.recovery_steps += 1;
             if self.stats.recovery_times_s.len() < 16 {
@@ -419,8 +415,52 @@ impl Planner {
             self.account(binding, h);
             return;
         }
-        self.account(binding, h);
-        self.advance(j, h, false);
+        let periods = if cruise {
+            self.cruise_periods(h, floor)
+        } else {
+            1
+        };
+        self.stats.steps += periods - 1;
+        let span = h * periods as f64;
+        self.account(binding, span);
+        self.advance(j, span, false);
+    }
+
+    /// Periods (at least 1, at most one piece's worth) for which holding the current speed
+    /// stays safe and nothing better is possible, given that one period is: each period
+    /// starts on intervals whose ceiling is the speed held, and the state after the last one
+    /// is checked with every interval crossed on the way (a cruise that ends safe is safe
+    /// throughout: the same ceilings at the same speed, no acceleration to take out).
+    fn cruise_periods(&self, h: f64, floor: (f64, f64)) -> u64 {
+        let most = (MAX_PIECE_S / h) as u64;
+        // Every period must start where the ceiling is still the one held: a higher one lets
+        // a step accelerate again.
+        let reach = self.s + most as f64 * h * self.v;
+        let mut i = self.cur_iv;
+        while i < self.win.end()
+            && self.win.get(i).s0 < reach
+            && self.win.ceiling(i) <= self.v * (1.0 + REL_EPS)
+        {
+            i += 1;
+        }
+        let flat_end = if i < self.win.end() {
+            self.win.get(i).s0.min(reach)
+        } else {
+            reach
+        };
+        let mut n = 1;
+        while 2 * n <= most {
+            let before_last = self.s + (2 * n - 1) as f64 * h * self.v;
+            if before_last >= flat_end
+                || before_last >= self.path_end
+                || self.check_from((before_last, self.v, 0.0), self.cur_iv, 0.0, h, floor)
+                    != Verdict::Safe
+            {
+                break;
+            }
+            n *= 2;
+        }
+        n
     }
 
     /// On the boundary of a braking constraint, follows the braking that meets it exactly
@@ -432,7 +472,9 @@ impl Planner {
             // Arriving at q's ceiling with zero acceleration must leave everything after q
             // reachable: q dominates its next lower interval, or the arrival state is safe.
             Verdict::Ceiling(q, b)
-                if self.win.dominates_next(q) || self.arrival_is_safe(q, h, floor) =>
+                if b.0.is_finite()
+                    && b.1.is_finite()
+                    && (self.win.dominates_next(q) || self.arrival_is_safe(q, h, floor)) =>
             {
                 (self.win.get(q).s0, self.win.ceiling(q), b, false)
             }
@@ -622,6 +664,85 @@ impl Planner {
         }
     }
 
+    /// The highest safe jerk in `[lo, hi]` to the resolution `(hi − lo)·2^-BISECTION_STEPS`,
+    /// with the verdict just above it (`top`, the verdict at `hi`, when nothing between
+    /// fails); `None` when no jerk in the range is safe. The search starts from the jerk the
+    /// previous step chose, which the boundary rarely leaves by much: it brackets the boundary
+    /// by steps growing from the resolution times [`WARM_START_STEPS`], then bisects.
+    fn highest_safe(
+        &mut self,
+        lo: f64,
+        hi: f64,
+        top: Verdict,
+        h: f64,
+        floor: (f64, f64),
+    ) -> Option<(f64, Verdict)> {
+        let resolution = (hi - lo) * libm::ldexp(1.0, -(BISECTION_STEPS as i32));
+        let guess = self.last_jerk.clamp(lo + resolution, hi - resolution);
+        let (mut safe, mut unsafe_, mut why) = (lo, hi, top);
+        let mut bracketed = false;
+        if guess > lo && guess < hi {
+            let mut step = resolution * WARM_START_STEPS;
+            match self.check(guess, h, floor) {
+                Verdict::Safe => {
+                    safe = guess;
+                    loop {
+                        let probe = safe + step;
+                        if probe >= hi {
+                            break;
+                        }
+                        match self.check(probe, h, floor) {
+                            Verdict::Safe => safe = probe,
+                            v => {
+                                (unsafe_, why) = (probe, v);
+                                break;
+                            }
+                        }
+                        step *= 2.0;
+                    }
+                    bracketed = true;
+                }
+                v => {
+                    (unsafe_, why) = (guess, v);
+                    loop {
+                        let probe = (unsafe_ - step).max(lo);
+                        match self.check(probe, h, floor) {
+                            Verdict::Safe => {
+                                safe = probe;
+                                bracketed = true;
+                                break;
+                            }
+                            v if probe > lo => (unsafe_, why) = (probe, v),
+                            _ => break,
+                        }
+                        step *= 2.0;
+                    }
+                    // Braking as hard as the range allows is common: settle it at once.
+                    if bracketed && safe == lo && unsafe_ - lo > resolution {
+                        match self.check(lo + resolution, h, floor) {
+                            Verdict::Safe => safe = lo + resolution,
+                            v => (unsafe_, why) = (lo + resolution, v),
+                        }
+                    }
+                }
+            }
+        }
+        if !bracketed {
+            // Nothing safe at or below the guess: the safe set, if any, lies above it.
+            (unsafe_, why) = (hi, top);
+            safe = self.lowest_safe(lo, hi, h, floor)?;
+        }
+        while unsafe_ - safe > resolution {
+            let mid = 0.5 * (safe + unsafe_);
+            match self.check(mid, h, floor) {
+                Verdict::Safe => safe = mid,
+                v => (unsafe_, why) = (mid, v),
+            }
+        }
+        self.last_jerk = safe;
+        Some((safe, why))
+    }
+
     /// A safe jerk in `[lo, hi]` to bisect up from: `lo` itself, else the highest safe one of
     /// a few probes (the safe set is an interval, but not always at the bottom of the range).
     fn lowest_safe(&self, lo: f64, hi: f64, h: f64, floor: (f64, f64)) -> Option<f64> {
@@ -783,11 +904,22 @@ impl Planner {
     /// Whether |acceleration| `a1` at `s1` (speed `v1`, interval `i`) can be ramped down with
     /// the jerk of interval `i` to what the next interval can be entered with.
     fn accel_can_drop(&self, i: usize, s1: f64, v1: f64, a1: f64, jerk: f64, h: f64) -> bool {
+        let mag = a1.abs();
+        // The next step starts with `a1` and crosses every interval it reaches within one
+        // period (intervals can be shorter than a period's travel, in tight blends): each
+        // must admit |a1|, since a step's acceleration is checked at both of its ends.
+        let reach = s1 + h * (v1 + h * (mag + h * jerk));
+        let mut k = i + 1;
+        while k < self.win.end() && self.win.get(k).s0 <= reach {
+            if mag > self.win.get(k).accel_mm_s2 * (1.0 + REL_EPS) {
+                return false;
+            }
+            k += 1;
+        }
         let next = i + 1;
         if next >= self.win.end() {
             return true;
         }
-        let mag = a1.abs();
         let allowed = self.win.accel_entry(next);
         if mag <= allowed {
             return true;
@@ -1031,3 +1163,4 @@ impl Planner {
         }
     }
 }
+

@@ -45,6 +45,10 @@ pub struct Window {
     dominated: VecDeque<bool>,
     a_eff: VecDeque<f64>,
     stack: Vec<Entry>,
+    /// Sliding-window minima of the intervals' tangential acceleration and jerk budgets:
+    /// (global index, budget), increasing budgets from front to back.
+    min_accel: VecDeque<(usize, f64)>,
+    min_jerk: VecDeque<(usize, f64)>,
     factor: f64,
     period_s: f64,
 }
@@ -61,6 +65,8 @@ impl Window {
             dominated: VecDeque::new(),
             a_eff: VecDeque::new(),
             stack: Vec::new(),
+            min_accel: VecDeque::new(),
+            min_jerk: VecDeque::new(),
             factor,
             period_s,
         }
@@ -128,6 +134,8 @@ impl Window {
         self.dominated.push_back(false);
         self.a_eff.push_back(iv.accel_mm_s2);
         let x = self.end() - 1;
+        push_min(&mut self.min_accel, x, iv.accel_mm_s2);
+        push_min(&mut self.min_jerk, x, iv.jerk_mm_s3);
         self.link(x);
         self.smooth_back(x);
     }
@@ -196,6 +204,11 @@ impl Window {
             }
             self.base += 1;
         }
+        for mins in [&mut self.min_accel, &mut self.min_jerk] {
+            while mins.front().is_some_and(|&(k, _)| k < self.base) {
+                mins.pop_front();
+            }
+        }
     }
 
     /// Current feed override factor.
@@ -217,28 +230,18 @@ impl Window {
         }
     }
 
-    /// Smallest budgets over the whole window.
+    /// Smallest budgets (acceleration mm/s², jerk mm/s³) over the whole window; infinite
+    /// when it is empty.
     pub fn min_budget(&self) -> (f64, f64) {
-        self.stack
-            .iter()
-            .fold(self.range_budget_prefix(), |(a, j), e| {
-                (a.min(e.a), j.min(e.j))
-            })
+        let front = |m: &VecDeque<(usize, f64)>| m.front().map_or(f64::INFINITY, |e| e.1);
+        (front(&self.min_accel), front(&self.min_jerk))
     }
+}
 
-    fn range_budget_prefix(&self) -> (f64, f64) {
-        // Intervals already linked (not on the stack) are covered by their ranges.
-        let mut out = (f64::INFINITY, f64::INFINITY);
-        if let Some(first) = self.stack.first()
-            && first.idx > self.base
-        {
-            let mut i = self.base;
-            while i < first.idx {
-                let r = self.range[i - self.base];
-                out = (out.0.min(r.0), out.1.min(r.1));
-                i = self.next_lower[i - self.base];
-            }
-        }
-        out
+/// Appends `(idx, value)` to a monotone deque of sliding-window minima.
+fn push_min(mins: &mut VecDeque<(usize, f64)>, idx: usize, value: f64) {
+    while mins.back().is_some_and(|e| e.1 >= value) {
+        mins.pop_back();
     }
+    mins.push_back((idx, value));
 }
