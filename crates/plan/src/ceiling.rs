@@ -30,6 +30,10 @@ pub const RESERVE: f64 = 0.1;
 pub const MAX_INTERVAL_MM: f64 = 0.25;
 /// Largest turn of the tangent inside one interval, radians.
 pub const MAX_TURN_RAD: f64 = 0.05;
+/// Most halvings of an interval that turns more than [`MAX_TURN_RAD`].
+pub const MAX_HALVINGS: u32 = 40;
+/// Intervals shorter than this (mm) are not halved.
+pub const MIN_INTERVAL_MM: f64 = 1e-9;
 /// Highest feed override, as a factor.
 pub const MAX_OVERRIDE: f64 = 2.0;
 /// Smallest share of the straight-line tangential acceleration and jerk an interval keeps for
@@ -225,6 +229,8 @@ pub fn segment_intervals(
     breaks.dedup();
     let mut knot = knots.iter().peekable();
     let mut prev = seg.curve.derivs_at_s(0.0);
+    // Stretches still to emit, last first: (start, end, halvings so far).
+    let mut pending: Vec<(f64, f64, u32)> = Vec::new();
     for w in breaks.windows(2) {
         let (a, b) = (w[0], w[1]);
         while let Some(&&(s, cap)) = knot.peek() {
@@ -234,31 +240,55 @@ pub fn segment_intervals(
             out.push(point_cap(s_start + s, cap));
             knot.next();
         }
-        let next = seg.curve.derivs_at_s(b);
-        let mut mx = Maxima::default();
-        mx.add(&prev);
-        mx.add(&next);
-        if !straight {
-            for f in [0.25, 0.5, 0.75] {
-                mx.add(&seg.curve.derivs_at_s(a + f * (b - a)));
+        pending.push((a, b, 0));
+        while let Some((a, b, depth)) = pending.pop() {
+            let next = seg.curve.derivs_at_s(b);
+            let mut mx = Maxima::default();
+            mx.add(&prev);
+            mx.add(&next);
+            if !straight {
+                let inner = [0.25, 0.5, 0.75].map(|f| seg.curve.derivs_at_s(a + f * (b - a)));
+                // The tangent turns faster than the interval count assumed (near a vanishing
+                // parametric speed the curvature peaks within micrometres): halve.
+                let mut turn = 0.0;
+                let mut t = &prev.d1;
+                for d in inner.iter().chain([&next]) {
+                    turn += angle(t, &d.d1);
+                    t = &d.d1;
+                }
+                if turn > MAX_TURN_RAD && depth < MAX_HALVINGS && b - a > MIN_INTERVAL_MM {
+                    let m = 0.5 * (a + b);
+                    pending.push((m, b, depth + 1));
+                    pending.push((a, m, depth + 1));
+                    continue;
+                }
+                for d in &inner {
+                    mx.add(d);
+                }
+                mx.widen(1.02);
             }
-            mx.widen(1.02);
+            prev = next;
+            out.push(interval(
+                s_start + a,
+                s_start + b,
+                &mx,
+                feed,
+                rapid,
+                &vel,
+                &acc,
+                &jerk,
+                seg.modes.soft,
+                m,
+            )?);
         }
-        prev = next;
-        out.push(interval(
-            s_start + a,
-            s_start + b,
-            &mx,
-            feed,
-            rapid,
-            &vel,
-            &acc,
-            &jerk,
-            seg.modes.soft,
-            m,
-        )?);
     }
     Ok(())
+}
+
+/// Angle between unit vectors `a` and `b`, radians.
+fn angle(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    let dot: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
+    libm::acos(dot.clamp(-1.0, 1.0))
 }
 
 /// A zero-length interval at `s` with ceiling `cap`.

@@ -213,11 +213,9 @@ fn closed_spline_loop_stays_on_the_path() {
     assert!(tracked.end_error_mm <= 1e-9, "{tracked:?}");
 }
 
-/// The whole check on the loop. The planner's interval sampling (`ceiling.rs`) misses the
-/// curvature peak of the near-cusp, so the trace passes it at 5 mm/s and breaks the
-/// acceleration and jerk limits (jerk ratio 3116 at sample 4381).
+/// The whole check on the loop: the intervals must see the curvature peak of the near-cusp
+/// (they once missed it and the trace passed it at 5 mm/s, jerk ratio 3116 at sample 4381).
 #[test]
-#[ignore = "known planner defect: intervals miss the near-cusp of self-looping splines"]
 fn closed_spline_loop() {
     let (tracked, _) = closed_spline_loop_report();
     tracked.within(1e-6, 1e-6, 0.01, 1e-6, 1e-9).unwrap();
