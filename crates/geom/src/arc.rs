@@ -183,4 +183,8 @@ impl Parametric for Arc {
     fn derivs(&self, u: f64) -> Derivs {
         self.eval(u.clamp(0.0, self.sweep), true)
     }
+    fn constant_speed(&self) -> Option<f64> {
+        // A spiral's radius changes along it; rise and rotary travel are linear in u.
+        (self.r0 == self.r1).then(|| crate::vector::norm(&self.eval(0.0, true).d1))
+    }
 }

@@ -50,6 +50,25 @@ struct Leaf {
 }
 
 impl Leaf {
+    /// The leaf of a piece `[u0, u1]` along which arc length grows linearly, by `len` (mm),
+    /// from `s0`: the series are exact.
+    fn linear(piece: usize, u0: f64, u1: f64, s0: f64, len: f64) -> Leaf {
+        let mut c = [0.0; DEG + 1];
+        (c[0], c[1]) = (0.5 * len, 0.5 * len);
+        let mut ci = [0.0; DEG + 1];
+        (ci[0], ci[1]) = (0.5 * (u0 + u1), 0.5 * (u1 - u0));
+        Leaf {
+            u0,
+            u1,
+            s0,
+            len,
+            piece,
+            ci,
+            c,
+            dc: chebyshev::derivative(&c),
+        }
+    }
+
     #[inline(always)]
     fn t_of(&self, u: f64) -> f64 {
         (2.0 * u - self.u0 - self.u1) / (self.u1 - self.u0)
@@ -90,11 +109,40 @@ impl ArcLengthTable {
         let mut s = 0.0;
         for piece in 0..curve.piece_count() {
             let (a, b) = curve.piece_range(piece);
+            if let Some(speed) = curve.constant_speed() {
+                leaves.push(Leaf::linear(piece, a, b, s, speed * (b - a)));
+                s += speed * (b - a);
+                continue;
+            }
             let speed = |u: f64| norm(&curve.derivs_in(piece, u).d1);
             let piece_len = gl.adaptive(&speed, a, b, QUAD_TOL, 0.0);
-            build_leaves(&gl, &speed, piece, a, b, piece_len, &mut s, &mut leaves, 0);
+            let mut out = Leaves {
+                s: &mut s,
+                out: &mut leaves,
+            };
+            build_leaves(&gl, &speed, piece, (a, b), piece_len, Some(piece_len), &mut out, 0);
         }
         ArcLengthTable { leaves, length: s }
+    }
+
+    /// The table of the part of the curve made of its pieces `first..first + count`, for a
+    /// curve split at knots with its parametrisation kept (whose piece `i` is this curve's
+    /// piece `first + i`): the leaves of those pieces, measured from the first one's start.
+    pub fn pieces(&self, first: usize, count: usize) -> ArcLengthTable {
+        let inside = |l: &Leaf| l.piece >= first && l.piece < first + count;
+        let from = self.leaves.partition_point(|l| l.piece < first);
+        let s0 = self.leaves.get(from).map_or(self.length, |l| l.s0);
+        let leaves: Vec<Leaf> = self.leaves[from..]
+            .iter()
+            .take_while(|l| inside(l))
+            .map(|l| Leaf {
+                s0: l.s0 - s0,
+                piece: l.piece - first,
+                ..*l
+            })
+            .collect();
+        let length = leaves.last().map_or(0.0, |l| l.s0 + l.len);
+        ArcLengthTable { leaves, length }
     }
 
     /// Total arc length (mm).
@@ -199,19 +247,25 @@ fn newton(l: &Leaf, target: f64, guess: f64, max_iter: u32) -> (f64, u32) {
     (u, it)
 }
 
+/// Where [`build_leaves`] appends: the leaves so far and the arc length they cover (mm).
+struct Leaves<'a> {
+    s: &'a mut f64,
+    out: &'a mut Vec<Leaf>,
+}
+
 /// Fits the series on `[a, b]` (a part of `piece`, whose length is `scale`)
 /// and appends leaves, halving the interval while the fit misses its
-/// tolerance `FIT_TOL * scale` (at most `MAX_SPLIT_DEPTH` times).
+/// tolerance `FIT_TOL * scale` (at most `MAX_SPLIT_DEPTH` times). `integral`
+/// is the adaptive integral over `[a, b]` when already known.
 #[allow(clippy::too_many_arguments)]
 fn build_leaves(
     gl: &GaussLegendre,
     speed: &impl Fn(f64) -> f64,
     piece: usize,
-    a: f64,
-    b: f64,
+    (a, b): (f64, f64),
     scale: f64,
-    s: &mut f64,
-    out: &mut Vec<Leaf>,
+    integral: Option<f64>,
+    out: &mut Leaves,
     depth: u32,
 ) {
     let t_nodes = chebyshev::nodes();
@@ -225,7 +279,8 @@ fn build_leaves(
         vals[j] = vals[j + 1] + gl.rule(speed, ua, ub);
     }
     let len = vals[0];
-    let mut worst = libm::fabs(len - gl.adaptive(speed, a, b, QUAD_TOL, scale));
+    let integral = integral.unwrap_or_else(|| gl.adaptive(speed, a, b, QUAD_TOL, scale));
+    let mut worst = libm::fabs(len - integral);
     let c = chebyshev::fit(&vals);
     // Check between the nodes against independent quadrature.
     for j in 0..DEG {
@@ -236,14 +291,14 @@ fn build_leaves(
     let ok = worst <= FIT_TOL * scale.max(f64::MIN_POSITIVE);
     if !ok && depth < MAX_SPLIT_DEPTH && b - a > 1e-12 * (libm::fabs(a) + libm::fabs(b)) {
         let m = 0.5 * (a + b);
-        build_leaves(gl, speed, piece, a, m, scale, s, out, depth + 1);
-        build_leaves(gl, speed, piece, m, b, scale, s, out, depth + 1);
+        build_leaves(gl, speed, piece, (a, m), scale, None, out, depth + 1);
+        build_leaves(gl, speed, piece, (m, b), scale, None, out, depth + 1);
         return;
     }
     let mut leaf = Leaf {
         u0: a,
         u1: b,
-        s0: *s,
+        s0: *out.s,
         len,
         piece,
         c,
@@ -258,6 +313,6 @@ fn build_leaves(
         newton(&leaf, target, guess, 200).0
     });
     leaf.ci = chebyshev::fit(&u_nodes);
-    out.push(leaf);
-    *s += len;
+    out.out.push(leaf);
+    *out.s += len;
 }

@@ -3,9 +3,32 @@
 /// Degree of the per-leaf arc-length series.
 pub(crate) const DEG: usize = 12;
 
+/// `cos(π m / DEG)` for `m = 0..=DEG/2`, correctly rounded (the series are fitted at these
+/// angles only, so no cosine is evaluated while tables are built).
+const COS_TO_HALF: [f64; DEG / 2 + 1] = [
+    1.0,
+    0.9659258262890683,
+    0.8660254037844386,
+    0.7071067811865476,
+    0.5,
+    0.25881904510252074,
+    0.0,
+];
+
+/// `cos(π m / DEG)` for any `m ≥ 0`.
+fn cos_pi_over_deg(m: usize) -> f64 {
+    let m = m % (2 * DEG);
+    let m = if m > DEG { 2 * DEG - m } else { m };
+    if m <= DEG / 2 {
+        COS_TO_HALF[m]
+    } else {
+        -COS_TO_HALF[DEG - m]
+    }
+}
+
 /// Chebyshev–Lobatto nodes `t_j = cos(π j / DEG)`, `j = 0..=DEG` (descending).
 pub(crate) fn nodes() -> [f64; DEG + 1] {
-    core::array::from_fn(|j| libm::cos(core::f64::consts::PI * j as f64 / DEG as f64))
+    core::array::from_fn(cos_pi_over_deg)
 }
 
 /// Coefficients of the polynomial interpolating `values[j]` at `nodes()[j]`
@@ -16,7 +39,7 @@ pub(crate) fn fit(values: &[f64; DEG + 1]) -> [f64; DEG + 1] {
         let mut s = 0.0;
         for (j, v) in values.iter().enumerate() {
             let half = if j == 0 || j == DEG { 0.5 } else { 1.0 };
-            s += half * v * libm::cos(core::f64::consts::PI * (j * k) as f64 / m);
+            s += half * v * cos_pi_over_deg(j * k);
         }
         let c = 2.0 * s / m;
         if k == 0 || k == DEG { 0.5 * c } else { c }
@@ -51,6 +74,16 @@ pub(crate) fn eval(c: &[f64; DEG + 1], t: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cosine_table_matches_libm() {
+        for m in 0..=4 * DEG {
+            // The period taken out first: libm's argument π·m/DEG is rounded, more so for large m.
+            let reduced = (m % (2 * DEG)) as f64;
+            let exact = libm::cos(core::f64::consts::PI * reduced / DEG as f64);
+            assert!((cos_pi_over_deg(m) - exact).abs() < 1e-15, "m = {m}");
+        }
+    }
 
     #[test]
     fn fit_reproduces_polynomials_and_derivatives() {

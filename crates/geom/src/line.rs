@@ -79,4 +79,7 @@ impl Parametric for Line {
     fn derivs(&self, u: f64) -> Derivs {
         self.derivs_in(0, u.clamp(0.0, self.length))
     }
+    fn constant_speed(&self) -> Option<f64> {
+        Some(norm(&self.dir))
+    }
 }

@@ -40,4 +40,9 @@ pub trait Parametric {
     fn point(&self, u: f64) -> Point;
     /// Position and first three derivatives at `u` (clamped into the domain).
     fn derivs(&self, u: f64) -> Derivs;
+    /// The speed `|dC/du|` when it is the same everywhere, so that arc length is linear in
+    /// `u` (lines, circular arcs and helices); `None` otherwise.
+    fn constant_speed(&self) -> Option<f64> {
+        None
+    }
 }

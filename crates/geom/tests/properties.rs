@@ -2,7 +2,7 @@
 mod common;
 
 use common::{Rng, max_diff, norm, random_nurbs};
-use contour_geom::{Nurbs, Parametric};
+use contour_geom::{Curve, Nurbs, Parametric};
 use proptest::prelude::*;
 
 fn curve(seed: u64) -> Nurbs {
@@ -89,5 +89,44 @@ proptest! {
         }
         // The halves join at the split point.
         prop_assert!(max_diff(&left.eval(us), &right.eval(us)) <= 1e-11 * scale(&x.p));
+    }
+
+    /// Cutting a curve at interior knots gives pieces that take their parts of the curve's
+    /// arc-length table: each piece's table agrees with one built from scratch, and points at
+    /// the same arc length agree with the whole curve's.
+    #[test]
+    fn split_at_knots_shares_the_table(seed in any::<u64>(), every in 1usize..4, tq in 0.0f64..=1.0) {
+        let whole = Curve::from(curve(seed));
+        let knots = {
+            let Some(n) = nurbs_of(&whole) else { unreachable!() };
+            let (a, b) = n.domain();
+            let mut k: Vec<f64> = n.knots().iter().copied().filter(|&u| u > a && u < b).collect();
+            k.dedup();
+            k.into_iter().step_by(every).collect::<Vec<f64>>()
+        };
+        prop_assume!(!knots.is_empty());
+        let pieces = whole.split_at_knots(&knots).expect("valid cuts");
+        prop_assert_eq!(pieces.len(), knots.len() + 1);
+        let mut s0 = 0.0;
+        for piece in &pieces {
+            let Some(n) = nurbs_of(piece) else { unreachable!() };
+            let fresh = Curve::from(n.clone());
+            let len = piece.length();
+            prop_assert!((len - fresh.length()).abs() <= 1e-12 * (1.0 + whole.length()));
+            let s = tq * len;
+            let (p, q) = (piece.point_at_s(s), fresh.point_at_s(s));
+            prop_assert!(max_diff(&p, &q) <= 1e-9 * (1.0 + norm(&p)), "{:?} vs {:?}", p, q);
+            let r = whole.point_at_s(s0 + s);
+            prop_assert!(max_diff(&p, &r) <= 1e-9 * (1.0 + norm(&p)), "{:?} vs {:?}", p, r);
+            s0 += len;
+        }
+        prop_assert!((s0 - whole.length()).abs() <= 1e-12 * (1.0 + whole.length()));
+    }
+}
+
+fn nurbs_of(c: &Curve) -> Option<&Nurbs> {
+    match c.geometry() {
+        contour_geom::Geometry::Nurbs(n) => Some(n),
+        _ => None,
     }
 }

@@ -264,6 +264,13 @@ impl Nurbs {
         split::split(self, u)
     }
 
+    /// Splits the curve at the increasing parameters `cuts` (each strictly inside the
+    /// domain) into `cuts.len() + 1` curves, keeping the parametrisation; cheaper than
+    /// splitting off one piece after the other.
+    pub fn split_at(&self, cuts: &[f64]) -> Result<Vec<Nurbs>, GeomError> {
+        split::split_at(self, cuts)
+    }
+
     #[inline(always)]
     fn span_inv(&self, i: usize) -> &basis::SpanInv {
         &self.inv[i]

@@ -48,19 +48,16 @@ fn insert_knot(
     (uq, q)
 }
 
-/// Splits `c` at `u` (strictly inside the domain).
-pub(super) fn split(c: &Nurbs, u: f64) -> Result<(Nurbs, Nurbs), GeomError> {
-    let (a, b) = c.domain();
-    if !(u > a && u < b) {
-        return Err(GeomError::SplitParameter);
-    }
-    let p = c.degree;
-    let knots = &c.knots;
+/// Control data of a curve of degree `p`: knots and homogeneous points.
+type Raw = (Vec<f64>, Vec<Hpoint>);
+
+/// Splits the raw curve `(knots, pw)` of degree `p` at `u` (strictly inside its domain).
+fn split_raw(p: usize, knots: &[f64], pw: &[Hpoint], u: f64) -> (Raw, Raw) {
     // Span k with U[k] <= u < U[k+1].
-    let k = c.spans[c.piece_of(u)];
+    let k = knots.partition_point(|&x| x <= u) - 1;
     let s = knots[..=k].iter().rev().take_while(|&&x| x == u).count();
     let r = p.saturating_sub(s);
-    let (uq, q) = insert_knot(p, knots, c.homogeneous(), u, k, s, r);
+    let (uq, q) = insert_knot(p, knots, pw, u, k, s, r);
     // First index of u in the refined knots; u now has multiplicity >= p.
     let f = k + 1 - s;
     let mut left_knots = uq[..f].to_vec();
@@ -69,8 +66,39 @@ pub(super) fn split(c: &Nurbs, u: f64) -> Result<(Nurbs, Nurbs), GeomError> {
     let mut right_knots = alloc::vec![u; p + 1];
     right_knots.extend_from_slice(&uq[f + p..]);
     let right_pts = q[f - 1..].to_vec();
+    ((left_knots, left_pts), (right_knots, right_pts))
+}
+
+/// Splits `c` at `u` (strictly inside the domain).
+pub(super) fn split(c: &Nurbs, u: f64) -> Result<(Nurbs, Nurbs), GeomError> {
+    let (a, b) = c.domain();
+    if !(u > a && u < b) {
+        return Err(GeomError::SplitParameter);
+    }
+    let ((lk, lp), (rk, rp)) = split_raw(c.degree, &c.knots, c.homogeneous(), u);
     Ok((
-        Nurbs::from_homogeneous(p, left_knots, left_pts, c.lanes())?,
-        Nurbs::from_homogeneous(p, right_knots, right_pts, c.lanes())?,
+        Nurbs::from_homogeneous(c.degree, lk, lp, c.lanes())?,
+        Nurbs::from_homogeneous(c.degree, rk, rp, c.lanes())?,
     ))
+}
+
+/// Splits `c` at the increasing parameters `cuts` (each strictly inside the domain) into
+/// `cuts.len() + 1` curves, each prepared for evaluation once.
+pub(super) fn split_at(c: &Nurbs, cuts: &[f64]) -> Result<Vec<Nurbs>, GeomError> {
+    let (a, b) = c.domain();
+    let p = c.degree;
+    let mut out = Vec::with_capacity(cuts.len() + 1);
+    let (mut knots, mut pw) = (c.knots.clone(), c.homogeneous().to_vec());
+    let mut last = a;
+    for &u in cuts {
+        if !(u > last && u < b) {
+            return Err(GeomError::SplitParameter);
+        }
+        let ((lk, lp), rest) = split_raw(p, &knots, &pw, u);
+        out.push(Nurbs::from_homogeneous(p, lk, lp, c.lanes())?);
+        (knots, pw) = rest;
+        last = u;
+    }
+    out.push(Nurbs::from_homogeneous(p, knots, pw, c.lanes())?);
+    Ok(out)
 }
