@@ -120,7 +120,16 @@ impl ArcLengthTable {
                 s: &mut s,
                 out: &mut leaves,
             };
-            build_leaves(&gl, &speed, piece, (a, b), piece_len, Some(piece_len), &mut out, 0);
+            build_leaves(
+                &gl,
+                &speed,
+                piece,
+                (a, b),
+                piece_len,
+                Some(piece_len),
+                &mut out,
+                0,
+            );
         }
         ArcLengthTable { leaves, length: s }
     }

@@ -1163,4 +1163,3 @@ impl Planner {
         }
     }
 }
-
