@@ -94,6 +94,13 @@ fn run_streams_every_setpoint_to_the_axis_sim_bit_for_bit() {
         assert!(v[key].is_number(), "{key}: {v}");
     }
     assert!(v["compute_us"]["p99"].is_number() && v["latency_us"]["max"].is_number());
+    // The loop's thread takes iceoryx2 0.10's one allocation per publish (an `Rc` inside
+    // every loan) from the real-time pool; nothing reaches the system allocator, since the
+    // consumer was connected before the loop started.
+    let alloc = &v["alloc"];
+    assert_eq!(alloc["rt_alloc"], true, "{alloc}");
+    assert_eq!(alloc["pool_allocations"].as_u64(), Some(cycles), "{alloc}");
+    assert_eq!(alloc["fallbacks"], 0, "{alloc}");
 
     let sim_trace = temp("run-simulate.csv");
     let (code, out, err) = contour(&["simulate", program, "--json", "--trace", &sim_trace]);

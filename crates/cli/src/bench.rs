@@ -7,6 +7,25 @@
 //! machine period into a sink that only keeps the last setpoint. After `--seconds` the loop
 //! is stopped and the compute-time and wake-up-latency histograms are reported.
 //!
+//! # Telling work from the machine
+//!
+//! A cycle's compute time (wall clock, what the target is about) includes whatever took the
+//! CPU away inside it. Three figures separate that from the cycle's own work:
+//!
+//! - the involuntary context switches of the loop's thread during the loop (a preemption
+//!   inside the guest; under `SCHED_FIFO` normally none);
+//! - *machine noise*: after the loop, the loop's thread (same priority, same CPU set) spins
+//!   for [`NOISE_PROBE`] reading the clock, and every gap of at least [`NOISE_GAP_NS`]
+//!   between two reads is an interruption it did not cause (interrupts, the hypervisor
+//!   running something else). Their rate above the target, times the loop's total compute
+//!   time, is the number of cycles expected to exceed the target from noise alone, to compare
+//!   with the number that did;
+//! - with `--cpu-time`, each cycle's compute also in thread CPU time
+//!   ([`Runner::measure_cpu_time`]), which stands still while the thread is descheduled or
+//!   the VM's steal time is accounted. It costs a system call per cycle, which measurably
+//!   raises the wall-clock tail, so it is off by default. Time the guest kernel does not
+//!   know was taken (no steal time reported, interrupts) still counts as CPU time.
+//!
 //! A program shorter than the run is looped: lap `n` is the same pieces with their times
 //! shifted by `n` times the program's duration, so the loop never reaches the end of the
 //! program and always runs for the requested time. Between laps the setpoints jump back to
@@ -18,7 +37,10 @@ use crate::simulate::machine_limits;
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
 use contour_gcode::program::{Output, Program};
 use contour_gcode::{Dialect, Severity};
-use contour_interp::{Feeder, NoHook, Piece, RtConfig, Sample, Sink, Stats, Summary, channel};
+use contour_interp::rt::monotonic_ns;
+use contour_interp::{
+    Feeder, Histogram, Piece, RtConfig, Runner, Sample, Sink, Stats, Summary, channel,
+};
 use contour_machine::Machine;
 use contour_plan::offline::{Builder, plan_all};
 use serde_json::json;
@@ -40,6 +62,13 @@ const DEFAULT_CURVES: usize = 8;
 const DEFAULT_POINTS: usize = 100;
 /// The target of the issue: compute p99.99 at most this many µs (125 µs period, 3 axes).
 const TARGET_COMPUTE_P99_99_US: f64 = 2.0;
+/// The same target, ns.
+const TARGET_NS: u64 = 2000;
+/// How long the loop's thread spins after the loop to measure the machine's noise.
+const NOISE_PROBE: Duration = Duration::from_millis(250);
+/// Shortest gap between two clock reads of the noise probe counted as an interruption, ns
+/// (a read takes about 25 ns).
+const NOISE_GAP_NS: u64 = 1000;
 
 /// The built-in program: a helical ring in XYZ, traced as 8 rational cubic NURBS
 /// (LinuxCNC `G5.2 P1 L4` … `G5.3`), each with 100 control points about 2 mm apart
@@ -197,6 +226,69 @@ impl Sink for LastSink {
     }
 }
 
+/// Interruptions of a spinning thread.
+struct Noise {
+    /// How long it spun, ns.
+    spin_ns: u64,
+    /// Gaps of at least [`NOISE_GAP_NS`] between two clock reads, ns.
+    gaps: Box<Histogram>,
+}
+
+impl Noise {
+    /// Spins on the calling thread for `duration`, recording every gap of at least
+    /// [`NOISE_GAP_NS`] between two consecutive reads of the monotonic clock.
+    fn probe(duration: Duration) -> Noise {
+        let mut gaps = Box::new(Histogram::new());
+        let start = monotonic_ns();
+        let end = start + duration.as_nanos() as u64;
+        let mut last = start;
+        while last < end {
+            let now = monotonic_ns();
+            if now - last >= NOISE_GAP_NS {
+                gaps.record(now - last);
+            }
+            last = now;
+        }
+        Noise {
+            spin_ns: last - start,
+            gaps,
+        }
+    }
+
+    fn spin_s(&self) -> f64 {
+        self.spin_ns as f64 * 1e-9
+    }
+
+    /// Interruptions longer than the target.
+    fn over_target(&self) -> u64 {
+        self.gaps.count_above(TARGET_NS)
+    }
+
+    /// Interruptions longer than the target, per second.
+    fn over_target_per_s(&self) -> f64 {
+        self.over_target() as f64 / self.spin_s()
+    }
+
+    /// Share of the spin lost to interruptions.
+    fn lost_share(&self) -> f64 {
+        self.gaps.mean() * self.gaps.count() as f64 / self.spin_ns as f64
+    }
+
+    /// Cycles expected to exceed the target from noise alone: the rate of interruptions
+    /// longer than the target times the loop's total compute time.
+    fn expected_hits(&self, compute: &Summary) -> f64 {
+        self.over_target_per_s() * compute.mean_ns * compute.count as f64 * 1e-9
+    }
+}
+
+/// What the real-time thread hands back besides the sampler and the sink.
+struct RtResult {
+    stats: Stats,
+    /// Cycles whose compute exceeded the target, wall clock.
+    over_target: u64,
+    noise: Noise,
+}
+
 fn us(ns: u64) -> f64 {
     ns as f64 / 1000.0
 }
@@ -225,8 +317,15 @@ fn row(name: &str, s: &Summary) -> String {
     )
 }
 
-/// `contour bench`: returns the exit code.
-pub fn run(file: Option<&FsPath>, args: &ProgramArgs, seconds: f64, as_json: bool) -> u8 {
+/// `contour bench`: returns the exit code. With `cpu_time`, each cycle is also measured in
+/// thread CPU time.
+pub fn run(
+    file: Option<&FsPath>,
+    args: &ProgramArgs,
+    seconds: f64,
+    as_json: bool,
+    cpu_time: bool,
+) -> u8 {
     if !(seconds.is_finite() && seconds > 0.0) {
         eprintln!("contour: --seconds must be a positive number of seconds, got {seconds}");
         return EXIT_USAGE;
@@ -297,13 +396,24 @@ pub fn run(file: Option<&FsPath>, args: &ProgramArgs, seconds: f64, as_json: boo
             return EXIT_USAGE;
         }
     };
-    let rt = contour_interp::spawn(
-        RtConfig::default(),
-        sampler,
-        LastSink::default(),
-        NoHook,
-        Arc::clone(&stop),
-    );
+    let rt = {
+        let stop = Arc::clone(&stop);
+        let mut sampler = sampler;
+        thread::Builder::new()
+            .name("contour-rt".into())
+            .spawn(move || {
+                contour_interp::rt_alloc::mark_current_thread();
+                let mut sink = LastSink::default();
+                let mut runner = Runner::new(RtConfig::default()).measure_cpu_time(cpu_time);
+                let stats = runner.run(&mut sampler, &mut sink, &stop);
+                let result = RtResult {
+                    stats,
+                    over_target: runner.compute_histogram().count_above(TARGET_NS),
+                    noise: Noise::probe(NOISE_PROBE),
+                };
+                (result, sampler, sink)
+            })
+    };
     let rt = match rt {
         Ok(h) => h,
         Err(e) => {
@@ -315,7 +425,7 @@ pub fn run(file: Option<&FsPath>, args: &ProgramArgs, seconds: f64, as_json: boo
     };
     thread::sleep(Duration::from_secs_f64(seconds));
     stop.store(true, Ordering::Relaxed);
-    let Ok((stats, sampler, sink)) = rt.join() else {
+    let Ok((result, sampler, sink)) = rt.join() else {
         let _ = feeding.join();
         eprintln!("contour: the real-time thread panicked");
         return EXIT_FAILED;
@@ -326,7 +436,9 @@ pub fn run(file: Option<&FsPath>, args: &ProgramArgs, seconds: f64, as_json: boo
     let sink = std::hint::black_box(sink);
 
     let report = Report {
-        stats,
+        stats: result.stats,
+        over_target: result.over_target,
+        noise: result.noise,
         period_s,
         axes,
         moves,
@@ -336,6 +448,7 @@ pub fn run(file: Option<&FsPath>, args: &ProgramArgs, seconds: f64, as_json: boo
         file,
         last_k: sink.k,
     };
+    crate::run::warn_alloc(&report.stats.alloc);
     if as_json {
         println!("{}", report.json());
     } else {
@@ -347,6 +460,8 @@ pub fn run(file: Option<&FsPath>, args: &ProgramArgs, seconds: f64, as_json: boo
 /// What is printed.
 struct Report<'a> {
     stats: Stats,
+    over_target: u64,
+    noise: Noise,
     period_s: f64,
     axes: usize,
     moves: usize,
@@ -393,7 +508,13 @@ impl Report<'_> {
             "max_burst": s.max_burst,
             "lost_returns": s.lost_returns,
             "compute_us": summary_json(&s.compute_ns),
+            "compute_cpu_us": s.compute_cpu_ns.as_ref().map(summary_json),
             "latency_us": summary_json(&s.latency_ns),
+            "context_switches": {
+                "voluntary": s.context_switches.voluntary,
+                "involuntary": s.context_switches.involuntary,
+            },
+            "alloc": crate::run::alloc_json(&s.alloc),
             "period_share": {
                 "compute_p99_99": self.share(s.compute_ns.p99_99_ns),
                 "compute_max": self.share(s.compute_ns.max_ns),
@@ -401,6 +522,16 @@ impl Report<'_> {
             "target": {
                 "compute_p99_99_us": TARGET_COMPUTE_P99_99_US,
                 "met": us(s.compute_ns.p99_99_ns) <= TARGET_COMPUTE_P99_99_US,
+                "cycles_over": self.over_target,
+            },
+            "noise": {
+                "spin_s": self.noise.spin_s(),
+                "gap_threshold_us": us(NOISE_GAP_NS),
+                "interruption_us": summary_json(&self.noise.gaps.summary()),
+                "over_target": self.noise.over_target(),
+                "over_target_per_s": self.noise.over_target_per_s(),
+                "lost_share": self.noise.lost_share(),
+                "expected_cycles_over_target": self.noise.expected_hits(&s.compute_ns),
             },
             "rt": {
                 "sched_fifo_priority": s.rt.fifo_priority,
@@ -442,12 +573,38 @@ impl Report<'_> {
             "µs", "p50", "p99", "p99.9", "p99.99", "max"
         );
         let _ = writeln!(t, "{}", row("compute", &s.compute_ns));
+        if let Some(cpu) = &s.compute_cpu_ns {
+            let _ = writeln!(t, "{}", row("compute, CPU time", cpu));
+        }
         let _ = writeln!(t, "{}", row("wake-up latency", &s.latency_ns));
+        if s.compute_cpu_ns.is_some() {
+            let _ = writeln!(
+                t,
+                "(CPU time includes reading the CPU clock, a system call: about the difference \
+                 of the two p50s)"
+            );
+        }
         let _ = writeln!(t);
         let _ = writeln!(
             t,
             "overruns {}, late cycles {}, starved cycles {}, longest catch-up burst {} cycles",
             s.overruns, s.late_cycles, s.starved_cycles, s.max_burst
+        );
+        let _ = writeln!(
+            t,
+            "context switches of the loop's thread: {} involuntary, {} voluntary",
+            s.context_switches.involuntary, s.context_switches.voluntary
+        );
+        let _ = writeln!(
+            t,
+            "allocations in the loop: {} from the real-time pool, {} reached the system allocator{}",
+            s.alloc.pool_allocations,
+            s.alloc.fallbacks,
+            if s.alloc.rt_alloc {
+                ""
+            } else {
+                " (real-time allocator not installed)"
+            }
         );
         let _ = writeln!(
             t,
@@ -458,12 +615,28 @@ impl Report<'_> {
         let p9999 = us(s.compute_ns.p99_99_ns);
         let _ = writeln!(
             t,
-            "target compute p99.99 <= {TARGET_COMPUTE_P99_99_US:.3} µs: {} ({p9999:.3} µs)",
+            "target compute p99.99 <= {TARGET_COMPUTE_P99_99_US:.3} µs: {} ({p9999:.3} µs); {} \
+             cycles over {TARGET_COMPUTE_P99_99_US:.3} µs",
             if p9999 <= TARGET_COMPUTE_P99_99_US {
                 "met"
             } else {
                 "NOT met"
-            }
+            },
+            self.over_target
+        );
+        let n = &self.noise;
+        let _ = writeln!(
+            t,
+            "machine noise: spinning {:.3} s, the loop's thread was interrupted {} times for \
+             more than {TARGET_COMPUTE_P99_99_US:.3} µs ({:.0} per s, longest {:.3} µs, {:.2} % \
+             of the time), so {:.1} cycles over {TARGET_COMPUTE_P99_99_US:.3} µs are expected \
+             from noise alone",
+            n.spin_s(),
+            n.over_target(),
+            n.over_target_per_s(),
+            us(n.gaps.max()),
+            100.0 * n.lost_share(),
+            n.expected_hits(&s.compute_ns)
         );
         let fifo = s.rt.fifo_priority.map_or_else(
             || "no (normal scheduler)".to_owned(),

@@ -111,6 +111,8 @@ enum Command {
     /// at F6000, so every cycle evaluates a NURBS. A program shorter than --seconds is
     /// looped (each lap shifted in time by the program's duration); the run always lasts
     /// --seconds. The loop asks for SCHED_FIFO 80 and mlockall and reports what it got.
+    /// Afterwards its thread spins for 0.25 s to measure the machine's own interruptions
+    /// (noise), which tells how many cycles over the target the machine alone explains.
     Bench {
         /// The program (the built-in dense NURBS program when left out).
         file: Option<PathBuf>,
@@ -122,6 +124,11 @@ enum Command {
         /// Print one JSON object on stdout (timings in microseconds).
         #[arg(long)]
         json: bool,
+        /// Also measure each cycle's compute in thread CPU time, to tell work from time the
+        /// thread was not running (adds a system call per cycle, which itself raises the
+        /// wall-clock tail a little).
+        #[arg(long)]
+        cpu_time: bool,
     },
     /// Plan the program, run it through the real-time loop at the machine period and
     /// publish the setpoints over iceoryx2 to a spawned `contour axis-sim`; print the timing
@@ -275,7 +282,8 @@ pub fn main() -> ExitCode {
             program,
             seconds,
             json,
-        } => bench::run(file.as_deref(), &program, seconds, json),
+            cpu_time,
+        } => bench::run(file.as_deref(), &program, seconds, json, cpu_time),
         Command::Run {
             file,
             program,

@@ -12,12 +12,16 @@
 //! N µs after every K-th cycle (interp's `DelayHook`), forcing overruns and catch-up bursts;
 //! `tests/cli_run.rs` checks that the stream stays gap-free and bit-identical with them.
 //!
-//! Known limitation: iceoryx2 0.10 allocates one small `Rc` per loaned sample inside
-//! `SetpointPublisher::publish` (see `contour-ipc`; `send_copy` and `loan` do the same), so
-//! the loop is not allocation-free while it publishes over iceoryx2.
+//! iceoryx2 0.10 allocates one small `Rc` per loaned sample inside
+//! `SetpointPublisher::publish` (see `contour-ipc`; `send_copy` and `loan` do the same). The
+//! real-time thread is marked for the real-time allocator (`contour_interp::rt_alloc`, the
+//! `contour` binary's global allocator), so that `Rc` comes from a preallocated lock-free pool,
+//! never from the system allocator; the summary's `alloc` reports the pool allocations and
+//! any fallback to the system allocator (a nonzero `fallbacks` is printed as a warning).
 
 use crate::simulate::machine_limits;
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
+use contour_interp::rt_alloc::LoopAlloc;
 use contour_interp::{
     DelayHook, FLAG_END, RtConfig, Runner, Sample, Sink, Stats, Summary, channel,
 };
@@ -241,6 +245,7 @@ pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
         std::thread::Builder::new()
             .name("contour-rt".into())
             .spawn(move || {
+                contour_interp::rt_alloc::mark_current_thread();
                 let publisher = match SetpointPublisher::new(&service, &IpcConfig::default()) {
                     Ok(p) => p,
                     Err(e) => {
@@ -379,6 +384,7 @@ pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
             "timer_slack_1ns": st.rt.timer_slack_1ns,
             "degraded": st.rt.degraded,
         },
+        "alloc": alloc_json(&st.alloc),
         "publish_errors": r.publish_errors,
         "unreached": r.unreached,
         "axis_sim": axis_sim,
@@ -387,6 +393,7 @@ pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
         && (child_code != Some(0)
             || summary["axis_sim"]["ok"] != true
             || summary["axis_sim"]["received"] != st.cycles);
+    warn_alloc(&st.alloc);
     if opts.json {
         println!("{summary}");
     } else {
@@ -420,6 +427,32 @@ pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
         }
     }
     if failed { EXIT_FAILED } else { 0 }
+}
+
+/// The real-time allocator's counts of a loop, as JSON.
+pub(crate) fn alloc_json(a: &LoopAlloc) -> Value {
+    json!({
+        "rt_alloc": a.rt_alloc,
+        "pool_allocations": a.pool_allocations,
+        "fallbacks": a.fallbacks,
+    })
+}
+
+/// Warns on stderr when the loop reached the system allocator, or ran without the real-time
+/// allocator.
+pub(crate) fn warn_alloc(a: &LoopAlloc) {
+    if !a.rt_alloc {
+        eprintln!(
+            "contour: warning: the real-time allocator is not installed: allocations in the \
+             real-time loop went to the system allocator"
+        );
+    } else if a.fallbacks > 0 {
+        eprintln!(
+            "contour: warning: {} allocator calls in the real-time loop reached the system \
+             allocator (pool too small, or a consumer connected mid-run)",
+            a.fallbacks
+        );
+    }
 }
 
 /// Waits for the axis-sim child (at most [`CHILD_TIMEOUT`]) and parses its JSON summary.

@@ -5,6 +5,10 @@
 //! bucket also takes every value of 2^40 ns (18 minutes) and more; the exact maximum is kept
 //! separately.
 //! Recording is a few integer operations on a fixed array: no allocation, ever.
+//! [`SharedHistogram`] is the same in atomics, for a histogram read while it is written.
+
+#[cfg(target_has_atomic = "64")]
+use core::sync::atomic::{AtomicU64, Ordering::Relaxed};
 
 /// Bits of linear resolution inside each power of two.
 const SUB_BITS: u32 = 5;
@@ -118,6 +122,12 @@ impl Histogram {
         }
     }
 
+    /// Number of values above `ns`, to the bucket: values in the bucket holding `ns` are not
+    /// counted, so values less than 1/32 above `ns` may be missed.
+    pub fn count_above(&self, ns: u64) -> u64 {
+        self.counts[index(ns) + 1..].iter().sum()
+    }
+
     /// The value at quantile `q` in `[0, 1]`: the upper edge of the bucket holding the
     /// `⌈q·n⌉`-th smallest value (at least the first), capped at the exact maximum. It
     /// overstates the true quantile by less than 1/32 of it; 0 when empty.
@@ -179,6 +189,87 @@ pub struct Summary {
     pub max_ns: u64,
 }
 
+/// A [`Histogram`] that one thread records into while other threads read it (live
+/// statistics of a running loop): the same buckets, in relaxed atomics.
+///
+/// Recording is a few relaxed loads and stores, no read-modify-write: there must be one
+/// writer at a time. A reader's [`SharedHistogram::snapshot`] may catch a record half-way
+/// (a bucket counted, the sum not yet), never a torn number.
+#[cfg(target_has_atomic = "64")]
+pub struct SharedHistogram {
+    counts: [AtomicU64; BUCKETS],
+    sum: AtomicU64,
+    min: AtomicU64,
+    max: AtomicU64,
+}
+
+#[cfg(target_has_atomic = "64")]
+impl core::fmt::Debug for SharedHistogram {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("SharedHistogram")
+            .field("summary", &self.snapshot().summary())
+            .finish()
+    }
+}
+
+#[cfg(target_has_atomic = "64")]
+impl Default for SharedHistogram {
+    fn default() -> SharedHistogram {
+        SharedHistogram::new()
+    }
+}
+
+#[cfg(target_has_atomic = "64")]
+impl SharedHistogram {
+    /// An empty histogram.
+    pub const fn new() -> SharedHistogram {
+        SharedHistogram {
+            counts: [const { AtomicU64::new(0) }; BUCKETS],
+            sum: AtomicU64::new(0),
+            min: AtomicU64::new(u64::MAX),
+            max: AtomicU64::new(0),
+        }
+    }
+
+    /// Records one value (ns). The writer's side: one thread at a time.
+    #[inline]
+    pub fn record(&self, ns: u64) {
+        let bump = |a: &AtomicU64, by: u64| a.store(a.load(Relaxed).wrapping_add(by), Relaxed);
+        bump(&self.counts[index(ns)], 1);
+        bump(&self.sum, ns);
+        if ns < self.min.load(Relaxed) {
+            self.min.store(ns, Relaxed);
+        }
+        if ns > self.max.load(Relaxed) {
+            self.max.store(ns, Relaxed);
+        }
+    }
+
+    /// Empties the histogram. The writer's side.
+    pub fn reset(&self) {
+        for c in &self.counts {
+            c.store(0, Relaxed);
+        }
+        self.sum.store(0, Relaxed);
+        self.min.store(u64::MAX, Relaxed);
+        self.max.store(0, Relaxed);
+    }
+
+    /// A copy of the values recorded so far (any thread). Its count is the sum of the
+    /// buckets read, so its quantiles are consistent with them.
+    pub fn snapshot(&self) -> Histogram {
+        let mut h = Histogram::new();
+        for (to, from) in h.counts.iter_mut().zip(&self.counts) {
+            *to = from.load(Relaxed);
+            h.count += *to;
+        }
+        h.sum = u128::from(self.sum.load(Relaxed));
+        h.min = self.min.load(Relaxed);
+        h.max = self.max.load(Relaxed);
+        h
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -226,6 +317,22 @@ mod tests {
     }
 
     #[test]
+    fn counts_above_a_value_to_the_bucket() {
+        let mut h = Histogram::new();
+        assert_eq!(h.count_above(0), 0);
+        for v in [10, 2000, 2100, 2200, 50_000, u64::MAX] {
+            h.record(v);
+        }
+        assert_eq!(h.count_above(5), 6);
+        assert_eq!(h.count_above(10), 5);
+        // 2000 lies in the bucket [1984, 2015], so 2000 itself is not above it.
+        assert_eq!(h.count_above(2000), 4);
+        assert_eq!(h.count_above(2150), 3);
+        assert_eq!(h.count_above(49_000), 2);
+        assert_eq!(h.count_above(u64::MAX), 0);
+    }
+
+    #[test]
     fn empty_and_single() {
         let mut h = Histogram::new();
         assert_eq!(h.summary(), Summary::default());
@@ -237,5 +344,17 @@ mod tests {
         );
         h.reset();
         assert_eq!(h.count(), 0);
+    }
+
+    #[test]
+    fn a_shared_histogram_reads_as_the_plain_one() {
+        let (mut plain, shared) = (Histogram::new(), SharedHistogram::new());
+        for ns in [0, 7, 31, 32, 1000, 125_000, 3_000_000, u64::MAX / 4] {
+            plain.record(ns);
+            shared.record(ns);
+        }
+        assert_eq!(shared.snapshot().summary(), plain.summary());
+        shared.reset();
+        assert_eq!(shared.snapshot().summary(), Histogram::new().summary());
     }
 }

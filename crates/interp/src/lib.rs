@@ -22,6 +22,10 @@
 //! - `rt` and `runner` (feature `std`, Linux): thread setup (SCHED_FIFO, mlockall, CPU
 //!   affinity, with one warning where not permitted), the loop waking at absolute deadlines,
 //!   catching up every missed cycle in order, and its [`Stats`].
+//! - `rt_alloc` (feature `std`, Linux): the real-time global allocator, a lock-free pool of
+//!   fixed-size blocks for threads marked real-time (the loop's thread is), so that what a
+//!   transport allocates per cycle (iceoryx2 0.10's per-sample `Rc`) never reaches the system
+//!   allocator.
 //!
 //! The loop allocates nothing, takes no lock and makes no system call other than its sleep
 //! (and whatever the sink's publish does); `tests/no_alloc.rs` checks the allocation part.
@@ -35,17 +39,21 @@ pub mod hist;
 #[cfg(all(feature = "std", target_os = "linux"))]
 pub mod rt;
 #[cfg(all(feature = "std", target_os = "linux"))]
+pub mod rt_alloc;
+#[cfg(all(feature = "std", target_os = "linux"))]
 pub mod runner;
 pub mod sampler;
 pub mod sink;
 
 pub use contour_plan::{Piece, Sample};
+#[cfg(target_has_atomic = "64")]
+pub use hist::SharedHistogram;
 pub use hist::{Histogram, Summary};
 #[cfg(all(feature = "std", target_os = "linux"))]
-pub use rt::{RtConfig, RtStatus};
+pub use rt::{ContextSwitches, RtConfig, RtStatus};
 #[cfg(all(feature = "std", target_os = "linux"))]
 pub use runner::{DelayHook, Hook, NoHook, Runner, Stats, StopReason, spawn};
 pub use sampler::{
-    FLAG_END, FLAG_LATE, FLAG_STARVED, Feeder, Full, Item, Output, Sampler, channel,
+    FLAG_END, FLAG_LATE, FLAG_STARVED, Feeder, Full, Item, Output, Sampler, Source, channel,
 };
 pub use sink::{Published, Sink, VecSink};

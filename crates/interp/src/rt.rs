@@ -82,6 +82,59 @@ pub fn monotonic_ns() -> u64 {
     ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
 }
 
+/// CPU time the calling thread has used, ns (`CLOCK_THREAD_CPUTIME_ID`): it does not advance
+/// while the thread is preempted or descheduled, nor (with paravirtual steal-time accounting,
+/// as on KVM guests) while the hypervisor runs something else; interrupts handled while the
+/// thread runs do count unless the kernel accounts IRQ time separately. Unlike
+/// [`monotonic_ns`] it is a real system call (no vDSO), so the loop reads it only when asked
+/// to ([`Runner::measure_cpu_time`](crate::Runner::measure_cpu_time)).
+#[inline]
+pub fn thread_cpu_ns() -> u64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec; CLOCK_THREAD_CPUTIME_ID exists on every
+    // Linux.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
+}
+
+/// Context switches of a thread, from `getrusage(RUSAGE_THREAD)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct ContextSwitches {
+    /// The thread gave up the CPU itself (sleeping, blocking).
+    pub voluntary: u64,
+    /// The scheduler took the CPU away (preemption by a higher-priority task, or the end of
+    /// a time slice). Time taken by the hypervisor does not show here.
+    pub involuntary: u64,
+}
+
+impl ContextSwitches {
+    /// The calling thread's counts so far (zero if `getrusage` fails).
+    pub fn current_thread() -> ContextSwitches {
+        // SAFETY: rusage is plain data; zero is a valid value.
+        let mut usage: libc::rusage = unsafe { core::mem::zeroed() };
+        // SAFETY: `usage` is a valid, writable rusage; RUSAGE_THREAD is the calling thread.
+        if unsafe { libc::getrusage(libc::RUSAGE_THREAD, &mut usage) } != 0 {
+            return ContextSwitches::default();
+        }
+        ContextSwitches {
+            voluntary: usage.ru_nvcsw as u64,
+            involuntary: usage.ru_nivcsw as u64,
+        }
+    }
+
+    /// The switches from `earlier` to `self` (two readings of the same thread).
+    pub fn since(self, earlier: ContextSwitches) -> ContextSwitches {
+        ContextSwitches {
+            voluntary: self.voluntary.saturating_sub(earlier.voluntary),
+            involuntary: self.involuntary.saturating_sub(earlier.involuntary),
+        }
+    }
+}
+
 /// Sleeps until `CLOCK_MONOTONIC` reaches `deadline_ns` (absolute, `TIMER_ABSTIME`), retrying
 /// with the same deadline when a signal interrupts the sleep. Returns at once for a deadline
 /// in the past.

@@ -339,3 +339,37 @@ impl Sampler {
         self.input.slots()
     }
 }
+
+/// What the real-time loop samples: a [`Sampler`], or a wrapper that switches between
+/// samplers (the daemon replaces the queued tail of the motion this way). Every method is
+/// called on the real-time thread and must not allocate, free or lock.
+pub trait Source {
+    /// The interpolation period T, s.
+    fn period_s(&self) -> f64;
+    /// The setpoint of cycle `k` (see [`Sampler::step`]).
+    fn step(&mut self, k: u64) -> Output;
+    /// Starved cycles so far.
+    fn starved_cycles(&self) -> u64;
+    /// Pieces leaked instead of being dropped on the real-time thread so far.
+    fn lost_returns(&self) -> u64;
+}
+
+impl Source for Sampler {
+    #[inline]
+    fn period_s(&self) -> f64 {
+        Sampler::period_s(self)
+    }
+
+    #[inline]
+    fn step(&mut self, k: u64) -> Output {
+        Sampler::step(self, k)
+    }
+
+    fn starved_cycles(&self) -> u64 {
+        Sampler::starved_cycles(self)
+    }
+
+    fn lost_returns(&self) -> u64 {
+        Sampler::lost_returns(self)
+    }
+}

@@ -219,3 +219,51 @@ fn rt_setup_reports_what_this_machine_permits() {
         stats.rt.fifo_priority.is_none() || !stats.rt.memory_locked || stats.rt.cpu.is_none()
     );
 }
+
+#[test]
+fn cpu_time_and_context_switches_are_measured_per_run() {
+    let segments = program_segments();
+    let pieces = rest_to_rest(&segments[0], 0.0);
+    let run = |cpu_time: bool| {
+        let (mut feeder, mut sampler) = channel(pieces.len() + 1, T, [0.0; 6]);
+        for p in &pieces {
+            feeder.push(p.clone()).unwrap();
+        }
+        feeder.end().unwrap();
+        let mut sink = VecSink::with_capacity(5000);
+        let stop = AtomicBool::new(false);
+        std::thread::scope(|s| {
+            s.spawn(|| {
+                let mut runner = Runner::new(RtConfig::unprivileged()).measure_cpu_time(cpu_time);
+                let stats = runner.run(&mut sampler, &mut sink, &stop);
+                (stats, runner.compute_cpu_histogram().count())
+            })
+            .join()
+            .unwrap()
+        })
+    };
+    let (plain, recorded) = run(false);
+    assert_eq!(plain.stop, StopReason::End);
+    assert_eq!(plain.compute_cpu_ns, None);
+    assert_eq!(recorded, 0);
+    let (measured, recorded) = run(true);
+    assert_eq!(measured.cycles, plain.cycles);
+    let cpu = measured.compute_cpu_ns.expect("CPU time asked for");
+    assert_eq!((cpu.count, recorded), (measured.cycles, measured.cycles));
+    // The thread CPU clock advances while the cycle computes (it includes its own read).
+    assert!(cpu.min_ns > 0 && cpu.max_ns >= cpu.p50_ns, "{cpu:?}");
+    // Every sleep to a deadline still ahead gives the CPU up: a voluntary switch.
+    for stats in [plain, measured] {
+        let s = stats.context_switches;
+        assert!(
+            s.voluntary > 0 && s.voluntary <= stats.wakeups + 1,
+            "{stats:?}"
+        );
+    }
+    // This test binary keeps the system allocator: the loop says so, and counts nothing.
+    assert!(!measured.alloc.rt_alloc);
+    assert_eq!(
+        (measured.alloc.pool_allocations, measured.alloc.fallbacks),
+        (0, 0)
+    );
+}

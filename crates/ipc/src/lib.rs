@@ -22,7 +22,8 @@
 //! [`SetpointPublisher::publish`] loans a shared-memory sample, writes the setpoint and
 //! sends it: no lock and no system call in the steady state except the wake-up, and no
 //! allocation by this crate (iceoryx2 0.10 allocates one small `Rc` per loan internally, on
-//! every one of its publish paths, `send_copy` included).
+//! every one of its publish paths, `send_copy` included; the `contour` binary serves it on the
+//! real-time thread from the lock-free pool of `contour_interp::rt_alloc`).
 //! Errors returned on that path do not allocate either.
 //!
 //! # Dead peers

@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::{Publisher, PublisherCreateError};
+use iceoryx2::port::update_connections::UpdateConnections;
 use iceoryx2::prelude::*;
 
 use crate::services::{self, EVENT_SETPOINTS, Events, PubSub};
@@ -105,10 +106,15 @@ impl SetpointPublisher {
     /// small `Rc` for every loaned sample (`SampleMutUninit::new`) and frees it on send;
     /// this crate allocates nothing itself. Every iceoryx2 0.10 publish path does the same
     /// (`send_copy`, `loan` and `loan_uninit` all build the sample's shared state), so no
-    /// other path avoids it (`tests/no_alloc.rs` checks all of this). When a
+    /// other path avoids it (`tests/no_alloc.rs` checks all of this). The `contour` binary's
+    /// global allocator (`contour_interp::rt_alloc`) serves that `Rc` from a lock-free pool
+    /// on the marked real-time thread, so the loop never reaches the system allocator. When a
     /// subscriber connects or disconnects, the next call maps or unmaps its shared memory
     /// (iceoryx2 updates connections inside `send`): count it as an expected overrun and
-    /// connect the consumer before streaming.
+    /// connect the consumer before streaming ([`wait_for_subscribers`] then [`connect`]s).
+    ///
+    /// [`wait_for_subscribers`]: Self::wait_for_subscribers
+    /// [`connect`]: Self::connect
     ///
     /// # Errors
     ///
@@ -191,7 +197,8 @@ impl SetpointPublisher {
     }
 
     /// Waits until at least `count` subscribers are connected, polling every millisecond and
-    /// cleaning up dead nodes now and then. Returns whether they came within `timeout`.
+    /// cleaning up dead nodes now and then, and then connects to them
+    /// ([`connect`](Self::connect)). Returns whether they came within `timeout`.
     /// Not real-time safe; meant for start-up, before the real-time loop.
     pub fn wait_for_subscribers(&mut self, count: usize, timeout: Duration) -> bool {
         let start = Instant::now();
@@ -207,6 +214,7 @@ impl SetpointPublisher {
             };
             if n >= count {
                 self.seen_subscriber |= n > 0;
+                self.connect();
                 return true;
             }
             if start.elapsed() >= timeout {
@@ -215,6 +223,18 @@ impl SetpointPublisher {
             polls = polls.wrapping_add(1);
             std::thread::sleep(Duration::from_millis(1));
         }
+    }
+
+    /// Connects the publisher to the subscribers registered now and the notifier to their
+    /// listeners (maps their shared memory, opens their sockets): the work the next
+    /// [`publish`](Self::publish) would otherwise do inside the real-time loop, with
+    /// allocations and system calls. Not real-time safe; [`wait_for_subscribers`] calls it.
+    /// A failure is left for `publish` to report.
+    ///
+    /// [`wait_for_subscribers`]: Self::wait_for_subscribers
+    pub fn connect(&mut self) {
+        let _ = self.publisher.update_connections();
+        let _ = self.notifier.update_connections();
     }
 
     /// The service names of this publisher's machine.

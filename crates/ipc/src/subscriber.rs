@@ -71,6 +71,18 @@ impl SetpointSubscriber {
         let node = services::create_node(&names, config, "subscriber")?;
         let setpoints = services::open_setpoints(&node, &names, config)?;
         let wake = services::open_wake(&node, &names, config)?;
+        // The listener first: a publisher that sees the subscriber (and connects to it before
+        // its real-time loop, `SetpointPublisher::connect`) then finds the listener too, so
+        // connecting to it never falls to a wake-up inside the loop.
+        let listener = wake
+            .listener_builder()
+            .create()
+            .map_err(|e| IpcError::Port {
+                service: names.wake_label(),
+                port: PortKind::Listener,
+                cause: e.to_string(),
+                hint: "",
+            })?;
         let subscriber = setpoints
             .subscriber_builder()
             .buffer_size(config.buffer_size.max(1))
@@ -79,15 +91,6 @@ impl SetpointSubscriber {
                 service: names.setpoints_label(),
                 port: PortKind::Subscriber,
                 cause: format!("{e:?}"),
-                hint: "",
-            })?;
-        let listener = wake
-            .listener_builder()
-            .create()
-            .map_err(|e| IpcError::Port {
-                service: names.wake_label(),
-                port: PortKind::Listener,
-                cause: e.to_string(),
                 hint: "",
             })?;
         Ok(Self {

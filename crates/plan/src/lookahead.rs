@@ -39,6 +39,9 @@ const REL_EPS: f64 = 1e-9;
 /// late an override, hold or abort can act on motion not yet handed out.
 const MAX_PIECE_S: f64 = 0.002;
 
+/// Most source lines kept in [`PlanStats::window_limited_lines`].
+pub const MAX_WINDOW_LIMITED_LINES: usize = 10_000;
+
 /// A segment the planner cannot take.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanError {
@@ -76,12 +79,14 @@ pub struct PlanStats {
     pub recovery_times_s: Vec<f64>,
     /// Seconds of motion per binding kind.
     pub binding: Binding,
-    /// Source lines where the window end limited the feed (first occurrence of each run).
+    /// Source lines where the window end limited the feed (first occurrence of each run; the
+    /// first [`MAX_WINDOW_LIMITED_LINES`], so that memory stays constant on endless streams).
     pub window_limited_lines: Vec<u32>,
     /// Exact stops made.
     pub stops: u64,
 }
 
+#[derive(Clone)]
 struct Held {
     seg: Arc<Segment>,
     /// Path position of the segment start, mm.
@@ -89,6 +94,10 @@ struct Held {
 }
 
 /// The jerk-limited lookahead planner (see the module docs).
+///
+/// A clone shares the segments and copies the window: the daemon keeps clones at piece
+/// boundaries of the motion it has queued, to replan from there when a control request comes.
+#[derive(Clone)]
 pub struct Planner {
     m: MachineLimits,
     window_blocks: usize,
@@ -173,6 +182,12 @@ impl Planner {
 
     /// Appends a segment at the end of the received path.
     pub fn push_segment(&mut self, seg: Segment) -> Result<(), PlanError> {
+        self.push_shared_segment(Arc::new(seg))
+    }
+
+    /// [`Planner::push_segment`] for a segment that is shared (the daemon keeps the segments
+    /// it has pushed, to push them again into a planner it restarts from a clone).
+    pub fn push_shared_segment(&mut self, seg: Arc<Segment>) -> Result<(), PlanError> {
         let err = |error| PlanError {
             line: seg.line,
             error,
@@ -200,10 +215,7 @@ impl Planner {
         if seg.modes.exact_stop_here || matches!(seg.modes.path, PathControl::ExactStop) {
             self.stop_at_end = true;
         }
-        self.segs.push_back(Held {
-            seg: Arc::new(seg),
-            s0,
-        });
+        self.segs.push_back(Held { seg, s0 });
         Ok(())
     }
 
@@ -347,19 +359,20 @@ impl Planner {
             return false;
         }
         if self.v == 0.0 && self.a == 0.0 {
-            if let Some(&(at, dur)) = self.dwells.front()
-                && at <= self.s + 1e-9
-            {
-                self.dwells.pop_front();
-                self.rest_for(dur);
-                return true;
-            }
-            if self.s >= self.path_end {
+            let dwell = self.dwells.front().filter(|&&(at, _)| at <= self.s + 1e-9);
+            let dwell = dwell.map(|&(_, dur)| dur);
+            if dwell.is_none() && self.s >= self.path_end {
                 return false;
             }
+            // A dwell after a standstill starts no earlier than the motion would.
             if self.t < self.earliest_start {
                 self.flush_open();
                 self.t = self.earliest_start;
+            }
+            if let Some(dur) = dwell {
+                self.dwells.pop_front();
+                self.rest_for(dur);
+                return true;
             }
         }
         self.cur_iv = self.locate(self.s, self.cur_iv);
@@ -1057,7 +1070,9 @@ impl Planner {
             Verdict::Safe | Verdict::Limit => b.free_s += h,
             Verdict::Stop(_, true, _) => {
                 b.window_s += h;
-                if !self.window_limited {
+                if !self.window_limited
+                    && self.stats.window_limited_lines.len() < MAX_WINDOW_LIMITED_LINES
+                {
                     let line = self.segs[self.cur_seg - self.seg_base].seg.line;
                     self.stats.window_limited_lines.push(line);
                 }

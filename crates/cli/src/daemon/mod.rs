@@ -11,14 +11,19 @@
 //!   bodies off the socket in constant memory;
 //! - [`server`]: the socket (default path, 0600, stale and live sockets); [`session`]: one
 //!   connection; [`motion`]: the planner thread; [`rt`]: the real-time thread;
+//! - [`lead`]: the motion queued ahead of the loop, and how a control request cuts it a few
+//!   milliseconds after the loop's present; [`switch`]: handing the loop a replacement tail
+//!   at a cycle;
 //! - [`client`]: `contour send` and `contour ctl`.
 
 mod client;
+mod lead;
 mod motion;
 mod protocol;
 mod rt;
 mod server;
 mod session;
+mod switch;
 mod wire;
 
 pub use client::{CtlAction, ctl, send};
@@ -52,7 +57,22 @@ pub fn run(args: &DaemonArgs) -> u8 {
     }
 }
 
+/// Allocations of this size and more are mapped (and unmapped when freed), bytes.
+///
+/// The motion thread clones the planner every 25 ms of motion (its window: up to about 1 MB,
+/// in blocks of 5 to 300 kB) and drops the clones as the loop passes them. With glibc's
+/// default, whose threshold rises to the largest block freed, such blocks end up in the heap,
+/// and its fragmentation makes the daemon's memory creep up over a long program (a few MB
+/// over 200 000 blocks); mapped, they are returned when freed and memory stays flat.
+#[cfg(target_env = "gnu")]
+const MMAP_THRESHOLD_BYTES: libc::c_int = 32 * 1024;
+
 fn start(args: &DaemonArgs) -> Result<(), String> {
+    // SAFETY: mallopt only sets an allocator parameter; called before any thread starts.
+    #[cfg(target_env = "gnu")]
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES);
+    }
     let m = load_machine(args.machine.as_ref())?;
     let path = args.socket.clone().unwrap_or_else(default_socket_path);
     let listener = server::bind(&path)?;

@@ -4,29 +4,34 @@
 //! The thread asks for `SCHED_FIFO` priority [`PLANNER_PRIORITY`], below the real-time
 //! loop's, so that ordinary load (builds) cannot make the planner fall behind the loop.
 //!
-//! It owns the lookahead [`Planner`] of the running program, the planner's side of the ring
-//! to the real-time thread, and a [`PeerMonitor`] watching the consumer. Per program:
+//! It owns the running program's [`Lead`] (the lookahead planner, the rings to the real-time
+//! thread and the means to cut them) and a [`PeerMonitor`] watching the consumer. Per
+//! program:
 //!
 //! 1. the program's session is told to start, with the position the machine stands at (the
 //!    interpreter starts there); its planner inputs arrive over a bounded channel, so the
 //!    upload is paced by the planning and memory stays constant;
 //! 2. the planner is topped up before every piece exactly as `contour simulate` tops it up
 //!    (whole window, or the end of the program), and the first [`LEAD_TARGET_S`] of motion
-//!    are queued before the real-time loop starts at cycle 0: with the input keeping up, the
-//!    pieces, hence the setpoints, are those of `contour simulate` bit for bit;
+//!    are queued before the real-time loop starts at cycle 0: with the input keeping up and
+//!    no control request, the pieces, hence the setpoints, are those of `contour simulate`
+//!    bit for bit;
 //! 3. while the loop runs, planning stays [`LEAD_TARGET_S`] ahead of it; when the input falls
-//!    behind and the lead drops under [`LEAD_MIN_S`], the planner plans with what it has
-//!    (its plans always end at rest on the last segment received, so a stalled upload stops
-//!    the machine there, and it goes on when more arrives);
-//! 4. hold, resume, override and abort go to the planner and act on motion not yet queued,
-//!    that is after at most [`LEAD_TARGET_S`]; a consumer that disappears (killed) is a fault
-//!    that holds the program until a consumer is back and `RESUME` is sent.
+//!    behind and the planned motion ahead drops under [`LEAD_MIN_S`], the planner plans with
+//!    what it has (its plans always end at rest on the last segment received, so a stalled
+//!    upload stops the machine there, and it goes on when more arrives); while it has
+//!    nothing to plan, the ring is kept filled at rest, so the loop never starves;
+//! 4. hold, resume, override and abort cut the queued motion [`CUT_MARGIN_S`] after the
+//!    loop's present and replace what follows (see [`super::lead`]); the reply tells the
+//!    cycle from which the control acts. A consumer that disappears (killed) is a fault that
+//!    holds the program until a consumer is back and `RESUME` is sent.
 
+use super::lead::{CUT_MARGIN_S, Effect, Lead, Logged, first_cycle_at};
 use super::protocol::{Refusal, err, ok};
 use super::rt::{Live, Phase, RtDone, RtJob, RtThread};
-use crate::run::micros;
+use super::switch::TailSource;
+use crate::run::{alloc_json, micros};
 use contour_gcode::command::Axes;
-use contour_interp::{Feeder, Piece, Sampler, channel};
 use contour_ipc::{IpcConfig, PeerMonitor};
 use contour_plan::ceiling::MachineLimits;
 use contour_plan::lookahead::Planner;
@@ -40,10 +45,8 @@ use std::time::{Duration, Instant};
 
 /// Motion planned ahead of the real-time loop, s.
 pub const LEAD_TARGET_S: f64 = 0.5;
-/// Below this lead the planner stops waiting for a full window, s.
+/// Below this much planned motion ahead the planner stops waiting for a full window, s.
 pub const LEAD_MIN_S: f64 = 0.25;
-/// A program resuming from rest starts at least this long after the loop's present, s.
-const START_MARGIN_S: f64 = 0.02;
 /// `SCHED_FIFO` priority of the motion thread (the real-time loop has 80).
 pub const PLANNER_PRIORITY: i32 = 40;
 /// How often the consumer is checked for (dead-node cleanup included).
@@ -149,14 +152,11 @@ struct Active {
     /// `None` once the input is closed (ended, failed or dropped by an abort).
     inputs: Option<Receiver<Msg>>,
     done: Sender<String>,
-    planner: Planner,
-    feeder: Feeder,
+    lead: Lead,
     /// Until the real-time loop takes it.
-    sampler: Option<Sampler>,
+    source: Option<TailSource>,
     cancel_start: Arc<AtomicBool>,
     rt_started: bool,
-    pieces: u64,
-    end_t_s: f64,
     held: bool,
     aborted: bool,
     /// The fault holding the program, if any.
@@ -165,6 +165,8 @@ struct Active {
     received: Option<Received>,
     plan_error: Option<Value>,
     last_check: Instant,
+    /// The planner stalled short of the end (reported once).
+    stall_reported: bool,
 }
 
 struct Motion {
@@ -230,6 +232,14 @@ pub fn spawn(setup: Setup, rt: RtThread, live: Arc<Live>) -> Result<Sender<Reque
     Ok(tx)
 }
 
+/// When a control acts, for its reply.
+fn effect_text(e: &Effect) -> String {
+    format!(
+        "at cycle {} (t = {:.6} s), requested at cycle {}",
+        e.cycle, e.t_s, e.request_cycle
+    )
+}
+
 impl Motion {
     fn run(mut self) {
         loop {
@@ -280,19 +290,26 @@ impl Motion {
         let idle = || Refusal::new("idle", "no program is running");
         match c {
             Control::Override(percent) => {
-                self.override_factor = percent / 100.0;
-                if let Some(a) = active {
-                    a.planner.set_override(self.override_factor);
+                let factor = percent / 100.0;
+                self.override_factor = factor;
+                match active.filter(|a| !a.aborted) {
+                    Some(a) => {
+                        let e = a.lead.control(|p| p.set_override(factor));
+                        Ok(format!("override {percent}% {}", effect_text(&e)))
+                    }
+                    None => Ok(format!("override {percent}%")),
                 }
-                Ok(format!("override {percent}%"))
             }
             Control::Status => Ok(self.status(active.as_deref()).to_string()),
             Control::Hold => {
                 let a = active.filter(|a| !a.aborted).ok_or_else(idle)?;
-                a.planner.hold();
+                if a.held {
+                    return Ok("hold: already held".into());
+                }
+                let e = a.lead.control(Planner::hold);
                 a.held = true;
                 self.live.hold.store(true, Ordering::Relaxed);
-                Ok("hold".into())
+                Ok(format!("hold {}", effect_text(&e)))
             }
             Control::Resume => {
                 let a = active.filter(|a| !a.aborted).ok_or_else(idle)?;
@@ -305,36 +322,33 @@ impl Motion {
                         "no consumer is subscribed: start the axis process, then resume",
                     ));
                 }
-                a.planner.resume();
+                let mut e = a.lead.control(Planner::resume);
                 a.held = false;
                 a.fault = None;
                 self.live.hold.store(false, Ordering::Relaxed);
-                Ok("resume".into())
+                // Stopped already: the motion restarts from rest.
+                if let Some(t_s) = a.lead.restart(a.rt_started) {
+                    e.cycle = first_cycle_at(t_s, self.period_s);
+                    e.t_s = t_s;
+                }
+                Ok(format!("resume {}", effect_text(&e)))
             }
             Control::Abort => {
                 let a = active.filter(|a| !a.aborted).ok_or_else(idle)?;
-                a.planner.abort();
+                let e = a.lead.control(Planner::abort);
                 a.aborted = true;
                 a.held = false;
                 a.inputs = None;
                 a.cancel_start.store(true, Ordering::Relaxed);
                 self.live.hold.store(false, Ordering::Relaxed);
-                Ok("abort".into())
+                Ok(format!("abort {}", effect_text(&e)))
             }
         }
     }
 
-    /// Planned motion minus the real-time loop's present, s.
-    fn lead_s(&self, a: &Active) -> f64 {
-        a.planner.time_s() - self.rt_time_s(a)
-    }
-
-    fn rt_time_s(&self, a: &Active) -> f64 {
-        if a.rt_started {
-            self.live.cycles() as f64 * self.period_s
-        } else {
-            0.0
-        }
+    /// The real-time loop's present, s (0 until it runs).
+    fn rt_time_s(&self) -> f64 {
+        self.live.cycles() as f64 * self.period_s
     }
 
     fn run_job(&mut self, job: Job) {
@@ -347,23 +361,27 @@ impl Motion {
         if events.send(JobEvent::Go(self.position)).is_err() {
             return; // the client left while waiting for its turn
         }
+        self.live.reset_cycles();
         let mut planner = Planner::new(self.setup.limits, self.setup.window_blocks);
         if self.override_factor != 1.0 {
             planner.set_override(self.override_factor);
         }
         let capacity = (2.0 * LEAD_TARGET_S / self.period_s).ceil() as usize + 64;
-        let (feeder, sampler) = channel(capacity, self.period_s, self.position);
+        let (lead, source) = Lead::new(
+            planner,
+            self.period_s,
+            capacity,
+            self.position,
+            self.live.clone(),
+        );
         let mut a = Active {
             name,
             inputs: Some(inputs),
             done,
-            planner,
-            feeder,
-            sampler: Some(sampler),
+            lead,
+            source: Some(source),
             cancel_start: Arc::new(AtomicBool::new(false)),
             rt_started: false,
-            pieces: 0,
-            end_t_s: 0.0,
             held: false,
             aborted: false,
             fault: None,
@@ -371,72 +389,111 @@ impl Motion {
             received: None,
             plan_error: None,
             last_check: Instant::now(),
+            stall_reported: false,
         };
         eprintln!("contour daemon: program {}: started", a.name);
-        self.plan(&mut a);
-        if !a.rt_started && a.pieces > 0 && !a.aborted {
-            self.start_rt(&mut a);
-        }
-        let ran = if a.rt_started {
-            self.finish_rt(&mut a)
-        } else {
-            None
-        };
+        let ran = self.drive(&mut a);
         self.report(a, ran);
     }
 
-    /// Plans the program to its end (see the module docs).
-    fn plan(&mut self, a: &mut Active) {
+    /// Plans the program to its end and waits for the loop to publish it (see the module
+    /// docs); `None` when the loop never ran it.
+    fn drive(&mut self, a: &mut Active) -> Option<RtDone> {
         loop {
             self.poll(Some(a), Duration::ZERO);
             self.watch_consumer(a);
-            if a.planner.done() {
-                return;
+            a.lead.reclaim();
+            if a.rt_started {
+                match self.rt.done.try_recv() {
+                    Ok(d) => return Some(d),
+                    Err(TryRecvError::Disconnected) => return None,
+                    Err(TryRecvError::Empty) => {}
+                }
             }
-            let lead = self.lead_s(a);
-            if !a.rt_started && lead >= LEAD_TARGET_S {
+            if !a.lead.over(a.held) {
+                self.plan_step(a);
+                continue;
+            }
+            if a.lead.stalled() && !a.stall_reported {
+                a.stall_reported = true;
+                eprintln!(
+                    "contour daemon: program {}: the planner came to rest short of the end of \
+                     the path with nothing left to plan: the program ends there",
+                    a.name
+                );
+            }
+            if !a.rt_started {
+                if a.aborted || a.lead.queued_s() == 0.0 {
+                    return None;
+                }
                 self.start_rt(a);
             }
-            if lead >= LEAD_TARGET_S || a.feeder.free_slots() == 0 {
-                a.feeder.reclaim();
-                self.poll(Some(a), Duration::from_millis(1));
-                continue;
+            let running = self.live.phase() == Phase::Running;
+            if !a.lead.ended() && (running || !a.cancel_start.load(Ordering::Relaxed)) {
+                a.lead.end();
             }
-            let urgent = a.rt_started && lead < LEAD_MIN_S;
-            if !self.top_up(a, urgent) {
-                continue;
-            }
-            if a.rt_started {
-                a.planner
-                    .set_earliest_start(self.rt_time_s(a) + START_MARGIN_S);
-            }
-            match a.planner.next_piece() {
-                Some(p) => {
-                    a.end_t_s = p.t1_s;
-                    a.pieces += 1;
-                    self.push(a, p);
-                }
-                None => self.poll(Some(a), Duration::from_millis(1)),
+            match self.rt.done.recv_timeout(Duration::from_millis(2)) {
+                Ok(d) => return Some(d),
+                Err(RecvTimeoutError::Timeout) => {}
+                Err(RecvTimeoutError::Disconnected) => return None,
             }
         }
     }
 
-    /// Queues a piece (there is a free slot; should the ring be full, waits for one).
-    fn push(&mut self, a: &mut Active, piece: Piece) {
-        let mut piece = piece;
-        while let Err(back) = a.feeder.push(piece) {
-            piece = back;
-            std::thread::sleep(Duration::from_millis(1));
+    /// One planning step: a piece, pieces at rest, a restart, or a short wait.
+    fn plan_step(&mut self, a: &mut Active) {
+        let present = self.rt_time_s();
+        let lead = a.lead.queued_s() - present;
+        if !a.rt_started && lead >= LEAD_TARGET_S {
+            self.start_rt(a);
         }
+        if a.lead.resting() {
+            self.top_up(a, true);
+            // A held planner plans nothing until it is resumed (which restarts it).
+            if !a.held {
+                a.lead.restart(a.rt_started);
+            }
+            if a.lead.resting() {
+                if lead < LEAD_TARGET_S && a.lead.free_slots() > 0 {
+                    a.lead.pad_rest(present + LEAD_TARGET_S);
+                } else {
+                    self.poll(Some(a), Duration::from_millis(1));
+                }
+            }
+            return;
+        }
+        if lead >= LEAD_TARGET_S || a.lead.free_slots() == 0 {
+            self.poll(Some(a), Duration::from_millis(1));
+            return;
+        }
+        let urgent = a.rt_started && a.lead.motion_s() - present < LEAD_MIN_S;
+        if !self.top_up(a, urgent) {
+            return;
+        }
+        let earliest = a.rt_started.then(|| self.rt_time_s() + CUT_MARGIN_S);
+        a.lead.step(earliest);
     }
 
     /// Feeds the planner until its window is full or the input is over. Returns false when
     /// the next input has not arrived within a millisecond and it is not `urgent` to plan.
     fn top_up(&mut self, a: &mut Active, urgent: bool) -> bool {
-        while a.planner.wants_input() {
+        loop {
+            if let Some(e) = a.lead.feed() {
+                a.plan_error = Some(json!({
+                    "line": e.line, "col": 1, "start": 0, "end": 0,
+                    "severity": "error", "code": "plan",
+                    "message": format!("cannot plan: {:?}", e.error),
+                }));
+                a.inputs = None;
+                a.lead.receive(Logged::Finish);
+                continue;
+            }
+            if !a.lead.wants_input() {
+                return true;
+            }
             let Some(rx) = a.inputs.as_ref() else {
-                a.planner.finish();
-                break;
+                a.lead.receive(Logged::Finish);
+                continue;
             };
             let msg = if urgent {
                 match rx.try_recv() {
@@ -452,68 +509,37 @@ impl Motion {
                 }
             };
             match msg {
-                Some(Msg::Input(Input::Segment(s))) => {
-                    if let Err(e) = a.planner.push_segment(s) {
-                        a.plan_error = Some(json!({
-                            "line": e.line, "col": 1, "start": 0, "end": 0,
-                            "severity": "error", "code": "plan",
-                            "message": format!("cannot plan: {:?}", e.error),
-                        }));
-                        a.inputs = None;
-                        a.planner.finish();
-                    }
-                }
-                Some(Msg::Input(Input::Stop)) => a.planner.push_stop(),
-                Some(Msg::Input(Input::Dwell(s))) => a.planner.push_dwell(s),
+                Some(Msg::Input(input)) => a.lead.receive(input.into()),
                 Some(Msg::End(r)) => {
                     a.received = Some(r);
                     a.inputs = None;
-                    a.planner.finish();
+                    a.lead.receive(Logged::Finish);
                 }
                 None => {
                     // The session went away without a word: as a disconnect.
                     a.inputs = None;
-                    a.planner.finish();
+                    a.lead.receive(Logged::Finish);
                 }
             }
         }
-        true
     }
 
-    /// Hands the sampler to the real-time thread (which waits for a consumer first).
+    /// Hands the source to the real-time thread (which waits for a consumer first).
     fn start_rt(&mut self, a: &mut Active) {
-        if let Some(sampler) = a.sampler.take() {
+        if let Some(source) = a.source.take() {
             let job = RtJob {
-                sampler,
+                source,
                 cancel: a.cancel_start.clone(),
             };
             a.rt_started = self.rt.jobs.send(job).is_ok();
         }
     }
 
-    /// Ends the program's ring and waits for the loop to publish its end.
-    fn finish_rt(&mut self, a: &mut Active) -> Option<RtDone> {
-        let mut ended = false;
-        loop {
-            let running = self.live.phase() == Phase::Running;
-            if !ended && (running || !a.cancel_start.load(Ordering::Relaxed)) {
-                ended = a.feeder.end().is_ok();
-            }
-            match self.rt.done.recv_timeout(Duration::from_millis(2)) {
-                Ok(d) => return Some(d),
-                Err(RecvTimeoutError::Timeout) => {
-                    a.feeder.reclaim();
-                    self.poll(Some(a), Duration::ZERO);
-                    self.watch_consumer(a);
-                }
-                Err(RecvTimeoutError::Disconnected) => return None,
-            }
-        }
-    }
-
-    /// Holds the program with a fault when the consumer has gone while the loop runs.
+    /// Holds the program with a fault when the consumer has gone while the loop runs (not
+    /// once it has published the end of the program: the consumer leaves then).
     fn watch_consumer(&mut self, a: &mut Active) {
-        if self.live.phase() != Phase::Running || a.last_check.elapsed() < CONSUMER_CHECK {
+        let running = self.live.phase() == Phase::Running && !self.live.ended();
+        if !running || a.last_check.elapsed() < CONSUMER_CHECK {
             return;
         }
         a.last_check = Instant::now();
@@ -528,8 +554,8 @@ impl Motion {
         eprintln!("contour daemon: program {}: {fault}", a.name);
         a.faults.push(fault.clone());
         a.fault = Some(fault);
-        if !a.aborted {
-            a.planner.hold();
+        if !a.aborted && !a.held {
+            a.lead.control(Planner::hold);
             a.held = true;
             self.live.hold.store(true, Ordering::Relaxed);
         }
@@ -573,6 +599,7 @@ impl Motion {
                 "starved_cycles": st.starved_cycles,
                 "compute_us": micros(&st.compute_ns),
                 "latency_us": micros(&st.latency_ns),
+                "alloc": alloc_json(&st.alloc),
             })
         });
         let r = a.received.as_ref();
@@ -581,7 +608,7 @@ impl Motion {
             "outcome": outcome,
             "blocks": r.map(|r| r.blocks),
             "path_length_mm": r.map(|r| r.path_length_mm),
-            "duration_s": a.end_t_s,
+            "duration_s": a.lead.motion_s(),
             "cycles": stats.map_or(0, |s| s.cycles),
             "timing": timing,
             "publish_errors": ran.as_ref().map_or(0, |d| d.publish_errors),
@@ -609,20 +636,22 @@ impl Motion {
         self.last_report = report;
         // The pieces still held are dropped here, off the real-time thread.
         if let Some(d) = ran {
-            drop(d.sampler);
+            drop(d.source);
         }
     }
 
     fn status(&self, active: Option<&Active>) -> Value {
+        let phase = self.live.phase();
         let state = match active {
             None => "idle",
             Some(a) if a.aborted => "aborting",
             Some(a) if !a.rt_started => "planning",
-            Some(_) if self.live.phase() == Phase::WaitingForConsumer => "waiting_for_consumer",
+            Some(_) if phase == Phase::WaitingForConsumer => "waiting_for_consumer",
             Some(a) if a.held && self.live.speed_mm_s() > 0.0 => "holding",
             Some(a) if a.held => "held",
             Some(_) => "running",
         };
+        let running = active.is_some() && phase == Phase::Running;
         json!({
             "state": state,
             "program": active.map(|a| a.name.clone()),
@@ -634,11 +663,11 @@ impl Motion {
             "faults": active.map_or(Vec::new(), |a| a.faults.clone()),
             "consumers": self.monitor.counts().subscribers,
             "cycles": self.live.cycles(),
-            "planned_ahead_s": active.map(|a| self.lead_s(a)),
-            "position_mm": self.position,
+            "planned_ahead_s": active.map(|a| a.lead.queued_s() - self.rt_time_s()),
+            "position_mm": if running { self.live.position() } else { self.position },
             "service": self.setup.service,
             "period_us": self.setup.period_us,
-            "timing_us": self.last_timing,
+            "timing_us": if running { self.live.timing() } else { self.last_timing.clone() },
             "last_program": self.last_report,
         })
     }

@@ -2,14 +2,20 @@
 //! the interpolation loop ([`Runner`]) once per program, from cycle 0.
 //!
 //! Before a program's first cycle the thread waits for a consumer to subscribe (a program
-//! never runs blind). While the loop runs, the sink and the hook share what status needs
-//! through [`Live`], with relaxed atomic stores only: the loop takes no lock.
+//! never runs blind). The loop samples a [`TailSource`], which switches to a replacement
+//! tail of the motion at the cycle it is offered for. While the loop runs, the sink and the
+//! hook share what status needs through [`Live`] (cycle, line, speed, position, and the
+//! running timing statistics), with atomic stores only: the loop takes no lock.
 
-use crate::run::to_setpoint;
-use contour_interp::{RtConfig, Runner, Sample, Sampler, Sink, Stats};
+use super::switch::TailSource;
+use crate::run::{micros, to_setpoint};
+use contour_interp::{
+    FLAG_END, FLAG_LATE, FLAG_STARVED, RtConfig, Runner, Sample, SharedHistogram, Sink, Stats,
+};
 use contour_ipc::{FLAG_HOLD, IpcConfig, SetpointPublisher};
+use serde_json::{Value, json};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicU8, AtomicU32, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU8, AtomicU32, AtomicU64, Ordering, fence};
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::time::Duration;
 
@@ -33,15 +39,105 @@ pub struct Live {
     line: AtomicU32,
     /// Path speed of the last setpoint, mm/s (`f64` bits).
     speed_bits: AtomicU64,
+    /// Position of the last setpoint, mm/degrees (`f64` bits), under `position_seq`.
+    position_bits: [AtomicU64; 6],
+    /// Odd while the position is being written (a sequence lock with a wait-free writer).
+    position_seq: AtomicU64,
     /// Set by the motion thread while a feed hold is in force: setpoints carry `FLAG_HOLD`.
     pub hold: AtomicBool,
+    /// The end of the current run's program has been published (the consumer may go).
+    ended: AtomicBool,
     phase: AtomicU8,
+    timing: LiveTiming,
+}
+
+/// The running loop's statistics, kept as the runner keeps its [`Stats`].
+#[derive(Debug, Default)]
+struct LiveTiming {
+    wakeups: AtomicU64,
+    overruns: AtomicU64,
+    late_cycles: AtomicU64,
+    max_burst: AtomicU64,
+    starved_cycles: AtomicU64,
+    compute_ns: SharedHistogram,
+    latency_ns: SharedHistogram,
 }
 
 impl Live {
-    /// Cycles published in the current run.
+    /// Cycles published in the current run (0 from [`Live::reset_cycles`] until it runs).
     pub fn cycles(&self) -> u64 {
         self.cycles.load(Ordering::Relaxed)
+    }
+
+    /// Sets the cycle count to 0 for the next program, before its source is offered tails
+    /// (the real-time thread is between runs then).
+    pub fn reset_cycles(&self) {
+        self.cycles.store(0, Ordering::Relaxed);
+    }
+
+    /// True once the current run has published the end of its program.
+    pub fn ended(&self) -> bool {
+        self.ended.load(Ordering::Relaxed)
+    }
+
+    /// Position of the last setpoint, mm/degrees.
+    pub fn position(&self) -> [f64; 6] {
+        loop {
+            let before = self.position_seq.load(Ordering::Acquire);
+            if before & 1 == 0 {
+                let p = std::array::from_fn(|i| {
+                    f64::from_bits(self.position_bits[i].load(Ordering::Relaxed))
+                });
+                fence(Ordering::Acquire);
+                if self.position_seq.load(Ordering::Relaxed) == before {
+                    return p;
+                }
+            }
+            std::hint::spin_loop();
+        }
+    }
+
+    /// The running loop's timing statistics (the report's `timing` object).
+    pub fn timing(&self) -> Value {
+        let t = &self.timing;
+        let n = |a: &AtomicU64| a.load(Ordering::Relaxed);
+        json!({
+            "cycles": self.cycles(),
+            "overruns": n(&t.overruns),
+            "late_cycles": n(&t.late_cycles),
+            "max_burst": n(&t.max_burst),
+            "starved_cycles": n(&t.starved_cycles),
+            "compute_us": micros(&t.compute_ns.snapshot().summary()),
+            "latency_us": micros(&t.latency_ns.snapshot().summary()),
+        })
+    }
+
+    /// Writer's side of [`Live::position`] (the real-time thread).
+    #[inline]
+    fn store_position(&self, p: &[f64; 6]) {
+        let seq = self.position_seq.load(Ordering::Relaxed);
+        self.position_seq.store(seq + 1, Ordering::Relaxed);
+        fence(Ordering::Release);
+        for (to, x) in self.position_bits.iter().zip(p) {
+            to.store(x.to_bits(), Ordering::Relaxed);
+        }
+        self.position_seq.store(seq + 2, Ordering::Release);
+    }
+
+    /// Empties the statistics before a run (the real-time thread).
+    fn reset_timing(&self) {
+        let t = &self.timing;
+        for a in [
+            &t.wakeups,
+            &t.overruns,
+            &t.late_cycles,
+            &t.max_burst,
+            &t.starved_cycles,
+        ] {
+            a.store(0, Ordering::Relaxed);
+        }
+        t.compute_ns.reset();
+        t.latency_ns.reset();
     }
 
     /// Source line of the last setpoint.
@@ -70,16 +166,16 @@ impl Live {
 
 /// A program for the loop.
 pub struct RtJob {
-    /// The sampler of the program's ring.
-    pub sampler: Sampler,
+    /// What the loop samples: the program's rings.
+    pub source: TailSource,
     /// Raised to give up waiting for a consumer (abort before the first cycle).
     pub cancel: Arc<AtomicBool>,
 }
 
 /// What a program's run did.
 pub struct RtDone {
-    /// The sampler, handed back so that its pieces are dropped off the real-time thread.
-    pub sampler: Sampler,
+    /// The source, handed back so that its pieces are dropped off the real-time thread.
+    pub source: TailSource,
     /// The loop's statistics; `None` when the job was cancelled before it started.
     pub stats: Option<Stats>,
     /// The last setpoint published (where the machine stands).
@@ -116,6 +212,10 @@ impl Sink for DaemonSink<'_> {
             self.errors += 1;
         }
         self.last = Some(*sample);
+        if flags & FLAG_END != 0 {
+            self.live.ended.store(true, Ordering::Relaxed);
+        }
+        self.live.store_position(&sample.position);
         self.live.line.store(sample.line, Ordering::Relaxed);
         self.live
             .speed_bits
@@ -123,14 +223,55 @@ impl Sink for DaemonSink<'_> {
     }
 }
 
-/// Counts the published cycles for the planner's lead.
-struct CycleHook<'a>(&'a Live);
+/// Counts the published cycles for the planner's lead, and keeps the live statistics.
+struct CycleHook<'a> {
+    live: &'a Live,
+    /// The cycle before was late, in the same wake-up.
+    behind: bool,
+    /// Cycles of the current wake-up.
+    burst: u64,
+}
 
 impl contour_interp::Hook for CycleHook<'_> {
     #[inline]
     fn after_cycle(&mut self, k: u64) {
-        self.0.cycles.store(k + 1, Ordering::Relaxed);
+        self.live.cycles.store(k + 1, Ordering::Relaxed);
     }
+
+    #[inline]
+    fn woke(&mut self, latency_ns: u64) {
+        let t = &self.live.timing;
+        t.latency_ns.record(latency_ns);
+        bump(&t.wakeups);
+        (self.behind, self.burst) = (false, 0);
+    }
+
+    #[inline]
+    fn timed(&mut self, _k: u64, compute_ns: u64, flags: u32) {
+        let t = &self.live.timing;
+        t.compute_ns.record(compute_ns);
+        let late = flags & FLAG_LATE != 0;
+        if late {
+            bump(&t.late_cycles);
+            if !self.behind {
+                bump(&t.overruns);
+            }
+        }
+        self.behind = late;
+        if flags & FLAG_STARVED != 0 {
+            bump(&t.starved_cycles);
+        }
+        self.burst += 1;
+        if self.burst > t.max_burst.load(Ordering::Relaxed) {
+            t.max_burst.store(self.burst, Ordering::Relaxed);
+        }
+    }
+}
+
+/// Adds one to a counter that only this thread writes.
+#[inline]
+fn bump(a: &AtomicU64) {
+    a.store(a.load(Ordering::Relaxed) + 1, Ordering::Relaxed);
 }
 
 /// Starts the real-time thread publishing on `service`; fails when the publisher cannot be
@@ -142,6 +283,7 @@ pub fn spawn(service: String, period_ns: u64, live: Arc<Live>) -> Result<RtThrea
     std::thread::Builder::new()
         .name("contour-rt".into())
         .spawn(move || {
+            contour_interp::rt_alloc::mark_current_thread();
             let publisher = match SetpointPublisher::new(&service, &IpcConfig::default()) {
                 Ok(p) => p,
                 Err(e) => {
@@ -176,10 +318,7 @@ pub fn spawn(service: String, period_ns: u64, live: Arc<Live>) -> Result<RtThrea
 }
 
 fn run_job(job: RtJob, runner: &mut Runner, sink: &mut DaemonSink<'_>) -> RtDone {
-    let RtJob {
-        mut sampler,
-        cancel,
-    } = job;
+    let RtJob { mut source, cancel } = job;
     let live = sink.live;
     live.set_phase(Phase::WaitingForConsumer);
     let connected = loop {
@@ -196,26 +335,27 @@ fn run_job(job: RtJob, runner: &mut Runner, sink: &mut DaemonSink<'_>) -> RtDone
     if !connected {
         live.set_phase(Phase::Idle);
         return RtDone {
-            sampler,
+            source,
             stats: None,
             last: None,
             publish_errors: 0,
         };
     }
-    live.cycles.store(0, Ordering::Relaxed);
+    live.reset_timing();
+    live.ended.store(false, Ordering::Relaxed);
     sink.errors = 0;
     sink.last = None;
     live.set_phase(Phase::Running);
-    let stats = runner.run_with_hook(
-        &mut sampler,
-        sink,
-        &AtomicBool::new(false),
-        &mut CycleHook(live),
-    );
+    let mut hook = CycleHook {
+        live,
+        behind: false,
+        burst: 0,
+    };
+    let stats = runner.run_with_hook(&mut source, sink, &AtomicBool::new(false), &mut hook);
     let _ = sink.publisher.notify();
     live.set_phase(Phase::Idle);
     RtDone {
-        sampler,
+        source,
         stats: Some(stats),
         last: sink.last,
         publish_errors: sink.errors,

@@ -1,0 +1,727 @@
+//! The retractable lead: the motion queued ahead of the real-time loop, which a control
+//! request can cut a few milliseconds after the loop's present.
+//!
+//! The motion thread keeps a deep lead in the ring (robust against a planner thread that is
+//! briefly late), yet a feed hold, an override or an abort acts within [`CUT_MARGIN_S`] and a
+//! piece or two of motion. It works on a [`Timeline`]: the planner, the ring it fills, and a
+//! *journal* of the planner's calls (what it had received and the earliest start it was given
+//! before each `next_piece`, and the end of the piece it returned), with a *snapshot* (a
+//! clone of the planner) every [`SNAPSHOT_EVERY_S`] of motion. The inputs pushed since the
+//! oldest snapshot are kept in a log (shared segments), so that they can be pushed again.
+//!
+//! A control request ([`Lead::control`]):
+//!
+//! 1. picks the boundary: the first journaled piece that ends at or after the loop's present
+//!    plus [`CUT_MARGIN_S`]; that piece stays, what follows it is replaced;
+//! 2. replays the journal from the latest snapshot before it up to that piece: the planner
+//!    is deterministic, so the replayed planner is the queued motion's, bit for bit;
+//! 3. applies the control and plans a replacement tail into a fresh ring, [`PREFILL_S`] past
+//!    the boundary;
+//! 4. offers the tail to the loop at the boundary's cycle ([`super::switch`]); when the loop
+//!    has already passed it, the tail is dropped and the next boundary is tried (the replay
+//!    goes on from where it stopped). Once accepted, the tail's timeline becomes the live
+//!    one.
+//!
+//! The control takes effect where the replayed planner's own time stands (it plans a piece or
+//! so past the boundary to hand it out): the setpoints before that time are the queued ones.
+//! When less than the margin is queued (the planner behind), the control goes to the live
+//! planner and acts on what it plans next.
+//!
+//! While the planner has nothing to plan (a hold has stopped the motion, the upload has
+//! stalled), the ring is kept filled with pieces at rest, so the loop never starves; the
+//! motion that follows (a resume, more input) replaces them from a cut the same way
+//! ([`Lead::restart`]), and so does the end of the program ([`Lead::end`]).
+//!
+//! Memory is bounded by the lead, whatever the length of the program: about
+//! `LEAD_TARGET_S / SNAPSHOT_EVERY_S` = 20 snapshots (a clone holds the planner's window: 50 to
+//! 150 kB on the sample programs, 0.5 to 0.9 MB with a full window of dense CAM code), a
+//! journal entry per queued piece, and the inputs pushed since the oldest snapshot.
+
+use super::rt::{Live, Phase};
+use super::switch::{TailPort, TailSource, Verdict, tail_switch};
+use contour_gcode::command::Axes;
+use contour_interp::{Feeder, Piece, channel};
+use contour_plan::lookahead::{PlanError, Planner};
+use contour_plan::offline::Input;
+use contour_plan::path::Segment;
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::time::Duration;
+
+/// A cut (control request, restart from rest, end) is at least this long after the loop's
+/// present, s: the time to replay and plan the tail and hand it over, with room for a late
+/// wake-up of the motion thread.
+pub const CUT_MARGIN_S: f64 = 0.008;
+/// A replacement tail is planned at least this far past its cut before it is offered, s.
+const PREFILL_S: f64 = 0.01;
+/// Motion between two snapshots of the planner, s: a replay covers at most this much.
+const SNAPSHOT_EVERY_S: f64 = 0.025;
+/// Length of the pieces at rest queued while the planner has nothing to plan, s.
+const REST_PIECE_S: f64 = 0.01;
+/// Boundaries tried for one control request before it goes to the live planner.
+const CUT_ATTEMPTS: usize = 4;
+
+/// One planner input as the log keeps it.
+#[derive(Debug, Clone)]
+pub enum Logged {
+    /// A segment (shared with the planners that hold it).
+    Segment(Arc<Segment>),
+    /// An exact stop.
+    Stop,
+    /// An exact stop and a dwell, s.
+    Dwell(f64),
+    /// The input is over.
+    Finish,
+}
+
+impl From<Input> for Logged {
+    fn from(i: Input) -> Logged {
+        match i {
+            Input::Segment(s) => Logged::Segment(Arc::new(s)),
+            Input::Stop => Logged::Stop,
+            Input::Dwell(s) => Logged::Dwell(s),
+        }
+    }
+}
+
+/// Gives one input to a planner.
+fn apply(p: &mut Planner, item: &Logged) -> Result<(), PlanError> {
+    match item {
+        Logged::Segment(s) => return p.push_shared_segment(s.clone()),
+        Logged::Stop => p.push_stop(),
+        Logged::Dwell(s) => p.push_dwell(*s),
+        Logged::Finish => p.finish(),
+    }
+    Ok(())
+}
+
+/// The first cycle `k` whose time `k as f64 * period_s` (the sampling rule) is at or after
+/// `t_s`.
+pub fn first_cycle_at(t_s: f64, period_s: f64) -> u64 {
+    let mut k = (t_s / period_s).ceil().max(0.0) as u64;
+    while k > 0 && (k - 1) as f64 * period_s >= t_s {
+        k -= 1;
+    }
+    while (k as f64 * period_s) < t_s {
+        k += 1;
+    }
+    k
+}
+
+/// One `next_piece` call of the planner.
+#[derive(Debug, Clone, Copy)]
+struct Call {
+    /// Log position given to the planner before the call.
+    inputs: u64,
+    /// The earliest start set before the call, s.
+    earliest_s: Option<f64>,
+    /// End of the piece returned, s (`None`: none was).
+    piece_end_s: Option<f64>,
+}
+
+/// The planner as it was before a call.
+#[derive(Clone)]
+struct Snapshot {
+    planner: Planner,
+    /// Index of the call it was taken before.
+    call: u64,
+    /// Log position given to it.
+    consumed: u64,
+    /// End of the last piece it had handed out, s.
+    at_s: f64,
+}
+
+/// A ring of pieces and what was pushed into it.
+struct Ring {
+    /// The epoch of the tail offer that brought it (0: the program's first ring).
+    epoch: u64,
+    feeder: Feeder,
+    /// End of the last piece queued (at rest or not), s.
+    queued_s: f64,
+    /// End of the last piece the planner made, s.
+    motion_s: f64,
+    /// That piece, for the position pieces at rest hold.
+    last: Option<Piece>,
+    /// The end of the program is queued.
+    ended: bool,
+}
+
+impl Ring {
+    /// Queues a piece; waits should the ring be full (the caller checks for a free slot).
+    fn push(&mut self, piece: Piece, at_rest: bool) {
+        self.queued_s = piece.t1_s;
+        if !at_rest {
+            self.motion_s = piece.t1_s;
+            self.last = Some(piece.clone());
+        }
+        let mut piece = piece;
+        while let Err(back) = self.feeder.push(piece) {
+            piece = back;
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+
+    /// A piece at rest where the last piece ended, from the end of the queue for `dur_s`.
+    fn rest_piece(&self, dur_s: f64) -> Option<Piece> {
+        let last = self.last.as_ref()?;
+        let (s, _, _) = last.state_at(last.t1_s);
+        Some(Piece {
+            segment: last.segment.clone(),
+            t0_s: self.queued_s,
+            t1_s: self.queued_s + dur_s,
+            s0_mm: s.clamp(0.0, last.segment.curve.length()),
+            v0_mm_s: 0.0,
+            a0_mm_s2: 0.0,
+            jerk_mm_s3: 0.0,
+            stops_at_end: last.stops_at_end,
+        })
+    }
+
+    /// Queues pieces at rest up to `until_s` (as many as there are free slots).
+    fn pad_rest(&mut self, until_s: f64) {
+        while self.queued_s < until_s && self.feeder.free_slots() > 0 {
+            let Some(p) = self.rest_piece(REST_PIECE_S) else {
+                return;
+            };
+            self.push(p, true);
+        }
+    }
+
+    /// Queues the end of the program; false when the ring is full.
+    fn end(&mut self) -> bool {
+        if !self.ended {
+            self.ended = self.feeder.end().is_ok();
+        }
+        self.ended
+    }
+
+    /// Where the motion stands at the end of the queue.
+    fn end_position(&self) -> Option<Axes> {
+        self.last.as_ref().map(|p| p.sample(p.t1_s).position)
+    }
+}
+
+/// A planner, the ring it fills, and its journal (see the module docs).
+struct Timeline {
+    planner: Planner,
+    /// Log position given to the planner.
+    consumed: u64,
+    calls: VecDeque<Call>,
+    /// Index of `calls[0]`.
+    calls_base: u64,
+    /// Never empty: the oldest is where a replay can start.
+    snapshots: VecDeque<Snapshot>,
+    ring: Ring,
+    /// The planner's last call returned no piece.
+    drained: bool,
+    /// It did, and the planner is not done: the ring is padded at rest.
+    resting: bool,
+}
+
+impl Timeline {
+    /// A timeline whose planner starts here (`call` is the index of its next call).
+    fn new(planner: Planner, consumed: u64, call: u64, ring: Ring) -> Timeline {
+        let at_s = ring.queued_s;
+        Timeline {
+            snapshots: VecDeque::from([Snapshot {
+                planner: planner.clone(),
+                call,
+                consumed,
+                at_s,
+            }]),
+            planner,
+            consumed,
+            calls: VecDeque::new(),
+            calls_base: call,
+            ring,
+            drained: false,
+            resting: false,
+        }
+    }
+
+    fn next_call(&self) -> u64 {
+        self.calls_base + self.calls.len() as u64
+    }
+
+    /// The planner's next piece, journaled; a snapshot follows when one is due.
+    fn call(&mut self, earliest_s: Option<f64>) -> Option<Piece> {
+        if let Some(e) = earliest_s {
+            self.planner.set_earliest_start(e);
+        }
+        let piece = self.planner.next_piece();
+        self.drained = piece.is_none();
+        self.calls.push_back(Call {
+            inputs: self.consumed,
+            earliest_s,
+            piece_end_s: piece.as_ref().map(|p| p.t1_s),
+        });
+        if let Some(p) = &piece {
+            let last = self.snapshots.back().map_or(f64::NEG_INFINITY, |s| s.at_s);
+            if p.t1_s >= last + SNAPSHOT_EVERY_S {
+                self.snapshots.push_back(Snapshot {
+                    planner: self.planner.clone(),
+                    call: self.next_call(),
+                    consumed: self.consumed,
+                    at_s: p.t1_s,
+                });
+            }
+        }
+        piece
+    }
+
+    /// Plans and queues the next piece; when there is none, the timeline rests.
+    fn step(&mut self, earliest_s: Option<f64>) {
+        match self.call(earliest_s) {
+            Some(p) => self.ring.push(p, false),
+            None => self.resting = !self.planner.done(),
+        }
+    }
+
+    /// Starts the journal afresh from the planner as it is (after a change the journal does
+    /// not record).
+    fn restart_journal(&mut self) {
+        let call = self.next_call();
+        self.calls.clear();
+        self.calls_base = call;
+        self.snapshots.clear();
+        self.snapshots.push_back(Snapshot {
+            planner: self.planner.clone(),
+            call,
+            consumed: self.consumed,
+            at_s: self.ring.queued_s,
+        });
+    }
+
+    /// Drops the snapshots (and calls) no cut after `present_s` can start from.
+    fn prune(&mut self, present_s: f64) {
+        while self.snapshots.len() >= 2 && self.snapshots[1].at_s <= present_s {
+            self.snapshots.pop_front();
+        }
+        let first = self.snapshots[0].call;
+        while self.calls_base < first && !self.calls.is_empty() {
+            self.calls.pop_front();
+            self.calls_base += 1;
+        }
+    }
+}
+
+/// A planner replayed from a snapshot along the journal.
+struct Replay {
+    planner: Planner,
+    /// Log position given to it.
+    consumed: u64,
+    /// Index of the next call to replay.
+    call: u64,
+    /// The piece the last replayed call returned.
+    last: Option<Piece>,
+}
+
+/// When a control acts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Effect {
+    /// The loop's cycle count when the request was handled.
+    pub request_cycle: u64,
+    /// The first cycle planned with the control in force.
+    pub cycle: u64,
+    /// Its time, s.
+    pub t_s: f64,
+}
+
+/// The running program's planning: the live timeline, the input log, the tail switch.
+pub struct Lead {
+    line: Timeline,
+    log: VecDeque<Logged>,
+    /// Log position of `log[0]`.
+    log_base: u64,
+    port: TailPort,
+    /// Rings replaced by a tail, kept (their used pieces reclaimed) until the loop hands
+    /// their samplers back.
+    old: Vec<(u64, Feeder)>,
+    period_s: f64,
+    capacity: usize,
+    live: Arc<Live>,
+    /// Log position at the last restart that found nothing to plan.
+    tried_restart: Option<u64>,
+    /// Log position of the end of the input, once it has arrived.
+    finish_at: Option<u64>,
+}
+
+impl Lead {
+    /// The lead of a program planned by `planner`, in rings of `capacity` pieces, the machine
+    /// standing at `start`. The returned source is what the loop samples.
+    pub fn new(
+        planner: Planner,
+        period_s: f64,
+        capacity: usize,
+        start: Axes,
+        live: Arc<Live>,
+    ) -> (Lead, TailSource) {
+        let (feeder, sampler) = channel(capacity, period_s, start);
+        let (port, source) = tail_switch(sampler);
+        let ring = Ring {
+            epoch: 0,
+            feeder,
+            queued_s: 0.0,
+            motion_s: 0.0,
+            last: None,
+            ended: false,
+        };
+        let lead = Lead {
+            line: Timeline::new(planner, 0, 0, ring),
+            log: VecDeque::new(),
+            log_base: 0,
+            port,
+            old: Vec::new(),
+            period_s,
+            capacity,
+            live,
+            tried_restart: None,
+            finish_at: None,
+        };
+        (lead, source)
+    }
+
+    /// True when the planner wants an input that has not arrived yet.
+    pub fn wants_input(&self) -> bool {
+        self.line.planner.wants_input() && self.line.consumed == self.log_end()
+    }
+
+    fn log_end(&self) -> u64 {
+        self.log_base + self.log.len() as u64
+    }
+
+    /// Appends an input that has arrived (call [`Lead::feed`] next).
+    pub fn receive(&mut self, item: Logged) {
+        if matches!(item, Logged::Finish) {
+            self.finish_at.get_or_insert(self.log_end());
+        }
+        self.log.push_back(item);
+    }
+
+    /// True when the program's motion is over: the planner's last call returned no piece,
+    /// and it is done or, not `held`, has the whole input (then it has nothing left to plan
+    /// and never will: see [`Lead::stalled`]).
+    pub fn over(&self, held: bool) -> bool {
+        let input_over = self.finish_at.is_some_and(|f| self.line.consumed > f);
+        self.line.drained && (self.line.planner.done() || (input_over && !held))
+    }
+
+    /// True when the motion is [over](Lead::over) and yet the planner is not done: it came
+    /// to rest short of the end of the path (a planner defect; the program ends there rather
+    /// than waiting forever).
+    pub fn stalled(&self) -> bool {
+        self.line.drained && !self.line.planner.done()
+    }
+
+    /// Gives the planner the logged inputs it wants; the error of a segment it refuses.
+    pub fn feed(&mut self) -> Option<PlanError> {
+        let line = &mut self.line;
+        let mut error = None;
+        while line.planner.wants_input() && line.consumed < self.log_base + self.log.len() as u64 {
+            let item = &self.log[(line.consumed - self.log_base) as usize];
+            line.consumed += 1;
+            if let Err(e) = apply(&mut line.planner, item) {
+                error.get_or_insert(e);
+            }
+        }
+        error
+    }
+
+    /// End of the motion queued (pieces at rest included), s.
+    pub fn queued_s(&self) -> f64 {
+        self.line.ring.queued_s
+    }
+
+    /// End of the last piece the planner made, s.
+    pub fn motion_s(&self) -> f64 {
+        self.line.ring.motion_s
+    }
+
+    /// Free slots in the live ring.
+    pub fn free_slots(&self) -> usize {
+        self.line.ring.feeder.free_slots()
+    }
+
+    /// True while the planner has nothing to plan and the ring is padded at rest.
+    pub fn resting(&self) -> bool {
+        self.line.resting
+    }
+
+    /// True once the end of the program is queued.
+    pub fn ended(&self) -> bool {
+        self.line.ring.ended
+    }
+
+    fn present_s(&self) -> f64 {
+        self.live.cycles() as f64 * self.period_s
+    }
+
+    /// Drops used pieces and the samplers the loop is done with, and what no cut after the
+    /// loop's present can need.
+    pub fn reclaim(&mut self) {
+        self.line.ring.feeder.reclaim();
+        for (_, f) in &mut self.old {
+            f.reclaim();
+        }
+        while let Some(r) = self.port.retired() {
+            drop(r.sampler);
+            self.old.retain(|(e, _)| *e != r.epoch);
+        }
+        let present = self.present_s();
+        self.line.prune(present);
+        let keep = self.line.snapshots[0].consumed;
+        while self.log_base < keep && !self.log.is_empty() {
+            self.log.pop_front();
+            self.log_base += 1;
+        }
+    }
+
+    /// Plans and queues the next piece, no piece starting from rest before `earliest_s`.
+    pub fn step(&mut self, earliest_s: Option<f64>) {
+        self.line.step(earliest_s);
+    }
+
+    /// Pads the ring at rest up to `until_s` while resting.
+    pub fn pad_rest(&mut self, until_s: f64) {
+        if self.line.resting {
+            self.line.ring.pad_rest(until_s);
+        }
+    }
+
+    /// A fresh ring for a tail that starts at `t_s` after `last` (the piece before the cut),
+    /// the machine standing at `start` should it ever starve.
+    fn tail_ring(
+        &self,
+        t_s: f64,
+        last: Option<Piece>,
+        start: Axes,
+    ) -> (Ring, contour_interp::Sampler) {
+        let (feeder, sampler) = channel(self.capacity, self.period_s, start);
+        let ring = Ring {
+            epoch: self.port.next_epoch(),
+            feeder,
+            queued_s: t_s,
+            motion_s: t_s,
+            last,
+            ended: false,
+        };
+        (ring, sampler)
+    }
+
+    /// Plans a tail [`PREFILL_S`] past its cut at `t_cut_s`, from the log only.
+    fn prefill(&self, tail: &mut Timeline, t_cut_s: f64) {
+        let until = t_cut_s + PREFILL_S;
+        loop {
+            while tail.planner.wants_input() && tail.consumed < self.log_end() {
+                let item = &self.log[(tail.consumed - self.log_base) as usize];
+                tail.consumed += 1;
+                // The live planner met (and reported) the same errors.
+                let _ = apply(&mut tail.planner, item);
+            }
+            if tail.planner.done() {
+                tail.ring.end();
+                return;
+            }
+            if tail.ring.queued_s >= until || tail.ring.feeder.free_slots() == 0 {
+                return;
+            }
+            if tail.resting {
+                tail.ring.pad_rest(until);
+                return;
+            }
+            tail.step(Some(t_cut_s));
+        }
+    }
+
+    /// Offers `tail`, whose ring takes over at cycle `k_cut`; true when it did (it is the
+    /// live timeline then).
+    fn offer(&mut self, tail: Timeline, sampler: contour_interp::Sampler, k_cut: u64) -> bool {
+        let live = self.live.clone();
+        let verdict = self.port.offer(
+            sampler,
+            k_cut,
+            || live.cycles(),
+            || live.phase() == Phase::Running,
+        );
+        if verdict != Verdict::Accepted {
+            return false;
+        }
+        let old = std::mem::replace(&mut self.line, tail);
+        self.old.push((old.ring.epoch, old.ring.feeder));
+        self.tried_restart = None;
+        true
+    }
+
+    /// Applies a control request (see the module docs) and tells when it acts.
+    pub fn control(&mut self, control: impl Fn(&mut Planner)) -> Effect {
+        let request_cycle = self.live.cycles();
+        let mut replay = None;
+        for _ in 0..CUT_ATTEMPTS {
+            let t_min = self.present_s() + CUT_MARGIN_S;
+            let Some(effect) = self.try_cut(t_min, &control, &mut replay) else {
+                break;
+            };
+            if let Some(t_s) = effect {
+                return Effect {
+                    request_cycle,
+                    cycle: first_cycle_at(t_s, self.period_s),
+                    t_s,
+                };
+            }
+        }
+        // Less than the margin is queued (or every boundary was passed): the live planner
+        // takes the control for what it plans next.
+        control(&mut self.line.planner);
+        self.line.restart_journal();
+        self.line.drained = false;
+        self.tried_restart = None;
+        let t_s = self.line.planner.time_s().max(self.present_s());
+        Effect {
+            request_cycle,
+            cycle: first_cycle_at(t_s, self.period_s),
+            t_s,
+        }
+    }
+
+    /// One cut at the first boundary at or after `t_min_s`: `None` when there is no such
+    /// boundary, `Some(None)` when the loop passed it, `Some(Some(t))` when the control acts
+    /// from time `t`. `replay` carries the replayed planner from one attempt to the next, so
+    /// that a retry replays only the calls since the boundary the loop passed.
+    fn try_cut(
+        &mut self,
+        t_min_s: f64,
+        control: &impl Fn(&mut Planner),
+        replay: &mut Option<Replay>,
+    ) -> Option<Option<f64>> {
+        let line = &self.line;
+        let b = line
+            .calls
+            .iter()
+            .position(|c| c.piece_end_s.is_some_and(|t| t >= t_min_s))? as u64
+            + line.calls_base;
+        let mut r = match replay.take() {
+            Some(r) if r.call <= b + 1 && r.call >= line.calls_base => r,
+            _ => {
+                let snap = line.snapshots.iter().rev().find(|s| s.call <= b)?;
+                Replay {
+                    planner: snap.planner.clone(),
+                    consumed: snap.consumed,
+                    call: snap.call,
+                    last: None,
+                }
+            }
+        };
+        while r.call <= b {
+            let call = line.calls[(r.call - line.calls_base) as usize];
+            while r.consumed < call.inputs {
+                let item = &self.log[(r.consumed - self.log_base) as usize];
+                let _ = apply(&mut r.planner, item);
+                r.consumed += 1;
+            }
+            if let Some(e) = call.earliest_s {
+                r.planner.set_earliest_start(e);
+            }
+            r.last = r.planner.next_piece();
+            r.call += 1;
+        }
+        let boundary = r.last.clone()?;
+        debug_assert_eq!(
+            Some(boundary.t1_s),
+            line.calls[(b - line.calls_base) as usize].piece_end_s
+        );
+        let t_cut = boundary.t1_s;
+        let t_effect = r.planner.time_s();
+        let mut planner = r.planner.clone();
+        control(&mut planner);
+        let start = boundary.sample(t_cut).position;
+        let (ring, sampler) = self.tail_ring(t_cut, Some(boundary), start);
+        let mut tail = Timeline::new(planner, r.consumed, b + 1, ring);
+        self.prefill(&mut tail, t_cut);
+        let k_cut = first_cycle_at(t_cut, self.period_s);
+        if self.offer(tail, sampler, k_cut) {
+            return Some(Some(t_effect));
+        }
+        *replay = Some(r);
+        Some(None)
+    }
+
+    /// While resting: plans the motion that follows (more input, a resume) when there is any,
+    /// replacing the pieces at rest queued after the loop's present plus [`CUT_MARGIN_S`].
+    /// Returns the time the motion starts, s.
+    pub fn restart(&mut self, rt_started: bool) -> Option<f64> {
+        if !self.line.resting || self.tried_restart == Some(self.line.consumed) {
+            return None;
+        }
+        let earliest = rt_started.then(|| self.present_s() + CUT_MARGIN_S);
+        let t_start = earliest
+            .unwrap_or(0.0)
+            .max(self.line.planner.time_s())
+            .max(self.line.ring.motion_s);
+        if self.line.ring.queued_s <= t_start {
+            // Nothing queued past the start: continue in the same ring.
+            match self.line.call(Some(t_start)) {
+                Some(p) => {
+                    self.line.resting = false;
+                    let t0 = p.t0_s;
+                    self.line.ring.push(p, false);
+                    return Some(t0);
+                }
+                None => {
+                    self.tried_restart = Some(self.line.consumed);
+                    return None;
+                }
+            }
+        }
+        let start = self.line.ring.end_position()?;
+        let (ring, sampler) = self.tail_ring(t_start, self.line.ring.last.clone(), start);
+        let mut tail = Timeline::new(
+            self.line.planner.clone(),
+            self.line.consumed,
+            self.line.next_call(),
+            ring,
+        );
+        let first = match tail.call(Some(t_start)) {
+            Some(p) => p,
+            None => {
+                // Nothing to plan: the live planner makes the same (idle) call.
+                self.line.call(Some(t_start));
+                self.tried_restart = Some(self.line.consumed);
+                return None;
+            }
+        };
+        let t0 = first.t0_s;
+        tail.ring.queued_s = t0;
+        tail.ring.push(first, false);
+        self.prefill(&mut tail, t0);
+        self.offer(tail, sampler, first_cycle_at(t0, self.period_s))
+            .then_some(t0)
+    }
+
+    /// Queues the end of the program (the planner is done); while resting, the pieces at
+    /// rest after the loop's present plus [`CUT_MARGIN_S`] are replaced by the end. False
+    /// when it must be tried again (ring full, or the cut passed).
+    pub fn end(&mut self) -> bool {
+        let t_end = self.present_s() + CUT_MARGIN_S;
+        if !self.line.resting || self.line.ring.queued_s <= t_end {
+            return self.line.ring.end();
+        }
+        let Some(start) = self.line.ring.end_position() else {
+            return self.line.ring.end();
+        };
+        let t_end = t_end.max(self.line.ring.motion_s);
+        let (mut ring, sampler) = self.tail_ring(t_end, self.line.ring.last.clone(), start);
+        // One period at rest so that the last setpoint carries the last piece's line.
+        if let Some(p) = ring.rest_piece(self.period_s) {
+            ring.push(p, true);
+        }
+        ring.end();
+        let mut tail = Timeline::new(
+            self.line.planner.clone(),
+            self.line.consumed,
+            self.line.next_call(),
+            ring,
+        );
+        tail.resting = true;
+        self.offer(tail, sampler, first_cycle_at(t_end, self.period_s))
+    }
+}
