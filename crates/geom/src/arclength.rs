@@ -134,26 +134,6 @@ impl ArcLengthTable {
         ArcLengthTable { leaves, length: s }
     }
 
-    /// The table of the part of the curve made of its pieces `first..first + count`, for a
-    /// curve split at knots with its parametrisation kept (whose piece `i` is this curve's
-    /// piece `first + i`): the leaves of those pieces, measured from the first one's start.
-    pub fn pieces(&self, first: usize, count: usize) -> ArcLengthTable {
-        let inside = |l: &Leaf| l.piece >= first && l.piece < first + count;
-        let from = self.leaves.partition_point(|l| l.piece < first);
-        let s0 = self.leaves.get(from).map_or(self.length, |l| l.s0);
-        let leaves: Vec<Leaf> = self.leaves[from..]
-            .iter()
-            .take_while(|l| inside(l))
-            .map(|l| Leaf {
-                s0: l.s0 - s0,
-                piece: l.piece - first,
-                ..*l
-            })
-            .collect();
-        let length = leaves.last().map_or(0.0, |l| l.s0 + l.len);
-        ArcLengthTable { leaves, length }
-    }
-
     /// Total arc length (mm).
     pub fn length(&self) -> f64 {
         self.length

@@ -1,8 +1,6 @@
 //! `Curve`: any geometry together with its arc-length table, evaluated by
 //! arc length `s` (mm).
 
-use alloc::vec::Vec;
-
 use crate::arc::Arc;
 use crate::arclength::{ArcLengthTable, Cursor};
 use crate::diffgeom::{Frame, frame, s_derivs};
@@ -97,30 +95,6 @@ impl Curve {
     pub fn new(geom: Geometry) -> Curve {
         let table = ArcLengthTable::new(&geom);
         Curve { geom, table }
-    }
-
-    /// Splits a NURBS curve at the knots `cuts` (increasing, strictly inside the domain)
-    /// into `cuts.len() + 1` curves, each taking its part of this curve's arc-length table
-    /// instead of building its own; `None` for lines and arcs, or when a cut is invalid.
-    pub fn split_at_knots(&self, cuts: &[f64]) -> Option<Vec<Curve>> {
-        let Geometry::Nurbs(n) = &self.geom else {
-            return None;
-        };
-        let parts = n.split_at(cuts).ok()?;
-        let mut first = 0;
-        let curves = parts
-            .into_iter()
-            .map(|part| {
-                let count = part.piece_count();
-                let table = self.table.pieces(first, count);
-                first += count;
-                Curve {
-                    geom: Geometry::Nurbs(part),
-                    table,
-                }
-            })
-            .collect();
-        Some(curves)
     }
 
     /// The underlying geometry (parameter `u`).

@@ -2,7 +2,7 @@
 mod common;
 
 use common::{Rng, max_diff, norm, random_nurbs};
-use contour_geom::{Curve, Nurbs, Parametric};
+use contour_geom::{Nurbs, Parametric};
 use proptest::prelude::*;
 
 fn curve(seed: u64) -> Nurbs {
@@ -90,43 +90,29 @@ proptest! {
         // The halves join at the split point.
         prop_assert!(max_diff(&left.eval(us), &right.eval(us)) <= 1e-11 * scale(&x.p));
     }
-
-    /// Cutting a curve at interior knots gives pieces that take their parts of the curve's
-    /// arc-length table: each piece's table agrees with one built from scratch, and points at
-    /// the same arc length agree with the whole curve's.
+    /// Cutting at many parameters at once gives the curve back piece by piece (points and
+    /// first derivatives), each piece on its part of the domain.
     #[test]
-    fn split_at_knots_shares_the_table(seed in any::<u64>(), every in 1usize..4, tq in 0.0f64..=1.0) {
-        let whole = Curve::from(curve(seed));
-        let knots = {
-            let Some(n) = nurbs_of(&whole) else { unreachable!() };
-            let (a, b) = n.domain();
-            let mut k: Vec<f64> = n.knots().iter().copied().filter(|&u| u > a && u < b).collect();
-            k.dedup();
-            k.into_iter().step_by(every).collect::<Vec<f64>>()
-        };
-        prop_assume!(!knots.is_empty());
-        let pieces = whole.split_at_knots(&knots).expect("valid cuts");
-        prop_assert_eq!(pieces.len(), knots.len() + 1);
-        let mut s0 = 0.0;
-        for piece in &pieces {
-            let Some(n) = nurbs_of(piece) else { unreachable!() };
-            let fresh = Curve::from(n.clone());
-            let len = piece.length();
-            prop_assert!((len - fresh.length()).abs() <= 1e-12 * (1.0 + whole.length()));
-            let s = tq * len;
-            let (p, q) = (piece.point_at_s(s), fresh.point_at_s(s));
-            prop_assert!(max_diff(&p, &q) <= 1e-9 * (1.0 + norm(&p)), "{:?} vs {:?}", p, q);
-            let r = whole.point_at_s(s0 + s);
-            prop_assert!(max_diff(&p, &r) <= 1e-9 * (1.0 + norm(&p)), "{:?} vs {:?}", p, r);
-            s0 += len;
+    fn split_at_many_equals_evaluate(seed in any::<u64>(), cuts in proptest::collection::vec(0.02f64..0.98, 1..6), tq in 0.0f64..=1.0) {
+        let c = curve(seed);
+        let (a, b) = c.domain();
+        let mut us: Vec<f64> = cuts.iter().map(|t| a + (b - a) * t).collect();
+        us.sort_by(f64::total_cmp);
+        us.dedup_by(|x, y| (*x - *y).abs() < 1e-6 * (b - a));
+        let parts = c.split_at(&us).unwrap();
+        prop_assert_eq!(parts.len(), us.len() + 1);
+        let mut lo = a;
+        for (i, part) in parts.iter().enumerate() {
+            let hi = if i < us.len() { us[i] } else { b };
+            prop_assert_eq!(part.domain(), (lo, hi));
+            let u = lo + (hi - lo) * tq;
+            let (x, y) = (c.eval_derivs(u), part.eval_derivs(u));
+            let scale = |v: &[f64; 6]| 1.0 + norm(v);
+            prop_assert!(max_diff(&x.p, &y.p) <= 1e-11 * scale(&x.p), "{:?} vs {:?}", x.p, y.p);
+            if u != lo && u != hi {
+                prop_assert!(max_diff(&x.d1, &y.d1) <= 1e-9 * scale(&x.d1));
+            }
+            lo = hi;
         }
-        prop_assert!((s0 - whole.length()).abs() <= 1e-12 * (1.0 + whole.length()));
-    }
-}
-
-fn nurbs_of(c: &Curve) -> Option<&Nurbs> {
-    match c.geometry() {
-        contour_geom::Geometry::Nurbs(n) => Some(n),
-        _ => None,
     }
 }
