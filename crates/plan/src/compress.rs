@@ -14,11 +14,28 @@
 //! Every spline is checked against the lines it replaces: the distance of samples `h` apart
 //! in arc length to the nearby lines, plus `h / 2` (the distance function changes at most as
 //! fast as arc length), must stay within half the tolerance, else the run is left alone.
+//!
+//! A run of more than [`MAX_RUN`] lines is cut without a seam: its spline ends at the knot
+//! three spans before the end, and the next run's spline starts with the control points of
+//! the rest (cut at a knot, a uniform B-spline is a clamped uniform B-spline on either side).
+//! Consecutive splines thus meet as the one spline they were cut from, with continuous
+//! tangent and curvature, where ending each at zero curvature would make the curvature ramp
+//! down and up again within a line or two, and brake the feed every [`MAX_RUN`] lines.
+//!
+//! Before all that, a tiny line `t` between two longer lines `a` and `b` (CAM rounding noise:
+//! a zigzag of a micrometre or two) is merged away: `b` is made to start where `t` starts, at
+//! the end of `a`. Blending both of `t`'s corners would give two blends at most `|t|` long,
+//! whose curvature caps the feed at a crawl; the one corner left is blended with room to
+//! spare. The new `b` is within `|t|` of the old one (at its start, falling linearly to 0 at
+//! its end), so its blend tolerance is lowered by `|t|`, which [`crate::blend`] applies to
+//! both of its corners (a corner takes the smaller tolerance of its two lines): every blend
+//! stays within the programmed tolerance of the programmed path. Only tiny lines are held
+//! back for this, until the next segment arrives.
 
 use crate::path::Segment;
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
-use contour_gcode::command::{Feed, PathControl};
+use contour_gcode::command::{Feed, Modes, PathControl};
 use contour_geom::{Curve, Geometry, Line, Nurbs, Point};
 
 /// Longest line taken into a run, mm.
@@ -29,42 +46,81 @@ const MAX_TURN_RAD: f64 = 0.35;
 const MAX_LENGTH_RATIO: f64 = 4.0;
 /// Fewest lines worth a spline.
 const MIN_RUN: usize = 4;
-/// Most lines per spline; a longer run continues with the next spline from the last line's
-/// midpoint.
+/// Most lines per spline; a longer run is cut and continued by the next spline.
 const MAX_RUN: usize = 200;
 /// Samples per span in the deviation check.
 const CHECK_SAMPLES: usize = 16;
+/// Longest line merged away, as a share of the blend tolerance.
+const TINY_SHARE: f64 = 0.5;
+/// Shortest neighbour of a line merged away, in lengths of that line.
+const MERGE_RATIO: f64 = 2.0;
 
 /// The fitting stage between the path builder and the blending: segments in, segments out, in
 /// order; lines that can be smoothed are held until their run ends.
 #[derive(Debug, Default)]
 pub struct Compressor {
+    /// The last segment taken into the runs, when it is a line: its length (mm), feed and
+    /// modes, for the merging of a tiny line after it.
+    before: Option<(f64, Feed, Modes)>,
+    /// A tiny line waiting for the segment after it, to be merged away.
+    tiny: Option<Segment>,
     run: Vec<Segment>,
+    /// Set while `run` continues a spline that was cut at [`MAX_RUN`] lines.
+    lead: Option<Lead>,
     out: VecDeque<Segment>,
+}
+
+/// The rest of a spline cut at [`MAX_RUN`] lines, which the next run's spline continues.
+#[derive(Debug)]
+struct Lead {
+    /// The first control points of the continuing spline: the rest's control points without
+    /// its end clamp (the last two).
+    points: Vec<Point>,
+    /// Lines of the run the rest already covers: the vertices of the continuing spline go on
+    /// with the start of `run[covered]`.
+    covered: usize,
+    /// The rest as it was checked, and the second half of the last line it ended on: what is
+    /// emitted when the continued run cannot be fitted.
+    rest: Segment,
+    tail: Option<Segment>,
+}
+
+/// A fitted run: the straight half before the spline (none when it continues a cut spline),
+/// the spline, and either the straight half after it or, for a spline cut at [`MAX_RUN`]
+/// lines, the rest to be continued.
+struct Fitted {
+    head: Option<Segment>,
+    spline: Segment,
+    tail: Option<Segment>,
+    next: Option<Lead>,
 }
 
 impl Compressor {
     /// Takes the next segment of the path.
     pub fn push(&mut self, seg: Segment) {
-        if !fits(&seg) {
-            self.flush();
-            self.out.push_back(seg);
-            return;
+        if let Some(tiny) = self.tiny.take() {
+            match self.merged(&tiny, &seg) {
+                Some(b) => {
+                    self.take(b);
+                    return;
+                }
+                None => self.take(tiny),
+            }
         }
-        if let Some(last) = self.run.last()
-            && !joins(last, &seg)
-        {
-            self.flush();
-        }
-        self.run.push(seg);
-        if self.run.len() == MAX_RUN {
-            self.emit(true);
+        if self.is_tiny(&seg) {
+            self.tiny = Some(seg);
+        } else {
+            self.take(seg);
         }
     }
 
     /// Ends the current run (a stop, or the end of the program).
     pub fn flush(&mut self) {
+        if let Some(tiny) = self.tiny.take() {
+            self.take(tiny);
+        }
         self.emit(false);
+        self.before = None;
     }
 
     /// The next segment ready for blending.
@@ -72,27 +128,98 @@ impl Compressor {
         self.out.pop_front()
     }
 
+    /// Whether `t` is a tiny line after a line at least [`MERGE_RATIO`] times longer, with the
+    /// same feed and modes, under blending (a candidate for merging away).
+    fn is_tiny(&self, t: &Segment) -> bool {
+        let (Some(l), Some((before_mm, feed, modes))) = (line(t), self.before) else {
+            return false;
+        };
+        let PathControl::Blend { tolerance_mm, .. } = modes.path else {
+            return false;
+        };
+        let tiny = l.length();
+        t.feed == feed
+            && t.modes == modes
+            && !modes.exact_stop_here
+            && tiny <= TINY_SHARE * tolerance_mm
+            && before_mm >= MERGE_RATIO * tiny
+    }
+
+    /// The line after tiny line `t` starting where `t` starts, when it is a line at least
+    /// [`MERGE_RATIO`] times longer with the same feed and modes: `t` is merged away, and the
+    /// blend tolerance of the new line lowered by `|t|` (see the module docs).
+    fn merged(&self, t: &Segment, b: &Segment) -> Option<Segment> {
+        let (lt, lb) = (line(t)?, line(b)?);
+        if !(b.feed == t.feed && b.modes == t.modes && lb.length() >= MERGE_RATIO * lt.length()) {
+            return None;
+        }
+        let PathControl::Blend { kind, tolerance_mm } = b.modes.path else {
+            return None;
+        };
+        let mut modes = b.modes;
+        modes.path = PathControl::Blend {
+            kind,
+            tolerance_mm: tolerance_mm - lt.length(),
+        };
+        Some(Segment {
+            curve: Curve::from(Line::new(lt.start(), lb.end()).ok()?),
+            modes,
+            ..b.clone()
+        })
+    }
+
+    /// Takes the next segment into the runs.
+    fn take(&mut self, seg: Segment) {
+        self.before = line(&seg).map(|l| (l.length(), seg.feed, seg.modes));
+        if !fits(&seg) {
+            self.emit(false);
+            self.out.push_back(seg);
+            return;
+        }
+        if let Some(last) = self.run.last()
+            && !joins(last, &seg)
+        {
+            self.emit(false);
+        }
+        self.run.push(seg);
+        if self.run.len() == MAX_RUN {
+            self.emit(true);
+        }
+    }
+
     /// Emits the run: as one spline between the halves of its end lines when it is long
-    /// enough and the spline keeps the tolerance, else unchanged. With `continues`, the last
-    /// line's second half starts the next run.
-    fn emit(&mut self, continues: bool) {
+    /// enough and the spline keeps the tolerance, else unchanged. With `cut` (the run reached
+    /// [`MAX_RUN`] lines), the spline is cut three spans before its end and the rest is
+    /// continued by the next run's spline, so that the two meet with continuous curvature.
+    fn emit(&mut self, cut: bool) {
         let run = core::mem::take(&mut self.run);
-        let fitted = if run.len() >= MIN_RUN {
-            fit(&run)
+        let lead = self.lead.take();
+        let fitted = if run.len() >= MIN_RUN || lead.is_some() {
+            fit(&run, lead.as_ref(), cut)
         } else {
             None
         };
-        match fitted {
-            Some((head, spline, tail)) => {
-                self.out.extend(head);
-                self.out.push_back(spline);
-                if continues {
-                    self.run.extend(tail);
-                } else {
-                    self.out.extend(tail);
+        match (fitted, lead) {
+            (Some(f), _) => {
+                self.out.extend(f.head);
+                self.out.push_back(f.spline);
+                self.out.extend(f.tail);
+                if let Some(next) = f.next {
+                    self.run = run[run.len() - next.covered..].to_vec();
+                    self.lead = Some(next);
                 }
             }
-            None => self.out.extend(run),
+            (None, Some(lead)) => {
+                // The continued spline does not fit: end the cut one as it was checked, then
+                // start afresh with the lines it does not cover.
+                self.out.push_back(lead.rest);
+                self.out.extend(lead.tail);
+                self.run = run[lead.covered..].to_vec();
+                if !cut {
+                    self.emit(false);
+                }
+            }
+            (None, None) => self.out.extend(run),
         }
     }
 }
@@ -106,6 +233,14 @@ fn fits(seg: &Segment) -> bool {
         && matches!(seg.modes.path, PathControl::Blend { tolerance_mm, .. } if tolerance_mm > 0.0)
         && !seg.modes.exact_stop_here
         && l.length() <= MAX_LINE_MM
+}
+
+/// The segment as a line, when it is one.
+fn line(s: &Segment) -> Option<Line> {
+    match s.curve.geometry() {
+        Geometry::Line(l) => Some(*l),
+        _ => None,
+    }
 }
 
 /// Whether `b` continues the run that ends with `a`: same feed and modes, a gentle turn, a
@@ -131,9 +266,13 @@ fn joins(a: &Segment, b: &Segment) -> bool {
     turn <= MAX_TURN_RAD && norm(&second) / 6.0 <= 0.25 * tolerance_mm
 }
 
-/// The spline of a run with the straight halves before and after it; `None` when it would
-/// leave half the tolerance.
-fn fit(run: &[Segment]) -> Option<(Option<Segment>, Segment, Option<Segment>)> {
+/// The spline of a run (continuing `lead` when given), with the straight halves around it or,
+/// with `cut`, cut three spans before its end; `None` when it would leave half the tolerance.
+///
+/// Control points: `lead`'s, or the midpoint of the first line and the point halfway from it
+/// to the first vertex; then the vertices; then the point halfway from the last vertex to the
+/// midpoint of the last line, and that midpoint.
+fn fit(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option<Fitted> {
     let (first, last) = (&run[0], &run[run.len() - 1]);
     let PathControl::Blend { tolerance_mm, .. } = first.modes.path else {
         return None;
@@ -144,21 +283,25 @@ fn fit(run: &[Segment]) -> Option<(Option<Segment>, Segment, Option<Segment>)> {
     };
     let m0 = midpoint(&start(first), &first.end);
     let mk = midpoint(&start(last), &last.end);
-    let (p1, pk) = (first.end, start(last));
-    let mut points: Vec<Point> = Vec::with_capacity(run.len() + 3);
-    points.push(m0);
-    points.push(midpoint(&m0, &p1));
-    points.extend(run[1..].iter().map(start));
+    let pk = start(last);
+    let mut points: Vec<Point> = Vec::with_capacity(run.len() + 4);
+    let from = match lead {
+        Some(lead) => {
+            points.extend_from_slice(&lead.points);
+            lead.covered
+        }
+        None => {
+            points.push(m0);
+            points.push(midpoint(&m0, &first.end));
+            1
+        }
+    };
+    points.extend(run[from..].iter().map(start));
     points.push(midpoint(&pk, &mk));
     points.push(mk);
     let spans = points.len() - 3;
-    let mut knots = Vec::with_capacity(points.len() + 4);
-    knots.extend([0.0; 4]);
-    knots.extend((1..spans).map(|k| k as f64));
-    knots.extend([spans as f64; 4]);
-    let weights = alloc::vec![1.0; points.len()];
-    let nurbs = Nurbs::new(3, knots, points, weights).ok()?;
-    let curve = Curve::from(nurbs);
+    let nurbs = uniform(points)?;
+    let curve = Curve::from(nurbs.clone());
     if !within(&curve, run, spans, 0.5 * tolerance_mm) {
         return None;
     }
@@ -169,14 +312,54 @@ fn fit(run: &[Segment]) -> Option<(Option<Segment>, Segment, Option<Segment>)> {
             ..s.clone()
         })
     };
-    let head = half(first, start(first), m0);
+    let head = if lead.is_some() {
+        None
+    } else {
+        half(first, start(first), m0)
+    };
     let tail = half(last, mk, last.end);
-    let spline = Segment {
+    let segment = |curve: Curve, end: Point| Segment {
         curve,
-        end: mk,
+        end,
         ..run[1].clone()
     };
-    Some((head, spline, tail))
+    if !cut || spans < 4 {
+        return Some(Fitted {
+            head,
+            spline: segment(curve, mk),
+            tail,
+            next: None,
+        });
+    }
+    // The rest, three spans long, lies along the last five lines; it is a clamped uniform
+    // spline again, whose control points the next run's spline starts with.
+    let (left, right) = nurbs.split((spans - 3) as f64).ok()?;
+    let left = Curve::from(left);
+    let joint = left.point_at_s(left.length());
+    let count = right.control_point_count();
+    let points = (0..count - 2).map(|i| right.control_point(i)).collect();
+    Some(Fitted {
+        head,
+        spline: segment(left, joint),
+        tail: None,
+        next: Some(Lead {
+            points,
+            covered: 5,
+            rest: segment(Curve::from(right), mk),
+            tail,
+        }),
+    })
+}
+
+/// The cubic B-spline with clamped uniform knots on `points` (at least four).
+fn uniform(points: Vec<Point>) -> Option<Nurbs> {
+    let spans = points.len() - 3;
+    let mut knots = Vec::with_capacity(points.len() + 4);
+    knots.extend([0.0; 4]);
+    knots.extend((1..spans).map(|k| k as f64));
+    knots.extend([spans as f64; 4]);
+    let weights = alloc::vec![1.0; points.len()];
+    Nurbs::new(3, knots, points, weights).ok()
 }
 
 /// Whether every point of `curve` is within `allowed_mm` of the lines of `run`: samples at
@@ -197,10 +380,11 @@ fn within(curve: &Curve, run: &[Segment], spans: usize, allowed_mm: f64) -> bool
     (0..=n).all(|k| {
         let gap = (s[k] - s[k.saturating_sub(1)]).max(s[(k + 1).min(n)] - s[k]);
         let q = curve.point_at_s(s[k]);
-        // Span j's control points lie on lines j-3 ..= j+1: search those, clamped.
+        // Span j's control points lie on lines j-2 ..= j+1 of a fresh run and j ..= j+4 of a
+        // continued one: search lines j-4 ..= j+4, clamped.
         let j = (k / CHECK_SAMPLES).min(spans - 1);
         let lo = j.saturating_sub(4).min(lines.len() - 1);
-        let hi = (j + 2).min(lines.len());
+        let hi = (j + 5).min(lines.len());
         let d = lines[lo..hi]
             .iter()
             .map(|(a, b)| distance_to_segment(&q, a, b))
@@ -236,7 +420,7 @@ fn midpoint(a: &Point, b: &Point) -> Point {
 }
 
 /// Distance from `q` to the segment `a`-`b`, mm.
-fn distance_to_segment(q: &Point, a: &Point, b: &Point) -> f64 {
+pub(crate) fn distance_to_segment(q: &Point, a: &Point, b: &Point) -> f64 {
     let ab = sub(b, a);
     let len2 = dot(&ab, &ab);
     let t = if len2 > 0.0 {
@@ -337,10 +521,13 @@ mod tests {
                     .fold(f64::INFINITY, f64::min);
                 assert!(d <= 0.005 + 1e-12, "{d} mm off the chords");
             }
-            // Tangent to the lines and without curvature where it meets them.
-            assert!(s.curve.curvature_at_s(0.0) < 1e-9);
-            assert!(s.curve.curvature_at_s(s.curve.length()) < 1e-9);
         }
+        // Tangent to the lines and without curvature where the splines meet them.
+        let first = out.iter().position(|s| line(s).is_none()).unwrap();
+        let last = out.iter().rposition(|s| line(s).is_none()).unwrap();
+        assert!(out[first].curve.curvature_at_s(0.0) < 1e-9);
+        let end = &out[last].curve;
+        assert!(end.curvature_at_s(end.length()) < 1e-9);
         let end = out.last().unwrap().end;
         assert_eq!(
             end,
@@ -360,5 +547,79 @@ mod tests {
             "a 90° turn splits the runs below four lines; rapids and long lines never join"
         );
         assert_eq!(out.len(), programmed.segments.len());
+    }
+
+    #[test]
+    fn a_run_longer_than_max_run_lines_goes_on_without_a_seam() {
+        let (_, out) = compressed(&dense_circle());
+        let first = out.iter().position(|s| line(s).is_none()).unwrap();
+        let last = out.iter().rposition(|s| line(s).is_none()).unwrap();
+        assert!(last - first >= 12, "{} splines", last - first + 1);
+        // Between the first and the last spline there are only splines, and each meets the
+        // next as one spline: same point, tangent and curvature.
+        for w in out[first..=last].windows(2) {
+            assert!(
+                line(&w[0]).is_none() && line(&w[1]).is_none(),
+                "a line between"
+            );
+            let a = w[0].curve.derivs_at_s(w[0].curve.length());
+            let b = w[1].curve.derivs_at_s(0.0);
+            let gap = |x: &Point, y: &Point| norm(&sub(x, y));
+            assert!(gap(&a.p, &b.p) < 1e-12, "gap {}", gap(&a.p, &b.p));
+            assert!(
+                gap(&a.d1, &b.d1) < 1e-9,
+                "tangent step {}",
+                gap(&a.d1, &b.d1)
+            );
+            assert!(
+                gap(&a.d2, &b.d2) < 1e-6,
+                "curvature step {}",
+                gap(&a.d2, &b.d2)
+            );
+        }
+    }
+
+    #[test]
+    fn a_tiny_line_between_longer_ones_is_merged_away() {
+        // A 2 µm zigzag between 0.1 mm lines, tolerance 0.01 mm.
+        let text = "G21 G90 G64 P0.01 G1 X0.1 F3000\nX0.2\nX0.201 Y0.001732\n\
+                    X0.301 Y0.001732\nX0.401 Y0.001732\nM2\n";
+        let (programmed, out) = compressed(text);
+        assert_eq!(out.len(), programmed.segments.len() - 1, "one line less");
+        // The line after the zigzag starts where the zigzag started, with the blend
+        // tolerance lowered by the zigzag's length; the other lines are as programmed.
+        let tiny = programmed.segments[2].curve.length();
+        let b = line(&out[2]).unwrap();
+        assert_eq!(b.start(), out[1].end);
+        assert_eq!(out[2].end, programmed.segments[3].end);
+        let tol = |s: &Segment| match s.modes.path {
+            PathControl::Blend { tolerance_mm, .. } => tolerance_mm,
+            _ => panic!("blending"),
+        };
+        assert_eq!(tol(&out[2]), 0.01 - tiny);
+        for (i, j) in [(0, 0), (1, 1), (3, 4)] {
+            assert_eq!(out[i].end, programmed.segments[j].end);
+            assert_eq!(tol(&out[i]), 0.01);
+        }
+        // Blended, every point stays within the tolerance of the programmed lines, and no
+        // blend is as short as the zigzag.
+        let blended = crate::blend::blend_corners(&Path { segments: out });
+        for s in &blended.segments {
+            if line(s).is_none() {
+                assert!(s.curve.length() > 10.0 * tiny, "blend {}", s.curve.length());
+            }
+            for k in 0..=100 {
+                let q = s.curve.point_at_s(s.curve.length() * k as f64 / 100.0);
+                let d = programmed
+                    .segments
+                    .iter()
+                    .map(|p| {
+                        let l = line(p).unwrap();
+                        distance_to_segment(&q, &l.start(), &l.end())
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                assert!(d <= 0.01 + 1e-12, "{d} mm off");
+            }
+        }
     }
 }

@@ -4,9 +4,17 @@
 //! their limits, j at most 1.01 of its limit under SOFT, deviation at most the tolerance
 //! + 1e-6 mm, end point exact to 1e-9 mm.
 //!
+//! Jerk is checked where the samples ran under SOFT, as the plan's pieces say
+//! ([`verify::verify_executed`], as `contour simulate --verify` does).
+//!
+//! `CORPUS_ONLY=substring` restricts the run to the programs whose path (relative to the
+//! corpus root) contains the substring, for working on one program.
+//!
 //! Programs the front end rejects are counted and listed; programs longer than
 //! [`MAX_MOTION_S`] of motion are planned, sampled and verified only that far (listed as
-//! long; the end point is not checked), so what is verified never depends on timing. A failure
+//! long; the end point is not checked), so what is verified never depends on timing. A plan
+//! cut while standing still piece after piece (not a dwell, which is one piece) fails: it
+//! would never end. A failure
 //! of a program not in [`KNOWN_FAILURES`] fails the test; a listed program that passes is
 //! printed so that the list gets pruned.
 
@@ -18,8 +26,9 @@ use contour_gcode::{Output, Program};
 use contour_plan::ceiling::{DynamicsTable, MachineLimits};
 use contour_plan::lookahead::Planner;
 use contour_plan::offline::{Builder, Input, sample, sample_count};
-use contour_plan::{blend, verify};
+use contour_plan::{Piece, blend, verify};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -36,43 +45,29 @@ const THREADS: usize = 2;
 const KNOWN_FAILURES: &[(&str, &str)] = &[
     (
         "camotics/la_peinture__la_peinture.gc",
-        "jerk X 1.015 of the limit at t = 7.399 s",
+        "jerk X 1.015 of the limit at t = 5.774 s (a recovery step lands on the first ceiling \
+         of a 90° corner blend, below which the blend's ceilings fall faster than it can brake)",
     ),
     (
-        "linuxcnc/nurbs/G5/trident-xy.ngc",
-        "jerk Y 1264 x the limit at t = 0.991 s (G5 cubic through a cusp)",
-    ),
-    (
-        "linuxcnc/nurbs/G5/trident-yz.ngc",
-        "jerk Z 1264 x the limit at t = 0.991 s (G5 cubic through a cusp)",
-    ),
-    (
-        "linuxcnc/nurbs/G5/trident-zx.ngc",
-        "jerk X 1264 x the limit at t = 0.991 s (G5 cubic through a cusp)",
+        "linuxcnc/trajectory-planner/quick-tests/zero_length_move.ngc",
+        "standing 1e-9 mm before the end of a 2.5e-8 mm move, never done",
     ),
     (
         "linuxcnc/trajectory-planner/arc-intersections/tort-sam-mach3.ngc",
-        "jerk Z 8829 x the limit at t = 1.337 s",
+        "jerk Z 8673 x the limit at t = 1.337 s (recovery steps down a helix's falling ceilings \
+         miss the exact stop at the arc-rapid corner)",
     ),
     (
         "linuxcnc/trajectory-planner/performance/tort-sam-mach3.ngc",
-        "jerk Z 8829 x the limit at t = 1.337 s",
+        "jerk Z 8673 x the limit at t = 1.337 s (as the arc-intersections copy)",
     ),
     (
         "linuxcnc/trajectory-planner/performance/3D_Chips.ngc",
-        "jerk Y 1.014 of the limit at t = 2.656 s",
+        "jerk Y 1.015 of the limit at t = 14.469 s (recovery steps at a corner blend)",
     ),
     (
         "linuxcnc/trajectory-planner/performance/LHchips4.ngc",
-        "jerk X 1.019 of the limit at t = 13.769 s",
-    ),
-    (
-        "linuxcnc/trajectory-planner/performance/line-contouring-xz.ngc",
-        "jerk Z 155 x the limit at t = 7.920 s (tiny corner blends)",
-    ),
-    (
-        "linuxcnc/trajectory-planner/performance/wheels.ngc",
-        "jerk X 4.07 of the limit at t = 2.837 s (where a fitted spline ends)",
+        "jerk X 1.019 of the limit at t = 13.769 s (recovery steps at a corner blend)",
     ),
 ];
 
@@ -122,10 +117,14 @@ enum Outcome {
 
 /// Reads, plans, samples and verifies one program.
 fn run(file: &Path) -> Outcome {
-    let text = std::fs::read(file).unwrap();
+    check(&std::fs::read(file).unwrap())
+}
+
+/// Plans, samples and verifies the program `text`.
+fn check(text: &[u8]) -> Outcome {
     let dialect = contour_gcode::dialect::detect(&text[..text.len().min(64 * 1024)]);
     let mut b = Builder::default();
-    for o in Program::new(&text[..], dialect, InterpConfig::default()) {
+    for o in Program::new(text, dialect, InterpConfig::default()) {
         match o {
             Output::Command(c) => {
                 if let Err(e) = b.command(&c, 0.028) {
@@ -171,7 +170,24 @@ fn run(file: &Path) -> Outcome {
         // Nothing moves (every move has zero length): nothing to verify.
         return Outcome::Passed(0.0, 0, true);
     }
-    let duration_s = pieces.last().map_or(0.0, |p| p.t1_s);
+    let last = &pieces[pieces.len() - 1];
+    let at_rest = |p: &Piece| p.v0_mm_s == 0.0 && p.a0_mm_s2 == 0.0 && p.jerk_mm_s3 == 0.0;
+    if let [.., before, _] = &pieces[..]
+        && !whole
+        && at_rest(before)
+        && at_rest(last)
+        && before.s0_mm == last.s0_mm
+        && Arc::ptr_eq(&before.segment, &last.segment)
+    {
+        // A dwell is one piece: standing still piece after piece, the planner is stuck.
+        let left_mm = last.segment.curve.length() - last.s0_mm;
+        return Outcome::Failed(format!(
+            "standing {left_mm:.2e} mm before the end of line {} piece after piece at t = {:.4} s, \
+             never done",
+            last.segment.line, last.t0_s
+        ));
+    }
+    let duration_s = last.t1_s;
     // A cut plan is sampled before the end of its last piece (which need not stop).
     let n = if whole {
         sample_count(duration_s, PERIOD)
@@ -179,10 +195,17 @@ fn run(file: &Path) -> Outcome {
         (duration_s / PERIOD).ceil() as u64
     };
     let mut cursor = 0;
+    // Whether each sample's piece ran under SOFT (jerk is checked only there).
+    let mut soft = Vec::with_capacity(n as usize);
     let samples: Vec<[f64; 6]> = (0..n)
-        .map(|k| sample(&pieces, k, PERIOD, &mut cursor).unwrap().position)
+        .map(|k| {
+            let position = sample(&pieces, k, PERIOD, &mut cursor).unwrap().position;
+            let piece = pieces.get(cursor).or(pieces.last()).unwrap();
+            soft.push(piece.segment.modes.soft);
+            position
+        })
         .collect();
-    let report = verify::verify(&samples, PERIOD, &programmed, &limits());
+    let report = verify::verify_executed(&samples, &soft, PERIOD, &programmed, &limits());
     let tolerance = blend::max_tolerance(&programmed) + 1e-6;
     // A program without motion has no end point to reach, a cut one has not reached it.
     let end = if programmed.segments.is_empty() || !whole {
@@ -215,6 +238,16 @@ fn every_corpus_program_is_within_limits_and_tolerance() {
     }
     files.sort();
     assert!(files.len() >= 200, "only {} corpus programs", files.len());
+    let only = std::env::var("CORPUS_ONLY").ok();
+    if let Some(part) = &only {
+        files.retain(|f| {
+            f.strip_prefix(&root)
+                .unwrap()
+                .to_string_lossy()
+                .contains(part)
+        });
+        eprintln!("corpus: CORPUS_ONLY={part}: {} programs", files.len());
+    }
 
     // Largest files first, so that the two threads finish together.
     let mut order: Vec<(u64, usize)> = files
@@ -289,7 +322,8 @@ fn every_corpus_program_is_within_limits_and_tolerance() {
         "long (verified on their first {MAX_MOTION_S} s):\n  {}",
         long.join("\n  ")
     );
-    for (f, _) in KNOWN_FAILURES {
+    // (A filtered run holds only some of the listed programs.)
+    for (f, _) in KNOWN_FAILURES.iter().filter(|_| only.is_none()) {
         assert!(
             files.iter().any(|p| p.ends_with(f)),
             "KNOWN_FAILURES lists {f}, not in the corpus"
@@ -307,5 +341,43 @@ fn every_corpus_program_is_within_limits_and_tolerance() {
         "{} corpus programs fail that are not in KNOWN_FAILURES:\n{}",
         unexpected.len(),
         unexpected.join("\n")
+    );
+}
+
+/// Asserts that `text` plans within every bound and reaches its end.
+fn assert_passes(text: &str) {
+    match check(text.as_bytes()) {
+        Outcome::Passed(_, _, true) => {}
+        Outcome::Passed(d, _, false) => panic!("still moving after {d} s"),
+        Outcome::Failed(why) | Outcome::Rejected(why) => panic!("{why}"),
+    }
+}
+
+/// A G5.2 curve whose first point repeats the current position starts with zero parametric
+/// speed, where its curvature is infinite (trident-*.ngc): it used to be crawled along for
+/// 100 s and still broke the jerk limit by 1264 times.
+#[test]
+fn a_curve_starting_with_zero_speed_is_followed_within_the_limits() {
+    assert_passes(
+        "G21 G90 G64 P0.01 G0 X10 Y0 Z0\nG1 F600\nG5.2 P1 L4\nX10 Y0 P1\nX20 Y20 P1\n\
+         X12 Y8 P1\nX10 Y20 P1\nG5.3\nM2\n",
+    );
+}
+
+/// A G5 cubic through a cusp (its parametric speed vanishes and the tangent reverses in the
+/// middle): split there and stopped at.
+#[test]
+fn a_cubic_through_a_cusp_is_stopped_at_the_cusp() {
+    assert_passes("G21 G90 G64 P0.01 G0 X0 Y0 Z0\nG5 X10 Y0 I10 J10 P-10 Q10 F600\nM2\n");
+}
+
+/// A 1.4 µm zigzag of rounding noise between two short lines (line-contouring-xz.ngc): its two
+/// blends were 1.3 µm long, and the feed through them broke the jerk limit 150 times.
+#[test]
+fn a_tiny_zigzag_line_is_followed_within_the_limits() {
+    assert_passes(
+        "G90 G21 G64 F100000\nG0 X9.502 Y-13.386 Z11.361\nG1 X8.933 Z11.65\nX8.179 Z12.029\n\
+         X7.659 Z12.241\nX7.429 Z12.328\nX7.415 Z12.334\nX7.414 Z12.333\nX7.395 Z12.34\n\
+         X7.331 Z12.372\nX7.32 Z12.376\nX7.314 Z12.382\nX7.292 Z12.39\nX6.724 Z12.583\nM2\n",
     );
 }
