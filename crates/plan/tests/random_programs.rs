@@ -169,11 +169,12 @@ proptest! {
 }
 
 /// A G5 cubic that closes on itself and turns back twice where its parametric speed nearly
-/// vanishes (near u = 0.09, and a near-cusp of radius 0.15 µm at u = 0.702): planned,
-/// sampled and verified.
-fn closed_spline_loop_report() -> (verify::Report, verify::Report) {
-    let text =
-        "G21 G90 G64 P0.0010 G1 X0 Y0 Z0 F300.0\nG5 I1.3058 J-0.1981 P-5.6965 Q1.2062 X0 Y0\nM2\n";
+/// vanishes (near u = 0.09, and a near-cusp of radius 0.15 µm at u = 0.702).
+const CLOSED_SPLINE_LOOP: &str =
+    "G21 G90 G64 P0.0010 G1 X0 Y0 Z0 F300.0\nG5 I1.3058 J-0.1981 P-5.6965 Q1.2062 X0 Y0\nM2\n";
+
+/// `text` planned, sampled and verified with the tracked and the exhaustive search.
+fn spline_report(text: &str) -> (verify::Report, verify::Report) {
     let mut b = Builder::default();
     for o in Program::new(text.as_bytes(), Dialect::LinuxCnc, InterpConfig::default()) {
         if let Output::Command(c) = o {
@@ -207,7 +208,7 @@ fn closed_spline_loop_report() -> (verify::Report, verify::Report) {
 /// where the curve turns back (5.6 µm reported at sample 377).
 #[test]
 fn closed_spline_loop_stays_on_the_path() {
-    let (tracked, exhaustive) = closed_spline_loop_report();
+    let (tracked, exhaustive) = spline_report(CLOSED_SPLINE_LOOP);
     assert!(exhaustive.deviation_mm <= 1e-9, "{exhaustive:?}");
     assert!(tracked.deviation_mm <= 1e-9, "{tracked:?}");
     assert!(tracked.end_error_mm <= 1e-9, "{tracked:?}");
@@ -217,6 +218,18 @@ fn closed_spline_loop_stays_on_the_path() {
 /// (they once missed it and the trace passed it at 5 mm/s, jerk ratio 3116 at sample 4381).
 #[test]
 fn closed_spline_loop() {
-    let (tracked, _) = closed_spline_loop_report();
+    let (tracked, _) = spline_report(CLOSED_SPLINE_LOOP);
+    tracked.within(1e-6, 1e-6, 0.01, 1e-6, 1e-9).unwrap();
+}
+
+/// A fast G5 cubic whose middle control leg is short (a near-cusp), found by the random
+/// programs test: the trace stays on the path but breaks the acceleration limit 41 times and
+/// the jerk limit 14 570 times there.
+#[test]
+#[ignore = "known planner defect: a fast near-cusp of a G5 cubic"]
+fn fast_near_cusp() {
+    let text = "G21 G90 G64 P0.0010 G1 X0 Y0 Z0 F28867.2\n\
+                G5 I3.3366 J3.3169 P-3.8771 Q0.9452 X7.4780 Y2.4178\nM2\n";
+    let (tracked, _) = spline_report(text);
     tracked.within(1e-6, 1e-6, 0.01, 1e-6, 1e-9).unwrap();
 }
