@@ -10,6 +10,7 @@
 //! so that this is at most the tolerance, and at most half of either line.
 
 use crate::path::{Junction, Path, Segment};
+use crate::point::{dot, norm, sub, unit};
 use alloc::vec;
 use alloc::vec::Vec;
 use contour_gcode::command::{BlendKind, PathControl};
@@ -439,23 +440,6 @@ pub fn max_tolerance(path: &Path) -> f64 {
             _ => None,
         })
         .fold(0.0, f64::max)
-}
-
-fn sub(a: &Point, b: &Point) -> Point {
-    core::array::from_fn(|i| a[i] - b[i])
-}
-
-fn dot(a: &Point, b: &Point) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-fn norm(a: &Point) -> f64 {
-    libm::sqrt(dot(a, a))
-}
-
-fn unit(a: &Point) -> Point {
-    let n = norm(a);
-    core::array::from_fn(|i| a[i] / n)
 }
 
 #[cfg(test)]

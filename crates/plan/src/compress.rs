@@ -33,6 +33,7 @@
 //! back for this, until the next segment arrives.
 
 use crate::path::Segment;
+use crate::point::{dot, lerp, midpoint, norm, sub, unit};
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 use contour_gcode::command::{Feed, Modes, PathControl};
@@ -392,31 +393,6 @@ fn within(curve: &Curve, run: &[Segment], spans: usize, allowed_mm: f64) -> bool
         // Every point of the curve is within half a gap of arc length from a sample.
         d + 0.5 * gap <= allowed_mm
     })
-}
-
-fn sub(a: &Point, b: &Point) -> Point {
-    core::array::from_fn(|i| a[i] - b[i])
-}
-
-fn dot(a: &Point, b: &Point) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-fn norm(a: &Point) -> f64 {
-    libm::sqrt(dot(a, a))
-}
-
-fn unit(a: &Point) -> Point {
-    let n = norm(a);
-    core::array::from_fn(|i| a[i] / n)
-}
-
-fn lerp(a: &Point, b: &Point, t: f64) -> Point {
-    core::array::from_fn(|i| a[i] + t * (b[i] - a[i]))
-}
-
-fn midpoint(a: &Point, b: &Point) -> Point {
-    lerp(a, b, 0.5)
 }
 
 /// Distance from `q` to the segment `a`-`b`, mm.

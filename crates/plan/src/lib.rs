@@ -25,6 +25,7 @@ pub mod lookahead;
 pub mod offline;
 pub mod path;
 pub mod piece;
+mod point;
 pub mod scurve;
 pub mod stream;
 pub mod verify;

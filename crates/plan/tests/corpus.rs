@@ -20,10 +20,9 @@
 
 mod common;
 
-use common::{PERIOD, limits};
+use common::{PERIOD, limits, machine};
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Output, Program};
-use contour_plan::ceiling::{DynamicsTable, MachineLimits};
 use contour_plan::lookahead::Planner;
 use contour_plan::offline::{Builder, Input, sample, sample_count};
 use contour_plan::{Piece, blend, verify};
@@ -93,15 +92,6 @@ fn programs(dir: &Path, out: &mut Vec<PathBuf>) {
         ) {
             out.push(p);
         }
-    }
-}
-
-fn machine() -> MachineLimits {
-    MachineLimits {
-        limits: limits(),
-        dynamics: DynamicsTable::default(),
-        period_s: PERIOD,
-        chord_mm: 0.001,
     }
 }
 

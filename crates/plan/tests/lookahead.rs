@@ -3,21 +3,11 @@
 
 mod common;
 
-use common::{PERIOD, limits};
+use common::{PERIOD, limits, machine};
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Output, Program};
-use contour_plan::ceiling::{DynamicsTable, MachineLimits};
 use contour_plan::offline::{Builder, plan_all, sample, sample_count};
 use contour_plan::{blend, lower_bound, verify};
-
-fn machine() -> MachineLimits {
-    MachineLimits {
-        limits: limits(),
-        dynamics: DynamicsTable::default(),
-        period_s: PERIOD,
-        chord_mm: 0.001,
-    }
-}
 
 /// Plans, samples and verifies `text`; returns (duration, lower bound, recovery steps).
 fn run(text: &[u8], name: &str, window: usize) -> (f64, f64, u64) {

@@ -5,10 +5,9 @@
 
 mod common;
 
-use common::{PERIOD, limits};
+use common::{PERIOD, limits, machine};
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Output, Program, dialect::Dialect};
-use contour_plan::ceiling::{DynamicsTable, MachineLimits};
 use contour_plan::offline::{Builder, plan_all, sample, sample_count};
 use contour_plan::{blend, verify};
 use proptest::prelude::*;
@@ -113,15 +112,6 @@ fn program(steps: &[Step], feed: f64, tol: f64) -> String {
     }
     writeln!(g, "M2").unwrap();
     g
-}
-
-fn machine() -> MachineLimits {
-    MachineLimits {
-        limits: limits(),
-        dynamics: DynamicsTable::default(),
-        period_s: PERIOD,
-        chord_mm: 0.001,
-    }
 }
 
 proptest! {

@@ -3,20 +3,10 @@
 
 mod common;
 
-use common::{PERIOD, limits, programmed};
-use contour_plan::ceiling::{DynamicsTable, MachineLimits};
+use common::{PERIOD, limits, machine, programmed};
 use contour_plan::lookahead::Planner;
 use contour_plan::offline::sample;
 use contour_plan::{Piece, verify};
-
-fn machine() -> MachineLimits {
-    MachineLimits {
-        limits: limits(),
-        dynamics: DynamicsTable::default(),
-        period_s: PERIOD,
-        chord_mm: 0.001,
-    }
-}
 
 /// A planner loaded with `text`'s moves (one 1000-segment window, finished).
 fn loaded(text: &[u8]) -> (Planner, contour_plan::Path) {

@@ -1,14 +1,25 @@
-//! Shared by the planner's integration tests: the built-in machine's limits, the sample
+//! Shared by the planner's integration tests: the built-in machine and its limits, the sample
 //! programs, and G-code to a path. (Not every test file uses every helper.)
 #![allow(dead_code)]
 
 use contour_gcode::command::Command;
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Output, Program};
+use contour_plan::ceiling::{DynamicsTable, MachineLimits};
 use contour_plan::{Limits, Path};
 
 /// The interpolation period of the built-in machine, s.
 pub const PERIOD: f64 = 125e-6;
+
+/// The built-in machine: its limits, no DYN factors, its period, a 1 µm chord error.
+pub fn machine() -> MachineLimits {
+    MachineLimits {
+        limits: limits(),
+        dynamics: DynamicsTable::default(),
+        period_s: PERIOD,
+        chord_mm: 0.001,
+    }
+}
 
 /// The built-in machine's X, Y, Z limits (no rotary axes).
 pub fn limits() -> Limits {
