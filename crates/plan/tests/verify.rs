@@ -429,14 +429,19 @@ fn tracked_and_exhaustive_searches_agree_on_sample_programs() {
         let l = common::limits();
         let fast = verify(&trace, common::PERIOD, &p, &l);
         let exhaustive = verify_with(&trace, common::PERIOD, &p, &l, Search::Exhaustive);
-        // Within the tolerance the tracked distance is an upper bound (the nearest point can
-        // lie on a neighbouring pass of a pocket, which the tracking does not visit).
-        assert!(
-            fast.deviation_mm >= exhaustive.deviation_mm,
-            "{name}: tracked {} below the exhaustive {}",
-            fast.deviation_mm,
-            exhaustive.deviation_mm
-        );
+        // Within the tolerance the tracked distance is an upper bound; it is exact unless the
+        // nearest point lies on a neighbouring pass of a pocket, which the tracking does not
+        // visit (pocket-arcs), and even there it stays within the tolerance.
+        if name == "pocket-arcs.ngc" {
+            assert!(
+                fast.deviation_mm >= exhaustive.deviation_mm && fast.deviation_mm <= 0.01 + 1e-6,
+                "{name}: tracked {} against the exhaustive {}",
+                fast.deviation_mm,
+                exhaustive.deviation_mm
+            );
+        } else {
+            assert_eq!(fast.deviation_mm, exhaustive.deviation_mm, "{name}");
+        }
         // Off the path by more than the tolerance (a slow wave in Z): exact by construction.
         let n = trace.len();
         for (k, q) in trace.iter_mut().enumerate() {
