@@ -376,3 +376,34 @@ fn feed_per_revolution_is_feed_times_spindle_speed() {
         .sum();
     assert!(b95 > cruise && b95 < cruise + 1e-3, "{b95} vs {cruise}");
 }
+
+#[test]
+fn every_sample_under_brisk_is_near_its_bound() {
+    // BRISK limits acceleration only; the bound ignores jerk, so the two differ by the
+    // discrete period and the corner blends' curvature steps alone (issue 4 targets 1.02).
+    for file in common::sample_programs() {
+        let name = file.display();
+        let inputs: Vec<Input> = inputs(&std::fs::read(&file).unwrap())
+            .into_iter()
+            .map(|i| match i {
+                Input::Segment(mut s) => {
+                    s.modes.soft = false;
+                    Input::Segment(s)
+                }
+                other => other,
+            })
+            .collect();
+        let bound = program_lower_bound(&inputs, &machine(), 0.05).duration_s;
+        let plan = plan_all(inputs, machine(), 1000).unwrap().duration_s;
+        println!(
+            "{name}: BRISK {plan:.4} s, bound {bound:.4} s, ratio {:.4}",
+            plan / bound
+        );
+        assert!(bound <= plan, "{name}: bound {bound} > planned {plan}");
+        assert!(
+            plan / bound <= 1.025,
+            "{name}: BRISK ratio {}",
+            plan / bound
+        );
+    }
+}
