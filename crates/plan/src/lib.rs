@@ -26,6 +26,7 @@ pub mod offline;
 pub mod path;
 pub mod piece;
 mod point;
+mod root;
 pub mod scurve;
 pub mod stream;
 pub mod verify;

@@ -32,6 +32,8 @@ use contour_gcode::command::PathControl;
 const BISECTION_STEPS: usize = 18;
 /// First bracketing step of the warm-started jerk search, in units of the resolution.
 const WARM_START_STEPS: f64 = 4.0;
+/// Binding constraints tried one after another by the jerk search before it bisects.
+const MAX_ROOT_TRIES: usize = 3;
 /// Relative slack on speed comparisons.
 const REL_EPS: f64 = 1e-9;
 /// Longest piece, s: the planner hands out what it planned piece by piece, so this bounds how
@@ -691,7 +693,46 @@ impl Planner {
         floor: (f64, f64),
     ) -> Option<(f64, Verdict)> {
         let resolution = (hi - lo) * libm::ldexp(1.0, -(BISECTION_STEPS as i32));
-        let guess = self.last_jerk.clamp(lo + resolution, hi - resolution);
+        // The braking constraint that binds at the top usually binds at the answer too: find
+        // where its braking stops fitting (cheap: one constraint, few evaluations), then
+        // confirm with full checks. Another constraint binding first narrows the range.
+        let (mut hi, mut top) = (hi, top);
+        for _ in 0..MAX_ROOT_TRIES {
+            let Some(target) = self.braking_target(top) else {
+                break;
+            };
+            let overrun = |j: f64| -self.braking_slack(target, j, h);
+            let Some((jl, ju)) = crate::root::sign_change(overrun, lo, hi, resolution) else {
+                break;
+            };
+            // One resolution below the boundary, as bisection lands on average half of one:
+            // a step exactly on a braking boundary leaves rounding no room, and the next
+            // step finds no safe jerk (thirty times more recovery steps on the dense sample).
+            let jl = jl.min(ju - resolution).max(lo);
+            match self.check(jl, h, floor) {
+                Verdict::Safe => {
+                    let why = if ju == hi {
+                        top
+                    } else {
+                        self.check(ju, h, floor)
+                    };
+                    if why != Verdict::Safe {
+                        self.last_jerk = jl;
+                        return Some((jl, why));
+                    }
+                    // The full check disagrees with the constraint alone (the chain differs
+                    // between the two): search from the safe end.
+                    self.last_jerk = ju;
+                    break;
+                }
+                v => (hi, top) = (jl, v),
+            }
+        }
+        let guess = if hi - lo > 2.0 * resolution {
+            self.last_jerk.clamp(lo + resolution, hi - resolution)
+        } else {
+            lo
+        };
         let (mut safe, mut unsafe_, mut why) = (lo, hi, top);
         let mut bracketed = false;
         if guess > lo && guess < hi {
@@ -754,6 +795,34 @@ impl Planner {
         }
         self.last_jerk = safe;
         Some((safe, why))
+    }
+
+    /// The braking a verdict reports as binding: where it must end (mm), the speed there
+    /// (mm/s) and its budgets (mm/s², mm/s³); `None` for verdicts without one.
+    fn braking_target(&self, v: Verdict) -> Option<(f64, f64, f64, f64)> {
+        let (at, speed, (ra, rj)) = match v {
+            Verdict::Ceiling(q, b) => (self.win.get(q).s0, self.win.ceiling(q), b),
+            Verdict::Stop(at, _, b) => (at, 0.0, b),
+            _ => return None,
+        };
+        (ra.is_finite() && rj.is_finite()).then_some((at, speed, ra, rj))
+    }
+
+    /// Distance (mm) to spare after a step of jerk `j` for the braking `target` of
+    /// [`Planner::braking_target`], by the same rule as [`Planner::check_from`]: negative when
+    /// the braking no longer fits.
+    fn braking_slack(&self, (at, speed, ra, rj): (f64, f64, f64, f64), j: f64, h: f64) -> f64 {
+        let (s0, v0, a0) = (self.s, self.v, self.a);
+        let s1 = s0 + h * (v0 + h * (a0 / 2.0 + h * j / 6.0));
+        let v1 = v0 + h * (a0 + h * j / 2.0);
+        let a1 = a0 + h * j;
+        let room = (at - s1 - (speed * h + 1e-9)).max(0.0);
+        let need = brake_distance(v1, a1, speed, ra, rj);
+        if need > room {
+            -(need - room).max(f64::MIN_POSITIVE)
+        } else {
+            room - need
+        }
     }
 
     /// A safe jerk in `[lo, hi]` to bisect up from: `lo` itself, else the highest safe one of
