@@ -132,6 +132,22 @@ pub struct Planner {
     last_jerk: f64,
 }
 
+/// A constraint the jerk search solves for before it bisects.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Target {
+    /// A braking that must end at `at` (mm) at `speed` (mm/s) within the budgets `ra`
+    /// (mm/s²) and `rj` (mm/s³).
+    Braking {
+        at: f64,
+        speed: f64,
+        ra: f64,
+        rj: f64,
+    },
+    /// The highest speed (mm/s, slack included) allowed during the step and after ramping its
+    /// acceleration out: the ceiling of an interval it crosses or ends in.
+    Ceiling(f64),
+}
+
 /// Outcome of checking one candidate step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Verdict {
@@ -693,15 +709,15 @@ impl Planner {
         floor: (f64, f64),
     ) -> Option<(f64, Verdict)> {
         let resolution = (hi - lo) * libm::ldexp(1.0, -(BISECTION_STEPS as i32));
-        // The braking constraint that binds at the top usually binds at the answer too: find
-        // where its braking stops fitting (cheap: one constraint, few evaluations), then
-        // confirm with full checks. Another constraint binding first narrows the range.
+        // The constraint that binds at the top usually binds at the answer too: find where
+        // it stops holding (cheap: one constraint, few evaluations), then confirm with full
+        // checks. Another constraint binding first narrows the range.
         let (mut hi, mut top) = (hi, top);
         for _ in 0..MAX_ROOT_TRIES {
-            let Some(target) = self.braking_target(top) else {
+            let Some(target) = self.search_target(top) else {
                 break;
             };
-            let overrun = |j: f64| -self.braking_slack(target, j, h);
+            let overrun = |j: f64| -self.target_slack(target, j, h);
             let Some((jl, ju)) = crate::root::sign_change(overrun, lo, hi, resolution) else {
                 break;
             };
@@ -797,27 +813,53 @@ impl Planner {
         Some((safe, why))
     }
 
-    /// The braking a verdict reports as binding: where it must end (mm), the speed there
-    /// (mm/s) and its budgets (mm/s², mm/s³); `None` for verdicts without one.
-    fn braking_target(&self, v: Verdict) -> Option<(f64, f64, f64, f64)> {
-        let (at, speed, (ra, rj)) = match v {
-            Verdict::Ceiling(q, b) => (self.win.get(q).s0, self.win.ceiling(q), b),
-            Verdict::Stop(at, _, b) => (at, 0.0, b),
+    /// What a verdict reports as binding, for the jerk search to solve; `None` for verdicts
+    /// without a continuous measure (limits, a crossed stop).
+    fn search_target(&self, v: Verdict) -> Option<Target> {
+        let (speed, (ra, rj), at) = match v {
+            Verdict::Ceiling(q, b) => (self.win.ceiling(q), b, self.win.get(q).s0),
+            Verdict::Stop(at, _, b) => (0.0, b, at),
             _ => return None,
         };
-        (ra.is_finite() && rj.is_finite()).then_some((at, speed, ra, rj))
+        if ra.is_finite() && rj.is_finite() {
+            Some(Target::Braking { at, speed, ra, rj })
+        } else if speed > 0.0 {
+            Some(Target::Ceiling(speed * (1.0 + REL_EPS) + 1e-12))
+        } else {
+            None
+        }
     }
 
-    /// Distance (mm) to spare after a step of jerk `j` for the braking `target` of
-    /// [`Planner::braking_target`], by the same rule as [`Planner::check_from`]: negative when
-    /// the braking no longer fits.
-    fn braking_slack(&self, (at, speed, ra, rj): (f64, f64, f64, f64), j: f64, h: f64) -> f64 {
+    /// How far (mm for a braking, mm/s for a ceiling) a step of jerk `j` for `h` seconds stays
+    /// inside `target`, by the same rules as [`Planner::check_from`]: negative outside.
+    fn target_slack(&self, target: Target, j: f64, h: f64) -> f64 {
         let (s0, v0, a0) = (self.s, self.v, self.a);
         let s1 = s0 + h * (v0 + h * (a0 / 2.0 + h * j / 6.0));
         let v1 = v0 + h * (a0 + h * j / 2.0);
         let a1 = a0 + h * j;
-        let room = (at - s1 - (speed * h + 1e-9)).max(0.0);
-        let need = brake_distance(v1, a1, speed, ra, rj);
+        let (room, need) = match target {
+            Target::Braking { at, speed, ra, rj } => (
+                (at - s1 - (speed * h + 1e-9)).max(0.0),
+                brake_distance(v1, a1, speed, ra, rj),
+            ),
+            Target::Ceiling(limit) => {
+                let mut peak = v0.max(v1);
+                if a0 * a1 < 0.0 && j != 0.0 {
+                    let tau = -a0 / j;
+                    peak = peak.max(v0 + tau * (a0 + tau * j / 2.0));
+                }
+                if a1 > 0.0 {
+                    // Ramping the acceleration out with the jerk where the step ends.
+                    let i = self.locate(s1, self.cur_iv);
+                    let mut jr = f64::INFINITY;
+                    for k in i..(i + 2).min(self.win.end()) {
+                        jr = jr.min(self.win.get(k).jerk_mm_s3);
+                    }
+                    peak = peak.max(v1 + a1 * a1 / (2.0 * jr));
+                }
+                (limit, peak)
+            }
+        };
         if need > room {
             -(need - room).max(f64::MIN_POSITIVE)
         } else {
