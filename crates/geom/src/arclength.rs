@@ -23,7 +23,6 @@ use alloc::vec::Vec;
 use crate::chebyshev::{self, DEG};
 use crate::param::Parametric;
 use crate::quadrature::GaussLegendre;
-use crate::vector::norm;
 
 /// Maximum Newton/bisection iterations of one `u(s)` inversion.
 pub const MAX_ITER: u32 = 8;
@@ -114,7 +113,7 @@ impl ArcLengthTable {
                 s += speed * (b - a);
                 continue;
             }
-            let speed = |u: f64| norm(&curve.derivs_in(piece, u).d1);
+            let speed = |u: f64| curve.speed_in(piece, u);
             let piece_len = gl.adaptive(&speed, a, b, QUAD_TOL, 0.0);
             let mut out = Leaves {
                 s: &mut s,
@@ -137,6 +136,32 @@ impl ArcLengthTable {
     /// Total arc length (mm).
     pub fn length(&self) -> f64 {
         self.length
+    }
+
+    /// The table of the pieces `first..first + count` alone, as a curve made of just those
+    /// pieces (renumbered from 0) has it: the same leaves, arc length counted from the first
+    /// piece's start. `None` when the range is empty or beyond the table.
+    pub fn pieces(&self, first: usize, count: usize) -> Option<ArcLengthTable> {
+        let begin = self.leaves.partition_point(|l| l.piece < first);
+        let end = self.leaves.partition_point(|l| l.piece < first + count);
+        let leaves = self.leaves.get(begin..end).filter(|l| !l.is_empty())?;
+        if leaves[0].piece != first || leaves[leaves.len() - 1].piece != first + count - 1 {
+            return None;
+        }
+        let mut length = 0.0;
+        let leaves = leaves
+            .iter()
+            .map(|l| {
+                let leaf = Leaf {
+                    piece: l.piece - first,
+                    s0: length,
+                    ..*l
+                };
+                length += l.len;
+                leaf
+            })
+            .collect();
+        Some(ArcLengthTable { leaves, length })
     }
 
     /// Number of leaves (table entries).

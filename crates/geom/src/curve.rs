@@ -8,6 +8,7 @@ use crate::line::Line;
 use crate::nurbs::Nurbs;
 use crate::param::{Derivs, Parametric};
 use crate::vector::Point;
+use alloc::vec::Vec;
 
 /// The supported curve shapes.
 #[derive(Debug, Clone)]
@@ -50,6 +51,10 @@ impl Parametric for Geometry {
     #[inline]
     fn derivs_in(&self, i: usize, u: f64) -> Derivs {
         delegate!(self, g => g.derivs_in(i, u))
+    }
+    #[inline]
+    fn speed_in(&self, i: usize, u: f64) -> f64 {
+        delegate!(self, g => g.speed_in(i, u))
     }
     fn point(&self, u: f64) -> Point {
         delegate!(self, g => g.point(u))
@@ -95,6 +100,37 @@ impl Curve {
     pub fn new(geom: Geometry) -> Curve {
         let table = ArcLengthTable::new(&geom);
         Curve { geom, table }
+    }
+
+    /// A NURBS curve split at the increasing interior knots `cuts`, each part keeping its
+    /// slice of this curve's arc-length table instead of building its own (the parts'
+    /// knot spans are this curve's). `None` when the curve is not a NURBS, a cut is not a
+    /// knot, or the split fails.
+    pub fn split_at_knots(&self, cuts: &[f64]) -> Option<Vec<Curve>> {
+        let Geometry::Nurbs(n) = &self.geom else {
+            return None;
+        };
+        if cuts.iter().any(|u| !n.knots().contains(u)) {
+            return None;
+        }
+        let parts = n.split_at(cuts).ok()?;
+        let mut first = 0;
+        let mut out = Vec::with_capacity(parts.len());
+        for part in parts {
+            let count = part.piece_count();
+            // The parts' spans must be this curve's, in order.
+            let same = (0..count).all(|i| part.piece_range(i) == n.piece_range(first + i));
+            if !same {
+                return None;
+            }
+            let table = self.table.pieces(first, count)?;
+            first += count;
+            out.push(Curve {
+                geom: Geometry::Nurbs(part),
+                table,
+            });
+        }
+        (first == n.piece_count()).then_some(out)
     }
 
     /// The underlying geometry (parameter `u`).

@@ -35,6 +35,10 @@ pub trait Parametric {
     fn point_in(&self, i: usize, u: f64) -> Point;
     /// Position and first three derivatives at `u` using piece `i`.
     fn derivs_in(&self, i: usize, u: f64) -> Derivs;
+    /// Parametric speed `|dC/du|` at `u` using piece `i` (what arc length integrates).
+    fn speed_in(&self, i: usize, u: f64) -> f64 {
+        crate::vector::norm(&self.derivs_in(i, u).d1)
+    }
 
     /// Position at `u` (clamped into the domain).
     fn point(&self, u: f64) -> Point;

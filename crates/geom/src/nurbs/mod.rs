@@ -30,6 +30,7 @@ type PointFn = fn(&[f64], &[power::Local], usize, f64) -> Point;
 #[cfg(test)]
 type BasisPointFn = fn(&[f64], &[Hpoint], &basis::SpanInv, usize, f64) -> Point;
 type DerivsFn = fn(&[f64], &[Hpoint], &basis::SpanInv, usize, f64) -> Derivs;
+type SpeedFn = fn(&[f64], &[power::Local], usize, f64) -> f64;
 
 /// A clamped rational B-spline curve in up to six axes.
 ///
@@ -56,6 +57,7 @@ pub struct Nurbs {
     lanes: usize,
     point_fn: PointFn,
     derivs_fn: DerivsFn,
+    speed_fn: SpeedFn,
 }
 
 impl core::fmt::Debug for Nurbs {
@@ -213,6 +215,7 @@ impl Nurbs {
             lanes,
             point_fn: fn_for_degree!(power, degree, lanes, point),
             derivs_fn: fn_for_degree!(eval, degree, lanes, derivs),
+            speed_fn: fn_for_degree!(power, degree, lanes, speed),
         })
     }
 
@@ -322,6 +325,11 @@ impl Parametric for Nurbs {
     #[inline]
     fn derivs_in(&self, i: usize, u: f64) -> Derivs {
         (self.derivs_fn)(&self.knots, &self.pw, self.span_inv(i), self.spans[i], u)
+    }
+
+    #[inline]
+    fn speed_in(&self, i: usize, u: f64) -> f64 {
+        (self.speed_fn)(&self.coef, &self.local, i, u)
     }
 
     #[inline]
@@ -445,5 +453,29 @@ mod tests {
             }
         }
         std::println!("worst relative difference by degree: {worst:?}");
+    }
+
+    #[test]
+    fn power_form_speed_matches_the_derivative() {
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        for p in 1..=MAX_DEGREE {
+            for trial in 0..200 {
+                let axes = if trial % 2 == 0 { 3 } else { 6 };
+                let c = random_curve(&mut rng, p, axes);
+                for i in 0..c.piece_count() {
+                    let (a, b) = c.piece_range(i);
+                    for k in 0..=20 {
+                        let u = a + (b - a) * k as f64 / 20.0;
+                        let fast = c.speed_in(i, u);
+                        let exact = norm(&c.derivs_in(i, u).d1);
+                        // Relative to the span's parametric scale: speeds near zero on
+                        // random curves are compared with the typical speed there.
+                        let scale = exact.max(norm(&c.derivs_in(i, 0.5 * (a + b)).d1));
+                        let e = (fast - exact).abs() / scale.max(1e-300);
+                        assert!(e <= 1e-11, "degree {p}, u = {u}: {fast} vs {exact} ({e:e})");
+                    }
+                }
+            }
+        }
     }
 }

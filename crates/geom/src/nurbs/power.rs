@@ -137,6 +137,54 @@ pub(super) fn point<const P: usize, const L: usize>(
     p
 }
 
+/// Parametric speed `|dC/du|` on span `i` at `u` from the span's Taylor coefficients: the
+/// homogeneous curve and its derivative (`d/du = scale · d/dt`), then the quotient rule.
+#[inline(always)]
+pub(super) fn speed<const P: usize, const L: usize>(
+    coef: &[f64],
+    local: &[Local],
+    i: usize,
+    u: f64,
+) -> f64 {
+    let n = (P + 1) * L;
+    let [mid, lo, hi, scale] = local[i];
+    let upper = u >= mid;
+    let b = (2 * i + upper as usize) * n;
+    let c = &coef[b..b + n];
+    let t = (u - if upper { hi } else { lo }) * scale;
+    let t2 = t * t;
+    let t4 = t2 * t2;
+    let mut a = [0.0; 8];
+    let mut da = [0.0; 8];
+    for l in 0..L {
+        a[l] = estrin::<P>(|j| c[j * L + l], t, t2, t4);
+        // The derivative's coefficients: (j + 1) c_{j+1}, degree P - 1.
+        da[l] = derivative::<P>(|j| (j + 1) as f64 * c[(j + 1) * L + l], t, t2, t4) * scale;
+    }
+    let wl = weight_lane(L);
+    let r = 1.0 / a[wl];
+    let mut sum = 0.0;
+    for x in 0..wl {
+        let d = (da[x] - a[x] * r * da[wl]) * r;
+        sum += d * d;
+    }
+    libm::sqrt(sum)
+}
+
+/// `Σ_{j<P} c(j) t^j`: [`estrin`] one degree lower (the derivative of a degree-`P` lane).
+#[inline(always)]
+fn derivative<const P: usize>(c: impl Fn(usize) -> f64, t: f64, t2: f64, t4: f64) -> f64 {
+    match P {
+        1 => c(0),
+        2 => estrin::<1>(c, t, t2, t4),
+        3 => estrin::<2>(c, t, t2, t4),
+        4 => estrin::<3>(c, t, t2, t4),
+        5 => estrin::<4>(c, t, t2, t4),
+        6 => estrin::<5>(c, t, t2, t4),
+        _ => estrin::<6>(c, t, t2, t4),
+    }
+}
+
 /// `Σ_{j<=P} c(j) t^j` by Estrin's scheme (`t2 = t²`, `t4 = t⁴`): the
 /// multiply-adds of Horner's rule grouped as a tree, so the dependency chain
 /// is 2 or 3 multiply-adds long instead of `P`.
