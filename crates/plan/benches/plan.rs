@@ -7,7 +7,7 @@ use contour_gcode::{Output, Program, dialect};
 use contour_plan::Limits;
 use contour_plan::ceiling::{DynamicsTable, MachineLimits};
 use contour_plan::offline::{Builder, Input, plan_all};
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
 /// Blocks in the benchmarked program.
@@ -44,8 +44,14 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("plan");
     g.sample_size(10);
     g.throughput(Throughput::Elements(BLOCKS as u64));
+    // The inputs are cloned outside the timed part: copying 16 000 curves with their tables
+    // is not planning.
     g.bench_function("dense_100k_lookahead_1000", |b| {
-        b.iter(|| black_box(plan_all(ready.clone(), machine(), 1000).expect("plans")))
+        b.iter_batched(
+            || ready.clone(),
+            |inputs| black_box(plan_all(inputs, machine(), 1000).expect("plans")),
+            BatchSize::LargeInput,
+        )
     });
     g.bench_function("dense_100k_blend_and_plan", |b| {
         b.iter(|| {

@@ -159,9 +159,18 @@ pub fn split_curves(path: &Path) -> Path {
             PathControl::Blend { tolerance_mm, .. } if tolerance_mm > 0.0 => Some(tolerance_mm),
             _ => None,
         };
+        let cut_at = cusps(n);
+        if cut_at.is_empty() && standing_ends(n) == (false, false) {
+            // The common case (fitted dense lines): cut at knots only, and keep the slices of
+            // the table already built instead of building the parts' own.
+            if let Some(pieces) = seg.curve.split_at_knots(&knot_cuts(n)) {
+                push_pieces(&mut out, seg, pieces);
+                continue;
+            }
+        }
         let mut parts: Vec<Nurbs> = Vec::new();
         let mut rest = n.clone();
-        for u in cusps(n) {
+        for u in cut_at {
             if let Ok((left, right)) = rest.split(u) {
                 parts.push(left);
                 rest = right;
@@ -179,35 +188,42 @@ pub fn split_curves(path: &Path) -> Path {
                 None => pieces.extend(chorded(part)),
             }
         }
-        let count = pieces.len();
-        for (i, curve) in pieces.into_iter().enumerate() {
-            let end = if i + 1 == count {
-                seg.end
-            } else {
-                curve.point_at_s(curve.length())
-            };
-            let mut modes = seg.modes;
-            if i + 1 < count {
-                // Inside one block: no exact stop between the pieces (the planner still
-                // stops at a cusp, where the pieces meet at a corner).
-                modes.exact_stop_here = false;
-                if modes.path == PathControl::ExactStop {
-                    modes.path = PathControl::ExactPath;
-                }
-            }
-            out.segments.push(Segment {
-                curve,
-                end,
-                modes,
-                ..seg.clone()
-            });
-        }
+        push_pieces(&mut out, seg, pieces);
     }
     out
 }
 
-/// `n` cut at interior knots into at most [`MAX_PIECES`] pieces of about equal span counts.
-fn knot_pieces(n: &Nurbs) -> Vec<Nurbs> {
+/// Appends the `pieces` of `seg`'s curve as segments of their own: each piece ends where the
+/// next begins, the last at the programmed end; no exact stop between them.
+fn push_pieces(out: &mut Path, seg: &Segment, pieces: Vec<Curve>) {
+    let count = pieces.len();
+    for (i, curve) in pieces.into_iter().enumerate() {
+        let end = if i + 1 == count {
+            seg.end
+        } else {
+            curve.point_at_s(curve.length())
+        };
+        let mut modes = seg.modes;
+        if i + 1 < count {
+            // Inside one block: no exact stop between the pieces (the planner still
+            // stops at a cusp, where the pieces meet at a corner).
+            modes.exact_stop_here = false;
+            if modes.path == PathControl::ExactStop {
+                modes.path = PathControl::ExactPath;
+            }
+        }
+        out.segments.push(Segment {
+            curve,
+            line: seg.line,
+            feed: seg.feed,
+            modes,
+            end,
+        });
+    }
+}
+
+/// The interior knots where [`knot_pieces`] cuts `n`.
+fn knot_cuts(n: &Nurbs) -> Vec<f64> {
     let mut interior: Vec<f64> = Vec::new();
     let knots = n.knots();
     let (lo, hi) = (knots[0], knots[knots.len() - 1]);
@@ -217,15 +233,20 @@ fn knot_pieces(n: &Nurbs) -> Vec<Nurbs> {
         }
     }
     let step = interior.len().div_ceil(MAX_PIECES).max(1);
-    let cuts: Vec<f64> = interior
+    interior
         .iter()
         .copied()
         .skip(step - 1)
         .step_by(step)
-        .collect();
+        .collect()
+}
+
+/// `n` cut at interior knots into at most [`MAX_PIECES`] pieces of about equal span counts.
+fn knot_pieces(n: &Nurbs) -> Vec<Nurbs> {
     // All cuts at once: splitting off one piece after the other prepared the rest again
     // for every cut.
-    n.split_at(&cuts).unwrap_or_else(|_| vec![n.clone()])
+    n.split_at(&knot_cuts(n))
+        .unwrap_or_else(|_| vec![n.clone()])
 }
 
 /// Parametric speed `|C'(u)|`.
@@ -336,13 +357,7 @@ fn apart(n: Nurbs, ends: (bool, bool), opening_mm: f64) -> Vec<Nurbs> {
 /// whose chord is within [`EXACT_CHORD_MM`] of it replaced by that chord (see
 /// [`split_curves`]).
 fn chorded(n: &Nurbs) -> Vec<Curve> {
-    let count = n.control_point_count();
-    let mut points: Vec<Point> = (0..count).map(|i| n.control_point(i)).collect();
-    let polygon_mm: f64 = points.windows(2).map(|w| norm(&sub(&w[1], &w[0]))).sum();
-    let still_mm = STILL * polygon_mm;
-    let start = standing(&points, still_mm).is_some();
-    points.reverse();
-    let end = standing(&points, still_mm).is_some();
+    let (start, end) = standing_ends(n);
     let mut rest = n.clone();
     let mut first = None;
     if start && let Some((chord, right)) = chord_off(&rest, true) {
@@ -389,6 +404,17 @@ fn chord_off(n: &Nurbs, at_start: bool) -> Option<(Line, Nurbs)> {
         }
     }
     None
+}
+
+/// Whether `n` stands still at its start and at its end (see [`standing`]).
+fn standing_ends(n: &Nurbs) -> (bool, bool) {
+    let count = n.control_point_count();
+    let mut points: Vec<Point> = (0..count).map(|i| n.control_point(i)).collect();
+    let polygon_mm: f64 = points.windows(2).map(|w| norm(&sub(&w[1], &w[0]))).sum();
+    let still_mm = STILL * polygon_mm;
+    let start = standing(&points, still_mm).is_some();
+    points.reverse();
+    (start, standing(&points, still_mm).is_some())
 }
 
 /// Index of the first of `points` farther than `still_mm` from `points[0]`, when the ones
