@@ -128,6 +128,9 @@ pub struct Planner {
     landing: Option<(Brake, f64, f64, bool)>,
     /// The jerk the last search chose, mm/s³: where the next search starts.
     last_jerk: f64,
+    /// The feed hold's braking being followed: the phases left (see
+    /// [`Planner::brake_to_rest`]).
+    hold_brake: Option<Brake>,
 }
 
 /// Outcome of checking one candidate step.
@@ -172,6 +175,7 @@ impl Planner {
             window_limited: false,
             landing: None,
             last_jerk: 0.0,
+            hold_brake: None,
         }
     }
 
@@ -254,9 +258,11 @@ impl Planner {
         self.landing = None;
     }
 
-    /// Continues after a hold.
+    /// Continues after a hold (from where the motion stands: during the hold's braking, the
+    /// braking is given up from there).
     pub fn resume(&mut self) {
         self.hold = false;
+        self.hold_brake = None;
     }
 
     /// Controlled stop; everything not executed yet is dropped and the planner finishes.
@@ -961,10 +967,37 @@ impl Planner {
         c
     }
 
-    /// Brakes to rest as fast as the limits allow (feed hold).
+    /// Brakes to rest as fast as the limits allow (feed hold), [`MAX_PIECE_S`] of the braking
+    /// per step, so that a control request during the braking (resume, abort, override) acts
+    /// as soon as elsewhere. The braking is chosen at its first step and followed to its end
+    /// (an abort during it keeps it); the pieces are those of the braking in one go, split.
     fn brake_to_rest(&mut self) {
-        // The budgets of the window, with those of where the motion is; the axis limits when
-        // nothing finite is left (everything ahead already released).
+        let mut b = match self.hold_brake.take() {
+            Some(b) => b,
+            None => self.hold_braking(),
+        };
+        if let Some(phase) = b.phases.iter_mut().find(|p| p.0 > 0.0) {
+            // No sliver of a phase is left for a step of its own.
+            let run = if phase.0 <= MAX_PIECE_S * (1.0 + 1e-9) {
+                phase.0
+            } else {
+                MAX_PIECE_S
+            };
+            self.advance(phase.1, run, false);
+            phase.0 -= run;
+        }
+        if b.phases.iter().any(|p| p.0 > 0.0) {
+            self.hold_brake = Some(b);
+            return;
+        }
+        self.a = 0.0;
+        self.v = 0.0;
+        self.close_at_rest();
+    }
+
+    /// The shortest braking to rest from the current state within the budgets of the window
+    /// and of where the motion is (the axis limits when nothing finite is left).
+    fn hold_braking(&self) -> Brake {
         let (mut amin, mut jmin) = self.win.min_budget();
         let here = self.locate(self.s, self.cur_iv);
         if here >= self.win.base() && here < self.win.end() {
@@ -982,7 +1015,7 @@ impl Planner {
         if !jmin.is_finite() {
             jmin = axis_min(&self.m.limits.jerk);
         }
-        let b = if self.a < 0.0 && self.v <= self.a * self.a / (2.0 * jmin) {
+        if self.a < 0.0 && self.v <= self.a * self.a / (2.0 * jmin) {
             // Already braking hard enough: ramp the deceleration out over the speed left.
             let tau = if self.a < 0.0 {
                 2.0 * self.v / -self.a
@@ -994,8 +1027,7 @@ impl Planner {
             }
         } else {
             shortest(self.v, self.a, 0.0, amin, jmin)
-        };
-        self.run_brake(&b, None, 0.0, true);
+        }
     }
 
     /// Runs a braking to its end; with `snap_to`, the end state is set exactly to that path
