@@ -128,9 +128,9 @@ pub struct Planner {
     landing: Option<(Brake, f64, f64, bool)>,
     /// The jerk the last search chose, mm/s³: where the next search starts.
     last_jerk: f64,
-    /// The feed hold's braking being followed: the phases left (see
-    /// [`Planner::brake_to_rest`]).
-    hold_brake: Option<Brake>,
+    /// The feed hold's braking being followed: the phases left, and where it lands exactly
+    /// (path position, speed there), if it does (see [`Planner::brake_to_rest`]).
+    hold_brake: Option<(Brake, Option<(f64, f64)>)>,
 }
 
 /// Outcome of checking one candidate step.
@@ -972,7 +972,7 @@ impl Planner {
     /// as soon as elsewhere. The braking is chosen at its first step and followed to its end
     /// (an abort during it keeps it); the pieces are those of the braking in one go, split.
     fn brake_to_rest(&mut self) {
-        let mut b = match self.hold_brake.take() {
+        let (mut b, lands) = match self.hold_brake.take() {
             Some(b) => b,
             None => self.hold_braking(),
         };
@@ -983,50 +983,116 @@ impl Planner {
             } else {
                 MAX_PIECE_S
             };
-            self.advance(phase.1, run, false);
+            self.advance(phase.1, run, lands.is_some());
             phase.0 -= run;
         }
         if b.phases.iter().any(|p| p.0 > 0.0) {
-            self.hold_brake = Some(b);
+            self.hold_brake = Some((b, lands));
             return;
         }
         self.a = 0.0;
-        self.v = 0.0;
-        self.close_at_rest();
+        match lands {
+            Some((at, speed)) if speed > 0.0 => {
+                // On a lower ceiling: the braking to rest goes on from there, next step.
+                (self.s, self.v) = (at, speed);
+                self.flush_open();
+            }
+            _ => {
+                if let Some((at, _)) = lands {
+                    self.s = at;
+                }
+                self.v = 0.0;
+                self.close_at_rest();
+            }
+        }
     }
 
-    /// The shortest braking to rest from the current state within the budgets of the window
-    /// and of where the motion is (the axis limits when nothing finite is left).
-    fn hold_braking(&self) -> Brake {
-        let (mut amin, mut jmin) = self.win.min_budget();
-        let here = self.locate(self.s, self.cur_iv);
-        if here >= self.win.base() && here < self.win.end() {
-            let iv = self.win.get(here);
-            amin = amin.min(iv.accel_mm_s2);
-            jmin = jmin.min(iv.jerk_mm_s3);
-        }
+    /// The shortest braking to rest from the current state within the budgets of the
+    /// intervals it crosses (the axis limits where they are infinite), or of the whole window
+    /// should that not settle. When it would cross a ceiling too fast (an exact stop or a
+    /// sharp corner: a point of ceiling 0; the end of the path; a junction cap, a curve), the
+    /// braking that lands on the first such ceiling within the budgets up to it (the one the
+    /// planner was following or would have followed), with where it lands.
+    fn hold_braking(&self) -> (Brake, Option<(f64, f64)>) {
         let axis_min = |x: &[f64; 6]| {
             x.iter()
                 .copied()
                 .filter(|&v| v > 0.0)
                 .fold(f64::INFINITY, f64::min)
         };
-        amin = amin.min(axis_min(&self.m.limits.acceleration));
-        if !jmin.is_finite() {
-            jmin = axis_min(&self.m.limits.jerk);
-        }
-        if self.a < 0.0 && self.v <= self.a * self.a / (2.0 * jmin) {
-            // Already braking hard enough: ramp the deceleration out over the speed left.
-            let tau = if self.a < 0.0 {
-                2.0 * self.v / -self.a
+        let (axis_a, axis_j) = (
+            axis_min(&self.m.limits.acceleration),
+            axis_min(&self.m.limits.jerk),
+        );
+        let (s, v, a) = (self.s, self.v, self.a);
+        let braking = |amin: f64, jmin: f64| {
+            if a < 0.0 && v <= a * a / (2.0 * jmin) {
+                // Already braking hard enough: ramp the deceleration out over the speed left.
+                let tau = 2.0 * v / -a;
+                Brake {
+                    phases: [(tau, -a / tau.max(1e-300)), (0.0, 0.0), (0.0, 0.0)],
+                }
             } else {
-                0.0
-            };
-            Brake {
-                phases: [(tau, -self.a / tau.max(1e-300)), (0.0, 0.0), (0.0, 0.0)],
+                shortest(v, a, 0.0, amin, jmin)
             }
-        } else {
-            shortest(self.v, self.a, 0.0, amin, jmin)
+        };
+        let here = self.locate(s, self.cur_iv).max(self.win.base());
+        // The budgets of the intervals from where the motion is up to path position `end`;
+        // with a braking `b`, only up to the first ceiling it would cross too fast, and that
+        // ceiling (position, speed).
+        let budgets = |end: f64, b: Option<&Brake>| {
+            let (mut ra, mut rj, mut hit) = (f64::INFINITY, f64::INFINITY, None);
+            let mut i = here;
+            while i < self.win.end() && self.win.get(i).s0 <= end {
+                let iv = self.win.get(i);
+                let c = self.win.ceiling(i);
+                let too_fast = |b: &Brake| {
+                    c < v
+                        && iv.s0 >= s
+                        && speed_after(b, v, a, iv.s0 - s) > c * (1.0 + REL_EPS) + 1e-9
+                };
+                if b.is_some_and(too_fast) {
+                    hit = Some((iv.s0, c));
+                    break;
+                }
+                ra = ra.min(iv.accel_mm_s2);
+                rj = rj.min(iv.jerk_mm_s3);
+                i += 1;
+            }
+            let finite = |x: f64, axis: f64| if x.is_finite() { x } else { axis };
+            (finite(ra, axis_a), finite(rj, axis_j), hit)
+        };
+        // The braking never asks more deceleration than the weakest axis has.
+        let (amin, mut jmin, _) = budgets(s, None);
+        let mut amin = amin.min(axis_a);
+        let mut b = braking(amin, jmin);
+        let mut settled = false;
+        for _ in 0..8 {
+            let (ra, rj, _) = budgets(s + b.distance(v, a), None);
+            let ra = ra.min(axis_a);
+            if ra >= amin && rj >= jmin {
+                settled = true;
+                break;
+            }
+            (amin, jmin) = (amin.min(ra), jmin.min(rj));
+            b = braking(amin, jmin);
+        }
+        if !settled {
+            let (wa, wj) = self.win.min_budget();
+            (amin, jmin) = (amin.min(wa), jmin.min(wj));
+            b = braking(amin, jmin);
+        }
+        let end = s + b.distance(v, a);
+        let (ra, rj, mut hit) = budgets(end, Some(&b));
+        if hit.is_none() && end > self.path_end + 1e-9 {
+            hit = Some((self.path_end, 0.0));
+        }
+        let Some((at, c)) = hit else {
+            return (b, None);
+        };
+        match landing(v, a, c, at - s, ra, rj) {
+            Some(l) => (l, Some((at, c))),
+            None => (b, None),
         }
     }
 
@@ -1209,4 +1275,25 @@ impl Planner {
             self.seg_base += 1;
         }
     }
+}
+
+/// Speed of braking `b` from speed `v0` (mm/s) and acceleration `a0` (mm/s²) once it has
+/// covered `d_mm` (0 past its end), mm/s.
+fn speed_after(b: &Brake, v0: f64, a0: f64, d_mm: f64) -> f64 {
+    let (mut left, mut v, mut a) = (d_mm, v0, a0);
+    for &(tau, j) in &b.phases {
+        let at = |t: f64| t * (v + t * (a / 2.0 + t * j / 6.0));
+        if tau > 0.0 && at(tau) >= left {
+            let (mut lo, mut hi) = (0.0, tau);
+            for _ in 0..64 {
+                let mid = 0.5 * (lo + hi);
+                if at(mid) < left { lo = mid } else { hi = mid }
+            }
+            return v + hi * (a + hi * j / 2.0);
+        }
+        left -= at(tau);
+        v += tau * (a + tau * j / 2.0);
+        a += tau * j;
+    }
+    0.0
 }

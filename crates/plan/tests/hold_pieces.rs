@@ -21,8 +21,9 @@ const PROGRAMS: [&[u8]; 4] = [
     b"G21 G90 G17 G1 X10 F3000\nG2 X30 Y0 I10 J0\nG1 X40\nG3 X40 Y20 I0 J10\nG1 X0\nM2\n",
 ];
 
-/// Hold times, s: while accelerating, at the feed, and in the arcs.
-const HOLD_AT_S: [f64; 3] = [0.03, 0.13, 0.5];
+/// Hold times, s: while accelerating, at the feed, in the arcs, and braking for the sharp
+/// corner at the end of the first arc.
+const HOLD_AT_S: [f64; 4] = [0.03, 0.13, 0.5, 0.9];
 
 /// A planner loaded with `text`'s moves (one window, finished), and the path.
 fn loaded(text: &[u8]) -> (Planner, contour_plan::Path) {
@@ -225,4 +226,58 @@ fn an_abort_during_the_braking_keeps_the_braking_and_stops() {
     let got: Vec<_> = got.iter().map(key).collect();
     let want: Vec<_> = want.iter().map(key).collect();
     assert_eq!(got, want, "the abort follows the hold's braking");
+}
+
+#[test]
+fn a_hold_while_braking_for_a_sharp_corner_stops_on_the_path_before_it() {
+    // The first arc ends at (30, 0) going -Y; the line after it goes +X: the planner stops
+    // there. A hold's braking at the window's smallest budgets would run past the corner.
+    let text = PROGRAMS[3];
+    let mut held = 0;
+    for n in 0..60 {
+        let t_hold = 0.80 + 0.0025 * n as f64;
+        let name = format!("hold at {t_hold} s");
+        let (mut p, path) = loaded(text);
+        let mut pieces = Vec::new();
+        pull_until(&mut p, &mut pieces, t_hold);
+        let last = pieces.last().unwrap();
+        let (_, v, _) = last.state_at(last.t1_s);
+        if last.segment.line != 2 || v < 1.0 {
+            continue;
+        }
+        held += 1;
+        p.hold();
+        pull_all(&mut p, &mut pieces);
+        let end = pieces.last().unwrap();
+        assert_eq!(end.segment.line, 2, "{name}: stopped on the arc");
+        let at = end.sample(end.t1_s).position;
+        assert!(at[0] <= 30.0 + 1e-9, "{name}: stopped at {at:?}");
+        assert_dynamics(&pieces, &path, false, &name);
+    }
+    assert!(held >= 20, "{held} holds on the arc");
+}
+
+/// A hold anywhere in the sample programs stays within the limits: its braking takes the
+/// budgets of the intervals it crosses (not the smallest of the whole window, which made it
+/// run through corners), and lands on an exact stop, a sharp corner or a lower ceiling it
+/// would otherwise cross too fast.
+#[test]
+fn holds_in_the_sample_programs_stay_within_the_limits() {
+    let mut held = 0;
+    for f in common::sample_programs() {
+        let text = std::fs::read(&f).unwrap();
+        for t_hold in [0.03, 0.05, 0.13, 0.31, 0.5, 0.77, 1.0, 1.7] {
+            let (mut p, path) = loaded(&text);
+            let mut pieces = Vec::new();
+            if !pull_until(&mut p, &mut pieces, t_hold) {
+                continue;
+            }
+            held += 1;
+            p.hold();
+            pull_all(&mut p, &mut pieces);
+            let name = format!("{} held at {t_hold} s", f.display());
+            assert_dynamics(&pieces, &path, false, &name);
+        }
+    }
+    assert!(held >= 60, "{held} holds");
 }
