@@ -20,7 +20,10 @@
 //! 4. offers the tail to the loop at the boundary's cycle ([`super::switch`]); when the loop
 //!    has already passed it, the tail is dropped and the next boundary is tried (the replay
 //!    goes on from where it stopped). Once accepted, the tail's timeline becomes the live
-//!    one.
+//!    one;
+//! 5. once the control is answered, the tail is planned on from the log at once, to the
+//!    usual depth ([`Lead::refill`]): handed over with [`PREFILL_S`] of motion past the cut,
+//!    it would otherwise depend on the motion thread's next wake-ups to be topped up.
 //!
 //! The control takes effect where the replayed planner's own time stands (it plans a piece or
 //! so past the boundary to hand it out): the setpoints before that time are the queued ones.
@@ -327,6 +330,19 @@ pub struct Effect {
     pub t_s: f64,
 }
 
+/// What the last cut did, for status: how deep the queue was once it was handed over.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CutStats {
+    /// Cuts made (tails the loop accepted for a control or a restart).
+    pub cuts: u64,
+    /// `next_piece` calls replayed for the last control's cut.
+    pub replayed_calls: u64,
+    /// Motion queued ahead of the loop's present when the last cut's tail was accepted, s.
+    pub handover_ahead_s: f64,
+    /// Motion queued ahead once the tail was planned on after it ([`Lead::refill`]), s.
+    pub refilled_ahead_s: f64,
+}
+
 /// The running program's planning: the live timeline, the input log, the tail switch.
 pub struct Lead {
     line: Timeline,
@@ -344,6 +360,11 @@ pub struct Lead {
     tried_restart: Option<u64>,
     /// Log position of the end of the input, once it has arrived.
     finish_at: Option<u64>,
+    cut_stats: CutStats,
+    /// A tail took over and has not been refilled yet.
+    refill_due: bool,
+    /// What the timelines replaced by tails left to free (see [`Lead::reclaim`]).
+    dropped: Vec<(Planner, VecDeque<Snapshot>, VecDeque<Call>)>,
 }
 
 impl Lead {
@@ -377,6 +398,9 @@ impl Lead {
             live,
             tried_restart: None,
             finish_at: None,
+            cut_stats: CutStats::default(),
+            refill_due: false,
+            dropped: Vec::new(),
         };
         (lead, source)
     }
@@ -452,6 +476,16 @@ impl Lead {
         self.line.ring.ended
     }
 
+    /// What the last cut did.
+    pub fn cut_stats(&self) -> CutStats {
+        self.cut_stats
+    }
+
+    /// Planner clones kept for cuts (the live timeline's snapshots).
+    pub fn snapshots(&self) -> usize {
+        self.line.snapshots.len()
+    }
+
     fn present_s(&self) -> f64 {
         self.live.cycles() as f64 * self.period_s
     }
@@ -459,6 +493,7 @@ impl Lead {
     /// Drops used pieces and the samplers the loop is done with, and what no cut after the
     /// loop's present can need.
     pub fn reclaim(&mut self) {
+        self.dropped.clear();
         self.line.ring.feeder.reclaim();
         for (_, f) in &mut self.old {
             f.reclaim();
@@ -486,6 +521,42 @@ impl Lead {
         if self.line.resting {
             self.line.ring.pad_rest(until_s);
         }
+    }
+
+    /// Right after a tail has taken over (a control, a restart): plans on from the log, with
+    /// no pause, until the ring holds `depth_s` of motion ahead of the loop's present (or
+    /// the planner needs input the log does not have, rests, or is done), so that a late
+    /// motion thread cannot starve the loop on the shallow tail (it holds [`PREFILL_S`]
+    /// when handed over). `rt_started`: the loop runs (pieces after a standstill start no
+    /// earlier than its present plus [`CUT_MARGIN_S`]).
+    pub fn refill(&mut self, depth_s: f64, rt_started: bool) {
+        if !std::mem::take(&mut self.refill_due) {
+            return;
+        }
+        let present = self.present_s();
+        let until = present + depth_s;
+        let earliest = rt_started.then_some(present + CUT_MARGIN_S);
+        loop {
+            // The log's inputs were all given to the planner replaced, which reported their
+            // errors.
+            let _ = self.feed();
+            let line = &mut self.line;
+            if line.planner.done() {
+                break;
+            }
+            if line.ring.queued_s >= until || line.ring.feeder.free_slots() == 0 {
+                break;
+            }
+            if line.resting {
+                line.ring.pad_rest(until);
+                break;
+            }
+            if self.wants_input() {
+                break;
+            }
+            self.line.step(earliest);
+        }
+        self.cut_stats.refilled_ahead_s = self.queued_s() - self.present_s();
     }
 
     /// A fresh ring for a tail that starts at `t_s` after `last` (the piece before the cut),
@@ -546,15 +617,29 @@ impl Lead {
         if verdict != Verdict::Accepted {
             return false;
         }
-        let old = std::mem::replace(&mut self.line, tail);
-        self.old.push((old.ring.epoch, old.ring.feeder));
+        let Timeline {
+            planner,
+            snapshots,
+            calls,
+            ring,
+            ..
+        } = std::mem::replace(&mut self.line, tail);
+        self.old.push((ring.epoch, ring.feeder));
+        // Dropped by the next reclaim, after the refill: freeing a timeline's planner clones
+        // takes a while.
+        self.dropped.push((planner, snapshots, calls));
         self.tried_restart = None;
+        self.refill_due = true;
+        self.cut_stats.cuts += 1;
+        self.cut_stats.handover_ahead_s = self.queued_s() - self.present_s();
+        self.cut_stats.refilled_ahead_s = self.cut_stats.handover_ahead_s;
         true
     }
 
     /// Applies a control request (see the module docs) and tells when it acts.
     pub fn control(&mut self, control: impl Fn(&mut Planner)) -> Effect {
         let request_cycle = self.live.cycles();
+        self.cut_stats.replayed_calls = 0;
         let mut replay = None;
         for _ in 0..CUT_ATTEMPTS {
             let t_min = self.present_s() + CUT_MARGIN_S;
@@ -612,6 +697,7 @@ impl Lead {
             }
         };
         while r.call <= b {
+            self.cut_stats.replayed_calls += 1;
             let call = line.calls[(r.call - line.calls_base) as usize];
             while r.consumed < call.inputs {
                 let item = &self.log[(r.consumed - self.log_base) as usize];

@@ -280,6 +280,10 @@ impl Motion {
                 }
                 Request::Control(c, reply) => {
                     let _ = reply.send(self.control(c, active.as_deref_mut()));
+                    // Answered: now the new tail is planned to the usual depth at once.
+                    if let Some(a) = active.as_deref_mut() {
+                        a.lead.refill(LEAD_TARGET_S, a.rt_started);
+                    }
                 }
             }
             request = self.requests.try_recv().ok();
@@ -452,6 +456,7 @@ impl Motion {
             // A held planner plans nothing until it is resumed (which restarts it).
             if !a.held {
                 a.lead.restart(a.rt_started);
+                a.lead.refill(LEAD_TARGET_S, a.rt_started);
             }
             if a.lead.resting() {
                 if lead < LEAD_TARGET_S && a.lead.free_slots() > 0 {
@@ -556,6 +561,7 @@ impl Motion {
         a.fault = Some(fault);
         if !a.aborted && !a.held {
             a.lead.control(Planner::hold);
+            a.lead.refill(LEAD_TARGET_S, a.rt_started);
             a.held = true;
             self.live.hold.store(true, Ordering::Relaxed);
         }
@@ -664,6 +670,16 @@ impl Motion {
             "consumers": self.monitor.counts().subscribers,
             "cycles": self.live.cycles(),
             "planned_ahead_s": active.map(|a| a.lead.queued_s() - self.rt_time_s()),
+            "planner_clones": active.map(|a| a.lead.snapshots()),
+            "last_cut": active.map(|a| {
+                let c = a.lead.cut_stats();
+                json!({
+                    "cuts": c.cuts,
+                    "replayed_calls": c.replayed_calls,
+                    "handover_ahead_s": c.handover_ahead_s,
+                    "refilled_ahead_s": c.refilled_ahead_s,
+                })
+            }),
             "position_mm": if running { self.live.position() } else { self.position },
             "service": self.setup.service,
             "period_us": self.setup.period_us,
