@@ -828,3 +828,81 @@ fn a_streamed_200_000_block_program_runs_in_constant_memory() {
         rss[1]
     );
 }
+
+/// 400 mm in X at 100 mm/s: a hold's braking from there lasts 65 ms.
+const FAST: &str = "G21 G90 G17\nG1 X400 F6000\nM2\n";
+
+/// One request on an open protocol connection; its reply line.
+fn request(stream: &UnixStream, replies: &mut BufReader<&UnixStream>, line: &str) -> String {
+    let mut w = stream;
+    w.write_all(format!("{line}\n").as_bytes()).unwrap();
+    let mut reply = String::new();
+    replies.read_line(&mut reply).unwrap();
+    assert!(reply.starts_with("OK "), "{line}: {reply}");
+    reply.trim_end().to_owned()
+}
+
+#[test]
+fn a_resume_during_a_holds_braking_acts_within_12_ms_and_the_motion_goes_on() {
+    /// 12 ms and one piece (2 ms) of motion, cycles.
+    const SOON: u64 = 112;
+    let d = Daemon::start("resume-braking");
+    let trace = d.path("axis-sim.csv");
+    let sim = d.axis_sim(&["--trace", &trace]);
+    let file = d.write("fast.ngc", FAST);
+    let send = d.send(&file);
+    wait_for_cruise(&d, 100.0);
+    let stream = UnixStream::connect(&d.socket).unwrap();
+    stream.set_read_timeout(Some(TIMEOUT)).unwrap();
+    let mut replies = BufReader::new(&stream);
+    // The resume follows the hold's reply at once: a millisecond or two of motion later, while
+    // the queued motion brakes.
+    let (held, hold_asked) = effect(&request(&stream, &mut replies, "HOLD"));
+    let (resumed, resume_asked) = effect(&request(&stream, &mut replies, "RESUME"));
+    let status = json(&request(&stream, &mut replies, "STATUS")[3..]);
+    for (acts, asked) in [(held, hold_asked), (resumed, resume_asked)] {
+        assert!(
+            acts >= asked && acts - asked <= SOON,
+            "acts at {acts}, asked at {asked}"
+        );
+    }
+    assert!(
+        resumed > held,
+        "the resume acts after the hold: {held}, {resumed}"
+    );
+    // Right after the cut the new tail was planned to the usual depth (not only the 10 ms it
+    // is handed over with).
+    let cut = &status["last_cut"];
+    assert!(cut["handover_ahead_s"].as_f64().unwrap() > 0.0, "{status}");
+    assert!(cut["refilled_ahead_s"].as_f64().unwrap() >= 0.2, "{status}");
+
+    let (code, out, err) = finish(send);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let report = json(&out);
+    assert_eq!(report["outcome"], "completed");
+    assert_eq!(report["timing"]["starved_cycles"], 0, "{report}");
+    assert_eq!(report["end_position_mm"][0], 400.0);
+    let (code, out, err) = finish(sim);
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert_gap_free(&summaries(&out)[0]);
+
+    let rows = columns(&trace);
+    let speed = |k: u64| rows[k as usize][4];
+    assert!(
+        (speed(held - 1) - 100.0).abs() < 1e-9,
+        "cruising at the hold"
+    );
+    // The hold brakes from its cycle; the speed rises again within 12 ms and a piece of the
+    // resume's cycle (once the deceleration built until then is ramped out), never stopping.
+    let rise = (held..resumed + SOON)
+        .find(|&k| speed(k + 1) > speed(k) + 1e-9)
+        .expect("the speed rises again within 12 ms and a piece of the resume");
+    assert!(rise >= resumed - 1, "rises at {rise}, resumed at {resumed}");
+    assert!(
+        speed(rise) < 100.0 - 1e-3,
+        "the hold braked: {}",
+        speed(rise)
+    );
+    assert!((held..rise).all(|k| speed(k) > 1.0), "never stopped");
+    assert_verified(FAST, &trace, true);
+}
