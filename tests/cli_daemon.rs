@@ -741,14 +741,14 @@ fn a_hold_acts_at_the_cycle_its_reply_states_resume_continues_on_the_path_abort_
     assert_verified(LONG, &trace, false);
 }
 
-/// VmRSS of a process, kB.
-fn rss_kb(pid: u32) -> u64 {
+/// A memory figure of a process (`VmRSS`, `VmHWM`: the peak), kB.
+fn mem_kb(pid: u32, key: &str) -> u64 {
     let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
     status
         .lines()
-        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .find_map(|l| l.strip_prefix(key)?.strip_prefix(':'))
         .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
-        .expect("VmRSS")
+        .expect(key)
 }
 
 #[test]
@@ -796,6 +796,8 @@ fn a_streamed_200_000_block_program_runs_in_constant_memory() {
         json(&reply[3..])
     };
     let mut rss = Vec::new();
+    // The most planner clones status showed.
+    let mut clones = 0;
     for pause in PAUSES {
         // The last blocks before a pause wait in `contour send`'s buffer (64 KiB) and in the
         // path builder (which fits runs of up to 200 lines) until more arrive: the machine
@@ -804,15 +806,24 @@ fn a_streamed_200_000_block_program_runs_in_constant_memory() {
         let (mut still, mut line) = (0, 0);
         wait_until("the machine stands at the pause", || {
             let s = status();
+            clones = clones.max(s["planner_clones"].as_u64().unwrap_or(0));
             let at = s["line"].as_u64().unwrap();
             let standing = at >= near && at == line && s["feed_mm_s"] == 0.0;
             (still, line) = (if standing { still + 1 } else { 0 }, at);
             still >= 25
         });
-        rss.push(rss_kb(d.child.id()));
+        rss.push(mem_kb(d.child.id(), "VmRSS"));
         go_on.send(()).unwrap();
     }
     writer.join().unwrap();
+    // The figures, for `--nocapture`.
+    eprintln!(
+        "daemon memory: VmRSS {} kB and {} kB at the pauses, peak VmHWM {} kB; at most {clones} \
+         planner clones",
+        rss[0],
+        rss[1],
+        mem_kb(d.child.id(), "VmHWM")
+    );
     let (code, out, err) = text(send.wait_with_output().unwrap());
     assert_eq!(code, 0, "{out}\n{err}");
     let report = json(&out);

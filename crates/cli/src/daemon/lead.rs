@@ -6,8 +6,12 @@
 //! piece or two of motion. It works on a [`Timeline`]: the planner, the ring it fills, and a
 //! *journal* of the planner's calls (what it had received and the earliest start it was given
 //! before each `next_piece`, and the end of the piece it returned), with a *snapshot* (a
-//! clone of the planner) every [`SNAPSHOT_EVERY_S`] of motion. The inputs pushed since the
-//! oldest snapshot are kept in a log (shared segments), so that they can be pushed again.
+//! clone of the planner) every [`SNAPSHOT_MIN_S`] to [`SNAPSHOT_MAX_S`] of motion: the next
+//! one is taken once replaying from the last would cost [`REPLAY_BUDGET`] (the planning time
+//! the timeline itself spent since, which is what a replay repeats), so that cheap motion
+//! (long moves) keeps few clones and expensive motion (dense CAM code, a slow build) keeps a
+//! replay short. The inputs pushed since the oldest snapshot are kept in a log (shared
+//! segments), so that they can be pushed again.
 //!
 //! A control request ([`Lead::control`]):
 //!
@@ -35,10 +39,11 @@
 //! motion that follows (a resume, more input) replaces them from a cut the same way
 //! ([`Lead::restart`]), and so does the end of the program ([`Lead::end`]).
 //!
-//! Memory is bounded by the lead, whatever the length of the program: about
-//! `LEAD_TARGET_S / SNAPSHOT_EVERY_S` = 20 snapshots (a clone holds the planner's window: 50 to
-//! 150 kB on the sample programs, 0.5 to 0.9 MB with a full window of dense CAM code), a
-//! journal entry per queued piece, and the inputs pushed since the oldest snapshot.
+//! Memory is bounded by the lead, whatever the length of the program: 5 to 20 snapshots
+//! (`LEAD_TARGET_S / SNAPSHOT_MAX_S` to `LEAD_TARGET_S / SNAPSHOT_MIN_S`; a clone holds the
+//! planner's window: 50 to 150 kB on the sample programs, 0.5 to 0.9 MB with a full window
+//! of dense CAM code), a journal entry per queued piece, and the inputs pushed since the
+//! oldest snapshot.
 
 use super::rt::{Live, Phase};
 use super::switch::{TailPort, TailSource, Verdict, tail_switch};
@@ -49,7 +54,7 @@ use contour_plan::offline::Input;
 use contour_plan::path::Segment;
 use std::collections::VecDeque;
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// A cut (control request, restart from rest, end) is at least this long after the loop's
 /// present, s: the time to replay and plan the tail and hand it over, with room for a late
@@ -57,8 +62,14 @@ use std::time::Duration;
 pub const CUT_MARGIN_S: f64 = 0.008;
 /// A replacement tail is planned at least this far past its cut before it is offered, s.
 const PREFILL_S: f64 = 0.01;
-/// Motion between two snapshots of the planner, s: a replay covers at most this much.
-const SNAPSHOT_EVERY_S: f64 = 0.025;
+/// Least motion between two snapshots of the planner, s.
+const SNAPSHOT_MIN_S: f64 = 0.025;
+/// Most motion between two snapshots of the planner, s: a replay covers at most this much.
+const SNAPSHOT_MAX_S: f64 = 0.1;
+/// Planning time after which the next snapshot is due (once [`SNAPSHOT_MIN_S`] of motion
+/// has passed): about what a replay from the last one costs, a small part of
+/// [`CUT_MARGIN_S`].
+const REPLAY_BUDGET: Duration = Duration::from_micros(1500);
 /// Length of the pieces at rest queued while the planner has nothing to plan, s.
 const REST_PIECE_S: f64 = 0.01;
 /// Boundaries tried for one control request before it goes to the live planner.
@@ -219,6 +230,8 @@ struct Timeline {
     drained: bool,
     /// It did, and the planner is not done: the ring is padded at rest.
     resting: bool,
+    /// Planning time (inputs and calls) since the last snapshot.
+    work: Duration,
 }
 
 impl Timeline {
@@ -239,6 +252,7 @@ impl Timeline {
             ring,
             drained: false,
             resting: false,
+            work: Duration::ZERO,
         }
     }
 
@@ -251,7 +265,9 @@ impl Timeline {
         if let Some(e) = earliest_s {
             self.planner.set_earliest_start(e);
         }
+        let started = Instant::now();
         let piece = self.planner.next_piece();
+        self.work += started.elapsed();
         self.drained = piece.is_none();
         self.calls.push_back(Call {
             inputs: self.consumed,
@@ -260,7 +276,9 @@ impl Timeline {
         });
         if let Some(p) = &piece {
             let last = self.snapshots.back().map_or(f64::NEG_INFINITY, |s| s.at_s);
-            if p.t1_s >= last + SNAPSHOT_EVERY_S {
+            let since = p.t1_s - last;
+            if since >= SNAPSHOT_MIN_S && (self.work >= REPLAY_BUDGET || since >= SNAPSHOT_MAX_S) {
+                self.work = Duration::ZERO;
                 self.snapshots.push_back(Snapshot {
                     planner: self.planner.clone(),
                     call: self.next_call(),
@@ -270,6 +288,15 @@ impl Timeline {
             }
         }
         piece
+    }
+
+    /// Gives the planner the next logged input (`item`); its error, if it refuses it.
+    fn give(&mut self, item: &Logged) -> Result<(), PlanError> {
+        let started = Instant::now();
+        self.consumed += 1;
+        let r = apply(&mut self.planner, item);
+        self.work += started.elapsed();
+        r
     }
 
     /// Plans and queues the next piece; when there is none, the timeline rests.
@@ -287,6 +314,7 @@ impl Timeline {
         self.calls.clear();
         self.calls_base = call;
         self.snapshots.clear();
+        self.work = Duration::ZERO;
         self.snapshots.push_back(Snapshot {
             planner: self.planner.clone(),
             call,
@@ -337,6 +365,9 @@ pub struct CutStats {
     pub cuts: u64,
     /// `next_piece` calls replayed for the last control's cut.
     pub replayed_calls: u64,
+    /// Wall-clock time the last control took to replay, plan and hand over its tail, µs
+    /// (for diagnosis: the cut margin must cover it).
+    pub control_us: u64,
     /// Motion queued ahead of the loop's present when the last cut's tail was accepted, s.
     pub handover_ahead_s: f64,
     /// Motion queued ahead once the tail was planned on after it ([`Lead::refill`]), s.
@@ -443,8 +474,7 @@ impl Lead {
         let mut error = None;
         while line.planner.wants_input() && line.consumed < self.log_base + self.log.len() as u64 {
             let item = &self.log[(line.consumed - self.log_base) as usize];
-            line.consumed += 1;
-            if let Err(e) = apply(&mut line.planner, item) {
+            if let Err(e) = line.give(item) {
                 error.get_or_insert(e);
             }
         }
@@ -585,9 +615,8 @@ impl Lead {
         loop {
             while tail.planner.wants_input() && tail.consumed < self.log_end() {
                 let item = &self.log[(tail.consumed - self.log_base) as usize];
-                tail.consumed += 1;
                 // The live planner met (and reported) the same errors.
-                let _ = apply(&mut tail.planner, item);
+                let _ = tail.give(item);
             }
             if tail.planner.done() {
                 tail.ring.end();
@@ -639,6 +668,7 @@ impl Lead {
     /// Applies a control request (see the module docs) and tells when it acts.
     pub fn control(&mut self, control: impl Fn(&mut Planner)) -> Effect {
         let request_cycle = self.live.cycles();
+        let started = Instant::now();
         self.cut_stats.replayed_calls = 0;
         let mut replay = None;
         for _ in 0..CUT_ATTEMPTS {
@@ -647,6 +677,7 @@ impl Lead {
                 break;
             };
             if let Some(t_s) = effect {
+                self.cut_stats.control_us = started.elapsed().as_micros() as u64;
                 return Effect {
                     request_cycle,
                     cycle: first_cycle_at(t_s, self.period_s),

@@ -676,6 +676,7 @@ impl Motion {
                 json!({
                     "cuts": c.cuts,
                     "replayed_calls": c.replayed_calls,
+                    "control_us": c.control_us,
                     "handover_ahead_s": c.handover_ahead_s,
                     "refilled_ahead_s": c.refilled_ahead_s,
                 })
