@@ -741,14 +741,14 @@ fn a_hold_acts_at_the_cycle_its_reply_states_resume_continues_on_the_path_abort_
     assert_verified(LONG, &trace, false);
 }
 
-/// VmRSS of a process, kB.
-fn rss_kb(pid: u32) -> u64 {
+/// A memory figure of a process (`VmRSS`, `VmHWM`: the peak), kB.
+fn mem_kb(pid: u32, key: &str) -> u64 {
     let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
     status
         .lines()
-        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .find_map(|l| l.strip_prefix(key)?.strip_prefix(':'))
         .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
-        .expect("VmRSS")
+        .expect(key)
 }
 
 #[test]
@@ -796,6 +796,8 @@ fn a_streamed_200_000_block_program_runs_in_constant_memory() {
         json(&reply[3..])
     };
     let mut rss = Vec::new();
+    // The most planner clones status showed.
+    let mut clones = 0;
     for pause in PAUSES {
         // The last blocks before a pause wait in `contour send`'s buffer (64 KiB) and in the
         // path builder (which fits runs of up to 200 lines) until more arrive: the machine
@@ -804,15 +806,24 @@ fn a_streamed_200_000_block_program_runs_in_constant_memory() {
         let (mut still, mut line) = (0, 0);
         wait_until("the machine stands at the pause", || {
             let s = status();
+            clones = clones.max(s["planner_clones"].as_u64().unwrap_or(0));
             let at = s["line"].as_u64().unwrap();
             let standing = at >= near && at == line && s["feed_mm_s"] == 0.0;
             (still, line) = (if standing { still + 1 } else { 0 }, at);
             still >= 25
         });
-        rss.push(rss_kb(d.child.id()));
+        rss.push(mem_kb(d.child.id(), "VmRSS"));
         go_on.send(()).unwrap();
     }
     writer.join().unwrap();
+    // The figures, for `--nocapture`.
+    eprintln!(
+        "daemon memory: VmRSS {} kB and {} kB at the pauses, peak VmHWM {} kB; at most {clones} \
+         planner clones",
+        rss[0],
+        rss[1],
+        mem_kb(d.child.id(), "VmHWM")
+    );
     let (code, out, err) = text(send.wait_with_output().unwrap());
     assert_eq!(code, 0, "{out}\n{err}");
     let report = json(&out);
@@ -827,4 +838,82 @@ fn a_streamed_200_000_block_program_runs_in_constant_memory() {
         rss[0],
         rss[1]
     );
+}
+
+/// 400 mm in X at 100 mm/s: a hold's braking from there lasts 65 ms.
+const FAST: &str = "G21 G90 G17\nG1 X400 F6000\nM2\n";
+
+/// One request on an open protocol connection; its reply line.
+fn request(stream: &UnixStream, replies: &mut BufReader<&UnixStream>, line: &str) -> String {
+    let mut w = stream;
+    w.write_all(format!("{line}\n").as_bytes()).unwrap();
+    let mut reply = String::new();
+    replies.read_line(&mut reply).unwrap();
+    assert!(reply.starts_with("OK "), "{line}: {reply}");
+    reply.trim_end().to_owned()
+}
+
+#[test]
+fn a_resume_during_a_holds_braking_acts_within_12_ms_and_the_motion_goes_on() {
+    /// 12 ms and one piece (2 ms) of motion, cycles.
+    const SOON: u64 = 112;
+    let d = Daemon::start("resume-braking");
+    let trace = d.path("axis-sim.csv");
+    let sim = d.axis_sim(&["--trace", &trace]);
+    let file = d.write("fast.ngc", FAST);
+    let send = d.send(&file);
+    wait_for_cruise(&d, 100.0);
+    let stream = UnixStream::connect(&d.socket).unwrap();
+    stream.set_read_timeout(Some(TIMEOUT)).unwrap();
+    let mut replies = BufReader::new(&stream);
+    // The resume follows the hold's reply at once: a millisecond or two of motion later, while
+    // the queued motion brakes.
+    let (held, hold_asked) = effect(&request(&stream, &mut replies, "HOLD"));
+    let (resumed, resume_asked) = effect(&request(&stream, &mut replies, "RESUME"));
+    let status = json(&request(&stream, &mut replies, "STATUS")[3..]);
+    for (acts, asked) in [(held, hold_asked), (resumed, resume_asked)] {
+        assert!(
+            acts >= asked && acts - asked <= SOON,
+            "acts at {acts}, asked at {asked}"
+        );
+    }
+    assert!(
+        resumed > held,
+        "the resume acts after the hold: {held}, {resumed}"
+    );
+    // Right after the cut the new tail was planned to the usual depth (not only the 10 ms it
+    // is handed over with).
+    let cut = &status["last_cut"];
+    assert!(cut["handover_ahead_s"].as_f64().unwrap() > 0.0, "{status}");
+    assert!(cut["refilled_ahead_s"].as_f64().unwrap() >= 0.2, "{status}");
+
+    let (code, out, err) = finish(send);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let report = json(&out);
+    assert_eq!(report["outcome"], "completed");
+    assert_eq!(report["timing"]["starved_cycles"], 0, "{report}");
+    assert_eq!(report["end_position_mm"][0], 400.0);
+    let (code, out, err) = finish(sim);
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert_gap_free(&summaries(&out)[0]);
+
+    let rows = columns(&trace);
+    let speed = |k: u64| rows[k as usize][4];
+    assert!(
+        (speed(held - 1) - 100.0).abs() < 1e-9,
+        "cruising at the hold"
+    );
+    // The hold brakes from its cycle; the speed rises again within 12 ms and a piece of the
+    // resume's cycle (once the deceleration built until then is ramped out), never stopping.
+    let rise = (held..resumed + SOON)
+        .find(|&k| speed(k + 1) > speed(k) + 1e-9)
+        .expect("the speed rises again within 12 ms and a piece of the resume");
+    assert!(rise >= resumed - 1, "rises at {rise}, resumed at {resumed}");
+    assert!(
+        speed(rise) < 100.0 - 1e-3,
+        "the hold braked: {}",
+        speed(rise)
+    );
+    assert!((held..rise).all(|k| speed(k) > 1.0), "never stopped");
+    assert_verified(FAST, &trace, true);
 }

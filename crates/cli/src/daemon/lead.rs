@@ -6,8 +6,12 @@
 //! piece or two of motion. It works on a [`Timeline`]: the planner, the ring it fills, and a
 //! *journal* of the planner's calls (what it had received and the earliest start it was given
 //! before each `next_piece`, and the end of the piece it returned), with a *snapshot* (a
-//! clone of the planner) every [`SNAPSHOT_EVERY_S`] of motion. The inputs pushed since the
-//! oldest snapshot are kept in a log (shared segments), so that they can be pushed again.
+//! clone of the planner) every [`SNAPSHOT_MIN_S`] to [`SNAPSHOT_MAX_S`] of motion: the next
+//! one is taken once replaying from the last would cost [`REPLAY_BUDGET`] (the planning time
+//! the timeline itself spent since, which is what a replay repeats), so that cheap motion
+//! (long moves) keeps few clones and expensive motion (dense CAM code, a slow build) keeps a
+//! replay short. The inputs pushed since the oldest snapshot are kept in a log (shared
+//! segments), so that they can be pushed again.
 //!
 //! A control request ([`Lead::control`]):
 //!
@@ -20,7 +24,10 @@
 //! 4. offers the tail to the loop at the boundary's cycle ([`super::switch`]); when the loop
 //!    has already passed it, the tail is dropped and the next boundary is tried (the replay
 //!    goes on from where it stopped). Once accepted, the tail's timeline becomes the live
-//!    one.
+//!    one;
+//! 5. once the control is answered, the tail is planned on from the log at once, to the
+//!    usual depth ([`Lead::refill`]): handed over with [`PREFILL_S`] of motion past the cut,
+//!    it would otherwise depend on the motion thread's next wake-ups to be topped up.
 //!
 //! The control takes effect where the replayed planner's own time stands (it plans a piece or
 //! so past the boundary to hand it out): the setpoints before that time are the queued ones.
@@ -32,10 +39,11 @@
 //! motion that follows (a resume, more input) replaces them from a cut the same way
 //! ([`Lead::restart`]), and so does the end of the program ([`Lead::end`]).
 //!
-//! Memory is bounded by the lead, whatever the length of the program: about
-//! `LEAD_TARGET_S / SNAPSHOT_EVERY_S` = 20 snapshots (a clone holds the planner's window: 50 to
-//! 150 kB on the sample programs, 0.5 to 0.9 MB with a full window of dense CAM code), a
-//! journal entry per queued piece, and the inputs pushed since the oldest snapshot.
+//! Memory is bounded by the lead, whatever the length of the program: 5 to 20 snapshots
+//! (`LEAD_TARGET_S / SNAPSHOT_MAX_S` to `LEAD_TARGET_S / SNAPSHOT_MIN_S`; a clone holds the
+//! planner's window: 50 to 150 kB on the sample programs, 0.5 to 0.9 MB with a full window
+//! of dense CAM code), a journal entry per queued piece, and the inputs pushed since the
+//! oldest snapshot.
 
 use super::rt::{Live, Phase};
 use super::switch::{TailPort, TailSource, Verdict, tail_switch};
@@ -46,7 +54,7 @@ use contour_plan::offline::Input;
 use contour_plan::path::Segment;
 use std::collections::VecDeque;
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// A cut (control request, restart from rest, end) is at least this long after the loop's
 /// present, s: the time to replay and plan the tail and hand it over, with room for a late
@@ -54,8 +62,14 @@ use std::time::Duration;
 pub const CUT_MARGIN_S: f64 = 0.008;
 /// A replacement tail is planned at least this far past its cut before it is offered, s.
 const PREFILL_S: f64 = 0.01;
-/// Motion between two snapshots of the planner, s: a replay covers at most this much.
-const SNAPSHOT_EVERY_S: f64 = 0.025;
+/// Least motion between two snapshots of the planner, s.
+const SNAPSHOT_MIN_S: f64 = 0.025;
+/// Most motion between two snapshots of the planner, s: a replay covers at most this much.
+const SNAPSHOT_MAX_S: f64 = 0.1;
+/// Planning time after which the next snapshot is due (once [`SNAPSHOT_MIN_S`] of motion
+/// has passed): about what a replay from the last one costs, a small part of
+/// [`CUT_MARGIN_S`].
+const REPLAY_BUDGET: Duration = Duration::from_micros(1500);
 /// Length of the pieces at rest queued while the planner has nothing to plan, s.
 const REST_PIECE_S: f64 = 0.01;
 /// Boundaries tried for one control request before it goes to the live planner.
@@ -216,6 +230,8 @@ struct Timeline {
     drained: bool,
     /// It did, and the planner is not done: the ring is padded at rest.
     resting: bool,
+    /// Planning time (inputs and calls) since the last snapshot.
+    work: Duration,
 }
 
 impl Timeline {
@@ -236,6 +252,7 @@ impl Timeline {
             ring,
             drained: false,
             resting: false,
+            work: Duration::ZERO,
         }
     }
 
@@ -248,7 +265,9 @@ impl Timeline {
         if let Some(e) = earliest_s {
             self.planner.set_earliest_start(e);
         }
+        let started = Instant::now();
         let piece = self.planner.next_piece();
+        self.work += started.elapsed();
         self.drained = piece.is_none();
         self.calls.push_back(Call {
             inputs: self.consumed,
@@ -257,7 +276,9 @@ impl Timeline {
         });
         if let Some(p) = &piece {
             let last = self.snapshots.back().map_or(f64::NEG_INFINITY, |s| s.at_s);
-            if p.t1_s >= last + SNAPSHOT_EVERY_S {
+            let since = p.t1_s - last;
+            if since >= SNAPSHOT_MIN_S && (self.work >= REPLAY_BUDGET || since >= SNAPSHOT_MAX_S) {
+                self.work = Duration::ZERO;
                 self.snapshots.push_back(Snapshot {
                     planner: self.planner.clone(),
                     call: self.next_call(),
@@ -267,6 +288,15 @@ impl Timeline {
             }
         }
         piece
+    }
+
+    /// Gives the planner the next logged input (`item`); its error, if it refuses it.
+    fn give(&mut self, item: &Logged) -> Result<(), PlanError> {
+        let started = Instant::now();
+        self.consumed += 1;
+        let r = apply(&mut self.planner, item);
+        self.work += started.elapsed();
+        r
     }
 
     /// Plans and queues the next piece; when there is none, the timeline rests.
@@ -284,6 +314,7 @@ impl Timeline {
         self.calls.clear();
         self.calls_base = call;
         self.snapshots.clear();
+        self.work = Duration::ZERO;
         self.snapshots.push_back(Snapshot {
             planner: self.planner.clone(),
             call,
@@ -327,6 +358,22 @@ pub struct Effect {
     pub t_s: f64,
 }
 
+/// What the last cut did, for status: how deep the queue was once it was handed over.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CutStats {
+    /// Cuts made (tails the loop accepted for a control or a restart).
+    pub cuts: u64,
+    /// `next_piece` calls replayed for the last control's cut.
+    pub replayed_calls: u64,
+    /// Wall-clock time the last control took to replay, plan and hand over its tail, µs
+    /// (for diagnosis: the cut margin must cover it).
+    pub control_us: u64,
+    /// Motion queued ahead of the loop's present when the last cut's tail was accepted, s.
+    pub handover_ahead_s: f64,
+    /// Motion queued ahead once the tail was planned on after it ([`Lead::refill`]), s.
+    pub refilled_ahead_s: f64,
+}
+
 /// The running program's planning: the live timeline, the input log, the tail switch.
 pub struct Lead {
     line: Timeline,
@@ -344,6 +391,11 @@ pub struct Lead {
     tried_restart: Option<u64>,
     /// Log position of the end of the input, once it has arrived.
     finish_at: Option<u64>,
+    cut_stats: CutStats,
+    /// A tail took over and has not been refilled yet.
+    refill_due: bool,
+    /// What the timelines replaced by tails left to free (see [`Lead::reclaim`]).
+    dropped: Vec<(Planner, VecDeque<Snapshot>, VecDeque<Call>)>,
 }
 
 impl Lead {
@@ -377,6 +429,9 @@ impl Lead {
             live,
             tried_restart: None,
             finish_at: None,
+            cut_stats: CutStats::default(),
+            refill_due: false,
+            dropped: Vec::new(),
         };
         (lead, source)
     }
@@ -419,8 +474,7 @@ impl Lead {
         let mut error = None;
         while line.planner.wants_input() && line.consumed < self.log_base + self.log.len() as u64 {
             let item = &self.log[(line.consumed - self.log_base) as usize];
-            line.consumed += 1;
-            if let Err(e) = apply(&mut line.planner, item) {
+            if let Err(e) = line.give(item) {
                 error.get_or_insert(e);
             }
         }
@@ -452,6 +506,16 @@ impl Lead {
         self.line.ring.ended
     }
 
+    /// What the last cut did.
+    pub fn cut_stats(&self) -> CutStats {
+        self.cut_stats
+    }
+
+    /// Planner clones kept for cuts (the live timeline's snapshots).
+    pub fn snapshots(&self) -> usize {
+        self.line.snapshots.len()
+    }
+
     fn present_s(&self) -> f64 {
         self.live.cycles() as f64 * self.period_s
     }
@@ -459,6 +523,7 @@ impl Lead {
     /// Drops used pieces and the samplers the loop is done with, and what no cut after the
     /// loop's present can need.
     pub fn reclaim(&mut self) {
+        self.dropped.clear();
         self.line.ring.feeder.reclaim();
         for (_, f) in &mut self.old {
             f.reclaim();
@@ -488,6 +553,42 @@ impl Lead {
         }
     }
 
+    /// Right after a tail has taken over (a control, a restart): plans on from the log, with
+    /// no pause, until the ring holds `depth_s` of motion ahead of the loop's present (or
+    /// the planner needs input the log does not have, rests, or is done), so that a late
+    /// motion thread cannot starve the loop on the shallow tail (it holds [`PREFILL_S`]
+    /// when handed over). `rt_started`: the loop runs (pieces after a standstill start no
+    /// earlier than its present plus [`CUT_MARGIN_S`]).
+    pub fn refill(&mut self, depth_s: f64, rt_started: bool) {
+        if !std::mem::take(&mut self.refill_due) {
+            return;
+        }
+        let present = self.present_s();
+        let until = present + depth_s;
+        let earliest = rt_started.then_some(present + CUT_MARGIN_S);
+        loop {
+            // The log's inputs were all given to the planner replaced, which reported their
+            // errors.
+            let _ = self.feed();
+            let line = &mut self.line;
+            if line.planner.done() {
+                break;
+            }
+            if line.ring.queued_s >= until || line.ring.feeder.free_slots() == 0 {
+                break;
+            }
+            if line.resting {
+                line.ring.pad_rest(until);
+                break;
+            }
+            if self.wants_input() {
+                break;
+            }
+            self.line.step(earliest);
+        }
+        self.cut_stats.refilled_ahead_s = self.queued_s() - self.present_s();
+    }
+
     /// A fresh ring for a tail that starts at `t_s` after `last` (the piece before the cut),
     /// the machine standing at `start` should it ever starve.
     fn tail_ring(
@@ -514,9 +615,8 @@ impl Lead {
         loop {
             while tail.planner.wants_input() && tail.consumed < self.log_end() {
                 let item = &self.log[(tail.consumed - self.log_base) as usize];
-                tail.consumed += 1;
                 // The live planner met (and reported) the same errors.
-                let _ = apply(&mut tail.planner, item);
+                let _ = tail.give(item);
             }
             if tail.planner.done() {
                 tail.ring.end();
@@ -546,15 +646,30 @@ impl Lead {
         if verdict != Verdict::Accepted {
             return false;
         }
-        let old = std::mem::replace(&mut self.line, tail);
-        self.old.push((old.ring.epoch, old.ring.feeder));
+        let Timeline {
+            planner,
+            snapshots,
+            calls,
+            ring,
+            ..
+        } = std::mem::replace(&mut self.line, tail);
+        self.old.push((ring.epoch, ring.feeder));
+        // Dropped by the next reclaim, after the refill: freeing a timeline's planner clones
+        // takes a while.
+        self.dropped.push((planner, snapshots, calls));
         self.tried_restart = None;
+        self.refill_due = true;
+        self.cut_stats.cuts += 1;
+        self.cut_stats.handover_ahead_s = self.queued_s() - self.present_s();
+        self.cut_stats.refilled_ahead_s = self.cut_stats.handover_ahead_s;
         true
     }
 
     /// Applies a control request (see the module docs) and tells when it acts.
     pub fn control(&mut self, control: impl Fn(&mut Planner)) -> Effect {
         let request_cycle = self.live.cycles();
+        let started = Instant::now();
+        self.cut_stats.replayed_calls = 0;
         let mut replay = None;
         for _ in 0..CUT_ATTEMPTS {
             let t_min = self.present_s() + CUT_MARGIN_S;
@@ -562,6 +677,7 @@ impl Lead {
                 break;
             };
             if let Some(t_s) = effect {
+                self.cut_stats.control_us = started.elapsed().as_micros() as u64;
                 return Effect {
                     request_cycle,
                     cycle: first_cycle_at(t_s, self.period_s),
@@ -612,6 +728,7 @@ impl Lead {
             }
         };
         while r.call <= b {
+            self.cut_stats.replayed_calls += 1;
             let call = line.calls[(r.call - line.calls_base) as usize];
             while r.consumed < call.inputs {
                 let item = &self.log[(r.consumed - self.log_base) as usize];
