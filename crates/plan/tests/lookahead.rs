@@ -11,6 +11,12 @@ use contour_plan::{blend, lower_bound, verify};
 
 /// Plans, samples and verifies `text`; returns (duration, lower bound, recovery steps).
 fn run(text: &[u8], name: &str, window: usize) -> (f64, f64, u64) {
+    run_as(text, name, window, false)
+}
+
+/// [`run`], with every segment under BRISK when `brisk` (acceleration-limited; jerk is not
+/// verified there).
+fn run_as(text: &[u8], name: &str, window: usize, brisk: bool) -> (f64, f64, u64) {
     let dialect = contour_gcode::dialect::detect(text);
     let mut b = Builder::default();
     for o in Program::new(text, dialect, InterpConfig::default()) {
@@ -18,7 +24,12 @@ fn run(text: &[u8], name: &str, window: usize) -> (f64, f64, u64) {
             b.command(&c, 0.028).unwrap();
         }
     }
-    let (programmed, inputs) = b.finish();
+    let (programmed, mut inputs) = b.finish();
+    for input in inputs.iter_mut() {
+        if let (true, contour_plan::offline::Input::Segment(s)) = (brisk, input) {
+            s.modes.soft = false;
+        }
+    }
     let executed: contour_plan::Path = contour_plan::Path {
         segments: inputs
             .iter()
@@ -61,6 +72,40 @@ fn every_sample_is_within_limits_and_tolerance() {
             d / b
         );
     }
+}
+
+/// Samples whose plan with every block under BRISK breaks a limit, and why.
+const BRISK_KNOWN_FAILURES: &[(&str, &str)] = &[(
+    "exact-stop-modes.ngc",
+    "Y acceleration 1.0117 of the limit at t = 8.012 s, braking through a 0.035 mm corner \
+     blend at its centripetal ceiling (1.0048 with the curvature maxima widened by their \
+     derivatives between samples: not the whole cause)",
+)];
+
+#[test]
+fn every_sample_under_brisk_is_within_limits_and_tolerance() {
+    let mut failed = Vec::new();
+    for file in common::sample_programs() {
+        let name = file.display().to_string();
+        let text = std::fs::read(&file).unwrap();
+        let outcome = std::panic::catch_unwind(|| run_as(&text, &name, 1000, true));
+        let known = BRISK_KNOWN_FAILURES.iter().any(|(k, _)| name.ends_with(k));
+        match outcome {
+            Ok((d, b, rec)) => {
+                eprintln!("{name} (BRISK): {d:.4} s, bound {b:.4} s, recovery {rec}");
+                assert!(
+                    !known,
+                    "{name} passes under BRISK: remove it from the known failures"
+                );
+            }
+            Err(_) if known => eprintln!("{name} (BRISK): known failure"),
+            Err(_) => failed.push(name),
+        }
+    }
+    assert!(
+        failed.is_empty(),
+        "BRISK plans outside the limits: {failed:?}"
+    );
 }
 
 /// A rapid runs into a slow feed move on the same line, which ends in a corner stop before a
