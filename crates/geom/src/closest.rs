@@ -4,7 +4,7 @@ use crate::arc::Arc;
 use crate::curve::{Curve, Geometry};
 use crate::line::Line;
 use crate::param::Parametric;
-use crate::vector::{Point, axpy, distance, dot, norm, sub};
+use crate::vector::{Point, axpy, distance, dot, sub};
 
 /// Sample intervals per piece when searching for candidates.
 const SAMPLES_PER_PIECE: usize = 64;
@@ -32,6 +32,7 @@ pub struct Closest {
 }
 
 /// One sample of the global search: parameter, arc length (mm), point, `g = C'·(C − q)`
+/// (its sign along the curve where the parametric speed vanishes, see [`stationarity`])
 /// and distance to the query point (mm).
 #[derive(Debug, Clone, Copy)]
 struct Probe {
@@ -54,7 +55,9 @@ impl Curve {
     /// speed) is halved until it does not, or until it is shorter than 1e-9 mm. Every
     /// stretch on which `g(u) = C'(u)·(C(u) − q)` goes from negative to positive holds a
     /// local minimum of the distance, refined by bracketed Newton (bisection when a step
-    /// leaves the bracket); the nearest refined point or sample wins. Stretches that cannot
+    /// leaves the bracket; where the parametric speed vanishes, as at a NURBS end whose last
+    /// control points coincide, `g` is replaced by the rate of the distance along the curve,
+    /// see `stationarity`); the nearest refined point or sample wins. Stretches that cannot
     /// hold a nearer point (the distance changes by at most the arc length along the curve)
     /// are skipped.
     pub fn closest_point(&self, q: &Point) -> Closest {
@@ -106,14 +109,13 @@ impl Curve {
 
     /// The sample of the global search at parameter `u` of `piece`.
     fn probe(&self, piece: usize, u: f64, q: &Point) -> Probe {
-        let d = self.geometry().derivs_in(piece, u);
-        let r = sub(&d.p, q);
+        let (p, _, _, rate) = stationarity(self.geometry(), piece, q, u);
         Probe {
             u,
             s: self.s_at_u(u),
-            p: d.p,
-            g: dot(&d.d1, &r),
-            d: norm(&r),
+            p,
+            g: rate,
+            d: distance(&p, q),
         }
     }
 
@@ -340,6 +342,33 @@ fn closest_on_circle(a: &Arc, q: &Point) -> Option<f64> {
     Some(if d0 <= d1 { 0.0 } else { sweep })
 }
 
+/// Below this fraction of `|C''|`, `|C'|` counts as zero in [`stationarity`] (far above the
+/// rounding of an exact zero, far below any speed that matters over the grid's steps).
+const ZERO_SPEED: f64 = 1e-12;
+
+/// The point `C(u)` of `piece`, `g(u) = C'(u)·(C(u) − q)`, its derivative `g'(u)`, and the
+/// rate whose sign says whether the distance to `q` grows along the curve at `u`: `g` itself,
+/// except where the
+/// parametric speed vanishes (`|C'| ≤ ZERO_SPEED·|C''|`, as at a NURBS end whose last control
+/// points coincide), where `g` is zero although the distance is not stationary there. The
+/// tangent then is the limit of `C'/|C'|`: `−C''` arriving at the point (in the upper half of
+/// the piece), `+C''` leaving it (in the lower half), and the rate is `∓C''·(C − q)`.
+#[inline]
+fn stationarity<G: Parametric>(g: &G, piece: usize, q: &Point, u: f64) -> (Point, f64, f64, f64) {
+    let d = g.derivs_in(piece, u);
+    let r = sub(&d.p, q);
+    let f = dot(&d.d1, &r);
+    let fp = dot(&d.d2, &r) + dot(&d.d1, &d.d1);
+    let speed2 = dot(&d.d1, &d.d1);
+    let bend2 = dot(&d.d2, &d.d2);
+    if speed2 > ZERO_SPEED * ZERO_SPEED * bend2 || bend2 == 0.0 {
+        return (d.p, f, fp, f);
+    }
+    let (a, b) = g.piece_range(piece);
+    let side = if u - a < b - u { 1.0 } else { -1.0 };
+    (d.p, f, fp, side * dot(&d.d2, &r))
+}
+
 /// Bracketed Newton for a local minimum of the distance next to the grid point `u0`, whose
 /// grid neighbours are `lo` and `hi`.
 ///
@@ -349,17 +378,13 @@ fn closest_on_circle(a: &Arc, q: &Point) -> Option<f64> {
 /// `[lo, hi]` also holds a maximum of the distance, `g` has the same sign at both of its
 /// ends, and the minimum would be lost.
 fn refine<G: Parametric>(g: &G, piece: usize, q: &Point, u0: f64, lo: f64, hi: f64) -> f64 {
-    let gfun = |u: f64| {
-        let d = g.derivs_in(piece, u);
-        let r = sub(&d.p, q);
-        (dot(&d.d1, &r), dot(&d.d2, &r) + dot(&d.d1, &d.d1))
-    };
-    let g0 = gfun(u0).0;
+    let rate = |u: f64| stationarity(g, piece, q, u).3;
+    let g0 = rate(u0);
     if g0 == 0.0 {
         return u0;
     }
     let (lo, hi) = if g0 > 0.0 { (lo, u0) } else { (u0, hi) };
-    if !(lo < hi && gfun(lo).0 < 0.0 && gfun(hi).0 > 0.0) {
+    if !(lo < hi && rate(lo) < 0.0 && rate(hi) > 0.0) {
         // No sign change: the minimum sits at the grid point.
         return u0;
     }
@@ -376,24 +401,25 @@ fn bracketed_newton<G: Parametric>(
     mut lo: f64,
     mut hi: f64,
 ) -> f64 {
-    let gfun = |u: f64| {
-        let d = g.derivs_in(piece, u);
-        let r = sub(&d.p, q);
-        (dot(&d.d1, &r), dot(&d.d2, &r) + dot(&d.d1, &d.d1))
-    };
     let mut u = u0;
     for _ in 0..NEWTON_ITER {
-        let (f, fp) = gfun(u);
-        if f == 0.0 {
+        let (_, f, fp, rate) = stationarity(g, piece, q, u);
+        if rate == 0.0 {
             // Exactly stationary (Newton lands here in one step on a line).
             return u;
         }
-        if f > 0.0 {
+        if rate > 0.0 {
             hi = u;
         } else {
             lo = u;
         }
-        let mut next = u - f / fp;
+        // Where the parametric speed vanishes `f` does too, but the distance still changes
+        // along the curve: bisect.
+        let mut next = if f != 0.0 {
+            u - f / fp
+        } else {
+            0.5 * (lo + hi)
+        };
         if !(next >= lo && next <= hi) {
             next = 0.5 * (lo + hi);
         }
@@ -564,6 +590,67 @@ mod tests {
                 let cp = c.closest_point(&q);
                 let d = dense(&c, &q);
                 assert!(cp.distance <= d + 1e-12, "{cp:?} vs {d}");
+            }
+        }
+    }
+
+    /// A quartic whose first two and last two control points coincide: its parametric speed
+    /// vanishes at both ends, where `C'·(C − q)` is zero although the distance is not
+    /// stationary. Points just off the curve near either end are found at their feet, not
+    /// at the end points (the search used to stop there: 1.8e-3 mm for a point 4.4e-8 mm
+    /// off the curve 4e-3 mm before the end).
+    #[test]
+    fn points_near_a_zero_speed_end_are_found_at_their_feet() {
+        let p = |x: f64, y: f64| [x, y, 0.0, 0.0, 0.0, 0.0];
+        let c = Curve::from(
+            crate::Nurbs::new(
+                4,
+                alloc::vec![0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 1.0],
+                alloc::vec![
+                    p(0.0, 0.0),
+                    p(0.0, 0.0),
+                    p(5.0, 6.0),
+                    p(10.0, 0.0),
+                    p(10.0, 0.0)
+                ],
+                alloc::vec![1.0; 5],
+            )
+            .unwrap(),
+        );
+        let len = c.length();
+        for s in [
+            1e-5,
+            1e-4,
+            1e-3,
+            4e-3,
+            2e-2,
+            len - 2e-2,
+            len - 4e-3,
+            len - 1e-3,
+            len - 1e-5,
+        ] {
+            let on = c.derivs_at_s(s);
+            let off = 4.4e-8;
+            let q = [
+                on.p[0] - off * on.d1[1],
+                on.p[1] + off * on.d1[0],
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ];
+            let global = c.closest_point(&q);
+            assert!(
+                (global.distance - off).abs() <= 1e-12,
+                "s = {s}: {global:?}"
+            );
+            assert!((global.s - s).abs() <= 1e-9, "s = {s}: {global:?}");
+            for from in [0.0, 1.0, c.u_at_s(s)] {
+                let local = c.closest_point_near(&q, from);
+                assert!(
+                    (local.distance - off).abs() <= 1e-12,
+                    "s = {s} from {from}: {local:?}"
+                );
             }
         }
     }

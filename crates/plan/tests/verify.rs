@@ -6,6 +6,7 @@ use contour_gcode::config::InterpConfig;
 use contour_gcode::{Dialect, Output, Program};
 mod common;
 
+use contour_geom::Parametric;
 use contour_plan::verify::{Search, verify_with};
 use contour_plan::{Check, Kinematics, Limits, Path, Profile, blend, rest_to_rest, verify};
 
@@ -474,4 +475,55 @@ fn executed_modes_decide_where_jerk_is_checked() {
     assert_eq!(brisk.jerk[0].ratio, 0.0, "BRISK: jerk not checked");
     let soft = contour_plan::verify::verify_executed(&trace, &[true; 40], PERIOD, &p, &LIMITS);
     assert!(soft.jerk[0].ratio > 10.0, "SOFT: {}", soft.jerk[0].ratio);
+}
+
+/// A G61 cubic whose last control point is its end point (P0 Q0) has zero parametric speed
+/// there: near that end the distance to the curve is stationary in the parameter at the end
+/// itself, so the closest-point search used to stop at the end point and report 4e-3 mm
+/// for a sample 4.4e-8 mm from the curve, which would fail a correct G61 program.
+#[test]
+fn a_sample_near_a_zero_speed_end_is_measured_to_the_curve() {
+    let p = path("G21 G90 G61 G1 X0 Y0 F600\nG5 I3 J4 P0 Q0 X10 Y0\nM2\n");
+    let curve = &p.segments.last().unwrap().curve;
+    let d = curve.geometry().derivs(1.0);
+    assert!(
+        d.d1.iter().all(|x| *x == 0.0),
+        "zero speed at the end: {:?}",
+        d.d1
+    );
+    let len = curve.length();
+    let mut trace: Vec<[f64; 6]> = (0..200)
+        .map(|k| curve.point_at_s(len * k as f64 / 200.0))
+        .collect();
+    for back in [4e-3, 1e-3, 1e-4, 1e-5] {
+        // A point 4.4e-8 mm off the curve, `back` mm of arc before its end.
+        let on = curve.derivs_at_s(len - back);
+        let normal = [-on.d1[1], on.d1[0]];
+        let q = [
+            on.p[0] + 4.4e-8 * normal[0],
+            on.p[1] + 4.4e-8 * normal[1],
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ];
+        trace.push(q);
+        let c = curve.closest_point(&q);
+        assert!(c.distance <= 4.5e-8, "{back} mm before the end: {c:?}");
+        let near = curve.closest_point_near(&q, 1.0);
+        assert!(
+            near.distance <= 4.5e-8,
+            "{back} mm before the end, local: {near:?}"
+        );
+    }
+    trace.push(curve.point_at_s(len));
+    for search in [
+        Search::Exhaustive,
+        Search::Tracked {
+            exact_above_mm: 0.0,
+        },
+    ] {
+        let r = verify_with(&trace, PERIOD, &p, &LIMITS, search);
+        assert!(r.deviation_mm <= 4.5e-8, "{search:?}: {r:?}");
+    }
 }
