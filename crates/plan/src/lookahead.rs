@@ -38,6 +38,17 @@ const REL_EPS: f64 = 1e-9;
 /// far it runs ahead inside one long stretch of constant jerk (a cruise), and with it how
 /// late an override, hold or abort can act on motion not yet handed out.
 const MAX_PIECE_S: f64 = 0.002;
+/// From rest, a stop at most this far ahead (mm) is reached by one closed-form rest-to-rest
+/// move at the jerk limit ([`Planner::short_move`]): the period-by-period steps keep a margin
+/// of 1e-9 mm before a stop, so they cannot start a move shorter than that.
+const SHORT_MOVE_MM: f64 = 1e-6;
+
+/// A speed (mm/s) and an acceleration (mm/s²) this small are set to zero where the motion
+/// must be at rest (past the end of the window): the step they leave in the trace is far
+/// below a period's worth of jerk.
+const HAIRLINE_MM_S: f64 = 1e-6;
+/// See [`HAIRLINE_MM_S`].
+const HAIRLINE_MM_S2: f64 = 1e-3;
 
 /// Most source lines kept in [`PlanStats::window_limited_lines`].
 pub const MAX_WINDOW_LIMITED_LINES: usize = 10_000;
@@ -377,7 +388,25 @@ impl Planner {
         }
         self.cur_iv = self.locate(self.s, self.cur_iv);
         if self.cur_iv >= self.win.end() {
-            return false;
+            let moving = self.v != 0.0 || self.a != 0.0;
+            if self.win.end() == self.win.base() || !(moving || self.landing.is_some()) {
+                return false;
+            }
+            self.cur_iv = self.win.end() - 1;
+            if self.landing.is_none() {
+                // At the end of the window and still moving: a control dropped the landing
+                // on it after the position had reached it by a rounding error (or a braking
+                // overran it). Come to rest there.
+                self.settle_past_end();
+                self.release();
+                return true;
+            }
+            // A landing on the end passes it by a rounding error before its last phase has
+            // run: follow it to its end, where it is snapped onto the end at rest.
+        }
+        if self.v == 0.0 && self.a == 0.0 && self.short_move() {
+            self.release();
+            return true;
         }
         self.greedy_step();
         self.release();
@@ -408,6 +437,9 @@ impl Planner {
             (0.0, top)
         } else if let Some(found) = self.highest_safe(j_lo, j_hi, top, h, floor) {
             found
+        } else if self.land_on_stop(i0, h) {
+            self.account(top, h);
+            return;
         } else {
             self.stats.recovery_steps += 1;
             if self.stats.recovery_times_s.len() < 16 {
@@ -577,6 +609,124 @@ impl Planner {
         [0.0, -iv.jerk_mm_s3]
             .into_iter()
             .any(|j| self.check_from(state, q, j, h, floor) == Verdict::Safe)
+    }
+
+    /// Motion left at or past the end of the window without a landing to follow: a hairline
+    /// (at most [`HAIRLINE_MM_S`] and [`HAIRLINE_MM_S2`]) ends at rest where it is; anything
+    /// more brakes to rest as fast as the limits allow (as a hold does).
+    fn settle_past_end(&mut self) {
+        self.stats.steps += 1;
+        if self.v.abs() <= HAIRLINE_MM_S && self.a.abs() <= HAIRLINE_MM_S2 {
+            self.v = 0.0;
+            self.a = 0.0;
+            self.close_at_rest();
+        } else {
+            self.brake_to_rest();
+        }
+    }
+
+    /// At rest with a stop (a stop junction, or the end of a finished program or before a
+    /// stop) at most [`SHORT_MOVE_MM`] ahead: moves there at once with the time-optimal
+    /// rest-to-rest profile under the jerk limit (jerk `+J, −J, −J, +J` for `τ` each, covering
+    /// `2Jτ³`), landing on the stop exactly. False when there is no such stop, or the profile
+    /// would break a ceiling or an acceleration limit on the way (then the steps take it).
+    fn short_move(&mut self) -> bool {
+        let reach = self.s + SHORT_MOVE_MM;
+        let mut at = None;
+        let (mut amin, mut jmin, mut cmin) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        let mut i = self.cur_iv;
+        while i < self.win.end() && self.win.get(i).s0 <= reach {
+            let iv = self.win.get(i);
+            if iv.s0 > self.s && iv.length() == 0.0 && iv.geometric_mm_s == 0.0 {
+                at = Some(iv.s0);
+                break;
+            }
+            amin = amin.min(iv.accel_mm_s2);
+            jmin = jmin.min(iv.jerk_mm_s3);
+            cmin = cmin.min(self.win.ceiling(i));
+            i += 1;
+        }
+        let stop_at_end = self.finished || self.stop_at_end;
+        let at = match at {
+            Some(at) => at,
+            None if stop_at_end && self.path_end <= reach => self.path_end,
+            None => return false,
+        };
+        let d = at - self.s;
+        if !(d > 0.0 && jmin.is_finite() && jmin > 0.0) {
+            return false;
+        }
+        let tau = libm::cbrt(d / (2.0 * jmin));
+        if jmin * tau > amin || jmin * tau * tau > cmin {
+            return false;
+        }
+        self.stats.steps += 1;
+        self.stats.binding.stop_s += 4.0 * tau;
+        for (j, dur) in [(jmin, tau), (-jmin, 2.0 * tau), (jmin, tau)] {
+            self.advance(j, dur, true);
+        }
+        self.a = 0.0;
+        self.v = 0.0;
+        self.s = at;
+        self.close_at_rest();
+        self.stats.stops += 1;
+        true
+    }
+
+    /// No jerk is safe and the next stop ahead (a stop junction, or the end of a finished
+    /// program or before a stop) leaves no room for a recovery to the current ceiling first
+    /// (the braking to the ceiling and from there to rest needs more than the distance left,
+    /// as after an override cut during the braking for the stop, or when the braking to the
+    /// stop ends within the period): follows the braking that lands on the stop exactly. The
+    /// stop is a position the path must not pass; the ceiling is met on the way down. False
+    /// when there is no such stop, the landing is not feasible, or it would pass a geometric
+    /// ceiling faster than it allows (then [`Planner::recover`] takes the step).
+    fn land_on_stop(&mut self, i0: usize, h: f64) -> bool {
+        let (v, a) = (self.v, self.a);
+        let c = self.win.ceiling(i0).min(v);
+        let (mut ra, mut rj, mut geometric) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        let mut at = None;
+        let mut i = i0;
+        while i < self.win.end() {
+            let iv = self.win.get(i);
+            if iv.s0 > self.s && iv.length() == 0.0 && iv.geometric_mm_s == 0.0 {
+                at = Some(iv.s0);
+                break;
+            }
+            // A stop beyond the braking to the ceiling and on to rest leaves that room.
+            if ra.is_finite() && rj.is_finite() {
+                let need = brake_distance(v, a, c, ra, rj) + brake_distance(c, 0.0, 0.0, ra, rj);
+                if iv.s0 - self.s > need + c * h + 1e-9 {
+                    return false;
+                }
+            }
+            ra = ra.min(iv.accel_mm_s2);
+            rj = rj.min(iv.jerk_mm_s3);
+            geometric = geometric.min(iv.geometric_mm_s);
+            i += 1;
+        }
+        let at = match at {
+            Some(at) => at,
+            None if self.finished || self.stop_at_end => self.path_end,
+            None => return false,
+        };
+        if !(ra.is_finite() && rj.is_finite()) {
+            return false;
+        }
+        let d = at - self.s;
+        let need = brake_distance(v, a, c, ra, rj) + brake_distance(c, 0.0, 0.0, ra, rj);
+        if need <= d - (c * h + 1e-9) {
+            return false;
+        }
+        let peak = if a > 0.0 { v + a * a / (2.0 * rj) } else { v };
+        if geometric < peak * (1.0 - REL_EPS) {
+            return false;
+        }
+        let Some(b) = landing(v, a, 0.0, d, ra, rj) else {
+            return false;
+        };
+        self.continue_landing((b, at, 0.0, true), h);
+        true
     }
 
     /// Follows an active braking for one period (to its end when it ends within it).
@@ -999,12 +1149,29 @@ impl Planner {
     }
 
     /// Runs a braking to its end; with `snap_to`, the end state is set exactly to that path
-    /// position at speed `target` (a stop when `stop`).
+    /// position at speed `target` (a stop when `stop`) when the braking does end there (up to
+    /// rounding: 1e-9 mm, 1e-6 relative speed). A braking that does not (a recovery can
+    /// build one from a state whose deceleration overshoots its target while being ramped
+    /// out) leaves the state where its pieces end, at rest if the speed is down to 1e-9 mm/s:
+    /// snapping it would jump the speed (and the position, past the end of the path).
     fn run_brake(&mut self, b: &Brake, snap_to: Option<f64>, target: f64, stop: bool) {
         for &(tau, j) in &b.phases {
             if tau > 0.0 {
                 self.advance(j, tau, snap_to.is_some());
             }
+        }
+        let exact = snap_to.is_none_or(|at| {
+            (self.s - at).abs() <= 1e-9 && (self.v - target).abs() <= 1e-6 * target.max(1.0)
+        });
+        if snap_to.is_some() && !exact {
+            if self.v <= 1e-9 {
+                self.v = 0.0;
+                self.a = 0.0;
+                self.close_at_rest();
+            } else {
+                self.flush_open();
+            }
+            return;
         }
         self.a = 0.0;
         if let Some(at) = snap_to {

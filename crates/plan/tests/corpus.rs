@@ -48,10 +48,6 @@ const KNOWN_FAILURES: &[(&str, &str)] = &[
          of a 90° corner blend, below which the blend's ceilings fall faster than it can brake)",
     ),
     (
-        "linuxcnc/trajectory-planner/quick-tests/zero_length_move.ngc",
-        "standing 1e-9 mm before the end of a 2.5e-8 mm move, never done",
-    ),
-    (
         "linuxcnc/trajectory-planner/arc-intersections/tort-sam-mach3.ngc",
         "jerk Z 8673 x the limit at t = 1.337 s (recovery steps down a helix's falling ceilings \
          miss the exact stop at the arc-rapid corner)",
