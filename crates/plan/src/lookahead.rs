@@ -1024,6 +1024,18 @@ impl Planner {
         // Whether the member before q (when q is not the first) dominates q.
         let mut skip = false;
         let mut prev = i;
+        // The end's dominance by the last member assumes that member is reached with zero
+        // acceleration: true when the acceleration `a1` can be ramped out (at the jerk limit
+        // up to the member) before it. (Accelerating out of a near-cusp into a member whose
+        // range ends in a lower jerk budget, the braking for the end overran it by 0.39 mm.)
+        let ramp_out = |j: f64| {
+            if a1 <= 0.0 || !j.is_finite() {
+                return 0.0;
+            }
+            let tau = a1 / j;
+            tau * (v1 + tau * (a1 / 2.0 - tau * j / 6.0))
+        };
+        let mut prev_flat = true;
         while q != END {
             let qi = self.win.get(q);
             let d = qi.s0 - s1;
@@ -1043,12 +1055,13 @@ impl Planner {
             let (qa, qj) = self.win.range_budget(q);
             ra = ra.min(qa);
             rj = rj.min(qj);
+            prev_flat = ramp_out(rjq) <= (d - margin(c)).max(0.0);
             skip = self.win.dominates_next(q);
             prev = q;
             q = self.win.next_lower(q);
         }
         let d = self.path_end - s1;
-        if prev != i {
+        if prev != i && prev_flat {
             // The last member dominates the end of the window when braking from its ceiling
             // fits in the distance to the end.
             let pi = self.win.get(prev);

@@ -213,10 +213,12 @@ fn closed_spline_loop() {
 }
 
 /// A fast G5 cubic whose middle control leg is short (a near-cusp), found by the random
-/// programs test: the trace stays on the path but breaks the acceleration limit 41 times and
-/// the jerk limit 14 570 times there.
+/// programs test. It broke the acceleration limit 41 times and the jerk limit 16 465 times
+/// at its end: the planner accelerated out of the near-cusp at 1255 mm/s² while the braking
+/// for the end needed the lower jerk budget of the curve's end, because the check took the
+/// end as dominated by the lowest ceiling ahead, which assumes that ceiling is reached with
+/// zero acceleration; the braking overran the end by 0.39 mm at 29 mm/s.
 #[test]
-#[ignore = "known planner defect: a fast near-cusp of a G5 cubic"]
 fn fast_near_cusp() {
     let text = "G21 G90 G64 P0.0010 G1 X0 Y0 Z0 F28867.2\n\
                 G5 I3.3366 J3.3169 P-3.8771 Q0.9452 X7.4780 Y2.4178\nM2\n";
