@@ -213,13 +213,28 @@ fn closed_spline_loop() {
 }
 
 /// A fast G5 cubic whose middle control leg is short (a near-cusp), found by the random
-/// programs test: the trace stays on the path but breaks the acceleration limit 41 times and
-/// the jerk limit 14 570 times there.
+/// programs test. It broke the acceleration limit 41 times and the jerk limit 16 465 times
+/// at its end: the planner accelerated out of the near-cusp at 1255 mm/s² while the braking
+/// for the end needed the lower jerk budget of the curve's end, because the check took the
+/// end as dominated by the lowest ceiling ahead, which assumes that ceiling is reached with
+/// zero acceleration; the braking overran the end by 0.39 mm at 29 mm/s.
 #[test]
-#[ignore = "known planner defect: a fast near-cusp of a G5 cubic"]
 fn fast_near_cusp() {
     let text = "G21 G90 G64 P0.0010 G1 X0 Y0 Z0 F28867.2\n\
                 G5 I3.3366 J3.3169 P-3.8771 Q0.9452 X7.4780 Y2.4178\nM2\n";
+    let (tracked, _) = spline_report(text);
+    tracked.within(1e-6, 1e-6, 0.01, 1e-6, 1e-9).unwrap();
+}
+
+/// A fast G5 cubic found by the random programs test (also on main before the end-of-path
+/// fixes): the plan follows a committed profile into a state from which the end cannot be
+/// reached at rest (recovery at t = 0.1746 s) and overruns the end by 0.38 mm (jerk X 10 896
+/// times the limit where the samples clamp at the end).
+#[test]
+#[ignore = "known planner defect: a followed profile overruns the end of a fast G5 cubic"]
+fn fast_cubic_overruns_its_end() {
+    let text = "G21 G90 G64 P0.0010 G1 X0 Y0 Z0 F15807.1\n\
+                G5 I2.5320 J-1.4685 P-3.4643 Q-1.0505 X9.5237 Y2.7369\nM2\n";
     let (tracked, _) = spline_report(text);
     tracked.within(1e-6, 1e-6, 0.01, 1e-6, 1e-9).unwrap();
 }
