@@ -5,13 +5,13 @@
 //! trace within the limits (v, a within 1 + 1e-6 of the limits, j within 1.01, deviation
 //! within the tolerance).
 //!
-//! Known defects away from the end of the path keep the limits from holding in some cases
-//! today; they are left out of the tests that run by default and found by the ignored
-//! [`random_controls_keep_the_limits`]: a hold brakes with the smallest budgets of the window
-//! and ignores the ceilings ahead, so in a corner blend it breaks the jerk limit (126 x; 104
-//! of 1500 random sequences with holds), and an override cut recovers towards the new ceiling
-//! in a way that can break the jerk limit at a blend or on the arc (4 x, 1.4 x, 37 x; 3 of
-//! 1500 sequences of overrides).
+//! A known defect away from the end of the path keeps the limits from holding in rare cases
+//! today, so the test that runs by default uses a fixed seed and the ignored
+//! [`random_controls_keep_the_limits`] draws new cases: an override cut recovers towards the
+//! new ceiling in a way that can break the jerk limit at a blend or on the arc (4 x, 1.4 x,
+//! 37 x; 3 of 1500 sequences of overrides). (Holds braking through corner blends, 126 x the
+//! jerk limit in 104 of 1500 sequences with holds, stopped when a hold began to brake within
+//! the budgets of the intervals it crosses.)
 
 mod common;
 
@@ -180,21 +180,16 @@ fn timed(gaps: Vec<(f64, Control)>) -> Vec<(f64, Control)> {
         .collect()
 }
 
-/// The corner blends of the first program, where a hold breaks the jerk limit (see the
-/// module docs).
-const BLENDED: usize = 0;
-
 proptest! {
-    // A fixed seed: the same cases every run, so that the known defects of the module docs,
-    // which the random version below still finds, cannot make this test flaky.
+    // A fixed seed: the same cases every run, so that the known defect of the module docs,
+    // which the random version below can still find, cannot make this test flaky.
     #![proptest_config(ProptestConfig {
         cases: 64,
         rng_seed: proptest::test_runner::RngSeed::Fixed(0x0063_6f6e_746f_7572),
         ..ProptestConfig::default()
     })]
 
-    /// Any sequence ends at rest at the end point, and the trace keeps the limits (except
-    /// where a hold brakes in a corner blend).
+    /// Any sequence ends at rest at the end point, and the trace keeps the limits.
     #[test]
     fn controls_end_at_rest_at_the_end_point(
         program in 0..PROGRAMS.len(),
@@ -202,14 +197,8 @@ proptest! {
     ) {
         let controls = timed(gaps);
         let text = PROGRAMS[program];
-        let held = controls.iter().any(|c| matches!(c.1, Control::Hold));
-        let outcome = run(text, &controls).and_then(|(path, pieces)| {
-            check_end(&pieces)?;
-            if program == BLENDED && held {
-                return Ok(());
-            }
-            check_trace(&path, &pieces)
-        });
+        let outcome = run(text, &controls)
+            .and_then(|(path, pieces)| check_end(&pieces).and(check_trace(&path, &pieces)));
         prop_assert!(outcome.is_ok(), "{}\n{controls:?}\n{text}", outcome.unwrap_err());
     }
 }
@@ -219,7 +208,7 @@ proptest! {
 
     /// Random sequences, everything checked (new cases every run).
     #[test]
-    #[ignore = "known defects of hold braking and override recovery, see the module docs"]
+    #[ignore = "a known defect of override recovery, see the module docs"]
     fn random_controls_keep_the_limits(
         program in 0..PROGRAMS.len(),
         gaps in prop::collection::vec((0.0..0.12f64, control()), 0..8),
@@ -258,16 +247,10 @@ fn early_hold_and_override_steps_end_at_rest_at_the_end_point() {
             ]);
         }
     }
-    for (program, text) in PROGRAMS.iter().enumerate() {
+    for text in PROGRAMS {
         for controls in &sequences {
-            let held = controls.iter().any(|c| matches!(c.1, Control::Hold));
-            let outcome = run(text, controls).and_then(|(path, pieces)| {
-                check_end(&pieces)?;
-                if program == BLENDED && held {
-                    return Ok(());
-                }
-                check_trace(&path, &pieces)
-            });
+            let outcome = run(text, controls)
+                .and_then(|(path, pieces)| check_end(&pieces).and(check_trace(&path, &pieces)));
             if let Err(e) = outcome {
                 panic!("{e}\n{controls:?}\n{text}");
             }

@@ -74,38 +74,13 @@ fn every_sample_is_within_limits_and_tolerance() {
     }
 }
 
-/// Samples whose plan with every block under BRISK breaks a limit, and why.
-const BRISK_KNOWN_FAILURES: &[(&str, &str)] = &[(
-    "exact-stop-modes.ngc",
-    "Y acceleration 1.0117 of the limit at t = 8.012 s, braking through a 0.035 mm corner \
-     blend at its centripetal ceiling (1.0048 with the curvature maxima widened by their \
-     derivatives between samples: not the whole cause)",
-)];
-
 #[test]
 fn every_sample_under_brisk_is_within_limits_and_tolerance() {
-    let mut failed = Vec::new();
     for file in common::sample_programs() {
         let name = file.display().to_string();
-        let text = std::fs::read(&file).unwrap();
-        let outcome = std::panic::catch_unwind(|| run_as(&text, &name, 1000, true));
-        let known = BRISK_KNOWN_FAILURES.iter().any(|(k, _)| name.ends_with(k));
-        match outcome {
-            Ok((d, b, rec)) => {
-                eprintln!("{name} (BRISK): {d:.4} s, bound {b:.4} s, recovery {rec}");
-                assert!(
-                    !known,
-                    "{name} passes under BRISK: remove it from the known failures"
-                );
-            }
-            Err(_) if known => eprintln!("{name} (BRISK): known failure"),
-            Err(_) => failed.push(name),
-        }
+        let (d, b, rec) = run_as(&std::fs::read(&file).unwrap(), &name, 1000, true);
+        eprintln!("{name} (BRISK): {d:.4} s, bound {b:.4} s, recovery {rec}");
     }
-    assert!(
-        failed.is_empty(),
-        "BRISK plans outside the limits: {failed:?}"
-    );
 }
 
 /// A rapid runs into a slow feed move on the same line, which ends in a corner stop before a
