@@ -874,6 +874,16 @@ impl Planner {
         // Whether the member before q (when q is not the first) dominates q.
         let mut skip = false;
         let mut prev = i;
+        // The chain holds only the intervals not above interval i's ceiling, but a braking
+        // first ramps `a1` out at the smallest jerk on the way, and the speed keeps rising
+        // meanwhile: above the lowest ceiling between i and the first member, that braking
+        // would cross an interval no check sees.
+        let unseen = if a1 > 0.0 {
+            self.win.between_ceiling(i) * (1.0 + REL_EPS) + 1e-12
+        } else {
+            f64::INFINITY
+        };
+        let overshoots = |rj: f64| v1 + a1 * a1 / (2.0 * rj) > unseen;
         while q != END {
             let qi = self.win.get(q);
             let d = qi.s0 - s1;
@@ -883,6 +893,9 @@ impl Planner {
             let c = self.win.ceiling(q);
             // The ramp-out may reach into q: its jerk limit counts too.
             let rjq = rj.min(qi.jerk_mm_s3);
+            if prev == i && overshoots(rjq) {
+                return Verdict::Limit;
+            }
             if !skip && brake_distance(v1, a1, c, ra, rjq) > (d - margin(c)).max(0.0) {
                 return if c == 0.0 {
                     Verdict::Stop(qi.s0, false, (ra, rjq))
@@ -896,6 +909,9 @@ impl Planner {
             skip = self.win.dominates_next(q);
             prev = q;
             q = self.win.next_lower(q);
+        }
+        if prev == i && overshoots(rj) {
+            return Verdict::Limit;
         }
         let d = self.path_end - s1;
         if prev != i {

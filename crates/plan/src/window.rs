@@ -43,6 +43,9 @@ pub struct Window {
     next_lower: VecDeque<usize>,
     range: VecDeque<(f64, f64)>,
     dominated: VecDeque<bool>,
+    /// Lowest ceiling strictly between an interval and its next lower one (infinite when
+    /// they are adjacent); NaN while the next lower one is not known yet.
+    between: VecDeque<f64>,
     a_eff: VecDeque<f64>,
     stack: Vec<Entry>,
     /// Sliding-window minima of the intervals' tangential acceleration and jerk budgets:
@@ -63,6 +66,7 @@ impl Window {
             next_lower: VecDeque::new(),
             range: VecDeque::new(),
             dominated: VecDeque::new(),
+            between: VecDeque::new(),
             a_eff: VecDeque::new(),
             stack: Vec::new(),
             min_accel: VecDeque::new(),
@@ -118,6 +122,20 @@ impl Window {
             })
     }
 
+    /// Lowest ceiling strictly between interval `idx` and its next lower interval (or the
+    /// window end), mm/s; infinite when there is none.
+    pub fn between_ceiling(&self, idx: usize) -> f64 {
+        let b = self.between[idx - self.base];
+        if !b.is_nan() {
+            return b;
+        }
+        // Still on the stack: the entry above it holds the lowest ceiling after it.
+        let pos = self.stack.partition_point(|e| e.idx <= idx);
+        self.stack
+            .get(pos)
+            .map_or(f64::INFINITY, |e| self.ceil[e.idx - self.base])
+    }
+
     /// Largest |acceleration| at the start of interval `idx` from which every later interval's
     /// acceleration limit can be met with the jerk available, mm/s².
     pub fn accel_entry(&self, idx: usize) -> f64 {
@@ -132,6 +150,7 @@ impl Window {
         self.next_lower.push_back(END);
         self.range.push_back((f64::NAN, f64::NAN));
         self.dominated.push_back(false);
+        self.between.push_back(f64::NAN);
         self.a_eff.push_back(iv.accel_mm_s2);
         let x = self.end() - 1;
         push_min(&mut self.min_accel, x, iv.accel_mm_s2);
@@ -143,6 +162,10 @@ impl Window {
     fn link(&mut self, x: usize) {
         let c = self.ceil[x - self.base];
         let (mut ra, mut rj) = (f64::INFINITY, f64::INFINITY);
+        // Stack entries have increasing ceilings and everything between two neighbours was
+        // undercut by the upper one: the lowest ceiling between a popped entry and `x` is that
+        // of the entry popped just before it.
+        let mut above = f64::INFINITY;
         while let Some(top) = self.stack.last().copied() {
             if self.ceil[top.idx - self.base] < c {
                 break;
@@ -157,6 +180,8 @@ impl Window {
             let gap = self.ivs[x - self.base].s0 - self.ivs[k].s0 - c * self.period_s;
             let entry = self.ivs[k].accel_mm_s2.min(ra);
             self.dominated[k] = brake_distance(self.ceil[k], entry, c, ra, rj) <= gap;
+            self.between[k] = above;
+            above = self.ceil[k];
             self.stack.pop();
         }
         if let Some(top) = self.stack.last_mut() {
@@ -198,6 +223,7 @@ impl Window {
             self.next_lower.pop_front();
             self.range.pop_front();
             self.dominated.pop_front();
+            self.between.pop_front();
             self.a_eff.pop_front();
             if self.stack.first().is_some_and(|e| e.idx == self.base) {
                 self.stack.remove(0);
@@ -225,6 +251,7 @@ impl Window {
             self.next_lower[k] = END;
             self.range[k] = (f64::NAN, f64::NAN);
             self.dominated[k] = false;
+            self.between[k] = f64::NAN;
             let x = self.base + k;
             self.link(x);
         }

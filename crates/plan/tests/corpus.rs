@@ -24,7 +24,7 @@ use common::{PERIOD, limits, machine};
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Output, Program};
 use contour_plan::lookahead::Planner;
-use contour_plan::offline::{Builder, Input, sample, sample_count};
+use contour_plan::offline::{Builder, Input, plan_all, sample, sample_count};
 use contour_plan::{Piece, blend, verify};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -52,21 +52,8 @@ const KNOWN_FAILURES: &[(&str, &str)] = &[
         "standing 1e-9 mm before the end of a 2.5e-8 mm move, never done",
     ),
     (
-        "linuxcnc/trajectory-planner/arc-intersections/tort-sam-mach3.ngc",
-        "jerk Z 8673 x the limit at t = 1.337 s (recovery steps down a helix's falling ceilings \
-         miss the exact stop at the arc-rapid corner)",
-    ),
-    (
-        "linuxcnc/trajectory-planner/performance/tort-sam-mach3.ngc",
-        "jerk Z 8673 x the limit at t = 1.337 s (as the arc-intersections copy)",
-    ),
-    (
         "linuxcnc/trajectory-planner/performance/3D_Chips.ngc",
-        "jerk Y 1.015 of the limit at t = 14.469 s (recovery steps at a corner blend)",
-    ),
-    (
-        "linuxcnc/trajectory-planner/performance/LHchips4.ngc",
-        "jerk X 1.019 of the limit at t = 13.769 s (recovery steps at a corner blend)",
+        "jerk Y 1.014 of the limit at t = 14.469 s (recovery steps at a corner blend)",
     ),
 ];
 
@@ -370,4 +357,37 @@ fn a_tiny_zigzag_line_is_followed_within_the_limits() {
          X7.659 Z12.241\nX7.429 Z12.328\nX7.415 Z12.334\nX7.414 Z12.333\nX7.395 Z12.34\n\
          X7.331 Z12.372\nX7.32 Z12.376\nX7.314 Z12.382\nX7.292 Z12.39\nX6.724 Z12.583\nM2\n",
     );
+}
+
+/// The planner's recovery steps on `text` (braking at the limits because no jerk was safe:
+/// on a static path, a planner failure).
+fn recovery_steps(text: &str) -> u64 {
+    let dialect = contour_gcode::dialect::detect(text.as_bytes());
+    let mut b = Builder::default();
+    for o in Program::new(text.as_bytes(), dialect, InterpConfig::default()) {
+        if let Output::Command(c) = o {
+            b.command(&c, 0.028).unwrap();
+        }
+    }
+    let (_, inputs) = b.finish();
+    plan_all(inputs, machine(), 1000)
+        .unwrap()
+        .stats
+        .recovery_steps
+}
+
+/// tort-sam-mach3.ngc: a helix whose ceilings rise and fall again (37.1, up to 38.9, back to
+/// 37.1 mm/s) before an exact stop at the arc-rapid corner. The braking for the far 37.1
+/// ramps the acceleration out at the helix's smallest jerk and rose above the 37.4 in
+/// between, which no check saw while the motion was below 37.4; once there, no jerk was
+/// safe, and 4074 recovery steps later the stop was overrun (jerk 8673 times the limit).
+#[test]
+fn a_braking_never_rises_above_a_ceiling_the_chain_skips() {
+    let text = "G21\nG64 P0\nG0 X0 Y0 Z20\nG0 X5.394910 Y13.495489 Z20.332291\n\
+                G19 G2 F12700 J5.656854 K5.656854 X10.394910 Y26.080547 Z29.989145\n\
+                G19 G2 J-0.258819 K-0.965926 X6.894910 Y26.787653 Z29.282038\n\
+                G17 G2 I-4.330127 J2.500000 X3.858878 Y24.458024 Z31.282038\n\
+                G0 X0 Y0 Z20\nM30\n";
+    assert_passes(text);
+    assert_eq!(recovery_steps(text), 0);
 }
