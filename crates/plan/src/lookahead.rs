@@ -875,15 +875,30 @@ impl Planner {
         let mut skip = false;
         let mut prev = i;
         // The chain holds only the intervals not above interval i's ceiling, but a braking
-        // first ramps `a1` out at the smallest jerk on the way, and the speed keeps rising
-        // meanwhile: above the lowest ceiling between i and the first member, that braking
-        // would cross an interval no check sees.
-        let unseen = if a1 > 0.0 {
-            self.win.between_ceiling(i) * (1.0 + REL_EPS) + 1e-12
+        // first ramps `a1` out at the smallest jerk on the way to its target, and the speed
+        // keeps rising meanwhile: it must stay under the lowest ceiling it reaches, which is
+        // the lowest one between i and the first member until it reaches that member, then
+        // the ceiling of the last member it reaches (`cap`; `reached`: the first member not
+        // known to be reached).
+        let mut cap = if a1 > 0.0 {
+            self.win.between_ceiling(i)
         } else {
             f64::INFINITY
         };
-        let overshoots = |rj: f64| v1 + a1 * a1 / (2.0 * rj) > unseen;
+        let mut reached = q;
+        let mut overshoots = |rj: f64, until: usize| {
+            if a1 <= 0.0 {
+                return false;
+            }
+            let tau = a1 / rj;
+            let top = v1 + a1 * tau / 2.0;
+            let reach = s1 + tau * top;
+            while reached != until && reached != END && self.win.get(reached).s0 < reach {
+                cap = cap.min(self.win.ceiling(reached));
+                reached = self.win.next_lower(reached);
+            }
+            top > cap * (1.0 + REL_EPS) + 1e-12
+        };
         while q != END {
             let qi = self.win.get(q);
             let d = qi.s0 - s1;
@@ -893,7 +908,7 @@ impl Planner {
             let c = self.win.ceiling(q);
             // The ramp-out may reach into q: its jerk limit counts too.
             let rjq = rj.min(qi.jerk_mm_s3);
-            if prev == i && overshoots(rjq) {
+            if !skip && overshoots(rjq, q) {
                 return Verdict::Limit;
             }
             if !skip && brake_distance(v1, a1, c, ra, rjq) > (d - margin(c)).max(0.0) {
@@ -910,7 +925,7 @@ impl Planner {
             prev = q;
             q = self.win.next_lower(q);
         }
-        if prev == i && overshoots(rj) {
+        if overshoots(rj, END) {
             return Verdict::Limit;
         }
         let d = self.path_end - s1;

@@ -391,3 +391,15 @@ fn a_braking_never_rises_above_a_ceiling_the_chain_skips() {
     assert_passes(text);
     assert_eq!(recovery_steps(text), 0);
 }
+
+/// A line into an R3 arc at F800 (incremental.ngc): the feed is the ceiling of every
+/// interval of the arc while their jerk budgets fall. Braking for the next interval but one
+/// ramped the acceleration out at its lower jerk and rose above the next one's ceiling (the
+/// same speed) inside it; once there, no jerk was safe (14 recovery steps here, 112 on the
+/// sample).
+#[test]
+fn a_braking_never_rises_above_a_ceiling_it_passes_on_the_way() {
+    let text = "G21 G17 G90 G0 X10 Y10 Z0\nG1 X30 F800\nG3 X33 Y13 I0 J3\nG1 Y33\nM2\n";
+    assert_passes(text);
+    assert_eq!(recovery_steps(text), 0);
+}
