@@ -880,24 +880,25 @@ impl Planner {
         // the lowest one between i and the first member until it reaches that member, then
         // the ceiling of the last member it reaches (`cap`; `reached`: the first member not
         // known to be reached).
-        let mut cap = if a1 > 0.0 {
-            self.win.between_ceiling(i)
-        } else {
-            f64::INFINITY
-        };
+        let mut cap = f64::NAN;
         let mut reached = q;
+        // The ramp-out at jerk `rj` tops out at `v1 + half_a2 / rj`, mm/s.
+        let half_a2 = 0.5 * a1 * a1;
+        let above = |c: f64| c * (1.0 + REL_EPS) + 1e-12;
+        // Below the ceiling of the member before the one checked (of i for the first), `cap`
+        // never falls: `lowest` (with the slack) settles most checks without a division.
+        let mut lowest = above(self.win.ceiling(i));
         let mut overshoots = |rj: f64, until: usize| {
-            if a1 <= 0.0 {
-                return false;
+            if cap.is_nan() {
+                cap = self.win.between_ceiling(i);
             }
-            let tau = a1 / rj;
-            let top = v1 + a1 * tau / 2.0;
-            let reach = s1 + tau * top;
+            let top = v1 + half_a2 / rj;
+            let reach = s1 + a1 / rj * top;
             while reached != until && reached != END && self.win.get(reached).s0 < reach {
                 cap = cap.min(self.win.ceiling(reached));
                 reached = self.win.next_lower(reached);
             }
-            top > cap * (1.0 + REL_EPS) + 1e-12
+            top > above(cap)
         };
         while q != END {
             let qi = self.win.get(q);
@@ -908,7 +909,7 @@ impl Planner {
             let c = self.win.ceiling(q);
             // The ramp-out may reach into q: its jerk limit counts too.
             let rjq = rj.min(qi.jerk_mm_s3);
-            if !skip && overshoots(rjq, q) {
+            if !skip && a1 > 0.0 && half_a2 > (lowest - v1) * rjq && overshoots(rjq, q) {
                 return Verdict::Limit;
             }
             if !skip && brake_distance(v1, a1, c, ra, rjq) > (d - margin(c)).max(0.0) {
@@ -923,9 +924,10 @@ impl Planner {
             rj = rj.min(qj);
             skip = self.win.dominates_next(q);
             prev = q;
+            lowest = above(c);
             q = self.win.next_lower(q);
         }
-        if overshoots(rj, END) {
+        if a1 > 0.0 && half_a2 > (lowest - v1) * rj && overshoots(rj, END) {
             return Verdict::Limit;
         }
         let d = self.path_end - s1;
@@ -972,7 +974,11 @@ impl Planner {
         let tau = (mag - allowed) / jerk;
         let j = if a1 > 0.0 { -jerk } else { jerk };
         let dist = tau * (v1 + tau * (a1 / 2.0 + tau * j / 6.0));
-        if dist <= gap {
+        // One period of travel early (the steps are discrete), at the speed the next step can
+        // reach: the next interval's ceiling can be far above it, and a margin at that speed
+        // could pass one step and fail the next, with nothing safe left.
+        let step_speed = (v1 + mag * h).min(self.win.ceiling(next));
+        if dist <= self.win.get(next).s0 - s1 - step_speed * h {
             return true;
         }
         // Or brake to the next interval's ceiling, arriving with zero acceleration.

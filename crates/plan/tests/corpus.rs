@@ -51,10 +51,6 @@ const KNOWN_FAILURES: &[(&str, &str)] = &[
         "linuxcnc/trajectory-planner/quick-tests/zero_length_move.ngc",
         "standing 1e-9 mm before the end of a 2.5e-8 mm move, never done",
     ),
-    (
-        "linuxcnc/trajectory-planner/performance/3D_Chips.ngc",
-        "jerk Y 1.014 of the limit at t = 14.469 s (recovery steps at a corner blend)",
-    ),
 ];
 
 fn corpus() -> Option<PathBuf> {
@@ -400,6 +396,24 @@ fn a_braking_never_rises_above_a_ceiling_the_chain_skips() {
 #[test]
 fn a_braking_never_rises_above_a_ceiling_it_passes_on_the_way() {
     let text = "G21 G17 G90 G0 X10 Y10 Z0\nG1 X30 F800\nG3 X33 Y13 I0 J3\nG1 Y33\nM2\n";
+    assert_passes(text);
+    assert_eq!(recovery_steps(text), 0);
+}
+
+/// Braking down a line into a corner blend whose acceleration budget (1251 mm/s²) is below the
+/// deceleration held on the line (3D_Chips.ngc, lines 493 to 512): the check let the
+/// deceleration exceed the blend's as long as it could be ramped back before the blend, one
+/// period early at the ceiling of the short line before it (500 mm/s, 62 µm a period) while
+/// the motion ran at 14 mm/s. That margin passed one step and failed the next, and nothing was
+/// safe (recovery steps, and a broken limit, here; jerk 1.015 times the limit in the program).
+#[test]
+fn a_deceleration_above_the_next_budget_is_ramped_back_in_time() {
+    let text = "G21 G90 G64 P0.05\nG0 X21.5 Y-26.5 Z-9.15\nG1 F450000\nY-25.0045\nY-19.5045\n\
+                Y-16.262\nY-16.192\nY-16.1335\nY-16.1175\nY-16.114 Z-2.7915\nY-16.098 Z-2.6067\n\
+                Y-16.067 Z-2.3403\nY-16.059 Z-2.3037\nY-16.0515 Z-2.2758\nY-16.0355 Z-2.2317\n\
+                Y-16.0045 Z-2.166\nY-15.8795 Z-1.9767\nY-15.7545 Z-1.7976\nY-15.6295 Z-1.6434\n\
+                Y-15.5045 Z-1.5396\nY-15.0355 Z-1.2066\nY-15.0045 Z-1.1874\nY-14.7545 Z-1.0686\n\
+                M2\n";
     assert_passes(text);
     assert_eq!(recovery_steps(text), 0);
 }
