@@ -888,6 +888,10 @@ impl Planner {
         // Below the ceiling of the member before the one checked (of i for the first), `cap`
         // never falls: `lowest` (with the slack) settles most checks without a division.
         let mut lowest = above(self.win.ceiling(i));
+        // The member whose ceiling `cap` is (END: the lowest one between i and the first).
+        let mut cap_member = END;
+        // The verdict when the ramp-out rises above `cap`: that member's ceiling binds (so
+        // that the approach to it can be followed), or a limit.
         let mut overshoots = |rj: f64, until: usize| {
             if cap.is_nan() {
                 cap = self.win.between_ceiling(i);
@@ -896,9 +900,16 @@ impl Planner {
             let reach = s1 + a1 / rj * top;
             while reached != until && reached != END && self.win.get(reached).s0 < reach {
                 cap = cap.min(self.win.ceiling(reached));
+                cap_member = reached;
                 reached = self.win.next_lower(reached);
             }
-            top > above(cap)
+            if top <= above(cap) {
+                None
+            } else if cap_member == END {
+                Some(Verdict::Limit)
+            } else {
+                Some(Verdict::Ceiling(cap_member, (f64::INFINITY, f64::INFINITY)))
+            }
         };
         while q != END {
             let qi = self.win.get(q);
@@ -909,8 +920,12 @@ impl Planner {
             let c = self.win.ceiling(q);
             // The ramp-out may reach into q: its jerk limit counts too.
             let rjq = rj.min(qi.jerk_mm_s3);
-            if !skip && a1 > 0.0 && half_a2 > (lowest - v1) * rjq && overshoots(rjq, q) {
-                return Verdict::Limit;
+            if !skip
+                && a1 > 0.0
+                && half_a2 > (lowest - v1) * rjq
+                && let Some(verdict) = overshoots(rjq, q)
+            {
+                return verdict;
             }
             if !skip && brake_distance(v1, a1, c, ra, rjq) > (d - margin(c)).max(0.0) {
                 return if c == 0.0 {
@@ -927,8 +942,11 @@ impl Planner {
             lowest = above(c);
             q = self.win.next_lower(q);
         }
-        if a1 > 0.0 && half_a2 > (lowest - v1) * rj && overshoots(rj, END) {
-            return Verdict::Limit;
+        if a1 > 0.0
+            && half_a2 > (lowest - v1) * rj
+            && let Some(verdict) = overshoots(rj, END)
+        {
+            return verdict;
         }
         let d = self.path_end - s1;
         if prev != i {

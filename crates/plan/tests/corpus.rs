@@ -44,8 +44,8 @@ const THREADS: usize = 2;
 const KNOWN_FAILURES: &[(&str, &str)] = &[
     (
         "camotics/la_peinture__la_peinture.gc",
-        "jerk X 1.015 of the limit at t = 5.774 s (a recovery step lands on the first ceiling \
-         of a 90° corner blend, below which the blend's ceilings fall faster than it can brake)",
+        "jerk X 1.015 of the limit at t = 0.692 s (recovery steps near a 90° corner blend; \
+         at t = 5.774 s before the safety check saw the ramp-out's ceilings)",
     ),
     (
         "linuxcnc/trajectory-planner/quick-tests/zero_length_move.ngc",
