@@ -878,39 +878,14 @@ impl Planner {
         // first ramps `a1` out at the smallest jerk on the way to its target, and the speed
         // keeps rising meanwhile: it must stay under the lowest ceiling it reaches, which is
         // the lowest one between i and the first member until it reaches that member, then
-        // the ceiling of the last member it reaches (`cap`; `reached`: the first member not
-        // known to be reached).
-        let mut cap = f64::NAN;
-        let mut reached = q;
-        // The ramp-out at jerk `rj` tops out at `v1 + half_a2 / rj`, mm/s.
+        // the ceiling of the last member it reaches ([`Planner::ramp_overshoot`]; `ramp`: its
+        // state). The ramp-out at jerk `rj` tops out at `v1 + half_a2 / rj`, mm/s.
+        let mut ramp = (f64::NAN, END, q);
         let half_a2 = 0.5 * a1 * a1;
         let above = |c: f64| c * (1.0 + REL_EPS) + 1e-12;
-        // Below the ceiling of the member before the one checked (of i for the first), `cap`
-        // never falls: `lowest` (with the slack) settles most checks without a division.
+        // Below the ceiling of the member before the one checked (of i for the first), that
+        // lowest ceiling never falls: `lowest` (with the slack) settles most checks at once.
         let mut lowest = above(self.win.ceiling(i));
-        // The member whose ceiling `cap` is (END: the lowest one between i and the first).
-        let mut cap_member = END;
-        // The verdict when the ramp-out rises above `cap`: that member's ceiling binds (so
-        // that the approach to it can be followed), or a limit.
-        let mut overshoots = |rj: f64, until: usize| {
-            if cap.is_nan() {
-                cap = self.win.between_ceiling(i);
-            }
-            let top = v1 + half_a2 / rj;
-            let reach = s1 + a1 / rj * top;
-            while reached != until && reached != END && self.win.get(reached).s0 < reach {
-                cap = cap.min(self.win.ceiling(reached));
-                cap_member = reached;
-                reached = self.win.next_lower(reached);
-            }
-            if top <= above(cap) {
-                None
-            } else if cap_member == END {
-                Some(Verdict::Limit)
-            } else {
-                Some(Verdict::Ceiling(cap_member, (f64::INFINITY, f64::INFINITY)))
-            }
-        };
         while q != END {
             let qi = self.win.get(q);
             let d = qi.s0 - s1;
@@ -923,7 +898,7 @@ impl Planner {
             if !skip
                 && a1 > 0.0
                 && half_a2 > (lowest - v1) * rjq
-                && let Some(verdict) = overshoots(rjq, q)
+                && let Some(verdict) = self.ramp_overshoot(i, (s1, v1, a1), rjq, q, &mut ramp)
             {
                 return verdict;
             }
@@ -944,7 +919,7 @@ impl Planner {
         }
         if a1 > 0.0
             && half_a2 > (lowest - v1) * rj
-            && let Some(verdict) = overshoots(rj, END)
+            && let Some(verdict) = self.ramp_overshoot(i, (s1, v1, a1), rj, END, &mut ramp)
         {
             return verdict;
         }
@@ -963,6 +938,44 @@ impl Planner {
             return Verdict::Stop(self.path_end, !self.finished, (ra, rj));
         }
         Verdict::Safe
+    }
+
+    /// The rare part of [`Planner::check_from`]'s ramp-out check, kept out of its loop: from
+    /// `(s1, v1, a1)` in interval `i`, the verdict when ramping `a1` out at jerk `rj` rises
+    /// above the lowest ceiling it reaches before member `until`; `ramp` carries (the lowest
+    /// ceiling reached so far, NaN before the first call; the member it belongs to, END for
+    /// the lowest one between i and the first member; the first member not reached yet).
+    #[cold]
+    #[inline(never)]
+    fn ramp_overshoot(
+        &self,
+        i: usize,
+        (s1, v1, a1): (f64, f64, f64),
+        rj: f64,
+        until: usize,
+        ramp: &mut (f64, usize, usize),
+    ) -> Option<Verdict> {
+        let (cap, cap_member, reached) = ramp;
+        if cap.is_nan() {
+            *cap = self.win.between_ceiling(i);
+        }
+        let top = v1 + 0.5 * a1 * a1 / rj;
+        let reach = s1 + a1 / rj * top;
+        while *reached != until && *reached != END && self.win.get(*reached).s0 < reach {
+            *cap = cap.min(self.win.ceiling(*reached));
+            *cap_member = *reached;
+            *reached = self.win.next_lower(*reached);
+        }
+        if top <= *cap * (1.0 + REL_EPS) + 1e-12 {
+            None
+        } else if *cap_member == END {
+            Some(Verdict::Limit)
+        } else {
+            Some(Verdict::Ceiling(
+                *cap_member,
+                (f64::INFINITY, f64::INFINITY),
+            ))
+        }
     }
 
     /// Whether |acceleration| `a1` at `s1` (speed `v1`, interval `i`) can be ramped down with
