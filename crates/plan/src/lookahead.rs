@@ -1153,6 +1153,18 @@ impl Planner {
             tau * (v1 + tau * (a1 / 2.0 - tau * j / 6.0))
         };
         let mut prev_flat = true;
+        // The chain holds only the intervals not above interval i's ceiling, but a braking
+        // first ramps `a1` out at the smallest jerk on the way to its target, and the speed
+        // keeps rising meanwhile: it must stay under the lowest ceiling it reaches, which is
+        // the lowest one between i and the first member until it reaches that member, then
+        // the ceiling of the last member it reaches ([`Planner::ramp_overshoot`]; `ramp`: its
+        // state). The ramp-out at jerk `rj` tops out at `v1 + half_a2 / rj`, mm/s.
+        let mut ramp = (f64::NAN, END, q);
+        let half_a2 = 0.5 * a1 * a1;
+        let above = |c: f64| c * (1.0 + REL_EPS) + 1e-12;
+        // Below the ceiling of the member before the one checked (of i for the first), that
+        // lowest ceiling never falls: `lowest` (with the slack) settles most checks at once.
+        let mut lowest = above(self.win.ceiling(i));
         while q != END {
             let qi = self.win.get(q);
             let d = qi.s0 - s1;
@@ -1162,6 +1174,13 @@ impl Planner {
             let c = self.win.ceiling(q);
             // The ramp-out may reach into q: its jerk limit counts too.
             let rjq = rj.min(qi.jerk_mm_s3);
+            if !skip
+                && a1 > 0.0
+                && half_a2 > (lowest - v1) * rjq
+                && let Some(verdict) = self.ramp_overshoot(i, (s1, v1, a1), rjq, q, &mut ramp)
+            {
+                return verdict;
+            }
             if !skip && brake_distance(v1, a1, c, ra, rjq) > (d - margin(c)).max(0.0) {
                 return if c == 0.0 {
                     Verdict::Stop(qi.s0, false, (ra, rjq))
@@ -1175,7 +1194,14 @@ impl Planner {
             prev_flat = ramp_out(rjq) <= (d - margin(c)).max(0.0);
             skip = self.win.dominates_next(q);
             prev = q;
+            lowest = above(c);
             q = self.win.next_lower(q);
+        }
+        if a1 > 0.0
+            && half_a2 > (lowest - v1) * rj
+            && let Some(verdict) = self.ramp_overshoot(i, (s1, v1, a1), rj, END, &mut ramp)
+        {
+            return verdict;
         }
         let d = self.path_end - s1;
         if prev != i && prev_flat {
@@ -1192,6 +1218,44 @@ impl Planner {
             return Verdict::Stop(self.path_end, !self.finished, (ra, rj));
         }
         Verdict::Safe
+    }
+
+    /// The rare part of [`Planner::check_from`]'s ramp-out check, kept out of its loop: from
+    /// `(s1, v1, a1)` in interval `i`, the verdict when ramping `a1` out at jerk `rj` rises
+    /// above the lowest ceiling it reaches before member `until`; `ramp` carries (the lowest
+    /// ceiling reached so far, NaN before the first call; the member it belongs to, END for
+    /// the lowest one between i and the first member; the first member not reached yet).
+    #[cold]
+    #[inline(never)]
+    fn ramp_overshoot(
+        &self,
+        i: usize,
+        (s1, v1, a1): (f64, f64, f64),
+        rj: f64,
+        until: usize,
+        ramp: &mut (f64, usize, usize),
+    ) -> Option<Verdict> {
+        let (cap, cap_member, reached) = ramp;
+        if cap.is_nan() {
+            *cap = self.win.between_ceiling(i);
+        }
+        let top = v1 + 0.5 * a1 * a1 / rj;
+        let reach = s1 + a1 / rj * top;
+        while *reached != until && *reached != END && self.win.get(*reached).s0 < reach {
+            *cap = cap.min(self.win.ceiling(*reached));
+            *cap_member = *reached;
+            *reached = self.win.next_lower(*reached);
+        }
+        if top <= *cap * (1.0 + REL_EPS) + 1e-12 {
+            None
+        } else if *cap_member == END {
+            Some(Verdict::Limit)
+        } else {
+            Some(Verdict::Ceiling(
+                *cap_member,
+                (f64::INFINITY, f64::INFINITY),
+            ))
+        }
     }
 
     /// Whether |acceleration| `a1` at `s1` (speed `v1`, interval `i`) can be ramped down with
@@ -1221,7 +1285,11 @@ impl Planner {
         let tau = (mag - allowed) / jerk;
         let j = if a1 > 0.0 { -jerk } else { jerk };
         let dist = tau * (v1 + tau * (a1 / 2.0 + tau * j / 6.0));
-        if dist <= gap {
+        // One period of travel early (the steps are discrete), at the speed the next step can
+        // reach: the next interval's ceiling can be far above it, and a margin at that speed
+        // could pass one step and fail the next, with nothing safe left.
+        let step_speed = (v1 + mag * h).min(self.win.ceiling(next));
+        if dist <= self.win.get(next).s0 - s1 - step_speed * h {
             return true;
         }
         // Or brake to the next interval's ceiling, arriving with zero acceleration.

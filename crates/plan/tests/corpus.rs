@@ -24,7 +24,7 @@ use common::{PERIOD, limits, machine};
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Output, Program};
 use contour_plan::lookahead::Planner;
-use contour_plan::offline::{Builder, Input, sample, sample_count};
+use contour_plan::offline::{Builder, Input, plan_all, sample, sample_count};
 use contour_plan::{Piece, blend, verify};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -50,25 +50,8 @@ const KNOWN_FAILURES: &[(&str, &str)] = &[
     ),
     (
         "camotics/la_peinture__la_peinture.gc",
-        "jerk X 1.015 of the limit at t = 5.774 s (a recovery step lands on the first ceiling \
-         of a 90° corner blend, below which the blend's ceilings fall faster than it can brake)",
-    ),
-    (
-        "linuxcnc/trajectory-planner/arc-intersections/tort-sam-mach3.ngc",
-        "jerk Z 8673 x the limit at t = 1.337 s (recovery steps down a helix's falling ceilings \
-         miss the exact stop at the arc-rapid corner)",
-    ),
-    (
-        "linuxcnc/trajectory-planner/performance/tort-sam-mach3.ngc",
-        "jerk Z 8673 x the limit at t = 1.337 s (as the arc-intersections copy)",
-    ),
-    (
-        "linuxcnc/trajectory-planner/performance/3D_Chips.ngc",
-        "jerk Y 1.015 of the limit at t = 14.469 s (recovery steps at a corner blend)",
-    ),
-    (
-        "linuxcnc/trajectory-planner/performance/LHchips4.ngc",
-        "jerk X 1.019 of the limit at t = 13.769 s (recovery steps at a corner blend)",
+        "jerk X 1.015 of the limit at t = 0.692 s (recovery steps near a 90° corner blend; \
+         at t = 5.774 s before the safety check saw the ramp-out's ceilings)",
     ),
 ];
 
@@ -372,4 +355,67 @@ fn a_tiny_zigzag_line_is_followed_within_the_limits() {
          X7.659 Z12.241\nX7.429 Z12.328\nX7.415 Z12.334\nX7.414 Z12.333\nX7.395 Z12.34\n\
          X7.331 Z12.372\nX7.32 Z12.376\nX7.314 Z12.382\nX7.292 Z12.39\nX6.724 Z12.583\nM2\n",
     );
+}
+
+/// The planner's recovery steps on `text` (braking at the limits because no jerk was safe:
+/// on a static path, a planner failure).
+fn recovery_steps(text: &str) -> u64 {
+    let dialect = contour_gcode::dialect::detect(text.as_bytes());
+    let mut b = Builder::default();
+    for o in Program::new(text.as_bytes(), dialect, InterpConfig::default()) {
+        if let Output::Command(c) = o {
+            b.command(&c, 0.028).unwrap();
+        }
+    }
+    let (_, inputs) = b.finish();
+    plan_all(inputs, machine(), 1000)
+        .unwrap()
+        .stats
+        .recovery_steps
+}
+
+/// tort-sam-mach3.ngc: a helix whose ceilings rise and fall again (37.1, up to 38.9, back to
+/// 37.1 mm/s) before an exact stop at the arc-rapid corner. The braking for the far 37.1
+/// ramps the acceleration out at the helix's smallest jerk and rose above the 37.4 in
+/// between, which no check saw while the motion was below 37.4; once there, no jerk was
+/// safe, and 4074 recovery steps later the stop was overrun (jerk 8673 times the limit).
+#[test]
+fn a_braking_never_rises_above_a_ceiling_the_chain_skips() {
+    let text = "G21\nG64 P0\nG0 X0 Y0 Z20\nG0 X5.394910 Y13.495489 Z20.332291\n\
+                G19 G2 F12700 J5.656854 K5.656854 X10.394910 Y26.080547 Z29.989145\n\
+                G19 G2 J-0.258819 K-0.965926 X6.894910 Y26.787653 Z29.282038\n\
+                G17 G2 I-4.330127 J2.500000 X3.858878 Y24.458024 Z31.282038\n\
+                G0 X0 Y0 Z20\nM30\n";
+    assert_passes(text);
+    assert_eq!(recovery_steps(text), 0);
+}
+
+/// A line into an R3 arc at F800 (incremental.ngc): the feed is the ceiling of every
+/// interval of the arc while their jerk budgets fall. Braking for the next interval but one
+/// ramped the acceleration out at its lower jerk and rose above the next one's ceiling (the
+/// same speed) inside it; once there, no jerk was safe (14 recovery steps here, 112 on the
+/// sample).
+#[test]
+fn a_braking_never_rises_above_a_ceiling_it_passes_on_the_way() {
+    let text = "G21 G17 G90 G0 X10 Y10 Z0\nG1 X30 F800\nG3 X33 Y13 I0 J3\nG1 Y33\nM2\n";
+    assert_passes(text);
+    assert_eq!(recovery_steps(text), 0);
+}
+
+/// Braking down a line into a corner blend whose acceleration budget (1251 mm/s²) is below the
+/// deceleration held on the line (3D_Chips.ngc, lines 493 to 512): the check let the
+/// deceleration exceed the blend's as long as it could be ramped back before the blend, one
+/// period early at the ceiling of the short line before it (500 mm/s, 62 µm a period) while
+/// the motion ran at 14 mm/s. That margin passed one step and failed the next, and nothing was
+/// safe (recovery steps, and a broken limit, here; jerk 1.015 times the limit in the program).
+#[test]
+fn a_deceleration_above_the_next_budget_is_ramped_back_in_time() {
+    let text = "G21 G90 G64 P0.05\nG0 X21.5 Y-26.5 Z-9.15\nG1 F450000\nY-25.0045\nY-19.5045\n\
+                Y-16.262\nY-16.192\nY-16.1335\nY-16.1175\nY-16.114 Z-2.7915\nY-16.098 Z-2.6067\n\
+                Y-16.067 Z-2.3403\nY-16.059 Z-2.3037\nY-16.0515 Z-2.2758\nY-16.0355 Z-2.2317\n\
+                Y-16.0045 Z-2.166\nY-15.8795 Z-1.9767\nY-15.7545 Z-1.7976\nY-15.6295 Z-1.6434\n\
+                Y-15.5045 Z-1.5396\nY-15.0355 Z-1.2066\nY-15.0045 Z-1.1874\nY-14.7545 Z-1.0686\n\
+                M2\n";
+    assert_passes(text);
+    assert_eq!(recovery_steps(text), 0);
 }
