@@ -105,7 +105,5 @@ fn one_line_matches_the_closed_form_s_curve() {
         j_max: 100_000.0,
     };
     let t = contour_plan::rest_to_rest(100.0, &k).duration();
-    // Within a period, and the last phase of the final landing, which is the gentlest one
-    // covering the distance exactly and so can end a nanosecond later.
-    assert!((d - t).abs() <= PERIOD + 1e-8, "{d} vs closed form {t}");
+    assert!((d - t).abs() <= PERIOD, "{d} vs closed form {t}");
 }
