@@ -26,6 +26,27 @@ impl Brake {
         s
     }
 
+    /// Speed (mm/s) once the braking from speed `v0` and acceleration `a0` has covered
+    /// `d_mm` (0 past its end).
+    pub fn speed_after(&self, v0: f64, a0: f64, d_mm: f64) -> f64 {
+        let (mut left, mut v, mut a) = (d_mm, v0, a0);
+        for &(tau, j) in &self.phases {
+            let at = |t: f64| t * (v + t * (a / 2.0 + t * j / 6.0));
+            if tau > 0.0 && at(tau) >= left {
+                let (mut lo, mut hi) = (0.0, tau);
+                for _ in 0..64 {
+                    let mid = 0.5 * (lo + hi);
+                    if at(mid) < left { lo = mid } else { hi = mid }
+                }
+                return v + hi * (a + hi * j / 2.0);
+            }
+            left -= at(tau);
+            v += tau * (a + tau * j / 2.0);
+            a += tau * j;
+        }
+        0.0
+    }
+
     /// Total duration, s.
     pub fn duration(&self) -> f64 {
         self.phases.iter().map(|p| p.0).sum()

@@ -108,6 +108,12 @@ impl Interval {
         self.s1 - self.s0
     }
 
+    /// True for a point where the motion must stop (a zero-length interval of ceiling 0: an
+    /// exact stop or a corner that is not blended).
+    pub fn is_stop(&self) -> bool {
+        self.length() == 0.0 && self.geometric_mm_s == 0.0
+    }
+
     /// Speed ceiling under feed override `factor`, mm/s.
     pub fn ceiling(&self, factor: f64) -> f64 {
         if self.rapid {

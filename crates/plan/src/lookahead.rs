@@ -661,7 +661,7 @@ impl Planner {
         let mut i = self.cur_iv;
         while i < self.win.end() && self.win.get(i).s0 <= reach {
             let iv = self.win.get(i);
-            if iv.s0 > self.s && iv.length() == 0.0 && iv.geometric_mm_s == 0.0 {
+            if iv.s0 > self.s && iv.is_stop() {
                 at = Some(iv.s0);
                 break;
             }
@@ -708,21 +708,25 @@ impl Planner {
     fn land_on_stop(&mut self, i0: usize, h: f64) -> bool {
         let (v, a) = (self.v, self.a);
         let c = self.win.ceiling(i0).min(v);
+        // Distance of the braking to the ceiling and from there to rest, within budgets.
+        let via_ceiling = |ra: f64, rj: f64| {
+            brake_distance(v, a, c, ra, rj) + brake_distance(c, 0.0, 0.0, ra, rj)
+        };
         let (mut ra, mut rj, mut geometric) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
         let mut at = None;
         let mut i = i0;
         while i < self.win.end() {
             let iv = self.win.get(i);
-            if iv.s0 > self.s && iv.length() == 0.0 && iv.geometric_mm_s == 0.0 {
+            if iv.s0 > self.s && iv.is_stop() {
                 at = Some(iv.s0);
                 break;
             }
             // A stop beyond the braking to the ceiling and on to rest leaves that room.
-            if ra.is_finite() && rj.is_finite() {
-                let need = brake_distance(v, a, c, ra, rj) + brake_distance(c, 0.0, 0.0, ra, rj);
-                if iv.s0 - self.s > need + c * h + 1e-9 {
-                    return false;
-                }
+            if ra.is_finite()
+                && rj.is_finite()
+                && iv.s0 - self.s > via_ceiling(ra, rj) + c * h + 1e-9
+            {
+                return false;
             }
             ra = ra.min(iv.accel_mm_s2);
             rj = rj.min(iv.jerk_mm_s3);
@@ -738,8 +742,7 @@ impl Planner {
             return false;
         }
         let d = at - self.s;
-        let need = brake_distance(v, a, c, ra, rj) + brake_distance(c, 0.0, 0.0, ra, rj);
-        if need <= d - (c * h + 1e-9) {
+        if via_ceiling(ra, rj) <= d - (c * h + 1e-9) {
             return false;
         }
         let peak = if a > 0.0 { v + a * a / (2.0 * rj) } else { v };
@@ -989,32 +992,22 @@ impl Planner {
     /// How far (mm for a braking, mm/s for a ceiling) a step of jerk `j` for `h` seconds stays
     /// inside `target`, by the same rules as [`Planner::check_from`]: negative outside.
     fn target_slack(&self, target: Target, j: f64, h: f64) -> f64 {
-        let (s0, v0, a0) = (self.s, self.v, self.a);
-        let s1 = s0 + h * (v0 + h * (a0 / 2.0 + h * j / 6.0));
-        let v1 = v0 + h * (a0 + h * j / 2.0);
-        let a1 = a0 + h * j;
+        let (s1, v1, a1, v_hi) = step_end((self.s, self.v, self.a), j, h);
         let (room, need) = match target {
             Target::Braking { at, speed, ra, rj } => (
                 (at - s1 - (speed * h + 1e-9)).max(0.0),
                 brake_distance(v1, a1, speed, ra, rj),
             ),
-            Target::Ceiling(limit) => {
-                let mut peak = v0.max(v1);
-                if a0 * a1 < 0.0 && j != 0.0 {
-                    let tau = -a0 / j;
-                    peak = peak.max(v0 + tau * (a0 + tau * j / 2.0));
-                }
-                if a1 > 0.0 {
-                    // Ramping the acceleration out with the jerk where the step ends.
-                    let i = self.locate(s1, self.cur_iv);
-                    let mut jr = f64::INFINITY;
-                    for k in i..(i + 2).min(self.win.end()) {
-                        jr = jr.min(self.win.get(k).jerk_mm_s3);
-                    }
-                    peak = peak.max(v1 + a1 * a1 / (2.0 * jr));
-                }
-                (limit, peak)
+            Target::Ceiling(limit) if a1 > 0.0 => {
+                let i = self.locate(s1, self.cur_iv);
+                let jr = if i < self.win.end() {
+                    self.ramp_jerk(i)
+                } else {
+                    f64::INFINITY
+                };
+                (limit, v_hi.max(v1 + a1 * a1 / (2.0 * jr)))
             }
+            Target::Ceiling(limit) => (limit, v_hi),
         };
         if need > room {
             -(need - room).max(f64::MIN_POSITIVE)
@@ -1069,14 +1062,7 @@ impl Planner {
         h: f64,
         floor: (f64, f64),
     ) -> Verdict {
-        let s1 = s0 + h * (v0 + h * (a0 / 2.0 + h * j / 6.0));
-        let v1 = v0 + h * (a0 + h * j / 2.0);
-        let a1 = a0 + h * j;
-        let mut v_hi = v0.max(v1);
-        if a0 * a1 < 0.0 && j != 0.0 {
-            let tau = -a0 / j;
-            v_hi = v_hi.max(v0 + tau * (a0 + tau * j / 2.0));
-        }
+        let (s1, v1, a1, v_hi) = step_end((s0, v0, a0), j, h);
         if v1 < -1e-9 {
             return Verdict::Limit;
         }
@@ -1113,11 +1099,7 @@ impl Planner {
             i += 1;
         }
         // Interval i holds s1.
-        let iv = self.win.get(i);
-        let mut jr = iv.jerk_mm_s3;
-        if i + 1 < end {
-            jr = jr.min(self.win.get(i + 1).jerk_mm_s3);
-        }
+        let jr = self.ramp_jerk(i);
         if !self.accel_can_drop(i, s1, v1, a1, jr, h) {
             return Verdict::Limit;
         }
@@ -1258,6 +1240,16 @@ impl Planner {
         }
     }
 
+    /// The jerk (mm/s³) an acceleration left at the end of a step in interval `i` is ramped
+    /// out with: the smaller budget of `i` and the interval after it.
+    fn ramp_jerk(&self, i: usize) -> f64 {
+        let mut jr = self.win.get(i).jerk_mm_s3;
+        if i + 1 < self.win.end() {
+            jr = jr.min(self.win.get(i + 1).jerk_mm_s3);
+        }
+        jr
+    }
+
     /// Whether |acceleration| `a1` at `s1` (speed `v1`, interval `i`) can be ramped down with
     /// the jerk of interval `i` to what the next interval can be entered with.
     fn accel_can_drop(&self, i: usize, s1: f64, v1: f64, a1: f64, jerk: f64, h: f64) -> bool {
@@ -1391,7 +1383,7 @@ impl Planner {
                 let too_fast = |b: &Brake| {
                     c < v
                         && iv.s0 >= s
-                        && speed_after(b, v, a, iv.s0 - s) > c * (1.0 + REL_EPS) + 1e-9
+                        && b.speed_after(v, a, iv.s0 - s) > c * (1.0 + REL_EPS) + 1e-9
                 };
                 if b.is_some_and(too_fast) {
                     hit = Some((iv.s0, c));
@@ -1636,23 +1628,16 @@ impl Planner {
     }
 }
 
-/// Speed of braking `b` from speed `v0` (mm/s) and acceleration `a0` (mm/s²) once it has
-/// covered `d_mm` (0 past its end), mm/s.
-fn speed_after(b: &Brake, v0: f64, a0: f64, d_mm: f64) -> f64 {
-    let (mut left, mut v, mut a) = (d_mm, v0, a0);
-    for &(tau, j) in &b.phases {
-        let at = |t: f64| t * (v + t * (a / 2.0 + t * j / 6.0));
-        if tau > 0.0 && at(tau) >= left {
-            let (mut lo, mut hi) = (0.0, tau);
-            for _ in 0..64 {
-                let mid = 0.5 * (lo + hi);
-                if at(mid) < left { lo = mid } else { hi = mid }
-            }
-            return v + hi * (a + hi * j / 2.0);
-        }
-        left -= at(tau);
-        v += tau * (a + tau * j / 2.0);
-        a += tau * j;
+/// The state after a step of jerk `j` (mm/s³) for `h` seconds from `(s0, v0, a0)` (mm, mm/s,
+/// mm/s²): position, speed, acceleration, and the highest speed during the step.
+fn step_end((s0, v0, a0): (f64, f64, f64), j: f64, h: f64) -> (f64, f64, f64, f64) {
+    let s1 = s0 + h * (v0 + h * (a0 / 2.0 + h * j / 6.0));
+    let v1 = v0 + h * (a0 + h * j / 2.0);
+    let a1 = a0 + h * j;
+    let mut v_hi = v0.max(v1);
+    if a0 * a1 < 0.0 && j != 0.0 {
+        let tau = -a0 / j;
+        v_hi = v_hi.max(v0 + tau * (a0 + tau * j / 2.0));
     }
-    0.0
+    (s1, v1, a1, v_hi)
 }
