@@ -108,6 +108,23 @@ fn taylor(
     }
 }
 
+/// The Taylor coefficients of the half of span `i` that holds `u`, the local parameter `t`
+/// of `u` there, and `dt/du`.
+#[inline(always)]
+fn half_span<'a, const P: usize, const L: usize>(
+    coef: &'a [f64],
+    local: &[Local],
+    i: usize,
+    u: f64,
+) -> (&'a [f64], f64, f64) {
+    let n = (P + 1) * L;
+    let [mid, lo, hi, scale] = local[i];
+    let upper = u >= mid;
+    let b = (2 * i + upper as usize) * n;
+    let t = (u - if upper { hi } else { lo }) * scale;
+    (&coef[b..b + n], t, scale)
+}
+
 /// Position on span `i` at `u` from the span's Taylor coefficients.
 #[inline(always)]
 pub(super) fn point<const P: usize, const L: usize>(
@@ -116,12 +133,7 @@ pub(super) fn point<const P: usize, const L: usize>(
     i: usize,
     u: f64,
 ) -> Point {
-    let n = (P + 1) * L;
-    let [mid, lo, hi, scale] = local[i];
-    let upper = u >= mid;
-    let b = (2 * i + upper as usize) * n;
-    let c = &coef[b..b + n];
-    let t = (u - if upper { hi } else { lo }) * scale;
+    let (c, t, _) = half_span::<P, L>(coef, local, i, u);
     let t2 = t * t;
     let t4 = t2 * t2;
     let mut a = [0.0; 8];
@@ -146,12 +158,7 @@ pub(super) fn speed<const P: usize, const L: usize>(
     i: usize,
     u: f64,
 ) -> f64 {
-    let n = (P + 1) * L;
-    let [mid, lo, hi, scale] = local[i];
-    let upper = u >= mid;
-    let b = (2 * i + upper as usize) * n;
-    let c = &coef[b..b + n];
-    let t = (u - if upper { hi } else { lo }) * scale;
+    let (c, t, scale) = half_span::<P, L>(coef, local, i, u);
     let t2 = t * t;
     let t4 = t2 * t2;
     let mut a = [0.0; 8];
