@@ -6,11 +6,12 @@
 
 mod common;
 
+use common::inputs;
 use contour_gcode::command::{Command, Move};
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Dialect, Output, Program};
 use contour_plan::ceiling::{DynamicsTable, MachineLimits};
-use contour_plan::offline::{Builder, Input, plan_all};
+use contour_plan::offline::{Input, plan_all};
 use contour_plan::{Bound, Limits, Path, lower_bound, program_lower_bound};
 
 fn path(src: &str) -> Path {
@@ -203,19 +204,6 @@ fn machine() -> MachineLimits {
         period_s: common::PERIOD,
         chord_mm: 0.001,
     }
-}
-
-/// The planner inputs of `text` (dialect detected).
-fn inputs(text: &[u8]) -> Vec<Input> {
-    let dialect = contour_gcode::dialect::detect(text);
-    let mut b = Builder::default();
-    for o in Program::new(text, dialect, InterpConfig::default()) {
-        match o {
-            Output::Command(c) => b.command(&c, 0.028).unwrap(),
-            Output::Diagnostic(d) => assert!(!d.is_error(), "{d}"),
-        }
-    }
-    b.finish().1
 }
 
 /// The bound of `text` on the built-in machine, 0.05 mm grid (as `contour plan` takes it).

@@ -180,6 +180,21 @@ fn timed(gaps: Vec<(f64, Control)>) -> Vec<(f64, Control)> {
         .collect()
 }
 
+/// Runs program `program` with controls after `gaps`: it must end at rest at its end point
+/// with its trace within the limits.
+fn ends_within_the_limits(program: usize, gaps: Vec<(f64, Control)>) -> Result<(), TestCaseError> {
+    let controls = timed(gaps);
+    let text = PROGRAMS[program];
+    let outcome = run(text, &controls)
+        .and_then(|(path, pieces)| check_end(&pieces).and(check_trace(&path, &pieces)));
+    prop_assert!(
+        outcome.is_ok(),
+        "{}\n{controls:?}\n{text}",
+        outcome.unwrap_err()
+    );
+    Ok(())
+}
+
 proptest! {
     // A fixed seed: the same cases every run, so that the known defect of the module docs,
     // which the random version below can still find, cannot make this test flaky.
@@ -195,11 +210,7 @@ proptest! {
         program in 0..PROGRAMS.len(),
         gaps in prop::collection::vec((0.0..0.12f64, control()), 0..8),
     ) {
-        let controls = timed(gaps);
-        let text = PROGRAMS[program];
-        let outcome = run(text, &controls)
-            .and_then(|(path, pieces)| check_end(&pieces).and(check_trace(&path, &pieces)));
-        prop_assert!(outcome.is_ok(), "{}\n{controls:?}\n{text}", outcome.unwrap_err());
+        ends_within_the_limits(program, gaps)?;
     }
 }
 
@@ -213,11 +224,7 @@ proptest! {
         program in 0..PROGRAMS.len(),
         gaps in prop::collection::vec((0.0..0.12f64, control()), 0..8),
     ) {
-        let controls = timed(gaps);
-        let text = PROGRAMS[program];
-        let outcome = run(text, &controls)
-            .and_then(|(path, pieces)| check_end(&pieces).and(check_trace(&path, &pieces)));
-        prop_assert!(outcome.is_ok(), "{}\n{controls:?}\n{text}", outcome.unwrap_err());
+        ends_within_the_limits(program, gaps)?;
     }
 }
 

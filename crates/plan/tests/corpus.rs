@@ -360,15 +360,7 @@ fn a_tiny_zigzag_line_is_followed_within_the_limits() {
 /// The planner's recovery steps on `text` (braking at the limits because no jerk was safe:
 /// on a static path, a planner failure).
 fn recovery_steps(text: &str) -> u64 {
-    let dialect = contour_gcode::dialect::detect(text.as_bytes());
-    let mut b = Builder::default();
-    for o in Program::new(text.as_bytes(), dialect, InterpConfig::default()) {
-        if let Output::Command(c) = o {
-            b.command(&c, 0.028).unwrap();
-        }
-    }
-    let (_, inputs) = b.finish();
-    plan_all(inputs, machine(), 1000)
+    plan_all(common::inputs(text.as_bytes()), machine(), 1000)
         .unwrap()
         .stats
         .recovery_steps

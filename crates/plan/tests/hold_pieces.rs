@@ -5,8 +5,7 @@
 
 mod common;
 
-use common::{PERIOD, limits, machine, programmed};
-use contour_plan::lookahead::Planner;
+use common::{PERIOD, limits, loaded, pull_all, pull_until, samples};
 use contour_plan::offline::sample;
 use contour_plan::{Piece, verify};
 
@@ -24,46 +23,6 @@ const PROGRAMS: [&[u8]; 4] = [
 /// Hold times, s: while accelerating, at the feed, in the arcs, and braking for the sharp
 /// corner at the end of the first arc.
 const HOLD_AT_S: [f64; 4] = [0.03, 0.13, 0.5, 0.9];
-
-/// A planner loaded with `text`'s moves (one window, finished), and the path.
-fn loaded(text: &[u8]) -> (Planner, contour_plan::Path) {
-    let path = programmed(text);
-    let mut p = Planner::new(machine(), 1000);
-    for s in &path.segments {
-        p.push_segment(s.clone()).unwrap();
-    }
-    p.finish();
-    (p, path)
-}
-
-/// Pulls pieces until the plan reaches `t_s`; false when it ended before.
-fn pull_until(p: &mut Planner, out: &mut Vec<Piece>, t_s: f64) -> bool {
-    while out.last().is_none_or(|q| q.t1_s < t_s) {
-        match p.next_piece() {
-            Some(q) => out.push(q),
-            None => return false,
-        }
-    }
-    true
-}
-
-fn pull_all(p: &mut Planner, out: &mut Vec<Piece>) {
-    while let Some(q) = p.next_piece() {
-        out.push(q);
-    }
-}
-
-/// Samples all pieces at k·T: (positions, speeds).
-fn samples(pieces: &[Piece]) -> (Vec<[f64; 6]>, Vec<f64>) {
-    let n = (pieces.last().unwrap().t1_s / PERIOD).ceil() as u64 + 1;
-    let mut cursor = 0;
-    (0..n)
-        .map(|k| {
-            let s = sample(pieces, k, PERIOD, &mut cursor).unwrap();
-            (s.position, s.speed_mm_s)
-        })
-        .unzip()
-}
 
 /// Velocity, acceleration and jerk (to 1 %) within the limits; the end point too when `ends`.
 fn assert_dynamics(pieces: &[Piece], path: &contour_plan::Path, ends: bool, name: &str) {

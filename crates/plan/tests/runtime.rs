@@ -3,52 +3,8 @@
 
 mod common;
 
-use common::{PERIOD, limits, machine, programmed};
-use contour_plan::lookahead::Planner;
-use contour_plan::offline::sample;
-use contour_plan::{Piece, verify};
-
-/// A planner loaded with `text`'s moves (one 1000-segment window, finished).
-fn loaded(text: &[u8]) -> (Planner, contour_plan::Path) {
-    let path = programmed(text);
-    let mut p = Planner::new(machine(), 1000);
-    for s in &path.segments {
-        p.push_segment(s.clone()).unwrap();
-    }
-    p.finish();
-    (p, path)
-}
-
-/// Pulls pieces until the plan reaches `t_s` (or ends).
-fn pull_until(p: &mut Planner, out: &mut Vec<Piece>, t_s: f64) {
-    while out.last().is_none_or(|q| q.t1_s < t_s) {
-        match p.next_piece() {
-            Some(q) => out.push(q),
-            None => break,
-        }
-    }
-}
-
-fn pull_all(p: &mut Planner, out: &mut Vec<Piece>) {
-    while let Some(q) = p.next_piece() {
-        out.push(q);
-    }
-}
-
-/// Samples all pieces; returns (positions, speeds).
-fn samples(pieces: &[Piece]) -> (Vec<[f64; 6]>, Vec<f64>) {
-    let end = pieces.last().unwrap().t1_s;
-    let n = (end / PERIOD).ceil() as u64 + 1;
-    let mut cursor = 0;
-    let mut pos = Vec::new();
-    let mut v = Vec::new();
-    for k in 0..n {
-        let s = sample(pieces, k, PERIOD, &mut cursor).unwrap();
-        pos.push(s.position);
-        v.push(s.speed_mm_s);
-    }
-    (pos, v)
-}
+use common::{PERIOD, limits, loaded, pull_all, pull_until, samples};
+use contour_plan::verify;
 
 fn assert_within_limits(pos: &[[f64; 6]], path: &contour_plan::Path, name: &str) {
     let r = verify::verify(pos, PERIOD, path, &limits());

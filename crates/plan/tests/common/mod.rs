@@ -6,7 +6,9 @@ use contour_gcode::command::Command;
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Output, Program};
 use contour_plan::ceiling::{DynamicsTable, MachineLimits};
-use contour_plan::{Limits, Path};
+use contour_plan::lookahead::Planner;
+use contour_plan::offline::{Builder, Input, sample};
+use contour_plan::{Limits, Path, Piece};
 
 /// The interpolation period of the built-in machine, s.
 pub const PERIOD: f64 = 125e-6;
@@ -54,4 +56,58 @@ pub fn programmed(text: &[u8]) -> Path {
         }
     }
     path
+}
+
+/// The planner inputs of `text` (dialect detected; no error diagnostics allowed).
+pub fn inputs(text: &[u8]) -> Vec<Input> {
+    let dialect = contour_gcode::dialect::detect(text);
+    let mut b = Builder::default();
+    for o in Program::new(text, dialect, InterpConfig::default()) {
+        match o {
+            Output::Command(c) => b.command(&c, 0.028).unwrap(),
+            Output::Diagnostic(d) => assert!(!d.is_error(), "{d}"),
+        }
+    }
+    b.finish().1
+}
+
+/// A planner loaded with `text`'s moves (one 1000-segment window, finished), and the path.
+pub fn loaded(text: &[u8]) -> (Planner, Path) {
+    let path = programmed(text);
+    let mut p = Planner::new(machine(), 1000);
+    for s in &path.segments {
+        p.push_segment(s.clone()).unwrap();
+    }
+    p.finish();
+    (p, path)
+}
+
+/// Pulls pieces until the plan reaches `t_s`; false when it ended before.
+pub fn pull_until(p: &mut Planner, out: &mut Vec<Piece>, t_s: f64) -> bool {
+    while out.last().is_none_or(|q| q.t1_s < t_s) {
+        match p.next_piece() {
+            Some(q) => out.push(q),
+            None => return false,
+        }
+    }
+    true
+}
+
+/// Pulls every piece left.
+pub fn pull_all(p: &mut Planner, out: &mut Vec<Piece>) {
+    while let Some(q) = p.next_piece() {
+        out.push(q);
+    }
+}
+
+/// Samples all pieces at k·T: (positions, speeds).
+pub fn samples(pieces: &[Piece]) -> (Vec<[f64; 6]>, Vec<f64>) {
+    let n = (pieces.last().unwrap().t1_s / PERIOD).ceil() as u64 + 1;
+    let mut cursor = 0;
+    (0..n)
+        .map(|k| {
+            let s = sample(pieces, k, PERIOD, &mut cursor).unwrap();
+            (s.position, s.speed_mm_s)
+        })
+        .unzip()
 }
