@@ -290,13 +290,20 @@ impl Timeline {
         piece
     }
 
-    /// Gives the planner the next logged input (`item`); its error, if it refuses it.
-    fn give(&mut self, item: &Logged) -> Result<(), PlanError> {
+    /// Gives the planner the logged inputs it wants and `log` (whose first entry is input
+    /// `log_base`) has; the error of the first one it refuses.
+    fn take_from(&mut self, log: &VecDeque<Logged>, log_base: u64) -> Option<PlanError> {
         let started = Instant::now();
-        self.consumed += 1;
-        let r = apply(&mut self.planner, item);
+        let mut error = None;
+        while self.planner.wants_input() && self.consumed < log_base + log.len() as u64 {
+            let item = &log[(self.consumed - log_base) as usize];
+            self.consumed += 1;
+            if let Err(e) = apply(&mut self.planner, item) {
+                error.get_or_insert(e);
+            }
+        }
         self.work += started.elapsed();
-        r
+        error
     }
 
     /// Plans and queues the next piece; when there is none, the timeline rests.
@@ -470,15 +477,7 @@ impl Lead {
 
     /// Gives the planner the logged inputs it wants; the error of a segment it refuses.
     pub fn feed(&mut self) -> Option<PlanError> {
-        let line = &mut self.line;
-        let mut error = None;
-        while line.planner.wants_input() && line.consumed < self.log_base + self.log.len() as u64 {
-            let item = &self.log[(line.consumed - self.log_base) as usize];
-            if let Err(e) = line.give(item) {
-                error.get_or_insert(e);
-            }
-        }
-        error
+        self.line.take_from(&self.log, self.log_base)
     }
 
     /// End of the motion queued (pieces at rest included), s.
@@ -613,11 +612,8 @@ impl Lead {
     fn prefill(&self, tail: &mut Timeline, t_cut_s: f64) {
         let until = t_cut_s + PREFILL_S;
         loop {
-            while tail.planner.wants_input() && tail.consumed < self.log_end() {
-                let item = &self.log[(tail.consumed - self.log_base) as usize];
-                // The live planner met (and reported) the same errors.
-                let _ = tail.give(item);
-            }
+            // The live planner met (and reported) the same errors.
+            let _ = tail.take_from(&self.log, self.log_base);
             if tail.planner.done() {
                 tail.ring.end();
                 return;
