@@ -75,6 +75,31 @@ pub fn brake_distance(v0: f64, a0: f64, v1: f64, a_max: f64, j_max: f64) -> f64 
     shortest(v0, a0, v1, a_max, j_max).distance(v0, a0)
 }
 
+/// Upper bound (mm) on [`brake_distance`] from speed `v0` (mm/s) and acceleration `a0`
+/// (mm/s²) to any target speed, under deceleration limit `a_max` and jerk limit `j_max`.
+///
+/// The distance is not monotone in the target under a jerk limit: a braking to a higher
+/// speed can take longer. With `a0 > 0` the braking first ramps the acceleration out
+/// (distance `r`, reaching the top speed `V`), then brakes from `(V, 0)`, so the bound is
+/// `r + max_c d(V, c)`. From rest acceleration the braking to `c` takes `(V + c) √((V − c)/J)`
+/// without a hold of the deceleration (largest at `c = V/3`) and `(V² − c²)/2A + (V + c) A/2J`
+/// with one (largest at `c = A²/2J`); the hold is reached for `V > 1.5 A²/J`. A negative `a0`
+/// only shortens the braking. The bound is the exact maximum (to rounding, which a relative
+/// 1e-12 covers) and about half of the peak speed times the full stop's duration.
+pub fn longest_braking(v0: f64, a0: f64, a_max: f64, j_max: f64) -> f64 {
+    let a_up = a0.max(0.0);
+    let tau = a_up / j_max;
+    let ramp_out = tau * (v0 + tau * (a_up / 2.0 - tau * j_max / 6.0));
+    let top = v0 + a_up * tau / 2.0;
+    let from_top = if top * j_max <= 1.5 * a_max * a_max {
+        4.0 / 3.0 * top * libm::sqrt(2.0 * top / (3.0 * j_max))
+    } else {
+        let c = a_max * a_max / (2.0 * j_max);
+        (top * top - c * c) / (2.0 * a_max) + (top + c) * a_max / (2.0 * j_max)
+    };
+    (ramp_out + from_top) * (1.0 + 1e-12) + 1e-12
+}
+
 /// The shortest braking from `(v0, a0)` to `v1` (only meaningful when braking is needed, see
 /// [`brake_distance`]).
 pub fn shortest(v0: f64, a0: f64, v1: f64, a_max: f64, j_max: f64) -> Brake {
@@ -152,6 +177,38 @@ mod tests {
             a += tau * j;
         }
         (v, a)
+    }
+
+    #[test]
+    fn longest_braking_bounds_every_target_and_is_reached() {
+        // A fixed pseudo-random set of states, budgets and targets, with slow speeds and
+        // decelerations beyond the budget among them.
+        let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut closest: f64 = 0.0;
+        for n in 0..200_000 {
+            let v0 = next() * if n % 3 == 0 { 3.0 } else { 300.0 };
+            let a_max = 100.0 + next() * 6000.0;
+            let j_max = 1000.0 + next() * 200_000.0;
+            let a0 = (next() * 2.0 - 1.0) * 1.3 * a_max;
+            let a0 = a0.min(a_max);
+            let bound = longest_braking(v0, a0, a_max, j_max);
+            for k in 0..=8 {
+                let d = brake_distance(v0, a0, v0 * k as f64 / 8.0, a_max, j_max);
+                assert!(
+                    d <= bound,
+                    "{v0} {a0} {a_max} {j_max} target {k}/8: {d} > {bound}"
+                );
+                closest = closest.max(d / bound);
+            }
+        }
+        // The bound is the maximum, not a loose cover.
+        assert!(closest > 0.999, "{closest}");
     }
 
     #[test]

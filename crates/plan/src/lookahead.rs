@@ -16,7 +16,7 @@
 //! along the path as fast as the limits allow; [`Planner::resume`] continues from there.
 //! [`Planner::abort`] holds and forgets everything not yet executed.
 
-use crate::brake::{Brake, brake_distance, landing, shortest};
+use crate::brake::{Brake, brake_distance, landing, longest_braking, shortest};
 use crate::ceiling::{
     Interval, LimitError, MachineLimits, curvature_step_cap, point_cap, segment_intervals,
 };
@@ -1109,12 +1109,9 @@ impl Planner {
         if a1 < 0.0 && v1 < a1 * a1 / (2.0 * jr) * (1.0 - REL_EPS) - 1e-12 {
             return Verdict::Limit;
         }
-        // Beyond this distance nothing can bind: any braking covers at most its peak speed
-        // times the duration of a full stop with the smallest budgets of the window (lower
-        // targets do not always need more distance under a jerk limit, but never more time).
-        let a_up = a1.max(0.0);
-        let peak = v1 + a_up * a_up / (2.0 * floor.1);
-        let prune = peak * shortest(v1, a_up, 0.0, floor.0, floor.1).duration();
+        // Beyond this distance nothing can bind: no braking to any target takes longer with
+        // the smallest budgets of the window.
+        let prune = stop_bound(v1, a1, floor);
         // Braking must fit one period at the target speed early: the steps are discrete, and
         // the last moments of a continuous braking can be shorter than a period.
         let margin = |c: f64| c * h + 1e-9;
@@ -1626,6 +1623,15 @@ impl Planner {
             self.seg_base += 1;
         }
     }
+}
+
+/// Upper bound on the distance (mm) of any braking from speed `v1` (mm/s) and acceleration `a1`
+/// (mm/s²) to any lower speed with budgets (acceleration mm/s², jerk mm/s³), and on how far
+/// [`Planner::ramp_overshoot`] looks for ceilings that ramping `a1` out reaches.
+fn stop_bound(v1: f64, a1: f64, (a_max, j_max): (f64, f64)) -> f64 {
+    let a_up = a1.max(0.0);
+    let top = v1 + a_up * a_up / (2.0 * j_max);
+    longest_braking(v1, a1, a_max, j_max).max(a_up / j_max * top)
 }
 
 /// The state after a step of jerk `j` (mm/s³) for `h` seconds from `(s0, v0, a0)` (mm, mm/s,
