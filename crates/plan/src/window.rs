@@ -34,19 +34,35 @@ struct Entry {
     j: f64,
 }
 
+/// One interval of the window with what the chain walk reads about it, kept together so
+/// that a walk touches one place per member.
+#[derive(Debug, Clone)]
+struct Node {
+    iv: Interval,
+    /// Ceiling under the current override, mm/s.
+    ceil: f64,
+    /// The next interval with a ceiling not above this one's, or [`END`].
+    next_lower: usize,
+    /// Smallest (acceleration, jerk) budgets up to `next_lower`; NaN while it is not known.
+    range: (f64, f64),
+    /// Lowest ceiling strictly between this interval and its next lower one (infinite when
+    /// they are adjacent); NaN while the next lower one is not known yet.
+    between: f64,
+    a_eff: f64,
+    /// Braking from this interval's ceiling meets the next lower one's.
+    dominated: bool,
+}
+
+/// Dropped intervals are compacted away once they are this many and half of the storage.
+const COMPACT_AFTER: usize = 256;
+
 /// The intervals between the executing position and the end of the received path.
 #[derive(Debug, Clone)]
 pub struct Window {
     base: usize,
-    ivs: VecDeque<Interval>,
-    ceil: VecDeque<f64>,
-    next_lower: VecDeque<usize>,
-    range: VecDeque<(f64, f64)>,
-    dominated: VecDeque<bool>,
-    /// Lowest ceiling strictly between an interval and its next lower one (infinite when
-    /// they are adjacent); NaN while the next lower one is not known yet.
-    between: VecDeque<f64>,
-    a_eff: VecDeque<f64>,
+    /// Global index of `nodes[0]`: nodes before `base` are dropped but not compacted yet.
+    first: usize,
+    nodes: Vec<Node>,
     stack: Vec<Entry>,
     /// Sliding-window minima of the intervals' tangential acceleration and jerk budgets:
     /// (global index, budget), increasing budgets from front to back.
@@ -61,13 +77,8 @@ impl Window {
     pub fn new(factor: f64, period_s: f64) -> Window {
         Window {
             base: 0,
-            ivs: VecDeque::new(),
-            ceil: VecDeque::new(),
-            next_lower: VecDeque::new(),
-            range: VecDeque::new(),
-            dominated: VecDeque::new(),
-            between: VecDeque::new(),
-            a_eff: VecDeque::new(),
+            first: 0,
+            nodes: Vec::new(),
             stack: Vec::new(),
             min_accel: VecDeque::new(),
             min_jerk: VecDeque::new(),
@@ -76,9 +87,17 @@ impl Window {
         }
     }
 
+    fn node(&self, idx: usize) -> &Node {
+        &self.nodes[idx - self.first]
+    }
+
+    fn node_mut(&mut self, idx: usize) -> &mut Node {
+        &mut self.nodes[idx - self.first]
+    }
+
     /// Global index one past the last interval.
     pub fn end(&self) -> usize {
-        self.base + self.ivs.len()
+        self.first + self.nodes.len()
     }
 
     /// Global index of the first interval held.
@@ -88,29 +107,29 @@ impl Window {
 
     /// Interval `idx` (global index).
     pub fn get(&self, idx: usize) -> &Interval {
-        &self.ivs[idx - self.base]
+        &self.node(idx).iv
     }
 
     /// Ceiling of interval `idx` under the current override, mm/s.
     pub fn ceiling(&self, idx: usize) -> f64 {
-        self.ceil[idx - self.base]
+        self.node(idx).ceil
     }
 
     /// The next interval after `idx` with a lower ceiling, or [`END`].
     pub fn next_lower(&self, idx: usize) -> usize {
-        self.next_lower[idx - self.base]
+        self.node(idx).next_lower
     }
 
     /// True when leaving interval `idx` at its ceiling with zero acceleration is enough to
     /// meet the ceiling of its next lower interval (which then never needs its own check).
     pub fn dominates_next(&self, idx: usize) -> bool {
-        self.dominated[idx - self.base]
+        self.node(idx).dominated
     }
 
     /// Smallest tangential (acceleration, jerk) over `idx` up to its next lower interval (or the
     /// window end).
     pub fn range_budget(&self, idx: usize) -> (f64, f64) {
-        let r = self.range[idx - self.base];
+        let r = self.node(idx).range;
         if !r.0.is_nan() {
             return r;
         }
@@ -125,7 +144,7 @@ impl Window {
     /// Lowest ceiling strictly between interval `idx` and its next lower interval (or the
     /// window end), mm/s; infinite when there is none.
     pub fn between_ceiling(&self, idx: usize) -> f64 {
-        let b = self.between[idx - self.base];
+        let b = self.node(idx).between;
         if !b.is_nan() {
             return b;
         }
@@ -133,25 +152,26 @@ impl Window {
         let pos = self.stack.partition_point(|e| e.idx <= idx);
         self.stack
             .get(pos)
-            .map_or(f64::INFINITY, |e| self.ceil[e.idx - self.base])
+            .map_or(f64::INFINITY, |e| self.node(e.idx).ceil)
     }
 
     /// Largest |acceleration| at the start of interval `idx` from which every later interval's
     /// acceleration limit can be met with the jerk available, mm/s².
     pub fn accel_entry(&self, idx: usize) -> f64 {
-        self.a_eff[idx - self.base]
+        self.node(idx).a_eff
     }
 
     /// Appends an interval.
     pub fn push(&mut self, iv: Interval) {
-        let c = iv.ceiling(self.factor);
-        self.ivs.push_back(iv);
-        self.ceil.push_back(c);
-        self.next_lower.push_back(END);
-        self.range.push_back((f64::NAN, f64::NAN));
-        self.dominated.push_back(false);
-        self.between.push_back(f64::NAN);
-        self.a_eff.push_back(iv.accel_mm_s2);
+        self.nodes.push(Node {
+            iv,
+            ceil: iv.ceiling(self.factor),
+            next_lower: END,
+            range: (f64::NAN, f64::NAN),
+            between: f64::NAN,
+            a_eff: iv.accel_mm_s2,
+            dominated: false,
+        });
         let x = self.end() - 1;
         push_min(&mut self.min_accel, x, iv.accel_mm_s2);
         push_min(&mut self.min_jerk, x, iv.jerk_mm_s3);
@@ -160,35 +180,37 @@ impl Window {
     }
 
     fn link(&mut self, x: usize) {
-        let c = self.ceil[x - self.base];
+        let c = self.node(x).ceil;
+        let x_s0 = self.node(x).iv.s0;
         let (mut ra, mut rj) = (f64::INFINITY, f64::INFINITY);
         // Stack entries have increasing ceilings and everything between two neighbours was
         // undercut by the upper one: the lowest ceiling between a popped entry and `x` is that
         // of the entry popped just before it.
         let mut above = f64::INFINITY;
         while let Some(top) = self.stack.last().copied() {
-            if self.ceil[top.idx - self.base] < c {
+            if self.node(top.idx).ceil < c {
                 break;
             }
             ra = ra.min(top.a);
             rj = rj.min(top.j);
-            let k = top.idx - self.base;
-            self.next_lower[k] = x;
-            self.range[k] = (ra, rj);
+            let period_s = self.period_s;
+            let k = self.node_mut(top.idx);
+            k.next_lower = x;
+            k.range = (ra, rj);
             // Robust to entering k at its ceiling still accelerating at its limit, and to the
             // one-period margin the planner keeps.
-            let gap = self.ivs[x - self.base].s0 - self.ivs[k].s0 - c * self.period_s;
-            let entry = self.ivs[k].accel_mm_s2.min(ra);
-            self.dominated[k] = brake_distance(self.ceil[k], entry, c, ra, rj) <= gap;
-            self.between[k] = above;
-            above = self.ceil[k];
+            let gap = x_s0 - k.iv.s0 - c * period_s;
+            let entry = k.iv.accel_mm_s2.min(ra);
+            k.dominated = brake_distance(k.ceil, entry, c, ra, rj) <= gap;
+            k.between = above;
+            above = k.ceil;
             self.stack.pop();
         }
         if let Some(top) = self.stack.last_mut() {
             top.a = top.a.min(ra);
             top.j = top.j.min(rj);
         }
-        let iv = &self.ivs[x - self.base];
+        let iv = self.node(x).iv;
         self.stack.push(Entry {
             idx: x,
             a: iv.accel_mm_s2,
@@ -197,38 +219,38 @@ impl Window {
     }
 
     fn smooth_back(&mut self, x: usize) {
-        let mut i = x - self.base;
-        while i > 0 {
+        let mut i = x;
+        while i > self.base {
             i -= 1;
-            let iv = &self.ivs[i];
-            let next = self.a_eff[i + 1];
+            let next = self.node(i + 1).a_eff;
+            let node = self.node_mut(i);
+            let iv = &node.iv;
             let val = if iv.length() > 0.0 {
                 iv.accel_mm_s2
                     .min(next + iv.jerk_mm_s3 * iv.length() / iv.budget_mm_s)
             } else {
                 iv.accel_mm_s2.min(next)
             };
-            if val >= self.a_eff[i] {
+            if val >= node.a_eff {
                 break;
             }
-            self.a_eff[i] = val;
+            node.a_eff = val;
         }
     }
 
     /// Drops intervals before global index `idx`.
     pub fn release_before(&mut self, idx: usize) {
-        while self.base < idx && !self.ivs.is_empty() {
-            self.ivs.pop_front();
-            self.ceil.pop_front();
-            self.next_lower.pop_front();
-            self.range.pop_front();
-            self.dominated.pop_front();
-            self.between.pop_front();
-            self.a_eff.pop_front();
+        let idx = idx.min(self.end());
+        while self.base < idx {
             if self.stack.first().is_some_and(|e| e.idx == self.base) {
                 self.stack.remove(0);
             }
             self.base += 1;
+        }
+        let dropped = self.base - self.first;
+        if dropped >= COMPACT_AFTER && 2 * dropped >= self.nodes.len() {
+            self.nodes.drain(..dropped);
+            self.first = self.base;
         }
         for mins in [&mut self.min_accel, &mut self.min_jerk] {
             while mins.front().is_some_and(|&(k, _)| k < self.base) {
@@ -246,13 +268,13 @@ impl Window {
     pub fn set_factor(&mut self, factor: f64) {
         self.factor = factor;
         self.stack.clear();
-        for k in 0..self.ivs.len() {
-            self.ceil[k] = self.ivs[k].ceiling(factor);
-            self.next_lower[k] = END;
-            self.range[k] = (f64::NAN, f64::NAN);
-            self.dominated[k] = false;
-            self.between[k] = f64::NAN;
-            let x = self.base + k;
+        for x in self.base..self.end() {
+            let node = self.node_mut(x);
+            node.ceil = node.iv.ceiling(factor);
+            node.next_lower = END;
+            node.range = (f64::NAN, f64::NAN);
+            node.dominated = false;
+            node.between = f64::NAN;
             self.link(x);
         }
     }
