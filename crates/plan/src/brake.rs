@@ -56,21 +56,28 @@ impl Brake {
 /// Shortest distance (mm) in which speed `v0` with acceleration `a0` can be brought to at most
 /// `v1` with zero acceleration under deceleration limit `a_max` and jerk limit `j_max`; 0 when
 /// no braking is needed (the speed never exceeds `v1` while the acceleration is ramped to 0).
+#[inline]
 pub fn brake_distance(v0: f64, a0: f64, v1: f64, a_max: f64, j_max: f64) -> f64 {
-    if a0 >= 0.0 {
-        if v0 + a0 * a0 / (2.0 * j_max) <= v1 {
-            return 0.0;
-        }
+    let reached = if a0 >= 0.0 {
+        v0 + a0 * a0 / (2.0 * j_max) <= v1
     } else {
-        if v0 <= v1 {
-            return 0.0;
-        }
-        if v0 - a0 * a0 / (2.0 * j_max) <= v1 {
-            // The speed reaches v1 while the deceleration is being ramped out.
-            let disc = (a0 * a0 - 2.0 * j_max * (v0 - v1)).max(0.0);
-            let tau = (-a0 - libm::sqrt(disc)) / j_max;
-            return tau * (v0 + tau * (a0 / 2.0 + tau * j_max / 6.0));
-        }
+        v0 <= v1
+    };
+    if reached {
+        0.0
+    } else {
+        braking_distance(v0, a0, v1, a_max, j_max)
+    }
+}
+
+/// [`brake_distance`] when a braking is needed (kept out of line: most calls need none).
+#[inline(never)]
+fn braking_distance(v0: f64, a0: f64, v1: f64, a_max: f64, j_max: f64) -> f64 {
+    if a0 < 0.0 && v0 - a0 * a0 / (2.0 * j_max) <= v1 {
+        // The speed reaches v1 while the deceleration is being ramped out.
+        let disc = (a0 * a0 - 2.0 * j_max * (v0 - v1)).max(0.0);
+        let tau = (-a0 - libm::sqrt(disc)) / j_max;
+        return tau * (v0 + tau * (a0 / 2.0 + tau * j_max / 6.0));
     }
     shortest(v0, a0, v1, a_max, j_max).distance(v0, a0)
 }

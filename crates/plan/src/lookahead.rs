@@ -1131,7 +1131,8 @@ impl Planner {
             let tau = a1 / j;
             tau * (v1 + tau * (a1 / 2.0 - tau * j / 6.0))
         };
-        let mut prev_flat = true;
+        // The ramp-out jerk at `prev`.
+        let mut prev_rj = f64::INFINITY;
         // The chain holds only the intervals not above interval i's ceiling, but a braking
         // first ramps `a1` out at the smallest jerk on the way to its target, and the speed
         // keeps rising meanwhile: it must stay under the lowest ceiling it reaches, which is
@@ -1170,7 +1171,7 @@ impl Planner {
             let (qa, qj) = self.win.range_budget(q);
             ra = ra.min(qa);
             rj = rj.min(qj);
-            prev_flat = ramp_out(rjq) <= (d - margin(c)).max(0.0);
+            prev_rj = rjq;
             skip = self.win.dominates_next(q);
             prev = q;
             lowest = above(c);
@@ -1183,7 +1184,11 @@ impl Planner {
             return verdict;
         }
         let d = self.path_end - s1;
-        if prev != i && prev_flat {
+        let prev_flat = || {
+            let c = self.win.ceiling(prev);
+            ramp_out(prev_rj) <= (self.win.get(prev).s0 - s1 - margin(c)).max(0.0)
+        };
+        if prev != i && prev_flat() {
             // The last member dominates the end of the window when braking from its ceiling
             // fits in the distance to the end.
             let pi = self.win.get(prev);

@@ -128,11 +128,19 @@ impl Window {
 
     /// Smallest tangential (acceleration, jerk) over `idx` up to its next lower interval (or the
     /// window end).
+    #[inline]
     pub fn range_budget(&self, idx: usize) -> (f64, f64) {
         let r = self.node(idx).range;
-        if !r.0.is_nan() {
-            return r;
+        if r.0.is_nan() {
+            self.stack_range_budget(idx)
+        } else {
+            r
         }
+    }
+
+    /// [`Window::range_budget`] of an interval still on the stack (no next lower one yet).
+    #[cold]
+    fn stack_range_budget(&self, idx: usize) -> (f64, f64) {
         let pos = self.stack.partition_point(|e| e.idx < idx);
         self.stack[pos..]
             .iter()
