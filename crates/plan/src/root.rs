@@ -5,8 +5,6 @@
 
 /// Steps allowed beyond the bisection count.
 const SLACK_STEPS: i32 = 1;
-/// Truncation exponent: the step towards the midpoint is `K1 · width^K2`.
-const K2: f64 = 2.0;
 
 /// For a nondecreasing `f` with `f(lo) <= 0 < f(hi)`, a bracket `(a, b)` of its sign change:
 /// `f(a) <= 0 < f(b)`, `lo <= a < b <= hi`, `b - a <= width`. `None` when the signs at the
@@ -30,7 +28,9 @@ pub fn sign_change(
     while b - a > width {
         let mid = 0.5 * (a + b);
         let radius = eps * libm::ldexp(1.0, n_max - step) - 0.5 * (b - a);
-        let delta = k1 * libm::pow(b - a, K2);
+        // The truncation step towards the midpoint, `k1 · width^2` (the exponent 2 of the
+        // method's usual choice, written as a product: `pow` costs as much as a slack).
+        let delta = k1 * ((b - a) * (b - a));
         // Interpolate (regula falsi), truncate towards the midpoint, project into the
         // minmax disc around it.
         let falsi = (fb * a - fa * b) / (fb - fa);
