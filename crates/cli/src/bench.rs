@@ -118,7 +118,7 @@ fn plan<R: BufRead>(
     m: &Machine,
 ) -> Result<Planned, u8> {
     let name = file.map_or_else(|| "<built-in>".to_owned(), |f| f.display().to_string());
-    let mut builder = Builder::default();
+    let mut builder = Builder::for_machine(machine_limits(m));
     let mut moves = 0;
     let mut failed = false;
     for item in program {

@@ -107,7 +107,7 @@ pub(crate) fn read_program(file: &FsPath, args: &ProgramArgs) -> Result<Read, u8
         eprintln!("contour: {e}");
         EXIT_USAGE
     })?;
-    let mut builder = Builder::default();
+    let mut builder = Builder::for_machine(machine_limits(&m));
     let mut blocks = 0;
     let mut failed = false;
     for item in program {

@@ -9,6 +9,8 @@
 //! (θ the turning angle), which bounds the deviation from the programmed lines; `L` is chosen
 //! so that this is at most the tolerance, and at most half of either line.
 
+use crate::ceiling::MachineLimits;
+use crate::corner;
 use crate::path::{Junction, Path, Segment};
 use crate::point::{dot, norm, sub, unit};
 use alloc::vec;
@@ -21,8 +23,9 @@ type Corner = (Point, Point, Point, f64);
 
 /// Blends every line-line corner of `path` whose first move allows blending with a positive
 /// tolerance (the smaller of the two moves' tolerances when both blend the same way); other
-/// corners are left as they are (the planner stops there).
-pub fn blend_corners(path: &Path) -> Path {
+/// corners are left as they are (the planner stops there). With a `machine`, a corner is
+/// only blended where that is faster than stopping at it ([`corner::blend_pays`]).
+pub fn blend_corners(path: &Path, machine: Option<&MachineLimits>) -> Path {
     let n = path.segments.len();
     let mut trim_start = vec![0.0; n];
     let mut trim_end = vec![0.0; n];
@@ -57,9 +60,16 @@ pub fn blend_corners(path: &Path) -> Path {
             48.0 * tolerance_mm / (23.0 * libm::sin(theta / 2.0))
         };
         let l = l.min(0.5 * la.length()).min(0.5 * lb.length());
+        let corner = (a.end, direction(&la), direction(&lb), l);
+        if let Some(m) = machine
+            && let Some(curve) = corner_curve(corner, a)
+            && !corner::blend_pays(a, b, &curve, l, m)
+        {
+            continue;
+        }
         trim_end[i] = l;
         trim_start[i + 1] = l;
-        corners[i] = Some((a.end, direction(&la), direction(&lb), l));
+        corners[i] = Some(corner);
     }
     let mut out = Path::default();
     for (i, seg) in path.segments.iter().enumerate() {
@@ -84,27 +94,31 @@ pub fn blend_corners(path: &Path) -> Path {
                 }
             }
         }
-        if let Some((c, u1, u2, l)) = corners[i] {
-            let at = |u: &Point, k: f64| -> Point { core::array::from_fn(|j| c[j] + k * u[j]) };
-            let points = vec![
-                at(&u1, -l),
-                at(&u1, -2.0 * l / 3.0),
-                at(&u1, -l / 3.0),
-                at(&u2, l / 3.0),
-                at(&u2, 2.0 * l / 3.0),
-                at(&u2, l),
-            ];
-            let end = points[5];
-            if let Ok(nurbs) = Nurbs::bezier(points, vec![1.0; 6]) {
-                out.segments.push(Segment {
-                    curve: Curve::from(nurbs),
-                    end,
-                    ..seg.clone()
-                });
-            }
+        if let Some(curve) = corners[i].and_then(|corner| corner_curve(corner, seg)) {
+            out.segments.push(curve);
         }
     }
     out
+}
+
+/// The quintic that rounds `corner`, with the feed and modes of `seg` (the line before it).
+fn corner_curve((c, u1, u2, l): Corner, seg: &Segment) -> Option<Segment> {
+    let at = |u: &Point, k: f64| -> Point { core::array::from_fn(|j| c[j] + k * u[j]) };
+    let points = vec![
+        at(&u1, -l),
+        at(&u1, -2.0 * l / 3.0),
+        at(&u1, -l / 3.0),
+        at(&u2, l / 3.0),
+        at(&u2, 2.0 * l / 3.0),
+        at(&u2, l),
+    ];
+    let end = points[5];
+    let nurbs = Nurbs::bezier(points, vec![1.0; 6]).ok()?;
+    Some(Segment {
+        curve: Curve::from(nurbs),
+        end,
+        ..seg.clone()
+    })
 }
 
 /// Corners turning by more than this (171°) are near reversals and stop exactly: a blend

@@ -579,7 +579,7 @@ mod tests {
         }
         // Blended, every point stays within the tolerance of the programmed lines, and no
         // blend is as short as the zigzag.
-        let blended = crate::blend::blend_corners(&Path { segments: out });
+        let blended = crate::blend::blend_corners(&Path { segments: out }, None);
         for s in &blended.segments {
             if line(s).is_none() {
                 assert!(s.curve.length() > 10.0 * tiny, "blend {}", s.curve.length());

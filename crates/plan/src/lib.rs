@@ -20,6 +20,7 @@ pub mod bound;
 pub mod brake;
 pub mod ceiling;
 pub mod compress;
+pub mod corner;
 pub mod limits;
 pub mod lookahead;
 pub mod offline;

@@ -33,9 +33,21 @@ pub struct Builder {
     run: Path,
     /// The inputs built so far.
     pub inputs: Vec<Input>,
+    /// The machine, when corners are only blended where that is faster than stopping.
+    machine: Option<MachineLimits>,
 }
 
 impl Builder {
+    /// A builder that blends a corner only where that is faster than stopping at it on
+    /// machine `m` ([`crate::corner::blend_pays`]); [`Builder::default`] blends every corner
+    /// the tolerance allows.
+    pub fn for_machine(m: MachineLimits) -> Builder {
+        Builder {
+            machine: Some(m),
+            ..Builder::default()
+        }
+    }
+
     /// Takes one command. Moves that go nowhere are skipped.
     pub fn command(&mut self, c: &Command, arc_radius_tolerance_mm: f64) -> Result<(), PathError> {
         match c {
@@ -69,7 +81,7 @@ impl Builder {
             self.run.segments.push(s);
         }
         let run = core::mem::take(&mut self.run);
-        let executed = blend::split_curves(&blend::blend_corners(&run));
+        let executed = blend::split_curves(&blend::blend_corners(&run, self.machine.as_ref()));
         self.inputs
             .extend(executed.segments.into_iter().map(Input::Segment));
     }

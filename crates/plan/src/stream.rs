@@ -12,6 +12,7 @@
 //! `contour simulate` plans it.
 
 use crate::blend;
+use crate::ceiling::MachineLimits;
 use crate::compress::Compressor;
 use crate::offline::Input;
 use crate::path::{Path, PathError, Segment};
@@ -33,12 +34,22 @@ pub struct StreamBuilder {
     ready: VecDeque<Input>,
     programmed_mm: f64,
     moves: usize,
+    /// The machine, when corners are only blended where that is faster than stopping.
+    machine: Option<MachineLimits>,
 }
 
 impl StreamBuilder {
     /// A builder with nothing received.
     pub fn new() -> StreamBuilder {
         StreamBuilder::default()
+    }
+
+    /// A builder that blends corners as [`crate::offline::Builder::for_machine`] does.
+    pub fn for_machine(m: MachineLimits) -> StreamBuilder {
+        StreamBuilder {
+            machine: Some(m),
+            ..StreamBuilder::default()
+        }
     }
 
     /// Takes one command. Moves that go nowhere are skipped.
@@ -115,7 +126,12 @@ impl StreamBuilder {
     /// Queues what `current` becomes between `self.previous` and `next`.
     fn emit(&mut self, current: &Segment, next: Option<&Segment>) {
         let executed = if is_line(current) {
-            blended(self.previous.as_ref(), current, next.filter(|n| is_line(n)))
+            blended(
+                self.previous.as_ref(),
+                current,
+                next.filter(|n| is_line(n)),
+                self.machine.as_ref(),
+            )
         } else {
             // Only line-line corners are blended: a curve is left as it is.
             Path {
@@ -131,7 +147,12 @@ impl StreamBuilder {
 /// What `blend_corners` makes of `current` in the window `previous, current, next`. The
 /// window's segments are tagged through their `line` (every output segment copies the line
 /// of the move it comes from; geometry never depends on it), and the lines are restored.
-fn blended(previous: Option<&Segment>, current: &Segment, next: Option<&Segment>) -> Path {
+fn blended(
+    previous: Option<&Segment>,
+    current: &Segment,
+    next: Option<&Segment>,
+    machine: Option<&MachineLimits>,
+) -> Path {
     const CURRENT: u32 = 1;
     let tagged = |s: &Segment, tag: u32| Segment {
         line: tag,
@@ -141,7 +162,7 @@ fn blended(previous: Option<&Segment>, current: &Segment, next: Option<&Segment>
     window.segments.extend(previous.map(|p| tagged(p, 0)));
     window.segments.push(tagged(current, CURRENT));
     window.segments.extend(next.map(|n| tagged(n, 2)));
-    let segments: Vec<Segment> = blend::blend_corners(&window)
+    let segments: Vec<Segment> = blend::blend_corners(&window, machine)
         .segments
         .into_iter()
         .filter(|s| s.line == CURRENT)

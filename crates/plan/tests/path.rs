@@ -103,7 +103,7 @@ fn every_sample_becomes_a_path_ending_where_its_moves_end() {
 #[test]
 fn g641_starts_the_blend_at_the_rounding_distance() {
     let (p, _) = path("G641 ADIS=0.5 G1 X10 F1000\nG1 Y10\nM30", Dialect::Siemens);
-    let blended = contour_plan::blend::blend_corners(&p);
+    let blended = contour_plan::blend::blend_corners(&p, None);
     assert_eq!(blended.segments.len(), 3, "line, blend, line");
     let first = blended.segments[0].curve.length();
     assert!(
@@ -126,10 +126,16 @@ fn near_reversals_are_not_blended() {
         "G21 G90 G64 P0.01 G1 X10 F1000\nX0 Y0.8749\nM2\n",
         Dialect::LinuxCnc,
     );
-    assert_eq!(contour_plan::blend::blend_corners(&p).segments.len(), 2);
+    assert_eq!(
+        contour_plan::blend::blend_corners(&p, None).segments.len(),
+        2
+    );
     let (p, _) = path(
         "G21 G90 G64 P0.01 G1 X10 F1000\nX0 Y1.7633\nM2\n",
         Dialect::LinuxCnc,
     );
-    assert_eq!(contour_plan::blend::blend_corners(&p).segments.len(), 3);
+    assert_eq!(
+        contour_plan::blend::blend_corners(&p, None).segments.len(),
+        3
+    );
 }

@@ -104,6 +104,7 @@ fn start(args: &DaemonArgs) -> Result<(), String> {
             requests,
             interp: m.interp_config(),
             arc_radius_tolerance_mm: m.gcode.arc_radius_tolerance_mm,
+            limits: machine_limits(&m),
         },
     );
     Ok(())

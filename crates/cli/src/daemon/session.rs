@@ -14,6 +14,7 @@ use contour_gcode::command::{Axes, Command};
 use contour_gcode::config::InterpConfig;
 use contour_gcode::program::{Output, Program};
 use contour_gcode::{Diagnostic, Dialect, Severity};
+use contour_plan::ceiling::MachineLimits;
 use contour_plan::stream::StreamBuilder;
 use serde_json::{Value, json};
 use std::io::{self, Read, Write};
@@ -33,6 +34,8 @@ pub struct Context {
     pub interp: InterpConfig,
     /// Arc radius tolerance for path building, mm.
     pub arc_radius_tolerance_mm: f64,
+    /// The machine's limits, for the choice between blending a corner and stopping at it.
+    pub limits: MachineLimits,
 }
 
 /// Serves one connection until the client closes it.
@@ -131,7 +134,7 @@ fn stream<R: Read>(
         None => contour_gcode::dialect::detect(wire.peek_body()?),
     };
     let body_end = wire.body_end_handle();
-    let mut builder = StreamBuilder::new();
+    let mut builder = StreamBuilder::for_machine(ctx.limits);
     let (mut blocks, mut warnings, mut warnings_total) = (0, Vec::new(), 0);
     let mut error = None;
     let mut listened = true;

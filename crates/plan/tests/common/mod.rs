@@ -58,10 +58,20 @@ pub fn programmed(text: &[u8]) -> Path {
     path
 }
 
-/// The planner inputs of `text` (dialect detected; no error diagnostics allowed).
+/// The planner inputs of `text` (dialect detected; no error diagnostics allowed), every
+/// corner the tolerance allows blended.
 pub fn inputs(text: &[u8]) -> Vec<Input> {
+    built(text, Builder::default())
+}
+
+/// The planner inputs of `text` as the commands build them for the built-in machine: corners
+/// blended only where that is faster than stopping.
+pub fn machine_inputs(text: &[u8]) -> Vec<Input> {
+    built(text, Builder::for_machine(machine()))
+}
+
+fn built(text: &[u8], mut b: Builder) -> Vec<Input> {
     let dialect = contour_gcode::dialect::detect(text);
-    let mut b = Builder::default();
     for o in Program::new(text, dialect, InterpConfig::default()) {
         match o {
             Output::Command(c) => b.command(&c, 0.028).unwrap(),
