@@ -10,7 +10,9 @@
 //! - stopping costs `T(v, 0)` over passing at the approach speed `v`, plus the two trimmed
 //!   line ends (`2l − L_b` longer than the blend) at `v`;
 //! - blending costs `T(v, v_b)·(v − v_b)/v` for slowing to the blend's lowest ceiling `v_b`
-//!   and back, plus the time through the blend at its ceilings less `L_b / v`,
+//!   and back (with the blend's budgets where they are lower: the planner brakes for a
+//!   ceiling with the smallest budgets up to it), plus the time through the blend at its
+//!   ceilings less `L_b / v`,
 //!
 //! where `T(v, u)` is the duration of a jerk-limited speed change (`(v−u)/A + A/J` when the
 //! acceleration limit is reached, `2√((v−u)/J)` otherwise, `(v−u)/A` under BRISK): a speed
@@ -59,12 +61,26 @@ pub fn blend_pays(
     }
     let length: f64 = through.iter().map(Interval::length).sum();
     let time: f64 = through.iter().map(|iv| iv.length() / iv.ceiling(1.0)).sum();
-    let blending = budgets.change_s(v - v_b) * (v - v_b) / v + (time - length / v);
+    // The planner brakes for the blend with the smallest budgets up to its lowest ceiling,
+    // the blend's own among them, and accelerates out of it as slowly.
+    let into = Budgets {
+        accel_mm_s2: through
+            .iter()
+            .map(|iv| iv.accel_mm_s2)
+            .fold(budgets.accel_mm_s2, f64::min),
+        jerk_mm_s3: through
+            .iter()
+            .map(|iv| iv.jerk_mm_s3)
+            .fold(budgets.jerk_mm_s3, f64::min),
+        ..budgets
+    };
+    let blending = into.change_s(v - v_b) * (v - v_b) / v + (time - length / v);
     let stopping = budgets.change_s(v) + (2.0 * trim_mm - length).max(0.0) / v;
     blending <= stopping
 }
 
 /// Tangential limits shared by the two lines.
+#[derive(Clone, Copy)]
 struct Budgets {
     accel_mm_s2: f64,
     jerk_mm_s3: f64,

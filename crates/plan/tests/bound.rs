@@ -11,7 +11,7 @@ use contour_gcode::command::{Command, Move};
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Dialect, Output, Program};
 use contour_plan::ceiling::{DynamicsTable, MachineLimits};
-use contour_plan::offline::{Input, plan_all};
+use contour_plan::offline::plan_all;
 use contour_plan::{Bound, Limits, Path, lower_bound, program_lower_bound};
 
 fn path(src: &str) -> Path {
@@ -369,18 +369,11 @@ fn feed_per_revolution_is_feed_times_spindle_speed() {
 fn every_sample_under_brisk_is_near_its_bound() {
     // BRISK limits acceleration only; the bound ignores jerk, so the two differ by the
     // discrete period and the corner blends' curvature steps alone (issue 4 targets 1.02).
+    // Built as the commands build it for the machine, with every move under BRISK: the
+    // choice between blending a corner and stopping at it depends on the mode.
     for file in common::sample_programs() {
         let name = file.display();
-        let inputs: Vec<Input> = inputs(&std::fs::read(&file).unwrap())
-            .into_iter()
-            .map(|i| match i {
-                Input::Segment(mut s) => {
-                    s.modes.soft = false;
-                    Input::Segment(s)
-                }
-                other => other,
-            })
-            .collect();
+        let inputs = common::brisk_machine_inputs(&std::fs::read(&file).unwrap());
         let bound = program_lower_bound(&inputs, &machine(), 0.05).duration_s;
         let plan = plan_all(inputs, machine(), 1000).unwrap().duration_s;
         println!(
@@ -388,10 +381,6 @@ fn every_sample_under_brisk_is_near_its_bound() {
             plan / bound
         );
         assert!(bound <= plan, "{name}: bound {bound} > planned {plan}");
-        assert!(
-            plan / bound <= 1.025,
-            "{name}: BRISK ratio {}",
-            plan / bound
-        );
+        assert!(plan / bound <= 1.02, "{name}: BRISK ratio {}", plan / bound);
     }
 }

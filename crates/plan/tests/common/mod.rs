@@ -70,6 +70,24 @@ pub fn machine_inputs(text: &[u8]) -> Vec<Input> {
     built(text, Builder::for_machine(machine()))
 }
 
+/// [`machine_inputs`] with every move under BRISK (acceleration-limited), as if programmed so.
+pub fn brisk_machine_inputs(text: &[u8]) -> Vec<Input> {
+    let dialect = contour_gcode::dialect::detect(text);
+    let mut b = Builder::for_machine(machine());
+    for o in Program::new(text, dialect, InterpConfig::default()) {
+        match o {
+            Output::Command(mut c) => {
+                if let Command::Move(m) = &mut c {
+                    m.modes.soft = false;
+                }
+                b.command(&c, 0.028).unwrap()
+            }
+            Output::Diagnostic(d) => assert!(!d.is_error(), "{d}"),
+        }
+    }
+    b.finish().1
+}
+
 fn built(text: &[u8], mut b: Builder) -> Vec<Input> {
     let dialect = contour_gcode::dialect::detect(text);
     for o in Program::new(text, dialect, InterpConfig::default()) {
