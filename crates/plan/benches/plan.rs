@@ -28,7 +28,7 @@ fn machine() -> MachineLimits {
 }
 
 fn inputs(text: &[u8]) -> Vec<Input> {
-    let mut b = Builder::default();
+    let mut b = Builder::for_machine(machine());
     for o in Program::new(text, dialect::detect(text), InterpConfig::default()) {
         if let Output::Command(c) = o {
             b.command(&c, 0.028).expect("the sample is valid");
