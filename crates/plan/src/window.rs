@@ -57,7 +57,7 @@ struct Node {
 const COMPACT_AFTER: usize = 256;
 
 /// The intervals between the executing position and the end of the received path.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Window {
     base: usize,
     /// Global index of `nodes[0]`: nodes before `base` are dropped but not compacted yet.
@@ -70,6 +70,23 @@ pub struct Window {
     min_jerk: VecDeque<(usize, f64)>,
     factor: f64,
     period_s: f64,
+}
+
+impl Clone for Window {
+    /// A copy of the intervals held, without the dropped ones not compacted away yet (the
+    /// daemon keeps clones as snapshots).
+    fn clone(&self) -> Window {
+        Window {
+            base: self.base,
+            first: self.base,
+            nodes: self.nodes[self.base - self.first..].to_vec(),
+            stack: self.stack.clone(),
+            min_accel: self.min_accel.clone(),
+            min_jerk: self.min_jerk.clone(),
+            factor: self.factor,
+            period_s: self.period_s,
+        }
+    }
 }
 
 impl Window {

@@ -4,6 +4,8 @@
 mod common;
 
 use common::{PERIOD, limits, loaded, pull_all, pull_until, samples};
+use contour_plan::lookahead::Planner;
+use contour_plan::offline::Input;
 use contour_plan::verify;
 
 fn assert_within_limits(pos: &[[f64; 6]], path: &contour_plan::Path, name: &str) {
@@ -110,4 +112,45 @@ fn abort_stops_in_a_controlled_way_and_drops_the_rest() {
     assert!(worst(&r.velocity) <= 1.0 + 1e-6);
     assert!(worst(&r.acceleration) <= 1.0 + 1e-6);
     assert!(worst(&r.jerk) <= 1.01);
+}
+
+#[test]
+fn a_clone_taken_mid_program_plans_the_same_rest() {
+    // The daemon replans from clones (snapshots): a clone must carry the whole state, the
+    // window's intervals after the executed ones included, and nothing of what it dropped.
+    // A dense program through a 200-segment window drops (and compacts) many intervals.
+    let mut text = Vec::new();
+    contour_samples::dense_finishing(&mut text, 3000).unwrap();
+    let inputs = common::inputs(&text);
+    let mut p = Planner::new(common::machine(), 200);
+    let mut next = 0;
+    // Feeds from input `next` on as the planner asks; the next piece.
+    let step = |p: &mut Planner, next: &mut usize| {
+        while p.wants_input() {
+            match inputs.get(*next) {
+                Some(Input::Segment(s)) => p.push_segment(s.clone()).unwrap(),
+                Some(Input::Stop) => p.push_stop(),
+                Some(Input::Dwell(d)) => p.push_dwell(*d),
+                None => p.finish(),
+            }
+            *next += 1;
+        }
+        p.next_piece()
+    };
+    let mut t = 0.0;
+    while t < 3.0 {
+        t = step(&mut p, &mut next).expect("the program is longer").t1_s;
+    }
+    let (mut copy, mut copy_next) = (p.clone(), next);
+    let mut compared = 0;
+    while let Some(a) = step(&mut p, &mut next) {
+        let b = step(&mut copy, &mut copy_next).expect("the copy ends with the original");
+        assert_eq!(
+            (a.t0_s, a.t1_s, a.s0_mm, a.v0_mm_s, a.a0_mm_s2, a.jerk_mm_s3),
+            (b.t0_s, b.t1_s, b.s0_mm, b.v0_mm_s, b.a0_mm_s2, b.jerk_mm_s3)
+        );
+        compared += 1;
+    }
+    assert!(step(&mut copy, &mut copy_next).is_none());
+    assert!(compared > 1000, "{compared} pieces after the clone");
 }
