@@ -164,6 +164,13 @@ impl ArcLengthTable {
         Some(ArcLengthTable { leaves, length })
     }
 
+    /// Prefetches the first `leaves` entries of the table (a hint; see
+    /// [`crate::prefetch`]).
+    #[inline]
+    pub fn prefetch_start(&self, leaves: usize) {
+        crate::prefetch::prefetch(&self.leaves[..leaves.min(self.leaves.len())]);
+    }
+
     /// Number of leaves (table entries).
     pub fn leaf_count(&self) -> usize {
         self.leaves.len()
@@ -183,29 +190,37 @@ impl ArcLengthTable {
         self.solve(i, s)
     }
 
-    /// Like [`ArcLengthTable::u_at_s`], starting the leaf search at `cursor`
-    /// (O(1) for monotone `s`), and updating it.
+    /// [`ArcLengthTable::u_at_s`] (the same result, bit for bit), starting the leaf search at
+    /// `cursor` (O(1) for monotone `s`), and updating it.
     #[inline]
     pub fn u_at_s_cursor(&self, s: f64, cursor: &mut Cursor) -> Inverse {
-        let n = self.leaves.len();
-        let mut i = cursor.leaf.min(n - 1);
-        let l = &self.leaves[i];
-        if s < l.s0 || s > l.s0 + l.len {
-            i = if i + 1 < n
-                && s >= self.leaves[i + 1].s0
-                && s <= self.leaves[i + 1].s0 + self.leaves[i + 1].len
-            {
-                i + 1
-            } else {
-                self.find(s)
-            };
-        }
+        let i = self.find_from(cursor.leaf, s);
         cursor.leaf = i;
         self.solve(i, s)
     }
 
+    /// The leaf holding `s`: the last one starting at or before it (the first leaf when none
+    /// does, or for NaN).
     fn find(&self, s: f64) -> usize {
         self.leaves.partition_point(|l| l.s0 <= s).saturating_sub(1)
+    }
+
+    /// [`ArcLengthTable::find`], trying leaf `from` and the two after it first: the leaf
+    /// starts decide alone, exactly as in the binary search, so both agree.
+    #[inline]
+    fn find_from(&self, from: usize, s: f64) -> usize {
+        let n = self.leaves.len();
+        let starts_by = |j: usize| j < n && self.leaves[j].s0 <= s;
+        let i = from.min(n - 1);
+        if starts_by(i) {
+            if !starts_by(i + 1) {
+                return i;
+            }
+            if !starts_by(i + 2) {
+                return i + 1;
+            }
+        }
+        self.find(s)
     }
 
     #[inline]
@@ -329,4 +344,41 @@ fn build_leaves(
     leaf.ci = chebyshev::fit(&u_nodes);
     out.out.push(leaf);
     *out.s += len;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nurbs::Nurbs;
+    use alloc::vec;
+
+    #[test]
+    fn the_cursor_finds_what_the_search_finds() {
+        let points = vec![
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [10.0, 8.0, 0.0, 0.0, 0.0, 0.0],
+            [20.0, -6.0, 1.0, 0.0, 0.0, 0.0],
+            [30.0, 9.0, -1.0, 0.0, 0.0, 0.0],
+            [40.0, -4.0, 2.0, 0.0, 0.0, 0.0],
+            [50.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        ];
+        let knots = vec![0.0, 0.0, 0.0, 0.0, 0.3, 0.6, 1.0, 1.0, 1.0, 1.0];
+        let weights = vec![1.0, 0.7, 1.0, 0.8, 1.0, 1.0];
+        let curve = Nurbs::new(3, knots, points, weights).unwrap();
+        let table = ArcLengthTable::new(&curve);
+        assert!(table.leaf_count() > 3);
+        let mut probes = vec![-1.0, f64::NAN, table.length(), table.length() + 1.0];
+        for l in &table.leaves {
+            probes.extend([l.s0, l.s0.next_down(), l.s0.next_up(), l.s0 + 0.5 * l.len]);
+        }
+        for from in 0..table.leaf_count() + 2 {
+            for &s in &probes {
+                let mut cursor = Cursor { leaf: from };
+                let (found, searched) = (table.u_at_s_cursor(s, &mut cursor), table.u_at_s(s));
+                assert_eq!(found.u.to_bits(), searched.u.to_bits(), "s {s} from {from}");
+                assert_eq!(found.piece, searched.piece);
+                assert_eq!(cursor.leaf, table.find(s));
+            }
+        }
+    }
 }

@@ -67,6 +67,9 @@ impl Parametric for Geometry {
     }
 }
 
+/// Arc-length leaves [`Curve::prefetch_start`] prefetches.
+const START_LEAVES: usize = 2;
+
 /// A curve ready for real-time use: geometry plus arc-length table.
 ///
 /// Building allocates (the table); every method taking `s` is
@@ -193,6 +196,18 @@ impl Curve {
     /// Curvature `κ` (1/mm) at arc length `s`.
     pub fn curvature_at_s(&self, s: f64) -> f64 {
         self.frame_at_s(s).curvature
+    }
+
+    /// Prefetches what the first evaluations near the start of the curve read: the first
+    /// arc-length leaves and, for a NURBS, the first span's knots, control points and
+    /// reciprocals. A hint for a real-time caller about to enter the curve (see
+    /// [`crate::prefetch`]); it changes no result.
+    #[inline]
+    pub fn prefetch_start(&self) {
+        self.table.prefetch_start(START_LEAVES);
+        if let Geometry::Nurbs(n) = &self.geom {
+            n.prefetch_start();
+        }
     }
 
     /// Number of smooth pieces (knot spans; 1 for lines and arcs).

@@ -21,6 +21,7 @@ mod error;
 mod line;
 mod nurbs;
 mod param;
+pub mod prefetch;
 mod quadrature;
 mod vector;
 

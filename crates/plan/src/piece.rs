@@ -8,7 +8,7 @@
 
 use crate::path::Segment;
 use alloc::sync::Arc;
-use contour_geom::Point;
+use contour_geom::{Cursor, Point};
 
 /// A stretch of the feed profile with constant path jerk on one segment.
 #[derive(Debug, Clone)]
@@ -62,6 +62,14 @@ impl Piece {
     /// The setpoint at time `t_s`. At or after the end of a piece that stops at its segment's
     /// end, the position is the programmed end point exactly.
     pub fn sample(&self, t_s: f64) -> Sample {
+        self.sample_with(t_s, &mut Cursor::default())
+    }
+
+    /// [`Piece::sample`] (the same setpoint, bit for bit), finding the arc-length leaf from
+    /// `cursor` and updating it: O(1) when the times increase along one segment. A cursor
+    /// belongs to one segment; on another segment it is merely a poor first guess.
+    #[inline]
+    pub fn sample_with(&self, t_s: f64, cursor: &mut Cursor) -> Sample {
         let seg = &self.segment;
         if self.stops_at_end && t_s >= self.t1_s {
             return Sample {
@@ -72,7 +80,7 @@ impl Piece {
         }
         let (s, v, a) = self.state_at(t_s);
         let s = s.clamp(0.0, seg.curve.length());
-        let d = seg.curve.derivs_at_s(s);
+        let d = seg.curve.derivs_at_s_cursor(s, cursor);
         let v = v.max(0.0);
         let mut out = Sample {
             position: d.p,

@@ -274,6 +274,17 @@ impl Nurbs {
         split::split_at(self, cuts)
     }
 
+    /// Prefetches what evaluating the first span reads: its knots, control points, span
+    /// index and reciprocals (a hint; see [`crate::prefetch`]).
+    #[inline]
+    pub(crate) fn prefetch_start(&self) {
+        let p = self.degree;
+        crate::prefetch::prefetch(&self.knots[..2 * p + 2]);
+        crate::prefetch::prefetch(&self.pw[..p + 1]);
+        crate::prefetch::prefetch(&self.spans[..1]);
+        crate::prefetch::prefetch(&self.inv[..1]);
+    }
+
     #[inline(always)]
     fn span_inv(&self, i: usize) -> &basis::SpanInv {
         &self.inv[i]
