@@ -31,7 +31,9 @@
 //! For cycle `k`, `t = k as f64 * period_s` (from the integer, never accumulated). Pieces with
 //! `t1_s <= t` are skipped (and returned); the first piece with `t1_s > t` is sampled with
 //! [`Piece::sample`] (pieces are contiguous in time, so it covers `t`; were there a gap, the
-//! next piece would be sampled clamped to its start). When no such piece is in the ring yet (the planner is behind) the cycle
+//! next piece would be sampled clamped to its start), through [`Piece::sample_with`] and a
+//! cursor kept for the current segment, which gives the same setpoint without searching the
+//! arc-length table every cycle. When no such piece is in the ring yet (the planner is behind) the cycle
 //! is *starved*: the position is held where the last piece ended (or, before any piece, at the
 //! start position) with zero velocity and acceleration, and [`FLAG_STARVED`] is set. When the
 //! last piece has ended and [`Item::End`] follows it, the cycle is the *end of program*:
@@ -44,7 +46,9 @@
 //! (`stops_at_end`) and start the next pieces at rest where it stopped, or replan from the
 //! current time.
 
-use contour_geom::Point;
+use alloc::sync::Arc;
+use contour_geom::prefetch::prefetch;
+use contour_geom::{Cursor, Point};
 use contour_plan::{Piece, Sample};
 use core::fmt;
 use rtrb::{Consumer, Producer, PushError, RingBuffer};
@@ -133,6 +137,8 @@ pub fn channel(capacity: usize, period_s: f64, start: Point) -> (Feeder, Sampler
             ..Sample::default()
         },
         ended: false,
+        ahead: Ahead::Done,
+        cursor: Cursor::default(),
         starved: 0,
         lost_returns: 0,
     };
@@ -198,6 +204,24 @@ impl Feeder {
     }
 }
 
+/// Preparing the next piece's first cycle while the current piece is sampled, so that a
+/// piece switch does not wait for memory the loop has not touched for seconds. The switch
+/// itself prefetches the ring slots the next switch will use (the piece ring's slot, written by
+/// the planner long ago, and the return ring's); when the next piece starts a new segment,
+/// whose data were last touched when it was planned, the following cycles prefetch that
+/// segment, one level of indirection per cycle (a prefetch does not wait, but reading the
+/// addresses of the next level does). Prefetches are hints: they change no setpoint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Ahead {
+    /// If the next piece runs on another segment, prefetch that segment's header.
+    Segment,
+    /// If the next piece runs on another segment, prefetch the start of its curve's tables
+    /// ([`contour_geom::Curve::prefetch_start`]).
+    Curve,
+    /// Nothing left to prepare until the next switch.
+    Done,
+}
+
 /// The real-time side: one setpoint per cycle, without allocating, freeing or locking.
 pub struct Sampler {
     input: Consumer<Item>,
@@ -208,6 +232,10 @@ pub struct Sampler {
     /// Held setpoint when starved or after the end: at rest.
     hold: Sample,
     ended: bool,
+    /// How far the next piece's first cycle has been prepared.
+    ahead: Ahead,
+    /// Where the current segment was sampled last (its arc-length leaf).
+    cursor: Cursor,
     starved: u64,
     lost_returns: u64,
 }
@@ -239,7 +267,8 @@ impl Sampler {
     ///
     /// Call it with `k = 0, 1, 2, …`; the sampler only moves forward through the pieces (a
     /// smaller `k` than before samples the current piece clamped to its start). Bounded work:
-    /// one curve evaluation plus one ring operation per piece that ended since the last call.
+    /// one curve evaluation plus one ring operation per piece that ended since the last call,
+    /// and a few prefetches of what the next switch will read (see [`Ahead`]).
     #[inline]
     pub fn step(&mut self, k: u64) -> Output {
         let t = k as f64 * self.period_s;
@@ -250,11 +279,16 @@ impl Sampler {
                 flags: FLAG_END,
             };
         }
+        // A cycle that switches pieces prepares nothing more (it is the slow one already).
+        let mut switched = false;
         loop {
             if let Some(piece) = &self.current
                 && piece.t1_s > t
             {
-                let sample = piece.sample(t);
+                let sample = piece.sample_with(t, &mut self.cursor);
+                if !switched {
+                    self.prepare_next();
+                }
                 return Output {
                     k,
                     sample,
@@ -264,9 +298,19 @@ impl Sampler {
             // The current piece (if any) has ended at t: look for the next one.
             match self.input.pop() {
                 Ok(Item::Piece(next)) => {
+                    if self
+                        .current
+                        .as_ref()
+                        .is_none_or(|done| !Arc::ptr_eq(&done.segment, &next.segment))
+                    {
+                        self.cursor = Cursor::default();
+                    }
                     if let Some(done) = self.current.replace(next) {
                         self.retire(done);
                     }
+                    self.prefetch_slots();
+                    self.ahead = Ahead::Segment;
+                    switched = true;
                 }
                 Ok(Item::End) => {
                     self.ended = true;
@@ -299,6 +343,50 @@ impl Sampler {
                     };
                 }
             }
+        }
+    }
+
+    /// Takes the next stage of preparing the next piece's first cycle (see [`Ahead`]), after
+    /// a cycle that sampled the current piece without switching to it.
+    #[inline]
+    fn prepare_next(&mut self) {
+        self.ahead = match self.ahead {
+            Ahead::Done => return,
+            Ahead::Segment => match self.next_on_other_segment() {
+                Some(next) => {
+                    prefetch(&*next.segment);
+                    Ahead::Curve
+                }
+                None => Ahead::Done,
+            },
+            Ahead::Curve => {
+                if let Some(next) = self.next_on_other_segment() {
+                    next.segment.curve.prefetch_start();
+                }
+                Ahead::Done
+            }
+        };
+    }
+
+    /// Prefetches the next item's slot in the piece ring, written by the planner long ago, and
+    /// the return ring's next slot.
+    #[inline]
+    fn prefetch_slots(&mut self) {
+        if let Ok(next) = self.input.peek() {
+            prefetch(next);
+        }
+        if let Ok(mut slot) = self.returns.write_chunk_uninit(1) {
+            prefetch(slot.as_mut_slices().0);
+        }
+    }
+
+    /// The next piece in the ring, when it runs on another segment than the current one.
+    #[inline]
+    fn next_on_other_segment(&self) -> Option<&Piece> {
+        let current = self.current.as_ref()?;
+        match self.input.peek() {
+            Ok(Item::Piece(next)) if !Arc::ptr_eq(&next.segment, &current.segment) => Some(next),
+            _ => None,
         }
     }
 
