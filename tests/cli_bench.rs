@@ -55,6 +55,10 @@ fn bench_json_reports_ordered_percentiles() {
         v["compute_cpu_us"].is_null(),
         "CPU time without --cpu-time: {v}"
     );
+    assert!(
+        v["breakdown"].is_null(),
+        "breakdown without --breakdown: {v}"
+    );
     // The loop sleeps between cycles: each sleep gives the CPU up.
     assert!(
         v["context_switches"]["voluntary"].as_u64().unwrap() > 0,
@@ -98,6 +102,43 @@ fn bench_measures_cpu_time_when_asked() {
     ordered(&v, "compute_cpu_us");
     assert_eq!(v["compute_cpu_us"]["count"], v["cycles"], "{v}");
     ordered(&v, "compute_us");
+}
+
+#[test]
+fn bench_breaks_the_compute_down_by_kind_of_cycle() {
+    let (code, out, err) = contour(&["bench", "--seconds", "0.5", "--json", "--breakdown"]);
+    assert_eq!(code, 0, "stderr: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"));
+    let b = &v["breakdown"];
+    let kinds = [
+        "plain",
+        "switch_same_segment",
+        "switch_new_segment",
+        "catch_up",
+    ];
+    let counted: u64 = kinds
+        .iter()
+        .map(|k| b[k]["count"].as_u64().unwrap_or_else(|| panic!("{k}: {b}")))
+        .sum();
+    assert_eq!(Some(counted), v["cycles"].as_u64(), "{v}");
+    assert!(b["plain"]["count"].as_u64().unwrap() > 0, "{b}");
+    // The built-in program switches pieces every few cycles and segments within a second.
+    assert!(
+        b["switch_same_segment"]["count"].as_u64().unwrap() > 0,
+        "{b}"
+    );
+    assert!(
+        b["switch_new_segment"]["count"].as_u64().unwrap() > 0,
+        "{b}"
+    );
+    let over: u64 = kinds
+        .iter()
+        .map(|k| b[k]["over_target"].as_u64().unwrap())
+        .sum();
+    assert_eq!(Some(over), v["target"]["cycles_over"].as_u64(), "{v}");
+    let (code, out, err) = contour(&["bench", "--seconds", "0.2", "--breakdown"]);
+    assert_eq!(code, 0, "stderr: {err}");
+    assert!(out.contains("\nswitch, new segment "), "{out}");
 }
 
 #[test]

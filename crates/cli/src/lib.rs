@@ -129,6 +129,10 @@ enum Command {
         /// wall-clock tail a little).
         #[arg(long)]
         cpu_time: bool,
+        /// Also show the compute times by kind of cycle (plain, piece switch on the same
+        /// segment or onto a new one, catch-up), to see what the tail is made of.
+        #[arg(long)]
+        breakdown: bool,
     },
     /// Plan the program, run it through the real-time loop at the machine period and
     /// publish the setpoints over iceoryx2 to a spawned `contour axis-sim`; print the timing
@@ -283,7 +287,15 @@ pub fn main() -> ExitCode {
             seconds,
             json,
             cpu_time,
-        } => bench::run(file.as_deref(), &program, seconds, json, cpu_time),
+            breakdown,
+        } => bench::run(
+            file.as_deref(),
+            &program,
+            seconds,
+            json,
+            cpu_time,
+            breakdown,
+        ),
         Command::Run {
             file,
             program,

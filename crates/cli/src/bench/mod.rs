@@ -26,15 +26,22 @@
 //!   raises the wall-clock tail, so it is off by default. Time the guest kernel does not
 //!   know was taken (no steal time reported, interrupts) still counts as CPU time.
 //!
+//! With `--breakdown` the compute times are also shown by what the cycle did (a plain
+//! cycle, a piece switch on the same segment or onto a new one, a catch-up cycle; see
+//! [`breakdown`]).
+//!
 //! A program shorter than the run is looped: lap `n` is the same pieces with their times
 //! shifted by `n` times the program's duration, so the loop never reaches the end of the
 //! program and always runs for the requested time. Between laps the setpoints jump back to
 //! the program's start (no axis is attached, nothing checks continuity here).
 
+mod breakdown;
+
 use crate::check::{machine, open};
 use crate::report::render;
 use crate::simulate::machine_limits;
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
+use breakdown::{Breakdown, CycleLog};
 use contour_gcode::program::{Output, Program};
 use contour_gcode::{Dialect, Severity};
 use contour_interp::rt::monotonic_ns;
@@ -287,6 +294,8 @@ struct RtResult {
     /// Cycles whose compute exceeded the target, wall clock.
     over_target: u64,
     noise: Noise,
+    /// Every cycle's compute time (empty without `--breakdown`).
+    log: CycleLog,
 }
 
 fn us(ns: u64) -> f64 {
@@ -317,14 +326,21 @@ fn row(name: &str, s: &Summary) -> String {
     )
 }
 
+/// Cycles the `--breakdown` log has room for: the run, and a second more for the time the
+/// loop takes to notice the stop.
+fn breakdown_capacity(seconds: f64, period_s: f64) -> usize {
+    ((seconds + 1.0) / period_s).ceil() as usize
+}
+
 /// `contour bench`: returns the exit code. With `cpu_time`, each cycle is also measured in
-/// thread CPU time.
+/// thread CPU time; with `breakdown`, the compute times are also reported by kind of cycle.
 pub fn run(
     file: Option<&FsPath>,
     args: &ProgramArgs,
     seconds: f64,
     as_json: bool,
     cpu_time: bool,
+    breakdown: bool,
 ) -> u8 {
     if !(seconds.is_finite() && seconds > 0.0) {
         eprintln!("contour: --seconds must be a positive number of seconds, got {seconds}");
@@ -367,6 +383,12 @@ pub fn run(
 
     let start = p.pieces[0].sample(p.pieces[0].t0_s).position;
     let (mut feeder, sampler) = channel(RING_ITEMS, period_s, start);
+    let kept_pieces = breakdown.then(|| p.pieces.clone());
+    let log_cycles = if breakdown {
+        breakdown_capacity(seconds, period_s)
+    } else {
+        0
+    };
     let mut looper = Looper {
         pieces: p.pieces,
         duration_s: p.duration_s,
@@ -405,11 +427,17 @@ pub fn run(
                 contour_interp::rt_alloc::mark_current_thread();
                 let mut sink = LastSink::default();
                 let mut runner = Runner::new(RtConfig::default()).measure_cpu_time(cpu_time);
-                let stats = runner.run(&mut sampler, &mut sink, &stop);
+                let mut log = CycleLog::with_capacity(log_cycles);
+                let stats = if breakdown {
+                    runner.run_with_hook(&mut sampler, &mut sink, &stop, &mut log)
+                } else {
+                    runner.run(&mut sampler, &mut sink, &stop)
+                };
                 let result = RtResult {
                     stats,
                     over_target: runner.compute_histogram().count_above(TARGET_NS),
                     noise: Noise::probe(NOISE_PROBE),
+                    log,
                 };
                 (result, sampler, sink)
             })
@@ -435,8 +463,11 @@ pub fn run(
     drop(sampler);
     let sink = std::hint::black_box(sink);
 
+    let breakdown =
+        kept_pieces.map(|pieces| Breakdown::new(&result.log, &pieces, program_s, period_s));
     let report = Report {
         stats: result.stats,
+        breakdown,
         over_target: result.over_target,
         noise: result.noise,
         period_s,
@@ -460,6 +491,7 @@ pub fn run(
 /// What is printed.
 struct Report<'a> {
     stats: Stats,
+    breakdown: Option<Breakdown>,
     over_target: u64,
     noise: Noise,
     period_s: f64,
@@ -510,6 +542,7 @@ impl Report<'_> {
             "compute_us": summary_json(&s.compute_ns),
             "compute_cpu_us": s.compute_cpu_ns.as_ref().map(summary_json),
             "latency_us": summary_json(&s.latency_ns),
+            "breakdown": self.breakdown.as_ref().map(Breakdown::json),
             "context_switches": {
                 "voluntary": s.context_switches.voluntary,
                 "involuntary": s.context_switches.involuntary,
@@ -583,6 +616,17 @@ impl Report<'_> {
                 "(CPU time includes reading the CPU clock, a system call: about the difference \
                  of the two p50s)"
             );
+        }
+        if let Some(b) = &self.breakdown {
+            let _ = writeln!(t);
+            let _ = writeln!(
+                t,
+                "{:<22} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8}",
+                "compute by cycle, µs", "cycles", "p50", "p99", "p99.9", "max", ">target"
+            );
+            for r in b.table_rows() {
+                let _ = writeln!(t, "{r}");
+            }
         }
         let _ = writeln!(t);
         let _ = writeln!(
