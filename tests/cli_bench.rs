@@ -112,6 +112,7 @@ fn bench_breaks_the_compute_down_by_kind_of_cycle() {
     let b = &v["breakdown"];
     let kinds = [
         "plain",
+        "prefetching",
         "switch_same_segment",
         "switch_new_segment",
         "catch_up",

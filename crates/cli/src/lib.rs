@@ -129,8 +129,9 @@ enum Command {
         /// wall-clock tail a little).
         #[arg(long)]
         cpu_time: bool,
-        /// Also show the compute times by kind of cycle (plain, piece switch on the same
-        /// segment or onto a new one, catch-up), to see what the tail is made of.
+        /// Also show the compute times by kind of cycle (plain, plain while prefetching a new
+        /// segment, piece switch on the same segment or onto a new one, catch-up), to see
+        /// what the tail is made of.
         #[arg(long)]
         breakdown: bool,
     },

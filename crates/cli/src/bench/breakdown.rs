@@ -5,7 +5,9 @@
 //! and whether it was the first cycle of its wake-up, in storage allocated before the loop;
 //! the hook runs outside the measured compute time. Afterwards each cycle is classified by
 //! replaying the sampler's rule on the looped pieces' end times: a cycle whose time has passed
-//! the current piece's end switches pieces, onto the same segment or a new one.
+//! the current piece's end switches pieces, onto the same segment or a new one; the two
+//! cycles after a switch to a piece whose successor lies on another segment are the ones in
+//! which the sampler prefetches that segment.
 
 use super::{TARGET_NS, summary_json, us};
 use contour_interp::{Histogram, Hook, Piece, Summary};
@@ -17,6 +19,8 @@ use std::sync::Arc;
 pub(super) enum Kind {
     /// The first cycle of a wake-up, sampling the piece the previous cycle sampled.
     Plain,
+    /// A plain cycle in which the sampler also prefetches the next piece's new segment.
+    Prefetch,
     /// The first cycle of a wake-up, switching to a later piece on the same segment.
     SwitchSameSegment,
     /// The first cycle of a wake-up, switching to a piece on another segment.
@@ -27,8 +31,9 @@ pub(super) enum Kind {
 
 impl Kind {
     /// Every kind, in the order printed.
-    pub(super) const ALL: [Kind; 4] = [
+    pub(super) const ALL: [Kind; 5] = [
         Kind::Plain,
+        Kind::Prefetch,
         Kind::SwitchSameSegment,
         Kind::SwitchNewSegment,
         Kind::CatchUp,
@@ -38,6 +43,7 @@ impl Kind {
     pub(super) fn label(self) -> &'static str {
         match self {
             Kind::Plain => "plain",
+            Kind::Prefetch => "plain, prefetching",
             Kind::SwitchSameSegment => "switch, same segment",
             Kind::SwitchNewSegment => "switch, new segment",
             Kind::CatchUp => "catch-up",
@@ -48,6 +54,7 @@ impl Kind {
     fn key(self) -> &'static str {
         match self {
             Kind::Plain => "plain",
+            Kind::Prefetch => "prefetching",
             Kind::SwitchSameSegment => "switch_same_segment",
             Kind::SwitchNewSegment => "switch_new_segment",
             Kind::CatchUp => "catch_up",
@@ -109,9 +116,23 @@ impl Breakdown {
         let mut kinds: Vec<(Kind, Histogram)> =
             Kind::ALL.iter().map(|&k| (k, Histogram::new())).collect();
         let mut pieces_seen = Switches::new(pieces, duration_s);
+        // Cycles without a switch still to prefetch in (the sampler's two stages).
+        let mut stages: u8 = 0;
         for (k, (&ns, &first)) in log.compute_ns.iter().zip(&log.first_of_wake).enumerate() {
-            let kind = match (first, pieces_seen.advance(k as f64 * period_s)) {
+            let switch = pieces_seen.advance(k as f64 * period_s);
+            let prefetching = switch.is_none() && stages > 0;
+            if switch.is_some() {
+                stages = if pieces_seen.next_is_new_segment() {
+                    2
+                } else {
+                    0
+                };
+            } else {
+                stages = stages.saturating_sub(1);
+            }
+            let kind = match (first, switch) {
                 (false, _) => Kind::CatchUp,
+                (true, None) if prefetching => Kind::Prefetch,
                 (true, None) => Kind::Plain,
                 (true, Some(false)) => Kind::SwitchSameSegment,
                 (true, Some(true)) => Kind::SwitchNewSegment,
@@ -186,6 +207,12 @@ impl<'a> Switches<'a> {
             t1 += self.lap as f64 * self.duration_s;
         }
         t1
+    }
+
+    /// Whether the piece after the current one lies on another segment.
+    fn next_is_new_segment(&self) -> bool {
+        let after = (self.next + 1) % self.pieces.len();
+        !Arc::ptr_eq(&self.pieces[self.next].segment, &self.pieces[after].segment)
     }
 
     /// Moves to the piece that covers `t_s`, as the sampler does: `None` when it is the

@@ -27,8 +27,8 @@
 //!   know was taken (no steal time reported, interrupts) still counts as CPU time.
 //!
 //! With `--breakdown` the compute times are also shown by what the cycle did (a plain
-//! cycle, a piece switch on the same segment or onto a new one, a catch-up cycle; see
-//! [`breakdown`]).
+//! cycle, one that also prefetches the next piece's new segment, a piece switch on the same
+//! segment or onto a new one, a catch-up cycle; see [`breakdown`]).
 //!
 //! A program shorter than the run is looped: lap `n` is the same pieces with their times
 //! shifted by `n` times the program's duration, so the loop never reaches the end of the
