@@ -9,10 +9,10 @@
 //!
 //! - stopping costs `T(v, 0)` over passing at the approach speed `v`, plus the two trimmed
 //!   line ends (`2l − L_b` longer than the blend) at `v`;
-//! - blending costs `T(v, v_b)·(v − v_b)/v` for slowing to the blend's lowest ceiling `v_b`
-//!   and back (with the blend's budgets where they are lower: the planner brakes for a
-//!   ceiling with the smallest budgets up to it), plus the time through the blend at its
-//!   ceilings less `L_b / v`,
+//! - blending costs half of `T(v, v_b)·(v − v_b)/v` for accelerating from the blend's lowest
+//!   ceiling `v_b`, the other half for braking into it as the planner brakes (for each
+//!   ceiling lower than all before it, with the smallest budgets up to it, the blend's
+//!   among them), plus the time through the blend at its ceilings less `L_b / v`,
 //!
 //! where `T(v, u)` is the duration of a jerk-limited speed change (`(v−u)/A + A/J` when the
 //! acceleration limit is reached, `2√((v−u)/J)` otherwise, `(v−u)/A` under BRISK): a speed
@@ -61,22 +61,45 @@ pub fn blend_pays(
     }
     let length: f64 = through.iter().map(Interval::length).sum();
     let time: f64 = through.iter().map(|iv| iv.length() / iv.ceiling(1.0)).sum();
-    // The planner brakes for the blend with the smallest budgets up to its lowest ceiling,
-    // the blend's own among them, and accelerates out of it as slowly.
-    let into = Budgets {
-        accel_mm_s2: through
-            .iter()
-            .map(|iv| iv.accel_mm_s2)
-            .fold(budgets.accel_mm_s2, f64::min),
-        jerk_mm_s3: through
-            .iter()
-            .map(|iv| iv.jerk_mm_s3)
-            .fold(budgets.jerk_mm_s3, f64::min),
-        ..budgets
-    };
-    let blending = into.change_s(v - v_b) * (v - v_b) / v + (time - length / v);
+    let blending = braking_into(&through, budgets, v, m.period_s)
+        + 0.5 * budgets.change_s(v - v_b) * (v - v_b) / v
+        + (time - length / v);
     let stopping = budgets.change_s(v) + (2.0 * trim_mm - length).max(0.0) / v;
     blending <= stopping
+}
+
+/// Time (s) that braking from `v` (mm/s) for the blend's intervals `through` loses against
+/// passing at `v`, as the planner brakes: for each ceiling that is lower than all before it
+/// (and not already met by braking from the one before, as the planner's chain skips it),
+/// with the smallest budgets up to it, the line's among them. Accelerating out is counted
+/// apart, with the line's budgets (half of a speed change each way).
+fn braking_into(through: &[Interval], line: Budgets, v: f64, period_s: f64) -> f64 {
+    let mut before = line;
+    let mut lowest: Option<&Interval> = None;
+    let mut worst: f64 = 0.0;
+    for iv in through {
+        let c = iv.ceiling(1.0);
+        let below = lowest.is_none_or(|p| c < p.ceiling(1.0));
+        let met = lowest.is_some_and(|p| {
+            let gap = iv.s0 - p.s0 - c * period_s;
+            crate::brake::brake_distance(
+                p.ceiling(1.0),
+                0.0,
+                c,
+                before.accel_mm_s2,
+                before.jerk_mm_s3,
+            ) <= gap
+        });
+        if below && !met && c < v {
+            worst = worst.max(0.5 * before.change_s(v - c) * (v - c) / v);
+        }
+        if below {
+            lowest = Some(iv);
+        }
+        before.accel_mm_s2 = before.accel_mm_s2.min(iv.accel_mm_s2);
+        before.jerk_mm_s3 = before.jerk_mm_s3.min(iv.jerk_mm_s3);
+    }
+    worst
 }
 
 /// Tangential limits shared by the two lines.
