@@ -14,6 +14,10 @@
 //!   `3 |K_i| c s̈ + |K'_i| c³ ≤ (1 − ρ) J_i` at the interval's budget speed `c`;
 //! - the tangential jerk limit is what is left: `|T_i| s⃛ ≤ J_i − |K'_i| c³ − 3 |K_i| c s̈`.
 //!
+//! Near a curvature step inside a curve (a knot), the acceleration step takes
+//! [`CURVATURE_STEP_SHARE`] of the sampled jerk, so the intervals within three periods' travel
+//! of it have their budgets and ceiling computed with the rest of each axis's jerk limit.
+//!
 //! The budget speed is the ceiling with the feed at the highest override (200 %), so feed
 //! override never invalidates a budget. Under BRISK the jerk limit is the acceleration limit
 //! reached in one interpolation period, and jerk does not limit the speed.
@@ -39,6 +43,19 @@ pub const MAX_OVERRIDE: f64 = 2.0;
 /// Smallest share of the straight-line tangential acceleration and jerk an interval keeps for
 /// speed changes; tighter curves get a lower ceiling instead.
 pub const MIN_SHARE: f64 = 0.25;
+/// Share of an axis's jerk limit that the acceleration step at a curvature step (a knot or a
+/// junction where the curvature jumps) may take in the sampled jerk under SOFT; near a step
+/// inside a curve, the intervals the samples of its jerk stencils reach keep the rest for the
+/// path's own jerk.
+pub const CURVATURE_STEP_SHARE: f64 = 0.25;
+/// Largest weight of an acceleration step `Δa` in the sampled jerk, in units of `Δa / T`: the
+/// third difference of the samples is the mean of the jerk under a quadratic B-spline three
+/// periods wide, whose peak is 3/4.
+const STEP_JERK_WEIGHT: f64 = 0.75;
+/// Periods on either side of a curvature step whose samples share a jerk stencil with it:
+/// the path within the travel of that time (at the step's cap) keeps its jerk to
+/// `1 − CURVATURE_STEP_SHARE` of the limit.
+const STEP_ZONE_STENCIL_PERIODS: f64 = 3.0;
 
 /// Acceleration and jerk factors per dynamics mode (DYNNORM, DYNPOS, DYNROUGH, DYNSEMIFIN,
 /// DYNFINISH), applied to the axis limits of the blocks that run under that mode.
@@ -225,6 +242,15 @@ pub fn segment_intervals(
     for &(s, _) in &knots {
         breaks.push(s);
     }
+    let zones = if seg.modes.soft {
+        step_zones(&knots, len, &acc, m.period_s)
+    } else {
+        Vec::new()
+    };
+    for &(lo, hi) in &zones {
+        breaks.extend([lo, hi]);
+    }
+    let reserved = jerk.map(|j| j * (1.0 - CURVATURE_STEP_SHARE));
     // Every knot span starts an interval: the third derivative of a spline (and with it the
     // jerk from the curvature rate) steps at knots, which sampling inside a longer interval
     // can miss.
@@ -274,6 +300,8 @@ pub fn segment_intervals(
                 mx.widen(1.02);
             }
             prev = next;
+            let mid = 0.5 * (a + b);
+            let near_step = zones.iter().any(|&(lo, hi)| lo < mid && mid < hi);
             out.push(interval(
                 s_start + a,
                 s_start + b,
@@ -282,7 +310,7 @@ pub fn segment_intervals(
                 rapid,
                 &vel,
                 &acc,
-                &jerk,
+                if near_step { &reserved } else { &jerk },
                 seg.modes.soft,
                 m,
             )?);
@@ -311,8 +339,25 @@ pub fn point_cap(s: f64, cap: f64) -> Interval {
     }
 }
 
+/// The stretches of path (mm from the segment start, within `[0, len_mm]`) around the
+/// curvature steps `knots` (position mm, cap mm/s) whose travel shares a sampled jerk stencil
+/// with the step: [`STEP_ZONE_STENCIL_PERIODS`] periods at the cap, plus what the highest
+/// tangential acceleration the axis limits `acc` (mm/s²) allow adds in that time.
+fn step_zones(knots: &[(f64, f64)], len_mm: f64, acc: &[f64; 6], period_s: f64) -> Vec<(f64, f64)> {
+    let a_mm_s2 = libm::sqrt(acc.iter().map(|a| a * a).sum::<f64>());
+    let t_s = STEP_ZONE_STENCIL_PERIODS * period_s;
+    knots
+        .iter()
+        .map(|&(s, cap)| {
+            let w_mm = t_s * (cap + 0.5 * t_s * a_mm_s2);
+            ((s - w_mm).max(0.0), (s + w_mm).min(len_mm))
+        })
+        .collect()
+}
+
 /// Highest speed at which a jump of the curvature vector from `l` to `r` keeps the axis
-/// acceleration step within one period of jerk (SOFT) or within the acceleration (BRISK).
+/// acceleration step's share of the sampled jerk within [`CURVATURE_STEP_SHARE`] of the jerk
+/// limit (SOFT), or the step within the acceleration limit (BRISK).
 pub fn curvature_step_cap(
     l: &Derivs,
     r: &Derivs,
@@ -326,7 +371,7 @@ pub fn curvature_step_cap(
         let dk = (l.d2[i] - r.d2[i]).abs();
         if dk > 1e-9 {
             let allowed = if soft {
-                jerk[i] * period_s / 3.0
+                CURVATURE_STEP_SHARE * jerk[i] * period_s / STEP_JERK_WEIGHT
             } else {
                 acc[i]
             };

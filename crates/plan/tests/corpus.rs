@@ -41,19 +41,11 @@ const THREADS: usize = 2;
 
 /// Corpus programs (relative to the corpus root) that fail today, with the violation. The
 /// planner is being fixed; remove an entry when its program passes.
-const KNOWN_FAILURES: &[(&str, &str)] = &[
-    (
-        "linuxcnc/nurbs/G5/Curva_Chitarra_m3_G5.ngc",
-        "jerk Y 1.018 of the limit at t = 2.078 s (the curvature-step cap at a junction takes \
-         one period's jerk for the acceleration step and reserves none for the path's own \
-         jerk; it passed before arc-length tables changed by rounding)",
-    ),
-    (
-        "camotics/la_peinture__la_peinture.gc",
-        "jerk X 1.015 of the limit at t = 0.692 s (recovery steps near a 90° corner blend; \
-         at t = 5.774 s before the safety check saw the ramp-out's ceilings)",
-    ),
-];
+const KNOWN_FAILURES: &[(&str, &str)] = &[(
+    "camotics/la_peinture__la_peinture.gc",
+    "jerk X 1.015 of the limit at t = 7.522 s (recovery steps near a 90° corner blend; \
+     at t = 0.692 s and t = 5.774 s before)",
+)];
 
 fn corpus() -> Option<PathBuf> {
     let dir = Path::new(concat!(
@@ -317,6 +309,28 @@ fn every_corpus_program_is_within_limits_and_tolerance() {
         unexpected.len(),
         unexpected.join("\n")
     );
+}
+
+/// Asserts that the corpus program `name` (relative to the corpus root) passes as in the
+/// corpus test; skipped when the corpus is missing.
+fn assert_corpus_program_passes(name: &str) {
+    let Some(root) = corpus() else {
+        eprintln!("corpus: ../shared/gcode-corpus is missing: {name} skipped");
+        return;
+    };
+    match run(&root.join(name)) {
+        Outcome::Passed(..) => {}
+        Outcome::Failed(why) | Outcome::Rejected(why) => panic!("{name}: {why}"),
+    }
+}
+
+/// Curva_Chitarra_m3_G5.ngc: a G5.2 curve opened at its zero-speed start has a knot where
+/// the curvature jumps, capped at 0.37 mm/s. The landing on that cap rode the jerk limit of
+/// the straight stretch before the knot up to it, and the acceleration step at the knot
+/// added its share of the sampled jerk on top: jerk Y 1.0105 of the limit at t = 2.0954 s.
+#[test]
+fn the_path_near_a_knot_leaves_the_curvature_step_its_share_of_the_jerk() {
+    assert_corpus_program_passes("linuxcnc/nurbs/G5/Curva_Chitarra_m3_G5.ngc");
 }
 
 /// Asserts that `text` plans within every bound and reaches its end.
