@@ -795,7 +795,7 @@ impl Planner {
         if braking && self.v > c * (1.0 + 1e-3) {
             // Well above the ceiling (an override cut): commit to the shortest braking to it,
             // followed exactly.
-            let b = shortest(self.v, self.a, c, amax, jmax);
+            let b = self.braking_within(c, (amax, jmax));
             let at = self.s + b.distance(self.v, self.a);
             let clear = self.lowest_ceiling_until(self.cur_iv + 1, at) >= c;
             if clear {
@@ -852,6 +852,38 @@ impl Planner {
             self.a = 0.0;
             self.close_at_rest();
         }
+    }
+
+    /// The shortest braking from the current state to `target` (mm/s) within the budgets
+    /// `(ra, rj)` (mm/s², mm/s³) and those of every interval it crosses (the smallest of the
+    /// window where that does not settle), for a braking that is followed to its end.
+    fn braking_within(&self, target: f64, (ra, rj): (f64, f64)) -> Brake {
+        let (v, a) = (self.v, self.a);
+        let (mut ra, mut rj) = (ra, rj);
+        for _ in 0..8 {
+            let b = shortest(v, a, target, ra, rj);
+            let (ca, cj) = self.budgets_until(self.s + b.distance(v, a));
+            if ca >= ra && cj >= rj {
+                return b;
+            }
+            (ra, rj) = (ra.min(ca), rj.min(cj));
+        }
+        let (wa, wj) = self.win.min_budget();
+        shortest(v, a, target, ra.min(wa), rj.min(wj))
+    }
+
+    /// Smallest tangential budgets (acceleration mm/s², jerk mm/s³) of the intervals from the
+    /// current one up to path position `end` (mm).
+    fn budgets_until(&self, end: f64) -> (f64, f64) {
+        let (mut ra, mut rj) = (f64::INFINITY, f64::INFINITY);
+        let mut i = self.cur_iv;
+        while i < self.win.end() && self.win.get(i).s0 <= end {
+            let iv = self.win.get(i);
+            ra = ra.min(iv.accel_mm_s2);
+            rj = rj.min(iv.jerk_mm_s3);
+            i += 1;
+        }
+        (ra, rj)
     }
 
     /// The highest safe jerk in `[lo, hi]` to the resolution `(hi − lo)·2^-BISECTION_STEPS`,

@@ -264,3 +264,20 @@ fn early_hold_and_override_steps_end_at_rest_at_the_end_point() {
         }
     }
 }
+
+/// Found by [`random_controls_keep_the_limits`]: on the arc between exact stops, an override
+/// of 93 % and then two cuts to 0 (jerk X 39 times the limit at sample 2942). The cut's
+/// committed braking took the jerk budget of the interval it began in (41 464 mm/s³) and ran
+/// into arc intervals of 24 271; when the override came back, the deceleration left could
+/// not be ramped out at their jerk before the speed reached zero, and the recovery stopped
+/// with 700 mm/s² still on (a step of acceleration).
+#[test]
+fn override_cuts_on_the_arc_keep_the_limits() {
+    let gaps = vec![
+        (0.10490477637355343, Control::Resume),
+        (0.11037864065104246, Control::Override(0.9267530235055353)),
+        (0.11358187821913829, Control::Override(0.0)),
+        (0.02125292630351441, Control::Override(0.0)),
+    ];
+    ends_within_the_limits(1, gaps).unwrap();
+}
