@@ -32,6 +32,9 @@ use contour_gcode::command::PathControl;
 const BISECTION_STEPS: usize = 18;
 /// First bracketing step of the warm-started jerk search, in units of the resolution.
 const WARM_START_STEPS: f64 = 4.0;
+/// Bisection steps for the speed an override cut's braking brakes to when arriving at the
+/// new ceiling would not be safe ([`Planner::cut_braking`]).
+const CUT_TARGET_STEPS: usize = 24;
 /// Binding constraints tried one after another by the jerk search before it bisects.
 const MAX_ROOT_TRIES: usize = 3;
 /// Relative slack on speed comparisons.
@@ -793,13 +796,10 @@ impl Planner {
         let overspeed = self.v > c * (1.0 + 1e-6);
         let braking = overspeed && brake_distance(self.v, self.a, c, amax, jmax) > 0.0;
         if braking && self.v > c * (1.0 + 1e-3) {
-            // Well above the ceiling (an override cut): commit to the shortest braking to it,
-            // followed exactly.
-            let b = self.braking_within(c, (amax, jmax));
-            let at = self.s + b.distance(self.v, self.a);
-            let clear = self.lowest_ceiling_until(self.cur_iv + 1, at) >= c;
-            if clear {
-                self.continue_landing((b, at, c, false), h);
+            // Well above the ceiling (an override cut): commit to the shortest braking to it
+            // (or below it, see `cut_braking`), followed exactly.
+            if let Some((b, at, target)) = self.cut_braking(c, (amax, jmax), h) {
+                self.continue_landing((b, at, target, false), h);
                 return;
             }
         }
@@ -852,6 +852,49 @@ impl Planner {
             self.a = 0.0;
             self.close_at_rest();
         }
+    }
+
+    /// After an override cut to ceiling `c` (mm/s): the braking to commit to within the
+    /// budgets `(ra, rj)` and those of all it crosses, with where it ends (mm) and the speed
+    /// there (mm/s). That is the shortest braking to `c`, or, where arriving at `c` with zero
+    /// acceleration would leave no safe step (a corner blend just after: its lower ceilings
+    /// could no longer be met), the one to the highest lower speed whose arrival is safe. A
+    /// braking that would pass a ceiling below `c` on the way is not committed to (`None`).
+    fn cut_braking(&self, c: f64, budgets: (f64, f64), h: f64) -> Option<(Brake, f64, f64)> {
+        let clear = |target: f64| {
+            let b = self.braking_within(target, budgets);
+            let at = self.s + b.distance(self.v, self.a);
+            (self.lowest_ceiling_until(self.cur_iv + 1, at) >= c).then_some((b, at, target))
+        };
+        let first = clear(c)?;
+        if self.arrival_at_is_safe(first.1, c, h) {
+            return Some(first);
+        }
+        let (mut lo, mut hi, mut best) = (0.0, c, None);
+        for _ in 0..CUT_TARGET_STEPS {
+            let mid = 0.5 * (lo + hi);
+            match clear(mid) {
+                Some(found) if self.arrival_at_is_safe(found.1, mid, h) => {
+                    best = Some(found);
+                    lo = mid;
+                }
+                _ => hi = mid,
+            }
+        }
+        best.or(Some(first))
+    }
+
+    /// Whether arriving at path position `at` (mm) at `speed` (mm/s) with zero acceleration
+    /// leaves a safe step (holding the speed, or braking at the interval's jerk limit).
+    fn arrival_at_is_safe(&self, at: f64, speed: f64, h: f64) -> bool {
+        let i = self.locate(at, self.cur_iv);
+        if i >= self.win.end() {
+            return false;
+        }
+        let floor = self.win.min_budget();
+        [0.0, -self.win.get(i).jerk_mm_s3]
+            .into_iter()
+            .any(|j| self.check_from((at, speed, 0.0), i, j, h, floor) == Verdict::Safe)
     }
 
     /// The shortest braking from the current state to `target` (mm/s) within the budgets

@@ -281,3 +281,37 @@ fn override_cuts_on_the_arc_keep_the_limits() {
     ];
     ends_within_the_limits(1, gaps).unwrap();
 }
+/// Found by [`random_controls_keep_the_limits`]: override changes and cuts through the blended
+/// corners (jerk Y 16 times the limit at sample 3350). The cut to 15 % came 0.13 mm before a
+/// corner blend; its committed braking reached the new ceiling (7.3 mm/s) with zero
+/// acceleration 6 µm before the blend, whose ceilings fall to 2.3 mm/s and below within
+/// micrometres: from there no jerk was safe, and the recovery braked through the blend at the
+/// line's jerk.
+#[test]
+fn override_cuts_through_corner_blends_keep_the_limits() {
+    let gaps = vec![
+        (0.09799860809309528, Control::Override(1.2118703240870172)),
+        (0.11422141321862414, Control::Override(1.3394613385722376)),
+        (0.04235716550953471, Control::Override(0.19947793295073904)),
+        (0.08226575190792652, Control::Resume),
+        (0.0, Control::Override(0.4465764256015224)),
+        (0.06772706855685723, Control::Override(0.14571532455898964)),
+    ];
+    ends_within_the_limits(0, gaps).unwrap();
+}
+
+/// Found by [`random_controls_keep_the_limits`]: a hold and an override cut to 0 on the
+/// nanometre moves (more than 200 000 pieces). The hold's braking ends a few picometres before
+/// the reversal after the 25 nm move with a speed of 1e-14 mm/s and 1e-10 mm/s² left, not at
+/// rest; after the resume every step keeps that acceleration (jerk 0) and the speed drifts
+/// below zero, without end.
+#[test]
+#[ignore = "known planner defect: a hold's braking on nanometre moves ends just off rest, and the steps never settle"]
+fn a_hold_and_a_cut_on_nanometre_moves_end() {
+    let gaps = vec![
+        (0.09230082803856483, Control::Resume),
+        (0.02516495312721795, Control::Hold),
+        (0.002254727550387106, Control::Override(0.0)),
+    ];
+    ends_within_the_limits(3, gaps).unwrap();
+}
