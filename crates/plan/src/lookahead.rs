@@ -32,9 +32,9 @@ use contour_gcode::command::PathControl;
 const BISECTION_STEPS: usize = 18;
 /// First bracketing step of the warm-started jerk search, in units of the resolution.
 const WARM_START_STEPS: f64 = 4.0;
-/// Bisection steps for the speed an override cut's braking brakes to when arriving at the
-/// new ceiling would not be safe ([`Planner::cut_braking`]).
-const CUT_TARGET_STEPS: usize = 24;
+/// Bisection steps for the speed a recovery's braking brakes to when arriving at its target
+/// would not be safe ([`Planner::safe_braking`]).
+const SAFE_TARGET_STEPS: usize = 24;
 /// Binding constraints tried one after another by the jerk search before it bisects.
 const MAX_ROOT_TRIES: usize = 3;
 /// Relative slack on speed comparisons.
@@ -148,6 +148,9 @@ pub struct Planner {
     /// (path position, speed there), if it does (see [`Planner::brake_to_rest`]).
     hold_brake: Option<(Brake, Option<(f64, f64)>)>,
 }
+
+/// A braking a recovery commits to: the braking, where it ends (mm), the speed there (mm/s).
+type Committed = (Brake, f64, f64);
 
 /// A constraint the jerk search solves for before it bisects.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -806,11 +809,21 @@ impl Planner {
         if let (false, Some((target, (ra, rj)))) = (braking, ahead) {
             // Missed by a hair: the shortest braking to the constraint's speed overshoots its
             // position by as little as possible and ends with zero acceleration, where giving
-            // up the deceleration would overshoot by far more.
+            // up the deceleration would overshoot by far more. Where arriving at that speed
+            // would leave no safe step (the first interval of a corner blend, whose next
+            // ceilings fall faster than a braking can follow), the braking goes on to the
+            // highest lower speed whose arrival is safe, within the budgets of all it crosses.
+            // (A stop keeps its braking: it must not be passed.)
             let (ra, rj) = (ra.min(amax), rj.min(jmax));
             if brake_distance(self.v, self.a, target, ra, rj) > 0.0 {
-                let b = shortest(self.v, self.a, target, ra, rj);
-                let at = self.s + b.distance(self.v, self.a);
+                let safe = (target > 0.0)
+                    .then(|| self.safe_braking(target, (ra, rj), h, |_, _| true))
+                    .flatten()
+                    .and_then(|(_, safe)| safe);
+                let (b, at, target) = safe.unwrap_or_else(|| {
+                    let b = shortest(self.v, self.a, target, ra, rj);
+                    (b, self.s + b.distance(self.v, self.a), target)
+                });
                 self.continue_landing((b, at, target, target == 0.0), h);
                 return;
             }
@@ -860,20 +873,37 @@ impl Planner {
     /// acceleration would leave no safe step (a corner blend just after: its lower ceilings
     /// could no longer be met), the one to the highest lower speed whose arrival is safe. A
     /// braking that would pass a ceiling below `c` on the way is not committed to (`None`).
-    fn cut_braking(&self, c: f64, budgets: (f64, f64), h: f64) -> Option<(Brake, f64, f64)> {
-        let clear = |target: f64| {
-            let b = self.braking_within(target, budgets);
+    fn cut_braking(&self, c: f64, budgets: (f64, f64), h: f64) -> Option<Committed> {
+        let clear = |_: &Brake, at: f64| self.lowest_ceiling_until(self.cur_iv + 1, at) >= c;
+        let (first, safe) = self.safe_braking(c, budgets, h, clear)?;
+        Some(safe.unwrap_or(first))
+    }
+
+    /// The braking to `target` (mm/s) within the budgets `(ra, rj)` and those of all it
+    /// crosses, with where it ends (mm) and `target`, if `clear` accepts it (given where it
+    /// ends); and the braking to the highest speed at most `target` (bisection) that `clear`
+    /// accepts and whose arrival, with zero acceleration, is safe, if any (the first one when
+    /// its arrival is).
+    fn safe_braking(
+        &self,
+        target: f64,
+        budgets: (f64, f64),
+        h: f64,
+        clear: impl Fn(&Brake, f64) -> bool,
+    ) -> Option<(Committed, Option<Committed>)> {
+        let braking = |speed: f64| {
+            let b = self.braking_within(speed, budgets);
             let at = self.s + b.distance(self.v, self.a);
-            (self.lowest_ceiling_until(self.cur_iv + 1, at) >= c).then_some((b, at, target))
+            clear(&b, at).then_some((b, at, speed))
         };
-        let first = clear(c)?;
-        if self.arrival_at_is_safe(first.1, c, h) {
-            return Some(first);
+        let first = braking(target)?;
+        if self.arrival_at_is_safe(first.1, target, h) {
+            return Some((first, Some(first)));
         }
-        let (mut lo, mut hi, mut best) = (0.0, c, None);
-        for _ in 0..CUT_TARGET_STEPS {
+        let (mut lo, mut hi, mut best) = (0.0, target, None);
+        for _ in 0..SAFE_TARGET_STEPS {
             let mid = 0.5 * (lo + hi);
-            match clear(mid) {
+            match braking(mid) {
                 Some(found) if self.arrival_at_is_safe(found.1, mid, h) => {
                     best = Some(found);
                     lo = mid;
@@ -881,7 +911,7 @@ impl Planner {
                 _ => hi = mid,
             }
         }
-        best.or(Some(first))
+        Some((first, best))
     }
 
     /// Whether arriving at path position `at` (mm) at `speed` (mm/s) with zero acceleration

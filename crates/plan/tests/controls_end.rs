@@ -315,3 +315,21 @@ fn a_hold_and_a_cut_on_nanometre_moves_end() {
     ];
     ends_within_the_limits(3, gaps).unwrap();
 }
+
+/// Found by [`random_controls_keep_the_limits`]: an override cut and a hold at once before a
+/// blended corner (jerk X 1.028 of the limit at sample 3145). Braking for the blend, no jerk
+/// was safe after the cut; the recovery followed the shortest braking to the blend's first
+/// ceiling (2.28 mm/s), arriving there with zero acceleration where the next ceilings (2.00,
+/// 1.75, ... 0.80 mm/s within 8 µm) could no longer be met, and braked on through the blend
+/// at the jerk of its first interval, above the budgets of the next ones.
+#[test]
+fn an_override_cut_with_a_hold_keeps_the_limits() {
+    let gaps = vec![
+        (0.10937946682783897, Control::Override(1.3942623844808495)),
+        (0.09740954236963383, Control::Override(0.7499181069612376)),
+        (0.11800379143708563, Control::Resume),
+        (0.054649358901290974, Control::Override(0.17961562033528883)),
+        (0.0, Control::Hold),
+    ];
+    ends_within_the_limits(0, gaps).unwrap();
+}

@@ -41,11 +41,7 @@ const THREADS: usize = 2;
 
 /// Corpus programs (relative to the corpus root) that fail today, with the violation. The
 /// planner is being fixed; remove an entry when its program passes.
-const KNOWN_FAILURES: &[(&str, &str)] = &[(
-    "camotics/la_peinture__la_peinture.gc",
-    "jerk X 1.015 of the limit at t = 7.522 s (recovery steps near a 90° corner blend; \
-     at t = 0.692 s and t = 5.774 s before)",
-)];
+const KNOWN_FAILURES: &[(&str, &str)] = &[];
 
 fn corpus() -> Option<PathBuf> {
     let dir = Path::new(concat!(
@@ -331,6 +327,16 @@ fn assert_corpus_program_passes(name: &str) {
 #[test]
 fn the_path_near_a_knot_leaves_the_curvature_step_its_share_of_the_jerk() {
     assert_corpus_program_passes("linuxcnc/nurbs/G5/Curva_Chitarra_m3_G5.ngc");
+}
+
+/// la_peinture.gc: braking down a line into a tight 90° corner blend whose ceilings fall from
+/// 2.28 to 0.80 mm/s within 8 µm, no jerk was safe; the recovery followed the shortest braking
+/// to the blend's first ceiling, arriving there with zero acceleration where the next ones
+/// could no longer be met, and braked on through the blend at the jerk of its first interval,
+/// above the budgets of the next ones: jerk X 1.015 of the limit at t = 7.522 s.
+#[test]
+fn a_recovery_braking_arrives_where_the_next_ceilings_can_be_met() {
+    assert_corpus_program_passes("camotics/la_peinture__la_peinture.gc");
 }
 
 /// Asserts that `text` plans within every bound and reaches its end.
