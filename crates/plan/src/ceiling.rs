@@ -14,9 +14,10 @@
 //!   `3 |K_i| c s̈ + |K'_i| c³ ≤ (1 − ρ) J_i` at the interval's budget speed `c`;
 //! - the tangential jerk limit is what is left: `|T_i| s⃛ ≤ J_i − |K'_i| c³ − 3 |K_i| c s̈`.
 //!
-//! Near a curvature step inside a curve (a knot), the acceleration step takes
+//! Near a curvature step inside a curve (a knot), the acceleration step takes up to
 //! [`CURVATURE_STEP_SHARE`] of the sampled jerk, so the intervals within three periods' travel
-//! of it have their budgets and ceiling computed with the rest of each axis's jerk limit.
+//! of it have their budgets and ceiling computed with what the step, at the fastest speed it
+//! can be crossed with, leaves of each axis's jerk limit.
 //!
 //! The budget speed is the ceiling with the feed at the highest override (200 %), so feed
 //! override never invalidates a budget. Under BRISK the jerk limit is the acceleration limit
@@ -45,16 +46,14 @@ pub const MAX_OVERRIDE: f64 = 2.0;
 pub const MIN_SHARE: f64 = 0.25;
 /// Share of an axis's jerk limit that the acceleration step at a curvature step (a knot or a
 /// junction where the curvature jumps) may take in the sampled jerk under SOFT; near a step
-/// inside a curve, the intervals the samples of its jerk stencils reach keep the rest for the
-/// path's own jerk.
+/// inside a curve, the intervals the samples of its jerk stencils reach keep what it takes
+/// for the path's own jerk.
 pub const CURVATURE_STEP_SHARE: f64 = 0.25;
 /// Largest weight of an acceleration step `Δa` in the sampled jerk, in units of `Δa / T`: the
 /// third difference of the samples is the mean of the jerk under a quadratic B-spline three
 /// periods wide, whose peak is 3/4.
 const STEP_JERK_WEIGHT: f64 = 0.75;
-/// Periods on either side of a curvature step whose samples share a jerk stencil with it:
-/// the path within the travel of that time (at the step's cap) keeps its jerk to
-/// `1 − CURVATURE_STEP_SHARE` of the limit.
+/// Periods on either side of a curvature step whose samples share a jerk stencil with it.
 const STEP_ZONE_STENCIL_PERIODS: f64 = 3.0;
 
 /// Acceleration and jerk factors per dynamics mode (DYNNORM, DYNPOS, DYNROUGH, DYNSEMIFIN,
@@ -224,6 +223,12 @@ pub fn segment_intervals(
     };
     // Curvature steps at knots inside the curve become point caps, and interval ends.
     let mut knots: Vec<(f64, f64)> = Vec::new();
+    let mut zones: Vec<StepZone> = Vec::new();
+    let top_mm_s = if rapid {
+        f64::INFINITY
+    } else {
+        feed * MAX_OVERRIDE
+    };
     for piece in 1..seg.curve.piece_count() {
         let (s, _) = seg.curve.piece_s_range(piece);
         let h = 1e-9 * len.max(1.0);
@@ -235,6 +240,17 @@ pub fn segment_intervals(
         let cap = curvature_step_cap(&l, &r, &jerk, &acc, seg.modes.soft, m.period_s);
         if cap.is_finite() && s > 0.0 && s < len {
             knots.push((s, cap));
+            if seg.modes.soft {
+                let speed = cap.min(top_mm_s);
+                zones.push(step_zone(
+                    s,
+                    (&l, &r),
+                    speed,
+                    len,
+                    (&acc, &jerk),
+                    m.period_s,
+                ));
+            }
         }
     }
     let mut breaks: Vec<f64> = (0..=n).map(|k| len * k as f64 / n as f64).collect();
@@ -242,15 +258,9 @@ pub fn segment_intervals(
     for &(s, _) in &knots {
         breaks.push(s);
     }
-    let zones = if seg.modes.soft {
-        step_zones(&knots, len, &acc, m.period_s)
-    } else {
-        Vec::new()
-    };
-    for &(lo, hi) in &zones {
-        breaks.extend([lo, hi]);
+    for z in &zones {
+        breaks.extend([z.lo_mm, z.hi_mm]);
     }
-    let reserved = jerk.map(|j| j * (1.0 - CURVATURE_STEP_SHARE));
     // Every knot span starts an interval: the third derivative of a spline (and with it the
     // jerk from the curvature rate) steps at knots, which sampling inside a longer interval
     // can miss.
@@ -301,7 +311,12 @@ pub fn segment_intervals(
             }
             prev = next;
             let mid = 0.5 * (a + b);
-            let near_step = zones.iter().any(|&(lo, hi)| lo < mid && mid < hi);
+            let mut kept = jerk;
+            for z in zones.iter().filter(|z| z.lo_mm < mid && mid < z.hi_mm) {
+                for i in 0..6 {
+                    kept[i] = kept[i].min(jerk[i] * z.keep[i]);
+                }
+            }
             out.push(interval(
                 s_start + a,
                 s_start + b,
@@ -310,7 +325,7 @@ pub fn segment_intervals(
                 rapid,
                 &vel,
                 &acc,
-                if near_step { &reserved } else { &jerk },
+                &kept,
                 seg.modes.soft,
                 m,
             )?);
@@ -339,20 +354,46 @@ pub fn point_cap(s: f64, cap: f64) -> Interval {
     }
 }
 
-/// The stretches of path (mm from the segment start, within `[0, len_mm]`) around the
-/// curvature steps `knots` (position mm, cap mm/s) whose travel shares a sampled jerk stencil
-/// with the step: [`STEP_ZONE_STENCIL_PERIODS`] periods at the cap, plus what the highest
-/// tangential acceleration the axis limits `acc` (mm/s²) allow adds in that time.
-fn step_zones(knots: &[(f64, f64)], len_mm: f64, acc: &[f64; 6], period_s: f64) -> Vec<(f64, f64)> {
+/// Near a curvature step, the stretch of path whose samples share a jerk stencil with the
+/// step, and the share of each axis's jerk limit the path keeps there.
+struct StepZone {
+    /// Start, mm from the segment start.
+    lo_mm: f64,
+    /// End, mm from the segment start.
+    hi_mm: f64,
+    /// Factor on each axis's jerk limit.
+    keep: [f64; 6],
+}
+
+/// The zone of the curvature step at `s` (mm from the segment start, within `[0, len_mm]`)
+/// between the second derivatives of `l` and `r`, crossed at most at `speed` (mm/s): the
+/// travel of [`STEP_ZONE_STENCIL_PERIODS`] periods at that speed plus what the highest
+/// tangential acceleration the axis limits `acc` (mm/s²) allow adds in that time; there each
+/// axis keeps what the step's share of its sampled jerk at that speed leaves of `jerk`.
+fn step_zone(
+    s: f64,
+    (l, r): (&Derivs, &Derivs),
+    speed: f64,
+    len_mm: f64,
+    (acc, jerk): (&[f64; 6], &[f64; 6]),
+    period_s: f64,
+) -> StepZone {
+    let mut keep = [1.0; 6];
+    for i in 0..6 {
+        let dk = (l.d2[i] - r.d2[i]).abs();
+        if dk > 1e-9 && jerk[i] > 0.0 {
+            let share = STEP_JERK_WEIGHT * dk * speed * speed / (period_s * jerk[i]);
+            keep[i] = 1.0 - share.min(CURVATURE_STEP_SHARE);
+        }
+    }
     let a_mm_s2 = libm::sqrt(acc.iter().map(|a| a * a).sum::<f64>());
     let t_s = STEP_ZONE_STENCIL_PERIODS * period_s;
-    knots
-        .iter()
-        .map(|&(s, cap)| {
-            let w_mm = t_s * (cap + 0.5 * t_s * a_mm_s2);
-            ((s - w_mm).max(0.0), (s + w_mm).min(len_mm))
-        })
-        .collect()
+    let w_mm = t_s * (speed + 0.5 * t_s * a_mm_s2);
+    StepZone {
+        lo_mm: (s - w_mm).max(0.0),
+        hi_mm: (s + w_mm).min(len_mm),
+        keep,
+    }
 }
 
 /// Highest speed at which a jump of the curvature vector from `l` to `r` keeps the axis
