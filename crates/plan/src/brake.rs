@@ -51,6 +51,20 @@ impl Brake {
     pub fn duration(&self) -> f64 {
         self.phases.iter().map(|p| p.0).sum()
     }
+
+    /// Whether the braking from speed `v0` (mm/s) and acceleration `a0` (mm/s²) ends at speed
+    /// `v1` (mm/s) with zero acceleration, up to rounding (1e-9 relative). A braking built
+    /// where none is possible (the deceleration `−a0` ramped out at its jerk already takes the
+    /// speed below `v1`) does not: its phases end elsewhere, below zero speed at worst.
+    pub fn ends_at(&self, v0: f64, a0: f64, v1: f64) -> bool {
+        let (mut v, mut a) = (v0, a0);
+        for &(tau, j) in &self.phases {
+            v += tau * (a + tau * j / 2.0);
+            a += tau * j;
+        }
+        let scale = v0.max(1.0);
+        (v - v1).abs() <= 1e-9 * scale && a.abs() <= 1e-9 * a0.abs().max(scale)
+    }
 }
 
 /// Shortest distance (mm) in which speed `v0` with acceleration `a0` can be brought to at most

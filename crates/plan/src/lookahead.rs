@@ -875,15 +875,21 @@ impl Planner {
     /// braking that would pass a ceiling below `c` on the way is not committed to (`None`).
     fn cut_braking(&self, c: f64, budgets: (f64, f64), h: f64) -> Option<Committed> {
         let clear = |_: &Brake, at: f64| self.lowest_ceiling_until(self.cur_iv + 1, at) >= c;
-        let (first, safe) = self.safe_braking(c, budgets, h, clear)?;
-        Some(safe.unwrap_or(first))
+        if let Some((_, Some(safe))) = self.safe_braking(c, budgets, h, clear) {
+            return Some(safe);
+        }
+        // No braking within all the budgets arrives safe: the shortest one at the budgets
+        // where the cut came.
+        let b = shortest(self.v, self.a, c, budgets.0, budgets.1);
+        let at = self.s + b.distance(self.v, self.a);
+        clear(&b, at).then_some((b, at, c))
     }
 
     /// The braking to `target` (mm/s) within the budgets `(ra, rj)` and those of all it
-    /// crosses, with where it ends (mm) and `target`, if `clear` accepts it (given where it
-    /// ends); and the braking to the highest speed at most `target` (bisection) that `clear`
-    /// accepts and whose arrival, with zero acceleration, is safe, if any (the first one when
-    /// its arrival is).
+    /// crosses, with where it ends (mm) and `target`, if it does end there and `clear` accepts
+    /// it (given where it ends); and the braking to the highest speed at most `target`
+    /// (bisection) that does, and whose arrival, with zero acceleration, is safe, if any (the
+    /// first one when its arrival is).
     fn safe_braking(
         &self,
         target: f64,
@@ -894,7 +900,7 @@ impl Planner {
         let braking = |speed: f64| {
             let b = self.braking_within(speed, budgets);
             let at = self.s + b.distance(self.v, self.a);
-            clear(&b, at).then_some((b, at, speed))
+            (b.ends_at(self.v, self.a, speed) && clear(&b, at)).then_some((b, at, speed))
         };
         let first = braking(target)?;
         if self.arrival_at_is_safe(first.1, target, h) {

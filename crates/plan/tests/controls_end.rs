@@ -333,3 +333,32 @@ fn an_override_cut_with_a_hold_keeps_the_limits() {
     ];
     ends_within_the_limits(0, gaps).unwrap();
 }
+
+/// Found by [`random_controls_keep_the_limits`] while the cut's braking was being fixed: an
+/// override cut while braking hard into an exact stop, from a state whose deceleration no
+/// braking at the jerk limit can ramp out before the speed reaches zero. A braking built for
+/// a lower target there ends below zero speed, and was committed to (jerk X 827 times the
+/// limit): only brakings that do end at their target are.
+#[test]
+fn an_override_cut_braking_into_an_exact_stop_never_reverses() {
+    let gaps = vec![
+        (0.09125797763695584, Control::Override(1.4933706700766838)),
+        (0.09610670344117322, Control::Hold),
+        (0.08523478552493353, Control::Resume),
+        (0.11858295032204866, Control::Override(0.22857611544164125)),
+    ];
+    ends_within_the_limits(2, gaps).unwrap();
+}
+
+/// Found by [`random_controls_keep_the_limits`]: two override cuts to 0 on the nanometre moves
+/// (more than 200 000 pieces), as [`a_hold_and_a_cut_on_nanometre_moves_end`].
+#[test]
+#[ignore = "known planner defect: a braking on nanometre moves ends just off rest, and the steps never settle"]
+fn override_cuts_on_nanometre_moves_end() {
+    let gaps = vec![
+        (0.01665412834513776, Control::Override(1.3770793230788645)),
+        (0.08920543060750617, Control::Override(0.0)),
+        (0.08877572800639465, Control::Override(0.0)),
+    ];
+    ends_within_the_limits(3, gaps).unwrap();
+}
