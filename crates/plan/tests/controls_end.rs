@@ -5,13 +5,14 @@
 //! trace within the limits (v, a within 1 + 1e-6 of the limits, j within 1.01, deviation
 //! within the tolerance).
 //!
-//! A known defect away from the end of the path keeps the limits from holding in rare cases
-//! today, so the test that runs by default uses a fixed seed and the ignored
-//! [`random_controls_keep_the_limits`] draws new cases: an override cut recovers towards the
-//! new ceiling in a way that can break the jerk limit at a blend or on the arc (4 x, 1.4 x,
-//! 37 x; 3 of 1500 sequences of overrides). (Holds braking through corner blends, 126 x the
-//! jerk limit in 104 of 1500 sequences with holds, stopped when a hold began to brake within
-//! the budgets of the intervals it crosses.)
+//! A known defect keeps the controls from ending in rare cases today, so the test that runs
+//! by default uses a fixed seed and the ignored [`random_controls_keep_the_limits`] draws new
+//! cases: on the nanometre moves, a hold's or an override cut's braking can end a few
+//! picometres off rest and the steps never settle (found twice in some 50 000 sequences; kept as
+//! ignored tests). The override recoveries that broke the jerk limit at a blend or on the arc
+//! (3 of 1500 sequences) are fixed: 18 000 random sequences were clean of them. (Holds braking
+//! through corner blends, 126 x the jerk limit in 104 of 1500 sequences with holds, stopped
+//! when a hold began to brake within the budgets of the intervals it crosses.)
 
 mod common;
 
@@ -219,7 +220,7 @@ proptest! {
 
     /// Random sequences, everything checked (new cases every run).
     #[test]
-    #[ignore = "a known defect of override recovery, see the module docs"]
+    #[ignore = "a known defect on nanometre moves (never ending), see the module docs"]
     fn random_controls_keep_the_limits(
         program in 0..PROGRAMS.len(),
         gaps in prop::collection::vec((0.0..0.12f64, control()), 0..8),
