@@ -229,9 +229,13 @@ fn fast_near_cusp() {
 /// A fast G5 cubic found by the random programs test (also on main before the end-of-path
 /// fixes): the plan follows a committed profile into a state from which the end cannot be
 /// reached at rest (recovery at t = 0.1746 s) and overruns the end by 0.38 mm (jerk X 10 896
-/// times the limit where the samples clamp at the end).
+/// times the limit where the samples clamp at the end). The profile was a recovery's braking
+/// for a ceiling it had missed by a hair (at t = 0.096 s, accelerating out of the near-cusp),
+/// followed to its end for 78 ms without a look at where it ended: at 64.6 mm/s, 2.79 mm
+/// before the end, where braking to rest takes 3.17 mm. A recovery's braking now ends where
+/// the next step is safe. (Since the arc-length tables changed by rounding, this program no
+/// longer reaches that recovery; the fix was checked on the tree where it did.)
 #[test]
-#[ignore = "known planner defect: a followed profile overruns the end of a fast G5 cubic"]
 fn fast_cubic_overruns_its_end() {
     let text = "G21 G90 G64 P0.0010 G1 X0 Y0 Z0 F15807.1\n\
                 G5 I2.5320 J-1.4685 P-3.4643 Q-1.0505 X9.5237 Y2.7369\nM2\n";
