@@ -307,7 +307,7 @@ fn override_cuts_through_corner_blends_keep_the_limits() {
 /// rest; after the resume every step keeps that acceleration (jerk 0) and the speed drifts
 /// below zero, without end.
 #[test]
-#[ignore = "known planner defect: a hold's braking on nanometre moves ends just off rest, and the steps never settle"]
+#[ignore = "known defect: a braking on nanometre moves ends just off rest, never settles"]
 fn a_hold_and_a_cut_on_nanometre_moves_end() {
     let gaps = vec![
         (0.09230082803856483, Control::Resume),
@@ -354,7 +354,7 @@ fn an_override_cut_braking_into_an_exact_stop_never_reverses() {
 /// Found by [`random_controls_keep_the_limits`]: two override cuts to 0 on the nanometre moves
 /// (more than 200 000 pieces), as [`a_hold_and_a_cut_on_nanometre_moves_end`].
 #[test]
-#[ignore = "known planner defect: a braking on nanometre moves ends just off rest, and the steps never settle"]
+#[ignore = "known defect: a braking on nanometre moves ends just off rest, never settles"]
 fn override_cuts_on_nanometre_moves_end() {
     let gaps = vec![
         (0.01665412834513776, Control::Override(1.3770793230788645)),
