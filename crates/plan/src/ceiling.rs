@@ -53,6 +53,11 @@ pub const CURVATURE_STEP_SHARE: f64 = 0.25;
 /// third difference of the samples is the mean of the jerk under a quadratic B-spline three
 /// periods wide, whose peak is 3/4.
 const STEP_JERK_WEIGHT: f64 = 0.75;
+/// A curvature step whose share of every axis's sampled jerk stays below this fraction of the
+/// limit (the rounding-sized steps at the knots of a fitted spline, curvature-continuous in
+/// exact arithmetic) gets no zone: splitting the intervals around every such knot would cost
+/// planning time for nothing measurable.
+const NEGLIGIBLE_STEP_SHARE: f64 = 1e-3;
 /// Periods on either side of a curvature step whose samples share a jerk stencil with it.
 const STEP_ZONE_STENCIL_PERIODS: f64 = 3.0;
 
@@ -240,16 +245,10 @@ pub fn segment_intervals(
         let cap = curvature_step_cap(&l, &r, &jerk, &acc, seg.modes.soft, m.period_s);
         if cap.is_finite() && s > 0.0 && s < len {
             knots.push((s, cap));
-            if seg.modes.soft {
-                let speed = cap.min(top_mm_s);
-                zones.push(step_zone(
-                    s,
-                    (&l, &r),
-                    speed,
-                    len,
-                    (&acc, &jerk),
-                    m.period_s,
-                ));
+            let speed = cap.min(top_mm_s);
+            let zone = step_zone(s, (&l, &r), speed, len, (&acc, &jerk), m.period_s);
+            if seg.modes.soft && zone.keep.iter().any(|&k| k < 1.0 - NEGLIGIBLE_STEP_SHARE) {
+                zones.push(zone);
             }
         }
     }
