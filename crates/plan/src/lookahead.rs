@@ -33,8 +33,9 @@ const BISECTION_STEPS: usize = 18;
 /// First bracketing step of the warm-started jerk search, in units of the resolution.
 const WARM_START_STEPS: f64 = 4.0;
 /// Bisection steps for the speed a recovery's braking brakes to when arriving at its target
-/// would not be safe ([`Planner::safe_braking`]).
-const SAFE_TARGET_STEPS: usize = 24;
+/// would not be safe ([`Planner::safe_braking`]): to 1/1024 of the target, as more only
+/// costs planning time (recoveries are frequent on dense programs).
+const SAFE_TARGET_STEPS: usize = 10;
 /// Binding constraints tried one after another by the jerk search before it bisects.
 const MAX_ROOT_TRIES: usize = 3;
 /// Relative slack on speed comparisons.
