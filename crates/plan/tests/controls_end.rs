@@ -5,14 +5,17 @@
 //! trace within the limits (v, a within 1 + 1e-6 of the limits, j within 1.01, deviation
 //! within the tolerance).
 //!
-//! A known defect keeps the controls from ending in rare cases today, so the test that runs
-//! by default uses a fixed seed and the ignored [`random_controls_keep_the_limits`] draws new
-//! cases: on the nanometre moves, a hold's or an override cut's braking can end a few
-//! picometres off rest and the steps never settle (found twice in some 50 000 sequences; kept as
-//! ignored tests). The override recoveries that broke the jerk limit at a blend or on the arc
-//! (3 of 1500 sequences) are fixed: 18 000 random sequences were clean of them. (Holds braking
-//! through corner blends, 126 x the jerk limit in 104 of 1500 sequences with holds, stopped
-//! when a hold began to brake within the budgets of the intervals it crosses.)
+//! Known defects keep the limits or the end from holding in rare cases today, so the test
+//! that runs by default uses a fixed seed and the ignored [`random_controls_keep_the_limits`]
+//! draws new cases: an override cut just before a corner blend can still break the jerk limit
+//! (4.75 x, once in 6000 sequences after the fixes below), and on the nanometre moves a
+//! hold's or an override cut's braking can end a few picometres off rest and the steps never
+//! settle (twice in some 50 000 sequences); each found case is kept as an ignored test. The
+//! override recoveries that broke the jerk limit at a blend or on the arc (3 of 1500
+//! sequences: a cut's braking at the budgets of where it began, arriving where the next
+//! ceilings could not be met) are fixed and kept as tests. (Holds braking through corner
+//! blends, 126 x the jerk limit in 104 of 1500 sequences with holds, stopped when a hold
+//! began to brake within the budgets of the intervals it crosses.)
 
 mod common;
 
@@ -220,7 +223,7 @@ proptest! {
 
     /// Random sequences, everything checked (new cases every run).
     #[test]
-    #[ignore = "a known defect on nanometre moves (never ending), see the module docs"]
+    #[ignore = "known defects before corner blends and on nanometre moves, see the module docs"]
     fn random_controls_keep_the_limits(
         program in 0..PROGRAMS.len(),
         gaps in prop::collection::vec((0.0..0.12f64, control()), 0..8),
@@ -362,4 +365,23 @@ fn override_cuts_on_nanometre_moves_end() {
         (0.08877572800639465, Control::Override(0.0)),
     ];
     ends_within_the_limits(3, gaps).unwrap();
+}
+
+/// Found by [`random_controls_keep_the_limits`] after the fixes above: an override cut to 9 %
+/// 0.08 mm before a corner blend (jerk Y 4.75 times the limit at sample 3109). The cut's
+/// braking to the new ceiling would pass the blend's lower ceilings, so it is not committed
+/// to, and the recovery brakes step by step along the first phase of the braking to the
+/// ceiling, in slivers of a period, into the blend.
+#[test]
+#[ignore = "known planner defect: an override cut just before a corner blend"]
+fn an_override_cut_just_before_a_corner_blend_keeps_the_limits() {
+    let gaps = vec![
+        (0.06383066977752178, Control::Resume),
+        (0.009427380510431653, Control::Resume),
+        (0.1098178992276814, Control::Override(0.3772531503364502)),
+        (0.09045083068666859, Control::Override(0.7703822512245514)),
+        (0.10326424764391282, Control::Override(0.09452852920596666)),
+        (0.020962668122941994, Control::Override(0.0)),
+    ];
+    ends_within_the_limits(0, gaps).unwrap();
 }
