@@ -32,6 +32,10 @@ use contour_gcode::command::PathControl;
 const BISECTION_STEPS: usize = 18;
 /// First bracketing step of the warm-started jerk search, in units of the resolution.
 const WARM_START_STEPS: f64 = 4.0;
+/// Bisection steps for the speed a recovery's braking brakes to when arriving at its target
+/// would not be safe ([`Planner::safe_braking`]): to 1/1024 of the target, as more only
+/// costs planning time (recoveries are frequent on dense programs).
+const SAFE_TARGET_STEPS: usize = 10;
 /// Binding constraints tried one after another by the jerk search before it bisects.
 const MAX_ROOT_TRIES: usize = 3;
 /// Relative slack on speed comparisons.
@@ -145,6 +149,9 @@ pub struct Planner {
     /// (path position, speed there), if it does (see [`Planner::brake_to_rest`]).
     hold_brake: Option<(Brake, Option<(f64, f64)>)>,
 }
+
+/// A braking a recovery commits to: the braking, where it ends (mm), the speed there (mm/s).
+type Committed = (Brake, f64, f64);
 
 /// A constraint the jerk search solves for before it bisects.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -793,24 +800,31 @@ impl Planner {
         let overspeed = self.v > c * (1.0 + 1e-6);
         let braking = overspeed && brake_distance(self.v, self.a, c, amax, jmax) > 0.0;
         if braking && self.v > c * (1.0 + 1e-3) {
-            // Well above the ceiling (an override cut): commit to the shortest braking to it,
-            // followed exactly.
-            let b = shortest(self.v, self.a, c, amax, jmax);
-            let at = self.s + b.distance(self.v, self.a);
-            let clear = self.lowest_ceiling_until(self.cur_iv + 1, at) >= c;
-            if clear {
-                self.continue_landing((b, at, c, false), h);
+            // Well above the ceiling (an override cut): commit to the shortest braking to it
+            // (or below it, see `cut_braking`), followed exactly.
+            if let Some((b, at, target)) = self.cut_braking(c, (amax, jmax), h) {
+                self.continue_landing((b, at, target, false), h);
                 return;
             }
         }
         if let (false, Some((target, (ra, rj)))) = (braking, ahead) {
             // Missed by a hair: the shortest braking to the constraint's speed overshoots its
             // position by as little as possible and ends with zero acceleration, where giving
-            // up the deceleration would overshoot by far more.
+            // up the deceleration would overshoot by far more. Where arriving at that speed
+            // would leave no safe step (the first interval of a corner blend, whose next
+            // ceilings fall faster than a braking can follow), the braking goes on to the
+            // highest lower speed whose arrival is safe, within the budgets of all it crosses.
+            // (A stop keeps its braking: it must not be passed.)
             let (ra, rj) = (ra.min(amax), rj.min(jmax));
             if brake_distance(self.v, self.a, target, ra, rj) > 0.0 {
-                let b = shortest(self.v, self.a, target, ra, rj);
-                let at = self.s + b.distance(self.v, self.a);
+                let safe = (target > 0.0)
+                    .then(|| self.safe_braking(target, (ra, rj), h, |_, _| true))
+                    .flatten()
+                    .and_then(|(_, safe)| safe);
+                let (b, at, target) = safe.unwrap_or_else(|| {
+                    let b = shortest(self.v, self.a, target, ra, rj);
+                    (b, self.s + b.distance(self.v, self.a), target)
+                });
                 self.continue_landing((b, at, target, target == 0.0), h);
                 return;
             }
@@ -852,6 +866,104 @@ impl Planner {
             self.a = 0.0;
             self.close_at_rest();
         }
+    }
+
+    /// After an override cut to ceiling `c` (mm/s): the braking to commit to within the
+    /// budgets `(ra, rj)` and those of all it crosses, with where it ends (mm) and the speed
+    /// there (mm/s). That is the shortest braking to `c`, or, where arriving at `c` with zero
+    /// acceleration would leave no safe step (a corner blend just after: its lower ceilings
+    /// could no longer be met), the one to the highest lower speed whose arrival is safe. A
+    /// braking that would pass a ceiling below `c` on the way is not committed to (`None`).
+    fn cut_braking(&self, c: f64, budgets: (f64, f64), h: f64) -> Option<Committed> {
+        let clear = |_: &Brake, at: f64| self.lowest_ceiling_until(self.cur_iv + 1, at) >= c;
+        if let Some((_, Some(safe))) = self.safe_braking(c, budgets, h, clear) {
+            return Some(safe);
+        }
+        // No braking within all the budgets arrives safe: the shortest one at the budgets
+        // where the cut came.
+        let b = shortest(self.v, self.a, c, budgets.0, budgets.1);
+        let at = self.s + b.distance(self.v, self.a);
+        clear(&b, at).then_some((b, at, c))
+    }
+
+    /// The braking to `target` (mm/s) within the budgets `(ra, rj)` and those of all it
+    /// crosses, with where it ends (mm) and `target`, if it does end there and `clear` accepts
+    /// it (given where it ends); and the braking to the highest speed at most `target`
+    /// (bisection) that does, and whose arrival, with zero acceleration, is safe, if any (the
+    /// first one when its arrival is).
+    fn safe_braking(
+        &self,
+        target: f64,
+        budgets: (f64, f64),
+        h: f64,
+        clear: impl Fn(&Brake, f64) -> bool,
+    ) -> Option<(Committed, Option<Committed>)> {
+        let braking = |speed: f64| {
+            let b = self.braking_within(speed, budgets);
+            let at = self.s + b.distance(self.v, self.a);
+            (b.ends_at(self.v, self.a, speed) && clear(&b, at)).then_some((b, at, speed))
+        };
+        let first = braking(target)?;
+        if self.arrival_at_is_safe(first.1, target, h) {
+            return Some((first, Some(first)));
+        }
+        let (mut lo, mut hi, mut best) = (0.0, target, None);
+        for _ in 0..SAFE_TARGET_STEPS {
+            let mid = 0.5 * (lo + hi);
+            match braking(mid) {
+                Some(found) if self.arrival_at_is_safe(found.1, mid, h) => {
+                    best = Some(found);
+                    lo = mid;
+                }
+                _ => hi = mid,
+            }
+        }
+        Some((first, best))
+    }
+
+    /// Whether arriving at path position `at` (mm) at `speed` (mm/s) with zero acceleration
+    /// leaves a safe step (holding the speed, or braking at the interval's jerk limit).
+    fn arrival_at_is_safe(&self, at: f64, speed: f64, h: f64) -> bool {
+        let i = self.locate(at, self.cur_iv);
+        if i >= self.win.end() {
+            return false;
+        }
+        let floor = self.win.min_budget();
+        [0.0, -self.win.get(i).jerk_mm_s3]
+            .into_iter()
+            .any(|j| self.check_from((at, speed, 0.0), i, j, h, floor) == Verdict::Safe)
+    }
+
+    /// The shortest braking from the current state to `target` (mm/s) within the budgets
+    /// `(ra, rj)` (mm/s², mm/s³) and those of every interval it crosses (the smallest of the
+    /// window where that does not settle), for a braking that is followed to its end.
+    fn braking_within(&self, target: f64, (ra, rj): (f64, f64)) -> Brake {
+        let (v, a) = (self.v, self.a);
+        let (mut ra, mut rj) = (ra, rj);
+        for _ in 0..8 {
+            let b = shortest(v, a, target, ra, rj);
+            let (ca, cj) = self.budgets_until(self.s + b.distance(v, a));
+            if ca >= ra && cj >= rj {
+                return b;
+            }
+            (ra, rj) = (ra.min(ca), rj.min(cj));
+        }
+        let (wa, wj) = self.win.min_budget();
+        shortest(v, a, target, ra.min(wa), rj.min(wj))
+    }
+
+    /// Smallest tangential budgets (acceleration mm/s², jerk mm/s³) of the intervals from the
+    /// current one up to path position `end` (mm).
+    fn budgets_until(&self, end: f64) -> (f64, f64) {
+        let (mut ra, mut rj) = (f64::INFINITY, f64::INFINITY);
+        let mut i = self.cur_iv;
+        while i < self.win.end() && self.win.get(i).s0 <= end {
+            let iv = self.win.get(i);
+            ra = ra.min(iv.accel_mm_s2);
+            rj = rj.min(iv.jerk_mm_s3);
+            i += 1;
+        }
+        (ra, rj)
     }
 
     /// The highest safe jerk in `[lo, hi]` to the resolution `(hi − lo)·2^-BISECTION_STEPS`,

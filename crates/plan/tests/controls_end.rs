@@ -5,13 +5,17 @@
 //! trace within the limits (v, a within 1 + 1e-6 of the limits, j within 1.01, deviation
 //! within the tolerance).
 //!
-//! A known defect away from the end of the path keeps the limits from holding in rare cases
-//! today, so the test that runs by default uses a fixed seed and the ignored
-//! [`random_controls_keep_the_limits`] draws new cases: an override cut recovers towards the
-//! new ceiling in a way that can break the jerk limit at a blend or on the arc (4 x, 1.4 x,
-//! 37 x; 3 of 1500 sequences of overrides). (Holds braking through corner blends, 126 x the
-//! jerk limit in 104 of 1500 sequences with holds, stopped when a hold began to brake within
-//! the budgets of the intervals it crosses.)
+//! Known defects keep the limits or the end from holding in rare cases today, so the test
+//! that runs by default uses a fixed seed and the ignored [`random_controls_keep_the_limits`]
+//! draws new cases: an override cut just before a corner blend can still break the jerk limit
+//! (4.75 x, once in 6000 sequences after the fixes below), and on the nanometre moves a
+//! hold's or an override cut's braking can end a few picometres off rest and the steps never
+//! settle (twice in some 50 000 sequences); each found case is kept as an ignored test. The
+//! override recoveries that broke the jerk limit at a blend or on the arc (3 of 1500
+//! sequences: a cut's braking at the budgets of where it began, arriving where the next
+//! ceilings could not be met) are fixed and kept as tests. (Holds braking through corner
+//! blends, 126 x the jerk limit in 104 of 1500 sequences with holds, stopped when a hold
+//! began to brake within the budgets of the intervals it crosses.)
 
 mod common;
 
@@ -219,7 +223,7 @@ proptest! {
 
     /// Random sequences, everything checked (new cases every run).
     #[test]
-    #[ignore = "a known defect of override recovery, see the module docs"]
+    #[ignore = "known defects before corner blends and on nanometre moves, see the module docs"]
     fn random_controls_keep_the_limits(
         program in 0..PROGRAMS.len(),
         gaps in prop::collection::vec((0.0..0.12f64, control()), 0..8),
@@ -263,4 +267,121 @@ fn early_hold_and_override_steps_end_at_rest_at_the_end_point() {
             }
         }
     }
+}
+
+/// Found by [`random_controls_keep_the_limits`]: on the arc between exact stops, an override
+/// of 93 % and then two cuts to 0 (jerk X 39 times the limit at sample 2942). The cut's
+/// committed braking took the jerk budget of the interval it began in (41 464 mm/s³) and ran
+/// into arc intervals of 24 271; when the override came back, the deceleration left could
+/// not be ramped out at their jerk before the speed reached zero, and the recovery stopped
+/// with 700 mm/s² still on (a step of acceleration).
+#[test]
+fn override_cuts_on_the_arc_keep_the_limits() {
+    let gaps = vec![
+        (0.10490477637355343, Control::Resume),
+        (0.11037864065104246, Control::Override(0.9267530235055353)),
+        (0.11358187821913829, Control::Override(0.0)),
+        (0.02125292630351441, Control::Override(0.0)),
+    ];
+    ends_within_the_limits(1, gaps).unwrap();
+}
+/// Found by [`random_controls_keep_the_limits`]: override changes and cuts through the blended
+/// corners (jerk Y 16 times the limit at sample 3350). The cut to 15 % came 0.13 mm before a
+/// corner blend; its committed braking reached the new ceiling (7.3 mm/s) with zero
+/// acceleration 6 µm before the blend, whose ceilings fall to 2.3 mm/s and below within
+/// micrometres: from there no jerk was safe, and the recovery braked through the blend at the
+/// line's jerk.
+#[test]
+fn override_cuts_through_corner_blends_keep_the_limits() {
+    let gaps = vec![
+        (0.09799860809309528, Control::Override(1.2118703240870172)),
+        (0.11422141321862414, Control::Override(1.3394613385722376)),
+        (0.04235716550953471, Control::Override(0.19947793295073904)),
+        (0.08226575190792652, Control::Resume),
+        (0.0, Control::Override(0.4465764256015224)),
+        (0.06772706855685723, Control::Override(0.14571532455898964)),
+    ];
+    ends_within_the_limits(0, gaps).unwrap();
+}
+
+/// Found by [`random_controls_keep_the_limits`]: a hold and an override cut to 0 on the
+/// nanometre moves (more than 200 000 pieces). The hold's braking ends a few picometres before
+/// the reversal after the 25 nm move with a speed of 1e-14 mm/s and 1e-10 mm/s² left, not at
+/// rest; after the resume every step keeps that acceleration (jerk 0) and the speed drifts
+/// below zero, without end.
+#[test]
+#[ignore = "known defect: a braking on nanometre moves ends just off rest, never settles"]
+fn a_hold_and_a_cut_on_nanometre_moves_end() {
+    let gaps = vec![
+        (0.09230082803856483, Control::Resume),
+        (0.02516495312721795, Control::Hold),
+        (0.002254727550387106, Control::Override(0.0)),
+    ];
+    ends_within_the_limits(3, gaps).unwrap();
+}
+
+/// Found by [`random_controls_keep_the_limits`]: an override cut and a hold at once before a
+/// blended corner (jerk X 1.028 of the limit at sample 3145). Braking for the blend, no jerk
+/// was safe after the cut; the recovery followed the shortest braking to the blend's first
+/// ceiling (2.28 mm/s), arriving there with zero acceleration where the next ceilings (2.00,
+/// 1.75, ... 0.80 mm/s within 8 µm) could no longer be met, and braked on through the blend
+/// at the jerk of its first interval, above the budgets of the next ones.
+#[test]
+fn an_override_cut_with_a_hold_keeps_the_limits() {
+    let gaps = vec![
+        (0.10937946682783897, Control::Override(1.3942623844808495)),
+        (0.09740954236963383, Control::Override(0.7499181069612376)),
+        (0.11800379143708563, Control::Resume),
+        (0.054649358901290974, Control::Override(0.17961562033528883)),
+        (0.0, Control::Hold),
+    ];
+    ends_within_the_limits(0, gaps).unwrap();
+}
+
+/// Found by [`random_controls_keep_the_limits`] while the cut's braking was being fixed: an
+/// override cut while braking hard into an exact stop, from a state whose deceleration no
+/// braking at the jerk limit can ramp out before the speed reaches zero. A braking built for
+/// a lower target there ends below zero speed, and was committed to (jerk X 827 times the
+/// limit): only brakings that do end at their target are.
+#[test]
+fn an_override_cut_braking_into_an_exact_stop_never_reverses() {
+    let gaps = vec![
+        (0.09125797763695584, Control::Override(1.4933706700766838)),
+        (0.09610670344117322, Control::Hold),
+        (0.08523478552493353, Control::Resume),
+        (0.11858295032204866, Control::Override(0.22857611544164125)),
+    ];
+    ends_within_the_limits(2, gaps).unwrap();
+}
+
+/// Found by [`random_controls_keep_the_limits`]: two override cuts to 0 on the nanometre moves
+/// (more than 200 000 pieces), as [`a_hold_and_a_cut_on_nanometre_moves_end`].
+#[test]
+#[ignore = "known defect: a braking on nanometre moves ends just off rest, never settles"]
+fn override_cuts_on_nanometre_moves_end() {
+    let gaps = vec![
+        (0.01665412834513776, Control::Override(1.3770793230788645)),
+        (0.08920543060750617, Control::Override(0.0)),
+        (0.08877572800639465, Control::Override(0.0)),
+    ];
+    ends_within_the_limits(3, gaps).unwrap();
+}
+
+/// Found by [`random_controls_keep_the_limits`] after the fixes above: an override cut to 9 %
+/// 0.08 mm before a corner blend (jerk Y 4.75 times the limit at sample 3109). The cut's
+/// braking to the new ceiling would pass the blend's lower ceilings, so it is not committed
+/// to, and the recovery brakes step by step along the first phase of the braking to the
+/// ceiling, in slivers of a period, into the blend.
+#[test]
+#[ignore = "known planner defect: an override cut just before a corner blend"]
+fn an_override_cut_just_before_a_corner_blend_keeps_the_limits() {
+    let gaps = vec![
+        (0.06383066977752178, Control::Resume),
+        (0.009427380510431653, Control::Resume),
+        (0.1098178992276814, Control::Override(0.3772531503364502)),
+        (0.09045083068666859, Control::Override(0.7703822512245514)),
+        (0.10326424764391282, Control::Override(0.09452852920596666)),
+        (0.020962668122941994, Control::Override(0.0)),
+    ];
+    ends_within_the_limits(0, gaps).unwrap();
 }
