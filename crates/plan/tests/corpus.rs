@@ -1,5 +1,6 @@
 //! Every parsable program of the shared corpus (`../shared/gcode-corpus`: LinuxCNC's test and
-//! example programs, CAMotics' examples) planned, sampled at the machine period and verified
+//! example programs, CAMotics' examples) planned (built for the machine, and with every corner
+//! blended), sampled at the machine period and verified
 //! against the programmed path and the built-in machine's limits: v and a at most 1 + 1e-6 of
 //! their limits, j at most 1.01 of its limit under SOFT, deviation at most the tolerance
 //! + 1e-6 mm, end point exact to 1e-9 mm.
@@ -83,10 +84,23 @@ fn run(file: &Path) -> Outcome {
     check(&std::fs::read(file).unwrap())
 }
 
-/// Plans, samples and verifies the program `text`.
+/// Plans, samples and verifies the program `text` twice: built for the machine (corners
+/// blended only where that is faster than stopping, as `contour plan` and the daemon build
+/// it) and with every corner the tolerance allows blended (more tight blends to follow).
 fn check(text: &[u8]) -> Outcome {
+    match check_built(text, Builder::for_machine(machine())) {
+        Outcome::Passed(..) => match check_built(text, Builder::default()) {
+            Outcome::Failed(why) => Outcome::Failed(format!("every corner blended: {why}")),
+            other => other,
+        },
+        Outcome::Failed(why) => Outcome::Failed(format!("built for the machine: {why}")),
+        rejected => rejected,
+    }
+}
+
+/// Plans, samples and verifies the program `text` as `b` builds it.
+fn check_built(text: &[u8], mut b: Builder) -> Outcome {
     let dialect = contour_gcode::dialect::detect(&text[..text.len().min(64 * 1024)]);
-    let mut b = Builder::default();
     for o in Program::new(text, dialect, InterpConfig::default()) {
         match o {
             Output::Command(c) => {
