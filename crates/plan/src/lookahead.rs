@@ -40,6 +40,8 @@ const SAFE_TARGET_STEPS: usize = 10;
 const MAX_ROOT_TRIES: usize = 3;
 /// Relative slack on speed comparisons.
 const REL_EPS: f64 = 1e-9;
+/// Lower ceilings an override cut's braking retargets to at most, one after the other.
+const MAX_CUT_TARGETS: usize = 4;
 /// Longest piece, s: the planner hands out what it planned piece by piece, so this bounds how
 /// far it runs ahead inside one long stretch of constant jerk (a cruise), and with it how
 /// late an override, hold or abort can act on motion not yet handed out.
@@ -878,6 +880,24 @@ impl Planner {
         let clear = |_: &Brake, at: f64| self.lowest_ceiling_until(self.cur_iv + 1, at) >= c;
         if let Some((_, Some(safe))) = self.safe_braking(c, budgets, h, clear) {
             return Some(safe);
+        }
+        // A lower ceiling comes first (a corner blend just after the cut, whose ceiling the
+        // cut left as it was): brake for the lowest one the braking would pass instead, as
+        // the plan before the cut could, within the budgets of all it crosses.
+        let mut target = c;
+        for _ in 0..MAX_CUT_TARGETS {
+            let b = self.braking_within(target, budgets);
+            let lower =
+                self.lowest_ceiling_until(self.cur_iv + 1, self.s + b.distance(self.v, self.a));
+            if lower >= target {
+                break;
+            }
+            target = lower;
+            let clear =
+                |_: &Brake, at: f64| self.lowest_ceiling_until(self.cur_iv + 1, at) >= target;
+            if let Some((_, Some(safe))) = self.safe_braking(target, budgets, h, clear) {
+                return Some(safe);
+            }
         }
         // No braking within all the budgets arrives safe: the shortest one at the budgets
         // where the cut came.

@@ -5,15 +5,14 @@
 //! trace within the limits (v, a within 1 + 1e-6 of the limits, j within 1.01, deviation
 //! within the tolerance).
 //!
-//! Known defects keep the limits or the end from holding in rare cases today, so the test
-//! that runs by default uses a fixed seed and the ignored [`random_controls_keep_the_limits`]
-//! draws new cases: an override cut just before a corner blend can still break the jerk limit
-//! (4.75 x, once in 6000 sequences after the fixes below), and on the nanometre moves a
-//! hold's or an override cut's braking can end a few picometres off rest and the steps never
-//! settle (twice in some 50 000 sequences); each found case is kept as an ignored test. The
-//! override recoveries that broke the jerk limit at a blend or on the arc (3 of 1500
-//! sequences: a cut's braking at the budgets of where it began, arriving where the next
-//! ceilings could not be met) are fixed and kept as tests. (Holds braking through corner
+//! A known defect keeps the end from holding in rare cases today, so the test that runs by
+//! default uses a fixed seed and the ignored [`random_controls_keep_the_limits`] draws new
+//! cases: on the nanometre moves a hold's or an override cut's braking can end a few
+//! picometres off rest and the steps never settle (twice in some 50 000 sequences); each
+//! found case is kept as an ignored test. The override recoveries that broke the jerk limit
+//! at a blend or on the arc (3 of 1500 sequences: a cut's braking at the budgets of where it
+//! began, arriving where the next ceilings could not be met; 4.75 x once in 6000 after that:
+//! a cut just before a corner blend) are fixed and kept as tests. (Holds braking through corner
 //! blends, 126 x the jerk limit in 104 of 1500 sequences with holds, stopped when a hold
 //! began to brake within the budgets of the intervals it crosses.)
 
@@ -223,7 +222,7 @@ proptest! {
 
     /// Random sequences, everything checked (new cases every run).
     #[test]
-    #[ignore = "known defects before corner blends and on nanometre moves, see the module docs"]
+    #[ignore = "known defect on nanometre moves, see the module docs"]
     fn random_controls_keep_the_limits(
         program in 0..PROGRAMS.len(),
         gaps in prop::collection::vec((0.0..0.12f64, control()), 0..8),
@@ -369,11 +368,11 @@ fn override_cuts_on_nanometre_moves_end() {
 
 /// Found by [`random_controls_keep_the_limits`] after the fixes above: an override cut to 9 %
 /// 0.08 mm before a corner blend (jerk Y 4.75 times the limit at sample 3109). The cut's
-/// braking to the new ceiling would pass the blend's lower ceilings, so it is not committed
-/// to, and the recovery brakes step by step along the first phase of the braking to the
-/// ceiling, in slivers of a period, into the blend.
+/// braking to the new ceiling would pass the blend's lower ceilings, so it was not committed
+/// to, and the recovery braked step by step along the first phase of the braking to the
+/// ceiling, in slivers of a period, into the blend. The cut now brakes for the lowest
+/// ceiling it would pass, within the budgets of all it crosses.
 #[test]
-#[ignore = "known planner defect: an override cut just before a corner blend"]
 fn an_override_cut_just_before_a_corner_blend_keeps_the_limits() {
     let gaps = vec![
         (0.06383066977752178, Control::Resume),
