@@ -40,6 +40,11 @@ const SAFE_TARGET_STEPS: usize = 10;
 const MAX_ROOT_TRIES: usize = 3;
 /// Relative slack on speed comparisons.
 const REL_EPS: f64 = 1e-9;
+/// Speed (mm/s) and acceleration (mm/s²) at or below which a state outside a landing is at
+/// rest: a step from rest at any jerk limit reaches far more (the built-in machine: 8e-4 mm/s).
+const CREEP_MM_S: f64 = 1e-9;
+/// See [`CREEP_MM_S`].
+const CREEP_MM_S2: f64 = 1e-6;
 /// Lower ceilings an override cut's braking retargets to at most, one after the other.
 const MAX_CUT_TARGETS: usize = 4;
 /// Longest piece, s: the planner hands out what it planned piece by piece, so this bounds how
@@ -391,6 +396,26 @@ impl Planner {
 
     /// One step; false when nothing can be planned now.
     fn step(&mut self) -> bool {
+        // A landing on a stop within a rounding error of it, or no landing.
+        let settles = self
+            .landing
+            .is_none_or(|(_, at, target, _)| target == 0.0 && (at - self.s).abs() <= 1e-9);
+        if settles
+            && (self.v != 0.0 || self.a != 0.0)
+            && self.v.abs() <= CREEP_MM_S
+            && self.a.abs() <= CREEP_MM_S2
+        {
+            // A braking that ended a rounding error off rest (picometres before a reversal
+            // on nanometre moves: 1e-14 mm/s, 1e-10 mm/s² left, or a landing there whose
+            // gentlest profile holds that for hours) is at rest: left moving, the steps keep
+            // that acceleration and creep on without end.
+            if let Some((_, at, _, _)) = self.landing.take() {
+                self.s = at;
+            }
+            (self.v, self.a) = (0.0, 0.0);
+            self.hold_brake = None;
+            self.close_at_rest();
+        }
         if self.hold {
             if self.v > 0.0 || self.a != 0.0 {
                 self.brake_to_rest();

@@ -5,11 +5,11 @@
 //! trace within the limits (v, a within 1 + 1e-6 of the limits, j within 1.01, deviation
 //! within the tolerance).
 //!
-//! A known defect keeps the end from holding in rare cases today, so the test that runs by
-//! default uses a fixed seed and the ignored [`random_controls_keep_the_limits`] draws new
-//! cases: on the nanometre moves a hold's or an override cut's braking can end a few
-//! picometres off rest and the steps never settle (twice in some 50 000 sequences); each
-//! found case is kept as an ignored test. The override recoveries that broke the jerk limit
+//! The test that runs by default uses a fixed seed; [`random_controls_keep_the_limits`]
+//! (ignored: it draws new cases every run, so it is a search, not a check) found the cases
+//! kept below as tests: on the nanometre moves brakings that ended a few picometres off rest
+//! (one on a landing whose gentlest profile held 1e-10 mm/s² for hours) and never settled
+//! (three in some 50 000 sequences), now at rest. The override recoveries that broke the jerk limit
 //! at a blend or on the arc (3 of 1500 sequences: a cut's braking at the budgets of where it
 //! began, arriving where the next ceilings could not be met; 4.75 x once in 6000 after that:
 //! a cut just before a corner blend) are fixed and kept as tests. (Holds braking through corner
@@ -222,7 +222,7 @@ proptest! {
 
     /// Random sequences, everything checked (new cases every run).
     #[test]
-    #[ignore = "known defect on nanometre moves, see the module docs"]
+    #[ignore = "a search: new random cases every run, see the module docs"]
     fn random_controls_keep_the_limits(
         program in 0..PROGRAMS.len(),
         gaps in prop::collection::vec((0.0..0.12f64, control()), 0..8),
@@ -304,12 +304,11 @@ fn override_cuts_through_corner_blends_keep_the_limits() {
 }
 
 /// Found by [`random_controls_keep_the_limits`]: a hold and an override cut to 0 on the
-/// nanometre moves (more than 200 000 pieces). The hold's braking ends a few picometres before
-/// the reversal after the 25 nm move with a speed of 1e-14 mm/s and 1e-10 mm/s² left, not at
-/// rest; after the resume every step keeps that acceleration (jerk 0) and the speed drifts
-/// below zero, without end.
+/// nanometre moves (more than 200 000 pieces). The braking ended a few picometres before the
+/// reversal after the 25 nm move with a speed of 1e-14 mm/s and 1e-10 mm/s² left, on a landing
+/// whose gentlest profile held that deceleration for 5453 s; every step kept it (jerk 0) and
+/// the speed drifted below zero, without end. Such a state is now at rest.
 #[test]
-#[ignore = "known defect: a braking on nanometre moves ends just off rest, never settles"]
 fn a_hold_and_a_cut_on_nanometre_moves_end() {
     let gaps = vec![
         (0.09230082803856483, Control::Resume),
@@ -354,9 +353,9 @@ fn an_override_cut_braking_into_an_exact_stop_never_reverses() {
 }
 
 /// Found by [`random_controls_keep_the_limits`]: two override cuts to 0 on the nanometre moves
-/// (more than 200 000 pieces), as [`a_hold_and_a_cut_on_nanometre_moves_end`].
+/// (more than 200 000 pieces): a braking that ended a rounding error off rest crept on. A
+/// state that slow outside a landing is now at rest.
 #[test]
-#[ignore = "known defect: a braking on nanometre moves ends just off rest, never settles"]
 fn override_cuts_on_nanometre_moves_end() {
     let gaps = vec![
         (0.01665412834513776, Control::Override(1.3770793230788645)),
