@@ -49,7 +49,8 @@ pub trait Hook {
     }
 
     /// After a wake-up was timed, before its cycles: the wake-up latency (wake-up time minus
-    /// deadline), ns. Outside the measured compute time.
+    /// deadline), ns. Inside the measured compute time of the wake-up's first cycle (which
+    /// starts at the wake-up), unless CPU time is measured too.
     #[inline(always)]
     fn woke(&mut self, latency_ns: u64) {
         let _ = latency_ns;

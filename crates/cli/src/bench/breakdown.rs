@@ -3,7 +3,8 @@
 //!
 //! During the run a [`Hook`] keeps every cycle's compute time (as the histogram recorded it)
 //! and whether it was the first cycle of its wake-up, in storage allocated before the loop;
-//! the hook runs outside the measured compute time. Afterwards each cycle is classified by
+//! its `timed` call runs outside the measured compute time, its `woke` call (a store) inside
+//! that of a wake-up's first cycle. Afterwards each cycle is classified by
 //! replaying the sampler's rule on the looped pieces' end times: a cycle whose time has passed
 //! the current piece's end switches pieces, onto the same segment or a new one; the two
 //! cycles after a switch to a piece whose successor lies on another segment are the ones in
