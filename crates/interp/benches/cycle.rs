@@ -8,7 +8,7 @@
 mod common;
 
 use common::{arc, cruise, line, nurbs};
-use contour_interp::{Sample, Sink, channel};
+use contour_interp::{LastSink, Sink, channel};
 use contour_plan::Segment;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -20,23 +20,6 @@ const T: f64 = 125e-6;
 /// The bench piece lasts 10 s: 80 000 cycles, sampled in order and then again.
 const DURATION_S: f64 = 10.0;
 const CYCLES: u64 = 80_000;
-
-/// A sink keeping only the last setpoint (a transport writes a few hundred bytes likewise).
-#[derive(Default)]
-struct LastSink {
-    last: Sample,
-    k: u64,
-    flags: u32,
-}
-
-impl Sink for LastSink {
-    #[inline]
-    fn publish(&mut self, k: u64, sample: &Sample, flags: u32) {
-        self.last = *sample;
-        self.k = k;
-        self.flags = flags;
-    }
-}
 
 fn bench_cycle(c: &mut Criterion, name: &str, seg: &Arc<Segment>) {
     let piece = cruise(seg, DURATION_S);

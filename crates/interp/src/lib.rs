@@ -56,4 +56,4 @@ pub use runner::{DelayHook, Hook, NoHook, Runner, Stats, StopReason, spawn};
 pub use sampler::{
     FLAG_END, FLAG_LATE, FLAG_STARVED, Feeder, Full, Item, Output, Sampler, Source, channel,
 };
-pub use sink::{Published, Sink, VecSink};
+pub use sink::{LastSink, Published, Sink, VecSink};

@@ -20,8 +20,8 @@ impl<S: Sink + ?Sized> Sink for &mut S {
     }
 }
 
-/// One published setpoint, as recorded by [`VecSink`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// One published setpoint, as recorded by [`VecSink`] and [`LastSink`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Published {
     /// Cycle index.
     pub k: u64,
@@ -29,6 +29,25 @@ pub struct Published {
     pub sample: Sample,
     /// Its flags.
     pub flags: u32,
+}
+
+/// A sink that keeps the last setpoint only, as a transport copies a setpoint out and
+/// returns (benchmarks read it after the run, so the sampling cannot be optimised away).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LastSink {
+    /// The last setpoint published (the default before the first).
+    pub last: Published,
+}
+
+impl Sink for LastSink {
+    #[inline]
+    fn publish(&mut self, k: u64, sample: &Sample, flags: u32) {
+        self.last = Published {
+            k,
+            sample: *sample,
+            flags,
+        };
+    }
 }
 
 /// A sink recording into storage allocated up front: publishing never allocates. Setpoints

@@ -29,7 +29,8 @@ pub fn blend_corners(path: &Path, machine: Option<&MachineLimits>) -> Path {
     let n = path.segments.len();
     let mut trim_start = vec![0.0; n];
     let mut trim_end = vec![0.0; n];
-    let mut corners: Vec<Option<Corner>> = vec![None; n];
+    // The blend that rounds the corner at the end of each segment.
+    let mut blends: Vec<Option<Segment>> = vec![None; n];
     for i in 0..n.saturating_sub(1) {
         let (a, b) = (&path.segments[i], &path.segments[i + 1]);
         let (Some(Junction::Corner(theta)), Some(la), Some(lb)) =
@@ -60,19 +61,18 @@ pub fn blend_corners(path: &Path, machine: Option<&MachineLimits>) -> Path {
             48.0 * tolerance_mm / (23.0 * libm::sin(theta / 2.0))
         };
         let l = l.min(0.5 * la.length()).min(0.5 * lb.length());
-        let corner = (a.end, direction(&la), direction(&lb), l);
-        if let Some(m) = machine
-            && let Some(curve) = corner_curve(corner, a)
-            && !corner::blend_pays(a, b, &curve, l, m)
-        {
+        let Some(blend) = corner_curve((a.end, direction(&la), direction(&lb), l), a) else {
+            continue;
+        };
+        if machine.is_some_and(|m| !corner::blend_pays(a, b, &blend, l, m)) {
             continue;
         }
         trim_end[i] = l;
         trim_start[i + 1] = l;
-        corners[i] = Some(corner);
+        blends[i] = Some(blend);
     }
     let mut out = Path::default();
-    for (i, seg) in path.segments.iter().enumerate() {
+    for (i, (seg, blend)) in path.segments.iter().zip(blends).enumerate() {
         if trim_start[i] == 0.0 && trim_end[i] == 0.0 {
             out.segments.push(seg.clone());
         } else {
@@ -94,9 +94,7 @@ pub fn blend_corners(path: &Path, machine: Option<&MachineLimits>) -> Path {
                 }
             }
         }
-        if let Some(curve) = corners[i].and_then(|corner| corner_curve(corner, seg)) {
-            out.segments.push(curve);
-        }
+        out.segments.extend(blend);
     }
     out
 }

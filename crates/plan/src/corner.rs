@@ -69,9 +69,10 @@ pub fn blend_pays(
 }
 
 /// Time (s) that braking from `v` (mm/s) for the blend's intervals `through` loses against
-/// passing at `v`, as the planner brakes: for each ceiling that is lower than all before it
-/// (and not already met by braking from the one before, as the planner's chain skips it),
-/// with the smallest budgets up to it, the line's among them. Accelerating out is counted
+/// passing at `v`, as the planner brakes: for each ceiling that is lower than all before it,
+/// with the smallest budgets up to it, the line's among them; a ceiling that braking from the
+/// one before it (at zero acceleration) already meets is left out, an estimate of the chain's
+/// dominance test (which also allows for arriving there still accelerating). Accelerating out is counted
 /// apart, with the line's budgets (half of a speed change each way).
 fn braking_into(through: &[Interval], line: Budgets, v: f64, period_s: f64) -> f64 {
     let mut before = line;

@@ -47,6 +47,9 @@ const CREEP_MM_S: f64 = 1e-9;
 const CREEP_MM_S2: f64 = 1e-6;
 /// Lower ceilings an override cut's braking retargets to at most, one after the other.
 const MAX_CUT_TARGETS: usize = 4;
+/// Rounds in which a braking's budgets are lowered to those of what it crosses before the
+/// window's smallest are taken ([`Planner::settled_braking`]).
+const SETTLE_ROUNDS: usize = 8;
 /// Longest piece, s: the planner hands out what it planned piece by piece, so this bounds how
 /// far it runs ahead inside one long stretch of constant jerk (a cruise), and with it how
 /// late an override, hold or abort can act on motion not yet handed out.
@@ -412,7 +415,6 @@ impl Planner {
             if let Some((_, at, _, _)) = self.landing.take() {
                 self.s = at;
             }
-            (self.v, self.a) = (0.0, 0.0);
             self.hold_brake = None;
             self.close_at_rest();
         }
@@ -675,8 +677,6 @@ impl Planner {
     fn settle_past_end(&mut self) {
         self.stats.steps += 1;
         if self.v.abs() <= HAIRLINE_MM_S && self.a.abs() <= HAIRLINE_MM_S2 {
-            self.v = 0.0;
-            self.a = 0.0;
             self.close_at_rest();
         } else {
             self.brake_to_rest();
@@ -723,8 +723,6 @@ impl Planner {
         for (j, dur) in [(jmin, tau), (-jmin, 2.0 * tau), (jmin, tau)] {
             self.advance(j, dur, true);
         }
-        self.a = 0.0;
-        self.v = 0.0;
         self.s = at;
         self.close_at_rest();
         self.stats.stops += 1;
@@ -889,8 +887,6 @@ impl Planner {
             self.advance(j, dur, false);
         }
         if self.v <= 1e-9 && self.a <= 0.0 {
-            self.v = 0.0;
-            self.a = 0.0;
             self.close_at_rest();
         }
     }
@@ -982,19 +978,36 @@ impl Planner {
     /// The shortest braking from the current state to `target` (mm/s) within the budgets
     /// `(ra, rj)` (mm/s², mm/s³) and those of every interval it crosses (the smallest of the
     /// window where that does not settle), for a braking that is followed to its end.
-    fn braking_within(&self, target: f64, (ra, rj): (f64, f64)) -> Brake {
+    fn braking_within(&self, target: f64, budgets: (f64, f64)) -> Brake {
         let (v, a) = (self.v, self.a);
-        let (mut ra, mut rj) = (ra, rj);
-        for _ in 0..8 {
-            let b = shortest(v, a, target, ra, rj);
-            let (ca, cj) = self.budgets_until(self.s + b.distance(v, a));
+        self.settled_braking(
+            budgets,
+            |end| self.budgets_until(end),
+            |ra, rj| shortest(v, a, target, ra, rj),
+        )
+    }
+
+    /// The braking `make(acceleration mm/s², jerk mm/s³)` builds from the current state within
+    /// the smallest budgets of what it crosses: from `start`, lowered to `crossed(end)` (the
+    /// budgets of the path up to where the braking ends, mm) until they hold, for at most
+    /// [`SETTLE_ROUNDS`] rounds, else with the window's smallest budgets too.
+    fn settled_braking(
+        &self,
+        start: (f64, f64),
+        crossed: impl Fn(f64) -> (f64, f64),
+        make: impl Fn(f64, f64) -> Brake,
+    ) -> Brake {
+        let (mut ra, mut rj) = start;
+        for _ in 0..SETTLE_ROUNDS {
+            let b = make(ra, rj);
+            let (ca, cj) = crossed(self.s + b.distance(self.v, self.a));
             if ca >= ra && cj >= rj {
                 return b;
             }
             (ra, rj) = (ra.min(ca), rj.min(cj));
         }
         let (wa, wj) = self.win.min_budget();
-        shortest(v, a, target, ra.min(wa), rj.min(wj))
+        make(ra.min(wa), rj.min(wj))
     }
 
     /// Smallest tangential budgets (acceleration mm/s², jerk mm/s³) of the intervals from the
@@ -1494,7 +1507,6 @@ impl Planner {
                 if let Some((at, _)) = lands {
                     self.s = at;
                 }
-                self.v = 0.0;
                 self.close_at_rest();
             }
         }
@@ -1556,25 +1568,11 @@ impl Planner {
             (finite(ra, axis_a), finite(rj, axis_j), hit)
         };
         // The braking never asks more deceleration than the weakest axis has.
-        let (amin, mut jmin, _) = budgets(s, None);
-        let mut amin = amin.min(axis_a);
-        let mut b = braking(amin, jmin);
-        let mut settled = false;
-        for _ in 0..8 {
-            let (ra, rj, _) = budgets(s + b.distance(v, a), None);
-            let ra = ra.min(axis_a);
-            if ra >= amin && rj >= jmin {
-                settled = true;
-                break;
-            }
-            (amin, jmin) = (amin.min(ra), jmin.min(rj));
-            b = braking(amin, jmin);
-        }
-        if !settled {
-            let (wa, wj) = self.win.min_budget();
-            (amin, jmin) = (amin.min(wa), jmin.min(wj));
-            b = braking(amin, jmin);
-        }
+        let crossed = |end: f64| {
+            let (ra, rj, _) = budgets(end, None);
+            (ra.min(axis_a), rj)
+        };
+        let b = self.settled_braking(crossed(s), crossed, braking);
         let end = s + b.distance(v, a);
         let (ra, rj, mut hit) = budgets(end, Some(&b));
         if hit.is_none() && end > self.path_end + 1e-9 {
@@ -1606,8 +1604,6 @@ impl Planner {
         });
         if snap_to.is_some() && !exact {
             if self.v <= 1e-9 {
-                self.v = 0.0;
-                self.a = 0.0;
                 self.close_at_rest();
             } else {
                 self.flush_open();
@@ -1619,7 +1615,6 @@ impl Planner {
             self.s = at;
         }
         if stop || snap_to.is_none() {
-            self.v = 0.0;
             self.close_at_rest();
         } else {
             self.v = target;
@@ -1628,8 +1623,10 @@ impl Planner {
         }
     }
 
-    /// Marks the open piece as ending at rest and ships it.
+    /// Comes to rest where the motion is (speed and acceleration zero): marks the open piece
+    /// as ending at rest and ships it.
     fn close_at_rest(&mut self) {
+        (self.v, self.a) = (0.0, 0.0);
         if let Some(mut p) = self.open.take() {
             let held = self.segs.iter().find(|h| Arc::ptr_eq(&h.seg, &p.segment));
             p.stops_at_end =

@@ -46,7 +46,7 @@ use contour_gcode::program::{Output, Program};
 use contour_gcode::{Dialect, Severity};
 use contour_interp::rt::monotonic_ns;
 use contour_interp::{
-    Feeder, Histogram, Piece, RtConfig, Runner, Sample, Sink, Stats, Summary, channel,
+    Feeder, Histogram, LastSink, Piece, RtConfig, Runner, Stats, Summary, channel,
 };
 use contour_machine::Machine;
 use contour_plan::offline::{Builder, plan_all};
@@ -212,24 +212,6 @@ impl Looper {
                 }
             }
         }
-    }
-}
-
-/// The benchmark's sink: keeps the last setpoint only (read after the run, so the sampling
-/// cannot be optimised away), as a transport copies a setpoint out and returns.
-#[derive(Debug, Default, Clone, Copy)]
-struct LastSink {
-    last: Sample,
-    k: u64,
-    flags: u32,
-}
-
-impl Sink for LastSink {
-    #[inline]
-    fn publish(&mut self, k: u64, sample: &Sample, flags: u32) {
-        self.last = *sample;
-        self.k = k;
-        self.flags = flags;
     }
 }
 
@@ -477,7 +459,7 @@ pub fn run(
         program_s,
         pieces,
         file,
-        last_k: sink.k,
+        last_k: sink.last.k,
     };
     crate::run::warn_alloc(&report.stats.alloc);
     if as_json {
