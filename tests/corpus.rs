@@ -4,6 +4,9 @@
 //! - the programs LinuxCNC rejects fail, with the code named in `LINUXCNC_REJECTS`;
 //! - `interp/bad` files fail; the arc ones with exactly the message on their first line;
 //! - `interp/good` files pass, with the arc centre of LinuxCNC's expected canon output.
+//!
+//! `CONTOUR_CORPUS` overrides the corpus location; without the corpus every test here is
+//! skipped (with a message), so that a fresh clone passes; `.ci/run` requires it.
 
 use contour::gcode::command::{Command, Geometry};
 use contour::gcode::program::detect;
@@ -13,14 +16,23 @@ use std::fs::File;
 use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
-fn corpus() -> PathBuf {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/gcode-corpus");
-    assert!(
-        dir.is_dir(),
-        "the shared corpus is missing at {}",
+/// The corpus directory: `$CONTOUR_CORPUS` if set (a relative path is taken from the workspace
+/// root), else `shared/gcode-corpus` beside the repository. `None`, with a message, when it is
+/// missing: the caller skips (`.ci/run` requires the corpus).
+fn corpus() -> Option<PathBuf> {
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = match std::env::var_os("CONTOUR_CORPUS") {
+        Some(dir) if !dir.is_empty() => workspace.join(dir),
+        _ => workspace.parent().unwrap().join("shared/gcode-corpus"),
+    };
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    eprintln!(
+        "corpus: {} is missing (set CONTOUR_CORPUS): skipped",
         dir.display()
     );
-    dir
+    None
 }
 
 /// Programs that LinuxCNC itself rejects, with the error contour must give.
@@ -96,7 +108,7 @@ fn programs(dir: &Path) -> Vec<PathBuf> {
 
 #[test]
 fn accepted_programs_have_only_unsupported_errors() {
-    let root = corpus();
+    let Some(root) = corpus() else { return };
     let mut checked = 0;
     let mut moves = 0;
     for path in programs(&root) {
@@ -147,7 +159,8 @@ fn accepted_programs_have_only_unsupported_errors() {
 
 #[test]
 fn linuxcnc_bad_programs_fail_with_their_arc_message() {
-    let dir = corpus().join("linuxcnc/interp/bad");
+    let Some(root) = corpus() else { return };
+    let dir = root.join("linuxcnc/interp/bad");
     let mut arcs = 0;
     for path in programs(&dir) {
         let first = std::fs::read_to_string(&path)
@@ -174,7 +187,8 @@ fn linuxcnc_bad_programs_fail_with_their_arc_message() {
 
 #[test]
 fn linuxcnc_good_arcs_pass_with_linuxcnc_centres() {
-    let dir = corpus().join("linuxcnc/interp/good");
+    let Some(root) = corpus() else { return };
+    let dir = root.join("linuxcnc/interp/good");
     let mut checked = 0;
     for path in programs(&dir) {
         let r = run(&path, true);
@@ -228,7 +242,8 @@ fn linuxcnc_good_arcs_pass_with_linuxcnc_centres() {
 
 #[test]
 fn nurbs_corpus_becomes_curves() {
-    let root = corpus().join("linuxcnc/nurbs");
+    let Some(root) = corpus() else { return };
+    let root = root.join("linuxcnc/nurbs");
     let mut curves = 0;
     for path in programs(&root) {
         let r = run(&path, false);
@@ -248,7 +263,8 @@ fn nurbs_corpus_becomes_curves() {
 #[test]
 fn dialect_detection_on_corpus_is_linuxcnc() {
     // Every corpus program is RS274/LinuxCNC or plain CAM output.
-    for path in programs(&corpus()) {
+    let Some(root) = corpus() else { return };
+    for path in programs(&root) {
         let mut reader = BufReader::with_capacity(64 * 1024, File::open(&path).unwrap());
         assert_eq!(
             detect(&mut reader).unwrap(),

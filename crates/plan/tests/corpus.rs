@@ -8,6 +8,9 @@
 //! Jerk is checked where the samples ran under SOFT, as the plan's pieces say
 //! ([`verify::verify_executed`], as `contour simulate --verify` does).
 //!
+//! `CONTOUR_CORPUS` overrides the corpus location; without the corpus the corpus tests are
+//! skipped (with a message), so that a fresh clone passes; `.ci/run` requires it.
+//!
 //! `CORPUS_ONLY=substring` restricts the run to the programs whose path (relative to the
 //! corpus root) contains the substring, for working on one program.
 //!
@@ -44,12 +47,26 @@ const THREADS: usize = 2;
 /// planner is being fixed; remove an entry when its program passes.
 const KNOWN_FAILURES: &[(&str, &str)] = &[];
 
+/// The corpus directory: `$CONTOUR_CORPUS` if set (a relative path is taken from the workspace
+/// root), else `shared/gcode-corpus` beside the repository. `None`, with a message, when it is
+/// missing: the caller skips (`.ci/run` requires the corpus).
 fn corpus() -> Option<PathBuf> {
-    let dir = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/gcode-corpus"
-    ));
-    dir.is_dir().then(|| dir.to_path_buf())
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .nth(2)
+        .unwrap();
+    let dir = match std::env::var_os("CONTOUR_CORPUS") {
+        Some(dir) if !dir.is_empty() => workspace.join(dir),
+        _ => workspace.parent().unwrap().join("shared/gcode-corpus"),
+    };
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    eprintln!(
+        "corpus: {} is missing (set CONTOUR_CORPUS): skipped",
+        dir.display()
+    );
+    None
 }
 
 /// G-code files under `dir`, sorted (`auto-test` holds links to the other folders).
@@ -205,10 +222,7 @@ fn check_built(text: &[u8], mut b: Builder) -> Outcome {
 
 #[test]
 fn every_corpus_program_is_within_limits_and_tolerance() {
-    let Some(root) = corpus() else {
-        eprintln!("corpus: ../shared/gcode-corpus is missing: skipped");
-        return;
-    };
+    let Some(root) = corpus() else { return };
     let mut files = Vec::new();
     for tree in ["linuxcnc", "camotics"] {
         programs(&root.join(tree), &mut files);
@@ -322,12 +336,9 @@ fn every_corpus_program_is_within_limits_and_tolerance() {
 }
 
 /// Asserts that the corpus program `name` (relative to the corpus root) passes as in the
-/// corpus test; skipped when the corpus is missing.
+/// corpus test; skipped (by [`corpus`]) when the corpus is missing.
 fn assert_corpus_program_passes(name: &str) {
-    let Some(root) = corpus() else {
-        eprintln!("corpus: ../shared/gcode-corpus is missing: {name} skipped");
-        return;
-    };
+    let Some(root) = corpus() else { return };
     match run(&root.join(name)) {
         Outcome::Passed(..) => {}
         Outcome::Failed(why) | Outcome::Rejected(why) => panic!("{name}: {why}"),
