@@ -126,6 +126,7 @@ fn plan(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
         blocks,
         programmed,
         inputs,
+        ..
     } = crate::simulate::read_program(file, args)?;
     let ml = machine_limits(&m);
     let offline = plan_all(inputs, ml, m.interpolator.lookahead_blocks as usize).map_err(|e| {

@@ -14,6 +14,7 @@ use contour_gcode::program::Output;
 use contour_machine::DynamicsMode;
 use contour_machine::Machine;
 use contour_plan::ceiling::{DynamicsTable, MachineLimits};
+use contour_plan::compress::SmoothingStats;
 use contour_plan::offline::{Builder, Input, Offline, plan_all, sample, sample_count};
 use contour_plan::verify::verify_executed;
 use contour_plan::{Limits, Path, blend, program_lower_bound};
@@ -82,6 +83,8 @@ pub(crate) struct Planned {
     pub rotary: bool,
     /// Lookahead window, segments.
     pub window: usize,
+    /// What the smoothing of dense lines did.
+    pub smoothing: SmoothingStats,
 }
 
 /// A program read and turned into planner inputs.
@@ -94,6 +97,8 @@ pub(crate) struct Read {
     pub programmed: Path,
     /// The planner's inputs (blended segments, stops, dwells).
     pub inputs: Vec<Input>,
+    /// What the smoothing of dense lines did.
+    pub smoothing: SmoothingStats,
 }
 
 /// Reads `file` on the machine of `args` into planner inputs, printing every diagnostic;
@@ -133,12 +138,14 @@ pub(crate) fn read_program(file: &FsPath, args: &ProgramArgs) -> Result<Read, u8
     if failed {
         return Err(EXIT_FAILED);
     }
+    let smoothing = builder.smoothing();
     let (programmed, inputs) = builder.finish();
     Ok(Read {
         machine: m,
         blocks,
         programmed,
         inputs,
+        smoothing,
     })
 }
 
@@ -154,6 +161,7 @@ fn plan_read(file: &FsPath, read: Read) -> Result<Planned, u8> {
         blocks: moves,
         programmed,
         inputs,
+        smoothing,
     } = read;
     let path = Path {
         segments: inputs
@@ -189,6 +197,7 @@ fn plan_read(file: &FsPath, read: Read) -> Result<Planned, u8> {
         period_s: ml.period_s,
         rotary,
         window,
+        smoothing,
     })
 }
 
@@ -226,6 +235,11 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool) -> u8 {
         },
         "window_limited_lines": st.window_limited_lines,
         "recovery_steps": st.recovery_steps,
+        "smoothing": {
+            "lines_in": p.smoothing.lines_in,
+            "curves_out": p.smoothing.curves_out,
+            "max_deviation_mm": p.smoothing.max_deviation_mm,
+        },
     });
     if as_json {
         println!("{summary}");
@@ -244,6 +258,13 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool) -> u8 {
             "  time bound by: feed {:.3} s, axis/curvature {:.3} s, junctions {:.3} s, exact stops {:.3} s, lookahead window {:.3} s, free acceleration {:.3} s",
             b.feed_s, b.geometry_s, b.junction_s, b.stop_s, b.window_s, b.free_s
         );
+        let sm = &p.smoothing;
+        if sm.curves_out > 0 {
+            println!(
+                "  smoothing: {} lines into {} curves, largest deviation {:.4} mm",
+                sm.lines_in, sm.curves_out, sm.max_deviation_mm
+            );
+        }
         if !st.window_limited_lines.is_empty() {
             let lines: Vec<String> = st
                 .window_limited_lines

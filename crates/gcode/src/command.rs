@@ -103,12 +103,11 @@ pub struct Modes {
     pub dynamics: Dynamics,
     /// Feed-forward (FFWON) requested.
     pub feed_forward: bool,
-    /// Compressor.
-    pub compressor: Compressor,
-    /// Fanuc high-precision contour control (G05 P10000, G05.1 Q1).
-    pub high_precision: bool,
-    /// LinuxCNC G64 Q naive-CAM merge tolerance, mm (0 = off).
-    pub naive_cam_mm: f64,
+    /// Band of the smoothing of dense lines, mm: the farthest the smoothed path may lie from
+    /// the programmed one. 0 = no smoothing. Resolved by the interpreter from the dialect's
+    /// selection (LinuxCNC `G64 P Q`, Siemens COMPON/COMPCURV/COMPCAD/CYCLE832 with CTOL,
+    /// Fanuc G05.1 Q1 / G05 P10000).
+    pub smoothing_mm: f64,
 }
 
 /// The feed of a move.

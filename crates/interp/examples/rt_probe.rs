@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release -p contour-interp --example rt_probe -- [SECONDS] [PERIOD_US]`
 
-use contour_gcode::command::{Compressor, Dynamics, Feed, Geometry, Modes, Move, PathControl};
+use contour_gcode::command::{Dynamics, Feed, Geometry, Modes, Move, PathControl};
 use contour_interp::{RtConfig, Runner, Sample, Sink, channel};
 use contour_plan::{Path, Piece};
 use std::sync::Arc;
@@ -37,9 +37,7 @@ fn main() {
             soft: true,
             dynamics: Dynamics::Norm,
             feed_forward: false,
-            compressor: Compressor::Off,
-            high_precision: false,
-            naive_cam_mm: 0.0,
+            smoothing_mm: 0.0,
         },
     };
     path.push(&m, 1e-6).expect("line");

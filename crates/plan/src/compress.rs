@@ -1,84 +1,107 @@
-//! Micro-segment fitting: runs of short, gently turning G1 lines (dense CAM code) become one
-//! smooth cubic B-spline each, inside the blend tolerance.
+//! Smoothing of dense CAM code: runs of short, gently turning G1 lines become cubic B-splines
+//! fitted by least squares inside the smoothing band ([`Modes::smoothing_mm`]).
 //!
-//! Blending every corner of 0.01-0.1 mm segments alone gives a chain of tiny curvature
-//! pulses whose curvature rate caps the speed far below what the surface allows. Instead, the
-//! vertices of a run become the control points of a uniform cubic B-spline, which smooths the
-//! whole run at once: near vertex `P_i` it passes `(P_{i-1} + 4 P_i + P_{i+1}) / 6`, a sixth of
-//! the second difference away. The spline starts and ends at the midpoints of the run's
-//! first and last lines; with the next control point halfway to the vertex, the first three
-//! (and the last three) are collinear, so the spline leaves (and meets) those lines tangent
-//! with zero curvature. The halves of those lines stay straight, so the junctions are smooth
-//! and the corners beyond them are blended as before.
+//! Posts round coordinates (3 decimals in mm, 4 in inch). A spline through the vertices, or
+//! one that uses them as control points, keeps that noise in its curvature, and the
+//! curvature rate then caps the feed far below F. The fit ([`crate::fit`]) has far fewer
+//! control points than the run has vertices (spans of [`SPAN_MM`] or more, halved only where
+//! the band demands it), so the noise averages out. Knots follow the arc length, so similar
+//! passes of a raster get similar knots and similar deviations.
 //!
-//! Every spline is checked against the lines it replaces: the distance of samples `h` apart
-//! in arc length to the nearby lines, plus `h / 2` (the distance function changes at most as
-//! fast as arc length), must stay within half the tolerance, else the run is left alone.
+//! A run starts and ends at the midpoints of its first and last lines, tangent to them with
+//! zero curvature; the outer halves of those lines stay as programmed, so corners beyond
+//! them are blended between straight lines as before. The band and the blend tolerance
+//! never apply to the same stretch of path: a smoothed stretch keeps within the band, a
+//! blend within the tolerance of the straight halves it rounds.
 //!
-//! A run of more than [`MAX_RUN`] lines is cut without a seam: its spline ends at the knot
-//! three spans before the end, and the next run's spline starts with the control points of
-//! the rest (cut at a knot, a uniform B-spline is a clamped uniform B-spline on either side).
-//! Consecutive splines thus meet as the one spline they were cut from, with continuous
-//! tangent and curvature, where ending each at zero curvature would make the curvature ramp
-//! down and up again within a line or two, and brake the feed every [`MAX_RUN`] lines.
+//! A run of more than [`MAX_RUN`] lines is cut without a seam: its spline is cut at a knot
+//! some spans before the end, and the next run's fit starts with the cut spline's first
+//! three control points and two spans, so the two meet with continuous tangent and curvature.
 //!
 //! Before all that, a tiny line `t` between two longer lines `a` and `b` (CAM rounding noise:
 //! a zigzag of a micrometre or two) is merged away: `b` is made to start where `t` starts, at
 //! the end of `a`. Blending both of `t`'s corners would give two blends at most `|t|` long,
 //! whose curvature caps the feed at a crawl; the one corner left is blended with room to
 //! spare. The new `b` is within `|t|` of the old one (at its start, falling linearly to 0 at
-//! its end), so its blend tolerance is lowered by `|t|`, which [`crate::blend`] applies to
-//! both of its corners (a corner takes the smaller tolerance of its two lines): every blend
-//! stays within the programmed tolerance of the programmed path. Only tiny lines are held
-//! back for this, until the next segment arrives.
+//! its end), so its blend tolerance and smoothing band are lowered by `|t|`, which
+//! [`crate::blend`] applies to both of its corners (a corner takes the smaller tolerance of
+//! its two lines): every blend stays within the programmed tolerance of the programmed path.
+//! Only tiny lines are held back for this, until the next segment arrives.
 
+use crate::fit::{Joint, Problem, Start, chord_params};
 use crate::path::Segment;
 use crate::point::{dot, lerp, midpoint, norm, sub, unit};
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 use contour_gcode::command::{Feed, Modes, PathControl};
-use contour_geom::{Curve, Geometry, Line, Nurbs, Point};
+use contour_geom::{Curve, Geometry, Line, Point};
 
 /// Longest line taken into a run, mm.
 const MAX_LINE_MM: f64 = 2.0;
 /// Largest turn at a vertex inside a run, rad.
 const MAX_TURN_RAD: f64 = 0.35;
-/// Largest length ratio of neighbouring lines in a run (uniform knots need similar spans).
-const MAX_LENGTH_RATIO: f64 = 4.0;
+/// Largest length ratio of neighbouring lines in a run.
+const MAX_LENGTH_RATIO: f64 = 20.0;
 /// Fewest lines worth a spline.
 const MIN_RUN: usize = 4;
 /// Most lines per spline; a longer run is cut and continued by the next spline.
-const MAX_RUN: usize = 200;
-/// Samples per span in the deviation check.
-const CHECK_SAMPLES: usize = 16;
+const MAX_RUN: usize = 1000;
+/// Length of the spans the fit starts from, mm.
+const SPAN_MM: f64 = 2.0;
+/// Fewest fitted points per starting span.
+const POINTS_PER_SPAN: f64 = 8.0;
+/// Longest step between fitted points along a line, mm.
+const DATA_STEP_MM: f64 = 0.25;
+/// Fewest spans of a cut spline that the next fit refits.
+const CONTINUED_SPANS: usize = 3;
 /// Longest line merged away, as a share of the blend tolerance.
 const TINY_SHARE: f64 = 0.5;
 /// Shortest neighbour of a line merged away, in lengths of that line.
 const MERGE_RATIO: f64 = 2.0;
 
+/// What the smoothing did so far.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SmoothingStats {
+    /// Programmed lines replaced by splines.
+    pub lines_in: usize,
+    /// Splines that replaced them.
+    pub curves_out: usize,
+    /// Largest distance of a spline from the programmed lines it replaced, mm.
+    pub max_deviation_mm: f64,
+}
+
 /// The fitting stage between the path builder and the blending: segments in, segments out, in
 /// order; lines that can be smoothed are held until their run ends.
 #[derive(Debug, Default)]
 pub struct Compressor {
-    /// The last segment taken into the runs, when it is a line: its length (mm), feed and
-    /// modes, for the merging of a tiny line after it.
-    before: Option<(f64, Feed, Modes)>,
+    /// The last segment taken into the runs, when it is a line, for the merging of a tiny
+    /// line after it.
+    before: Option<Before>,
     /// A tiny line waiting for the segment after it, to be merged away.
     tiny: Option<Segment>,
     run: Vec<Segment>,
     /// Set while `run` continues a spline that was cut at [`MAX_RUN`] lines.
     lead: Option<Lead>,
     out: VecDeque<Segment>,
+    stats: SmoothingStats,
 }
 
-/// The rest of a spline cut at [`MAX_RUN`] lines, which the next run's spline continues.
+/// The line last taken into the runs: its length (mm), feed and modes.
+#[derive(Debug, Clone, Copy)]
+struct Before {
+    length_mm: f64,
+    feed: Feed,
+    modes: Modes,
+}
+
+/// The rest of a spline cut at a knot, which the next run's spline continues.
 #[derive(Debug)]
 struct Lead {
-    /// The first control points of the continuing spline: the rest's control points without
-    /// its end clamp (the last two).
-    points: Vec<Point>,
-    /// Lines of the run the rest already covers: the vertices of the continuing spline go on
-    /// with the start of `run[covered]`.
+    /// The start the continuing fit keeps.
+    joint: Joint,
+    /// The point of `run[0]` that the joint pairs with (where the fitted polyline starts).
+    start_point: Point,
+    /// Lines of the run the rest covers: the continuing run starts with them.
     covered: usize,
     /// The rest as it was checked, and the second half of the last line it ended on: what is
     /// emitted when the continued run cannot be fitted.
@@ -87,13 +110,14 @@ struct Lead {
 }
 
 /// A fitted run: the straight half before the spline (none when it continues a cut spline),
-/// the spline, and either the straight half after it or, for a spline cut at [`MAX_RUN`]
-/// lines, the rest to be continued.
+/// the spline, and either the straight half after it or, for a spline cut before its end,
+/// the rest to be continued.
 struct Fitted {
     head: Option<Segment>,
     spline: Segment,
     tail: Option<Segment>,
     next: Option<Lead>,
+    deviation_mm: f64,
 }
 
 impl Compressor {
@@ -129,10 +153,23 @@ impl Compressor {
         self.out.pop_front()
     }
 
+    /// What the smoothing did so far.
+    pub fn stats(&self) -> SmoothingStats {
+        self.stats
+    }
+
     /// Whether `t` is a tiny line after a line at least [`MERGE_RATIO`] times longer, with the
     /// same feed and modes, under blending (a candidate for merging away).
     fn is_tiny(&self, t: &Segment) -> bool {
-        let (Some(l), Some((before_mm, feed, modes))) = (line(t), self.before) else {
+        let (
+            Some(l),
+            Some(Before {
+                length_mm: before_mm,
+                feed,
+                modes,
+            }),
+        ) = (line(t), self.before)
+        else {
             return false;
         };
         let PathControl::Blend { tolerance_mm, .. } = modes.path else {
@@ -162,6 +199,7 @@ impl Compressor {
             kind,
             tolerance_mm: tolerance_mm - lt.length(),
         };
+        modes.smoothing_mm = (modes.smoothing_mm - lt.length()).max(0.0);
         Some(Segment {
             curve: Curve::from(Line::new(lt.start(), lb.end()).ok()?),
             modes,
@@ -171,7 +209,11 @@ impl Compressor {
 
     /// Takes the next segment into the runs.
     fn take(&mut self, seg: Segment) {
-        self.before = line(&seg).map(|l| (l.length(), seg.feed, seg.modes));
+        self.before = line(&seg).map(|l| Before {
+            length_mm: l.length(),
+            feed: seg.feed,
+            modes: seg.modes,
+        });
         if !fits(&seg) {
             self.emit(false);
             self.out.push_back(seg);
@@ -202,6 +244,10 @@ impl Compressor {
         };
         match (fitted, lead) {
             (Some(f), _) => {
+                let covered = f.next.as_ref().map_or(0, |n| n.covered);
+                self.stats.lines_in += run.len() - covered;
+                self.stats.curves_out += 1;
+                self.stats.max_deviation_mm = self.stats.max_deviation_mm.max(f.deviation_mm);
                 self.out.extend(f.head);
                 self.out.push_back(f.spline);
                 self.out.extend(f.tail);
@@ -213,6 +259,8 @@ impl Compressor {
             (None, Some(lead)) => {
                 // The continued spline does not fit: end the cut one as it was checked, then
                 // start afresh with the lines it does not cover.
+                self.stats.lines_in += lead.covered;
+                self.stats.curves_out += 1;
                 self.out.push_back(lead.rest);
                 self.out.extend(lead.tail);
                 self.run = run[lead.covered..].to_vec();
@@ -225,13 +273,13 @@ impl Compressor {
     }
 }
 
-/// A line that may join a run: a feed move (not rapid, not inverse time) under blending.
+/// A line that may join a run: a feed move (not rapid, not inverse time) with smoothing on.
 fn fits(seg: &Segment) -> bool {
     let Geometry::Line(l) = seg.curve.geometry() else {
         return false;
     };
     matches!(seg.feed, Feed::Velocity(_))
-        && matches!(seg.modes.path, PathControl::Blend { tolerance_mm, .. } if tolerance_mm > 0.0)
+        && seg.modes.smoothing_mm > 0.0
         && !seg.modes.exact_stop_here
         && l.length() <= MAX_LINE_MM
 }
@@ -245,14 +293,12 @@ fn line(s: &Segment) -> Option<Line> {
 }
 
 /// Whether `b` continues the run that ends with `a`: same feed and modes, a gentle turn, a
-/// similar length, and a vertex the spline passes within a quarter of the tolerance.
+/// similar length, and a vertex that sticks out of the run by a small share of the band.
 fn joins(a: &Segment, b: &Segment) -> bool {
     let (Geometry::Line(la), Geometry::Line(lb)) = (a.curve.geometry(), b.curve.geometry()) else {
         return false;
     };
-    let PathControl::Blend { tolerance_mm, .. } = a.modes.path else {
-        return false;
-    };
+    let band_mm = a.modes.smoothing_mm;
     if a.feed != b.feed || a.modes != b.modes {
         return false;
     }
@@ -264,48 +310,48 @@ fn joins(a: &Segment, b: &Segment) -> bool {
     let (ua, ub) = (unit(&sub(&p1, &p0)), unit(&sub(&p2, &p1)));
     let turn = libm::acos(dot(&ua, &ub).clamp(-1.0, 1.0));
     let second: Point = core::array::from_fn(|i| p0[i] - 2.0 * p1[i] + p2[i]);
-    turn <= MAX_TURN_RAD && norm(&second) / 6.0 <= 0.25 * tolerance_mm
+    turn <= MAX_TURN_RAD && norm(&second) / 6.0 <= 0.25 * band_mm
 }
 
 /// The spline of a run (continuing `lead` when given), with the straight halves around it or,
-/// with `cut`, cut three spans before its end; `None` when it would leave half the tolerance.
+/// with `cut`, cut at a knot some spans before its end; `None` when the band cannot be kept.
 ///
-/// Control points: `lead`'s, or the midpoint of the first line and the point halfway from it
-/// to the first vertex; then the vertices; then the point halfway from the last vertex to the
-/// midpoint of the last line, and that midpoint.
+/// The polyline fitted: the start (the midpoint of the first line, or where the continued
+/// spline was cut), the vertices, the midpoint of the last line; lines longer than
+/// [`DATA_STEP_MM`] get points in between, so that the fit follows them too.
 fn fit(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option<Fitted> {
     let (first, last) = (&run[0], &run[run.len() - 1]);
-    let PathControl::Blend { tolerance_mm, .. } = first.modes.path else {
-        return None;
-    };
-    let start = |s: &Segment| match s.curve.geometry() {
-        Geometry::Line(l) => l.start(),
-        _ => unreachable!("runs hold lines only"),
-    };
-    let m0 = midpoint(&start(first), &first.end);
-    let mk = midpoint(&start(last), &last.end);
-    let pk = start(last);
-    let mut points: Vec<Point> = Vec::with_capacity(run.len() + 4);
-    let from = match lead {
-        Some(lead) => {
-            points.extend_from_slice(&lead.points);
-            lead.covered
-        }
-        None => {
-            points.push(m0);
-            points.push(midpoint(&m0, &first.end));
-            1
-        }
-    };
-    points.extend(run[from..].iter().map(start));
-    points.push(midpoint(&pk, &mk));
-    points.push(mk);
-    let spans = points.len() - 3;
-    let nurbs = uniform(points)?;
-    let curve = Curve::from(nurbs.clone());
-    if !within(&curve, run, spans, 0.5 * tolerance_mm) {
-        return None;
+    let band_mm = first.modes.smoothing_mm;
+    let (lf, ll) = (line(first)?, line(last)?);
+    let m0 = midpoint(&lf.start(), &first.end);
+    let mk = midpoint(&ll.start(), &last.end);
+    let mut vertices: Vec<Point> = Vec::with_capacity(run.len() + 2);
+    vertices.push(lead.map_or(m0, |l| l.start_point));
+    // Index in `vertices` where the points of line `i` end (its end vertex), for the cut.
+    let mut line_ends: Vec<usize> = Vec::with_capacity(run.len());
+    for (i, s) in run.iter().enumerate() {
+        let to = if i + 1 == run.len() { mk } else { s.end };
+        let from = *vertices.last().expect("a start");
+        let steps = libm::ceil(norm(&sub(&to, &from)) / DATA_STEP_MM).max(1.0) as usize;
+        vertices.extend((1..steps).map(|k| lerp(&from, &to, k as f64 / steps as f64)));
+        vertices.push(to);
+        line_ends.push(vertices.len() - 1);
     }
+    let start = match lead {
+        Some(l) => Start::Joint(l.joint.clone()),
+        None => Start::Tangent(direction(&lf)),
+    };
+    let params = chord_params(&vertices);
+    let spacing = params[params.len() - 1] / (vertices.len() - 1) as f64;
+    let fitted = crate::fit::fit(&Problem {
+        vertices: &vertices,
+        params: &params,
+        start: &start,
+        end_direction: direction(&ll),
+        band_mm,
+        span_mm: SPAN_MM.max(POINTS_PER_SPAN * spacing),
+        min_span_mm: spacing,
+    })?;
     let half = |s: &Segment, from: Point, to: Point| {
         Line::new(from, to).ok().map(|l| Segment {
             curve: Curve::from(l),
@@ -313,86 +359,80 @@ fn fit(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option<Fitted> {
             ..s.clone()
         })
     };
-    let head = if lead.is_some() {
-        None
-    } else {
-        half(first, start(first), m0)
+    let head = match lead {
+        Some(_) => None,
+        None => half(first, lf.start(), m0),
     };
     let tail = half(last, mk, last.end);
     let segment = |curve: Curve, end: Point| Segment {
         curve,
         end,
-        ..run[1].clone()
+        ..first.clone()
     };
-    if !cut || spans < 4 {
+    let nurbs = fitted.nurbs;
+    let split = cut.then(|| cut_knot(nurbs.knots())).flatten();
+    let Some(at) = split else {
         return Some(Fitted {
             head,
-            spline: segment(curve, mk),
+            spline: segment(Curve::from(nurbs), mk),
             tail,
             next: None,
+            deviation_mm: fitted.deviation_mm,
         });
-    }
-    // The rest, three spans long, lies along the last five lines; it is a clamped uniform
-    // spline again, whose control points the next run's spline starts with.
-    let (left, right) = nurbs.split((spans - 3) as f64).ok()?;
+    };
+    let tau = nurbs.knots()[at];
+    let (left, right) = nurbs.split(tau).ok()?;
+    // The line the cut falls on, and the point of it that the cut's spline point pairs with.
+    let v = params
+        .partition_point(|&t| t <= tau)
+        .clamp(1, vertices.len() - 1)
+        - 1;
+    let line_at = line_ends.partition_point(|&e| e <= v);
+    let pairing = lerp(
+        &vertices[v],
+        &vertices[v + 1],
+        (tau - params[v]) / (params[v + 1] - params[v]),
+    );
+    let rk = right.knots();
+    let joint = Joint {
+        points: [
+            right.control_point(0),
+            right.control_point(1),
+            right.control_point(2),
+        ],
+        spans: [rk[4] - rk[3], rk[5] - rk[4]],
+    };
     let left = Curve::from(left);
-    let joint = left.point_at_s(left.length());
-    let count = right.control_point_count();
-    let points = (0..count - 2).map(|i| right.control_point(i)).collect();
+    let joint_point = left.point_at_s(left.length());
     Some(Fitted {
         head,
-        spline: segment(left, joint),
+        spline: segment(left, joint_point),
         tail: None,
         next: Some(Lead {
-            points,
-            covered: 5,
+            joint,
+            start_point: pairing,
+            covered: run.len() - line_at,
             rest: segment(Curve::from(right), mk),
             tail,
         }),
+        deviation_mm: fitted.deviation_mm,
     })
 }
 
-/// The cubic B-spline with clamped uniform knots on `points` (at least four).
-fn uniform(points: Vec<Point>) -> Option<Nurbs> {
-    let spans = points.len() - 3;
-    let mut knots = Vec::with_capacity(points.len() + 4);
-    knots.extend([0.0; 4]);
-    knots.extend((1..spans).map(|k| k as f64));
-    knots.extend([spans as f64; 4]);
-    let weights = alloc::vec![1.0; points.len()];
-    Nurbs::new(3, knots, points, weights).ok()
+/// The knot to cut a long run's spline at: the last interior knot before three quarters of
+/// its length that leaves at least [`CONTINUED_SPANS`] spans after it; `None` when there is
+/// none.
+fn cut_knot(knots: &[f64]) -> Option<usize> {
+    let total = knots[knots.len() - 1];
+    let last_interior = knots.len() - 5;
+    (6..=last_interior.checked_sub(CONTINUED_SPANS - 1)?)
+        .rev()
+        .find(|&k| knots[k] <= 0.75 * total)
 }
 
-/// Whether every point of `curve` is within `allowed_mm` of the lines of `run`: samples at
-/// `CHECK_SAMPLES` parameter steps per span, each with half the arc length to its neighbours
-/// as margin (the distance changes at most as fast as arc length).
-fn within(curve: &Curve, run: &[Segment], spans: usize, allowed_mm: f64) -> bool {
-    let lines: Vec<(Point, Point)> = run
-        .iter()
-        .map(|s| match s.curve.geometry() {
-            Geometry::Line(l) => (l.start(), l.end()),
-            _ => unreachable!("runs hold lines only"),
-        })
-        .collect();
-    let n = spans * CHECK_SAMPLES;
-    let s: Vec<f64> = (0..=n)
-        .map(|k| curve.s_at_u(k as f64 / CHECK_SAMPLES as f64))
-        .collect();
-    (0..=n).all(|k| {
-        let gap = (s[k] - s[k.saturating_sub(1)]).max(s[(k + 1).min(n)] - s[k]);
-        let q = curve.point_at_s(s[k]);
-        // Span j's control points lie on lines j-2 ..= j+1 of a fresh run and j ..= j+4 of a
-        // continued one: search lines j-4 ..= j+4, clamped.
-        let j = (k / CHECK_SAMPLES).min(spans - 1);
-        let lo = j.saturating_sub(4).min(lines.len() - 1);
-        let hi = (j + 5).min(lines.len());
-        let d = lines[lo..hi]
-            .iter()
-            .map(|(a, b)| distance_to_segment(&q, a, b))
-            .fold(f64::INFINITY, f64::min);
-        // Every point of the curve is within half a gap of arc length from a sample.
-        d + 0.5 * gap <= allowed_mm
-    })
+/// Unit direction of a line.
+fn direction(l: &Line) -> Point {
+    unit(&sub(&l.end(), &l.start()))
 }
 
 /// Distance from `q` to the segment `a`-`b`, mm.
@@ -459,13 +499,13 @@ mod tests {
     }
 
     #[test]
-    fn dense_lines_become_splines_within_half_the_tolerance() {
+    fn dense_lines_become_splines_within_the_band() {
         let (programmed, out) = compressed(&dense_circle());
         let splines = out
             .iter()
             .filter(|s| matches!(s.curve.geometry(), Geometry::Nurbs(_)))
             .count();
-        assert!(splines >= 12, "{splines} splines for 2513 chords");
+        assert!(splines >= 3, "{splines} splines for 2513 chords");
         // Continuous, and every point within half the tolerance of the chords.
         for w in out.windows(2) {
             let (a, b) = (&w[0], &w[1]);
@@ -495,7 +535,7 @@ mod tests {
                     .iter()
                     .map(|(a, b)| distance_to_segment(&q, a, b))
                     .fold(f64::INFINITY, f64::min);
-                assert!(d <= 0.005 + 1e-12, "{d} mm off the chords");
+                assert!(d <= 0.01 + 1e-12, "{d} mm off the chords");
             }
         }
         // Tangent to the lines and without curvature where the splines meet them.
@@ -530,7 +570,7 @@ mod tests {
         let (_, out) = compressed(&dense_circle());
         let first = out.iter().position(|s| line(s).is_none()).unwrap();
         let last = out.iter().rposition(|s| line(s).is_none()).unwrap();
-        assert!(last - first >= 12, "{} splines", last - first + 1);
+        assert!(last - first >= 2, "{} splines", last - first + 1);
         // Between the first and the last spline there are only splines, and each meets the
         // next as one spline: same point, tangent and curvature.
         for w in out[first..=last].windows(2) {

@@ -14,13 +14,17 @@
 #![no_std]
 
 extern crate alloc;
+#[cfg(test)]
+extern crate std;
 
+mod banded;
 pub mod blend;
 pub mod bound;
 pub mod brake;
 pub mod ceiling;
 pub mod compress;
 pub mod corner;
+mod fit;
 pub mod limits;
 pub mod lookahead;
 pub mod offline;

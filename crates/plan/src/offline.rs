@@ -3,7 +3,7 @@
 
 use crate::blend;
 use crate::ceiling::MachineLimits;
-use crate::compress::Compressor;
+use crate::compress::{Compressor, SmoothingStats};
 use crate::lookahead::{PlanError, PlanStats, Planner};
 use crate::path::{Path, PathError, Segment};
 use crate::piece::{Piece, Sample};
@@ -69,7 +69,13 @@ impl Builder {
                     self.flush();
                     self.inputs.push(Input::Dwell(*s));
                 }
-                _ => {}
+                _ => {
+                    // Smoothing never reaches across an event.
+                    self.compressor.flush();
+                    while let Some(s) = self.compressor.pop() {
+                        self.run.segments.push(s);
+                    }
+                }
             },
         }
         Ok(())
@@ -84,6 +90,11 @@ impl Builder {
         let executed = blend::split_curves(&blend::blend_corners(&run, self.machine.as_ref()));
         self.inputs
             .extend(executed.segments.into_iter().map(Input::Segment));
+    }
+
+    /// What the smoothing of dense lines did so far.
+    pub fn smoothing(&self) -> SmoothingStats {
+        self.compressor.stats()
     }
 
     /// The programmed path and the planner inputs.

@@ -13,7 +13,7 @@
 
 use crate::blend;
 use crate::ceiling::MachineLimits;
-use crate::compress::Compressor;
+use crate::compress::{Compressor, SmoothingStats};
 use crate::offline::Input;
 use crate::path::{Path, PathError, Segment};
 use alloc::collections::VecDeque;
@@ -77,7 +77,13 @@ impl StreamBuilder {
                     self.end_run();
                     self.ready.push_back(Input::Dwell(*s));
                 }
-                _ => {}
+                _ => {
+                    // Smoothing never reaches across an event.
+                    self.compressor.flush();
+                    while let Some(s) = self.compressor.pop() {
+                        self.next_move(s);
+                    }
+                }
             },
         }
         Ok(())
@@ -97,6 +103,11 @@ impl StreamBuilder {
     /// [`Path::length`] sums it).
     pub fn programmed_length_mm(&self) -> f64 {
         self.programmed_mm
+    }
+
+    /// What the smoothing of dense lines did so far.
+    pub fn smoothing(&self) -> SmoothingStats {
+        self.compressor.stats()
     }
 
     /// Moves received that go somewhere.

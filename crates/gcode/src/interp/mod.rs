@@ -72,7 +72,7 @@ pub struct Interpreter {
 impl Interpreter {
     /// A fresh interpreter at the machine origin with the dialect's start-up modes.
     pub fn new(dialect: Dialect, config: InterpConfig) -> Self {
-        let state = State::initial(&config);
+        let state = State::initial(&config, dialect);
         Interpreter {
             dialect,
             config,
@@ -399,10 +399,10 @@ impl Interpreter {
                 Keyword::Dynrough => st.modes.dynamics = Dynamics::Rough,
                 Keyword::Dynsemifin => st.modes.dynamics = Dynamics::SemiFinish,
                 Keyword::Dynfinish => st.modes.dynamics = Dynamics::Finish,
-                Keyword::Compon => st.modes.compressor = Compressor::On,
-                Keyword::Compcurv => st.modes.compressor = Compressor::Curvature,
-                Keyword::Compcad => st.modes.compressor = Compressor::Cad,
-                Keyword::Compof => st.modes.compressor = Compressor::Off,
+                Keyword::Compon => st.compressor = Compressor::On,
+                Keyword::Compcurv => st.compressor = Compressor::Curvature,
+                Keyword::Compcad => st.compressor = Compressor::Cad,
+                Keyword::Compof => st.compressor = Compressor::Off,
             }
         }
         // Dwell.

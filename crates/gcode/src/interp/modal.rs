@@ -60,9 +60,7 @@ impl Interpreter {
                     if self.dialect == Dialect::LinuxCnc {
                         let scale = st.lin_scale();
                         st.p_tolerance_mm = w.take(b'P').map(|p| p * scale);
-                        st.modes.naive_cam_mm = w
-                            .take(b'Q')
-                            .map_or(st.p_tolerance_mm.unwrap_or(0.0), |q| q * scale);
+                        st.naive_cam_mm = w.take(b'Q').map(|q| q * scale);
                     }
                     st.path = PathMode::Blend(BlendKind::G64);
                 }
@@ -76,11 +74,11 @@ impl Interpreter {
                 960 | 970 | 980 | 990 | 6010 | 6020 | 6030 | 690 => {}
                 50 if self.dialect == Dialect::Fanuc => {
                     let p = w.take(b'P').unwrap_or(0.0);
-                    st.modes.high_precision = p != 0.0;
+                    st.high_precision = p != 0.0;
                 }
                 51 if self.dialect == Dialect::Fanuc => {
                     let q = w.take(b'Q').unwrap_or(0.0);
-                    st.modes.high_precision = q != 0.0;
+                    st.high_precision = q != 0.0;
                 }
                 _ => {}
             }

@@ -118,6 +118,14 @@ pub struct State {
     pub ctol_mm: Option<f64>,
     /// Tolerance of the last CYCLE832, mm.
     pub cycle832_mm: Option<f64>,
+    /// The dialect, whose rules select the smoothing.
+    pub dialect: Dialect,
+    /// Siemens compressor selection (COMPON, COMPCURV, COMPCAD, COMPOF).
+    pub compressor: Compressor,
+    /// Fanuc high-precision contour control (G05 P10000, G05.1 Q1).
+    pub high_precision: bool,
+    /// LinuxCNC G64 Q naive-CAM tolerance, mm; `None` = as P.
+    pub naive_cam_mm: Option<f64>,
     /// Mist coolant on.
     pub mist: bool,
     /// Flood coolant on.
@@ -132,7 +140,7 @@ pub struct State {
 
 impl State {
     /// Start-up state: origin, G17 G21 G90 G91.1 G94 G64 SOFT DYNNORM, no motion mode.
-    pub fn initial(config: &InterpConfig) -> Self {
+    pub fn initial(config: &InterpConfig, dialect: Dialect) -> Self {
         State {
             pos: [0.0; 6],
             motion: Motion::None,
@@ -155,6 +163,10 @@ impl State {
             adispos_mm: 0.0,
             ctol_mm: None,
             cycle832_mm: None,
+            dialect,
+            compressor: Compressor::Off,
+            high_precision: false,
+            naive_cam_mm: None,
             mist: false,
             flood: false,
             modes: Modes {
@@ -166,9 +178,7 @@ impl State {
                 soft: true,
                 dynamics: Dynamics::Norm,
                 feed_forward: false,
-                compressor: Compressor::Off,
-                high_precision: false,
-                naive_cam_mm: 0.0,
+                smoothing_mm: 0.0,
             },
             last_g5_pq: None,
             exact_stop_here: false,
@@ -179,7 +189,7 @@ impl State {
     /// position and parameters stay.
     pub fn program_end_reset(&mut self, config: &InterpConfig) {
         let (pos, work) = (self.pos, self.work_offsets.clone());
-        *self = State::initial(config);
+        *self = State::initial(config, self.dialect);
         self.pos = pos;
         self.work_offsets = work;
         self.motion = Motion::Linear;
@@ -231,7 +241,33 @@ impl State {
         Modes {
             path,
             exact_stop_here: self.exact_stop_here,
+            smoothing_mm: if rapid {
+                0.0
+            } else {
+                self.smoothing_mm(path, default)
+            },
             ..self.modes
+        }
+    }
+
+    /// The smoothing band of feed moves under `path`, mm (0 = off), by the dialect's rule:
+    /// LinuxCNC smooths under G64 within Q (as P when Q is not given, never above P; `G64 Q0`
+    /// turns it off); Siemens under COMPON, COMPCURV or COMPCAD (CYCLE832 selects COMPCAD)
+    /// within CTOL, else the CYCLE832 tolerance, else the machine's; Fanuc under G05.1 Q1 or
+    /// G05 P10000 within the machine's tolerance. Exact stop and exact path modes never smooth.
+    fn smoothing_mm(&self, path: PathControl, default_mm: f64) -> f64 {
+        let PathControl::Blend { tolerance_mm, .. } = path else {
+            return 0.0;
+        };
+        match self.dialect {
+            Dialect::LinuxCnc => self
+                .naive_cam_mm
+                .map_or(tolerance_mm, |q| q.min(tolerance_mm)),
+            Dialect::Siemens if self.compressor != Compressor::Off => {
+                self.ctol_mm.or(self.cycle832_mm).unwrap_or(default_mm)
+            }
+            Dialect::Fanuc if self.high_precision => default_mm,
+            _ => 0.0,
         }
     }
 }
@@ -285,7 +321,7 @@ pub fn cycle832(st: &mut State, args: &[Arg]) -> Result<(), String> {
         st.path = PathMode::Blend(BlendKind::G64);
         st.cycle832_mm = None;
         st.modes.dynamics = Dynamics::Norm;
-        st.modes.compressor = Compressor::Off;
+        st.compressor = Compressor::Off;
         st.modes.feed_forward = false;
         return Ok(());
     }
@@ -296,10 +332,10 @@ pub fn cycle832(st: &mut State, args: &[Arg]) -> Result<(), String> {
     };
     st.cycle832_mm = tol;
     st.path = PathMode::Blend(BlendKind::Cycle832);
-    st.modes.compressor = Compressor::Cad;
+    st.compressor = Compressor::Cad;
     st.modes.feed_forward = true;
     if let Some(m) = legacy {
-        st.modes.compressor = match (m / 100_000) % 10 {
+        st.compressor = match (m / 100_000) % 10 {
             0 => Compressor::Off,
             2 => Compressor::Curvature,
             _ => Compressor::Cad,

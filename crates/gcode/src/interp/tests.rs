@@ -370,8 +370,9 @@ fn fanuc_g06_2_as_nx_writes_it() {
     assert_eq!(n.knots, vec![0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 2.0, 2.0, 2.0]);
     assert_eq!(n.points.len(), 5);
     assert_eq!(m[1].end, [20.0, 20.0, 1.0, 0.0, 0.0, 0.0]);
-    assert!(m[1].modes.high_precision);
-    assert!(!m[2].modes.high_precision || m[2].line < 15);
+    // G05 P10000 selects smoothing within the machine's tolerance; G05 P0 ends it.
+    assert_eq!(m[1].modes.smoothing_mm, 0.01);
+    assert!(m[2].modes.smoothing_mm == 0.0 || m[2].line < 15);
     assert_eq!(m[1].feed, Feed::Velocity(20.0));
 }
 

@@ -4,8 +4,7 @@
 #![allow(dead_code)]
 
 use contour_gcode::command::{
-    Arc as ArcMove, Axes, Compressor, Dynamics, Feed, Geometry, Modes, Move, Nurbs, PathControl,
-    Plane,
+    Arc as ArcMove, Axes, Dynamics, Feed, Geometry, Modes, Move, Nurbs, PathControl, Plane,
 };
 use contour_interp::{Published, Sample};
 use contour_plan::{Path, Piece, Segment};
@@ -23,9 +22,7 @@ fn modes() -> Modes {
         soft: true,
         dynamics: Dynamics::Norm,
         feed_forward: false,
-        compressor: Compressor::Off,
-        high_precision: false,
-        naive_cam_mm: 0.0,
+        smoothing_mm: 0.0,
     }
 }
 

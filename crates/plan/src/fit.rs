@@ -1,0 +1,439 @@
+//! Least-squares cubic B-spline fitting of a polyline inside a tolerance band.
+//!
+//! The polyline's vertices `Q_0 ..= Q_m` get chord-length parameters `t_i`; the spline is
+//! clamped on `[0, t_m]` with interior knots placed along that parameter, uniformly at first.
+//! Its end control points are fixed: it starts at `Q_0` and ends at `Q_m`, tangent to given
+//! directions with zero curvature (or, at the start, continuing a spline it was cut from:
+//! same point, tangent and curvature). The other control points minimise
+//! `Σ |C(t_i) − Q_i|² + λ ∫ |C''(t)|² dt`: far fewer control points than vertices, so the
+//! rounding noise of the vertices averages out instead of entering the curvature; the small
+//! penalty keeps spans with few vertices well posed.
+//!
+//! Deviation: on line `i` the spline point `C(t)` is paired with the line's point `L(t)`
+//! at the same parameter. `C − L` is `C`'s deviation from its own linear interpolant between
+//! `t_i` and `t_{i+1}` plus the linear interpolant of the end errors, so
+//! `|C(t) − L(t)| ≤ max(|C(t_i) − Q_i|, |C(t_{i+1}) − Q_{i+1}|) + (t_{i+1} − t_i)²/8 · max|C''|`.
+//! `C''` is linear on each span, so its largest norm on a span is at a knot. The bound holds
+//! both ways: every point of the spline is that close to the polyline and every point of
+//! the polyline that close to the spline. Spans whose bound exceeds the band are halved
+//! and the fit repeated.
+
+use crate::banded::BandedSystem;
+use crate::point::norm;
+use alloc::vec::Vec;
+use contour_geom::{AXES, Nurbs, Point};
+
+/// Degree of the fitted splines.
+const DEGREE: usize = 3;
+/// Most rounds of knot insertion.
+const MAX_ROUNDS: usize = 24;
+/// Smoothing length of the curvature penalty, in lengths of the first span.
+const PENALTY_SHARE: f64 = 0.5;
+
+/// How the spline starts.
+#[derive(Debug, Clone)]
+pub(crate) enum Start {
+    /// At `Q_0`, tangent to this unit direction, with zero curvature.
+    Tangent(Point),
+    /// Continuing a spline cut at a knot: its first three control points and the lengths of
+    /// its first two spans, which stay as they are.
+    Joint(Joint),
+}
+
+/// The start of a spline cut at a knot, which a continuing fit keeps.
+#[derive(Debug, Clone)]
+pub(crate) struct Joint {
+    /// The first three control points; the first one is the joint.
+    pub points: [Point; 3],
+    /// Lengths of the first two spans, in the chord-length parameter.
+    pub spans: [f64; 2],
+}
+
+/// A fitted spline.
+#[derive(Debug, Clone)]
+pub(crate) struct Fitted {
+    /// The spline, parameterised like the vertices.
+    pub nurbs: Nurbs,
+    /// The largest distance between the spline and the polyline, mm (the bound above).
+    pub deviation_mm: f64,
+}
+
+/// The problem of one fit: the polyline and its parameters, the end conditions, the band.
+pub(crate) struct Problem<'a> {
+    /// The vertices; the spline starts at the first and ends at the last.
+    pub vertices: &'a [Point],
+    /// Their chord-length parameters ([`chord_params`]).
+    pub params: &'a [f64],
+    /// How it starts.
+    pub start: &'a Start,
+    /// The unit direction it ends in (with zero curvature).
+    pub end_direction: Point,
+    /// Largest allowed deviation, mm.
+    pub band_mm: f64,
+    /// Length of the spans to start from, mm (in the chord-length parameter).
+    pub span_mm: f64,
+    /// Shortest span the knot insertion may make, mm.
+    pub min_span_mm: f64,
+}
+
+/// The spline within `band_mm` of the polyline, `None` when the band cannot be kept (too
+/// short a polyline, or spans would get shorter than `min_span_mm`, or a fixed start span
+/// leaves the band).
+pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
+    let params = p.params;
+    let total = *params.last()?;
+    let fixed: &[f64] = match p.start {
+        Start::Tangent(_) => &[],
+        Start::Joint(j) => &j.spans,
+    };
+    let fixed_mm: f64 = fixed.iter().sum();
+    let free_mm = total - fixed_mm;
+    // At least four spans: three fixed control points at each end and one free.
+    let needed = 4 - fixed.len();
+    if free_mm.is_nan() || free_mm <= 0.0 {
+        return None;
+    }
+    let count = (libm::ceil(free_mm / p.span_mm) as usize).max(needed);
+    let mut inner: Vec<f64> = Vec::with_capacity(count + 8);
+    let mut at = 0.0;
+    for s in fixed {
+        at += s;
+        inner.push(at);
+    }
+    inner.extend((1..count).map(|k| fixed_mm + free_mm * k as f64 / count as f64));
+    let density = (p.vertices.len() - 1) as f64 / total;
+    for _ in 0..MAX_ROUNDS {
+        let knots = clamped(&inner, total);
+        let points = solve(p, params, &knots, density)?;
+        let (deviation_mm, over) = deviation(p.vertices, params, &knots, &points, p.band_mm);
+        if over.is_empty() {
+            let nurbs = Nurbs::non_rational(DEGREE, knots, points).ok()?;
+            return Some(Fitted {
+                nurbs,
+                deviation_mm,
+            });
+        }
+        // Halve every span over the band; the fixed ones cannot be.
+        let mut refined = Vec::with_capacity(inner.len() + over.len());
+        let mut over = over.iter().peekable();
+        for span in 0..=inner.len() {
+            let a = if span == 0 { 0.0 } else { inner[span - 1] };
+            let b = inner.get(span).copied().unwrap_or(total);
+            if over.peek() == Some(&&span) {
+                over.next();
+                if span < fixed.len() || b - a < 2.0 * p.min_span_mm {
+                    return None;
+                }
+                refined.push(0.5 * (a + b));
+            }
+            if span < inner.len() {
+                refined.push(b);
+            }
+        }
+        inner = refined;
+    }
+    None
+}
+
+/// Cumulative chord lengths of the vertices, from 0.
+pub(crate) fn chord_params(vertices: &[Point]) -> Vec<f64> {
+    let mut t = Vec::with_capacity(vertices.len());
+    let mut at = 0.0;
+    t.push(0.0);
+    for w in vertices.windows(2) {
+        at += norm(&crate::point::sub(&w[1], &w[0]));
+        t.push(at);
+    }
+    t
+}
+
+/// The clamped cubic knot vector with these interior knots on `[0, total]`.
+fn clamped(inner: &[f64], total: f64) -> Vec<f64> {
+    let mut knots = Vec::with_capacity(inner.len() + 2 * (DEGREE + 1));
+    knots.extend([0.0; DEGREE + 1]);
+    knots.extend_from_slice(inner);
+    knots.extend([total; DEGREE + 1]);
+    knots
+}
+
+/// The control points: the fixed ends, and the least-squares solution in between.
+fn solve(p: &Problem<'_>, params: &[f64], knots: &[f64], density: f64) -> Option<Vec<Point>> {
+    let n = knots.len() - DEGREE - 1;
+    let spans = n - DEGREE;
+    let span_len = |k: usize| knots[DEGREE + k + 1] - knots[DEGREE + k];
+    let mut points: Vec<Point> = alloc::vec![[0.0; AXES]; n];
+    // The ends: position, tangent and curvature.
+    let along = |from: &Point, dir: &Point, d: f64| -> Point {
+        core::array::from_fn(|a| from[a] + d * dir[a])
+    };
+    let q0 = p.vertices[0];
+    match p.start {
+        Start::Tangent(u) => {
+            points[0] = q0;
+            points[1] = along(&q0, u, span_len(0) / 3.0);
+            points[2] = along(&points[1], u, (span_len(0) + span_len(1)) / 3.0);
+        }
+        Start::Joint(j) => points[..3].copy_from_slice(&j.points),
+    }
+    let qm = *p.vertices.last()?;
+    let u = p.end_direction;
+    let (last, before) = (span_len(spans - 1), span_len(spans - 2));
+    points[n - 1] = qm;
+    points[n - 2] = along(&qm, &u, -last / 3.0);
+    points[n - 3] = along(&points[n - 2], &u, -(last + before) / 3.0);
+    let free = n - 6;
+    if free == 0 {
+        return Some(points);
+    }
+    let mut sys = BandedSystem::new(free);
+    // One residual row: weight, the basis values of control points first..first+3, target.
+    let mut row = |weight: f64, first: usize, basis: &[f64; 4], target: &Point, pts: &[Point]| {
+        let mut fixed_part = *target;
+        for (c, b) in basis.iter().enumerate() {
+            let j = first + c;
+            if !(3..n - 3).contains(&j) {
+                for a in 0..AXES {
+                    fixed_part[a] -= b * pts[j][a];
+                }
+            }
+        }
+        for (c, bc) in basis.iter().enumerate() {
+            let j = first + c;
+            if !(3..n - 3).contains(&j) {
+                continue;
+            }
+            sys.add_rhs(j - 3, weight * bc, &fixed_part);
+            for (d, bd) in basis.iter().enumerate().take(c + 1) {
+                let k = first + d;
+                if (3..n - 3).contains(&k) {
+                    sys.add(j - 3, k - 3, weight * bc * bd);
+                }
+            }
+        }
+    };
+    let mut span = DEGREE;
+    for (t, q) in params.iter().zip(p.vertices).skip(1) {
+        span = find_span(knots, span, *t);
+        let b = basis(knots, span, *t);
+        row(1.0, span - DEGREE, &b[0], q, &points);
+    }
+    // The penalty on the curvature rate: ∫ |C'''|², C''' constant on each span, with the
+    // smoothing length a share of the span.
+    let zero = [0.0; AXES];
+    for k in DEGREE..DEGREE + spans {
+        let (a, b) = (knots[k], knots[k + 1]);
+        let d = basis(knots, k, 0.5 * (a + b));
+        let weight = density * libm::pow(PENALTY_SHARE * (b - a), 6.0) * (b - a);
+        row(weight, k - DEGREE, &d[3], &zero, &points);
+    }
+    let solved = sys.solve()?;
+    points[3..n - 3].copy_from_slice(&solved);
+    Some(points)
+}
+
+/// The largest deviation bound over the lines (see the module docs), and the spans, in
+/// order, that lines over the band touch.
+fn deviation(
+    vertices: &[Point],
+    params: &[f64],
+    knots: &[f64],
+    points: &[Point],
+    band_mm: f64,
+) -> (f64, Vec<usize>) {
+    let spans = knots.len() - 2 * DEGREE - 1;
+    // |C''| at every knot of the domain.
+    let curvature: Vec<f64> = (0..=spans)
+        .map(|s| {
+            let t = knots[DEGREE + s];
+            let k = find_span(knots, DEGREE + s.min(spans - 1), t);
+            norm(&combine(&basis(knots, k, t)[2], &points[k - DEGREE..]))
+        })
+        .collect();
+    let mut worst: f64 = 0.0;
+    let mut over: Vec<usize> = Vec::new();
+    let mut span = DEGREE;
+    let mut error_before = norm(&crate::point::sub(&points[0], &vertices[0]));
+    for i in 1..params.len() {
+        let (t0, t1) = (params[i - 1], params[i]);
+        span = find_span(knots, span, t1);
+        let at = combine(&basis(knots, span, t1)[0], &points[span - DEGREE..]);
+        let error = norm(&crate::point::sub(&at, &vertices[i]));
+        let first = find_span(knots, DEGREE, t0) - DEGREE;
+        let last = span - DEGREE;
+        let bend = (first..=last)
+            .map(|s| curvature[s].max(curvature[s + 1]))
+            .fold(0.0, f64::max);
+        let bound = error.max(error_before) + (t1 - t0) * (t1 - t0) / 8.0 * bend;
+        worst = worst.max(bound);
+        if bound > band_mm {
+            for s in first..=last {
+                if over.last().is_none_or(|&l| l < s) {
+                    over.push(s);
+                }
+            }
+        }
+        error_before = error;
+    }
+    (worst, over)
+}
+
+/// `Σ basis[c] · points[c]`.
+fn combine(basis: &[f64; 4], points: &[Point]) -> Point {
+    core::array::from_fn(|a| (0..4).map(|c| basis[c] * points[c][a]).sum())
+}
+
+/// The knot index `k` with `knots[k] ≤ t < knots[k + 1]` (the last span for `t` at the end),
+/// searching forward from `from`.
+fn find_span(knots: &[f64], from: usize, t: f64) -> usize {
+    let last = knots.len() - DEGREE - 2;
+    let mut k = from.clamp(DEGREE, last);
+    while k > DEGREE && knots[k] > t {
+        k -= 1;
+    }
+    while k < last && knots[k + 1] <= t {
+        k += 1;
+    }
+    k
+}
+
+/// Values and first to third derivatives of the four cubic basis functions that are nonzero
+/// on span `k` at `t` (Cox–de Boor with derivatives).
+fn basis(knots: &[f64], k: usize, t: f64) -> [[f64; 4]; 4] {
+    let mut ndu = [[0.0; 4]; 4];
+    let mut left = [0.0; 4];
+    let mut right = [0.0; 4];
+    ndu[0][0] = 1.0;
+    for j in 1..=DEGREE {
+        left[j] = t - knots[k + 1 - j];
+        right[j] = knots[k + j] - t;
+        let mut saved = 0.0;
+        for r in 0..j {
+            ndu[j][r] = right[r + 1] + left[j - r];
+            let temp = ndu[r][j - 1] / ndu[j][r];
+            ndu[r][j] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        ndu[j][j] = saved;
+    }
+    let mut out = [[0.0; 4]; 4];
+    for j in 0..=DEGREE {
+        out[0][j] = ndu[j][DEGREE];
+    }
+    let mut a = [[0.0; 4]; 2];
+    for r in 0..=DEGREE {
+        let (mut s1, mut s2) = (0, 1);
+        a[0][0] = 1.0;
+        for d in 1..=DEGREE {
+            let mut value = 0.0;
+            let rk = r as isize - d as isize;
+            let pk = DEGREE - d;
+            if r >= d {
+                let rk = rk as usize;
+                a[s2][0] = a[s1][0] / ndu[pk + 1][rk];
+                value = a[s2][0] * ndu[rk][pk];
+            }
+            let j1 = if rk >= -1 { 1 } else { (-rk) as usize };
+            let j2 = if r <= pk + 1 { d - 1 } else { DEGREE - r };
+            for j in j1..=j2 {
+                let idx = (rk + j as isize) as usize;
+                a[s2][j] = (a[s1][j] - a[s1][j - 1]) / ndu[pk + 1][idx];
+                value += a[s2][j] * ndu[idx][pk];
+            }
+            if r <= pk {
+                a[s2][d] = -a[s1][d - 1] / ndu[pk + 1][r];
+                value += a[s2][d] * ndu[r][pk];
+            }
+            out[d][r] = value;
+            core::mem::swap(&mut s1, &mut s2);
+        }
+    }
+    let mut factor = DEGREE as f64;
+    for (d, row) in out.iter_mut().enumerate().skip(1) {
+        for v in row.iter_mut() {
+            *v *= factor;
+        }
+        factor *= (DEGREE - d) as f64;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use contour_geom::Parametric;
+
+    fn p(x: f64, y: f64) -> Point {
+        [x, y, 0.0, 0.0, 0.0, 0.0]
+    }
+
+    /// The basis functions and their derivatives agree with the geometry kernel's NURBS.
+    #[test]
+    fn basis_matches_the_kernel() {
+        let knots = alloc::vec![0.0, 0.0, 0.0, 0.0, 0.7, 1.5, 2.0, 3.1, 3.1, 3.1, 3.1];
+        let points: Vec<Point> = (0..7).map(|i| p(i as f64, (i * i % 5) as f64)).collect();
+        let nurbs = Nurbs::non_rational(3, knots.clone(), points.clone()).unwrap();
+        for k in 0..=40 {
+            let t = 3.1 * k as f64 / 40.0;
+            let span = find_span(&knots, DEGREE, t);
+            let b = basis(&knots, span, t);
+            let d = nurbs.derivs(t);
+            for (order, want) in [(0, d.p), (1, d.d1), (2, d.d2), (3, d.d3)] {
+                let got = combine(&b[order], &points[span - DEGREE..]);
+                for a in 0..2 {
+                    assert!(
+                        (got[a] - want[a]).abs() < 1e-9,
+                        "t {t} order {order}: {got:?} vs {want:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Noisy points along a gentle arc: the fit keeps the band and averages the noise (its
+    /// curvature stays near the arc's, where interpolating the points would not).
+    #[test]
+    fn a_fit_averages_rounding_noise_inside_the_band() {
+        let radius = 50.0;
+        let vertices: Vec<Point> = (0..=400)
+            .map(|i| {
+                let a = 0.05 * i as f64 / radius;
+                let round = |v: f64| libm::round(v * 1000.0) / 1000.0;
+                p(
+                    round(radius * libm::sin(a)),
+                    round(radius * (1.0 - libm::cos(a))),
+                )
+            })
+            .collect();
+        let last = vertices.len() - 1;
+        let end = 0.05 * last as f64 / radius;
+        let params = chord_params(&vertices);
+        let problem = Problem {
+            vertices: &vertices,
+            params: &params,
+            start: &Start::Tangent(p(1.0, 0.0)),
+            end_direction: p(libm::cos(end), libm::sin(end)),
+            band_mm: 0.005,
+            span_mm: 2.0,
+            min_span_mm: 0.05,
+        };
+        let fitted = fit(&problem).expect("fits");
+        assert!(fitted.deviation_mm <= 0.005);
+        // Every vertex within the band, checked directly on a fine sampling.
+        let n = &fitted.nurbs;
+        for (t, v) in params.iter().zip(&vertices) {
+            let e = norm(&crate::point::sub(&n.eval(*t), v));
+            assert!(e <= fitted.deviation_mm + 1e-12, "vertex off by {e}");
+        }
+        // Curvature within 10 % of the arc's away from the ends.
+        let curve = contour_geom::Curve::from(n.clone());
+        let len = curve.length();
+        for k in 1..100 {
+            let s = len * (0.2 + 0.6 * k as f64 / 100.0);
+            let kappa = curve.curvature_at_s(s);
+            assert!(
+                (kappa * radius - 1.0).abs() < 0.1,
+                "curvature {kappa} at {s}"
+            );
+        }
+    }
+}
