@@ -1,8 +1,8 @@
 //! Generators for contour's G-code sample programs.
 //!
 //! The checked-in samples live in `gcode-samples/`; programs too large to check in are
-//! generated from here, deterministically (no randomness), so every run writes the same
-//! bytes.
+//! generated from here, deterministically (fixed formulas, or a seeded PRNG of our own), so
+//! every run writes the same bytes.
 //!
 //! ```
 //! let mut out = Vec::new();
@@ -13,8 +13,15 @@
 //! assert_eq!(text.lines().filter(|l| l.starts_with("G1 X")).count(), 1000);
 //! assert!(text.ends_with("M5\nM30\n"));
 //! ```
+//!
+//! [`cam`] writes seeded CAM-style programs (raster, contour, 3D curve, cornered,
+//! constant-step) for LinuxCNC, Fanuc or Siemens, with coordinates rounded as CAM posts
+//! round them (3 decimals in mm, 4 in inch) or as their exact twin (9 or 10 decimals), from
+//! the same geometry.
 
 use std::io::{self, Write};
+
+pub mod cam;
 
 /// Default number of raster blocks written by `contour-samples dense`.
 pub const DEFAULT_DENSE_BLOCKS: usize = 120_000;

@@ -2,59 +2,164 @@
 //!
 //! ```text
 //! contour-samples dense OUT.ngc [--blocks N]
+//! contour-samples cam OUT.ngc --family raster|contour|curve3d|cornered|constant-step
+//!     [--seed N] [--exact] [--inch] [--dialect linuxcnc|fanuc|siemens] [--chord MM]
+//!     [--tolerance MM] [--max-segment MM] [--step MM] [--feed MM_PER_MIN] [--blocks N]
 //! ```
 
+use contour_samples::cam::{self, CamDialect, CamSpec, Family};
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: contour-samples dense OUT.ngc [--blocks N]\n\
-  dense   a 3D finishing pass over z = 2*sin(x/7)*cos(y/5) - 5 (default 120000 blocks)";
+  \x20      contour-samples cam OUT.ngc --family raster|contour|curve3d|cornered|constant-step\n\
+  \x20          [--seed N] [--exact] [--inch] [--dialect linuxcnc|fanuc|siemens] [--chord MM]\n\
+  \x20          [--tolerance MM] [--max-segment MM] [--step MM] [--feed MM_PER_MIN] [--blocks N]\n\
+  dense   a 3D finishing pass over z = 2*sin(x/7)*cos(y/5) - 5 (default 120000 blocks)\n\
+  cam     a seeded CAM-style program, coordinates rounded as posts do (3 decimals mm, 4 inch)\n\
+  \x20       or with --exact its exact twin (9/10 decimals); defaults: seed 1, mm, linuxcnc,\n\
+  \x20       --chord 0.002 (chord tolerance, mm), --tolerance 0.01 (blend tolerance, mm),\n\
+  \x20       --max-segment 2, --step 0.05 (constant-step), --feed 3000, --blocks 6000";
 
-fn run(args: &[String]) -> Result<(), String> {
-    let mut args = args.iter();
-    match args.next().map(String::as_str) {
-        Some("dense") => {}
-        Some("-h" | "--help") => {
-            println!("{USAGE}");
-            return Ok(());
-        }
-        Some(other) => return Err(format!("unknown command '{other}'")),
-        None => return Err(String::from("missing command")),
-    }
-    let mut out: Option<PathBuf> = None;
-    let mut blocks = contour_samples::DEFAULT_DENSE_BLOCKS;
-    while let Some(arg) = args.next() {
-        match arg.as_str() {
-            "--blocks" => {
-                let n = args.next().ok_or("--blocks needs a number")?;
-                blocks = n
-                    .parse()
-                    .map_err(|_| format!("--blocks: '{n}' is not a number of blocks"))?;
+/// Options and the output path after the command word.
+struct Args<'a> {
+    rest: std::slice::Iter<'a, String>,
+    out: Option<PathBuf>,
+}
+
+impl<'a> Args<'a> {
+    /// The next option as `(name, inline value)`, or `None` at the end; positional arguments
+    /// become the output path.
+    fn next_option(&mut self) -> Result<Option<(&'a str, Option<&'a str>)>, String> {
+        for arg in self.rest.by_ref() {
+            if let Some(option) = arg.strip_prefix("--") {
+                return Ok(Some(match option.split_once('=') {
+                    Some((name, value)) => (name, Some(value)),
+                    None => (option, None),
+                }));
             }
-            s if s.starts_with("--blocks=") => {
-                let n = &s["--blocks=".len()..];
-                blocks = n
-                    .parse()
-                    .map_err(|_| format!("--blocks: '{n}' is not a number of blocks"))?;
+            if arg.starts_with('-') || self.out.is_some() {
+                return Err(format!("unexpected argument '{arg}'"));
             }
-            s if s.starts_with('-') => return Err(format!("unknown option '{s}'")),
-            s if out.is_none() => out = Some(PathBuf::from(s)),
-            s => return Err(format!("unexpected argument '{s}'")),
+            self.out = Some(PathBuf::from(arg));
         }
+        Ok(None)
     }
-    let path = out.ok_or("missing output file OUT.ngc")?;
+
+    /// The value of `--name`: inline or the next argument.
+    fn value(&mut self, name: &str, inline: Option<&'a str>) -> Result<&'a str, String> {
+        inline
+            .or_else(|| self.rest.next().map(String::as_str))
+            .ok_or_else(|| format!("--{name} needs a value"))
+    }
+
+    /// The value of `--name` parsed as a `T`.
+    fn parse<T: std::str::FromStr>(
+        &mut self,
+        name: &str,
+        inline: Option<&'a str>,
+    ) -> Result<T, String> {
+        let v = self.value(name, inline)?;
+        v.parse()
+            .map_err(|_| format!("--{name}: '{v}' is not a valid value"))
+    }
+}
+
+/// Creates `path` (and its directory) and runs `write` on a buffered writer to it.
+fn write_file<T>(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<T>,
+) -> Result<T, String> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let file = File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let file = File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut w = BufWriter::new(file);
-    let bytes = contour_samples::dense_finishing(&mut w, blocks)
+    write(&mut w)
         .and_then(|n| w.flush().map(|()| n))
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn dense(mut args: Args<'_>) -> Result<(), String> {
+    let mut blocks = contour_samples::DEFAULT_DENSE_BLOCKS;
+    while let Some((name, inline)) = args.next_option()? {
+        match name {
+            "blocks" => blocks = args.parse(name, inline)?,
+            _ => return Err(format!("unknown option '--{name}'")),
+        }
+    }
+    let path = args.out.ok_or("missing output file OUT.ngc")?;
+    let bytes = write_file(&path, |w| contour_samples::dense_finishing(w, blocks))?;
     println!("wrote {}: {blocks} blocks, {bytes} bytes", path.display());
     Ok(())
+}
+
+fn cam(mut args: Args<'_>) -> Result<(), String> {
+    let mut family = None;
+    let mut spec = CamSpec::new(Family::Raster, 1);
+    while let Some((name, inline)) = args.next_option()? {
+        match name {
+            "family" => {
+                let v = args.value(name, inline)?;
+                family = Some(Family::from_name(v).ok_or_else(|| {
+                    format!(
+                        "--family: '{v}' is not raster, contour, curve3d, cornered or constant-step"
+                    )
+                })?);
+            }
+            "dialect" => {
+                let v = args.value(name, inline)?;
+                spec.dialect = CamDialect::from_name(v)
+                    .ok_or_else(|| format!("--dialect: '{v}' is not linuxcnc, fanuc or siemens"))?;
+            }
+            "seed" => spec.seed = args.parse(name, inline)?,
+            "chord" => spec.chord_tolerance_mm = args.parse(name, inline)?,
+            "tolerance" => spec.blend_tolerance_mm = args.parse(name, inline)?,
+            "max-segment" => spec.max_segment_mm = args.parse(name, inline)?,
+            "step" => spec.step_mm = args.parse(name, inline)?,
+            "feed" => spec.feed_mm_per_min = args.parse(name, inline)?,
+            "blocks" => spec.blocks_hint = args.parse(name, inline)?,
+            "exact" | "inch" if inline.is_some() => {
+                return Err(format!("--{name} takes no value"));
+            }
+            "exact" => spec.rounded = false,
+            "inch" => spec.inch = true,
+            _ => return Err(format!("unknown option '--{name}'")),
+        }
+    }
+    spec.family = family.ok_or("missing --family")?;
+    spec.validate()?;
+    let path = args.out.ok_or("missing output file OUT.ngc")?;
+    let s = write_file(&path, |w| cam::write_cam(&spec, w))?;
+    println!(
+        "wrote {}: {} lines, {} feed blocks, {:.1} mm path, segments {:.4}-{:.4} mm, {} bytes",
+        path.display(),
+        s.lines,
+        s.feed_blocks,
+        s.path_length_mm,
+        s.min_segment_mm,
+        s.max_segment_mm,
+        s.bytes
+    );
+    Ok(())
+}
+
+fn run(args: &[String]) -> Result<(), String> {
+    let mut rest = args.iter();
+    let command = rest.next().map(String::as_str);
+    let args = Args { rest, out: None };
+    match command {
+        Some("dense") => dense(args),
+        Some("cam") => cam(args),
+        Some("-h" | "--help") => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        Some(other) => Err(format!("unknown command '{other}'")),
+        None => Err(String::from("missing command")),
+    }
 }
 
 fn main() -> ExitCode {
