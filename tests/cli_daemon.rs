@@ -800,7 +800,7 @@ fn a_streamed_200_000_block_program_runs_in_constant_memory() {
     let mut clones = 0;
     for pause in PAUSES {
         // The last blocks before a pause wait in `contour send`'s buffer (64 KiB) and in the
-        // path builder (which fits runs of up to 200 lines) until more arrive: the machine
+        // path builder (which fits runs of up to 1000 lines) until more arrive: the machine
         // stops some thousand lines before the pause.
         let near = u64::from(HEADER + pause - 10_000);
         let (mut still, mut line) = (0, 0);

@@ -37,7 +37,7 @@ use contour_gcode::command::{Feed, Modes, PathControl};
 use contour_geom::{Curve, Geometry, Line, Point};
 
 /// Longest line taken into a run, mm.
-const MAX_LINE_MM: f64 = 2.0;
+const MAX_LINE_MM: f64 = 5.0;
 /// Largest turn at a vertex inside a run, rad.
 const MAX_TURN_RAD: f64 = 0.35;
 /// Largest length ratio of neighbouring lines in a run.
@@ -236,27 +236,13 @@ impl Compressor {
     /// continued by the next run's spline, so that the two meet with continuous curvature.
     fn emit(&mut self, cut: bool) {
         let run = core::mem::take(&mut self.run);
-        let lead = self.lead.take();
-        let fitted = if run.len() >= MIN_RUN || lead.is_some() {
-            fit(&run, lead.as_ref(), cut)
-        } else {
-            None
+        let Some(lead) = self.lead.take() else {
+            self.emit_fresh(run, cut);
+            return;
         };
-        match (fitted, lead) {
-            (Some(f), _) => {
-                let covered = f.next.as_ref().map_or(0, |n| n.covered);
-                self.stats.lines_in += run.len() - covered;
-                self.stats.curves_out += 1;
-                self.stats.max_deviation_mm = self.stats.max_deviation_mm.max(f.deviation_mm);
-                self.out.extend(f.head);
-                self.out.push_back(f.spline);
-                self.out.extend(f.tail);
-                if let Some(next) = f.next {
-                    self.run = run[run.len() - next.covered..].to_vec();
-                    self.lead = Some(next);
-                }
-            }
-            (None, Some(lead)) => {
+        match fit(&run, Some(&lead), cut) {
+            Some(f) => self.emit_fitted(f, run),
+            None => {
                 // The continued spline does not fit: end the cut one as it was checked, then
                 // start afresh with the lines it does not cover.
                 self.stats.lines_in += lead.covered;
@@ -268,7 +254,39 @@ impl Compressor {
                     self.emit(false);
                 }
             }
-            (None, None) => self.out.extend(run),
+        }
+    }
+
+    /// Emits a run that continues no spline: fitted whole, else as two halves fitted apart
+    /// (each at least [`MIN_RUN`] lines), else unchanged.
+    fn emit_fresh(&mut self, mut run: Vec<Segment>, cut: bool) {
+        if run.len() < MIN_RUN {
+            self.out.extend(run);
+            return;
+        }
+        if let Some(f) = fit(&run, None, cut) {
+            self.emit_fitted(f, run);
+        } else if run.len() >= 2 * MIN_RUN {
+            let second = run.split_off(run.len() / 2);
+            self.emit_fresh(run, false);
+            self.emit_fresh(second, cut);
+        } else {
+            self.out.extend(run);
+        }
+    }
+
+    /// Emits a fitted run; the lines its rest covers, when it was cut, start the next run.
+    fn emit_fitted(&mut self, f: Fitted, run: Vec<Segment>) {
+        let covered = f.next.as_ref().map_or(0, |n| n.covered);
+        self.stats.lines_in += run.len() - covered;
+        self.stats.curves_out += 1;
+        self.stats.max_deviation_mm = self.stats.max_deviation_mm.max(f.deviation_mm);
+        self.out.extend(f.head);
+        self.out.push_back(f.spline);
+        self.out.extend(f.tail);
+        if let Some(next) = f.next {
+            self.run = run[run.len() - next.covered..].to_vec();
+            self.lead = Some(next);
         }
     }
 }
@@ -292,13 +310,12 @@ fn line(s: &Segment) -> Option<Line> {
     }
 }
 
-/// Whether `b` continues the run that ends with `a`: same feed and modes, a gentle turn, a
-/// similar length, and a vertex that sticks out of the run by a small share of the band.
+/// Whether `b` continues the run that ends with `a`: same feed and modes, a gentle turn and a
+/// similar length. Whether the band can absorb the turns is for the fit to find.
 fn joins(a: &Segment, b: &Segment) -> bool {
     let (Geometry::Line(la), Geometry::Line(lb)) = (a.curve.geometry(), b.curve.geometry()) else {
         return false;
     };
-    let band_mm = a.modes.smoothing_mm;
     if a.feed != b.feed || a.modes != b.modes {
         return false;
     }
@@ -309,8 +326,7 @@ fn joins(a: &Segment, b: &Segment) -> bool {
     let (p0, p1, p2) = (la.start(), la.end(), lb.end());
     let (ua, ub) = (unit(&sub(&p1, &p0)), unit(&sub(&p2, &p1)));
     let turn = libm::acos(dot(&ua, &ub).clamp(-1.0, 1.0));
-    let second: Point = core::array::from_fn(|i| p0[i] - 2.0 * p1[i] + p2[i]);
-    turn <= MAX_TURN_RAD && norm(&second) / 6.0 <= 0.25 * band_mm
+    turn <= MAX_TURN_RAD
 }
 
 /// The spline of a run (continuing `lead` when given), with the straight halves around it or,
@@ -555,7 +571,7 @@ mod tests {
     #[test]
     fn corners_rapids_and_long_lines_are_left_alone() {
         let text = "G21 G90 G64 P0.01 G1 X0.05 F3000\nX0.1\nX0.15\nX0.15 Y0.05\nY0.1\nY0.15\n\
-                    G0 X1\nX1.05\nX1.1\nX1.15\nX1.2\nG1 X5\nX10\nX15\nX20\nM2\n";
+                    G0 X1\nX1.05\nX1.1\nX1.15\nX1.2\nG1 X7\nX13\nX19\nX25\nM2\n";
         let (programmed, out) = compressed(text);
         assert!(
             out.iter()

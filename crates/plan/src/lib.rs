@@ -14,8 +14,6 @@
 #![no_std]
 
 extern crate alloc;
-#[cfg(test)]
-extern crate std;
 
 mod banded;
 pub mod blend;

@@ -20,7 +20,9 @@
 //!    behind and the planned motion ahead drops under [`LEAD_MIN_S`], the planner plans with
 //!    what it has (its plans always end at rest on the last segment received, so a stalled
 //!    upload stops the machine there, and it goes on when more arrives); while it has
-//!    nothing to plan, the ring is kept filled at rest, so the loop never starves;
+//!    nothing to plan, the ring is kept filled at rest, so the loop never starves; before the
+//!    loop starts, an input that stalls for [`START_STALL`] (an upload paused before the
+//!    window filled) is planned with what has arrived, so the machine starts;
 //! 4. hold, resume, override and abort cut the queued motion [`CUT_MARGIN_S`] after the
 //!    loop's present and replace what follows (see [`super::lead`]); the reply tells the
 //!    cycle from which the control acts. A consumer that disappears (killed) is a fault that
@@ -47,6 +49,9 @@ use std::time::{Duration, Instant};
 pub const LEAD_TARGET_S: f64 = 0.5;
 /// Below this much planned motion ahead the planner stops waiting for a full window, s.
 pub const LEAD_MIN_S: f64 = 0.25;
+/// How long the input may stall before the loop starts until the planner plans with what it
+/// has.
+pub const START_STALL: Duration = Duration::from_millis(100);
 /// `SCHED_FIFO` priority of the motion thread (the real-time loop has 80).
 pub const PLANNER_PRIORITY: i32 = 40;
 /// How often the consumer is checked for (dead-node cleanup included).
@@ -167,6 +172,8 @@ struct Active {
     last_check: Instant,
     /// The planner stalled short of the end (reported once).
     stall_reported: bool,
+    /// Since when the input has been waited for in vain.
+    input_stalled_since: Option<Instant>,
 }
 
 struct Motion {
@@ -394,6 +401,7 @@ impl Motion {
             plan_error: None,
             last_check: Instant::now(),
             stall_reported: false,
+            input_stalled_since: None,
         };
         eprintln!("contour daemon: program {}: started", a.name);
         let ran = self.drive(&mut a);
@@ -471,8 +479,11 @@ impl Motion {
             self.poll(Some(a), Duration::from_millis(1));
             return;
         }
-        let urgent = a.rt_started && a.lead.motion_s() - present < LEAD_MIN_S;
-        if !self.top_up(a, urgent) {
+        let starved = a.rt_started && a.lead.motion_s() - present < LEAD_MIN_S;
+        let stalled = !a.rt_started
+            && a.input_stalled_since
+                .is_some_and(|t| t.elapsed() >= START_STALL);
+        if !self.top_up(a, starved || stalled) {
             return;
         }
         let earliest = a.rt_started.then(|| self.rt_time_s() + CUT_MARGIN_S);
@@ -509,10 +520,14 @@ impl Motion {
             } else {
                 match rx.recv_timeout(Duration::from_millis(1)) {
                     Ok(m) => Some(m),
-                    Err(RecvTimeoutError::Timeout) => return false,
+                    Err(RecvTimeoutError::Timeout) => {
+                        a.input_stalled_since.get_or_insert_with(Instant::now);
+                        return false;
+                    }
                     Err(RecvTimeoutError::Disconnected) => None,
                 }
             };
+            a.input_stalled_since = None;
             match msg {
                 Some(Msg::Input(input)) => a.lead.receive(input.into()),
                 Some(Msg::End(r)) => {
