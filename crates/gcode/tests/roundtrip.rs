@@ -153,6 +153,14 @@ fn moves(text: &str, dialect: Dialect) -> Vec<Move> {
     fast
 }
 
+/// The moves with their smoothing band cleared.
+fn unsmoothed(mut moves: Vec<Move>) -> Vec<Move> {
+    for m in &mut moves {
+        m.modes.smoothing_mm = 0.0;
+    }
+    moves
+}
+
 fn moves_with(text: &str, dialect: Dialect, fast: bool) -> Vec<Move> {
     let mut v = Vec::new();
     for o in Program::new(text.as_bytes(), dialect, InterpConfig::default()).fast_path(fast) {
@@ -180,6 +188,9 @@ proptest! {
         let plain = moves(&print(&ops, Style::Plain), Dialect::LinuxCnc);
         prop_assert_eq!(&plain, &moves(&print(&ops, Style::Compact), Dialect::LinuxCnc));
         prop_assert_eq!(&plain, &moves(&print(&ops, Style::Spaced), Dialect::LinuxCnc));
+        // Each dialect selects smoothing by its own rule (LinuxCNC under G64, Fanuc and
+        // Siemens only when programmed); everything else is the same.
+        let plain = unsmoothed(plain);
         prop_assert_eq!(&plain, &moves(&print(&ops, Style::Plain), Dialect::Fanuc));
         prop_assert_eq!(&plain, &moves(&print(&ops, Style::Plain), Dialect::Siemens));
     }

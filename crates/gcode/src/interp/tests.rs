@@ -532,3 +532,38 @@ fn g9_stops_exactly_at_the_end_of_its_block_only() {
         vec![false, true, false]
     );
 }
+
+/// The smoothing band of each feed move of `src`, mm.
+fn bands(d: Dialect, src: &str) -> Vec<f64> {
+    ok(d, src).iter().map(|m| m.modes.smoothing_mm).collect()
+}
+
+#[test]
+fn linuxcnc_smooths_under_g64_within_q_capped_by_p() {
+    let src = "G21 G90 G1 X1 F600\nG64 P0.005 X2\nG64 P0.005 Q0.002 X3\nG64 P0.002 Q0.01 X4\n\
+               G64 P0.005 Q0 X5\nG61 X6\nG61.1 X7\nG64 G0 X8\nG1 X9\nM2\n";
+    // The machine's tolerance (0.01) until G64 P; Q caps the band at P; Q0 turns it off;
+    // exact stop, exact path and rapids never smooth.
+    assert_eq!(
+        bands(Dialect::LinuxCnc, src),
+        [0.01, 0.005, 0.002, 0.002, 0.0, 0.0, 0.0, 0.0, 0.01]
+    );
+}
+
+#[test]
+fn siemens_smooths_under_the_compressor_within_ctol_or_the_cycle832_tolerance() {
+    let src = "G71 G90 G1 X1 F600\nCOMPCAD X2\nCTOL=0.02 X3\nCOMPOF X4\n\
+               CYCLE832(0.005,_FINISH,1)\nX5\nCYCLE832()\nX6\nCOMPON X7\nM30\n";
+    assert_eq!(
+        bands(Dialect::Siemens, src),
+        [0.0, 0.01, 0.02, 0.0, 0.02, 0.0, 0.02]
+    );
+    let src = "G71 G90 G1 X1 F600\nCYCLE832(0.005,_FINISH,1)\nX5\nM30\n";
+    assert_eq!(bands(Dialect::Siemens, src), [0.0, 0.005]);
+}
+
+#[test]
+fn fanuc_smooths_under_ai_contour_control() {
+    let src = "%\nO1000\nG21 G90 G1 X1 F600\nG05.1 Q1\nX2\nG05.1 Q0\nX3\nG05 P10000\nX4\nG05 P0\nX5\nM30\n%\n";
+    assert_eq!(bands(Dialect::Fanuc, src), [0.0, 0.01, 0.0, 0.01, 0.0]);
+}
