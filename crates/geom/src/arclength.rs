@@ -102,17 +102,21 @@ pub struct ArcLengthTable {
 impl ArcLengthTable {
     /// Builds the table of `curve` (allocates; not for the real-time path).
     pub fn new<C: Parametric + ?Sized>(curve: &C) -> ArcLengthTable {
-        let gl = GaussLegendre::new();
-        // Rough scale for the quadrature tolerances: chord lengths of pieces.
         let mut leaves = Vec::new();
         let mut s = 0.0;
-        for piece in 0..curve.piece_count() {
-            let (a, b) = curve.piece_range(piece);
-            if let Some(speed) = curve.constant_speed() {
+        if let Some(speed) = curve.constant_speed() {
+            // Lines: one exact linear leaf per piece, no quadrature.
+            leaves.reserve_exact(curve.piece_count());
+            for piece in 0..curve.piece_count() {
+                let (a, b) = curve.piece_range(piece);
                 leaves.push(Leaf::linear(piece, a, b, s, speed * (b - a)));
                 s += speed * (b - a);
-                continue;
             }
+            return ArcLengthTable { leaves, length: s };
+        }
+        let gl = GaussLegendre::new();
+        for piece in 0..curve.piece_count() {
+            let (a, b) = curve.piece_range(piece);
             let speed = |u: f64| curve.speed_in(piece, u);
             let piece_len = gl.adaptive(&speed, a, b, QUAD_TOL, 0.0);
             let mut out = Leaves {
