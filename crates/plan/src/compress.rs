@@ -34,7 +34,7 @@ use crate::point::{dot, lerp, midpoint, norm, sub, unit};
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 use contour_gcode::command::{Feed, Modes, PathControl};
-use contour_geom::{Curve, Geometry, Line, Point};
+use contour_geom::{Curve, Geometry, Line, Nurbs, Point};
 
 /// Longest line taken into a run, mm.
 const MAX_LINE_MM: f64 = 5.0;
@@ -103,9 +103,11 @@ struct Lead {
     start_point: Point,
     /// Lines of the run the rest covers: the continuing run starts with them.
     covered: usize,
-    /// The rest as it was checked, and the second half of the last line it ended on: what is
-    /// emitted when the continued run cannot be fitted.
-    rest: Segment,
+    /// The rest as it was checked, ending at `rest_end`, and the second half of the last line
+    /// it ended on: what is emitted when the continued run cannot be fitted (its curve is only
+    /// built then).
+    rest: Nurbs,
+    rest_end: Point,
     tail: Option<Segment>,
 }
 
@@ -232,7 +234,7 @@ impl Compressor {
 
     /// Emits the run: as one spline between the halves of its end lines when it is long
     /// enough and the spline keeps the tolerance, else unchanged. With `cut` (the run reached
-    /// [`MAX_RUN`] lines), the spline is cut three spans before its end and the rest is
+    /// [`MAX_RUN`] lines), the spline is cut at a knot some spans before its end and the rest is
     /// continued by the next run's spline, so that the two meet with continuous curvature.
     fn emit(&mut self, cut: bool) {
         let run = core::mem::take(&mut self.run);
@@ -247,7 +249,11 @@ impl Compressor {
                 // start afresh with the lines it does not cover.
                 self.stats.lines_in += lead.covered;
                 self.stats.curves_out += 1;
-                self.out.push_back(lead.rest);
+                self.out.push_back(Segment {
+                    curve: Curve::from(lead.rest),
+                    end: lead.rest_end,
+                    ..run[0].clone()
+                });
                 self.out.extend(lead.tail);
                 self.run = run[lead.covered..].to_vec();
                 if !cut {
@@ -428,7 +434,8 @@ fn fit(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option<Fitted> {
             joint,
             start_point: pairing,
             covered: run.len() - line_at,
-            rest: segment(Curve::from(right), mk),
+            rest: right,
+            rest_end: mk,
             tail,
         }),
         deviation_mm: fitted.deviation_mm,

@@ -214,8 +214,7 @@ fn solve(p: &Problem<'_>, params: &[f64], knots: &[f64], density: f64) -> Option
     let mut span = DEGREE;
     for (t, q) in params.iter().zip(p.vertices).skip(1) {
         span = find_span(knots, span, *t);
-        let b = basis(knots, span, *t);
-        row(1.0, span - DEGREE, &b[0], q, &points);
+        row(1.0, span - DEGREE, &values(knots, span, *t), q, &points);
     }
     // The penalty on the curvature rate: ∫ |C'''|², C''' constant on each span, with the
     // smoothing length a share of the span.
@@ -256,7 +255,7 @@ fn deviation(
     for i in 1..params.len() {
         let (t0, t1) = (params[i - 1], params[i]);
         span = find_span(knots, span, t1);
-        let at = combine(&basis(knots, span, t1)[0], &points[span - DEGREE..]);
+        let at = combine(&values(knots, span, t1), &points[span - DEGREE..]);
         let error = norm(&crate::point::sub(&at, &vertices[i]));
         let first = find_span(knots, DEGREE, t0) - DEGREE;
         let last = span - DEGREE;
@@ -294,6 +293,26 @@ fn find_span(knots: &[f64], from: usize, t: f64) -> usize {
         k += 1;
     }
     k
+}
+
+/// Values of the four cubic basis functions that are nonzero on span `k` at `t`.
+fn values(knots: &[f64], k: usize, t: f64) -> [f64; 4] {
+    let mut n = [0.0; 4];
+    let mut left = [0.0; 4];
+    let mut right = [0.0; 4];
+    n[0] = 1.0;
+    for j in 1..=DEGREE {
+        left[j] = t - knots[k + 1 - j];
+        right[j] = knots[k + j] - t;
+        let mut saved = 0.0;
+        for r in 0..j {
+            let temp = n[r] / (right[r + 1] + left[j - r]);
+            n[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        n[j] = saved;
+    }
+    n
 }
 
 /// Values and first to third derivatives of the four cubic basis functions that are nonzero
@@ -376,6 +395,7 @@ mod tests {
             let t = 3.1 * k as f64 / 40.0;
             let span = find_span(&knots, DEGREE, t);
             let b = basis(&knots, span, t);
+            assert_eq!(values(&knots, span, t), b[0]);
             let d = nurbs.derivs(t);
             for (order, want) in [(0, d.p), (1, d.d1), (2, d.d2), (3, d.d3)] {
                 let got = combine(&b[order], &points[span - DEGREE..]);
