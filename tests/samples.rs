@@ -40,6 +40,8 @@ const GOOD: &[Good] = &[
     ),
     ("exact-stop-modes.ngc", Dialect::LinuxCnc, &[]),
     ("params-expressions.ngc", Dialect::LinuxCnc, &[]),
+    ("cam-contour.ngc", Dialect::LinuxCnc, &[]),
+    ("cam-raster.mpf", Dialect::Siemens, &[]),
 ];
 
 /// Diagnostics in good samples that are contour bugs or gaps, as `(file, line, code)`.
