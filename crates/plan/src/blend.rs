@@ -403,7 +403,7 @@ fn chord_off(n: &Nurbs, at_start: bool) -> Option<(Line, Nurbs)> {
         let to = n.eval(u);
         let close = (1..16).all(|i| {
             let q = n.eval(from + (u - from) * i as f64 / 16.0);
-            crate::compress::distance_to_segment(&q, &end, &to) <= 0.5 * EXACT_CHORD_MM
+            crate::run_spline::distance_to_segment(&q, &end, &to) <= 0.5 * EXACT_CHORD_MM
         });
         if close {
             let (left, right) = n.split(u).ok()?;
@@ -516,7 +516,7 @@ mod tests {
                 let q = s.curve.point_at_s(s.curve.length() * k as f64 / 100.0);
                 let d = poly
                     .windows(2)
-                    .map(|w| crate::compress::distance_to_segment(&q, &w[0], &w[1]))
+                    .map(|w| crate::run_spline::distance_to_segment(&q, &w[0], &w[1]))
                     .fold(f64::INFINITY, f64::min);
                 worst = worst.max(d);
             }

@@ -28,13 +28,13 @@
 //! its two lines): every blend stays within the programmed tolerance of the programmed path.
 //! Only tiny lines are held back for this, until the next segment arrives.
 
-use crate::fit::{Joint, Problem, Start, chord_params};
 use crate::path::Segment;
-use crate::point::{dot, lerp, midpoint, norm, sub, unit};
+use crate::point::{dot, sub, unit};
+use crate::run_spline::{Fitted, Lead, fit_run};
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 use contour_gcode::command::{Feed, Modes, PathControl};
-use contour_geom::{Curve, Geometry, Line, Nurbs, Point};
+use contour_geom::{Curve, Geometry, Line};
 
 /// Longest line taken into a run, mm.
 const MAX_LINE_MM: f64 = 5.0;
@@ -46,14 +46,6 @@ const MAX_LENGTH_RATIO: f64 = 20.0;
 const MIN_RUN: usize = 4;
 /// Most lines per spline; a longer run is cut and continued by the next spline.
 const MAX_RUN: usize = 1000;
-/// Length of the spans the fit starts from, mm.
-const SPAN_MM: f64 = 2.0;
-/// Fewest fitted points per starting span.
-const POINTS_PER_SPAN: f64 = 8.0;
-/// Longest step between fitted points along a line, mm.
-const DATA_STEP_MM: f64 = 0.25;
-/// Fewest spans of a cut spline that the next fit refits.
-const CONTINUED_SPANS: usize = 3;
 /// Longest line merged away, as a share of the blend tolerance.
 const TINY_SHARE: f64 = 0.5;
 /// Shortest neighbour of a line merged away, in lengths of that line.
@@ -92,34 +84,6 @@ struct Before {
     length_mm: f64,
     feed: Feed,
     modes: Modes,
-}
-
-/// The rest of a spline cut at a knot, which the next run's spline continues.
-#[derive(Debug)]
-struct Lead {
-    /// The start the continuing fit keeps.
-    joint: Joint,
-    /// The point of `run[0]` that the joint pairs with (where the fitted polyline starts).
-    start_point: Point,
-    /// Lines of the run the rest covers: the continuing run starts with them.
-    covered: usize,
-    /// The rest as it was checked, ending at `rest_end`, and the second half of the last line
-    /// it ended on: what is emitted when the continued run cannot be fitted (its curve is only
-    /// built then).
-    rest: Nurbs,
-    rest_end: Point,
-    tail: Option<Segment>,
-}
-
-/// A fitted run: the straight half before the spline (none when it continues a cut spline),
-/// the spline, and either the straight half after it or, for a spline cut before its end,
-/// the rest to be continued.
-struct Fitted {
-    head: Option<Segment>,
-    spline: Segment,
-    tail: Option<Segment>,
-    next: Option<Lead>,
-    deviation_mm: f64,
 }
 
 impl Compressor {
@@ -242,7 +206,7 @@ impl Compressor {
             self.emit_fresh(run, cut);
             return;
         };
-        match fit(&run, Some(&lead), cut) {
+        match fit_run(&run, Some(&lead), cut) {
             Some(f) => self.emit_fitted(f, run),
             None => {
                 // The continued spline does not fit: end the cut one as it was checked, then
@@ -270,7 +234,7 @@ impl Compressor {
             self.out.extend(run);
             return;
         }
-        if let Some(f) = fit(&run, None, cut) {
+        if let Some(f) = fit_run(&run, None, cut) {
             self.emit_fitted(f, run);
         } else if run.len() >= 2 * MIN_RUN {
             let second = run.split_off(run.len() / 2);
@@ -335,151 +299,19 @@ fn joins(a: &Segment, b: &Segment) -> bool {
     turn <= MAX_TURN_RAD
 }
 
-/// The spline of a run (continuing `lead` when given), with the straight halves around it or,
-/// with `cut`, cut at a knot some spans before its end; `None` when the band cannot be kept.
-///
-/// The polyline fitted: the start (the midpoint of the first line, or where the continued
-/// spline was cut), the vertices, the midpoint of the last line; lines longer than
-/// [`DATA_STEP_MM`] get points in between, so that the fit follows them too.
-fn fit(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option<Fitted> {
-    let (first, last) = (&run[0], &run[run.len() - 1]);
-    let band_mm = first.modes.smoothing_mm;
-    let (lf, ll) = (line(first)?, line(last)?);
-    let m0 = midpoint(&lf.start(), &first.end);
-    let mk = midpoint(&ll.start(), &last.end);
-    let mut vertices: Vec<Point> = Vec::with_capacity(run.len() + 2);
-    vertices.push(lead.map_or(m0, |l| l.start_point));
-    // Index in `vertices` where the points of line `i` end (its end vertex), for the cut.
-    let mut line_ends: Vec<usize> = Vec::with_capacity(run.len());
-    for (i, s) in run.iter().enumerate() {
-        let to = if i + 1 == run.len() { mk } else { s.end };
-        let from = *vertices.last().expect("a start");
-        let steps = libm::ceil(norm(&sub(&to, &from)) / DATA_STEP_MM).max(1.0) as usize;
-        vertices.extend((1..steps).map(|k| lerp(&from, &to, k as f64 / steps as f64)));
-        vertices.push(to);
-        line_ends.push(vertices.len() - 1);
-    }
-    let start = match lead {
-        Some(l) => Start::Joint(l.joint.clone()),
-        None => Start::Tangent(direction(&lf)),
-    };
-    let params = chord_params(&vertices);
-    let spacing = params[params.len() - 1] / (vertices.len() - 1) as f64;
-    let fitted = crate::fit::fit(&Problem {
-        vertices: &vertices,
-        params: &params,
-        start: &start,
-        end_direction: direction(&ll),
-        band_mm,
-        span_mm: SPAN_MM.max(POINTS_PER_SPAN * spacing),
-        min_span_mm: spacing,
-    })?;
-    let half = |s: &Segment, from: Point, to: Point| {
-        Line::new(from, to).ok().map(|l| Segment {
-            curve: Curve::from(l),
-            end: to,
-            ..s.clone()
-        })
-    };
-    let head = match lead {
-        Some(_) => None,
-        None => half(first, lf.start(), m0),
-    };
-    let tail = half(last, mk, last.end);
-    let segment = |curve: Curve, end: Point| Segment {
-        curve,
-        end,
-        ..first.clone()
-    };
-    let nurbs = fitted.nurbs;
-    let split = cut.then(|| cut_knot(nurbs.knots())).flatten();
-    let Some(at) = split else {
-        return Some(Fitted {
-            head,
-            spline: segment(Curve::from(nurbs), mk),
-            tail,
-            next: None,
-            deviation_mm: fitted.deviation_mm,
-        });
-    };
-    let tau = nurbs.knots()[at];
-    let (left, right) = nurbs.split(tau).ok()?;
-    // The line the cut falls on, and the point of it that the cut's spline point pairs with.
-    let v = params
-        .partition_point(|&t| t <= tau)
-        .clamp(1, vertices.len() - 1)
-        - 1;
-    let line_at = line_ends.partition_point(|&e| e <= v);
-    let pairing = lerp(
-        &vertices[v],
-        &vertices[v + 1],
-        (tau - params[v]) / (params[v + 1] - params[v]),
-    );
-    let rk = right.knots();
-    let joint = Joint {
-        points: [
-            right.control_point(0),
-            right.control_point(1),
-            right.control_point(2),
-        ],
-        spans: [rk[4] - rk[3], rk[5] - rk[4]],
-    };
-    let left = Curve::from(left);
-    let joint_point = left.point_at_s(left.length());
-    Some(Fitted {
-        head,
-        spline: segment(left, joint_point),
-        tail: None,
-        next: Some(Lead {
-            joint,
-            start_point: pairing,
-            covered: run.len() - line_at,
-            rest: right,
-            rest_end: mk,
-            tail,
-        }),
-        deviation_mm: fitted.deviation_mm,
-    })
-}
-
-/// The knot to cut a long run's spline at: the last interior knot before three quarters of
-/// its length that leaves at least [`CONTINUED_SPANS`] spans after it; `None` when there is
-/// none.
-fn cut_knot(knots: &[f64]) -> Option<usize> {
-    let total = knots[knots.len() - 1];
-    let last_interior = knots.len() - 5;
-    (6..=last_interior.checked_sub(CONTINUED_SPANS - 1)?)
-        .rev()
-        .find(|&k| knots[k] <= 0.75 * total)
-}
-
-/// Unit direction of a line.
-fn direction(l: &Line) -> Point {
-    unit(&sub(&l.end(), &l.start()))
-}
-
-/// Distance from `q` to the segment `a`-`b`, mm.
-pub(crate) fn distance_to_segment(q: &Point, a: &Point, b: &Point) -> f64 {
-    let ab = sub(b, a);
-    let len2 = dot(&ab, &ab);
-    let t = if len2 > 0.0 {
-        (dot(&sub(q, a), &ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    norm(&sub(q, &lerp(a, b, t)))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::path::Path;
+    use crate::point::norm;
+    use crate::run_spline::distance_to_segment;
     use alloc::format;
     use alloc::string::String;
     use contour_gcode::Dialect;
     use contour_gcode::command::{Command, Move};
     use contour_gcode::config::InterpConfig;
     use contour_gcode::program::{Output, Program};
+    use contour_geom::Point;
 
     fn moves(text: &str) -> Vec<Move> {
         Program::new(text.as_bytes(), Dialect::LinuxCnc, InterpConfig::default())

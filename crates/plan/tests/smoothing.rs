@@ -495,21 +495,42 @@ fn specs(families: &[Family]) -> Vec<CamSpec> {
 /// exact program's junctions turning more than 20°: the plunge and the retract, the raster's
 /// step-overs, the corners of the cornered family), where blends are no ripple.
 ///
-/// Held today by the contour and the 3D curve (seeds 1 and 2, mm and inch) and by the raster
-/// of seed 2; [`the_smoothed_path_has_no_rounding_ripple_on_every_family`] (ignored) holds the
-/// rest, which breaks it.
+/// Held on every family, seeds 1 and 2, mm and inch, but for [`RIPPLED`]
+/// ([`the_smoothed_path_has_no_rounding_ripple_where_it_fails`], ignored).
 #[test]
 fn the_smoothed_path_has_no_rounding_ripple() {
-    let mut cases = specs(&[Family::Contour, Family::Curve3d]);
-    cases.extend([false, true].map(|inch| in_units(spec(Family::Raster, 2), inch)));
+    let cases: Vec<CamSpec> = specs(&Family::ALL)
+        .into_iter()
+        .filter(|c| !rippled(c))
+        .collect();
     assert_no_ripple(&cases);
 }
 
-/// [`the_smoothed_path_has_no_rounding_ripple`] on every family, seeds 1 and 2, mm and inch.
+/// The cases that break the no-ripple rule today: family, seed, inch. Raster seed 1 has
+/// spans halved at the band's edge (0.23-0.26 × the peak); the inch constant step of seed 2
+/// and the inch cornered lobes have a run end whose fit bends near its straight end
+/// (0.12-0.59 × the peak).
+const RIPPLED: &[(Family, u64, bool)] = &[
+    (Family::Raster, 1, false),
+    (Family::Raster, 1, true),
+    (Family::ConstantStep, 2, true),
+    (Family::Cornered, 1, true),
+    (Family::Cornered, 2, true),
+];
+
+/// Whether `spec` is one of [`RIPPLED`].
+fn rippled(spec: &CamSpec) -> bool {
+    RIPPLED
+        .iter()
+        .any(|&(f, seed, inch)| spec.family == f && spec.seed == seed && spec.inch == inch)
+}
+
+/// [`the_smoothed_path_has_no_rounding_ripple`] on [`RIPPLED`].
 #[test]
-#[ignore = "fails: fits stray 0.13-2.1 × the peak κ (run ends tangent to one rounded line; spans halved at the band's edge)"]
-fn the_smoothed_path_has_no_rounding_ripple_on_every_family() {
-    assert_no_ripple(&specs(&Family::ALL));
+#[ignore = "fails: spans halved at the band's edge, run ends bending near their chord (0.12-0.59 × the peak κ)"]
+fn the_smoothed_path_has_no_rounding_ripple_where_it_fails() {
+    let cases: Vec<CamSpec> = specs(&Family::ALL).into_iter().filter(rippled).collect();
+    assert_no_ripple(&cases);
 }
 
 /// Share of the path run at the cutting feed (the largest programmed feed, not the plunge's)

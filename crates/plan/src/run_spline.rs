@@ -1,0 +1,275 @@
+//! The spline of one run of dense lines, with the straight ends it joins the path by.
+//!
+//! A run's spline starts and ends tangent to a straight end, with zero curvature. Each end
+//! is a chord over the run's first (last) lines: as many as lie within a quarter of the band
+//! of it, up to [`CHORD_MM`] long, at least one line. A single 0.05 mm line rounded to 3
+//! decimals points up to a degree off; the spline would leave along that error and bend
+//! back over millimetres. The chord's direction is as good as its length allows. The
+//! spline starts at the chord's midpoint; its outer half stays straight (the head, or the
+//! tail at the end), so the corner beyond it is blended between straight lines as before,
+//! within the blend tolerance lowered by the chord's deviation from the lines it replaces.
+//! The spline itself keeps the band lowered by the larger of the two chord deviations.
+
+use crate::fit::{Joint, Problem, Start, chord_params};
+use crate::path::Segment;
+use crate::point::{dot, lerp, midpoint, norm, sub, unit};
+use alloc::vec::Vec;
+use contour_gcode::command::PathControl;
+use contour_geom::{Curve, Line, Nurbs, Point};
+
+/// Length of the spans the fit starts from, mm.
+const SPAN_MM: f64 = 2.0;
+/// Fewest fitted points per starting span.
+const POINTS_PER_SPAN: f64 = 8.0;
+/// Longest step between fitted points along a line, mm.
+const DATA_STEP_MM: f64 = 0.25;
+/// Fewest spans of a cut spline that the next fit refits.
+const CONTINUED_SPANS: usize = 3;
+/// Longest straight end of a run, mm.
+const CHORD_MM: f64 = 2.0;
+/// Largest deviation of a straight end from the lines it replaces, as a share of the band.
+const CHORD_SHARE: f64 = 0.25;
+
+/// The rest of a spline cut at a knot, which the next run's spline continues.
+#[derive(Debug)]
+pub(crate) struct Lead {
+    /// The start the continuing fit keeps.
+    joint: Joint,
+    /// The point of `run[0]` that the joint pairs with (where the fitted polyline starts).
+    start_point: Point,
+    /// Lines of the run the rest covers: the continuing run starts with them.
+    pub covered: usize,
+    /// The rest as it was checked, ending at `rest_end`, and the straight end after it: what
+    /// is emitted when the continued run cannot be fitted (its curve is only built then).
+    pub rest: Nurbs,
+    pub rest_end: Point,
+    pub tail: Option<Segment>,
+}
+
+/// A fitted run: the straight end before the spline (none when it continues a cut spline),
+/// the spline, and either the straight end after it or, for a spline cut before its end,
+/// the rest to be continued.
+pub(crate) struct Fitted {
+    pub head: Option<Segment>,
+    pub spline: Segment,
+    pub tail: Option<Segment>,
+    pub next: Option<Lead>,
+    /// The largest distance of the spline from the programmed lines, mm.
+    pub deviation_mm: f64,
+}
+
+/// A straight end of a run: over `lines` lines, deviating `deviation_mm` from them.
+struct Chord {
+    lines: usize,
+    deviation_mm: f64,
+}
+
+/// The spline of a run of lines (continuing `lead` when given), with its straight ends or,
+/// with `cut`, cut at a knot some spans before its end; `None` when the band cannot be kept.
+///
+/// The polyline fitted: the start (the midpoint of the start chord, or where the continued
+/// spline was cut), the vertices, the midpoint of the end chord; lines longer than
+/// [`DATA_STEP_MM`] get points in between, so that the fit follows them too.
+pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option<Fitted> {
+    let (first, last) = (&run[0], &run[run.len() - 1]);
+    let band_mm = first.modes.smoothing_mm;
+    let corners: Vec<Point> = core::iter::once(line(first)?.start())
+        .chain(run.iter().map(|s| s.end))
+        .collect();
+    let n = run.len();
+    let max_chord = n / 4;
+    let start_chord = match lead {
+        Some(_) => Chord {
+            lines: 0,
+            deviation_mm: 0.0,
+        },
+        None => chord(corners.iter(), max_chord, CHORD_SHARE * band_mm),
+    };
+    let end_chord = chord(corners.iter().rev(), max_chord, CHORD_SHARE * band_mm);
+    let (ka, kb) = (start_chord.lines, end_chord.lines);
+    if ka + kb >= n {
+        return None;
+    }
+    let start_point = match lead {
+        Some(l) => l.start_point,
+        None => midpoint(&corners[0], &corners[ka]),
+    };
+    let end_point = midpoint(&corners[n - kb], &corners[n]);
+    let mut vertices: Vec<Point> = Vec::with_capacity(n + 2);
+    vertices.push(start_point);
+    // The vertex where the points of each polyline corner end, for the cut; and the first
+    // parameter of the end chord, which a cut must stay before.
+    let mut corner_ends: Vec<usize> = Vec::with_capacity(n);
+    let inner = corners[ka.max(1)..=n - kb].iter().copied();
+    for to in inner.chain(core::iter::once(end_point)) {
+        let from = *vertices.last().expect("a start");
+        let steps = libm::ceil(norm(&sub(&to, &from)) / DATA_STEP_MM).max(1.0) as usize;
+        vertices.extend((1..steps).map(|k| lerp(&from, &to, k as f64 / steps as f64)));
+        vertices.push(to);
+        corner_ends.push(vertices.len() - 1);
+    }
+    let start = match lead {
+        Some(l) => Start::Joint(l.joint.clone()),
+        None => Start::Tangent(unit(&sub(&corners[ka], &corners[0]))),
+    };
+    let params = chord_params(&vertices);
+    let spacing = params[params.len() - 1] / (vertices.len() - 1) as f64;
+    let fitted = crate::fit::fit(&Problem {
+        vertices: &vertices,
+        params: &params,
+        start: &start,
+        end_direction: unit(&sub(&corners[n], &corners[n - kb])),
+        band_mm: band_mm - start_chord.deviation_mm.max(end_chord.deviation_mm),
+        span_mm: SPAN_MM.max(POINTS_PER_SPAN * spacing),
+        min_span_mm: spacing,
+    })?;
+    let straight = |s: &Segment, from: Point, to: Point, deviation_mm: f64| {
+        let mut modes = s.modes;
+        if let PathControl::Blend { kind, tolerance_mm } = modes.path {
+            modes.path = PathControl::Blend {
+                kind,
+                tolerance_mm: tolerance_mm - deviation_mm,
+            };
+        }
+        Line::new(from, to).ok().map(|l| Segment {
+            curve: Curve::from(l),
+            end: to,
+            modes,
+            ..s.clone()
+        })
+    };
+    let head = match lead {
+        Some(_) => None,
+        None => straight(first, corners[0], start_point, start_chord.deviation_mm),
+    };
+    let tail = straight(last, end_point, last.end, end_chord.deviation_mm);
+    let segment = |curve: Curve, end: Point| Segment {
+        curve,
+        end,
+        ..first.clone()
+    };
+    let nurbs = fitted.nurbs;
+    let deviation_mm = fitted.deviation_mm + start_chord.deviation_mm.max(end_chord.deviation_mm);
+    // A cut stays off the chords: the next run starts on a programmed line.
+    let lines = Span {
+        from: params[corner_ends[0]],
+        to: params[corner_ends[corner_ends.len() - 2]],
+    };
+    let split = cut.then(|| cut_knot(nurbs.knots(), lines)).flatten();
+    let Some(at) = split else {
+        return Some(Fitted {
+            head,
+            spline: segment(Curve::from(nurbs), end_point),
+            tail,
+            next: None,
+            deviation_mm,
+        });
+    };
+    let tau = nurbs.knots()[at];
+    let (left, right) = nurbs.split(tau).ok()?;
+    // The polyline segment the cut falls on, the run's line it lies on, and the point of it
+    // that the cut's spline point pairs with.
+    let v = params
+        .partition_point(|&t| t <= tau)
+        .clamp(1, vertices.len() - 1)
+        - 1;
+    let line_at = ka.saturating_sub(1) + corner_ends.partition_point(|&e| e <= v);
+    let pairing = lerp(
+        &vertices[v],
+        &vertices[v + 1],
+        (tau - params[v]) / (params[v + 1] - params[v]),
+    );
+    let rk = right.knots();
+    let joint = Joint {
+        points: [
+            right.control_point(0),
+            right.control_point(1),
+            right.control_point(2),
+        ],
+        spans: [rk[4] - rk[3], rk[5] - rk[4]],
+    };
+    let left = Curve::from(left);
+    let joint_point = left.point_at_s(left.length());
+    Some(Fitted {
+        head,
+        spline: segment(left, joint_point),
+        tail: None,
+        next: Some(Lead {
+            joint,
+            start_point: pairing,
+            covered: n - line_at,
+            rest: right,
+            rest_end: end_point,
+            tail,
+        }),
+        deviation_mm,
+    })
+}
+
+/// The straight end over the first of `corners` (a run's vertices, in the direction the
+/// end is taken): the most lines, at most `max_lines` and [`CHORD_MM`], whose vertices lie
+/// within `allowed_mm` of the chord; at least one line.
+fn chord<'a>(
+    corners: impl Iterator<Item = &'a Point> + Clone,
+    max_lines: usize,
+    allowed_mm: f64,
+) -> Chord {
+    let points: Vec<Point> = corners.take(max_lines.max(1) + 1).copied().collect();
+    let mut best = Chord {
+        lines: 1,
+        deviation_mm: 0.0,
+    };
+    for k in 2..points.len() {
+        if norm(&sub(&points[k], &points[0])) > CHORD_MM {
+            break;
+        }
+        let deviation_mm = points[1..k]
+            .iter()
+            .map(|p| distance_to_segment(p, &points[0], &points[k]))
+            .fold(0.0, f64::max);
+        if deviation_mm <= allowed_mm {
+            best = Chord {
+                lines: k,
+                deviation_mm,
+            };
+        }
+    }
+    best
+}
+
+/// A range of the fit's parameter.
+struct Span {
+    from: f64,
+    to: f64,
+}
+
+/// The knot to cut a long run's spline at: the last interior knot inside `lines` and before
+/// three quarters of its length that leaves at least [`CONTINUED_SPANS`] spans after it;
+/// `None` when there is none.
+fn cut_knot(knots: &[f64], lines: Span) -> Option<usize> {
+    let total = knots[knots.len() - 1];
+    let last_interior = knots.len() - 5;
+    (6..=last_interior.checked_sub(CONTINUED_SPANS - 1)?)
+        .rev()
+        .find(|&k| knots[k] <= 0.75 * total && knots[k] > lines.from && knots[k] < lines.to)
+}
+
+/// The segment as a line, when it is one.
+fn line(s: &Segment) -> Option<Line> {
+    match s.curve.geometry() {
+        contour_geom::Geometry::Line(l) => Some(*l),
+        _ => None,
+    }
+}
+
+/// Distance from `q` to the segment `a`-`b`, mm.
+pub(crate) fn distance_to_segment(q: &Point, a: &Point, b: &Point) -> f64 {
+    let ab = sub(b, a);
+    let len2 = dot(&ab, &ab);
+    let t = if len2 > 0.0 {
+        (dot(&sub(q, a), &ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    norm(&sub(q, &lerp(a, b, t)))
+}
