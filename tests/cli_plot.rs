@@ -246,3 +246,152 @@ fn diagnostics_piped_to_a_file_stay_plain() {
     assert!(stderr.contains("4:1: error[arc-geometry]"), "{stderr}");
     assert!(!stderr.contains('\x1b'), "escape codes in {stderr:?}");
 }
+
+/// A dense CAM-style program: G1 lines 0.05 mm apart in X along a gentle sine, coordinates
+/// rounded to 3 decimals as posts write them, smoothed within `G64 P0.005`. Returns its path
+/// and its programmed XY points.
+fn dense_sine_program() -> (String, Vec<(f64, f64)>) {
+    let mut text = String::from("G21 G90 G17\nG64 P0.005\nG0 X0 Y0 Z1\nG1 Z0 F3000\n");
+    let mut points = vec![(0.0, 0.0), (0.0, 0.0)];
+    for i in 1..=200 {
+        let x = f64::from(i) * 0.05;
+        let y = 2.0 * (x / 10.0 * std::f64::consts::TAU).sin();
+        let line = format!("G1 X{x:.3} Y{y:.3}\n");
+        let (xr, yr) = (format!("{x:.3}"), format!("{y:.3}"));
+        points.push((xr.parse().unwrap(), yr.parse().unwrap()));
+        text.push_str(&line);
+    }
+    text.push_str("M2\n");
+    let path = temp("dense-sine.ngc");
+    std::fs::write(&path, text).unwrap();
+    (path, points)
+}
+
+/// The centres and stroke widths of the programmed points' crosses (two lines each).
+fn point_crosses(svg: &str) -> Vec<((f64, f64), u32)> {
+    let attr = |tag: &str, name: &str| -> f64 {
+        let v = tag.split(&format!(" {name}=\"")).nth(1).expect(name);
+        v[..v.find('"').unwrap()].parse().unwrap()
+    };
+    let lines: Vec<&str> = svg
+        .split("<line")
+        .skip(1)
+        .map(|l| &l[..l.find("/>").unwrap()])
+        .filter(|l| l.contains(r##"stroke="#DC0096""##))
+        .collect();
+    assert_eq!(lines.len() % 2, 0, "a cross is two lines");
+    lines
+        .chunks(2)
+        .map(|pair| {
+            let l = pair[0];
+            let centre = (
+                0.5 * (attr(l, "x1") + attr(l, "x2")),
+                0.5 * (attr(l, "y1") + attr(l, "y2")),
+            );
+            (centre, attr(l, "stroke-width") as u32)
+        })
+        .collect()
+}
+
+/// Whether `text` is a scale bar's label: 1, 2 or 5 times a power of ten, in µm or mm.
+fn is_bar_label(text: &str) -> bool {
+    let Some((number, unit)) = text.split_once(' ') else {
+        return false;
+    };
+    let Ok(v) = number.parse::<f64>() else {
+        return false;
+    };
+    let mantissa = v / 10f64.powf(v.log10().floor());
+    ["µm", "mm"].contains(&unit) && [1.0, 2.0, 5.0].iter().any(|m| (mantissa - m).abs() < 1e-9)
+}
+
+/// `--points --zoom`: the XY view shows the window's programmed points as crosses over the
+/// executed path, with a scale bar, and the summary gives the farthest point's distance.
+#[test]
+fn points_in_a_zoom_window_are_drawn_with_a_scale_bar() {
+    let (program, points) = dense_sine_program();
+    let (x0, y0, x1, y1) = (3.0, 1.0, 4.0, 2.1);
+    let inside = points
+        .iter()
+        .filter(|&&(x, y)| (x0..=x1).contains(&x) && (y0..=y1).contains(&y))
+        .count();
+    assert_eq!(inside, 21, "the window holds X 3.00 to 4.00");
+    let out = temp("zoomed.svg");
+    let zoom = format!("{x0},{y0},{x1},{y1}");
+    let (code, stdout, stderr) = contour(&[
+        "plot", &program, "-o", &out, "--points", "--zoom", &zoom, "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let j = json(&stdout);
+    assert_eq!(j["zoom"], serde_json::json!([x0, y0, x1, y1]));
+    let p = &j["points"];
+    assert_eq!(p["programmed"].as_u64(), Some(points.len() as u64), "{p}");
+    assert_eq!(p["measured"].as_u64(), Some(inside as u64), "{p}");
+    assert_eq!(p["drawn"]["xy"].as_u64(), Some(inside as u64), "{p}");
+    let d = p["max_distance_mm"].as_f64().expect("a distance");
+    assert!(
+        (0.0..0.006).contains(&d),
+        "{d} mm: the smoothing keeps within its 5 µm band"
+    );
+    let svg = assert_svg(&out, (1600, 1400));
+    let crosses = point_crosses(&svg);
+    // The XY view's crosses (2 px strokes) lie in its half; one more is the key's.
+    let xy_view: Vec<_> = crosses
+        .iter()
+        .filter(|(c, w)| *w == 2 && c.0 < 800.0)
+        .collect();
+    assert_eq!(xy_view.len(), inside, "crosses in the XY view");
+    let key = crosses.iter().filter(|(c, w)| *w == 2 && c.0 > 1400.0);
+    assert_eq!(key.count(), 1, "the key's cross");
+    let isometric = crosses.iter().filter(|(_, w)| *w == 1).count();
+    assert_eq!(Some(isometric as u64), p["drawn"]["isometric"].as_u64());
+    assert!(svg.contains("programmed point"), "no key for the points");
+    assert!(
+        svg.contains("off the path"),
+        "no farthest distance in the key"
+    );
+    assert!(
+        svg.lines().any(|l| is_bar_label(l.trim())),
+        "no scale bar label"
+    );
+    assert!(
+        svg.contains(r##"stroke="#000000" stroke-width="3""##),
+        "no scale bar"
+    );
+    let (code, stdout, stderr) =
+        contour(&["plot", &program, "-o", &out, "--points", "--zoom", &zoom]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.contains(&format!(
+            "{} programmed points, {inside} in the window; the farthest is",
+            points.len()
+        )),
+        "{stdout}"
+    );
+}
+
+/// A trace has no programmed points: `--points` and `--zoom` with `--trace` are refused.
+#[test]
+fn points_and_zoom_need_a_program() {
+    let svg = temp("refused.svg");
+    for (args, message) in [
+        (&["--points"][..], "--points needs a program, not --trace"),
+        (
+            &["--zoom", "0,0,1,1"][..],
+            "--zoom needs a program, not --trace",
+        ),
+        (
+            &["--points", "--zoom", "0,0,1,1"][..],
+            "--points and --zoom need a program, not --trace",
+        ),
+    ] {
+        let mut all = vec!["plot", "--trace", "any.csv", "-o", &svg];
+        all.extend_from_slice(args);
+        let (code, _, stderr) = contour(&all);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+    }
+    let (code, _, stderr) = contour(&["plot", SAMPLE, "-o", &svg, "--zoom", "1,2,3"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("four numbers"), "{stderr}");
+}
