@@ -16,23 +16,9 @@ use std::fs::File;
 use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
-/// The corpus directory: `$CONTOUR_CORPUS` if set (a relative path is taken from the workspace
-/// root), else `shared/gcode-corpus` beside the repository. `None`, with a message, when it is
-/// missing: the caller skips (`.ci/run` requires the corpus).
+/// The corpus directory, `None` (with a message) when it is missing.
 fn corpus() -> Option<PathBuf> {
-    let workspace = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let dir = match std::env::var_os("CONTOUR_CORPUS") {
-        Some(dir) if !dir.is_empty() => workspace.join(dir),
-        _ => workspace.parent().unwrap().join("shared/gcode-corpus"),
-    };
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    eprintln!(
-        "corpus: {} is missing (set CONTOUR_CORPUS): skipped",
-        dir.display()
-    );
-    None
+    contour_samples::corpus::shared_corpus()
 }
 
 /// Programs that LinuxCNC itself rejects, with the error contour must give.

@@ -47,26 +47,9 @@ const THREADS: usize = 2;
 /// planner is being fixed; remove an entry when its program passes.
 const KNOWN_FAILURES: &[(&str, &str)] = &[];
 
-/// The corpus directory: `$CONTOUR_CORPUS` if set (a relative path is taken from the workspace
-/// root), else `shared/gcode-corpus` beside the repository. `None`, with a message, when it is
-/// missing: the caller skips (`.ci/run` requires the corpus).
+/// The corpus directory, `None` (with a message) when it is missing.
 fn corpus() -> Option<PathBuf> {
-    let workspace = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .ancestors()
-        .nth(2)
-        .unwrap();
-    let dir = match std::env::var_os("CONTOUR_CORPUS") {
-        Some(dir) if !dir.is_empty() => workspace.join(dir),
-        _ => workspace.parent().unwrap().join("shared/gcode-corpus"),
-    };
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    eprintln!(
-        "corpus: {} is missing (set CONTOUR_CORPUS): skipped",
-        dir.display()
-    );
-    None
+    contour_samples::corpus::shared_corpus()
 }
 
 /// G-code files under `dir`, sorted (`auto-test` holds links to the other folders).

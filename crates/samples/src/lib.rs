@@ -22,6 +22,7 @@
 use std::io::{self, Write};
 
 pub mod cam;
+pub mod corpus;
 
 /// Default number of raster blocks written by `contour-samples dense`.
 pub const DEFAULT_DENSE_BLOCKS: usize = 120_000;
