@@ -1,0 +1,146 @@
+//! The feed hold's braking: to rest along the path as fast as the limits allow, landing on
+//! the first ceiling it would otherwise cross too fast, handed out a piece's worth per step.
+
+use super::state::{Arrival, Budget, HoldBrake};
+use super::{MAX_PIECE_S, Planner, REL_EPS};
+use crate::brake::{Brake, landing, shortest};
+
+impl Planner {
+    /// Brakes to rest as fast as the limits allow (feed hold), [`MAX_PIECE_S`] of the braking
+    /// per step, so that a control request during the braking (resume, abort, override) acts
+    /// as soon as elsewhere. The braking is chosen at its first step and followed to its end
+    /// (an abort during it keeps it); the pieces are those of the braking in one go, split.
+    pub(super) fn brake_to_rest(&mut self) {
+        let HoldBrake { mut brake, lands } = match self.hold_brake.take() {
+            Some(b) => b,
+            None => self.hold_braking(),
+        };
+        if let Some(phase) = brake.phases.iter_mut().find(|p| p.0 > 0.0) {
+            // No sliver of a phase is left for a step of its own.
+            let run = if phase.0 <= MAX_PIECE_S * (1.0 + 1e-9) {
+                phase.0
+            } else {
+                MAX_PIECE_S
+            };
+            self.advance(phase.1, run, lands.is_some());
+            phase.0 -= run;
+        }
+        if brake.phases.iter().any(|p| p.0 > 0.0) {
+            self.hold_brake = Some(HoldBrake { brake, lands });
+            return;
+        }
+        self.a = 0.0;
+        match lands {
+            Some(Arrival { at, speed }) if speed > 0.0 => {
+                // On a lower ceiling: the braking to rest goes on from there, next step.
+                (self.s, self.v) = (at, speed);
+                self.flush_open();
+            }
+            _ => {
+                if let Some(l) = lands {
+                    self.s = l.at;
+                }
+                self.close_at_rest();
+            }
+        }
+    }
+
+    /// The shortest braking to rest from the current state within the budgets of the
+    /// intervals it crosses (the axis limits where they are infinite), or of the whole window
+    /// should that not settle. When it would cross a ceiling too fast (an exact stop or a
+    /// sharp corner: a point of ceiling 0; the end of the path; a junction cap, a curve), the
+    /// braking that lands on the first such ceiling within the budgets up to it (the one the
+    /// planner was following or would have followed), with where it lands.
+    fn hold_braking(&self) -> HoldBrake {
+        let axis_min = |x: &[f64; 6]| {
+            x.iter()
+                .copied()
+                .filter(|&v| v > 0.0)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let (axis_a, axis_j) = (
+            axis_min(&self.m.limits.acceleration),
+            axis_min(&self.m.limits.jerk),
+        );
+        let (s, v, a) = (self.s, self.v, self.a);
+        let braking = |amin: f64, jmin: f64| {
+            if a < 0.0 && v <= a * a / (2.0 * jmin) {
+                // Already braking hard enough: ramp the deceleration out over the speed left.
+                let tau = 2.0 * v / -a;
+                Brake {
+                    phases: [(tau, -a / tau.max(1e-300)), (0.0, 0.0), (0.0, 0.0)],
+                }
+            } else {
+                shortest(v, a, 0.0, amin, jmin)
+            }
+        };
+        let here = self.locate(s, self.cur_iv).max(self.win.base());
+        // The budgets of the intervals from where the motion is up to path position `end`;
+        // with a braking `b`, only up to the first ceiling it would cross too fast, and that
+        // ceiling.
+        let budgets = |end: f64, b: Option<&Brake>| {
+            let (mut ra, mut rj, mut hit) = (f64::INFINITY, f64::INFINITY, None);
+            let mut i = here;
+            while i < self.win.end() && self.win.get(i).s0 <= end {
+                let iv = self.win.get(i);
+                let c = self.win.ceiling(i);
+                let too_fast = |b: &Brake| {
+                    c < v
+                        && iv.s0 >= s
+                        && b.speed_after(v, a, iv.s0 - s) > c * (1.0 + REL_EPS) + 1e-9
+                };
+                if b.is_some_and(too_fast) {
+                    hit = Some(Arrival {
+                        at: iv.s0,
+                        speed: c,
+                    });
+                    break;
+                }
+                ra = ra.min(iv.accel_mm_s2);
+                rj = rj.min(iv.jerk_mm_s3);
+                i += 1;
+            }
+            let finite = |x: f64, axis: f64| if x.is_finite() { x } else { axis };
+            let budget = Budget {
+                accel: finite(ra, axis_a),
+                jerk: finite(rj, axis_j),
+            };
+            (budget, hit)
+        };
+        // The braking never asks more deceleration than the weakest axis has.
+        let crossed = |end: f64| {
+            let (budget, _) = budgets(end, None);
+            Budget {
+                accel: budget.accel.min(axis_a),
+                ..budget
+            }
+        };
+        let brake = self.settled_braking(crossed(s), crossed, braking);
+        let end = s + brake.distance(v, a);
+        let (budget, mut hit) = budgets(end, Some(&brake));
+        if hit.is_none() && end > self.path_end + 1e-9 {
+            hit = Some(Arrival {
+                at: self.path_end,
+                speed: 0.0,
+            });
+        }
+        let Some(arrival) = hit else {
+            return HoldBrake { brake, lands: None };
+        };
+        let lands = landing(
+            v,
+            a,
+            arrival.speed,
+            arrival.at - s,
+            budget.accel,
+            budget.jerk,
+        );
+        match lands {
+            Some(l) => HoldBrake {
+                brake: l,
+                lands: Some(arrival),
+            },
+            None => HoldBrake { brake, lands: None },
+        }
+    }
+}

@@ -1,0 +1,322 @@
+//! The lookahead planner: a jerk-limited feed profile over a window of segments, produced one
+//! interpolation period at a time, always able to stop at the end of what it has received.
+//!
+//! Each step chooses the path jerk for the next period: the largest one after which the
+//! motion is still *safe*, i.e. for every constraint ahead (an interval's ceiling, a junction
+//! cap, an exact stop, the end of the window) the shortest jerk-limited braking from the new
+//! state (speed and acceleration) fits in the distance left ([`crate::brake`]). Speed,
+//! acceleration and jerk limits of the intervals crossed in the step hold too. The safe set
+//! shrinks as the jerk grows, so the chosen jerk is the boundary of an interval: found by
+//! solving the binding constraint alone and confirming with the full check, else by
+//! bisection. Acceleration is never forced to zero at block boundaries: it is only limited by
+//! what is ahead. Exact stops are landed on with [`crate::brake::landing`], which covers the
+//! remaining distance exactly.
+//!
+//! Runtime control: [`Planner::set_override`] changes the feed ceiling of the whole window;
+//! when the current speed is above the new ceiling the step brakes at the jerk limit until the
+//! motion is safe again, so the transition is jerk-limited. [`Planner::hold`] brakes to a stop
+//! along the path as fast as the limits allow; [`Planner::resume`] continues from there.
+//! [`Planner::abort`] holds and forgets everything not yet executed.
+//!
+//! The modules, one job each: this one the public API, the input and the window's release;
+//! `step` one planning step; `safety` the check of a candidate step; `search` the largest
+//! safe jerk; `landing` brakings followed exactly onto a stop or a ceiling; `braking` the
+//! brakings a recovery commits to; `recovery` the step when no jerk is safe; `hold` the feed
+//! hold's braking; `output` the pieces; `stats` the counters; `scan` queries over the window
+//! ahead; `state` the named states passed between them; `bisect` bisection on a predicate.
+
+mod bisect;
+mod braking;
+#[cfg(test)]
+mod fixture;
+mod hold;
+mod landing;
+mod output;
+mod recovery;
+mod safety;
+mod scan;
+mod search;
+mod state;
+mod stats;
+mod step;
+
+pub use stats::{Binding, MAX_WINDOW_LIMITED_LINES, PlanStats};
+
+use crate::ceiling::{LimitError, MachineLimits, curvature_step_cap, point_cap, segment_intervals};
+use crate::path::{Segment, TANGENT_ANGLE_RAD};
+use crate::piece::Piece;
+use crate::window::Window;
+use alloc::collections::VecDeque;
+use alloc::sync::Arc;
+use alloc::vec::Vec;
+use contour_gcode::command::PathControl;
+use state::{Dwell, HoldBrake, Landing};
+
+/// Relative slack on speed comparisons.
+const REL_EPS: f64 = 1e-9;
+/// Longest piece, s: the planner hands out what it planned piece by piece, so this bounds how
+/// far it runs ahead inside one long stretch of constant jerk (a cruise), and with it how
+/// late an override, hold or abort can act on motion not yet handed out.
+const MAX_PIECE_S: f64 = 0.002;
+
+/// A segment the planner cannot take.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanError {
+    /// Source line of the segment.
+    pub line: u32,
+    /// Why.
+    pub error: LimitError,
+}
+
+#[derive(Clone)]
+struct Held {
+    seg: Arc<Segment>,
+    /// Path position of the segment start, mm.
+    s0: f64,
+}
+
+/// The jerk-limited lookahead planner (see the module docs).
+///
+/// A clone shares the segments and copies the window: the daemon keeps clones at piece
+/// boundaries of the motion it has queued, to replan from there when a control request comes.
+#[derive(Clone)]
+pub struct Planner {
+    m: MachineLimits,
+    window_blocks: usize,
+    segs: VecDeque<Held>,
+    seg_base: usize,
+    win: Window,
+    path_end: f64,
+    /// A stop is required at the current path end (M0, G9, exact-stop mode, dwell).
+    stop_at_end: bool,
+    dwells: VecDeque<Dwell>,
+    finished: bool,
+    // State of the motion at time t.
+    t: f64,
+    s: f64,
+    v: f64,
+    a: f64,
+    cur_iv: usize,
+    cur_seg: usize,
+    open: Option<Piece>,
+    out: VecDeque<Piece>,
+    hold: bool,
+    aborted: bool,
+    earliest_start: f64,
+    stats: PlanStats,
+    window_limited: bool,
+    /// A braking being followed to its end.
+    landing: Option<Landing>,
+    /// The jerk the last search chose, mm/s³: where the next search starts.
+    last_jerk: f64,
+    /// The feed hold's braking being followed (see [`Planner::hold`]).
+    hold_brake: Option<HoldBrake>,
+}
+
+impl Planner {
+    /// A planner for a machine; `window_blocks` is the lookahead depth in segments.
+    pub fn new(m: MachineLimits, window_blocks: usize) -> Planner {
+        Planner {
+            m,
+            window_blocks: window_blocks.max(1),
+            segs: VecDeque::new(),
+            seg_base: 0,
+            win: Window::new(1.0, m.period_s),
+            path_end: 0.0,
+            stop_at_end: false,
+            dwells: VecDeque::new(),
+            finished: false,
+            t: 0.0,
+            s: 0.0,
+            v: 0.0,
+            a: 0.0,
+            cur_iv: 0,
+            cur_seg: 0,
+            open: None,
+            out: VecDeque::new(),
+            hold: false,
+            aborted: false,
+            earliest_start: 0.0,
+            stats: PlanStats::default(),
+            window_limited: false,
+            landing: None,
+            last_jerk: 0.0,
+            hold_brake: None,
+        }
+    }
+
+    /// True while the window has room for more segments.
+    pub fn wants_input(&self) -> bool {
+        !self.finished && self.segs.len() - (self.cur_seg - self.seg_base) < self.window_blocks
+    }
+
+    /// Appends a segment at the end of the received path.
+    pub fn push_segment(&mut self, seg: Segment) -> Result<(), PlanError> {
+        self.push_shared_segment(Arc::new(seg))
+    }
+
+    /// [`Planner::push_segment`] for a segment that is shared (the daemon keeps the segments
+    /// it has pushed, to push them again into a planner it restarts from a clone).
+    pub fn push_shared_segment(&mut self, seg: Arc<Segment>) -> Result<(), PlanError> {
+        let err = |error| PlanError {
+            line: seg.line,
+            error,
+        };
+        let s0 = self.path_end;
+        let mut ivs = Vec::new();
+        if let Some(prev) = self.segs.back() {
+            let cap = if self.stop_at_end {
+                0.0
+            } else {
+                self.junction_cap(&prev.seg, &seg)
+            };
+            if cap.is_finite() {
+                ivs.push(point_cap(s0, cap));
+            }
+        } else if self.stop_at_end {
+            ivs.push(point_cap(s0, 0.0));
+        }
+        self.stop_at_end = false;
+        segment_intervals(&seg, s0, &self.m, &mut ivs).map_err(err)?;
+        for iv in ivs {
+            self.win.push(iv);
+        }
+        self.path_end = s0 + seg.curve.length();
+        if seg.modes.exact_stop_here || matches!(seg.modes.path, PathControl::ExactStop) {
+            self.stop_at_end = true;
+        }
+        self.segs.push_back(Held { seg, s0 });
+        Ok(())
+    }
+
+    /// Requires an exact stop at the end of the path received so far (M0, M1, M6, M2, M30).
+    pub fn push_stop(&mut self) {
+        self.stop_at_end = true;
+    }
+
+    /// A dwell (G4) of `seconds` at the end of the path received so far, after an exact stop.
+    pub fn push_dwell(&mut self, seconds: f64) {
+        self.stop_at_end = true;
+        if seconds > 0.0 && seconds.is_finite() {
+            self.dwells.push_back(Dwell {
+                at: self.path_end,
+                seconds,
+            });
+        }
+    }
+
+    /// No more input: the program ends at the end of the received path.
+    pub fn finish(&mut self) {
+        self.finished = true;
+    }
+
+    /// Sets the feed override (0 to 2; 1 = 100 %). Rapids are not affected.
+    pub fn set_override(&mut self, factor: f64) {
+        let f = if factor.is_finite() {
+            factor.clamp(0.0, crate::ceiling::MAX_OVERRIDE)
+        } else {
+            1.0
+        };
+        self.win.set_factor(f);
+        self.landing = None;
+    }
+
+    /// Feed hold: stop along the path as fast as the limits allow.
+    pub fn hold(&mut self) {
+        self.hold = true;
+        self.landing = None;
+    }
+
+    /// Continues after a hold (from where the motion stands: during the hold's braking, the
+    /// braking is given up from there).
+    pub fn resume(&mut self) {
+        self.hold = false;
+        self.hold_brake = None;
+    }
+
+    /// Controlled stop; everything not executed yet is dropped and the planner finishes.
+    pub fn abort(&mut self) {
+        self.hold = true;
+        self.aborted = true;
+        self.landing = None;
+        self.finished = true;
+        self.dwells.clear();
+    }
+
+    /// Pieces after a standstill start no earlier than `t_s` (the real-time clock).
+    pub fn set_earliest_start(&mut self, t_s: f64) {
+        self.earliest_start = t_s;
+    }
+
+    /// Time planned so far, s.
+    pub fn time_s(&self) -> f64 {
+        self.t
+    }
+
+    /// The counters.
+    pub fn stats(&self) -> &PlanStats {
+        &self.stats
+    }
+
+    /// True when everything received has been planned and the motion is at rest at its end.
+    pub fn idle(&self) -> bool {
+        self.v == 0.0 && self.a == 0.0 && (self.s >= self.path_end || self.hold)
+    }
+
+    /// True when the input is finished and the motion has come to rest at its end (after an
+    /// abort: where it stopped).
+    pub fn done(&self) -> bool {
+        let at_rest = self.v == 0.0 && self.a == 0.0;
+        self.finished
+            && at_rest
+            && self.s >= self.path_end
+            && self.open.is_none()
+            && self.out.is_empty()
+    }
+
+    /// The next piece, or `None` when the planner is idle (waiting for input or resumed).
+    pub fn next_piece(&mut self) -> Option<Piece> {
+        while self.out.is_empty() {
+            if !self.step() {
+                if let Some(p) = self.open.take() {
+                    self.out.push_back(p);
+                }
+                break;
+            }
+        }
+        self.out.pop_front()
+    }
+
+    /// The speed cap (mm/s) at the junction from the end of `a` to the start of `b`: zero at a
+    /// corner, else what the step of curvature leaves.
+    fn junction_cap(&self, a: &Segment, b: &Segment) -> f64 {
+        let da = a.curve.derivs_at_s(a.curve.length());
+        let db = b.curve.derivs_at_s(0.0);
+        let dot: f64 = da.d1.iter().zip(&db.d1).map(|(x, y)| x * y).sum();
+        if libm::acos(dot.clamp(-1.0, 1.0)) >= TANGENT_ANGLE_RAD {
+            return 0.0;
+        }
+        let jerk = self.m.limits.jerk;
+        let acc = self.m.limits.acceleration;
+        curvature_step_cap(
+            &da,
+            &db,
+            &jerk,
+            &acc,
+            a.modes.soft && b.modes.soft,
+            self.m.period_s,
+        )
+    }
+
+    /// Drops segments and intervals behind the executing position.
+    fn release(&mut self) {
+        let keep_iv = self.cur_iv.saturating_sub(1);
+        if keep_iv > self.win.base() + 256 {
+            self.win.release_before(keep_iv);
+        }
+        while self.cur_seg > self.seg_base + 1 {
+            self.segs.pop_front();
+            self.seg_base += 1;
+        }
+    }
+}

@@ -1,0 +1,157 @@
+//! The step when no jerk is safe (the override was cut, the window changed under a running
+//! plan, or the discrete steps fell off a braking boundary by a hair): brake towards the
+//! current ceiling at the limits, or follow the braking to the binding constraint's speed,
+//! never reversing.
+
+use super::Planner;
+use super::bisect::{Until, bisect};
+use super::state::{Budget, Landing};
+use crate::brake::{Brake, brake_distance, shortest};
+
+/// Lower ceilings an override cut's braking retargets to at most, one after the other.
+const MAX_CUT_TARGETS: usize = 4;
+/// Halvings of the step that stops where the speed would reach zero.
+const NO_REVERSAL_STEPS: usize = 60;
+
+/// A braking constraint ahead that no safe jerk meets.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Ahead {
+    /// Its target speed, mm/s.
+    pub(super) speed: f64,
+    /// The braking budgets up to it.
+    pub(super) budget: Budget,
+}
+
+impl Planner {
+    /// Brakes towards the current ceiling at the limits, or, below it with a braking
+    /// constraint `ahead`, follows the shortest braking to that speed, never reversing.
+    pub(super) fn recover(&mut self, h: f64, ahead: Option<Ahead>) {
+        let iv = *self.win.get(self.cur_iv);
+        let c = self.win.ceiling(self.cur_iv);
+        let (amax, jmax) = (iv.accel_mm_s2, iv.jerk_mm_s3);
+        if self.a.abs() <= jmax * h * 1e-9 {
+            self.a = 0.0;
+        }
+        let overspeed = self.v > c * (1.0 + 1e-6);
+        let braking = overspeed && brake_distance(self.v, self.a, c, amax, jmax) > 0.0;
+        if braking && self.v > c * (1.0 + 1e-3) {
+            // Well above the ceiling (an override cut): commit to the shortest braking to it
+            // (or below it, see `cut_braking`), followed exactly.
+            let budget = Budget {
+                accel: amax,
+                jerk: jmax,
+            };
+            if let Some(committed) = self.cut_braking(c, budget, h) {
+                self.continue_landing(committed, h);
+                return;
+            }
+        }
+        if let (false, Some(ahead)) = (braking, ahead) {
+            // Missed by a hair: the shortest braking to the constraint's speed overshoots its
+            // position by as little as possible and ends with zero acceleration, where giving
+            // up the deceleration would overshoot by far more. Where arriving at that speed
+            // would leave no safe step (the first interval of a corner blend, whose next
+            // ceilings fall faster than a braking can follow), the braking goes on to the
+            // highest lower speed whose arrival is safe, within the budgets of all it crosses.
+            // (A stop keeps its braking: it must not be passed.)
+            let target = ahead.speed;
+            let budget = Budget {
+                accel: ahead.budget.accel.min(amax),
+                jerk: ahead.budget.jerk.min(jmax),
+            };
+            if brake_distance(self.v, self.a, target, budget.accel, budget.jerk) > 0.0 {
+                let safe = (target > 0.0)
+                    .then(|| self.safe_braking(target, budget, h, |_, _| true))
+                    .flatten();
+                let committed = safe.unwrap_or_else(|| {
+                    let brake = shortest(self.v, self.a, target, budget.accel, budget.jerk);
+                    Landing {
+                        brake,
+                        at: self.s + brake.distance(self.v, self.a),
+                        speed: target,
+                        stop: false,
+                    }
+                });
+                let stop = committed.speed == 0.0;
+                self.continue_landing(Landing { stop, ..committed }, h);
+                return;
+            }
+        }
+        let (j, dur) = if braking {
+            let b = shortest(self.v, self.a, c, amax, jmax);
+            let first = b
+                .phases
+                .iter()
+                .find(|p| p.0 > 0.0)
+                .copied()
+                .unwrap_or((h, 0.0));
+            (first.1, first.0.clamp(h / 64.0, h))
+        } else if self.a != 0.0 {
+            // Take the acceleration out, as fast as the jerk limit allows.
+            let j = -self.a.signum() * jmax;
+            (j, (self.a.abs() / jmax).clamp(h / 64.0, h))
+        } else {
+            (-jmax, h)
+        };
+        // Never reverse: stop the step where the speed would reach zero.
+        let (v, a) = (self.v, self.a);
+        let speed = |t: f64| v + t * (a + t * j / 2.0);
+        let dur = if speed(dur) < 0.0 {
+            // Where the speed is NaN the step counts as not reversing, as the test above does.
+            let forward = |t: f64| {
+                let v = speed(t);
+                v >= 0.0 || v.is_nan()
+            };
+            bisect(0.0, dur, Until::Steps(NO_REVERSAL_STEPS), forward).0
+        } else {
+            dur
+        };
+        if dur > 0.0 {
+            self.advance(j, dur, false);
+        }
+        if self.v <= 1e-9 && self.a <= 0.0 {
+            self.close_at_rest();
+        }
+    }
+
+    /// After an override cut to ceiling `c` (mm/s): the braking to commit to within `budget`
+    /// and those of all it crosses. That is the shortest braking to `c`, or, where arriving
+    /// at `c` with zero acceleration would leave no safe step (a corner blend just after: its
+    /// lower ceilings could no longer be met), the one to the highest lower speed whose
+    /// arrival is safe. A braking that would pass a ceiling below `c` on the way is not
+    /// committed to (`None`).
+    fn cut_braking(&self, c: f64, budget: Budget, h: f64) -> Option<Landing> {
+        let clear = |_: &Brake, at: f64| self.lowest_ceiling_until(self.cur_iv + 1, at) >= c;
+        if let Some(safe) = self.safe_braking(c, budget, h, clear) {
+            return Some(safe);
+        }
+        // A lower ceiling comes first (a corner blend just after the cut, whose ceiling the
+        // cut left as it was): brake for the lowest one the braking would pass instead, as
+        // the plan before the cut could, within the budgets of all it crosses.
+        let mut target = c;
+        for _ in 0..MAX_CUT_TARGETS {
+            let b = self.braking_within(target, budget);
+            let lower =
+                self.lowest_ceiling_until(self.cur_iv + 1, self.s + b.distance(self.v, self.a));
+            if lower >= target {
+                break;
+            }
+            target = lower;
+            let clear =
+                |_: &Brake, at: f64| self.lowest_ceiling_until(self.cur_iv + 1, at) >= target;
+            if let Some(safe) = self.safe_braking(target, budget, h, clear) {
+                return Some(safe);
+            }
+        }
+        // No braking within all the budgets arrives safe: the shortest one at the budgets
+        // where the cut came.
+        let brake = shortest(self.v, self.a, c, budget.accel, budget.jerk);
+        let at = self.s + brake.distance(self.v, self.a);
+        clear(&brake, at).then_some(Landing {
+            brake,
+            at,
+            speed: c,
+            stop: false,
+        })
+    }
+}

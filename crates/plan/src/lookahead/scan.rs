@@ -1,0 +1,60 @@
+//! Queries over the window ahead of the motion: the interval holding a position, the lowest
+//! ceiling and the smallest budgets up to a position, the jerk an acceleration is ramped out
+//! with.
+
+use super::Planner;
+use super::state::Budget;
+
+impl Planner {
+    /// Index of the interval containing `s`, searching forward from `from`.
+    pub(super) fn locate(&self, s: f64, from: usize) -> usize {
+        let mut i = from.max(self.win.base());
+        let end = self.win.end();
+        while i < end {
+            let iv = self.win.get(i);
+            if s < iv.s1 {
+                break;
+            }
+            i += 1;
+        }
+        i
+    }
+
+    /// Lowest ceiling from interval `i0` up to (not including) path position `at`.
+    pub(super) fn lowest_ceiling_until(&self, i0: usize, at: f64) -> f64 {
+        let mut c = f64::INFINITY;
+        let mut i = i0;
+        while i < self.win.end() && self.win.get(i).s0 < at {
+            c = c.min(self.win.ceiling(i));
+            i += 1;
+        }
+        c
+    }
+
+    /// Smallest tangential budgets of the intervals from the current one up to path position
+    /// `end` (mm).
+    pub(super) fn budgets_until(&self, end: f64) -> Budget {
+        let (mut ra, mut rj) = (f64::INFINITY, f64::INFINITY);
+        let mut i = self.cur_iv;
+        while i < self.win.end() && self.win.get(i).s0 <= end {
+            let iv = self.win.get(i);
+            ra = ra.min(iv.accel_mm_s2);
+            rj = rj.min(iv.jerk_mm_s3);
+            i += 1;
+        }
+        Budget {
+            accel: ra,
+            jerk: rj,
+        }
+    }
+
+    /// The jerk (mm/s³) an acceleration left at the end of a step in interval `i` is ramped
+    /// out with: the smaller budget of `i` and the interval after it.
+    pub(super) fn ramp_jerk(&self, i: usize) -> f64 {
+        let mut jr = self.win.get(i).jerk_mm_s3;
+        if i + 1 < self.win.end() {
+            jr = jr.min(self.win.get(i + 1).jerk_mm_s3);
+        }
+        jr
+    }
+}
