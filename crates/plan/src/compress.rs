@@ -3,18 +3,17 @@
 //!
 //! Posts round coordinates (3 decimals in mm, 4 in inch). A spline through the vertices, or
 //! one that uses them as control points, keeps that noise in its curvature, and the
-//! curvature rate then caps the feed far below F. The fit ([`crate::fit`]) has far fewer
-//! control points than the run has vertices (spans of [`SPAN_MM`] or more, halved only where
-//! the band demands it), so the noise averages out. Knots follow the arc length, so similar
-//! passes of a raster get similar knots and similar deviations.
+//! curvature rate then caps the feed far below F. The fit (`fit.rs`) has far fewer control
+//! points than the run has vertices, so the noise averages out. Knots follow the arc length,
+//! so similar passes of a raster get similar knots and similar deviations.
 //!
-//! A run starts and ends at the midpoints of its first and last lines, tangent to them with
-//! zero curvature; the outer halves of those lines stay as programmed, so corners beyond
-//! them are blended between straight lines as before. The band and the blend tolerance
-//! never apply to the same stretch of path: a smoothed stretch keeps within the band, a
-//! blend within the tolerance of the straight halves it rounds.
+//! A run's spline (`run_spline.rs`) starts and ends halfway along straight chords over its
+//! first and last lines, tangent to them with zero curvature; the outer halves stay
+//! straight, so corners beyond them are blended between straight lines as before. The band
+//! and the blend tolerance never apply to the same stretch of path: a smoothed stretch keeps
+//! within the band, a blend within the tolerance of the straight halves it rounds.
 //!
-//! A run of more than [`MAX_RUN`] lines is cut without a seam: its spline is cut at a knot
+//! A run of more than 1000 lines (`MAX_RUN`) is cut without a seam: its spline is cut at a knot
 //! some spans before the end, and the next run's fit starts with the cut spline's first
 //! three control points and two spans, so the two meet with continuous tangent and curvature.
 //!

@@ -15,8 +15,12 @@
 //! `|C(t) − L(t)| ≤ max(|C(t_i) − Q_i|, |C(t_{i+1}) − Q_{i+1}|) + (t_{i+1} − t_i)²/8 · max|C''|`.
 //! `C''` is linear on each span, so its largest norm on a span is at a knot. The bound holds
 //! both ways: every point of the spline is that close to the polyline and every point of
-//! the polyline that close to the spline. Spans whose bound exceeds the band are halved
-//! and the fit repeated.
+//! the polyline that close to the spline.
+//!
+//! Knots: uniform spans first, shortened all along the polyline while the fit uses more than
+//! [`UNIFORM_SHARE`] of the band (similar neighbouring raster passes thus get similar
+//! spans, where halving only the spans over the band would halve one pass and not the next
+//! and leave a stripe); then every span still over the band is halved and the fit repeated.
 
 use crate::banded::BandedSystem;
 use crate::point::norm;
@@ -27,6 +31,13 @@ use contour_geom::{AXES, Nurbs, Point};
 const DEGREE: usize = 3;
 /// Most rounds of knot insertion.
 const MAX_ROUNDS: usize = 24;
+/// Deviation the uniform spans aim under, as a share of the band.
+const UNIFORM_SHARE: f64 = 0.6;
+/// Most rounds of shortening the uniform spans.
+const UNIFORM_ROUNDS: usize = 4;
+/// Fewest points per uniform span, and its shortest length, mm.
+const POINTS_PER_SPAN_MIN: f64 = 4.0;
+const MIN_UNIFORM_SPAN_MM: f64 = 1.0;
 /// Smoothing length of the curvature penalty, in lengths of the first span.
 const PENALTY_SHARE: f64 = 0.5;
 
@@ -93,15 +104,37 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
     if free_mm.is_nan() || free_mm <= 0.0 {
         return None;
     }
-    let count = (libm::ceil(free_mm / p.span_mm) as usize).max(needed);
-    let mut inner: Vec<f64> = Vec::with_capacity(count + 8);
-    let mut at = 0.0;
-    for s in fixed {
-        at += s;
-        inner.push(at);
-    }
-    inner.extend((1..count).map(|k| fixed_mm + free_mm * k as f64 / count as f64));
     let density = (p.vertices.len() - 1) as f64 / total;
+    let uniform = |count: usize| -> Vec<f64> {
+        let mut inner: Vec<f64> = Vec::with_capacity(count + 8);
+        let mut at = 0.0;
+        for s in fixed {
+            at += s;
+            inner.push(at);
+        }
+        inner.extend((1..count).map(|k| fixed_mm + free_mm * k as f64 / count as f64));
+        inner
+    };
+    // Uniform spans, shortened while the fit uses more than its share of the band (a cubic
+    // fit's error falls with the fourth power of the span) and that still helps.
+    let mut count = (libm::ceil(free_mm / p.span_mm) as usize).max(needed);
+    let target_mm = UNIFORM_SHARE * p.band_mm;
+    let mut before_mm = f64::INFINITY;
+    for _ in 0..UNIFORM_ROUNDS {
+        let knots = clamped(&uniform(count), total);
+        let points = solve(p, params, &knots, density)?;
+        let (deviation_mm, _) = deviation(p.vertices, params, &knots, &points, p.band_mm);
+        if deviation_mm <= target_mm || deviation_mm > 0.8 * before_mm {
+            break;
+        }
+        let more = libm::ceil(count as f64 * 1.1 * libm::pow(deviation_mm / target_mm, 0.25));
+        if free_mm / more < (POINTS_PER_SPAN_MIN * p.min_span_mm).max(MIN_UNIFORM_SPAN_MM) {
+            break;
+        }
+        before_mm = deviation_mm;
+        count = more as usize;
+    }
+    let mut inner = uniform(count);
     for _ in 0..MAX_ROUNDS {
         let knots = clamped(&inner, total);
         let points = solve(p, params, &knots, density)?;

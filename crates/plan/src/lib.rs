@@ -8,7 +8,7 @@
 //! constraints fast; [`lookahead`] plans the jerk-limited feed one period at a time, always
 //! able to stop at the end of the window, and emits [`piece`]s; [`brake`] has the closed-form
 //! brakings it relies on; [`offline`] runs a whole program and samples it as the real-time
-//! loop does; [`verify`] checks a sampled trace against the limits and the path; [`bound`] is
+//! loop does; [`mod@verify`] checks a sampled trace against the limits and the path; [`bound`] is
 //! the velocity- and acceleration-limited lower bound that plans are compared with;
 //! [`scurve`] holds closed-form rest-to-rest S-curves (the reference for a straight line).
 #![no_std]
