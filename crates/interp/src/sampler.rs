@@ -268,7 +268,7 @@ impl Sampler {
     /// Call it with `k = 0, 1, 2, …`; the sampler only moves forward through the pieces (a
     /// smaller `k` than before samples the current piece clamped to its start). Bounded work:
     /// one curve evaluation plus one ring operation per piece that ended since the last call,
-    /// and a few prefetches of what the next switch will read (see [`Ahead`]).
+    /// and a few prefetches of what the next switch will read (see `Ahead`).
     #[inline]
     pub fn step(&mut self, k: u64) -> Output {
         let t = k as f64 * self.period_s;
@@ -346,7 +346,7 @@ impl Sampler {
         }
     }
 
-    /// Takes the next stage of preparing the next piece's first cycle (see [`Ahead`]), after
+    /// Takes the next stage of preparing the next piece's first cycle (see `Ahead`), after
     /// a cycle that sampled the current piece without switching to it.
     #[inline]
     fn prepare_next(&mut self) {
