@@ -120,10 +120,11 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
     let mut count = (libm::ceil(free_mm / p.span_mm) as usize).max(needed);
     let target_mm = UNIFORM_SHARE * p.band_mm;
     let mut before_mm = f64::INFINITY;
+    let mut last: Option<Trial> = None;
     for _ in 0..UNIFORM_ROUNDS {
-        let knots = clamped(&uniform(count), total);
-        let points = solve(p, params, &knots, density)?;
-        let (deviation_mm, _) = deviation(p.vertices, params, &knots, &points, p.band_mm);
+        let trial = Trial::of(p, &clamped(&uniform(count), total), density)?;
+        let deviation_mm = trial.deviation_mm;
+        last = Some(trial);
         if deviation_mm <= target_mm || deviation_mm > 0.8 * before_mm {
             break;
         }
@@ -133,19 +134,22 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
         }
         before_mm = deviation_mm;
         count = more as usize;
+        last = None;
     }
     let mut inner = uniform(count);
     for _ in 0..MAX_ROUNDS {
-        let knots = clamped(&inner, total);
-        let points = solve(p, params, &knots, density)?;
-        let (deviation_mm, over) = deviation(p.vertices, params, &knots, &points, p.band_mm);
-        if over.is_empty() {
-            let nurbs = Nurbs::non_rational(DEGREE, knots, points).ok()?;
+        let trial = match last.take() {
+            Some(t) => t,
+            None => Trial::of(p, &clamped(&inner, total), density)?,
+        };
+        if trial.over.is_empty() {
+            let nurbs = Nurbs::non_rational(DEGREE, trial.knots, trial.points).ok()?;
             return Some(Fitted {
                 nurbs,
-                deviation_mm,
+                deviation_mm: trial.deviation_mm,
             });
         }
+        let over = trial.over;
         // Halve every span over the band; the fixed ones cannot be.
         let mut refined = Vec::with_capacity(inner.len() + over.len());
         let mut over = over.iter().peekable();
@@ -166,6 +170,29 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
         inner = refined;
     }
     None
+}
+
+/// One fit on given knots: its control points, its deviation bound and the spans over the
+/// band.
+struct Trial {
+    knots: Vec<f64>,
+    points: Vec<Point>,
+    deviation_mm: f64,
+    over: Vec<usize>,
+}
+
+impl Trial {
+    /// The fit of `p` on `knots`.
+    fn of(p: &Problem<'_>, knots: &[f64], density: f64) -> Option<Trial> {
+        let points = solve(p, p.params, knots, density)?;
+        let (deviation_mm, over) = deviation(p.vertices, p.params, knots, &points, p.band_mm);
+        Some(Trial {
+            knots: knots.to_vec(),
+            points,
+            deviation_mm,
+            over,
+        })
+    }
 }
 
 /// Cumulative chord lengths of the vertices, from 0.
