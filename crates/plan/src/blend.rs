@@ -34,7 +34,7 @@ pub fn blend_corners(path: &Path, machine: Option<&MachineLimits>) -> Path {
     for i in 0..n.saturating_sub(1) {
         let (a, b) = (&path.segments[i], &path.segments[i + 1]);
         let (Some(Junction::Corner(theta)), Some(la), Some(lb)) =
-            (path.junction(i), line(a), line(b))
+            (path.junction(i), a.line(), b.line())
         else {
             continue;
         };
@@ -403,7 +403,7 @@ fn chord_off(n: &Nurbs, at_start: bool) -> Option<(Line, Nurbs)> {
         let to = n.eval(u);
         let close = (1..16).all(|i| {
             let q = n.eval(from + (u - from) * i as f64 / 16.0);
-            crate::run_spline::distance_to_segment(&q, &end, &to) <= 0.5 * EXACT_CHORD_MM
+            crate::point::distance_to_segment(&q, &end, &to) <= 0.5 * EXACT_CHORD_MM
         });
         if close {
             let (left, right) = n.split(u).ok()?;
@@ -455,14 +455,6 @@ fn open_start(points: &mut [Point], still_mm: f64, opening_mm: f64) -> bool {
     true
 }
 
-/// The segment as a line, when it is one.
-fn line(s: &Segment) -> Option<Line> {
-    match s.curve.geometry() {
-        Geometry::Line(l) => Some(*l),
-        _ => None,
-    }
-}
-
 fn direction(l: &Line) -> Point {
     let (a, b) = (l.start(), l.end());
     let len = l.length();
@@ -496,7 +488,7 @@ mod tests {
                 p.push(&m, 0.028).unwrap();
             }
         }
-        p.segments.retain(|s| line(s).is_none());
+        p.segments.retain(|s| s.line().is_none());
         p
     }
 
@@ -516,7 +508,7 @@ mod tests {
                 let q = s.curve.point_at_s(s.curve.length() * k as f64 / 100.0);
                 let d = poly
                     .windows(2)
-                    .map(|w| crate::run_spline::distance_to_segment(&q, &w[0], &w[1]))
+                    .map(|w| crate::point::distance_to_segment(&q, &w[0], &w[1]))
                     .fold(f64::INFINITY, f64::min);
                 worst = worst.max(d);
             }
@@ -584,7 +576,7 @@ mod tests {
         let original = p.segments[0].curve.clone();
         let pieces = split_curves(&p).segments;
         // Curve, chord up to the cusp, chord from it, curve.
-        let kinds: Vec<bool> = pieces.iter().map(|s| line(s).is_some()).collect();
+        let kinds: Vec<bool> = pieces.iter().map(|s| s.line().is_some()).collect();
         assert_eq!(kinds, [false, true, true, false]);
         let cusp = [5.0, 7.5, 0.0, 0.0, 0.0, 0.0];
         assert_eq!(pieces[1].end, cusp);

@@ -126,17 +126,10 @@ impl Compressor {
     /// Whether `t` is a tiny line after a line at least [`MERGE_RATIO`] times longer, with the
     /// same feed and modes, under blending (a candidate for merging away).
     fn is_tiny(&self, t: &Segment) -> bool {
-        let (
-            Some(l),
-            Some(Before {
-                length_mm: before_mm,
-                feed,
-                modes,
-            }),
-        ) = (line(t), self.before)
-        else {
+        let (Some(l), Some(before)) = (t.line(), self.before) else {
             return false;
         };
+        let (before_mm, feed, modes) = (before.length_mm, before.feed, before.modes);
         let PathControl::Blend { tolerance_mm, .. } = modes.path else {
             return false;
         };
@@ -152,7 +145,7 @@ impl Compressor {
     /// [`MERGE_RATIO`] times longer with the same feed and modes: `t` is merged away, and the
     /// blend tolerance of the new line lowered by `|t|` (see the module docs).
     fn merged(&self, t: &Segment, b: &Segment) -> Option<Segment> {
-        let (lt, lb) = (line(t)?, line(b)?);
+        let (lt, lb) = (t.line()?, b.line()?);
         if !(b.feed == t.feed && b.modes == t.modes && lb.length() >= MERGE_RATIO * lt.length()) {
             return None;
         }
@@ -174,7 +167,7 @@ impl Compressor {
 
     /// Takes the next segment into the runs.
     fn take(&mut self, seg: Segment) {
-        self.before = line(&seg).map(|l| Before {
+        self.before = seg.line().map(|l| Before {
             length_mm: l.length(),
             feed: seg.feed,
             modes: seg.modes,
@@ -195,8 +188,8 @@ impl Compressor {
         }
     }
 
-    /// Emits the run: as one spline between the halves of its end lines when it is long
-    /// enough and the spline keeps the tolerance, else unchanged. With `cut` (the run reached
+    /// Emits the run: as a spline between its straight ends when it is long enough and the
+    /// spline keeps the band (see [`Compressor::emit_fresh`]), else unchanged. With `cut` (the run reached
     /// [`MAX_RUN`] lines), the spline is cut at a knot some spans before its end and the rest is
     /// continued by the next run's spline, so that the two meet with continuous curvature.
     fn emit(&mut self, cut: bool) {
@@ -271,14 +264,6 @@ fn fits(seg: &Segment) -> bool {
         && l.length() <= MAX_LINE_MM
 }
 
-/// The segment as a line, when it is one.
-fn line(s: &Segment) -> Option<Line> {
-    match s.curve.geometry() {
-        Geometry::Line(l) => Some(*l),
-        _ => None,
-    }
-}
-
 /// Whether `b` continues the run that ends with `a`: same feed and modes, a gentle turn and a
 /// similar length. Whether the band can absorb the turns is for the fit to find.
 fn joins(a: &Segment, b: &Segment) -> bool {
@@ -302,8 +287,8 @@ fn joins(a: &Segment, b: &Segment) -> bool {
 mod tests {
     use super::*;
     use crate::path::Path;
+    use crate::point::distance_to_segment;
     use crate::point::norm;
-    use crate::run_spline::distance_to_segment;
     use alloc::format;
     use alloc::string::String;
     use contour_gcode::Dialect;
@@ -393,8 +378,8 @@ mod tests {
             }
         }
         // Tangent to the lines and without curvature where the splines meet them.
-        let first = out.iter().position(|s| line(s).is_none()).unwrap();
-        let last = out.iter().rposition(|s| line(s).is_none()).unwrap();
+        let first = out.iter().position(|s| s.line().is_none()).unwrap();
+        let last = out.iter().rposition(|s| s.line().is_none()).unwrap();
         assert!(out[first].curve.curvature_at_s(0.0) < 1e-9);
         let end = &out[last].curve;
         assert!(end.curvature_at_s(end.length()) < 1e-9);
@@ -422,14 +407,14 @@ mod tests {
     #[test]
     fn a_run_longer_than_max_run_lines_goes_on_without_a_seam() {
         let (_, out) = compressed(&dense_circle());
-        let first = out.iter().position(|s| line(s).is_none()).unwrap();
-        let last = out.iter().rposition(|s| line(s).is_none()).unwrap();
+        let first = out.iter().position(|s| s.line().is_none()).unwrap();
+        let last = out.iter().rposition(|s| s.line().is_none()).unwrap();
         assert!(last - first >= 2, "{} splines", last - first + 1);
         // Between the first and the last spline there are only splines, and each meets the
         // next as one spline: same point, tangent and curvature.
         for w in out[first..=last].windows(2) {
             assert!(
-                line(&w[0]).is_none() && line(&w[1]).is_none(),
+                w[0].line().is_none() && w[1].line().is_none(),
                 "a line between"
             );
             let a = w[0].curve.derivs_at_s(w[0].curve.length());
@@ -459,7 +444,7 @@ mod tests {
         // The line after the zigzag starts where the zigzag started, with the blend
         // tolerance lowered by the zigzag's length; the other lines are as programmed.
         let tiny = programmed.segments[2].curve.length();
-        let b = line(&out[2]).unwrap();
+        let b = out[2].line().unwrap();
         assert_eq!(b.start(), out[1].end);
         assert_eq!(out[2].end, programmed.segments[3].end);
         let tol = |s: &Segment| match s.modes.path {
@@ -475,7 +460,7 @@ mod tests {
         // blend is as short as the zigzag.
         let blended = crate::blend::blend_corners(&Path { segments: out }, None);
         for s in &blended.segments {
-            if line(s).is_none() {
+            if s.line().is_none() {
                 assert!(s.curve.length() > 10.0 * tiny, "blend {}", s.curve.length());
             }
             for k in 0..=100 {
@@ -484,7 +469,7 @@ mod tests {
                     .segments
                     .iter()
                     .map(|p| {
-                        let l = line(p).unwrap();
+                        let l = p.line().unwrap();
                         distance_to_segment(&q, &l.start(), &l.end())
                     })
                     .fold(f64::INFINITY, f64::min);

@@ -5,9 +5,10 @@
 //! Its end control points are fixed: it starts at `Q_0` and ends at `Q_m`, tangent to given
 //! directions with zero curvature (or, at the start, continuing a spline it was cut from:
 //! same point, tangent and curvature). The other control points minimise
-//! `Σ |C(t_i) − Q_i|² + λ ∫ |C''(t)|² dt`: far fewer control points than vertices, so the
-//! rounding noise of the vertices averages out instead of entering the curvature; the small
-//! penalty keeps spans with few vertices well posed.
+//! `Σ |C(t_i) − Q_i|² + Σ_k λ_k ∫ |C'''(t)|² dt` (the curvature rate, per span `k`): far
+//! fewer control points than vertices, so the rounding noise of the vertices averages out
+//! instead of entering the curvature; the small penalty keeps spans with few vertices well
+//! posed.
 //!
 //! Deviation: on line `i` the spline point `C(t)` is paired with the line's point `L(t)`
 //! at the same parameter. `C − L` is `C`'s deviation from its own linear interpolant between
@@ -35,10 +36,11 @@ const MAX_ROUNDS: usize = 24;
 const UNIFORM_SHARE: f64 = 0.6;
 /// Most rounds of shortening the uniform spans.
 const UNIFORM_ROUNDS: usize = 4;
-/// Fewest points per uniform span, and its shortest length, mm.
+/// Fewest points per uniform span.
 const POINTS_PER_SPAN_MIN: f64 = 4.0;
+/// Shortest uniform span, mm.
 const MIN_UNIFORM_SPAN_MM: f64 = 1.0;
-/// Smoothing length of the curvature penalty, in lengths of the first span.
+/// Smoothing length of the curvature-rate penalty, in lengths of its span.
 const PENALTY_SHARE: f64 = 0.5;
 
 /// How the spline starts.
@@ -122,7 +124,7 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
     let mut before_mm = f64::INFINITY;
     let mut last: Option<Trial> = None;
     for _ in 0..UNIFORM_ROUNDS {
-        let trial = Trial::of(p, &clamped(&uniform(count), total), density)?;
+        let trial = Trial::of(p, clamped(&uniform(count), total), density)?;
         let deviation_mm = trial.deviation_mm;
         last = Some(trial);
         if deviation_mm <= target_mm || deviation_mm > 0.8 * before_mm {
@@ -140,7 +142,7 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
     for _ in 0..MAX_ROUNDS {
         let trial = match last.take() {
             Some(t) => t,
-            None => Trial::of(p, &clamped(&inner, total), density)?,
+            None => Trial::of(p, clamped(&inner, total), density)?,
         };
         if trial.over.is_empty() {
             let nurbs = Nurbs::non_rational(DEGREE, trial.knots, trial.points).ok()?;
@@ -183,11 +185,11 @@ struct Trial {
 
 impl Trial {
     /// The fit of `p` on `knots`.
-    fn of(p: &Problem<'_>, knots: &[f64], density: f64) -> Option<Trial> {
-        let points = solve(p, p.params, knots, density)?;
-        let (deviation_mm, over) = deviation(p.vertices, p.params, knots, &points, p.band_mm);
+    fn of(p: &Problem<'_>, knots: Vec<f64>, density: f64) -> Option<Trial> {
+        let points = solve(p, &knots, density)?;
+        let (deviation_mm, over) = deviation(p, &knots, &points);
         Some(Trial {
-            knots: knots.to_vec(),
+            knots,
             points,
             deviation_mm,
             over,
@@ -217,7 +219,7 @@ fn clamped(inner: &[f64], total: f64) -> Vec<f64> {
 }
 
 /// The control points: the fixed ends, and the least-squares solution in between.
-fn solve(p: &Problem<'_>, params: &[f64], knots: &[f64], density: f64) -> Option<Vec<Point>> {
+fn solve(p: &Problem<'_>, knots: &[f64], density: f64) -> Option<Vec<Point>> {
     let n = knots.len() - DEGREE - 1;
     let spans = n - DEGREE;
     let span_len = |k: usize| knots[DEGREE + k + 1] - knots[DEGREE + k];
@@ -272,7 +274,7 @@ fn solve(p: &Problem<'_>, params: &[f64], knots: &[f64], density: f64) -> Option
         }
     };
     let mut span = DEGREE;
-    for (t, q) in params.iter().zip(p.vertices).skip(1) {
+    for (t, q) in p.params.iter().zip(p.vertices).skip(1) {
         span = find_span(knots, span, *t);
         row(1.0, span - DEGREE, &values(knots, span, *t), q, &points);
     }
@@ -290,15 +292,10 @@ fn solve(p: &Problem<'_>, params: &[f64], knots: &[f64], density: f64) -> Option
     Some(points)
 }
 
-/// The largest deviation bound over the lines (see the module docs), and the spans, in
-/// order, that lines over the band touch.
-fn deviation(
-    vertices: &[Point],
-    params: &[f64],
-    knots: &[f64],
-    points: &[Point],
-    band_mm: f64,
-) -> (f64, Vec<usize>) {
+/// The largest deviation bound over the lines of `p` (see the module docs), and the spans,
+/// in order, that lines over the band touch.
+fn deviation(p: &Problem<'_>, knots: &[f64], points: &[Point]) -> (f64, Vec<usize>) {
+    let (vertices, params, band_mm) = (p.vertices, p.params, p.band_mm);
     let spans = knots.len() - 2 * DEGREE - 1;
     // |C''| at every knot of the domain.
     let curvature: Vec<f64> = (0..=spans)
@@ -310,14 +307,15 @@ fn deviation(
         .collect();
     let mut worst: f64 = 0.0;
     let mut over: Vec<usize> = Vec::new();
-    let mut span = DEGREE;
+    // Each line starts in the span the line before ended in.
+    let mut span = find_span(knots, DEGREE, params[0]);
     let mut error_before = norm(&crate::point::sub(&points[0], &vertices[0]));
     for i in 1..params.len() {
         let (t0, t1) = (params[i - 1], params[i]);
+        let first = span - DEGREE;
         span = find_span(knots, span, t1);
         let at = combine(&values(knots, span, t1), &points[span - DEGREE..]);
         let error = norm(&crate::point::sub(&at, &vertices[i]));
-        let first = find_span(knots, DEGREE, t0) - DEGREE;
         let last = span - DEGREE;
         let bend = (first..=last)
             .map(|s| curvature[s].max(curvature[s + 1]))

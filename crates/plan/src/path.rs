@@ -32,6 +32,16 @@ pub struct Segment {
     pub end: Axes,
 }
 
+impl Segment {
+    /// The segment's geometry as a line, when it is one.
+    pub fn line(&self) -> Option<Line> {
+        match self.curve.geometry() {
+            contour_geom::Geometry::Line(l) => Some(*l),
+            _ => None,
+        }
+    }
+}
+
 /// How the path continues at the end of a segment.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Junction {

@@ -32,3 +32,15 @@ pub(crate) fn lerp(a: &Point, b: &Point, t: f64) -> Point {
 pub(crate) fn midpoint(a: &Point, b: &Point) -> Point {
     lerp(a, b, 0.5)
 }
+
+/// Distance from `q` to the segment `a`-`b`, mm.
+pub(crate) fn distance_to_segment(q: &Point, a: &Point, b: &Point) -> f64 {
+    let ab = sub(b, a);
+    let len2 = dot(&ab, &ab);
+    let t = if len2 > 0.0 {
+        (dot(&sub(q, a), &ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    norm(&sub(q, &lerp(a, b, t)))
+}

@@ -12,7 +12,7 @@
 
 use crate::fit::{Joint, Problem, Start, chord_params};
 use crate::path::Segment;
-use crate::point::{dot, lerp, midpoint, norm, sub, unit};
+use crate::point::{distance_to_segment, lerp, midpoint, norm, sub, unit};
 use alloc::vec::Vec;
 use contour_gcode::command::PathControl;
 use contour_geom::{Curve, Line, Nurbs, Point};
@@ -73,7 +73,7 @@ struct Chord {
 pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option<Fitted> {
     let (first, last) = (&run[0], &run[run.len() - 1]);
     let band_mm = first.modes.smoothing_mm;
-    let corners: Vec<Point> = core::iter::once(line(first)?.start())
+    let corners: Vec<Point> = core::iter::once(first.line()?.start())
         .chain(run.iter().map(|s| s.end))
         .collect();
     let n = run.len();
@@ -97,8 +97,7 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
     let end_point = midpoint(&corners[n - kb], &corners[n]);
     let mut vertices: Vec<Point> = Vec::with_capacity(n + 2);
     vertices.push(start_point);
-    // The vertex where the points of each polyline corner end, for the cut; and the first
-    // parameter of the end chord, which a cut must stay before.
+    // The index in `vertices` where each polyline segment ends, for the cut.
     let mut corner_ends: Vec<usize> = Vec::with_capacity(n);
     let inner = corners[ka.max(1)..=n - kb].iter().copied();
     for to in inner.chain(core::iter::once(end_point)) {
@@ -209,11 +208,7 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
 /// The straight end over the first of `corners` (a run's vertices, in the direction the
 /// end is taken): the most lines, at most `max_lines` and [`CHORD_MM`], whose vertices lie
 /// within `allowed_mm` of the chord; at least one line.
-fn chord<'a>(
-    corners: impl Iterator<Item = &'a Point> + Clone,
-    max_lines: usize,
-    allowed_mm: f64,
-) -> Chord {
+fn chord<'a>(corners: impl Iterator<Item = &'a Point>, max_lines: usize, allowed_mm: f64) -> Chord {
     let points: Vec<Point> = corners.take(max_lines.max(1) + 1).copied().collect();
     let mut best = Chord {
         lines: 1,
@@ -252,24 +247,4 @@ fn cut_knot(knots: &[f64], lines: Span) -> Option<usize> {
     (6..=last_interior.checked_sub(CONTINUED_SPANS - 1)?)
         .rev()
         .find(|&k| knots[k] <= 0.75 * total && knots[k] > lines.from && knots[k] < lines.to)
-}
-
-/// The segment as a line, when it is one.
-fn line(s: &Segment) -> Option<Line> {
-    match s.curve.geometry() {
-        contour_geom::Geometry::Line(l) => Some(*l),
-        _ => None,
-    }
-}
-
-/// Distance from `q` to the segment `a`-`b`, mm.
-pub(crate) fn distance_to_segment(q: &Point, a: &Point, b: &Point) -> f64 {
-    let ab = sub(b, a);
-    let len2 = dot(&ab, &ab);
-    let t = if len2 > 0.0 {
-        (dot(&sub(q, a), &ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    norm(&sub(q, &lerp(a, b, t)))
 }

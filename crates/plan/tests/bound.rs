@@ -329,9 +329,14 @@ fn a_full_circle_into_a_corner_is_finite() {
 fn every_sample_bound_is_finite_positive_and_below_the_plan() {
     for file in common::sample_programs() {
         let name = file.display();
-        // Built as `contour plan` builds it: a raster's step-over corners, too tight to blend
-        // at speed, are stopped at.
-        let inputs = common::machine_inputs(&std::fs::read(&file).unwrap());
+        let text = std::fs::read(&file).unwrap();
+        // With every corner blended: the bound is below the plan too.
+        let (bound, plan) = bound_and_plan(&text);
+        assert!(bound.is_finite() && bound > 0.0, "{name}: bound {bound}");
+        assert!(bound <= plan, "{name}: bound {bound} > planned {plan}");
+        // Built as `contour plan` builds it (a raster's step-over corners, too tight to blend
+        // at speed, are stopped at), the plan is near the bound.
+        let inputs = common::machine_inputs(&text);
         let bound = program_lower_bound(&inputs, &machine(), 0.05).duration_s;
         let plan = plan_all(inputs, machine(), 1000).unwrap().duration_s;
         assert!(bound.is_finite() && bound > 0.0, "{name}: bound {bound}");
