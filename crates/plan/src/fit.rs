@@ -22,6 +22,9 @@
 //! [`UNIFORM_SHARE`] of the band (similar neighbouring raster passes thus get similar
 //! spans, where halving only the spans over the band would halve one pass and not the next
 //! and leave a stripe); then every span still over the band is halved and the fit repeated.
+//! The uniform spans are judged by the vertex errors averaged over a few neighbours: the
+//! rounding noise of single vertices would otherwise choose them, and a rounded program would
+//! get other spans, and another curvature, than its exact twin.
 
 use crate::banded::BandedSystem;
 use crate::point::norm;
@@ -33,7 +36,7 @@ const DEGREE: usize = 3;
 /// Most rounds of knot insertion.
 const MAX_ROUNDS: usize = 24;
 /// Deviation the uniform spans aim under, as a share of the band.
-const UNIFORM_SHARE: f64 = 0.6;
+const UNIFORM_SHARE: f64 = 0.5;
 /// Most rounds of shortening the uniform spans.
 const UNIFORM_ROUNDS: usize = 4;
 /// Fewest points per uniform span.
@@ -103,7 +106,7 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
     let free_mm = total - fixed_mm;
     // At least four spans: three fixed control points at each end and one free.
     let needed = 4 - fixed.len();
-    if free_mm.is_nan() || free_mm <= 0.0 {
+    if free_mm.is_nan() || free_mm <= 0.0 || p.band_mm.is_nan() || p.band_mm <= 0.0 {
         return None;
     }
     let density = (p.vertices.len() - 1) as f64 / total;
@@ -125,7 +128,7 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
     let mut last: Option<Trial> = None;
     for _ in 0..UNIFORM_ROUNDS {
         let trial = Trial::of(p, clamped(&uniform(count), total), density)?;
-        let deviation_mm = trial.deviation_mm;
+        let deviation_mm = trial.shape_mm;
         last = Some(trial);
         if deviation_mm <= target_mm || deviation_mm > 0.8 * before_mm {
             break;
@@ -174,12 +177,14 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
     None
 }
 
-/// One fit on given knots: its control points, its deviation bound and the spans over the
-/// band.
+/// One fit on given knots: its control points, its deviation bound, the same bound on the
+/// locally averaged vertex errors (what the uniform spans are chosen by) and the spans over
+/// the band.
 struct Trial {
     knots: Vec<f64>,
     points: Vec<Point>,
     deviation_mm: f64,
+    shape_mm: f64,
     over: Vec<usize>,
 }
 
@@ -187,12 +192,13 @@ impl Trial {
     /// The fit of `p` on `knots`.
     fn of(p: &Problem<'_>, knots: Vec<f64>, density: f64) -> Option<Trial> {
         let points = solve(p, &knots, density)?;
-        let (deviation_mm, over) = deviation(p, &knots, &points);
+        let d = deviation(p, &knots, &points);
         Some(Trial {
             knots,
             points,
-            deviation_mm,
-            over,
+            deviation_mm: d.bound_mm,
+            shape_mm: d.shape_mm,
+            over: d.over,
         })
     }
 }
@@ -292,9 +298,23 @@ fn solve(p: &Problem<'_>, knots: &[f64], density: f64) -> Option<Vec<Point>> {
     Some(points)
 }
 
-/// The largest deviation bound over the lines of `p` (see the module docs), and the spans,
-/// in order, that lines over the band touch.
-fn deviation(p: &Problem<'_>, knots: &[f64], points: &[Point]) -> (f64, Vec<usize>) {
+/// How far a fit strays from the polyline.
+struct Deviation {
+    /// The largest deviation bound over the lines (see the module docs), mm.
+    bound_mm: f64,
+    /// The same bound with each vertex error averaged over its [`SHAPE_WINDOW`] neighbours
+    /// on either side: the rounding noise of single vertices mostly averages out of it, the
+    /// fit's own shape error does not, mm.
+    shape_mm: f64,
+    /// The spans, in order, that lines over the band touch.
+    over: Vec<usize>,
+}
+
+/// Neighbours on either side a vertex error is averaged over for [`Deviation::shape_mm`].
+const SHAPE_WINDOW: usize = 3;
+
+/// How far the fit `points` on `knots` strays from the polyline of `p`.
+fn deviation(p: &Problem<'_>, knots: &[f64], points: &[Point]) -> Deviation {
     let (vertices, params, band_mm) = (p.vertices, p.params, p.band_mm);
     let spans = knots.len() - 2 * DEGREE - 1;
     // |C''| at every knot of the domain.
@@ -305,33 +325,75 @@ fn deviation(p: &Problem<'_>, knots: &[f64], points: &[Point]) -> (f64, Vec<usiz
             norm(&combine(&basis(knots, k, t)[2], &points[k - DEGREE..]))
         })
         .collect();
-    let mut worst: f64 = 0.0;
-    let mut over: Vec<usize> = Vec::new();
+    // The vertex errors, and for each line the spans it crosses and its chord term.
+    let mut errors: Vec<Point> = Vec::with_capacity(params.len());
+    errors.push(crate::point::sub(&points[0], &vertices[0]));
+    let mut lines: Vec<LineSpans> = Vec::with_capacity(params.len());
     // Each line starts in the span the line before ended in.
     let mut span = find_span(knots, DEGREE, params[0]);
-    let mut error_before = norm(&crate::point::sub(&points[0], &vertices[0]));
     for i in 1..params.len() {
         let (t0, t1) = (params[i - 1], params[i]);
         let first = span - DEGREE;
         span = find_span(knots, span, t1);
         let at = combine(&values(knots, span, t1), &points[span - DEGREE..]);
-        let error = norm(&crate::point::sub(&at, &vertices[i]));
+        errors.push(crate::point::sub(&at, &vertices[i]));
         let last = span - DEGREE;
         let bend = (first..=last)
             .map(|s| curvature[s].max(curvature[s + 1]))
             .fold(0.0, f64::max);
-        let bound = error.max(error_before) + (t1 - t0) * (t1 - t0) / 8.0 * bend;
-        worst = worst.max(bound);
+        lines.push(LineSpans {
+            first,
+            last,
+            chord_mm: (t1 - t0) * (t1 - t0) / 8.0 * bend,
+        });
+    }
+    let averaged = moving_average(&errors, SHAPE_WINDOW);
+    let mut d = Deviation {
+        bound_mm: 0.0,
+        shape_mm: 0.0,
+        over: Vec::new(),
+    };
+    for (i, line) in lines.iter().enumerate() {
+        let bound = norm(&errors[i]).max(norm(&errors[i + 1])) + line.chord_mm;
+        let shape = norm(&averaged[i]).max(norm(&averaged[i + 1])) + line.chord_mm;
+        d.bound_mm = d.bound_mm.max(bound);
+        d.shape_mm = d.shape_mm.max(shape);
         if bound > band_mm {
-            for s in first..=last {
-                if over.last().is_none_or(|&l| l < s) {
-                    over.push(s);
+            for s in line.first..=line.last {
+                if d.over.last().is_none_or(|&l| l < s) {
+                    d.over.push(s);
                 }
             }
         }
-        error_before = error;
     }
-    (worst, over)
+    d
+}
+
+/// The spans a line of the polyline crosses, and the chord term of its deviation bound, mm.
+struct LineSpans {
+    first: usize,
+    last: usize,
+    chord_mm: f64,
+}
+
+/// Each of `errors` averaged with up to `half` neighbours on either side (fewer at the ends).
+fn moving_average(errors: &[Point], half: usize) -> Vec<Point> {
+    let mut sum = [0.0; AXES];
+    let mut out = Vec::with_capacity(errors.len());
+    let (mut from, mut to) = (0, 0);
+    for i in 0..errors.len() {
+        while to < errors.len() && to <= i + half {
+            (0..AXES).for_each(|a| sum[a] += errors[to][a]);
+            to += 1;
+        }
+        while from + half < i {
+            (0..AXES).for_each(|a| sum[a] -= errors[from][a]);
+            from += 1;
+        }
+        let n = (to - from) as f64;
+        out.push(core::array::from_fn(|a| sum[a] / n));
+    }
+    out
 }
 
 /// `Σ basis[c] · points[c]`.
@@ -512,6 +574,25 @@ mod tests {
                 (kappa * radius - 1.0).abs() < 0.1,
                 "curvature {kappa} at {s}"
             );
+        }
+    }
+
+    /// A band used up by the straight ends (zero or less) fits nothing, and says so.
+    #[test]
+    fn no_band_no_fit() {
+        let vertices: Vec<Point> = (0..=40).map(|i| p(0.05 * i as f64, 0.0)).collect();
+        let params = chord_params(&vertices);
+        for band_mm in [0.0, -0.001, f64::NAN] {
+            let problem = Problem {
+                vertices: &vertices,
+                params: &params,
+                start: &Start::Tangent(p(1.0, 0.0)),
+                end_direction: p(1.0, 0.0),
+                band_mm,
+                span_mm: 2.0,
+                min_span_mm: 0.05,
+            };
+            assert!(fit(&problem).is_none(), "band {band_mm}");
         }
     }
 }

@@ -30,6 +30,7 @@ pub mod path;
 pub mod piece;
 mod point;
 mod root;
+mod run_end;
 mod run_spline;
 pub mod scurve;
 pub mod stream;

@@ -28,11 +28,6 @@ pub(crate) fn lerp(a: &Point, b: &Point, t: f64) -> Point {
     core::array::from_fn(|i| a[i] + t * (b[i] - a[i]))
 }
 
-/// Midpoint of `a` and `b`.
-pub(crate) fn midpoint(a: &Point, b: &Point) -> Point {
-    lerp(a, b, 0.5)
-}
-
 /// Distance from `q` to the segment `a`-`b`, mm.
 pub(crate) fn distance_to_segment(q: &Point, a: &Point, b: &Point) -> f64 {
     let ab = sub(b, a);

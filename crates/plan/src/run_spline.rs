@@ -1,18 +1,17 @@
 //! The spline of one run of dense lines, with the straight ends it joins the path by.
 //!
-//! A run's spline starts and ends tangent to a straight end, with zero curvature. Each end
-//! is a chord over the run's first (last) lines: as many as lie within a quarter of the band
-//! of it, up to [`CHORD_MM`] long, at least one line. A single 0.05 mm line rounded to 3
-//! decimals points up to a degree off; the spline would leave along that error and bend
-//! back over millimetres. The chord's direction is as good as its length allows. The
-//! spline starts at the chord's midpoint; its outer half stays straight (the head, or the
-//! tail at the end), so the corner beyond it is blended between straight lines as before,
-//! within the blend tolerance lowered by the chord's deviation from the lines it replaces.
-//! The spline itself keeps the band lowered by the larger of the two chord deviations.
+//! A run's spline starts and ends tangent to a straight end ([`crate::run_end`]), with zero
+//! curvature: the straight end covers the run's first (last) lines, as many as lie within a
+//! quarter of the band of it, up to [`crate::run_end::CHORD_MM`] long, at least one line. The spline starts
+//! half way along it; its outer half stays straight (the head, or the tail at the end), so the
+//! corner beyond it is blended between straight lines as before, within the blend tolerance
+//! lowered by the straight end's deviation from the lines it replaces. The spline itself keeps
+//! the band lowered by the larger of the two deviations.
 
 use crate::fit::{Joint, Problem, Start, chord_params};
 use crate::path::Segment;
-use crate::point::{distance_to_segment, lerp, midpoint, norm, sub, unit};
+use crate::point::{lerp, norm, sub};
+use crate::run_end::{StraightEnd, straight_end};
 use alloc::vec::Vec;
 use contour_gcode::command::PathControl;
 use contour_geom::{Curve, Line, Nurbs, Point};
@@ -25,8 +24,6 @@ const POINTS_PER_SPAN: f64 = 8.0;
 const DATA_STEP_MM: f64 = 0.25;
 /// Fewest spans of a cut spline that the next fit refits.
 const CONTINUED_SPANS: usize = 3;
-/// Longest straight end of a run, mm.
-const CHORD_MM: f64 = 2.0;
 /// Largest deviation of a straight end from the lines it replaces, as a share of the band.
 const CHORD_SHARE: f64 = 0.25;
 
@@ -58,10 +55,36 @@ pub(crate) struct Fitted {
     pub deviation_mm: f64,
 }
 
-/// A straight end of a run: over `lines` lines, deviating `deviation_mm` from them.
-struct Chord {
-    lines: usize,
-    deviation_mm: f64,
+/// How a run's spline starts: continuing a cut spline, or from a straight end.
+enum Entry<'a> {
+    Continued(&'a Lead),
+    Straight(StraightEnd),
+}
+
+impl Entry<'_> {
+    /// Lines of the run before the fitted polyline starts.
+    fn lines(&self) -> usize {
+        match self {
+            Entry::Continued(_) => 0,
+            Entry::Straight(e) => e.lines,
+        }
+    }
+
+    /// Where the spline starts, `first` being the run's first vertex.
+    fn point(&self, first: &Point) -> Point {
+        match self {
+            Entry::Continued(l) => l.start_point,
+            Entry::Straight(e) => e.half_way(first),
+        }
+    }
+
+    /// How far the straight end strays from the lines it replaces, mm.
+    fn deviation_mm(&self) -> f64 {
+        match self {
+            Entry::Continued(_) => 0.0,
+            Entry::Straight(e) => e.deviation_mm,
+        }
+    }
 }
 
 /// The spline of a run of lines (continuing `lead` when given), with its straight ends or,
@@ -78,23 +101,20 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
         .collect();
     let n = run.len();
     let max_chord = n / 4;
-    let start_chord = match lead {
-        Some(_) => Chord {
-            lines: 0,
-            deviation_mm: 0.0,
-        },
-        None => chord(corners.iter(), max_chord, CHORD_SHARE * band_mm),
+    let allowed_mm = CHORD_SHARE * band_mm;
+    let entry = match lead {
+        Some(l) => Entry::Continued(l),
+        None => Entry::Straight(straight_end(&corners, max_chord, allowed_mm)),
     };
-    let end_chord = chord(corners.iter().rev(), max_chord, CHORD_SHARE * band_mm);
-    let (ka, kb) = (start_chord.lines, end_chord.lines);
+    let reversed: Vec<Point> = corners.iter().rev().copied().collect();
+    let exit = straight_end(&reversed, max_chord, allowed_mm);
+    let (ka, kb) = (entry.lines(), exit.lines);
     if ka + kb >= n {
         return None;
     }
-    let start_point = match lead {
-        Some(l) => l.start_point,
-        None => midpoint(&corners[0], &corners[ka]),
-    };
-    let end_point = midpoint(&corners[n - kb], &corners[n]);
+    let start_point = entry.point(&corners[0]);
+    let end_point = exit.half_way(&corners[n]);
+    let chord_deviation_mm = entry.deviation_mm().max(exit.deviation_mm);
     let mut vertices: Vec<Point> = Vec::with_capacity(n + 2);
     vertices.push(start_point);
     // The index in `vertices` where each polyline segment ends, for the cut.
@@ -107,9 +127,9 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
         vertices.push(to);
         corner_ends.push(vertices.len() - 1);
     }
-    let start = match lead {
-        Some(l) => Start::Joint(l.joint.clone()),
-        None => Start::Tangent(unit(&sub(&corners[ka], &corners[0]))),
+    let start = match &entry {
+        Entry::Continued(l) => Start::Joint(l.joint.clone()),
+        Entry::Straight(e) => Start::Tangent(e.direction),
     };
     let params = chord_params(&vertices);
     let spacing = params[params.len() - 1] / (vertices.len() - 1) as f64;
@@ -117,8 +137,8 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
         vertices: &vertices,
         params: &params,
         start: &start,
-        end_direction: unit(&sub(&corners[n], &corners[n - kb])),
-        band_mm: band_mm - start_chord.deviation_mm.max(end_chord.deviation_mm),
+        end_direction: exit.direction.map(|c| -c),
+        band_mm: band_mm - chord_deviation_mm,
         span_mm: SPAN_MM.max(POINTS_PER_SPAN * spacing),
         min_span_mm: spacing,
     })?;
@@ -137,18 +157,18 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
             ..s.clone()
         })
     };
-    let head = match lead {
-        Some(_) => None,
-        None => straight(first, corners[0], start_point, start_chord.deviation_mm),
+    let head = match &entry {
+        Entry::Continued(_) => None,
+        Entry::Straight(e) => straight(first, corners[0], start_point, e.deviation_mm),
     };
-    let tail = straight(last, end_point, last.end, end_chord.deviation_mm);
+    let tail = straight(last, end_point, last.end, exit.deviation_mm);
     let segment = |curve: Curve, end: Point| Segment {
         curve,
         end,
         ..first.clone()
     };
     let nurbs = fitted.nurbs;
-    let deviation_mm = fitted.deviation_mm + start_chord.deviation_mm.max(end_chord.deviation_mm);
+    let deviation_mm = fitted.deviation_mm + chord_deviation_mm;
     // A cut stays off the chords: the next run starts on a programmed line.
     let lines = Span {
         from: params[corner_ends[0]],
@@ -203,33 +223,6 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
         }),
         deviation_mm,
     })
-}
-
-/// The straight end over the first of `corners` (a run's vertices, in the direction the
-/// end is taken): the most lines, at most `max_lines` and [`CHORD_MM`], whose vertices lie
-/// within `allowed_mm` of the chord; at least one line.
-fn chord<'a>(corners: impl Iterator<Item = &'a Point>, max_lines: usize, allowed_mm: f64) -> Chord {
-    let points: Vec<Point> = corners.take(max_lines.max(1) + 1).copied().collect();
-    let mut best = Chord {
-        lines: 1,
-        deviation_mm: 0.0,
-    };
-    for k in 2..points.len() {
-        if norm(&sub(&points[k], &points[0])) > CHORD_MM {
-            break;
-        }
-        let deviation_mm = points[1..k]
-            .iter()
-            .map(|p| distance_to_segment(p, &points[0], &points[k]))
-            .fold(0.0, f64::max);
-        if deviation_mm <= allowed_mm {
-            best = Chord {
-                lines: k,
-                deviation_mm,
-            };
-        }
-    }
-    best
 }
 
 /// A range of the fit's parameter.

@@ -507,14 +507,11 @@ fn the_smoothed_path_has_no_rounding_ripple() {
 }
 
 /// The cases that break the no-ripple rule today: family, seed, inch. In inch (4 decimals,
-/// ±1.3 µm of rounding against a 10 µm band) the constant step and the cornered lobes have
-/// run ends whose fit bends near its straight end (0.11-0.37 × the peak).
-const RIPPLED: &[(Family, u64, bool)] = &[
-    (Family::ConstantStep, 1, true),
-    (Family::ConstantStep, 2, true),
-    (Family::Cornered, 1, true),
-    (Family::Cornered, 2, true),
-];
+/// ±1.3 µm of rounding against a 10 µm band) a lobe's spline must bring a curvature of
+/// 0.3/mm to zero at the straight end before a real corner; on the rounded twin the fit of
+/// the run's end fails the band and the run is fitted in parts (0.18-0.26 × the peak, within
+/// 2 mm of the corner).
+const RIPPLED: &[(Family, u64, bool)] = &[(Family::Cornered, 1, true), (Family::Cornered, 2, true)];
 
 /// Whether `spec` is one of [`RIPPLED`].
 fn rippled(spec: &CamSpec) -> bool {
@@ -525,7 +522,7 @@ fn rippled(spec: &CamSpec) -> bool {
 
 /// [`the_smoothed_path_has_no_rounding_ripple`] on [`RIPPLED`].
 #[test]
-#[ignore = "fails: inch run ends bending near their chord (0.11-0.37 × the peak κ)"]
+#[ignore = "fails: inch lobe ends before a real corner fitted in parts (0.18-0.26 × the peak κ)"]
 fn the_smoothed_path_has_no_rounding_ripple_where_it_fails() {
     let cases: Vec<CamSpec> = specs(&Family::ALL).into_iter().filter(rippled).collect();
     assert_no_ripple(&cases);
