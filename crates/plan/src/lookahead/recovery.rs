@@ -26,9 +26,13 @@ impl Planner {
     /// Brakes towards the current ceiling at the limits, or, below it with a braking
     /// constraint `ahead`, follows the shortest braking to that speed, never reversing.
     pub(super) fn recover(&mut self, h: f64, ahead: Option<Ahead>) {
-        let iv = *self.win.get(self.cur_iv);
         let c = self.win.ceiling(self.cur_iv);
-        let (amax, jmax) = (iv.accel_mm_s2, iv.jerk_mm_s3);
+        // The budgets of every interval the step reaches: a step that takes the acceleration
+        // out at the current interval's jerk may run on into a curve that leaves less.
+        let Budget {
+            accel: amax,
+            jerk: jmax,
+        } = self.step_limits(h);
         if self.a.abs() <= jmax * h * 1e-9 {
             self.a = 0.0;
         }
