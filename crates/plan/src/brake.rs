@@ -142,9 +142,16 @@ fn with_peak(v0: f64, a0: f64, v1: f64, peak: f64, j_max: f64) -> Brake {
     }
 }
 
-/// The braking from `(v0, a0)` to `v1` that covers exactly `distance_mm`, with the gentlest
-/// sufficient deceleration; `None` when even the shortest braking needs more distance (or
-/// no braking is needed: then there is nothing to land).
+/// How much longer than the distance asked the shortest braking may be and still land, mm:
+/// a rounding error of the steps that followed a landing there. The position it leaves off
+/// by is far below what the sampled jerk can see (1e-11 mm over a 125 µs period is
+/// 15 mm/s³).
+pub const LANDING_SLACK_MM: f64 = 1e-11;
+
+/// The braking from `(v0, a0)` to `v1` that covers exactly `distance_mm` (up to
+/// [`LANDING_SLACK_MM`]), with the gentlest sufficient deceleration; `None` when even the
+/// shortest braking needs more distance (or no braking is needed: then there is nothing to
+/// land).
 pub fn landing(
     v0: f64,
     a0: f64,
@@ -158,8 +165,13 @@ pub fn landing(
         return None;
     }
     let fastest = shortest(v0, a0, v1, a_max, j_max);
-    if fastest.distance(v0, a0) > distance_mm {
+    let shortest_mm = fastest.distance(v0, a0);
+    if shortest_mm > distance_mm + LANDING_SLACK_MM {
         return None;
+    }
+    if shortest_mm >= distance_mm {
+        // Following a landing leaves the shortest braking a rounding error long.
+        return Some(fastest);
     }
     let hi0 = a_max
         .max(-a0)
@@ -289,5 +301,18 @@ mod tests {
         assert_eq!(brake_distance(100.0, -100.0, 150.0, 5000.0, 1e5), 0.0);
         // Ramping 3000 mm/s² out adds 45 mm/s: 100 + 45 > 140 needs braking.
         assert!(brake_distance(100.0, 3000.0, 140.0, 5000.0, 1e5) > 0.0);
+    }
+
+    /// A landing asked a rounding error shorter than the shortest braking (as following one
+    /// leaves it) is that braking; anything shorter still is none.
+    #[test]
+    fn a_landing_a_rounding_error_short_is_the_shortest_braking() {
+        let (v0, a0, a_max, j_max) = (42.8, -1197.0, 5000.0, 1e5);
+        let fastest = shortest(v0, a0, 0.0, a_max, j_max);
+        let d = fastest.distance(v0, a0);
+        assert_eq!(landing(v0, a0, 0.0, d - 1e-13, a_max, j_max), Some(fastest));
+        assert_eq!(landing(v0, a0, 0.0, d - 1e-9, a_max, j_max), None);
+        let gentler = landing(v0, a0, 0.0, d + 0.01, a_max, j_max).unwrap();
+        assert!((gentler.distance(v0, a0) - (d + 0.01)).abs() < 1e-9);
     }
 }

@@ -7,11 +7,19 @@ use super::safety::Verdict;
 use super::state::{Budget, Landing, State};
 use super::{Planner, REL_EPS};
 use crate::brake::{brake_distance, landing, shortest};
+use crate::scurve::{Kinematics, rest_to_rest};
 
 /// From rest, a stop at most this far ahead (mm) is reached by one closed-form rest-to-rest
 /// move at the jerk limit ([`Planner::short_move`]): the period-by-period steps keep a margin
 /// of 1e-9 mm before a stop, so they cannot start a move shorter than that.
 const SHORT_MOVE_MM: f64 = 1e-6;
+
+/// A stop ahead of a state at rest: where it is (mm along the window) and the limits along
+/// the way.
+struct StopAhead {
+    at: f64,
+    limits: Kinematics,
+}
 
 impl Planner {
     /// On the boundary of the `binding` constraint (from interval `i0`): follows the braking
@@ -57,6 +65,23 @@ impl Planner {
         };
         if self.lowest_ceiling_until(i0, at) < peak * (1.0 - REL_EPS) {
             return false;
+        }
+        if self.a == 0.0 && self.v > target {
+            // Cruising into it: hold the speed up to where the shortest braking starts, then
+            // brake; a gentler braking from here would take longer.
+            let brake = shortest(self.v, 0.0, target, budget.accel, budget.jerk);
+            let cruise_s = (at - self.s - brake.distance(self.v, 0.0)) / self.v;
+            if cruise_s > 0.0 && cruise_s <= h * (1.0 + 1e-9) {
+                self.advance(0.0, cruise_s, false);
+                let l = Landing {
+                    brake,
+                    at,
+                    speed: target,
+                    stop,
+                };
+                self.continue_landing(l, (h - cruise_s).max(0.0));
+                return true;
+            }
         }
         let Some(brake) = landing(
             self.v,
@@ -151,21 +176,97 @@ impl Planner {
         false
     }
 
-    /// At rest with a stop (a stop junction, or the end of a finished program or before a
-    /// stop) at most [`SHORT_MOVE_MM`] ahead: moves there at once with the time-optimal
-    /// rest-to-rest profile under the jerk limit (jerk `+J, −J, −J, +J` for `τ` each, covering
-    /// `2Jτ³`), landing on the stop exactly. False when there is no such stop, or the profile
-    /// would break a ceiling or an acceleration limit on the way (then the steps take it).
-    pub(super) fn short_move(&mut self) -> bool {
-        let reach = self.s + SHORT_MOVE_MM;
+    /// At rest with a stop ahead (a stop junction, or the end of a finished program or before
+    /// a stop) and every interval up to it allowing the same speed, acceleration and jerk (a
+    /// line between exact stops): speeds up exactly as the time-optimal rest-to-rest profile
+    /// within those limits does ([`rest_to_rest`]), to its peak speed, followed as a landing
+    /// period by period; the steps then cruise and land on the stop as on any other. The
+    /// period-by-period steps alone would reach the stop periods later. A stop at most
+    /// [`SHORT_MOVE_MM`] ahead is reached at once (the steps keep a margin of 1e-9 mm before
+    /// a stop, so they cannot start a move shorter than that). False when there is no such
+    /// stop (then the steps take the move).
+    pub(super) fn short_move(&mut self, h: f64) -> bool {
+        let Some(ahead) = self.uniform_stop_ahead() else {
+            return false;
+        };
+        let d = ahead.at - self.s;
+        let profile = rest_to_rest(d, &ahead.limits);
+        if d > SHORT_MOVE_MM {
+            // The approach to the peak speed: a braking from 0 to −v_p, mirrored.
+            let peak = profile.phases().iter().zip(profile.phase_starts());
+            let peak = peak.map(|(p, &t)| profile.state_at(t + p.duration).v);
+            let vp = peak.fold(0.0, f64::max).min(ahead.limits.v_max);
+            let mut up = shortest(0.0, 0.0, -vp, ahead.limits.a_max, ahead.limits.j_max);
+            for phase in up.phases.iter_mut() {
+                phase.1 = -phase.1;
+            }
+            let at = self.s + up.distance(0.0, 0.0);
+            if !(vp > 0.0 && at < ahead.at) {
+                return false;
+            }
+            // Arriving there must be safe by the steps' own check, as for any approach, but
+            // for the braking onto the stop itself, which starts there when the profile has
+            // no cruise.
+            let arrival = State {
+                s: at,
+                v: vp,
+                a: 0.0,
+            };
+            let here = self.locate(at, self.cur_iv);
+            let floor = Budget::from(self.win.min_budget());
+            if here >= self.win.end() {
+                return false;
+            }
+            match self.check_from(arrival, here, 0.0, h, floor) {
+                Verdict::Safe => {}
+                Verdict::Stop { at: stop, .. } if (stop - ahead.at).abs() <= 1e-9 => {}
+                _ => return false,
+            }
+            self.stats.steps += 1;
+            self.continue_landing(
+                Landing {
+                    brake: up,
+                    at,
+                    speed: vp,
+                    stop: false,
+                },
+                h,
+            );
+            return true;
+        }
+        self.stats.steps += 1;
+        self.stats.binding.stop_s += profile.duration();
+        for phase in profile.phases() {
+            self.advance(phase.jerk, phase.duration, true);
+        }
+        self.s = ahead.at;
+        self.close_at_rest();
+        self.stats.stops += 1;
+        true
+    }
+
+    /// The next stop ahead of a state at rest and the limits up to it, when every interval up
+    /// to it allows the same speed, acceleration and jerk or the stop is at most
+    /// [`SHORT_MOVE_MM`] ahead (then the lowest of them); `None` otherwise.
+    fn uniform_stop_ahead(&self) -> Option<StopAhead> {
+        let first = self.win.get(self.cur_iv);
+        let (a0, j0) = (first.accel_mm_s2, first.jerk_mm_s3);
+        let c0 = self.win.ceiling(self.cur_iv);
+        let same = |x: f64, y: f64| (x - y).abs() <= 1e-12 * y.abs();
+        let mut uniform = true;
         let mut at = None;
         let (mut amin, mut jmin, mut cmin) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
         let mut i = self.cur_iv;
-        while i < self.win.end() && self.win.get(i).s0 <= reach {
+        while i < self.win.end() {
             let iv = self.win.get(i);
             if iv.s0 > self.s && iv.is_stop() {
                 at = Some(iv.s0);
                 break;
+            }
+            uniform &= same(iv.accel_mm_s2, a0) && same(iv.jerk_mm_s3, j0);
+            uniform &= same(self.win.ceiling(i), c0);
+            if !uniform && iv.s0 > self.s + SHORT_MOVE_MM {
+                return None;
             }
             amin = amin.min(iv.accel_mm_s2);
             jmin = jmin.min(iv.jerk_mm_s3);
@@ -175,26 +276,20 @@ impl Planner {
         let stop_at_end = self.finished || self.stop_at_end;
         let at = match at {
             Some(at) => at,
-            None if stop_at_end && self.path_end <= reach => self.path_end,
-            None => return false,
+            None if stop_at_end => self.path_end,
+            None => return None,
         };
         let d = at - self.s;
-        if !(d > 0.0 && jmin.is_finite() && jmin > 0.0) {
-            return false;
-        }
-        let tau = libm::cbrt(d / (2.0 * jmin));
-        if jmin * tau > amin || jmin * tau * tau > cmin {
-            return false;
-        }
-        self.stats.steps += 1;
-        self.stats.binding.stop_s += 4.0 * tau;
-        for (j, dur) in [(jmin, tau), (-jmin, 2.0 * tau), (jmin, tau)] {
-            self.advance(j, dur, true);
-        }
-        self.s = at;
-        self.close_at_rest();
-        self.stats.stops += 1;
-        true
+        let usable = |x: f64| x.is_finite() && x > 0.0;
+        let fits = uniform || d <= SHORT_MOVE_MM;
+        (fits && d > 0.0 && usable(amin) && usable(jmin) && usable(cmin)).then_some(StopAhead {
+            at,
+            limits: Kinematics {
+                v_max: cmin,
+                a_max: amin,
+                j_max: jmin,
+            },
+        })
     }
 
     /// No jerk is safe and the next stop ahead (a stop junction, or the end of a finished
@@ -286,9 +381,9 @@ impl Planner {
         self.landing = Some(active);
     }
 
-    /// Runs a landing's braking to its end, and sets the end state exactly to its path
-    /// position and speed (at rest on a stop) when the braking does end there (up to
-    /// rounding: 1e-9 mm, 1e-6 relative speed). A braking that does not (a recovery can
+    /// Runs a landing's braking to its end, and sets the end state exactly to its speed with
+    /// zero acceleration (and to its position, at rest, on a stop) when the braking does end
+    /// there (up to rounding: 1e-9 mm, 1e-6 relative speed). A braking that does not (a recovery can
     /// build one from a state whose deceleration overshoots its target while being ramped
     /// out) leaves the state where its pieces end, at rest if the speed is down to 1e-9 mm/s:
     /// snapping it would jump the speed (and the position, past the end of the path).
@@ -309,12 +404,14 @@ impl Planner {
             return;
         }
         self.a = 0.0;
-        self.s = l.at;
         if l.stop {
+            self.s = l.at;
             self.close_at_rest();
         } else {
+            // The next piece starts from the exact speed, where the pieces end: a jump of the
+            // position by its rounding error (some 1e-10 mm) would show in the sampled jerk
+            // (3·δ/T³, 2 % of a 30 000 mm/s³ limit at 125 µs).
             self.v = l.speed;
-            // The next piece starts from the exact state.
             self.flush_open();
         }
     }

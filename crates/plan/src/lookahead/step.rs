@@ -86,7 +86,7 @@ impl Planner {
             // A landing on the end passes it by a rounding error before its last phase has
             // run: follow it to its end, where it is snapped onto the end at rest.
         }
-        if self.v == 0.0 && self.a == 0.0 && self.short_move() {
+        if self.v == 0.0 && self.a == 0.0 && self.short_move(self.m.period_s) {
             self.release();
             return true;
         }
