@@ -22,7 +22,9 @@
 use std::io::{self, Write};
 
 pub mod cam;
+pub mod campaign;
 pub mod corpus;
+mod rng;
 
 /// Default number of raster blocks written by `contour-samples dense`.
 pub const DEFAULT_DENSE_BLOCKS: usize = 120_000;

@@ -5,6 +5,7 @@
 //! contour-samples cam OUT.ngc --family raster|contour|curve3d|cornered|constant-step
 //!     [--seed N] [--exact] [--inch] [--dialect linuxcnc|fanuc|siemens] [--chord MM]
 //!     [--tolerance MM] [--max-segment MM] [--step MM] [--feed MM_PER_MIN] [--blocks N]
+//! contour-samples campaign OUT [--seed N] [--machine M.toml]
 //! ```
 
 use contour_samples::cam::{self, CamDialect, CamSpec, Family};
@@ -17,11 +18,14 @@ const USAGE: &str = "usage: contour-samples dense OUT.ngc [--blocks N]\n\
   \x20      contour-samples cam OUT.ngc --family raster|contour|curve3d|cornered|constant-step\n\
   \x20          [--seed N] [--exact] [--inch] [--dialect linuxcnc|fanuc|siemens] [--chord MM]\n\
   \x20          [--tolerance MM] [--max-segment MM] [--step MM] [--feed MM_PER_MIN] [--blocks N]\n\
+  \x20      contour-samples campaign OUT [--seed N] [--machine M.toml]\n\
   dense   a 3D finishing pass over z = 2*sin(x/7)*cos(y/5) - 5 (default 120000 blocks)\n\
   cam     a seeded CAM-style program, coordinates rounded as posts do (3 decimals mm, 4 inch)\n\
   \x20       or with --exact its exact twin (9/10 decimals); defaults: seed 1, mm, linuxcnc,\n\
   \x20       --chord 0.002 (chord tolerance, mm), --tolerance 0.01 (blend tolerance, mm),\n\
-  \x20       --max-segment 2, --step 0.05 (constant-step), --feed 3000, --blocks 6000";
+  \x20       --max-segment 2, --step 0.05 (constant-step), --feed 3000, --blocks 6000\n\
+  campaign  the planner campaign's case of a seed (default 1): the program to OUT, its machine\n\
+  \x20         to --machine (default: OUT with the extension .toml)";
 
 /// Options and the output path after the command word.
 struct Args<'a> {
@@ -146,6 +150,45 @@ fn cam(mut args: Args<'_>) -> Result<(), String> {
     Ok(())
 }
 
+fn campaign(mut args: Args<'_>) -> Result<(), String> {
+    let mut seed = 1u64;
+    let mut machine = None;
+    while let Some((name, inline)) = args.next_option()? {
+        match name {
+            "seed" => seed = args.parse(name, inline)?,
+            "machine" => machine = Some(PathBuf::from(args.value(name, inline)?)),
+            _ => return Err(format!("unknown option '--{name}'")),
+        }
+    }
+    let path = args.out.ok_or("missing output file OUT")?;
+    let machine = machine.unwrap_or_else(|| path.with_extension("toml"));
+    if machine == path {
+        return Err(String::from("the machine file would overwrite the program"));
+    }
+    let c = contour_samples::campaign::case(seed);
+    write_file(&path, |w| w.write_all(c.program.as_bytes()))?;
+    write_file(&machine, |w| {
+        w.write_all(c.machine.to_toml_string().as_bytes())
+    })?;
+    println!(
+        "wrote {} ({}, {} code lines, about {:.3} s of motion) and its machine {}",
+        path.display(),
+        c.dialect.name(),
+        c.code_lines,
+        c.estimate_s,
+        machine.display()
+    );
+    for control in &c.controls {
+        println!("  the campaign test applies: {control}");
+    }
+    println!(
+        "check: contour simulate --verify --machine {} {}",
+        machine.display(),
+        path.display()
+    );
+    Ok(())
+}
+
 fn run(args: &[String]) -> Result<(), String> {
     let mut rest = args.iter();
     let command = rest.next().map(String::as_str);
@@ -153,6 +196,7 @@ fn run(args: &[String]) -> Result<(), String> {
     match command {
         Some("dense") => dense(args),
         Some("cam") => cam(args),
+        Some("campaign") => campaign(args),
         Some("-h" | "--help") => {
             println!("{USAGE}");
             Ok(())

@@ -1,54 +1,6 @@
-//! The seeded PRNG and the chord-tolerance sampler of parametric curves.
+//! The chord-tolerance sampler of parametric curves.
 
-/// splitmix64: a tiny, well-mixed 64-bit generator (Steele, Lea, Flood 2014).
-pub(super) struct Rng(u64);
-
-impl Rng {
-    /// A generator for `seed`; `stream` keeps the families' draws apart for the same seed.
-    pub(super) fn new(seed: u64, stream: u64) -> Rng {
-        let mut rng = Rng(seed ^ stream.wrapping_mul(0xD1B5_4A32_D192_ED03));
-        rng.next_u64();
-        rng
-    }
-
-    /// The next 64 random bits.
-    pub(super) fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[0, 1)` with 53 random bits.
-    pub(super) fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// Uniform in `[lo, hi)`.
-    pub(super) fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-
-    /// +1 or -1 with equal odds.
-    pub(super) fn sign(&mut self) -> f64 {
-        if self.next_u64() >> 63 == 0 {
-            1.0
-        } else {
-            -1.0
-        }
-    }
-
-    /// An angle in `[0, 2π)`.
-    pub(super) fn angle(&mut self) -> f64 {
-        self.range(0.0, std::f64::consts::TAU)
-    }
-
-    /// Whether an event of probability `p` happens.
-    pub(super) fn chance(&mut self, p: f64) -> bool {
-        self.unit() < p
-    }
-}
+pub(super) use crate::rng::Rng;
 
 /// A parametric curve in machine mm.
 pub(super) type CurveFn = Box<dyn Fn(f64) -> [f64; 3]>;

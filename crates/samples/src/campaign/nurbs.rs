@@ -1,0 +1,265 @@
+//! NURBS in the three dialects: LinuxCNC G5.2/G5.3 (uniform knots, P weights, L order) and
+//! G5/G5.1 Béziers, Fanuc G06.2 (explicit knots, repeated interior knots, R weights, P
+//! order), Siemens BSPLINE (SD degree, PL intervals, PW weights).
+
+use super::Feature;
+use super::moves::{LONGEST_FEATURE_LINES, random_dir, turn_rad, turned, unit};
+use super::text::{Plane, Writer, dist, num};
+use crate::cam::CamDialect;
+use crate::rng::Rng;
+
+/// Degrees drawn: 2-5 (Siemens BSPLINE: SD 2 or 3).
+const DEGREES: (usize, usize) = (2, 5);
+const SIEMENS_DEGREES: (usize, usize) = (2, 3);
+/// Most control points beyond the fewest the degree needs.
+const MOST_EXTRA_POINTS: usize = 5;
+/// Longest control leg, mm.
+const LONGEST_LEG_MM: f64 = 15.0;
+/// Shortest control leg, mm.
+const SHORTEST_LEG_MM: f64 = 0.05;
+/// Weights of rational curves (Siemens PW allows at most 3).
+const WEIGHT: (f64, f64) = (0.3, 3.0);
+/// Knot spans and PL intervals drawn.
+const SPAN: (f64, f64) = (0.3, 3.0);
+/// Share of Fanuc interior knots that repeat the one before.
+const REPEATED_KNOT: f64 = 0.2;
+/// Share of repeats allowed to reach the degree (a knot where the curve is only C0).
+const FULL_MULTIPLICITY: f64 = 0.15;
+
+/// A curve's control points (the first is the current position) and weights.
+struct Polygon {
+    points: Vec<[f64; 3]>,
+    weights: Vec<f64>,
+}
+
+impl Polygon {
+    fn length_mm(&self) -> f64 {
+        self.points.windows(2).map(|p| dist(p[0], p[1])).sum()
+    }
+}
+
+/// A weight written with 3 decimals.
+fn weight(rng: &mut Rng) -> f64 {
+    (rng.log_range(WEIGHT.0, WEIGHT.1) * 1000.0).round() / 1000.0
+}
+
+/// `count` control points from the current position: a walk of legs of 0.05-15 mm (as the
+/// budget allows) turning by up to a random bend, in XY or in space; rational half the time.
+fn polygon(w: &mut Writer, rng: &mut Rng, count: usize) -> Polygon {
+    let planar = rng.chance(0.5);
+    let bend = rng.range(10.0, 120.0).to_radians();
+    let speed = w.speed_mm_s(false);
+    let longest = w
+        .longest_mm(speed)
+        .clamp(SHORTEST_LEG_MM * 1.2, LONGEST_LEG_MM);
+    let rational = rng.chance(0.5);
+    let mut dir = if rng.chance(0.5) && w.dir != [0.0; 3] {
+        w.dir
+    } else {
+        random_dir(rng, planar)
+    };
+    let mut points = vec![w.pos_mm];
+    let mut weights = vec![1.0];
+    while points.len() < count {
+        let last = *points.last().expect("the start");
+        let len = rng.log_range(SHORTEST_LEG_MM, longest);
+        let p = [0, 1, 2].map(|i| last[i] + dir[i] * len);
+        let (_, at) = w.absolute_words(p);
+        if dist(at, last) > 1e-3 {
+            points.push(at);
+            weights.push(if rational { weight(rng) } else { 1.0 });
+        }
+        let angle = rng.range(0.0, bend);
+        dir = turned(rng, dir, angle, planar);
+    }
+    if rational {
+        w.has(Feature::RationalNurbs);
+    }
+    Polygon { points, weights }
+}
+
+/// Writes a pending feed on its own line (curve blocks carry none).
+fn feed_line(w: &mut Writer) {
+    if std::mem::take(&mut w.feed_pending) {
+        let f = w.feed_word(w.feed_mm_s);
+        w.line(&format!("F{f}"));
+    }
+}
+
+/// Updates the position, direction and estimate after a curve through `poly`.
+fn after(w: &mut Writer, poly: &Polygon) {
+    let n = poly.points.len();
+    let start_dir = unit([0, 1, 2].map(|i| poly.points[1][i] - poly.points[0][i]));
+    let end_dir = unit([0, 1, 2].map(|i| poly.points[n - 1][i] - poly.points[n - 2][i]));
+    let turn = turn_rad(w.dir, start_dir);
+    // Curvature slows the curve below the feed: count half the speed.
+    let speed = 0.5 * w.speed_mm_s(false);
+    w.estimate(poly.length_mm(), speed, turn);
+    w.moved(poly.points[n - 1], end_dir);
+    w.motion = None;
+}
+
+/// LinuxCNC G5.2 ... G5.3 of degree 2-5 (L3-L6), all three axes on every point.
+fn g5_2(w: &mut Writer, rng: &mut Rng) {
+    let degree = DEGREES.0 + rng.below(DEGREES.1 - DEGREES.0 + 1);
+    let order = degree + 1;
+    let extra = rng.below(MOST_EXTRA_POINTS + 1);
+    let poly = polygon(w, rng, order + extra);
+    w.has(Feature::Nurbs(degree as u8));
+    feed_line(w);
+    w.line(&format!("G5.2 P{} L{order}", num(poly.weights[0], 3)));
+    for (p, wt) in poly.points.iter().zip(&poly.weights).skip(1) {
+        let (words, _) = w.absolute_words(*p);
+        w.line(&format!("{words} P{}", num(*wt, 3)));
+    }
+    w.line("G5.3");
+    after(w, &poly);
+}
+
+/// A LinuxCNC G5 cubic or G5.1 quadratic Bézier in XY.
+fn bezier(w: &mut Writer, rng: &mut Rng) {
+    w.has(Feature::Bezier);
+    let prefix = if w.plane == Plane::Xy {
+        ""
+    } else {
+        w.plane = Plane::Xy;
+        "G17 "
+    };
+    let cubic = rng.chance(0.6);
+    let poly = {
+        let mut p = polygon(w, rng, if cubic { 4 } else { 3 });
+        for q in &mut p.points {
+            q[2] = w.pos_mm[2];
+        }
+        p.weights.fill(1.0);
+        p
+    };
+    if poly.points.windows(2).any(|p| dist(p[0], p[1]) < 1e-3) {
+        return;
+    }
+    feed_line(w);
+    let d = |a: [f64; 3], b: [f64; 3], i: usize| w.len_word(b[i] - a[i]);
+    let pts = &poly.points;
+    let end = *pts.last().expect("points");
+    let (words, _) = w.absolute_words(end);
+    let xy: Vec<&str> = words.split(' ').take(2).collect();
+    let (first, second) = (d(pts[0], pts[1], 0), d(pts[0], pts[1], 1));
+    let text = if cubic {
+        let (p, q) = (d(end, pts[2], 0), d(end, pts[2], 1));
+        format!(
+            "{prefix}G5 {} {} I{first} J{second} P{p} Q{q}",
+            xy[0], xy[1]
+        )
+    } else {
+        format!("{prefix}G5.1 {} {} I{first} J{second}", xy[0], xy[1])
+    };
+    w.has(Feature::Nurbs(if cubic { 3 } else { 2 }));
+    w.line(&text);
+    after(w, &poly);
+}
+
+/// The knots of a Fanuc curve of `count` points and `order`: clamped at 0 and at the end,
+/// interior spans of 0.3-3, some interior knots repeated (up to the degree at times).
+fn fanuc_knots(rng: &mut Rng, count: usize, order: usize) -> Vec<f64> {
+    let degree = order - 1;
+    let mut knots = vec![0.0; order];
+    let (mut t, mut run) = (0.0, 0);
+    for _ in 0..count - order {
+        let most = if rng.chance(FULL_MULTIPLICITY) {
+            degree
+        } else {
+            degree - 1
+        };
+        if t > 0.0 && run < most && rng.chance(REPEATED_KNOT) {
+            run += 1;
+        } else {
+            t += (rng.range(SPAN.0, SPAN.1) * 1000.0).round() / 1000.0;
+            run = 1;
+        }
+        knots.push(t);
+    }
+    let end = t + (rng.range(SPAN.0, SPAN.1) * 1000.0).round() / 1000.0;
+    knots.extend(std::iter::repeat_n(end, order));
+    knots
+}
+
+/// Fanuc G06.2 of degree 2-5 (P3-P6) with explicit knots: the first control point is the
+/// current position (an anchor G01 puts it on the program's grid), then the points with
+/// their knots and weights, then `order` knot-only blocks.
+fn g06_2(w: &mut Writer, rng: &mut Rng) {
+    let degree = DEGREES.0 + rng.below(DEGREES.1 - DEGREES.0 + 1);
+    let order = degree + 1;
+    let extra = rng.below(MOST_EXTRA_POINTS.min(LONGEST_FEATURE_LINES - 2 * order) + 1);
+    let (anchor, at) = w.absolute_words(w.pos_mm);
+    if at != w.pos_mm {
+        let code = w.motion_code("G01");
+        w.line(&format!("{code}{anchor}"));
+        w.pos_mm = at;
+    }
+    let poly = polygon(w, rng, order + extra);
+    let count = poly.points.len();
+    let knots = fanuc_knots(rng, count, order);
+    if knots[order..count].windows(2).any(|k| k[0] == k[1]) {
+        w.has(Feature::RepeatedKnot);
+    }
+    w.has(Feature::Nurbs(degree as u8));
+    feed_line(w);
+    let weight_word = |wt: f64| {
+        if wt == 1.0 {
+            String::new()
+        } else {
+            format!(" R{}", num(wt, 3))
+        }
+    };
+    for (i, (p, wt)) in poly.points.iter().zip(&poly.weights).enumerate() {
+        let (words, _) = w.absolute_words(*p);
+        let k = num(knots[i], 3);
+        let text = if i == 0 {
+            format!("G06.2 P{order} K{k} {words}{}", weight_word(*wt))
+        } else {
+            format!("{words} K{k}{}", weight_word(*wt))
+        };
+        w.line(&text);
+    }
+    for k in &knots[count..] {
+        w.line(&format!("K{}", num(*k, 3)));
+    }
+    after(w, &poly);
+}
+
+/// Siemens BSPLINE of SD 2 or 3: the current position is the first point, every further
+/// point on its own block with PL (most of the time) and PW (rational curves).
+fn bspline(w: &mut Writer, rng: &mut Rng) {
+    let degree = SIEMENS_DEGREES.0 + rng.below(SIEMENS_DEGREES.1 - SIEMENS_DEGREES.0 + 1);
+    let extra = rng.below(MOST_EXTRA_POINTS + 1);
+    let poly = polygon(w, rng, degree + 1 + extra);
+    w.has(Feature::Nurbs(degree as u8));
+    feed_line(w);
+    for (i, (p, wt)) in poly.points.iter().zip(&poly.weights).enumerate().skip(1) {
+        let (words, _) = w.absolute_words(*p);
+        let mut text = if i == 1 {
+            format!("BSPLINE SD={degree} {words}")
+        } else {
+            words
+        };
+        if rng.chance(0.7) {
+            let pl = (rng.range(SPAN.0, SPAN.1) * 1000.0).round() / 1000.0;
+            text.push_str(&format!(" PL={}", num(pl, 3)));
+        }
+        if *wt != 1.0 {
+            text.push_str(&format!(" PW={}", num(*wt, 3)));
+        }
+        w.line(&text);
+    }
+    after(w, &poly);
+}
+
+/// A NURBS in the program's dialect.
+pub(super) fn curve(w: &mut Writer, rng: &mut Rng) {
+    match w.dialect {
+        CamDialect::LinuxCnc if rng.chance(0.25) => bezier(w, rng),
+        CamDialect::LinuxCnc => g5_2(w, rng),
+        CamDialect::Fanuc => g06_2(w, rng),
+        CamDialect::Siemens => bspline(w, rng),
+    }
+}
