@@ -43,20 +43,25 @@ const KNOWN_FAILURES: &[(u64, &str)] = &[];
 struct Outcome {
     seed: u64,
     result: Result<Passed, Failure>,
+    /// For a failure with controls: what the plan without them gives.
+    plain: String,
     features: Vec<Feature>,
 }
 
-/// Runs `case` and, when it fails with controls or under DYN-scaled limits, whether the plain
-/// plan (what `contour simulate --verify` checks) fails too.
-fn report(c: &Case, failure: &Failure) -> String {
-    let plain = if c.controls.is_empty() {
-        String::new()
-    } else {
-        match check_caught(&c.program, &c.machine, &[]) {
-            Ok(_) => String::from("\nwithout the controls the case passes"),
-            Err(f) => format!("\nwithout the controls: {f}"),
-        }
-    };
+/// For a case with controls that failed: whether the plain plan (no controls, what `contour
+/// simulate --verify` checks) fails too. Empty without controls.
+fn without_controls(c: &Case) -> String {
+    if c.controls.is_empty() {
+        return String::new();
+    }
+    match check_caught(&c.program, &c.machine, &[]) {
+        Ok(_) => String::from(" [with controls; without them it passes]"),
+        Err(f) => format!(" [with controls; without them: {f}]"),
+    }
+}
+
+/// The failure of `c` with everything needed to reproduce it.
+fn report(c: &Case, failure: &Failure, plain: &str) -> String {
     let ext = c.dialect.extension();
     let controls: Vec<String> = c.controls.iter().map(ToString::to_string).collect();
     format!(
@@ -90,12 +95,15 @@ fn run_seeds(seeds: std::ops::Range<u64>) -> Vec<Outcome> {
                     }
                     let c = case(seed);
                     let result = check_caught(&c.program, &c.machine, &c.controls);
+                    let mut plain = String::new();
                     if let Err(f) = &result {
-                        eprintln!("FAIL {}", report(&c, f));
+                        plain = without_controls(&c);
+                        eprintln!("FAIL {}", report(&c, f, &plain));
                     }
                     out.lock().unwrap().push(Outcome {
                         seed,
                         result,
+                        plain,
                         features: c.features,
                     });
                 }
@@ -126,7 +134,7 @@ fn assert_all_pass(seeds: std::ops::Range<u64>) {
                 worst.acceleration = worst.acceleration.max(p.peaks.acceleration);
                 worst.jerk = worst.jerk.max(p.peaks.jerk);
             }
-            Err(f) => failures.push(format!("seed {}: {f}", o.seed)),
+            Err(f) => failures.push(format!("seed {}: {f}{}", o.seed, o.plain)),
         }
     }
     let cover: Vec<String> = coverage.iter().map(|(f, n)| format!("{f:?} {n}")).collect();

@@ -131,7 +131,7 @@ pub fn case(seed: u64) -> Case {
     let dialect = CamDialect::ALL[rng.below(3)];
     let (lo, hi) = PROGRAM_LINES;
     let target_lines = lo + rng.below(hi - lo + 1);
-    let budget_s = rng.log_range(0.05, 0.6);
+    let budget_s = rng.log_range(0.04, 0.4);
     let mut w = text::Writer::new(dialect, &machine, seed, budget_s, target_lines);
     moves::program(&mut w, &mut rng);
     let controls = controls::controls(&mut rng, w.estimate_s);

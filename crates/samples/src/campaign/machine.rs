@@ -18,8 +18,7 @@ const INDEPENDENT_AXES: f64 = 0.3;
 /// `x` rounded to 3 significant digits (readable machine files; the writer keeps the value
 /// exactly).
 fn round3(x: f64) -> f64 {
-    let scale = 10f64.powf(x.abs().log10().floor() - 2.0);
-    (x / scale).round() * scale
+    format!("{x:.2e}").parse().expect("a number")
 }
 
 /// One value of `range` (log-uniform), or the shared `base` scaled by 0.5-1 and kept in the

@@ -305,12 +305,7 @@ fn arc(w: &mut Writer, rng: &mut Rng) {
         d
     };
     let turn = turn_rad(w.dir, start_dir);
-    // Centripetal acceleration and jerk limit the speed on small radii.
-    let s = w.slowest;
-    let on_circle = speed
-        .min((s.acceleration_mm_s2 * r).sqrt())
-        .min((s.jerk_mm_s3 * r * r).cbrt());
-    w.estimate(len, on_circle, turn);
+    w.estimate_curve(len, r, turn);
     w.moved(reached, dir);
 }
 
@@ -519,17 +514,16 @@ fn event(w: &mut Writer, rng: &mut Rng) {
     }
 }
 
-/// The program body: a rapid to a random start, a first feed and path mode, then features
+/// The program body: a rapid from the origin to a random start, a first feed and path mode, then features
 /// until the line target is reached.
 pub(super) fn program(w: &mut Writer, rng: &mut Rng) {
-    let start = [
-        rng.range(-50.0, 50.0),
-        rng.range(-50.0, 50.0),
-        rng.range(-20.0, 20.0),
-    ];
+    let rapid_mm_s = w.speed_mm_s(true);
+    let reach = rng.log_range(0.1, w.longest_mm(rapid_mm_s).max(0.11));
+    let start = random_dir(rng, false).map(|x| x * reach);
     let (words, reached) = w.axis_words(start, true);
     w.line(&format!("G0 {words}"));
     w.motion = Some("G0");
+    w.estimate(dist([0.0; 3], reached), rapid_mm_s, 0.0);
     w.pos_mm = reached;
     w.feed_mm_s = rng.log_range(FEED_MM_S.0, FEED_MM_S.1);
     w.feed_pending = true;

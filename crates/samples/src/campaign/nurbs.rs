@@ -36,6 +36,19 @@ impl Polygon {
     fn length_mm(&self) -> f64 {
         self.points.windows(2).map(|p| dist(p[0], p[1])).sum()
     }
+
+    /// About the tightest radius of the curve: the shorter leg over the turn at each inner
+    /// point.
+    fn tightest_radius_mm(&self) -> f64 {
+        self.points
+            .windows(3)
+            .map(|p| {
+                let (a, b) = (dist(p[0], p[1]), dist(p[1], p[2]));
+                let d = |i: usize, j: usize| unit([0, 1, 2].map(|k| p[j][k] - p[i][k]));
+                a.min(b) / turn_rad(d(0, 1), d(1, 2)).max(1e-3)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
 }
 
 /// A weight written with 3 decimals.
@@ -92,9 +105,7 @@ fn after(w: &mut Writer, poly: &Polygon) {
     let start_dir = unit([0, 1, 2].map(|i| poly.points[1][i] - poly.points[0][i]));
     let end_dir = unit([0, 1, 2].map(|i| poly.points[n - 1][i] - poly.points[n - 2][i]));
     let turn = turn_rad(w.dir, start_dir);
-    // Curvature slows the curve below the feed: count half the speed.
-    let speed = 0.5 * w.speed_mm_s(false);
-    w.estimate(poly.length_mm(), speed, turn);
+    w.estimate_curve(poly.length_mm(), poly.tightest_radius_mm(), turn);
     w.moved(poly.points[n - 1], end_dir);
     w.motion = None;
 }

@@ -323,6 +323,19 @@ impl Writer {
         self.estimate_s += len_mm / v + share * self.ramp_s(v);
     }
 
+    /// Adds a curve of `len_mm` whose tightest radius is about `radius_mm` to the estimate:
+    /// the centripetal acceleration and jerk hold the speed to half of `sqrt(a·r)` and
+    /// `cbrt(j·r²)` (the planner shares the limits between the tangential and the normal
+    /// terms).
+    pub(super) fn estimate_curve(&mut self, len_mm: f64, radius_mm: f64, turn_rad: f64) {
+        let s = self.slowest;
+        let speed = self
+            .speed_mm_s(false)
+            .min(0.5 * (s.acceleration_mm_s2 * radius_mm).sqrt())
+            .min(0.5 * (s.jerk_mm_s3 * radius_mm * radius_mm).cbrt());
+        self.estimate(len_mm, speed, turn_rad);
+    }
+
     /// Adds a stop (exact stop, dwell, event) at the current speed to the estimate.
     pub(super) fn estimate_stop(&mut self) {
         let v = self.speed_mm_s(false);
@@ -381,8 +394,11 @@ impl Writer {
         }
     }
 
-    /// True when the lines written reach the target.
+    /// True when the lines written reach the target, or the estimate the budget (once the
+    /// program has its fewest lines).
     pub(super) fn full(&self) -> bool {
-        self.lines.len() + 2 >= self.target_lines.max(PROGRAM_LINES.0)
+        let lines = self.lines.len() + 2;
+        lines >= self.target_lines.max(PROGRAM_LINES.0)
+            || lines >= PROGRAM_LINES.0 && self.estimate_s >= self.budget_s
     }
 }
