@@ -24,6 +24,8 @@
 
 #[path = "campaign/run.rs"]
 mod run;
+#[path = "campaign/shrink.rs"]
+mod shrink;
 
 use contour_machine::Machine;
 use contour_samples::campaign::{Case, Feature, case};
@@ -192,6 +194,28 @@ fn known_failures_still_fail() {
     assert!(
         now_pass.is_empty(),
         "remove from KNOWN_FAILURES, they pass now: {now_pass:?}"
+    );
+}
+
+/// Shrinks the failing case of `CAMPAIGN_SHRINK=SEED` and prints it (program, controls,
+/// machine): the start of a kept regression case.
+#[test]
+#[ignore = "a tool: CAMPAIGN_SHRINK=SEED shrinks that seed's failing case"]
+fn shrink_a_failing_seed() {
+    let seed = std::env::var("CAMPAIGN_SHRINK")
+        .expect("CAMPAIGN_SHRINK=SEED")
+        .parse()
+        .expect("a seed");
+    let c = case(seed);
+    let Some((program, controls, failure)) = shrink::shrink(&c.program, &c.machine, &c.controls)
+    else {
+        panic!("seed {seed} passes");
+    };
+    let controls: Vec<String> = controls.iter().map(ToString::to_string).collect();
+    println!(
+        "seed {seed}: {failure}\ncontrols: [{}]\n--- program ---\n{program}--- machine ---\n{}",
+        controls.join(", "),
+        c.machine.to_toml_string()
     );
 }
 
