@@ -1,9 +1,11 @@
 //! Every parsable program of the shared corpus (`../shared/gcode-corpus`: LinuxCNC's test and
 //! example programs, CAMotics' examples) planned (built for the machine, and with every corner
 //! blended), sampled at the machine period and verified
-//! against the programmed path and the built-in machine's limits: v and a at most 1 + 1e-6 of
+//! against the programmed path and the machine's limits: v and a at most 1 + 1e-6 of
 //! their limits, j at most 1.01 of its limit under SOFT, deviation at most the tolerance
-//! + 1e-6 mm, end point exact to 1e-9 mm.
+//! + 1e-6 mm, end point exact to 1e-9 mm. Twice: on the built-in machine and on a low-jerk
+//! one (X, Y 250 mm/s, 2000 mm/s², 50 000 mm/s³; Z 150, 1500, 30 000; 125 µs), each with
+//! its list of known failures.
 //!
 //! Jerk is checked where the samples ran under SOFT, as the plan's pieces say
 //! ([`verify::verify_executed`], as `contour simulate --verify` does).
@@ -18,18 +20,19 @@
 //! [`MAX_MOTION_S`] of motion are planned, sampled and verified only that far (listed as
 //! long; the end point is not checked), so what is verified never depends on timing. A plan
 //! cut while standing still piece after piece (not a dwell, which is one piece) fails: it
-//! would never end. A failure
-//! of a program not in [`KNOWN_FAILURES`] fails the test; a listed program that passes is
-//! printed so that the list gets pruned.
+//! would never end. A failure of a program not in the machine's list ([`KNOWN_FAILURES`],
+//! [`KNOWN_LOW_JERK_FAILURES`]) fails the test; a listed program that passes is printed so
+//! that the list gets pruned.
 
 mod common;
 
-use common::{PERIOD, limits, machine};
+use common::machine;
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Output, Program};
+use contour_plan::ceiling::{DynamicsTable, MachineLimits};
 use contour_plan::lookahead::Planner;
 use contour_plan::offline::{Builder, Input, plan_all, sample, sample_count};
-use contour_plan::{Piece, blend, verify};
+use contour_plan::{Limits, Piece, blend, verify};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::Mutex;
@@ -43,9 +46,73 @@ const MAX_MOTION_S: f64 = 20.0;
 /// Worker threads (CI has two cores).
 const THREADS: usize = 2;
 
-/// Corpus programs (relative to the corpus root) that fail today, with the violation. The
-/// planner is being fixed; remove an entry when its program passes.
+/// Corpus programs (relative to the corpus root) that fail today on the built-in machine, with
+/// the violation. The planner is being fixed; remove an entry when its program passes.
 const KNOWN_FAILURES: &[(&str, &str)] = &[];
+
+/// Corpus programs that fail today on the low-jerk machine ([`low_jerk`]), with the violation
+/// (built for the machine). (3D_Chips.ngc breaks the Z jerk limit, 1.059 x, only at 87 s,
+/// beyond what this test verifies.)
+const KNOWN_LOW_JERK_FAILURES: &[(&str, &str)] = &[
+    (
+        "linuxcnc/trajectory-planner/performance/circle_small_segments_ncd.ngc",
+        "jerk X 33 425 x the limit at t = 1.3582 s",
+    ),
+    (
+        "linuxcnc/trajectory-planner/performance/contour.ngc",
+        "jerk X 33 425 x the limit at t = 1.3582 s",
+    ),
+    (
+        "linuxcnc/nurbs/G6/Curva_Scrool_M_m1.ngc",
+        "jerk X 1.579 x the limit at t = 2.5281 s",
+    ),
+    (
+        "linuxcnc/nurbs/G6/Curva_Stella_m2-zx.ngc",
+        "jerk Z 1.139 x the limit at t = 2.8127 s",
+    ),
+    (
+        "linuxcnc/trajectory-planner/violation_checks/tangent_lines_smooth.ngc",
+        "velocity X 1.00008 x the limit at t = 0.1651 s",
+    ),
+];
+
+/// A machine the corpus runs on, with the programs known to fail on it.
+struct CorpusMachine {
+    name: &'static str,
+    limits: MachineLimits,
+    known_failures: &'static [(&'static str, &'static str)],
+}
+
+/// The built-in machine ([`common::machine`]).
+fn builtin() -> CorpusMachine {
+    CorpusMachine {
+        name: "built-in",
+        limits: machine(),
+        known_failures: KNOWN_FAILURES,
+    }
+}
+
+/// A gentle machine: X, Y 250 mm/s, 2000 mm/s², 50 000 mm/s³; Z 150, 1500, 30 000; 125 µs,
+/// no DYN factors, a 1 µm chord error.
+fn low_jerk() -> CorpusMachine {
+    let (xy, z) = ([250.0, 2000.0, 50_000.0], [150.0, 1500.0, 30_000.0]);
+    let axes = |k: usize| [xy[k], xy[k], z[k], 0.0, 0.0, 0.0];
+    CorpusMachine {
+        name: "low-jerk",
+        limits: MachineLimits {
+            limits: Limits {
+                velocity: axes(0),
+                rapid: axes(0),
+                acceleration: axes(1),
+                jerk: axes(2),
+            },
+            dynamics: DynamicsTable::default(),
+            period_s: 125e-6,
+            chord_mm: 0.001,
+        },
+        known_failures: KNOWN_LOW_JERK_FAILURES,
+    }
+}
 
 /// The corpus directory, `None` (with a message) when it is missing.
 fn corpus() -> Option<PathBuf> {
@@ -79,17 +146,22 @@ enum Outcome {
     Rejected(String),
 }
 
-/// Reads, plans, samples and verifies one program.
-fn run(file: &Path) -> Outcome {
-    check(&std::fs::read(file).unwrap())
+/// Reads, plans, samples and verifies one program on `m`.
+fn run(file: &Path, m: &MachineLimits) -> Outcome {
+    check_on(&std::fs::read(file).unwrap(), m)
 }
 
 /// Plans, samples and verifies the program `text` twice: built for the machine (corners
 /// blended only where that is faster than stopping, as `contour plan` and the daemon build
 /// it) and with every corner the tolerance allows blended (more tight blends to follow).
 fn check(text: &[u8]) -> Outcome {
-    match check_built(text, Builder::for_machine(machine())) {
-        Outcome::Passed(..) => match check_built(text, Builder::default()) {
+    check_on(text, &machine())
+}
+
+/// [`check`] on the machine `m`.
+fn check_on(text: &[u8], m: &MachineLimits) -> Outcome {
+    match check_built(text, Builder::for_machine(*m), m) {
+        Outcome::Passed(..) => match check_built(text, Builder::default(), m) {
             Outcome::Failed(why) => Outcome::Failed(format!("every corner blended: {why}")),
             other => other,
         },
@@ -98,8 +170,8 @@ fn check(text: &[u8]) -> Outcome {
     }
 }
 
-/// Plans, samples and verifies the program `text` as `b` builds it.
-fn check_built(text: &[u8], mut b: Builder) -> Outcome {
+/// Plans, samples and verifies the program `text` as `b` builds it, on `m`.
+fn check_built(text: &[u8], mut b: Builder, m: &MachineLimits) -> Outcome {
     let dialect = contour_gcode::dialect::detect(&text[..text.len().min(64 * 1024)]);
     for o in Program::new(text, dialect, InterpConfig::default()) {
         match o {
@@ -114,7 +186,8 @@ fn check_built(text: &[u8], mut b: Builder) -> Outcome {
     }
     let (programmed, inputs) = b.finish();
     // Planned as `offline::plan_all` does, stopping once the motion is too long.
-    let mut planner = Planner::new(machine(), 1000);
+    let mut planner = Planner::new(*m, 1000);
+    let period_s = m.period_s;
     let mut pieces = Vec::new();
     let mut inputs = inputs.into_iter();
     let mut whole = true;
@@ -167,22 +240,22 @@ fn check_built(text: &[u8], mut b: Builder) -> Outcome {
     let duration_s = last.t1_s;
     // A cut plan is sampled before the end of its last piece (which need not stop).
     let n = if whole {
-        sample_count(duration_s, PERIOD)
+        sample_count(duration_s, period_s)
     } else {
-        (duration_s / PERIOD).ceil() as u64
+        (duration_s / period_s).ceil() as u64
     };
     let mut cursor = 0;
     // Whether each sample's piece ran under SOFT (jerk is checked only there).
     let mut soft = Vec::with_capacity(n as usize);
     let samples: Vec<[f64; 6]> = (0..n)
         .map(|k| {
-            let position = sample(&pieces, k, PERIOD, &mut cursor).unwrap().position;
+            let position = sample(&pieces, k, period_s, &mut cursor).unwrap().position;
             let piece = pieces.get(cursor).or(pieces.last()).unwrap();
             soft.push(piece.segment.modes.soft);
             position
         })
         .collect();
-    let report = verify::verify_executed(&samples, &soft, PERIOD, &programmed, &limits());
+    let report = verify::verify_executed(&samples, &soft, period_s, &programmed, &m.limits);
     let tolerance = blend::max_tolerance(&programmed) + 1e-6;
     // A program without motion has no end point to reach, a cut one has not reached it.
     let end = if programmed.segments.is_empty() || !whole {
@@ -198,13 +271,23 @@ fn check_built(text: &[u8], mut b: Builder) -> Outcome {
             v.axis,
             v.value,
             v.allowed,
-            v.sample as f64 * PERIOD
+            v.sample as f64 * period_s
         )),
     }
 }
 
 #[test]
 fn every_corpus_program_is_within_limits_and_tolerance() {
+    corpus_within_limits(&builtin());
+}
+
+#[test]
+fn every_corpus_program_is_within_the_low_jerk_machines_limits() {
+    corpus_within_limits(&low_jerk());
+}
+
+/// Every corpus program within `m`'s limits and the tolerance, but for `m`'s known failures.
+fn corpus_within_limits(m: &CorpusMachine) {
     let Some(root) = corpus() else { return };
     let mut files = Vec::new();
     for tree in ["linuxcnc", "camotics"] {
@@ -244,7 +327,7 @@ fn every_corpus_program_is_within_limits_and_tolerance() {
             s.spawn(|| {
                 while let Some(&(_, i)) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
                     let started = Instant::now();
-                    let outcome = run(&files[i]);
+                    let outcome = run(&files[i], &m.limits);
                     let secs = started.elapsed().as_secs_f64();
                     let what = match &outcome {
                         Outcome::Passed(d, n, true) => {
@@ -256,7 +339,7 @@ fn every_corpus_program_is_within_limits_and_tolerance() {
                         Outcome::Failed(why) => format!("FAIL: {why}"),
                         Outcome::Rejected(why) => format!("rejected: {why}"),
                     };
-                    eprintln!("{}: {what} ({secs:.2} s)", rel(i));
+                    eprintln!("{}: {}: {what} ({secs:.2} s)", m.name, rel(i));
                     results.lock().unwrap().push((i, outcome));
                 }
             });
@@ -265,7 +348,7 @@ fn every_corpus_program_is_within_limits_and_tolerance() {
     let mut results = results.into_inner().unwrap();
     results.sort_by_key(|r| r.0);
 
-    let known = |name: &str| KNOWN_FAILURES.iter().any(|(f, _)| *f == name);
+    let known = |name: &str| m.known_failures.iter().any(|(f, _)| *f == name);
     let (mut passed, mut known_failed) = (0, 0);
     let (mut rejected, mut long, mut unexpected) = (Vec::new(), Vec::new(), Vec::new());
     let (mut motion_s, mut samples) = (0.0, 0u64);
@@ -280,7 +363,10 @@ fn every_corpus_program_is_within_limits_and_tolerance() {
                 motion_s += d;
                 samples += n;
                 if known(&name) {
-                    eprintln!("NOW PASSES: {name}: remove it from KNOWN_FAILURES");
+                    eprintln!(
+                        "NOW PASSES on the {} machine: {name}: remove it from its list",
+                        m.name
+                    );
                 }
             }
             Outcome::Failed(why) if known(&name) => {
@@ -297,14 +383,16 @@ fn every_corpus_program_is_within_limits_and_tolerance() {
         long.join("\n  ")
     );
     // (A filtered run holds only some of the listed programs.)
-    for (f, _) in KNOWN_FAILURES.iter().filter(|_| only.is_none()) {
+    for (f, _) in m.known_failures.iter().filter(|_| only.is_none()) {
         assert!(
             files.iter().any(|p| p.ends_with(f)),
-            "KNOWN_FAILURES lists {f}, not in the corpus"
+            "the {} machine's known failures list {f}, not in the corpus",
+            m.name
         );
     }
     eprintln!(
-        "corpus: {passed} passed ({} of them long: on their first {MAX_MOTION_S} s; {motion_s:.1} s of motion, {samples} samples), {} failed ({known_failed} known), {} rejected, of {} programs",
+        "corpus on the {} machine: {passed} passed ({} of them long: on their first {MAX_MOTION_S} s; {motion_s:.1} s of motion, {samples} samples), {} failed ({known_failed} known), {} rejected, of {} programs",
+        m.name,
         long.len(),
         known_failed + unexpected.len(),
         rejected.len(),
@@ -312,8 +400,9 @@ fn every_corpus_program_is_within_limits_and_tolerance() {
     );
     assert!(
         unexpected.is_empty(),
-        "{} corpus programs fail that are not in KNOWN_FAILURES:\n{}",
+        "{} corpus programs fail on the {} machine that are not in its known failures:\n{}",
         unexpected.len(),
+        m.name,
         unexpected.join("\n")
     );
 }
@@ -322,7 +411,7 @@ fn every_corpus_program_is_within_limits_and_tolerance() {
 /// corpus test; skipped (by [`corpus`]) when the corpus is missing.
 fn assert_corpus_program_passes(name: &str) {
     let Some(root) = corpus() else { return };
-    match run(&root.join(name)) {
+    match run(&root.join(name), &machine()) {
         Outcome::Passed(..) => {}
         Outcome::Failed(why) | Outcome::Rejected(why) => panic!("{name}: {why}"),
     }
