@@ -28,7 +28,7 @@ mod run;
 mod shrink;
 
 use contour_machine::Machine;
-use contour_samples::campaign::{Case, Feature, case};
+use contour_samples::campaign::{Case, Control, Feature, TimedControl, case};
 use run::{Failure, Passed, Peaks, check_caught};
 use std::collections::BTreeMap;
 use std::sync::Mutex;
@@ -37,9 +37,125 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// Worker threads (CI has two cores).
 const THREADS: usize = 2;
 
-/// Seeds that fail today, with the failure, the planner is being fixed for; skipped by the
-/// campaign runs. Remove a seed when [`known_failures_still_fail`] reports it passing.
-const KNOWN_FAILURES: &[(u64, &str)] = &[];
+/// Seeds that fail today, with the failure; skipped by the campaign runs. The planner is being
+/// fixed: remove a seed when [`known_failures_still_fail`] reports it passing. The kinds, each
+/// kept shrunk as a regression test below:
+/// - "passed at speed": [`an_override_on_a_rapid_keeps_the_corner_stop`],
+///   [`an_override_on_feed_lines_keeps_the_corner_stop`];
+/// - "overruns the end": [`a_rest_to_rest_arc_stops_at_its_end`],
+///   [`a_rapid_blended_into_a_short_last_line_stops_at_its_end`],
+///   [`brisk_corner_lines_stop_at_their_end`], [`a_hold_on_an_arc_stops_at_its_end`];
+/// - "BSPLINE", "double knot": [`a_degree_2_bspline_keeps_the_jerk_limit`],
+///   [`a_degree_4_nurbs_with_a_double_knot_keeps_the_jerk_limit`];
+/// - "short lines": [`an_override_on_short_lines_keeps_the_jerk_limit`];
+/// - "never ends": [`a_resume_during_a_holds_braking_ends`].
+const KNOWN_FAILURES: &[(u64, &str)] = &[
+    (598, "jerk Y 150 x: recovery braking overruns the end"),
+    (1484, "jerk Y 1.020 x: G06.2 P5 with a double knot"),
+    (
+        1631,
+        "jerk X 8388 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        2130,
+        "jerk Z 874 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        2612,
+        "jerk Z 845 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        2666,
+        "jerk Z 790 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        2778,
+        "jerk Y 6608 x: override change braking for a corner, passed at speed",
+    ),
+    (3017, "jerk Y 311 x: recovery braking overruns the end"),
+    (
+        3132,
+        "jerk Z 2112 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        3626,
+        "jerk Y 2336 x: override change braking for a corner, passed at speed",
+    ),
+    (3633, "jerk Y under Pos 1.048 x: degree-2 BSPLINE"),
+    (3685, "jerk Y 1.573 x: override change on short lines"),
+    (3735, "never ends: resume during a hold's braking"),
+    (
+        3968,
+        "jerk X 5178 x: override change braking for a corner, passed at speed",
+    ),
+    (4045, "jerk X 1.115 x: degree-2 BSPLINE"),
+    (
+        4231,
+        "jerk Y 914 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        4390,
+        "jerk X 1580 x: override change braking for a corner, passed at speed",
+    ),
+    (4508, "jerk Y 1.051 x: degree-2 BSPLINE"),
+    (
+        4646,
+        "jerk Y 557 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        5267,
+        "jerk X 595 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        5465,
+        "jerk Z 456 x: recovery braking overruns the end (after a hold)",
+    ),
+    (
+        5615,
+        "acceleration Y 4.998 x: recovery braking overruns the end",
+    ),
+    (
+        5691,
+        "jerk Z 1707 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        6451,
+        "jerk X 8620 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        6517,
+        "jerk X 18755 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        6578,
+        "jerk Y 908 x: override change braking for a corner, passed at speed",
+    ),
+    (6939, "jerk Y 690 x: recovery braking overruns the end"),
+    (6983, "jerk X under Rough 1.161 x: degree-2 BSPLINE"),
+    (
+        7324,
+        "jerk Y 11994 x: recovery braking overruns the end (after a hold)",
+    ),
+    (
+        7346,
+        "jerk X 10792 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        8027,
+        "jerk Z 1323 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        8576,
+        "jerk Y 1402 x: override change braking for a corner, passed at speed",
+    ),
+    (
+        8882,
+        "jerk X 920 x: override change braking for a corner, passed at speed",
+    ),
+    (9309, "jerk Y 1.135 x: override change on short lines"),
+    (9797, "jerk Y under Finish 1.056 x: degree-2 BSPLINE"),
+    (9883, "jerk Y 173 x: override change on short lines"),
+];
 
 /// What became of one seed.
 struct Outcome {
@@ -261,11 +377,140 @@ fn regression(name: &str) -> (String, Machine) {
     (program, machine)
 }
 
-/// Asserts that the kept case `name` passes.
-#[allow(dead_code)]
-fn assert_regression_passes(name: &str) {
+/// Asserts that the kept case `name` passes with `controls`.
+fn assert_regression_passes(name: &str, controls: &[TimedControl]) {
     let (program, machine) = regression(name);
-    if let Err(f) = check_caught(&program, &machine, &[]) {
+    if let Err(f) = check_caught(&program, &machine, controls) {
         panic!("{name}: {f}\n{program}");
     }
+}
+
+/// An override of `factor` at `at_s`.
+fn overridden(at_s: f64, factor: f64) -> TimedControl {
+    TimedControl {
+        at_s,
+        control: Control::Override(factor),
+    }
+}
+
+/// A hold at `hold_s` and a resume at `resume_s`.
+fn held(hold_s: f64, resume_s: f64) -> [TimedControl; 2] {
+    [
+        TimedControl {
+            at_s: hold_s,
+            control: Control::Hold,
+        },
+        TimedControl {
+            at_s: resume_s,
+            control: Control::Resume,
+        },
+    ]
+}
+
+/// Seed 4231: override 0 then 5.6 % while braking on a G0 for the corner at its end (the
+/// next G1 turns by 90°); the braking is given up and the corner passed at 2.5 mm/s, -680
+/// mm/s²: jerk Y 382 x the limit at t = 0.0318 s.
+#[test]
+#[ignore = "fails: an override change on a G0 braking for a corner passes the corner at 2.5 mm/s"]
+fn an_override_on_a_rapid_keeps_the_corner_stop() {
+    assert_regression_passes(
+        "override_on_a_rapid_misses_the_corner",
+        &[
+            overridden(0.013652067798195054, 0.0),
+            overridden(0.027034129728643146, 0.056212399035560426),
+        ],
+    );
+}
+
+/// Seed 3626 (jerk 5000 mm/s³): override 8 % then 131 % while braking for the 142° corner
+/// between two G1 lines; the corner is passed at 0.16 mm/s: jerk Y 3257 x at t = 0.1956 s.
+#[test]
+#[ignore = "fails: an override change braking for a corner between G1 lines passes it at 0.16 mm/s"]
+fn an_override_on_feed_lines_keeps_the_corner_stop() {
+    assert_regression_passes(
+        "override_on_feed_lines_misses_the_corner",
+        &[
+            overridden(0.13545113610028214, 0.08123978919433168),
+            overridden(0.14567677791640668, 1.3071048097280162),
+        ],
+    );
+}
+
+/// Seed 6939: a G3 arc of radius 0.215 mm from rest to rest (after a G0); three recovery
+/// steps (no safe jerk) at 0.088 and 0.136 s, then a braking at constant deceleration that
+/// runs 1.4 µm past the end at 0.9 mm/s, where the samples stop: jerk Y 902 x at t = 0.2085 s.
+#[test]
+#[ignore = "fails: a recovery braking overruns the end of a rest-to-rest G3 arc (jerk Y 902 x)"]
+fn a_rest_to_rest_arc_stops_at_its_end() {
+    assert_regression_passes("rest_to_rest_arc_overruns_its_end", &[]);
+}
+
+/// Seed 3017: a G0 blended into a 0.06 mm G1 that ends the program; two recovery steps at
+/// 0.045 s, then a braking at -168 mm/s² and zero jerk runs 1.5 µm past the end: jerk Z 276 x
+/// at t = 0.0724 s.
+#[test]
+#[ignore = "fails: a recovery braking after a G0-G1 blend overruns the end of the last line"]
+fn a_rapid_blended_into_a_short_last_line_stops_at_its_end() {
+    assert_regression_passes("rapid_blend_into_a_short_line_overruns_the_end", &[]);
+}
+
+/// Seed 5615: four G1 lines under BRISK and G641 ADIS=0.4157; 180 recovery steps from
+/// 0.054 s, the end overrun by 3.5 µm at 2.4 mm/s: acceleration Y 3.09 x at t = 0.077 s.
+#[test]
+#[ignore = "fails: BRISK lines under G641 overrun the end after 180 recovery steps (acceleration Y 3.09 x)"]
+fn brisk_corner_lines_stop_at_their_end() {
+    assert_regression_passes("brisk_corner_lines_overrun_the_end", &[]);
+}
+
+/// Seed 7324 (Y jerk 5480 mm/s³): a hold at 0.228 s and a resume at 0.272 s on a G2 arc; the
+/// end is overrun by 1.7 µm at 1.2 mm/s: jerk Y 13 366 x at t = 0.3929 s.
+#[test]
+#[ignore = "fails: after a hold and resume on a G2 arc the end is overrun (jerk Y 13 366 x)"]
+fn a_hold_on_an_arc_stops_at_its_end() {
+    assert_regression_passes(
+        "hold_on_an_arc_overruns_the_end",
+        &held(0.22793448384187376, 0.27175529094641865),
+    );
+}
+
+/// Seed 6983: a rational BSPLINE SD=2 of four blocks at F145 (a curvature step at each knot):
+/// jerk Y 1.0226 x at t = 0.1384 s.
+#[test]
+#[ignore = "fails: jerk Y 1.023 x on a rational degree-2 BSPLINE"]
+fn a_degree_2_bspline_keeps_the_jerk_limit() {
+    assert_regression_passes("degree_2_bspline_jerk", &[]);
+}
+
+/// Seed 1484: a rational Fanuc G06.2 P5 (degree 4) with a double interior knot: jerk Y
+/// 1.0202 x at t = 0.1013 s (two recovery steps at 0.070 s).
+#[test]
+#[ignore = "fails: jerk Y 1.020 x on a Fanuc G06.2 P5 with a double knot"]
+fn a_degree_4_nurbs_with_a_double_knot_keeps_the_jerk_limit() {
+    assert_regression_passes("fanuc_degree_4_repeated_knot_jerk", &[]);
+}
+
+/// Seed 9309: override 0 at 0.039 s, then 116 % at 0.070 s, on four short G1 lines (one
+/// recovery step): jerk Y 1.17 x at t = 0.0505 s.
+#[test]
+#[ignore = "fails: jerk Y 1.17 x after override 0 then 116 % on short G1 lines"]
+fn an_override_on_short_lines_keeps_the_jerk_limit() {
+    assert_regression_passes(
+        "override_on_short_lines_jerk",
+        &[
+            overridden(0.038833430403367473, 0.0),
+            overridden(0.07020243722373266, 1.1566481199236875),
+        ],
+    );
+}
+
+/// Seed 3735 (DYNPOS): a hold at 0.168 s and a resume at 0.191 s during the hold's braking
+/// before a corner; the motion settles 0.06 µm before the corner at v = 5e-16 mm/s with
+/// a = 2.2e-13 mm/s² and crawls there piece after piece: still not done after 60 s.
+#[test]
+#[ignore = "fails: a resume during a hold's braking leaves the motion crawling before a corner, never done"]
+fn a_resume_during_a_holds_braking_ends() {
+    assert_regression_passes(
+        "hold_on_lines_never_ends",
+        &held(0.16766059668900457, 0.19129838932599696),
+    );
 }

@@ -1,17 +1,35 @@
 //! Shrinks a failing case: drops program lines and controls one at a time while the case
-//! still fails the same way (the same bound, or the same kind of refusal), until nothing more
-//! can go.
+//! still fails the same way (the same bound, as grossly, or the same kind of refusal), until
+//! nothing more can go.
 
 use super::run::{Failure, check_caught};
 use contour_machine::Machine;
 use contour_samples::campaign::TimedControl;
 use std::mem::discriminant;
 
-/// True when `a` and `b` are the same kind of failure: the same bound broken (any axis, any
-/// scope), or the same refusal.
+/// A bound broken by at least this factor is broken grossly (a planner failure, not a
+/// margin).
+const GROSS: f64 = 2.0;
+
+/// True when `a` and `b` are the same kind of failure: the same bound broken (any axis), both
+/// grossly or both not, or the same refusal.
 fn same_kind(a: &Failure, b: &Failure) -> bool {
+    let gross = |value: f64, allowed: f64| value >= GROSS * allowed;
     match (a, b) {
-        (Failure::Limit { check: x, .. }, Failure::Limit { check: y, .. }) => x == y,
+        (
+            Failure::Limit {
+                check: x,
+                value: vx,
+                allowed: ax,
+                ..
+            },
+            Failure::Limit {
+                check: y,
+                value: vy,
+                allowed: ay,
+                ..
+            },
+        ) => x == y && gross(*vx, *ax) == gross(*vy, *ay),
         _ => discriminant(a) == discriminant(b),
     }
 }

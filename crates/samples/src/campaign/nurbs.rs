@@ -26,6 +26,9 @@ const REPEATED_KNOT: f64 = 0.2;
 /// Share of repeats allowed to reach the degree (a knot where the curve is only C0).
 const FULL_MULTIPLICITY: f64 = 0.15;
 
+/// The motion "code" of an open BSPLINE.
+const BSPLINE: &str = "BSPLINE";
+
 /// A curve's control points (the first is the current position) and weights.
 struct Polygon {
     points: Vec<[f64; 3]>,
@@ -245,6 +248,10 @@ fn bspline(w: &mut Writer, rng: &mut Rng) {
     let extra = rng.below(MOST_EXTRA_POINTS + 1);
     let poly = polygon(w, rng, degree + 1 + extra);
     w.has(Feature::Nurbs(degree as u8));
+    // BSPLINE is modal: a block without axes (the feed) ends the curve before.
+    if w.motion == Some(BSPLINE) {
+        w.feed_pending = true;
+    }
     feed_line(w);
     for (i, (p, wt)) in poly.points.iter().zip(&poly.weights).enumerate().skip(1) {
         let (words, _) = w.absolute_words(*p);
@@ -263,6 +270,7 @@ fn bspline(w: &mut Writer, rng: &mut Rng) {
         w.line(&text);
     }
     after(w, &poly);
+    w.motion = Some(BSPLINE);
 }
 
 /// A NURBS in the program's dialect.

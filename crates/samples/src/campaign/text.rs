@@ -105,7 +105,7 @@ pub(super) struct Writer {
     pub(super) incremental: bool,
     /// The active plane.
     pub(super) plane: Plane,
-    /// The motion code in force ("G0", "G1", "G2", "G3"), `None` after a curve.
+    /// The motion code in force ("G0", "G1", "G2", "G3", "BSPLINE"), `None` after other curves.
     pub(super) motion: Option<&'static str>,
     /// The programmed feed, mm/s (0 before the first F).
     pub(super) feed_mm_s: f64,
