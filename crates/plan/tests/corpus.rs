@@ -3,9 +3,9 @@
 //! blended), sampled at the machine period and verified
 //! against the programmed path and the machine's limits: v and a at most 1 + 1e-6 of
 //! their limits, j at most 1.01 of its limit under SOFT, deviation at most the tolerance
-//! + 1e-6 mm, end point exact to 1e-9 mm. Twice: on the built-in machine and on a low-jerk
-//! one (X, Y 250 mm/s, 2000 mm/s², 50 000 mm/s³; Z 150, 1500, 30 000; 125 µs), each with
-//! its list of known failures.
+//! plus 1e-6 mm, end point exact to 1e-9 mm. Twice: on the built-in machine and on a
+//! low-jerk one (X, Y 250 mm/s, 2000 mm/s², 50 000 mm/s³; Z 150, 1500, 30 000; 125 µs), each
+//! with its list of known failures.
 //!
 //! Jerk is checked where the samples ran under SOFT, as the plan's pieces say
 //! ([`verify::verify_executed`], as `contour simulate --verify` does).

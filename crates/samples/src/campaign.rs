@@ -39,12 +39,13 @@ mod text;
 use crate::cam::CamDialect;
 use crate::rng::Rng;
 use contour_machine::Machine;
+use std::ops::RangeInclusive;
 
 pub use controls::{Control, TimedControl};
 
 /// Shortest and longest code-line target of a program (the last feature may run past the
-/// target by up to [`moves::LONGEST_FEATURE_LINES`]).
-pub const PROGRAM_LINES: (usize, usize) = (5, 40);
+/// target by up to 14 lines, a Fanuc NURBS of order 6 with its knot blocks).
+pub const PROGRAM_LINES: RangeInclusive<usize> = 5..=40;
 
 /// What a case contains, for coverage counts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -129,8 +130,7 @@ pub fn case(seed: u64) -> Case {
     let mut rng = Rng::new(seed, 0xCA3B_A16E);
     let machine = machine::machine(&mut rng, seed);
     let dialect = CamDialect::ALL[rng.below(3)];
-    let (lo, hi) = PROGRAM_LINES;
-    let target_lines = lo + rng.below(hi - lo + 1);
+    let target_lines = rng.pick(&PROGRAM_LINES);
     let budget_s = rng.log_range(0.04, 0.4);
     let mut w = text::Writer::new(dialect, &machine, seed, budget_s, target_lines);
     moves::program(&mut w, &mut rng);

@@ -1,5 +1,16 @@
 //! The seeded PRNG of the generators.
 
+use std::ops::RangeInclusive;
+
+/// A range of values, `[lo, hi)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Span {
+    /// Lowest value.
+    pub(crate) lo: f64,
+    /// Highest value (excluded).
+    pub(crate) hi: f64,
+}
+
 /// splitmix64: a tiny, well-mixed 64-bit generator (Steele, Lea, Flood 2014).
 pub(crate) struct Rng(u64);
 
@@ -57,5 +68,15 @@ impl Rng {
     /// Uniform in `0..n` (`n > 0`).
     pub(crate) fn below(&mut self, n: usize) -> usize {
         ((self.unit() * n as f64) as usize).min(n - 1)
+    }
+
+    /// Log-uniform in `span` (`span.lo > 0`).
+    pub(crate) fn log_in(&mut self, span: Span) -> f64 {
+        self.log_range(span.lo, span.hi)
+    }
+
+    /// Uniform in `range`.
+    pub(crate) fn pick(&mut self, range: &RangeInclusive<usize>) -> usize {
+        range.start() + self.below(range.end() - range.start() + 1)
     }
 }

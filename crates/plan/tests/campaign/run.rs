@@ -238,13 +238,14 @@ pub fn plan(
     let (mut next, mut factor, mut released) = (0, 1.0, false);
     loop {
         while planner.wants_input() {
-            let pushed = match inputs.next() {
-                Some(Input::Segment(s)) => planner.push_segment(s),
-                Some(Input::Stop) => Ok(planner.push_stop()),
-                Some(Input::Dwell(d)) => Ok(planner.push_dwell(d)),
-                None => Ok(planner.finish()),
-            };
-            pushed.map_err(|e| Failure::CannotPlan(format!("line {}: {:?}", e.line, e.error)))?;
+            match inputs.next() {
+                Some(Input::Segment(s)) => planner
+                    .push_segment(s)
+                    .map_err(|e| Failure::CannotPlan(format!("line {}: {:?}", e.line, e.error)))?,
+                Some(Input::Stop) => planner.push_stop(),
+                Some(Input::Dwell(d)) => planner.push_dwell(d),
+                None => planner.finish(),
+            }
         }
         let t_s = pieces.last().map_or(0.0, |p| p.t1_s);
         while let Some(c) = controls.get(next).filter(|c| c.at_s <= t_s) {

@@ -1,14 +1,23 @@
 //! The random machine of a case.
 
-use crate::rng::Rng;
+use crate::rng::{Rng, Span};
 use contour_machine::{AxisLimits, DynamicsFactors, Machine};
 
 /// Range of the axis velocity limits, mm/s.
-pub const VELOCITY_MM_S: (f64, f64) = (50.0, 500.0);
+pub const VELOCITY_MM_S: Span = Span {
+    lo: 50.0,
+    hi: 500.0,
+};
 /// Range of the axis acceleration limits, mm/s².
-pub const ACCELERATION_MM_S2: (f64, f64) = (500.0, 10_000.0);
+pub const ACCELERATION_MM_S2: Span = Span {
+    lo: 500.0,
+    hi: 10_000.0,
+};
 /// Range of the axis jerk limits, mm/s³ (100× from the gentlest to the stiffest).
-pub const JERK_MM_S3: (f64, f64) = (5_000.0, 500_000.0);
+pub const JERK_MM_S3: Span = Span {
+    lo: 5_000.0,
+    hi: 500_000.0,
+};
 /// The interpolation periods drawn, µs.
 const PERIODS_US: [u32; 2] = [125, 250];
 /// Share of machines whose axes are drawn independently (the others scale one draw per
@@ -23,12 +32,12 @@ fn round3(x: f64) -> f64 {
 
 /// One value of `range` (log-uniform), or the shared `base` scaled by 0.5-1 and kept in the
 /// range.
-fn draw(rng: &mut Rng, range: (f64, f64), base: Option<f64>) -> f64 {
+fn draw(rng: &mut Rng, range: Span, base: Option<f64>) -> f64 {
     let v = match base {
-        Some(b) => (b * rng.range(0.5, 1.0)).max(range.0),
-        None => rng.log_range(range.0, range.1),
+        Some(b) => (b * rng.range(0.5, 1.0)).max(range.lo),
+        None => rng.log_in(range),
     };
-    round3(v.clamp(range.0, range.1))
+    round3(v.clamp(range.lo, range.hi))
 }
 
 /// Acceleration and jerk factors of a DYN mode, each in `[lo, 1]`.
@@ -51,7 +60,7 @@ pub(super) fn machine(rng: &mut Rng, seed: u64) -> Machine {
     m.tolerance.path_mm = round3(rng.log_range(0.002, 0.05));
     m.tolerance.chord_mm = round3(rng.log_range(0.0005, 0.005));
     let shared = !rng.chance(INDEPENDENT_AXES);
-    let base = |rng: &mut Rng, range: (f64, f64)| shared.then(|| rng.log_range(range.0, range.1));
+    let base = |rng: &mut Rng, range: Span| shared.then(|| rng.log_in(range));
     let (v, a, j) = (
         base(rng, VELOCITY_MM_S),
         base(rng, ACCELERATION_MM_S2),

@@ -5,7 +5,7 @@ use super::Feature;
 use super::nurbs;
 use super::text::{BOX_MM, Plane, SEGMENT_MM, Writer, dist, num};
 use crate::cam::CamDialect;
-use crate::rng::Rng;
+use crate::rng::{Rng, Span};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// Most code lines one feature writes (a Fanuc NURBS of order 6 with its knot blocks).
@@ -16,13 +16,19 @@ const LONGEST_DENSE_RUN: usize = 12;
 /// Longest line of a dense run, mm.
 const DENSE_LINE_MM: f64 = 0.5;
 /// Feeds drawn, mm/s (F120 to F60000 in mm/min; above the axis limits at times).
-const FEED_MM_S: (f64, f64) = (2.0, 1000.0);
+const FEED_MM_S: Span = Span {
+    lo: 2.0,
+    hi: 1000.0,
+};
 /// Dwells drawn, s.
-const DWELL_S: (f64, f64) = (0.001, 0.05);
+const DWELL_S: Span = Span {
+    lo: 0.001,
+    hi: 0.05,
+};
 /// Blend tolerances drawn (G64 P, ADIS, CTOL, CYCLE832), mm.
-const TOLERANCE_MM: (f64, f64) = (0.001, 0.5);
+const TOLERANCE_MM: Span = Span { lo: 0.001, hi: 0.5 };
 /// Arc radii drawn, mm.
-const RADIUS_MM: (f64, f64) = (0.05, 30.0);
+const RADIUS_MM: Span = Span { lo: 0.05, hi: 30.0 };
 
 /// `v` scaled to unit length (zero stays zero).
 pub(super) fn unit(v: [f64; 3]) -> [f64; 3] {
@@ -124,6 +130,13 @@ fn feed_suffix(w: &mut Writer) -> String {
     }
 }
 
+/// A segment length, log-uniform from the shortest to the longest the budget leaves at
+/// `speed_mm_s`, mm.
+fn segment_mm(w: &Writer, rng: &mut Rng, speed_mm_s: f64) -> f64 {
+    let longest = w.longest_mm(speed_mm_s).max(SEGMENT_MM.lo * 1.01);
+    rng.log_range(SEGMENT_MM.lo, longest)
+}
+
 /// One G1 line of `len_mm` along `dir` (turning `turn` from the move before); false when
 /// rounding left nothing to move.
 fn line_along(w: &mut Writer, dir: [f64; 3], len_mm: f64, prefix: &str) -> bool {
@@ -167,7 +180,7 @@ fn corners(w: &mut Writer, rng: &mut Rng) {
     for _ in 0..n {
         let dir = corner_turn(rng, w.dir, planar);
         let speed = w.speed_mm_s(false);
-        let len = rng.log_range(SEGMENT_MM.0, w.longest_mm(speed).max(SEGMENT_MM.0 * 1.01));
+        let len = segment_mm(w, rng, speed);
         line_along(w, dir, len, "");
     }
 }
@@ -183,7 +196,7 @@ fn dense(w: &mut Writer, rng: &mut Rng) {
         let dir = turned(rng, w.dir, angle, planar);
         let speed = w.speed_mm_s(false);
         let longest = w.longest_mm(speed).min(DENSE_LINE_MM);
-        let len = rng.log_range(SEGMENT_MM.0, longest.max(SEGMENT_MM.0 * 1.01));
+        let len = rng.log_range(SEGMENT_MM.lo, longest.max(SEGMENT_MM.lo * 1.01));
         line_along(w, dir, len, "");
     }
 }
@@ -214,8 +227,8 @@ fn arc(w: &mut Writer, rng: &mut Rng) {
     let speed = w.speed_mm_s(false);
     let longest = w.longest_mm(speed);
     let radius_mm = rng
-        .log_range(RADIUS_MM.0, RADIUS_MM.1)
-        .min((longest / sweep).max(RADIUS_MM.0));
+        .log_range(RADIUS_MM.lo, RADIUS_MM.hi)
+        .min((longest / sweep).max(RADIUS_MM.lo));
     let lift_mm = if rng.chance(0.5) {
         0.0
     } else {
@@ -312,7 +325,7 @@ fn arc(w: &mut Writer, rng: &mut Rng) {
 /// A dwell of 1-50 ms in the dialect's form.
 fn dwell(w: &mut Writer, rng: &mut Rng) {
     w.has(Feature::Dwell);
-    let s = rng.log_range(DWELL_S.0, DWELL_S.1);
+    let s = rng.log_in(DWELL_S);
     let text = match w.dialect {
         CamDialect::LinuxCnc => format!("G4 P{}", num(s, 4)),
         CamDialect::Fanuc if rng.chance(0.5) => format!("G04 X{}", num(s, 4)),
@@ -326,10 +339,7 @@ fn dwell(w: &mut Writer, rng: &mut Rng) {
 
 /// A random blend tolerance, mm, as written in program units.
 fn tolerance_word(w: &Writer, rng: &mut Rng) -> String {
-    w.len_word(
-        rng.log_range(TOLERANCE_MM.0, TOLERANCE_MM.1)
-            .max(w.unit_mm() * 1e-4),
-    )
+    w.len_word(rng.log_in(TOLERANCE_MM).max(w.unit_mm() * 1e-4))
 }
 
 /// A new path-control mode (blending with a tolerance, or exact path) in the dialect's form.
@@ -363,7 +373,7 @@ fn exact_stop(w: &mut Writer, rng: &mut Rng) {
     let planar = rng.chance(0.5);
     let dir = corner_turn(rng, w.dir, planar);
     let speed = w.speed_mm_s(false);
-    let len = rng.log_range(SEGMENT_MM.0, w.longest_mm(speed).max(SEGMENT_MM.0 * 1.01));
+    let len = segment_mm(w, rng, speed);
     if one_shot {
         let g9 = if w.dialect == CamDialect::Fanuc {
             "G09 "
@@ -383,7 +393,7 @@ fn exact_stop(w: &mut Writer, rng: &mut Rng) {
     for _ in 0..1 + rng.below(3) {
         let planar = rng.chance(0.5);
         let dir = corner_turn(rng, w.dir, planar);
-        let len = rng.log_range(SEGMENT_MM.0, w.longest_mm(speed).max(SEGMENT_MM.0 * 1.01));
+        let len = segment_mm(w, rng, speed);
         if line_along(w, dir, len, "") {
             w.estimate_stop();
         }
@@ -399,11 +409,11 @@ fn feed_change(w: &mut Writer, rng: &mut Rng) {
         w.has(Feature::InverseTime);
         w.line("G93");
         w.inverse_time = true;
-        let (speed, feed) = (w.feed_mm_s, rng.log_range(FEED_MM_S.0, FEED_MM_S.1));
+        let (speed, feed) = (w.feed_mm_s, rng.log_in(FEED_MM_S));
         w.feed_mm_s = feed;
         for _ in 0..1 + rng.below(3) {
             let dir = corner_turn(rng, w.dir, true);
-            let len = rng.log_range(SEGMENT_MM.0, w.longest_mm(feed).max(SEGMENT_MM.0 * 1.01));
+            let len = segment_mm(w, rng, feed);
             line_along(w, dir, len, "");
         }
         w.inverse_time = false;
@@ -412,7 +422,7 @@ fn feed_change(w: &mut Writer, rng: &mut Rng) {
         w.feed_pending = true;
         return;
     }
-    w.feed_mm_s = rng.log_range(FEED_MM_S.0, FEED_MM_S.1);
+    w.feed_mm_s = rng.log_in(FEED_MM_S);
     w.feed_pending = true;
 }
 
@@ -446,7 +456,7 @@ fn incremental(w: &mut Writer, rng: &mut Rng) {
 fn rapid(w: &mut Writer, rng: &mut Rng) {
     w.has(Feature::Rapid);
     let speed = w.speed_mm_s(true);
-    let len = rng.log_range(SEGMENT_MM.0, w.longest_mm(speed).max(SEGMENT_MM.0 * 1.01));
+    let len = segment_mm(w, rng, speed);
     let dir = kept_in_box(w.pos_mm, corner_turn(rng, w.dir, false), len);
     let target = [0, 1, 2].map(|i| w.pos_mm[i] + dir[i] * len);
     let (words, reached) = w.axis_words(target, false);
@@ -525,7 +535,7 @@ pub(super) fn program(w: &mut Writer, rng: &mut Rng) {
     w.motion = Some("G0");
     w.estimate(dist([0.0; 3], reached), rapid_mm_s, 0.0);
     w.pos_mm = reached;
-    w.feed_mm_s = rng.log_range(FEED_MM_S.0, FEED_MM_S.1);
+    w.feed_mm_s = rng.log_in(FEED_MM_S);
     w.feed_pending = true;
     path_mode(w, rng);
     while !w.full() {

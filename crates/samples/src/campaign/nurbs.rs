@@ -6,11 +6,12 @@ use super::Feature;
 use super::moves::{LONGEST_FEATURE_LINES, random_dir, turn_rad, turned, unit};
 use super::text::{Plane, Writer, dist, num};
 use crate::cam::CamDialect;
-use crate::rng::Rng;
+use crate::rng::{Rng, Span};
+use std::ops::RangeInclusive;
 
 /// Degrees drawn: 2-5 (Siemens BSPLINE: SD 2 or 3).
-const DEGREES: (usize, usize) = (2, 5);
-const SIEMENS_DEGREES: (usize, usize) = (2, 3);
+const DEGREES: RangeInclusive<usize> = 2..=5;
+const SIEMENS_DEGREES: RangeInclusive<usize> = 2..=3;
 /// Most control points beyond the fewest the degree needs.
 const MOST_EXTRA_POINTS: usize = 5;
 /// Longest control leg, mm.
@@ -18,9 +19,9 @@ const LONGEST_LEG_MM: f64 = 15.0;
 /// Shortest control leg, mm.
 const SHORTEST_LEG_MM: f64 = 0.05;
 /// Weights of rational curves (Siemens PW allows at most 3).
-const WEIGHT: (f64, f64) = (0.3, 3.0);
+const WEIGHT: Span = Span { lo: 0.3, hi: 3.0 };
 /// Knot spans and PL intervals drawn.
-const SPAN: (f64, f64) = (0.3, 3.0);
+const SPAN: Span = Span { lo: 0.3, hi: 3.0 };
 /// Share of Fanuc interior knots that repeat the one before.
 const REPEATED_KNOT: f64 = 0.2;
 /// Share of repeats allowed to reach the degree (a knot where the curve is only C0).
@@ -56,7 +57,7 @@ impl Polygon {
 
 /// A weight written with 3 decimals.
 fn weight(rng: &mut Rng) -> f64 {
-    (rng.log_range(WEIGHT.0, WEIGHT.1) * 1000.0).round() / 1000.0
+    (rng.log_in(WEIGHT) * 1000.0).round() / 1000.0
 }
 
 /// `count` control points from the current position: a walk of legs of 0.05-15 mm (as the
@@ -115,7 +116,7 @@ fn after(w: &mut Writer, poly: &Polygon) {
 
 /// LinuxCNC G5.2 ... G5.3 of degree 2-5 (L3-L6), all three axes on every point.
 fn g5_2(w: &mut Writer, rng: &mut Rng) {
-    let degree = DEGREES.0 + rng.below(DEGREES.1 - DEGREES.0 + 1);
+    let degree = rng.pick(&DEGREES);
     let order = degree + 1;
     let extra = rng.below(MOST_EXTRA_POINTS + 1);
     let poly = polygon(w, rng, order + extra);
@@ -187,12 +188,12 @@ fn fanuc_knots(rng: &mut Rng, count: usize, order: usize) -> Vec<f64> {
         if t > 0.0 && run < most && rng.chance(REPEATED_KNOT) {
             run += 1;
         } else {
-            t += (rng.range(SPAN.0, SPAN.1) * 1000.0).round() / 1000.0;
+            t += (rng.range(SPAN.lo, SPAN.hi) * 1000.0).round() / 1000.0;
             run = 1;
         }
         knots.push(t);
     }
-    let end = t + (rng.range(SPAN.0, SPAN.1) * 1000.0).round() / 1000.0;
+    let end = t + (rng.range(SPAN.lo, SPAN.hi) * 1000.0).round() / 1000.0;
     knots.extend(std::iter::repeat_n(end, order));
     knots
 }
@@ -201,7 +202,7 @@ fn fanuc_knots(rng: &mut Rng, count: usize, order: usize) -> Vec<f64> {
 /// current position (an anchor G01 puts it on the program's grid), then the points with
 /// their knots and weights, then `order` knot-only blocks.
 fn g06_2(w: &mut Writer, rng: &mut Rng) {
-    let degree = DEGREES.0 + rng.below(DEGREES.1 - DEGREES.0 + 1);
+    let degree = rng.pick(&DEGREES);
     let order = degree + 1;
     let extra = rng.below(MOST_EXTRA_POINTS.min(LONGEST_FEATURE_LINES - 2 * order) + 1);
     let (anchor, at) = w.absolute_words(w.pos_mm);
@@ -244,7 +245,7 @@ fn g06_2(w: &mut Writer, rng: &mut Rng) {
 /// Siemens BSPLINE of SD 2 or 3: the current position is the first point, every further
 /// point on its own block with PL (most of the time) and PW (rational curves).
 fn bspline(w: &mut Writer, rng: &mut Rng) {
-    let degree = SIEMENS_DEGREES.0 + rng.below(SIEMENS_DEGREES.1 - SIEMENS_DEGREES.0 + 1);
+    let degree = rng.pick(&SIEMENS_DEGREES);
     let extra = rng.below(MOST_EXTRA_POINTS + 1);
     let poly = polygon(w, rng, degree + 1 + extra);
     w.has(Feature::Nurbs(degree as u8));
@@ -261,7 +262,7 @@ fn bspline(w: &mut Writer, rng: &mut Rng) {
             words
         };
         if rng.chance(0.7) {
-            let pl = (rng.range(SPAN.0, SPAN.1) * 1000.0).round() / 1000.0;
+            let pl = (rng.range(SPAN.lo, SPAN.hi) * 1000.0).round() / 1000.0;
             text.push_str(&format!(" PL={}", num(pl, 3)));
         }
         if *wt != 1.0 {

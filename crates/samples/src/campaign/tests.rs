@@ -40,7 +40,7 @@ fn every_program_is_accepted_and_detected_as_its_dialect() {
         );
         let e = errors(&c);
         assert!(e.is_empty(), "seed {seed}: {e:?}\n{}", c.program);
-        let (lo, hi) = PROGRAM_LINES;
+        let (lo, hi) = (*PROGRAM_LINES.start(), *PROGRAM_LINES.end());
         assert!(
             (lo..=hi + moves::LONGEST_FEATURE_LINES).contains(&c.code_lines),
             "seed {seed}: {} code lines",

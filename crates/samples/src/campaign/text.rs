@@ -5,6 +5,7 @@
 use super::controls::TimedControl;
 use super::{Feature, PROGRAM_LINES};
 use crate::cam::CamDialect;
+use crate::rng::Span;
 use contour_machine::Machine;
 use std::fmt::Write as _;
 
@@ -14,7 +15,7 @@ const INCH_DECIMALS: usize = 5;
 /// Millimetres per inch.
 pub(super) const MM_PER_INCH: f64 = 25.4;
 /// Shortest and longest segment, mm.
-pub(super) const SEGMENT_MM: (f64, f64) = (0.01, 50.0);
+pub(super) const SEGMENT_MM: Span = Span { lo: 0.01, hi: 50.0 };
 /// Longest estimated time of one move, s.
 const LONGEST_MOVE_S: f64 = 0.25;
 /// Shortest time per move the budget shrinks the moves to, s.
@@ -346,7 +347,7 @@ impl Writer {
     pub(super) fn longest_mm(&self, speed_mm_s: f64) -> f64 {
         let left_s = (self.budget_s - self.estimate_s) / self.lines_left().max(1) as f64;
         let t = left_s.clamp(SHORTEST_MOVE_S, LONGEST_MOVE_S);
-        (speed_mm_s * t).clamp(SEGMENT_MM.0, SEGMENT_MM.1)
+        (speed_mm_s * t).clamp(SEGMENT_MM.lo, SEGMENT_MM.hi)
     }
 
     /// The finished program: dialect start, comments, code lines, end.
@@ -398,7 +399,7 @@ impl Writer {
     /// program has its fewest lines).
     pub(super) fn full(&self) -> bool {
         let lines = self.lines.len() + 2;
-        lines >= self.target_lines.max(PROGRAM_LINES.0)
-            || lines >= PROGRAM_LINES.0 && self.estimate_s >= self.budget_s
+        lines >= self.target_lines.max(*PROGRAM_LINES.start())
+            || lines >= *PROGRAM_LINES.start() && self.estimate_s >= self.budget_s
     }
 }
