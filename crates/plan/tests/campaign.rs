@@ -5,11 +5,12 @@
 //! DYN modes' scaled limits too), deviation within the tolerance, end point exact, no refusal,
 //! no panic, an end.
 //!
-//! [`ten_thousand_cases_keep_every_limit`] runs seeds `0..10_000` (about a minute in the dev
-//! profile on two cores); [`two_hundred_thousand_cases_keep_every_limit`] (ignored) seeds
-//! `0..200_000`, or the range in `CAMPAIGN_SEEDS=START..END`. Both skip exactly the seeds of
-//! [`KNOWN_FAILURES`]; [`known_failures_still_fail`] (ignored) runs those and says which pass
-//! now. A failure prints the seed, the machine and the program, and how to reproduce it:
+//! [`ten_thousand_cases_keep_every_limit`] runs seeds `0..10_000` (about 85 s of CPU in the
+//! dev profile, 45 s on two idle cores); [`two_hundred_thousand_cases_keep_every_limit`]
+//! (ignored) seeds `0..200_000`, or the range in `CAMPAIGN_SEEDS=START..END`. Both skip exactly
+//! the seeds of [`KNOWN_FAILURES`], every failure of seeds `0..30_000` (beyond, about 0.35 % of
+//! the cases fail today); [`known_failures_still_fail`] (ignored) runs those and says which
+//! pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
 //!
 //! ```text
 //! contour-samples campaign /tmp/c.ngc --seed N      # writes /tmp/c.ngc and /tmp/c.toml
@@ -19,9 +20,27 @@
 //! (`contour simulate` applies no overrides or holds and checks the axis limits only: a case
 //! with controls or a DYN-scaled violation says whether the plain plan fails too.)
 //!
-//! The failures found are kept, shrunk, in `tests/campaign/regressions/` (program and
-//! machine), one test each below; a case that still fails is ignored with its reason.
+//! The failures found are kept, shrunk ([`shrink_a_failing_seed`]), in
+//! `tests/campaign/regressions/` (program and machine), one test each below; a case that still
+//! fails is ignored with its reason. The kinds:
+//! - a corner passed at speed after an override change
+//!   ([`an_override_on_a_rapid_keeps_the_corner_stop`],
+//!   [`an_override_on_feed_lines_keeps_the_corner_stop`]), or without controls
+//!   ([`a_nurbs_into_a_line_stops_at_the_corner`], [`a_rapid_into_an_arc_stops_at_the_corner`]);
+//! - a recovery braking (no safe jerk) that runs past a stop or the end
+//!   ([`a_rest_to_rest_arc_stops_at_its_end`],
+//!   [`a_rapid_blended_into_a_short_last_line_stops_at_its_end`],
+//!   [`brisk_corner_lines_stop_at_their_end`], [`a_hold_on_an_arc_stops_at_its_end`]);
+//! - jerk over the limit on NURBS ([`a_degree_2_bspline_keeps_the_jerk_limit`],
+//!   [`a_degree_4_nurbs_with_a_double_knot_keeps_the_jerk_limit`],
+//!   [`a_g5_2_of_degree_2_keeps_the_jerk_limit`],
+//!   [`a_bspline_after_an_exact_stop_keeps_the_jerk_limit`]) and on lines
+//!   ([`cornered_lines_keep_the_jerk_limit`], [`an_override_on_short_lines_keeps_the_jerk_limit`]);
+//! - acceleration over the limit under BRISK ([`brisk_curves_keep_the_acceleration_limit`]);
+//! - a plan that never ends after a resume ([`a_resume_during_a_holds_braking_ends`]).
 
+#[path = "campaign/known.rs"]
+mod known;
 #[path = "campaign/run.rs"]
 mod run;
 #[path = "campaign/shrink.rs"]
@@ -29,6 +48,7 @@ mod shrink;
 
 use contour_machine::Machine;
 use contour_samples::campaign::{Case, Control, Feature, TimedControl, case};
+use known::KNOWN_FAILURES;
 use run::{Failure, Passed, Peaks, check_caught};
 use std::collections::BTreeMap;
 use std::sync::Mutex;
@@ -36,126 +56,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Worker threads (CI has two cores).
 const THREADS: usize = 2;
-
-/// Seeds that fail today, with the failure; skipped by the campaign runs. The planner is being
-/// fixed: remove a seed when [`known_failures_still_fail`] reports it passing. The kinds, each
-/// kept shrunk as a regression test below:
-/// - "passed at speed": [`an_override_on_a_rapid_keeps_the_corner_stop`],
-///   [`an_override_on_feed_lines_keeps_the_corner_stop`];
-/// - "overruns the end": [`a_rest_to_rest_arc_stops_at_its_end`],
-///   [`a_rapid_blended_into_a_short_last_line_stops_at_its_end`],
-///   [`brisk_corner_lines_stop_at_their_end`], [`a_hold_on_an_arc_stops_at_its_end`];
-/// - "BSPLINE", "double knot": [`a_degree_2_bspline_keeps_the_jerk_limit`],
-///   [`a_degree_4_nurbs_with_a_double_knot_keeps_the_jerk_limit`];
-/// - "short lines": [`an_override_on_short_lines_keeps_the_jerk_limit`];
-/// - "never ends": [`a_resume_during_a_holds_braking_ends`].
-const KNOWN_FAILURES: &[(u64, &str)] = &[
-    (598, "jerk Y 150 x: recovery braking overruns the end"),
-    (1484, "jerk Y 1.020 x: G06.2 P5 with a double knot"),
-    (
-        1631,
-        "jerk X 8388 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        2130,
-        "jerk Z 874 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        2612,
-        "jerk Z 845 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        2666,
-        "jerk Z 790 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        2778,
-        "jerk Y 6608 x: override change braking for a corner, passed at speed",
-    ),
-    (3017, "jerk Y 311 x: recovery braking overruns the end"),
-    (
-        3132,
-        "jerk Z 2112 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        3626,
-        "jerk Y 2336 x: override change braking for a corner, passed at speed",
-    ),
-    (3633, "jerk Y under Pos 1.048 x: degree-2 BSPLINE"),
-    (3685, "jerk Y 1.573 x: override change on short lines"),
-    (3735, "never ends: resume during a hold's braking"),
-    (
-        3968,
-        "jerk X 5178 x: override change braking for a corner, passed at speed",
-    ),
-    (4045, "jerk X 1.115 x: degree-2 BSPLINE"),
-    (
-        4231,
-        "jerk Y 914 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        4390,
-        "jerk X 1580 x: override change braking for a corner, passed at speed",
-    ),
-    (4508, "jerk Y 1.051 x: degree-2 BSPLINE"),
-    (
-        4646,
-        "jerk Y 557 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        5267,
-        "jerk X 595 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        5465,
-        "jerk Z 456 x: recovery braking overruns the end (after a hold)",
-    ),
-    (
-        5615,
-        "acceleration Y 4.998 x: recovery braking overruns the end",
-    ),
-    (
-        5691,
-        "jerk Z 1707 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        6451,
-        "jerk X 8620 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        6517,
-        "jerk X 18755 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        6578,
-        "jerk Y 908 x: override change braking for a corner, passed at speed",
-    ),
-    (6939, "jerk Y 690 x: recovery braking overruns the end"),
-    (6983, "jerk X under Rough 1.161 x: degree-2 BSPLINE"),
-    (
-        7324,
-        "jerk Y 11994 x: recovery braking overruns the end (after a hold)",
-    ),
-    (
-        7346,
-        "jerk X 10792 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        8027,
-        "jerk Z 1323 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        8576,
-        "jerk Y 1402 x: override change braking for a corner, passed at speed",
-    ),
-    (
-        8882,
-        "jerk X 920 x: override change braking for a corner, passed at speed",
-    ),
-    (9309, "jerk Y 1.135 x: override change on short lines"),
-    (9797, "jerk Y under Finish 1.056 x: degree-2 BSPLINE"),
-    (9883, "jerk Y 173 x: override change on short lines"),
-];
 
 /// What became of one seed.
 struct Outcome {
@@ -513,4 +413,53 @@ fn a_resume_during_a_holds_braking_ends() {
         "hold_on_lines_never_ends",
         &held(0.16766059668900457, 0.19129838932599696),
     );
+}
+
+/// Seed 18950: a G06.2 P4 into a G1 that turns by 110°; one recovery step at 0.147 s, and the
+/// corner is passed at 11.8 mm/s: jerk X 5320 x at t = 0.166 s.
+#[test]
+#[ignore = "fails: a Fanuc NURBS into a G1 at a 110° corner passes the corner at 11.8 mm/s"]
+fn a_nurbs_into_a_line_stops_at_the_corner() {
+    assert_regression_passes("nurbs_into_a_line_misses_the_corner", &[]);
+}
+
+/// Seed 16851: G0 moves under CYCLE832 into a G2 arc (a 55° corner); a recovery at 0.104 s,
+/// then a braking at -94 mm/s² and zero jerk passes the corner at 0.15 mm/s: jerk X 11.5 x at
+/// t = 0.1389 s.
+#[test]
+#[ignore = "fails: a recovery braking passes the corner from a G0 into a G2 at 0.15 mm/s"]
+fn a_rapid_into_an_arc_stops_at_the_corner() {
+    assert_regression_passes("rapid_into_an_arc_misses_the_corner", &[]);
+}
+
+/// Seed 15615: a LinuxCNC G5.2 L3 (degree 2, weights 1) after a G1: jerk X 1.077 x at
+/// t = 0.2323 s.
+#[test]
+#[ignore = "fails: jerk X 1.077 x on a G5.2 L3"]
+fn a_g5_2_of_degree_2_keeps_the_jerk_limit() {
+    assert_regression_passes("linuxcnc_g5_2_jerk", &[]);
+}
+
+/// Seed 13508: a rational BSPLINE SD=2 under DYNSEMIFIN after a G9 stop; two recovery steps
+/// at 0.114 s: jerk X 2.67 x at t = 0.123 s.
+#[test]
+#[ignore = "fails: jerk X 2.67 x on a BSPLINE SD=2 after an exact stop"]
+fn a_bspline_after_an_exact_stop_keeps_the_jerk_limit() {
+    assert_regression_passes("bspline_after_exact_stop_jerk", &[]);
+}
+
+/// Seed 24067: four G1 lines at F21364 with corners; 35 recovery steps from 0.0825 s: jerk Y
+/// 1.036 x at t = 0.0826 s.
+#[test]
+#[ignore = "fails: jerk Y 1.036 x on four cornered G1 lines (35 recovery steps)"]
+fn cornered_lines_keep_the_jerk_limit() {
+    assert_regression_passes("corner_lines_jerk", &[]);
+}
+
+/// Seed 25668: under BRISK, a G19 G3 arc, a BSPLINE SD=2 and three G1 lines; 67 recovery steps
+/// from 0.094 s: acceleration X 1.037 x at t = 0.096 s.
+#[test]
+#[ignore = "fails: acceleration X 1.037 x under BRISK on an arc, a BSPLINE and lines"]
+fn brisk_curves_keep_the_acceleration_limit() {
+    assert_regression_passes("brisk_arc_and_bspline_acceleration", &[]);
 }
