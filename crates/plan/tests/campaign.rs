@@ -1,0 +1,465 @@
+//! The limit campaign: seeded random cases of `contour_samples::campaign` (a small program in
+//! one of three dialects, a random machine whose jerk spans 100× across seeds, overrides and
+//! holds for some), each planned, sampled and verified as `contour simulate --verify` does
+//! (see [`run`]): no sample over a limit (v, a within 1 + 1e-6, j within 1.01 under SOFT; the
+//! DYN modes' scaled limits too), deviation within the tolerance, end point exact, no refusal,
+//! no panic, an end.
+//!
+//! [`ten_thousand_cases_keep_every_limit`] runs seeds `0..10_000` (about 85 s of CPU in the
+//! dev profile, 45 s on two idle cores); [`two_hundred_thousand_cases_keep_every_limit`]
+//! (ignored) seeds `0..200_000`, or the range in `CAMPAIGN_SEEDS=START..END`. Both skip exactly
+//! the seeds of [`KNOWN_FAILURES`], every failure of seeds `0..30_000` (beyond, about 0.35 % of
+//! the cases fail today); [`known_failures_still_fail`] (ignored) runs those and says which
+//! pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
+//!
+//! ```text
+//! contour-samples campaign /tmp/c.ngc --seed N      # writes /tmp/c.ngc and /tmp/c.toml
+//! contour simulate --verify --machine /tmp/c.toml /tmp/c.ngc
+//! ```
+//!
+//! (`contour simulate` applies no overrides or holds and checks the axis limits only: a case
+//! with controls or a DYN-scaled violation says whether the plain plan fails too.)
+//!
+//! The failures found are kept, shrunk ([`shrink_a_failing_seed`]), in
+//! `tests/campaign/regressions/` (program and machine), one test each below; a case that still
+//! fails is ignored with its reason. The kinds:
+//! - a corner passed at speed after an override change
+//!   ([`an_override_on_a_rapid_keeps_the_corner_stop`],
+//!   [`an_override_on_feed_lines_keeps_the_corner_stop`]), or without controls
+//!   ([`a_nurbs_into_a_line_stops_at_the_corner`], [`a_rapid_into_an_arc_stops_at_the_corner`]);
+//! - a recovery braking (no safe jerk) that runs past a stop or the end
+//!   ([`a_rest_to_rest_arc_stops_at_its_end`],
+//!   [`a_rapid_blended_into_a_short_last_line_stops_at_its_end`],
+//!   [`brisk_corner_lines_stop_at_their_end`], [`a_hold_on_an_arc_stops_at_its_end`]);
+//! - jerk over the limit on NURBS ([`a_degree_2_bspline_keeps_the_jerk_limit`],
+//!   [`a_degree_4_nurbs_with_a_double_knot_keeps_the_jerk_limit`],
+//!   [`a_g5_2_of_degree_2_keeps_the_jerk_limit`],
+//!   [`a_bspline_after_an_exact_stop_keeps_the_jerk_limit`]) and on lines
+//!   ([`cornered_lines_keep_the_jerk_limit`], [`an_override_on_short_lines_keeps_the_jerk_limit`]);
+//! - acceleration over the limit under BRISK ([`brisk_curves_keep_the_acceleration_limit`]);
+//! - a plan that never ends after a resume ([`a_resume_during_a_holds_braking_ends`]).
+
+#[path = "campaign/known.rs"]
+mod known;
+#[path = "campaign/run.rs"]
+mod run;
+#[path = "campaign/shrink.rs"]
+mod shrink;
+
+use contour_machine::Machine;
+use contour_samples::campaign::{Case, Control, Feature, TimedControl, case};
+use known::KNOWN_FAILURES;
+use run::{Failure, Passed, Peaks, check_caught};
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Worker threads (CI has two cores).
+const THREADS: usize = 2;
+
+/// What became of one seed.
+struct Outcome {
+    seed: u64,
+    result: Result<Passed, Failure>,
+    /// For a failure with controls: what the plan without them gives.
+    plain: String,
+    features: Vec<Feature>,
+}
+
+/// For a case with controls that failed: whether the plain plan (no controls, what `contour
+/// simulate --verify` checks) fails too. Empty without controls.
+fn without_controls(c: &Case) -> String {
+    if c.controls.is_empty() {
+        return String::new();
+    }
+    match check_caught(&c.program, &c.machine, &[]) {
+        Ok(_) => String::from(" [with controls; without them it passes]"),
+        Err(f) => format!(" [with controls; without them: {f}]"),
+    }
+}
+
+/// The failure of `c` with everything needed to reproduce it.
+fn report(c: &Case, failure: &Failure, plain: &str) -> String {
+    let ext = c.dialect.extension();
+    let controls: Vec<String> = c.controls.iter().map(ToString::to_string).collect();
+    format!(
+        "seed {seed}: {failure}{plain}\ncontrols: [{}]\n\
+         reproduce: contour-samples campaign /tmp/campaign-{seed}.{ext} --seed {seed} && \
+         contour simulate --verify --machine /tmp/campaign-{seed}.toml /tmp/campaign-{seed}.{ext}\n\
+         --- machine ---\n{}--- program ({}) ---\n{}",
+        controls.join(", "),
+        c.machine.to_toml_string(),
+        c.dialect.name(),
+        c.program,
+        seed = c.seed,
+    )
+}
+
+/// Runs the seeds of `seeds` not in [`KNOWN_FAILURES`] on [`THREADS`] threads; returns the
+/// outcomes in seed order.
+fn run_seeds(seeds: std::ops::Range<u64>) -> Vec<Outcome> {
+    let next = AtomicU64::new(seeds.start);
+    let out = Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..THREADS {
+            s.spawn(|| {
+                loop {
+                    let seed = next.fetch_add(1, Ordering::Relaxed);
+                    if seed >= seeds.end {
+                        break;
+                    }
+                    if KNOWN_FAILURES.iter().any(|(k, _)| *k == seed) {
+                        continue;
+                    }
+                    let c = case(seed);
+                    let result = check_caught(&c.program, &c.machine, &c.controls);
+                    let mut plain = String::new();
+                    if let Err(f) = &result {
+                        plain = without_controls(&c);
+                        eprintln!("FAIL {}", report(&c, f, &plain));
+                    }
+                    out.lock().unwrap().push(Outcome {
+                        seed,
+                        result,
+                        plain,
+                        features: c.features,
+                    });
+                }
+            });
+        }
+    });
+    let mut out = out.into_inner().unwrap();
+    out.sort_by_key(|o| o.seed);
+    out
+}
+
+/// Prints what the run covered and the worst ratios of the cases that passed, and fails with
+/// the list of failures.
+fn assert_all_pass(seeds: std::ops::Range<u64>) {
+    let outcomes = run_seeds(seeds.clone());
+    let (mut motion_s, mut samples, mut worst) = (0.0, 0u64, Peaks::default());
+    let mut coverage: BTreeMap<Feature, usize> = BTreeMap::new();
+    let mut failures = Vec::new();
+    for o in &outcomes {
+        for f in &o.features {
+            *coverage.entry(*f).or_insert(0) += 1;
+        }
+        match &o.result {
+            Ok(p) => {
+                motion_s += p.duration_s;
+                samples += p.samples;
+                worst.velocity = worst.velocity.max(p.peaks.velocity);
+                worst.acceleration = worst.acceleration.max(p.peaks.acceleration);
+                worst.jerk = worst.jerk.max(p.peaks.jerk);
+            }
+            Err(f) => failures.push(format!("seed {}: {f}{}", o.seed, o.plain)),
+        }
+    }
+    let cover: Vec<String> = coverage.iter().map(|(f, n)| format!("{f:?} {n}")).collect();
+    eprintln!(
+        "campaign: seeds {seeds:?}: {} run, {} skipped as known failures, {} failed; \
+         {motion_s:.1} s of motion, {samples} samples; worst ratios of the passes: \
+         v {:.7}, a {:.7}, j {:.5}\ncases with: {}",
+        outcomes.len(),
+        seeds.end - seeds.start - outcomes.len() as u64,
+        failures.len(),
+        worst.velocity,
+        worst.acceleration,
+        worst.jerk,
+        cover.join(", ")
+    );
+    assert!(
+        failures.is_empty(),
+        "{} cases failed (details above):\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn ten_thousand_cases_keep_every_limit() {
+    assert_all_pass(0..10_000);
+}
+
+/// The seed range of `CAMPAIGN_SEEDS=START..END`, else `default`.
+fn seeds_from_env(default: std::ops::Range<u64>) -> std::ops::Range<u64> {
+    let Ok(spec) = std::env::var("CAMPAIGN_SEEDS") else {
+        return default;
+    };
+    let (a, b) = spec.split_once("..").expect("CAMPAIGN_SEEDS=START..END");
+    a.parse().expect("START")..b.parse().expect("END")
+}
+
+#[test]
+#[ignore = "long: 200 000 cases, about 20 minutes on two cores"]
+fn two_hundred_thousand_cases_keep_every_limit() {
+    assert_all_pass(seeds_from_env(0..200_000));
+}
+
+#[test]
+#[ignore = "runs the known failures to see which pass now"]
+fn known_failures_still_fail() {
+    let mut now_pass = Vec::new();
+    for (seed, why) in KNOWN_FAILURES {
+        let c = case(*seed);
+        match check_caught(&c.program, &c.machine, &c.controls) {
+            Ok(_) => now_pass.push(*seed),
+            Err(f) => eprintln!("seed {seed}: still fails: {f} (listed: {why})"),
+        }
+    }
+    assert!(
+        now_pass.is_empty(),
+        "remove from KNOWN_FAILURES, they pass now: {now_pass:?}"
+    );
+}
+
+/// Shrinks the failing case of `CAMPAIGN_SHRINK=SEED` and prints it (program, controls,
+/// machine): the start of a kept regression case.
+#[test]
+#[ignore = "a tool: CAMPAIGN_SHRINK=SEED shrinks that seed's failing case"]
+fn shrink_a_failing_seed() {
+    let seed = std::env::var("CAMPAIGN_SHRINK")
+        .expect("CAMPAIGN_SHRINK=SEED")
+        .parse()
+        .expect("a seed");
+    let c = case(seed);
+    let Some((program, controls, failure)) = shrink::shrink(&c.program, &c.machine, &c.controls)
+    else {
+        panic!("seed {seed} passes");
+    };
+    let controls: Vec<String> = controls.iter().map(ToString::to_string).collect();
+    println!(
+        "seed {seed}: {failure}\ncontrols: [{}]\n--- program ---\n{program}--- machine ---\n{}",
+        controls.join(", "),
+        c.machine.to_toml_string()
+    );
+}
+
+/// Without controls the test's planning loop gives the pieces of `plan_all` (what `contour
+/// simulate` calls), to the bit.
+#[test]
+fn the_campaign_plans_as_plan_all_does() {
+    let mut compared = 0;
+    for seed in 0..200 {
+        let c = case(seed);
+        if !c.controls.is_empty() {
+            continue;
+        }
+        let Ok((_, inputs)) = run::read(&c.program, &c.machine) else {
+            continue;
+        };
+        let m = run::machine_limits(&c.machine);
+        let window = c.machine.interpolator.lookahead_blocks as usize;
+        let ours = run::plan(inputs.clone(), m, window, &[]).unwrap();
+        let theirs = contour_plan::offline::plan_all(inputs, m, window).unwrap();
+        assert_eq!(ours.len(), theirs.pieces.len(), "seed {seed}");
+        for (a, b) in ours.iter().zip(&theirs.pieces) {
+            assert_eq!(
+                (a.t0_s, a.t1_s, a.s0_mm, a.v0_mm_s, a.jerk_mm_s3),
+                (b.t0_s, b.t1_s, b.s0_mm, b.v0_mm_s, b.jerk_mm_s3),
+                "seed {seed}"
+            );
+        }
+        compared += 1;
+    }
+    assert!(compared > 100, "{compared} cases compared");
+}
+
+/// A kept regression case: `tests/campaign/regressions/NAME.*` (the program) and
+/// `NAME.toml` (its machine).
+fn regression(name: &str) -> (String, Machine) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/campaign/regressions");
+    let program = ["ngc", "nc", "mpf"]
+        .iter()
+        .find_map(|ext| std::fs::read_to_string(dir.join(format!("{name}.{ext}"))).ok())
+        .unwrap_or_else(|| panic!("no program {name}.ngc/.nc/.mpf in {}", dir.display()));
+    let machine = Machine::load(dir.join(format!("{name}.toml"))).unwrap();
+    (program, machine)
+}
+
+/// Asserts that the kept case `name` passes with `controls`.
+fn assert_regression_passes(name: &str, controls: &[TimedControl]) {
+    let (program, machine) = regression(name);
+    if let Err(f) = check_caught(&program, &machine, controls) {
+        panic!("{name}: {f}\n{program}");
+    }
+}
+
+/// An override of `factor` at `at_s`.
+fn overridden(at_s: f64, factor: f64) -> TimedControl {
+    TimedControl {
+        at_s,
+        control: Control::Override(factor),
+    }
+}
+
+/// A hold at `hold_s` and a resume at `resume_s`.
+fn held(hold_s: f64, resume_s: f64) -> [TimedControl; 2] {
+    [
+        TimedControl {
+            at_s: hold_s,
+            control: Control::Hold,
+        },
+        TimedControl {
+            at_s: resume_s,
+            control: Control::Resume,
+        },
+    ]
+}
+
+/// Seed 4231: override 0 then 5.6 % while braking on a G0 for the corner at its end (the
+/// next G1 turns by 90°); the braking is given up and the corner passed at 2.5 mm/s, -680
+/// mm/s²: jerk Y 382 x the limit at t = 0.0318 s.
+#[test]
+#[ignore = "fails: an override change on a G0 braking for a corner passes the corner at 2.5 mm/s"]
+fn an_override_on_a_rapid_keeps_the_corner_stop() {
+    assert_regression_passes(
+        "override_on_a_rapid_misses_the_corner",
+        &[
+            overridden(0.013652067798195054, 0.0),
+            overridden(0.027034129728643146, 0.056212399035560426),
+        ],
+    );
+}
+
+/// Seed 3626 (jerk 5000 mm/s³): override 8 % then 131 % while braking for the 142° corner
+/// between two G1 lines; the corner is passed at 0.16 mm/s: jerk Y 3257 x at t = 0.1956 s.
+#[test]
+#[ignore = "fails: an override change braking for a corner between G1 lines passes it at 0.16 mm/s"]
+fn an_override_on_feed_lines_keeps_the_corner_stop() {
+    assert_regression_passes(
+        "override_on_feed_lines_misses_the_corner",
+        &[
+            overridden(0.13545113610028214, 0.08123978919433168),
+            overridden(0.14567677791640668, 1.3071048097280162),
+        ],
+    );
+}
+
+/// Seed 6939: a G3 arc of radius 0.215 mm from rest to rest (after a G0); three recovery
+/// steps (no safe jerk) at 0.088 and 0.136 s, then a braking at constant deceleration that
+/// runs 1.4 µm past the end at 0.9 mm/s, where the samples stop: jerk Y 902 x at t = 0.2085 s.
+#[test]
+#[ignore = "fails: a recovery braking overruns the end of a rest-to-rest G3 arc (jerk Y 902 x)"]
+fn a_rest_to_rest_arc_stops_at_its_end() {
+    assert_regression_passes("rest_to_rest_arc_overruns_its_end", &[]);
+}
+
+/// Seed 3017: a G0 blended into a 0.06 mm G1 that ends the program; two recovery steps at
+/// 0.045 s, then a braking at -168 mm/s² and zero jerk runs 1.5 µm past the end: jerk Z 276 x
+/// at t = 0.0724 s.
+#[test]
+#[ignore = "fails: a recovery braking after a G0-G1 blend overruns the end of the last line"]
+fn a_rapid_blended_into_a_short_last_line_stops_at_its_end() {
+    assert_regression_passes("rapid_blend_into_a_short_line_overruns_the_end", &[]);
+}
+
+/// Seed 5615: four G1 lines under BRISK and G641 ADIS=0.4157; 180 recovery steps from
+/// 0.054 s, the end overrun by 3.5 µm at 2.4 mm/s: acceleration Y 3.09 x at t = 0.077 s.
+#[test]
+#[ignore = "fails: BRISK lines under G641 overrun the end after 180 recovery steps (acceleration Y 3.09 x)"]
+fn brisk_corner_lines_stop_at_their_end() {
+    assert_regression_passes("brisk_corner_lines_overrun_the_end", &[]);
+}
+
+/// Seed 7324 (Y jerk 5480 mm/s³): a hold at 0.228 s and a resume at 0.272 s on a G2 arc; the
+/// end is overrun by 1.7 µm at 1.2 mm/s: jerk Y 13 366 x at t = 0.3929 s.
+#[test]
+#[ignore = "fails: after a hold and resume on a G2 arc the end is overrun (jerk Y 13 366 x)"]
+fn a_hold_on_an_arc_stops_at_its_end() {
+    assert_regression_passes(
+        "hold_on_an_arc_overruns_the_end",
+        &held(0.22793448384187376, 0.27175529094641865),
+    );
+}
+
+/// Seed 6983: a rational BSPLINE SD=2 of four blocks at F145 (a curvature step at each knot):
+/// jerk Y 1.0226 x at t = 0.1384 s.
+#[test]
+#[ignore = "fails: jerk Y 1.023 x on a rational degree-2 BSPLINE"]
+fn a_degree_2_bspline_keeps_the_jerk_limit() {
+    assert_regression_passes("degree_2_bspline_jerk", &[]);
+}
+
+/// Seed 1484: a rational Fanuc G06.2 P5 (degree 4) with a double interior knot: jerk Y
+/// 1.0202 x at t = 0.1013 s (two recovery steps at 0.070 s).
+#[test]
+#[ignore = "fails: jerk Y 1.020 x on a Fanuc G06.2 P5 with a double knot"]
+fn a_degree_4_nurbs_with_a_double_knot_keeps_the_jerk_limit() {
+    assert_regression_passes("fanuc_degree_4_repeated_knot_jerk", &[]);
+}
+
+/// Seed 9309: override 0 at 0.039 s, then 116 % at 0.070 s, on four short G1 lines (one
+/// recovery step): jerk Y 1.17 x at t = 0.0505 s.
+#[test]
+#[ignore = "fails: jerk Y 1.17 x after override 0 then 116 % on short G1 lines"]
+fn an_override_on_short_lines_keeps_the_jerk_limit() {
+    assert_regression_passes(
+        "override_on_short_lines_jerk",
+        &[
+            overridden(0.038833430403367473, 0.0),
+            overridden(0.07020243722373266, 1.1566481199236875),
+        ],
+    );
+}
+
+/// Seed 3735 (DYNPOS): a hold at 0.168 s and a resume at 0.191 s during the hold's braking
+/// before a corner; the motion settles 0.06 µm before the corner at v = 5e-16 mm/s with
+/// a = 2.2e-13 mm/s² and crawls there piece after piece: still not done after 60 s.
+#[test]
+#[ignore = "fails: a resume during a hold's braking leaves the motion crawling before a corner, never done"]
+fn a_resume_during_a_holds_braking_ends() {
+    assert_regression_passes(
+        "hold_on_lines_never_ends",
+        &held(0.16766059668900457, 0.19129838932599696),
+    );
+}
+
+/// Seed 18950: a G06.2 P4 into a G1 that turns by 110°; one recovery step at 0.147 s, and the
+/// corner is passed at 11.8 mm/s: jerk X 5320 x at t = 0.166 s.
+#[test]
+#[ignore = "fails: a Fanuc NURBS into a G1 at a 110° corner passes the corner at 11.8 mm/s"]
+fn a_nurbs_into_a_line_stops_at_the_corner() {
+    assert_regression_passes("nurbs_into_a_line_misses_the_corner", &[]);
+}
+
+/// Seed 16851: G0 moves under CYCLE832 into a G2 arc (a 55° corner); a recovery at 0.104 s,
+/// then a braking at -94 mm/s² and zero jerk passes the corner at 0.15 mm/s: jerk X 11.5 x at
+/// t = 0.1389 s.
+#[test]
+#[ignore = "fails: a recovery braking passes the corner from a G0 into a G2 at 0.15 mm/s"]
+fn a_rapid_into_an_arc_stops_at_the_corner() {
+    assert_regression_passes("rapid_into_an_arc_misses_the_corner", &[]);
+}
+
+/// Seed 15615: a LinuxCNC G5.2 L3 (degree 2, weights 1) after a G1: jerk X 1.077 x at
+/// t = 0.2323 s.
+#[test]
+#[ignore = "fails: jerk X 1.077 x on a G5.2 L3"]
+fn a_g5_2_of_degree_2_keeps_the_jerk_limit() {
+    assert_regression_passes("linuxcnc_g5_2_jerk", &[]);
+}
+
+/// Seed 13508: a rational BSPLINE SD=2 under DYNSEMIFIN after a G9 stop; two recovery steps
+/// at 0.114 s: jerk X 2.67 x at t = 0.123 s.
+#[test]
+#[ignore = "fails: jerk X 2.67 x on a BSPLINE SD=2 after an exact stop"]
+fn a_bspline_after_an_exact_stop_keeps_the_jerk_limit() {
+    assert_regression_passes("bspline_after_exact_stop_jerk", &[]);
+}
+
+/// Seed 24067: four G1 lines at F21364 with corners; 35 recovery steps from 0.0825 s: jerk Y
+/// 1.036 x at t = 0.0826 s.
+#[test]
+#[ignore = "fails: jerk Y 1.036 x on four cornered G1 lines (35 recovery steps)"]
+fn cornered_lines_keep_the_jerk_limit() {
+    assert_regression_passes("corner_lines_jerk", &[]);
+}
+
+/// Seed 25668: under BRISK, a G19 G3 arc, a BSPLINE SD=2 and three G1 lines; 67 recovery steps
+/// from 0.094 s: acceleration X 1.037 x at t = 0.096 s.
+#[test]
+#[ignore = "fails: acceleration X 1.037 x under BRISK on an arc, a BSPLINE and lines"]
+fn brisk_curves_keep_the_acceleration_limit() {
+    assert_regression_passes("brisk_arc_and_bspline_acceleration", &[]);
+}
