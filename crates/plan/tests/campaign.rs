@@ -311,7 +311,6 @@ fn held(hold_s: f64, resume_s: f64) -> [TimedControl; 2] {
 /// next G1 turns by 90°); the braking is given up and the corner passed at 2.5 mm/s, -680
 /// mm/s²: jerk Y 382 x the limit at t = 0.0318 s.
 #[test]
-#[ignore = "fails: an override change on a G0 braking for a corner passes the corner at 2.5 mm/s"]
 fn an_override_on_a_rapid_keeps_the_corner_stop() {
     assert_regression_passes(
         "override_on_a_rapid_misses_the_corner",
@@ -325,7 +324,6 @@ fn an_override_on_a_rapid_keeps_the_corner_stop() {
 /// Seed 3626 (jerk 5000 mm/s³): override 8 % then 131 % while braking for the 142° corner
 /// between two G1 lines; the corner is passed at 0.16 mm/s: jerk Y 3257 x at t = 0.1956 s.
 #[test]
-#[ignore = "fails: an override change braking for a corner between G1 lines passes it at 0.16 mm/s"]
 fn an_override_on_feed_lines_keeps_the_corner_stop() {
     assert_regression_passes(
         "override_on_feed_lines_misses_the_corner",
@@ -365,7 +363,6 @@ fn brisk_corner_lines_stop_at_their_end() {
 /// Seed 7324 (Y jerk 5480 mm/s³): a hold at 0.228 s and a resume at 0.272 s on a G2 arc; the
 /// end is overrun by 1.7 µm at 1.2 mm/s: jerk Y 13 366 x at t = 0.3929 s.
 #[test]
-#[ignore = "fails: after a hold and resume on a G2 arc the end is overrun (jerk Y 13 366 x)"]
 fn a_hold_on_an_arc_stops_at_its_end() {
     assert_regression_passes(
         "hold_on_an_arc_overruns_the_end",
@@ -376,7 +373,6 @@ fn a_hold_on_an_arc_stops_at_its_end() {
 /// Seed 6983: a rational BSPLINE SD=2 of four blocks at F145 (a curvature step at each knot):
 /// jerk Y 1.0226 x at t = 0.1384 s.
 #[test]
-#[ignore = "fails: jerk Y 1.023 x on a rational degree-2 BSPLINE"]
 fn a_degree_2_bspline_keeps_the_jerk_limit() {
     assert_regression_passes("degree_2_bspline_jerk", &[]);
 }
@@ -407,7 +403,6 @@ fn an_override_on_short_lines_keeps_the_jerk_limit() {
 /// before a corner; the motion settles 0.06 µm before the corner at v = 5e-16 mm/s with
 /// a = 2.2e-13 mm/s² and crawls there piece after piece: still not done after 60 s.
 #[test]
-#[ignore = "fails: a resume during a hold's braking leaves the motion crawling before a corner, never done"]
 fn a_resume_during_a_holds_braking_ends() {
     assert_regression_passes(
         "hold_on_lines_never_ends",
@@ -451,7 +446,6 @@ fn a_bspline_after_an_exact_stop_keeps_the_jerk_limit() {
 /// Seed 24067: four G1 lines at F21364 with corners; 35 recovery steps from 0.0825 s: jerk Y
 /// 1.036 x at t = 0.0826 s.
 #[test]
-#[ignore = "fails: jerk Y 1.036 x on four cornered G1 lines (35 recovery steps)"]
 fn cornered_lines_keep_the_jerk_limit() {
     assert_regression_passes("corner_lines_jerk", &[]);
 }

@@ -176,9 +176,9 @@ impl Planner {
         false
     }
 
-    /// At rest with a stop ahead (a stop junction, or the end of a finished program or before
-    /// a stop) and every interval up to it allowing the same speed, acceleration and jerk (a
-    /// line between exact stops): speeds up exactly as the time-optimal rest-to-rest profile
+    /// At rest on a stop point with the next stop ahead (a stop junction, or the end of a
+    /// finished program or before a stop) and every interval up to it allowing the same speed,
+    /// acceleration and jerk (a line between exact stops): speeds up exactly as the time-optimal rest-to-rest profile
     /// within those limits does ([`rest_to_rest`]), to its peak speed, followed as a landing
     /// period by period; the steps then cruise and land on the stop as on any other. The
     /// period-by-period steps alone would reach the stop periods later. A stop at most
@@ -192,6 +192,10 @@ impl Planner {
         let d = ahead.at - self.s;
         let profile = rest_to_rest(d, &ahead.limits);
         if d > SHORT_MOVE_MM {
+            if !self.on_a_stop() {
+                // At rest inside a segment (a hold, an override of zero): the steps go on.
+                return false;
+            }
             // The approach to the peak speed: a braking from 0 to −v_p, mirrored.
             let peak = profile.phases().iter().zip(profile.phase_starts());
             let peak = peak.map(|(p, &t)| profile.state_at(t + p.duration).v);
@@ -243,6 +247,17 @@ impl Planner {
         self.close_at_rest();
         self.stats.stops += 1;
         true
+    }
+
+    /// Whether the motion stands on a stop point of the path (its start, an exact stop or an
+    /// unblended corner).
+    fn on_a_stop(&self) -> bool {
+        let before = self.cur_iv.checked_sub(1).filter(|&i| i >= self.win.base());
+        let stop_behind = before.is_some_and(|i| {
+            let iv = self.win.get(i);
+            iv.is_stop() && iv.s0 == self.s
+        });
+        stop_behind || self.s == 0.0
     }
 
     /// The next stop ahead of a state at rest and the limits up to it, when every interval up

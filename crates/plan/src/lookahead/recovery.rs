@@ -27,12 +27,19 @@ impl Planner {
     /// constraint `ahead`, follows the shortest braking to that speed, never reversing.
     pub(super) fn recover(&mut self, h: f64, ahead: Option<Ahead>) {
         let c = self.win.ceiling(self.cur_iv);
-        // The budgets of every interval the step reaches: a step that takes the acceleration
-        // out at the current interval's jerk may run on into a curve that leaves less.
+        // Taking a positive acceleration out, the budgets of every interval the step can reach
+        // (a period at the speed and the acceleration it has): at the current interval's jerk
+        // it may run on into a curve that leaves less. Braking keeps the current interval's,
+        // which its braking was planned with.
+        let reach = if self.a > 0.0 {
+            self.s + h * (self.v.max(0.0) + 0.5 * h * self.a) + 1e-9
+        } else {
+            self.s
+        };
         let Budget {
             accel: amax,
             jerk: jmax,
-        } = self.step_limits(h);
+        } = self.budgets_until(reach);
         if self.a.abs() <= jmax * h * 1e-9 {
             self.a = 0.0;
         }
