@@ -47,6 +47,7 @@
 
 use super::rt::{Live, Phase};
 use super::switch::{TailPort, TailSource, Verdict, tail_switch};
+use super::timeline::{Call, Ring, Snapshot, Timeline};
 use contour_gcode::command::Axes;
 use contour_interp::{Feeder, Piece, channel};
 use contour_plan::lookahead::{PlanError, Planner};
@@ -61,17 +62,17 @@ use std::time::{Duration, Instant};
 /// wake-up of the motion thread.
 pub const CUT_MARGIN_S: f64 = 0.008;
 /// A replacement tail is planned at least this far past its cut before it is offered, s.
-const PREFILL_S: f64 = 0.01;
+pub(super) const PREFILL_S: f64 = 0.01;
 /// Least motion between two snapshots of the planner, s.
-const SNAPSHOT_MIN_S: f64 = 0.025;
+pub(super) const SNAPSHOT_MIN_S: f64 = 0.025;
 /// Most motion between two snapshots of the planner, s: a replay covers at most this much.
-const SNAPSHOT_MAX_S: f64 = 0.1;
+pub(super) const SNAPSHOT_MAX_S: f64 = 0.1;
 /// Planning time after which the next snapshot is due (once [`SNAPSHOT_MIN_S`] of motion
 /// has passed): about what a replay from the last one costs, a small part of
 /// [`CUT_MARGIN_S`].
-const REPLAY_BUDGET: Duration = Duration::from_micros(1500);
+pub(super) const REPLAY_BUDGET: Duration = Duration::from_micros(1500);
 /// Length of the pieces at rest queued while the planner has nothing to plan, s.
-const REST_PIECE_S: f64 = 0.01;
+pub(super) const REST_PIECE_S: f64 = 0.01;
 /// Boundaries tried for one control request before it goes to the live planner.
 const CUT_ATTEMPTS: usize = 4;
 
@@ -99,7 +100,7 @@ impl From<Input> for Logged {
 }
 
 /// Gives one input to a planner.
-fn apply(p: &mut Planner, item: &Logged) -> Result<(), PlanError> {
+pub(super) fn apply(p: &mut Planner, item: &Logged) -> Result<(), PlanError> {
     match item {
         Logged::Segment(s) => return p.push_shared_segment(s.clone()),
         Logged::Stop => p.push_stop(),
@@ -120,227 +121,6 @@ pub fn first_cycle_at(t_s: f64, period_s: f64) -> u64 {
         k += 1;
     }
     k
-}
-
-/// One `next_piece` call of the planner.
-#[derive(Debug, Clone, Copy)]
-struct Call {
-    /// Log position given to the planner before the call.
-    inputs: u64,
-    /// The earliest start set before the call, s.
-    earliest_s: Option<f64>,
-    /// End of the piece returned, s (`None`: none was).
-    piece_end_s: Option<f64>,
-}
-
-/// The planner as it was before a call.
-#[derive(Clone)]
-struct Snapshot {
-    planner: Planner,
-    /// Index of the call it was taken before.
-    call: u64,
-    /// Log position given to it.
-    consumed: u64,
-    /// End of the last piece it had handed out, s.
-    at_s: f64,
-}
-
-/// A ring of pieces and what was pushed into it.
-struct Ring {
-    /// The epoch of the tail offer that brought it (0: the program's first ring).
-    epoch: u64,
-    feeder: Feeder,
-    /// End of the last piece queued (at rest or not), s.
-    queued_s: f64,
-    /// End of the last piece the planner made, s.
-    motion_s: f64,
-    /// That piece, for the position pieces at rest hold.
-    last: Option<Piece>,
-    /// The end of the program is queued.
-    ended: bool,
-}
-
-impl Ring {
-    /// Queues a piece; waits should the ring be full (the caller checks for a free slot).
-    fn push(&mut self, piece: Piece, at_rest: bool) {
-        self.queued_s = piece.t1_s;
-        if !at_rest {
-            self.motion_s = piece.t1_s;
-            self.last = Some(piece.clone());
-        }
-        let mut piece = piece;
-        while let Err(back) = self.feeder.push(piece) {
-            piece = back;
-            std::thread::sleep(Duration::from_millis(1));
-        }
-    }
-
-    /// A piece at rest where the last piece ended, from the end of the queue for `dur_s`.
-    fn rest_piece(&self, dur_s: f64) -> Option<Piece> {
-        let last = self.last.as_ref()?;
-        let (s, _, _) = last.state_at(last.t1_s);
-        Some(Piece {
-            segment: last.segment.clone(),
-            t0_s: self.queued_s,
-            t1_s: self.queued_s + dur_s,
-            s0_mm: s.clamp(0.0, last.segment.curve.length()),
-            v0_mm_s: 0.0,
-            a0_mm_s2: 0.0,
-            jerk_mm_s3: 0.0,
-            stops_at_end: last.stops_at_end,
-        })
-    }
-
-    /// Queues pieces at rest up to `until_s` (as many as there are free slots).
-    fn pad_rest(&mut self, until_s: f64) {
-        while self.queued_s < until_s && self.feeder.free_slots() > 0 {
-            let Some(p) = self.rest_piece(REST_PIECE_S) else {
-                return;
-            };
-            self.push(p, true);
-        }
-    }
-
-    /// Queues the end of the program; false when the ring is full.
-    fn end(&mut self) -> bool {
-        if !self.ended {
-            self.ended = self.feeder.end().is_ok();
-        }
-        self.ended
-    }
-
-    /// Where the motion stands at the end of the queue.
-    fn end_position(&self) -> Option<Axes> {
-        self.last.as_ref().map(|p| p.sample(p.t1_s).position)
-    }
-}
-
-/// A planner, the ring it fills, and its journal (see the module docs).
-struct Timeline {
-    planner: Planner,
-    /// Log position given to the planner.
-    consumed: u64,
-    calls: VecDeque<Call>,
-    /// Index of `calls[0]`.
-    calls_base: u64,
-    /// Never empty: the oldest is where a replay can start.
-    snapshots: VecDeque<Snapshot>,
-    ring: Ring,
-    /// The planner's last call returned no piece.
-    drained: bool,
-    /// It did, and the planner is not done: the ring is padded at rest.
-    resting: bool,
-    /// Planning time (inputs and calls) since the last snapshot.
-    work: Duration,
-}
-
-impl Timeline {
-    /// A timeline whose planner starts here (`call` is the index of its next call).
-    fn new(planner: Planner, consumed: u64, call: u64, ring: Ring) -> Timeline {
-        let at_s = ring.queued_s;
-        Timeline {
-            snapshots: VecDeque::from([Snapshot {
-                planner: planner.clone(),
-                call,
-                consumed,
-                at_s,
-            }]),
-            planner,
-            consumed,
-            calls: VecDeque::new(),
-            calls_base: call,
-            ring,
-            drained: false,
-            resting: false,
-            work: Duration::ZERO,
-        }
-    }
-
-    fn next_call(&self) -> u64 {
-        self.calls_base + self.calls.len() as u64
-    }
-
-    /// The planner's next piece, journaled; a snapshot follows when one is due.
-    fn call(&mut self, earliest_s: Option<f64>) -> Option<Piece> {
-        if let Some(e) = earliest_s {
-            self.planner.set_earliest_start(e);
-        }
-        let started = Instant::now();
-        let piece = self.planner.next_piece();
-        self.work += started.elapsed();
-        self.drained = piece.is_none();
-        self.calls.push_back(Call {
-            inputs: self.consumed,
-            earliest_s,
-            piece_end_s: piece.as_ref().map(|p| p.t1_s),
-        });
-        if let Some(p) = &piece {
-            let last = self.snapshots.back().map_or(f64::NEG_INFINITY, |s| s.at_s);
-            let since = p.t1_s - last;
-            if since >= SNAPSHOT_MIN_S && (self.work >= REPLAY_BUDGET || since >= SNAPSHOT_MAX_S) {
-                self.work = Duration::ZERO;
-                self.snapshots.push_back(Snapshot {
-                    planner: self.planner.clone(),
-                    call: self.next_call(),
-                    consumed: self.consumed,
-                    at_s: p.t1_s,
-                });
-            }
-        }
-        piece
-    }
-
-    /// Gives the planner the logged inputs it wants and `log` (whose first entry is input
-    /// `log_base`) has; the error of the first one it refuses.
-    fn take_from(&mut self, log: &VecDeque<Logged>, log_base: u64) -> Option<PlanError> {
-        let started = Instant::now();
-        let mut error = None;
-        while self.planner.wants_input() && self.consumed < log_base + log.len() as u64 {
-            let item = &log[(self.consumed - log_base) as usize];
-            self.consumed += 1;
-            if let Err(e) = apply(&mut self.planner, item) {
-                error.get_or_insert(e);
-            }
-        }
-        self.work += started.elapsed();
-        error
-    }
-
-    /// Plans and queues the next piece; when there is none, the timeline rests.
-    fn step(&mut self, earliest_s: Option<f64>) {
-        match self.call(earliest_s) {
-            Some(p) => self.ring.push(p, false),
-            None => self.resting = !self.planner.done(),
-        }
-    }
-
-    /// Starts the journal afresh from the planner as it is (after a change the journal does
-    /// not record).
-    fn restart_journal(&mut self) {
-        let call = self.next_call();
-        self.calls.clear();
-        self.calls_base = call;
-        self.snapshots.clear();
-        self.work = Duration::ZERO;
-        self.snapshots.push_back(Snapshot {
-            planner: self.planner.clone(),
-            call,
-            consumed: self.consumed,
-            at_s: self.ring.queued_s,
-        });
-    }
-
-    /// Drops the snapshots (and calls) no cut after `present_s` can start from.
-    fn prune(&mut self, present_s: f64) {
-        while self.snapshots.len() >= 2 && self.snapshots[1].at_s <= present_s {
-            self.snapshots.pop_front();
-        }
-        let first = self.snapshots[0].call;
-        while self.calls_base < first && !self.calls.is_empty() {
-            self.calls.pop_front();
-            self.calls_base += 1;
-        }
-    }
 }
 
 /// A planner replayed from a snapshot along the journal.

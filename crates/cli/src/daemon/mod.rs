@@ -24,6 +24,7 @@ mod rt;
 mod server;
 mod session;
 mod switch;
+mod timeline;
 mod wire;
 
 pub use client::{CtlAction, ctl, send};
