@@ -51,24 +51,15 @@ const THREADS: usize = 2;
 const KNOWN_FAILURES: &[(&str, &str)] = &[];
 
 /// Corpus programs that fail today on the low-jerk machine ([`low_jerk`]), with the violation
-/// (built for the machine). (3D_Chips.ngc breaks the Z jerk limit, 1.059 x, only at 87 s,
-/// beyond what this test verifies.)
+/// (built for the machine).
 const KNOWN_LOW_JERK_FAILURES: &[(&str, &str)] = &[
-    (
-        "linuxcnc/trajectory-planner/performance/circle_small_segments_ncd.ngc",
-        "jerk X 33 425 x the limit at t = 1.3582 s",
-    ),
-    (
-        "linuxcnc/trajectory-planner/performance/contour.ngc",
-        "jerk X 33 425 x the limit at t = 1.3582 s",
-    ),
     (
         "linuxcnc/nurbs/G6/Curva_Scrool_M_m1.ngc",
         "jerk X 1.579 x the limit at t = 2.5281 s",
     ),
     (
         "linuxcnc/nurbs/G6/Curva_Stella_m2-zx.ngc",
-        "jerk Z 1.139 x the limit at t = 2.8127 s",
+        "jerk Z 1.119 x the limit at t = 2.8120 s",
     ),
     (
         "linuxcnc/trajectory-planner/violation_checks/tangent_lines_smooth.ngc",
