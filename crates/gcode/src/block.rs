@@ -303,24 +303,111 @@ pub enum Expr {
     Binary(BinOp, ExprId, ExprId),
 }
 
-/// What an O word does (LinuxCNC control flow; contour reports it as unsupported).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OWordKind {
+/// The keyword of an O word: what the line does to the program's control flow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum OKeyword {
+    /// No keyword: `O100` alone starts a numbered (Fanuc-style) program, ended by `M99`; the
+    /// first one before any other block is the main program's number.
+    Program,
     /// `sub`: the start of a subroutine definition.
     Sub,
-    /// `endsub`: its end.
+    /// `endsub [value]`: its end, returning.
     EndSub,
-    /// `call`, `if`, `while`, `do`, `repeat`, `return` and the rest.
-    Other,
+    /// `call [arg]...`.
+    Call,
+    /// `return [value]`.
+    Return,
+    /// `if [condition]`.
+    If,
+    /// `elseif [condition]`.
+    ElseIf,
+    /// `else`.
+    Else,
+    /// `endif`.
+    EndIf,
+    /// `while [condition]`: starts a loop, or ends a `do` loop of the same label.
+    While,
+    /// `endwhile`.
+    EndWhile,
+    /// `do`.
+    Do,
+    /// `repeat [count]`.
+    Repeat,
+    /// `endrepeat`.
+    EndRepeat,
+    /// `break`.
+    Break,
+    /// `continue`.
+    Continue,
 }
 
-/// An O word with its byte offset in the line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+impl OKeyword {
+    /// Looks a lower-case keyword up.
+    pub fn from_lower(name: &[u8]) -> Option<OKeyword> {
+        Some(match name {
+            b"sub" => OKeyword::Sub,
+            b"endsub" => OKeyword::EndSub,
+            b"call" => OKeyword::Call,
+            b"return" => OKeyword::Return,
+            b"if" => OKeyword::If,
+            b"elseif" => OKeyword::ElseIf,
+            b"else" => OKeyword::Else,
+            b"endif" => OKeyword::EndIf,
+            b"while" => OKeyword::While,
+            b"endwhile" => OKeyword::EndWhile,
+            b"do" => OKeyword::Do,
+            b"repeat" => OKeyword::Repeat,
+            b"endrepeat" => OKeyword::EndRepeat,
+            b"break" => OKeyword::Break,
+            b"continue" => OKeyword::Continue,
+            _ => return None,
+        })
+    }
+
+    /// The keyword as written in programs (`""` for a program number line).
+    pub fn name(self) -> &'static str {
+        match self {
+            OKeyword::Program => "",
+            OKeyword::Sub => "sub",
+            OKeyword::EndSub => "endsub",
+            OKeyword::Call => "call",
+            OKeyword::Return => "return",
+            OKeyword::If => "if",
+            OKeyword::ElseIf => "elseif",
+            OKeyword::Else => "else",
+            OKeyword::EndIf => "endif",
+            OKeyword::While => "while",
+            OKeyword::EndWhile => "endwhile",
+            OKeyword::Do => "do",
+            OKeyword::Repeat => "repeat",
+            OKeyword::EndRepeat => "endrepeat",
+            OKeyword::Break => "break",
+            OKeyword::Continue => "continue",
+        }
+    }
+}
+
+/// The label of an O word.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OLabel {
+    /// `o100`, `o[#1+2]`, `o#5`: a number, evaluated when the line runs.
+    Number(Value),
+    /// `o<name>` (stored lower case, blanks removed).
+    Name(String),
+}
+
+/// An O word: label and keyword, with its place in the line. Its arguments (conditions, the
+/// repeat count, call arguments, return values) are in [`Block::oargs`].
+#[derive(Debug, Clone, PartialEq)]
 pub struct OWord {
-    /// Its kind.
-    pub kind: OWordKind,
-    /// 0-based byte offset.
+    /// The label.
+    pub label: OLabel,
+    /// The keyword.
+    pub keyword: OKeyword,
+    /// 0-based byte offset of the `O`.
     pub offset: u32,
+    /// Length in bytes of the O word with its keyword.
+    pub len: u32,
 }
 
 /// One line of G-code, parsed.
@@ -350,8 +437,11 @@ pub struct Block {
     pub comment: Option<String>,
     /// The line is a `%` program delimiter.
     pub percent: bool,
-    /// An O word (the rest of the line is not parsed).
+    /// An O word; nothing but comments may share its line.
     pub oword: Option<OWord>,
+    /// Arguments of the O word: the condition of `if`/`elseif`/`while`, the count of `repeat`,
+    /// the value of `return`/`endsub`, the arguments of `call`.
+    pub oargs: Vec<Value>,
 }
 
 impl Block {
@@ -367,6 +457,7 @@ impl Block {
         self.comment = None;
         self.percent = false;
         self.oword = None;
+        self.oargs.clear();
     }
 
     /// True when the line holds nothing to execute (blank or comment only).

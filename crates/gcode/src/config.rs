@@ -3,6 +3,7 @@
 //! The `contour-machine` crate fills this from the machine TOML file; embedders may build it
 //! directly. All lengths are in millimetres.
 
+use alloc::string::String;
 use alloc::vec::Vec;
 
 /// Number of axes the interpreter tracks: X, Y, Z, A, B, C.
@@ -30,6 +31,16 @@ pub struct InterpConfig {
     pub arc_radius_tolerance_mm: f64,
     /// Default blend tolerance for G64 without P, mm.
     pub path_tolerance_mm: f64,
+    /// Directories searched, in order, for `name.ngc` when `o<name> call` names a subroutine
+    /// the program does not define (LinuxCNC's `SUBROUTINE_PATH`).
+    pub subroutine_path: Vec<String>,
+    /// Most blocks run from kept lines (loop and subroutine bodies, replays); beyond, the
+    /// program stops with a `flow-limit` error, so that a loop that never ends cannot hang a
+    /// check.
+    pub max_replayed_blocks: u64,
+    /// Most bytes of source lines kept for subroutine and loop bodies; beyond, the program
+    /// stops with a `flow-limit` error.
+    pub max_kept_bytes: usize,
 }
 
 impl Default for InterpConfig {
@@ -39,9 +50,18 @@ impl Default for InterpConfig {
             tools: Vec::new(),
             arc_radius_tolerance_mm: DEFAULT_ARC_RADIUS_TOLERANCE_MM,
             path_tolerance_mm: 0.01,
+            subroutine_path: Vec::new(),
+            max_replayed_blocks: DEFAULT_MAX_REPLAYED_BLOCKS,
+            max_kept_bytes: DEFAULT_MAX_KEPT_BYTES,
         }
     }
 }
 
 /// LinuxCNC's default centre-format arc tolerance, `2 * 0.01 * sqrt(2)` mm.
 pub const DEFAULT_ARC_RADIUS_TOLERANCE_MM: f64 = 0.028_284_271_247_461_9;
+
+/// Default of [`InterpConfig::max_replayed_blocks`]: ten million blocks (seconds of work).
+pub const DEFAULT_MAX_REPLAYED_BLOCKS: u64 = 10_000_000;
+
+/// Default of [`InterpConfig::max_kept_bytes`]: 64 MiB.
+pub const DEFAULT_MAX_KEPT_BYTES: usize = 64 << 20;

@@ -122,6 +122,18 @@ codes! {
     NurbsOrder => "nurbs-order",
     /// A program end marker problem (`%` missing, text after end).
     ProgramEnd => "program-end",
+    /// An O word used against the rules of its construct: a closing word without its opening
+    /// one (`endif` without `if`), a label that does not match the open construct, `break` or
+    /// `continue` outside a loop, `return` or `endsub` outside a subroutine, a construct left
+    /// open, a label or subroutine defined twice, words other than comments on an O-word line,
+    /// an `o-sub` subroutine called with `M98` or a numbered program with `call`.
+    ControlFlow => "control-flow",
+    /// A call of a subroutine that is not defined before the call and has no file on the
+    /// subroutine path, or `M98` of a program that the file does not hold.
+    UndefinedSub => "undefined-sub",
+    /// Subroutine calls nested too deep, or loops and subroutines that execute more blocks or
+    /// need more stored lines than the interpreter's limits allow.
+    FlowLimit => "flow-limit",
 }
 
 /// One finding about the program, with its place.

@@ -33,9 +33,11 @@ pub mod parse;
 pub mod program;
 #[cfg(feature = "std")]
 pub mod reader;
+pub mod runner;
 
 pub use diag::{Code, Diagnostic, Severity, Span};
 pub use dialect::Dialect;
 pub use interp::Interpreter;
 #[cfg(feature = "std")]
-pub use program::{Output, Program};
+pub use program::Program;
+pub use runner::{Output, Runner};

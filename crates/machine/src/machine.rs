@@ -260,6 +260,7 @@ impl Machine {
             tools: self.tools.clone(),
             arc_radius_tolerance_mm: self.gcode.arc_radius_tolerance_mm,
             path_tolerance_mm: self.tolerance.path_mm,
+            ..InterpConfig::default()
         }
     }
 }

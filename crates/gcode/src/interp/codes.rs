@@ -131,6 +131,10 @@ pub enum MGroup {
     Coolant,
     /// M48 M49 and the LinuxCNC override controls M50-M53.
     Override,
+    /// M98 M99: numbered subprogram call and return (LinuxCNC and Fanuc).
+    Subprogram,
+    /// M73: save the modal state, restored on return from the subroutine (LinuxCNC).
+    ModalState,
 }
 
 /// The group of an M code, or `None` when contour does not know it.
@@ -142,6 +146,8 @@ pub fn m_group(dialect: Dialect, m: u16) -> Option<MGroup> {
         3..=5 => MGroup::Spindle,
         7..=9 => MGroup::Coolant,
         48..=53 => MGroup::Override,
+        98 | 99 if dialect != Dialect::Siemens => MGroup::Subprogram,
+        73 if dialect == Dialect::LinuxCnc => MGroup::ModalState,
         _ => return None,
     })
 }

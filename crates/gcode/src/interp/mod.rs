@@ -13,6 +13,7 @@ mod fast;
 mod modal;
 mod nurbs;
 mod offsets;
+pub mod oword;
 mod params;
 mod rules;
 mod state;
@@ -20,7 +21,7 @@ mod words;
 
 pub use codes::{GCode, Group, g_key};
 pub use nurbs::{MAX_DEGREE, uniform_knots, validate as validate_nurbs};
-pub use params::Params;
+pub use params::{CALL_PARAMS, CallScope, Params};
 
 use crate::block::{Address, Arg, Block, Keyword, NamedAddress, ParamRef, Procedure};
 use crate::command::{
@@ -67,6 +68,8 @@ pub struct Interpreter {
     warnings: Vec<Diagnostic>,
     ended: bool,
     fast_path: bool,
+    /// What the last block asked of the control flow (M73, M98, M99).
+    request: Option<oword::FlowRequest>,
 }
 
 impl Interpreter {
@@ -85,6 +88,7 @@ impl Interpreter {
             warnings: Vec::new(),
             ended: false,
             fast_path: true,
+            request: None,
         }
     }
 
@@ -160,6 +164,7 @@ impl Interpreter {
             }
             Err(e) => {
                 self.out.truncate(mark);
+                self.request = None;
                 // A broken curve is dropped as a whole; its remaining blocks are skipped.
                 if let Some(mut c) = curve {
                     c.poison();
@@ -168,6 +173,11 @@ impl Interpreter {
                 Err(e)
             }
         }
+    }
+
+    /// What the last executed block asked of the control flow (M73, M98, M99), taken.
+    pub(crate) fn take_flow(&mut self) -> Option<oword::FlowRequest> {
+        self.request.take()
     }
 
     /// The next queued command, in program order.
@@ -365,9 +375,14 @@ impl Interpreter {
         for i in 0..w.m.len() {
             let m = w.m[i].0;
             match m {
-                3 => self.event(ctx, Event::Spindle(SpindleDir::Clockwise)),
-                4 => self.event(ctx, Event::Spindle(SpindleDir::CounterClockwise)),
-                5 => self.event(ctx, Event::Spindle(SpindleDir::Off)),
+                3..=5 => {
+                    st.spindle = match m {
+                        3 => SpindleDir::Clockwise,
+                        4 => SpindleDir::CounterClockwise,
+                        _ => SpindleDir::Off,
+                    };
+                    self.event(ctx, Event::Spindle(st.spindle));
+                }
                 7..=9 => {
                     match m {
                         7 => st.mist = true,
@@ -384,6 +399,10 @@ impl Interpreter {
                 }
                 _ => {}
             }
+        }
+        if w.has_m(73) {
+            // M73 saves the state as it is here in the order of execution (LinuxCNC).
+            self.request_mut(ctx).save = Some(Box::new(st.clone()));
         }
         // Siemens keywords.
         let mut bspline_kw = false;
@@ -423,9 +442,9 @@ impl Interpreter {
         } else {
             self.motion(ctx, w, st, curve, g53, bspline_kw)?;
         }
-        // Stops and program end.
-        for &(m, _) in &w.m {
-            match m {
+        // Stops, program end, subprogram call and return.
+        for i in 0..w.m.len() {
+            match w.m[i].0 {
                 0 | 60 => self.event(ctx, Event::Stop),
                 1 => self.event(ctx, Event::OptionalStop),
                 2 | 30 | 17 => {
@@ -436,10 +455,58 @@ impl Interpreter {
                     self.ended = true;
                     self.event(ctx, Event::End);
                 }
+                98 => self.m98(ctx, w)?,
+                99 => {
+                    if let Some(at) = w.at(Address::Letter(b'P')) {
+                        return Err(ctx.err(
+                            Code::Unsupported,
+                            at,
+                            "M99 P (a return to a sequence number) is not supported",
+                        ));
+                    }
+                    self.request_mut(ctx).ret = true;
+                }
                 _ => {}
             }
         }
         Ok(())
+    }
+
+    /// `M98 P<program> [L<count>]`.
+    fn m98(&mut self, ctx: &Ctx<'_>, w: &mut Words) -> BlockResult {
+        let m98 = w.m.iter().find(|m| m.0 == 98).map_or(ctx.whole(), |m| m.1);
+        let number = |w: &mut Words, l: u8, what: &str| -> Result<Option<u32>, Diagnostic> {
+            let at = w.at(Address::Letter(l)).unwrap_or(m98);
+            w.take(l)
+                .map(|v| {
+                    whole_number(v).ok_or_else(|| {
+                        ctx.err(
+                            Code::MissingWord,
+                            at,
+                            format!("{what} of M98 must be a non-negative integer"),
+                        )
+                    })
+                })
+                .transpose()
+        };
+        let p = number(w, b'P', "the P word (program number)")?.ok_or_else(|| {
+            ctx.err(
+                Code::MissingWord,
+                m98,
+                "M98 needs a P word: the program number",
+            )
+        })?;
+        let l = number(w, b'L', "the L word (repeat count)")?;
+        self.request_mut(ctx).call = Some(oword::FanucCall::new(self.dialect, p, l));
+        Ok(())
+    }
+
+    /// The block's request to the control flow, created at the block's first M73/M98/M99.
+    fn request_mut(&mut self, ctx: &Ctx<'_>) -> &mut oword::FlowRequest {
+        self.request.get_or_insert_with(|| oword::FlowRequest {
+            site: ctx.span(ctx.whole()),
+            ..Default::default()
+        })
     }
 
     fn motion(

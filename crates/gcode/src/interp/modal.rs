@@ -163,4 +163,46 @@ impl Interpreter {
             )),
         }
     }
+
+    /// Restores the modal state that M73 saved, as LinuxCNC does on return: units, plane,
+    /// distance and arc distance modes, feed mode, coordinate system, tool length offset, path
+    /// control, F, S, spindle and coolant; not the motion mode, position or offsets. Spindle
+    /// and coolant changes are events at `site`.
+    pub(crate) fn restore_modes(&mut self, saved: &State, site: Span) {
+        let st = &mut self.state;
+        st.inch = saved.inch;
+        st.plane = saved.plane;
+        st.absolute = saved.absolute;
+        st.arc_absolute = saved.arc_absolute;
+        st.feed_mode = saved.feed_mode;
+        st.coord = saved.coord;
+        st.tool_length_mm = saved.tool_length_mm;
+        st.path = saved.path;
+        st.p_tolerance_mm = saved.p_tolerance_mm;
+        st.naive_cam_mm = saved.naive_cam_mm;
+        st.feed = saved.feed;
+        let mut events = Vec::new();
+        if st.spindle_rpm != saved.spindle_rpm {
+            st.spindle_rpm = saved.spindle_rpm;
+            events.push(Event::SpindleSpeed(saved.spindle_rpm));
+        }
+        if st.spindle != saved.spindle {
+            st.spindle = saved.spindle;
+            events.push(Event::Spindle(saved.spindle));
+        }
+        if (st.mist, st.flood) != (saved.mist, saved.flood) {
+            (st.mist, st.flood) = (saved.mist, saved.flood);
+            events.push(Event::Coolant {
+                mist: saved.mist,
+                flood: saved.flood,
+            });
+        }
+        for event in events {
+            self.out.push_back(Command::Event {
+                line: site.line,
+                span: site,
+                event,
+            });
+        }
+    }
 }

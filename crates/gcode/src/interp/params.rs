@@ -24,18 +24,33 @@ pub enum EvalError {
     Domain(String),
 }
 
+/// Numbered parameters that a subroutine call sets from its arguments and restores on return.
+pub const CALL_PARAMS: usize = 30;
+
 /// The parameter store. Numbered parameters start at 0; named ones are undefined until set.
+/// `#<_name>` (leading underscore) is global; `#<name>` is local to the call level that sets
+/// it: a subroutine starts without the caller's local names and they are back on return.
 #[derive(Debug, Clone)]
 pub struct Params {
     numbered: Vec<f64>,
-    named: BTreeMap<String, f64>,
+    globals: BTreeMap<String, f64>,
+    locals: BTreeMap<String, f64>,
+}
+
+/// What a subroutine call puts aside and its return restores: `#1`..`#30` and the caller's
+/// local named parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CallScope {
+    numbered: [f64; CALL_PARAMS],
+    locals: BTreeMap<String, f64>,
 }
 
 impl Default for Params {
     fn default() -> Self {
         Params {
             numbered: vec![0.0; MAX_PARAM + 1],
-            named: BTreeMap::new(),
+            globals: BTreeMap::new(),
+            locals: BTreeMap::new(),
         }
     }
 }
@@ -46,9 +61,9 @@ impl Params {
         self.numbered.get(n).copied()
     }
 
-    /// Value of `#<name>`.
+    /// Value of `#<name>` at the current call level.
     pub fn get_named(&self, name: &str) -> Option<f64> {
-        self.named.get(name).copied()
+        self.scope(name).get(name).copied()
     }
 
     /// Sets `#n`; `n` must be in 1..=5399.
@@ -58,14 +73,50 @@ impl Params {
         }
     }
 
-    /// Sets `#<name>`.
+    /// Sets `#<name>` (global for a leading underscore, else at the current call level).
     pub fn set_named(&mut self, name: &str, v: f64) {
-        match self.named.get_mut(name) {
+        let map = if name.starts_with('_') {
+            &mut self.globals
+        } else {
+            &mut self.locals
+        };
+        match map.get_mut(name) {
             Some(slot) => *slot = v,
             None => {
-                self.named.insert(String::from(name), v);
+                map.insert(String::from(name), v);
             }
         }
+    }
+
+    fn scope(&self, name: &str) -> &BTreeMap<String, f64> {
+        if name.starts_with('_') {
+            &self.globals
+        } else {
+            &self.locals
+        }
+    }
+
+    /// Enters a subroutine: puts `#1`..`#30` and the local names aside, then sets `#1`..`#n`
+    /// from `args` (`#n+1`..`#30` keep their values).
+    pub fn enter_call(&mut self, args: &[f64]) -> CallScope {
+        let mut numbered = [0.0; CALL_PARAMS];
+        numbered.copy_from_slice(&self.numbered[1..=CALL_PARAMS]);
+        for (slot, &a) in self.numbered[1..]
+            .iter_mut()
+            .zip(args.iter().take(CALL_PARAMS))
+        {
+            *slot = a;
+        }
+        CallScope {
+            numbered,
+            locals: core::mem::take(&mut self.locals),
+        }
+    }
+
+    /// Leaves a subroutine: restores what [`Params::enter_call`] put aside.
+    pub fn leave_call(&mut self, scope: CallScope) {
+        self.numbered[1..=CALL_PARAMS].copy_from_slice(&scope.numbered);
+        self.locals = scope.locals;
     }
 
     /// Checks a parameter index value and returns it as an integer.
@@ -105,7 +156,7 @@ impl Params {
             Expr::Named(name) => self.get_named(name).ok_or_else(|| {
                 EvalError::Undefined(format!("Named parameter #<{name}> not defined"))
             })?,
-            Expr::Exists(name) => f64::from(u8::from(self.named.contains_key(name))),
+            Expr::Exists(name) => f64::from(u8::from(self.scope(name).contains_key(name))),
             Expr::Neg(i) => -sub(*i)?,
             Expr::Unary(f, i) => unary(*f, sub(*i)?)?,
             Expr::Atan2(y, x) => libm::atan2(sub(*y)?, sub(*x)?).to_degrees(),

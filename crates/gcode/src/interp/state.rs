@@ -1,7 +1,9 @@
 //! The modal state of the interpreter and its unit and offset arithmetic.
 
 use crate::block::Arg;
-use crate::command::{Axes, BlendKind, Compressor, Dynamics, Modes, PathControl, Plane};
+use crate::command::{
+    Axes, BlendKind, Compressor, Dynamics, Modes, PathControl, Plane, SpindleDir,
+};
 use crate::config::InterpConfig;
 use crate::dialect::Dialect;
 use alloc::format;
@@ -94,6 +96,8 @@ pub struct State {
     pub feed: f64,
     /// Spindle speed, rpm.
     pub spindle_rpm: f64,
+    /// Spindle direction (M3, M4, M5).
+    pub spindle: SpindleDir,
     /// Tool selected by T.
     pub tool_selected: u32,
     /// Tool in the spindle after M6.
@@ -151,6 +155,7 @@ impl State {
             feed_mode: FeedMode::PerMinute,
             feed: 0.0,
             spindle_rpm: 0.0,
+            spindle: SpindleDir::Off,
             tool_selected: 0,
             tool_loaded: 0,
             coord: 0,

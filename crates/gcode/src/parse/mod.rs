@@ -5,9 +5,12 @@
 //! panics and reports the first syntax error of the line with its byte offset.
 
 mod expr;
+mod oword;
+
+pub use oword::MAX_CALL_ARGS;
 
 use crate::block::{
-    Address, Arg, Assign, Block, Call, Keyword, NamedAddress, OWord, OWordKind, ParamRef,
+    Address, Arg, Assign, Block, Call, Keyword, NamedAddress, OKeyword, OLabel, OWord, ParamRef,
     Procedure, Value, Word,
 };
 use crate::diag::Code;
@@ -242,8 +245,18 @@ impl LineParser {
             }
             Some(b'O') if self.dialect == Dialect::Fanuc => {
                 c.pos += 1;
-                if c.run(digit1).is_some() {
+                if let Some(digits) = c.run(digit1) {
                     // A program number: the rest of the line is the program's name or comment.
+                    let n = parse_u32(digits).ok_or_else(|| {
+                        ParseError::new(Code::NumberRange, start, "program number too large")
+                    })?;
+                    block.oword = Some(OWord {
+                        label: OLabel::Number(Value::Number(f64::from(n))),
+                        keyword: OKeyword::Program,
+                        offset: start as u32,
+                        len: (c.pos - start) as u32,
+                    });
+                    c.pos = c.s.len();
                     return Ok(());
                 }
                 return Err(ParseError::new(
@@ -322,28 +335,7 @@ impl LineParser {
         let letter = c.peek().unwrap_or(0).to_ascii_uppercase();
         match letter {
             l if is_word_letter(self.dialect, l) => {}
-            b'O' => {
-                c.pos += 1;
-                c.skip_inner_blanks();
-                if c.peek() == Some(b'<') {
-                    expr::param_name(c)?;
-                } else {
-                    c.run(digit1);
-                }
-                c.skip_inner_blanks();
-                let kw = c.run(alpha).unwrap_or_default().to_ascii_lowercase();
-                let kind = match kw.as_slice() {
-                    b"sub" => OWordKind::Sub,
-                    b"endsub" => OWordKind::EndSub,
-                    _ => OWordKind::Other,
-                };
-                block.oword = Some(OWord {
-                    kind,
-                    offset: start as u32,
-                });
-                c.pos = c.s.len();
-                return Ok(());
-            }
+            b'O' => return self.oword(c, block),
             b'N' => {
                 return Err(ParseError::new(
                     Code::UnknownWord,

@@ -1,5 +1,6 @@
 use super::*;
-use crate::block::{BinOp, Expr, Keyword, NamedAddress, Procedure};
+use crate::block::{BinOp, Expr, Keyword, NamedAddress, OKeyword, OLabel, Procedure};
+use alloc::format;
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -107,7 +108,7 @@ fn block_delete_percent_and_line_numbers() {
     assert!(parse(Dialect::LinuxCnc, "%").unwrap().percent);
     assert!(parse(Dialect::Siemens, "%_N_PART_MPF").unwrap().percent);
     let b = parse(Dialect::Fanuc, "O1234 (PART NAME)").unwrap();
-    assert!(b.is_empty());
+    assert!(b.words.is_empty() && b.oword.is_some());
 }
 
 #[test]
@@ -205,15 +206,84 @@ fn siemens_addresses_keywords_and_calls() {
     );
 }
 
+fn oword(b: &Block) -> (OLabel, OKeyword, usize) {
+    let o = b.oword.clone().expect("an O word");
+    (o.label, o.keyword, b.oargs.len())
+}
+
 #[test]
 fn owords_are_recognised() {
     let b = parse(Dialect::LinuxCnc, "o100 sub").unwrap();
-    assert_eq!(b.oword.map(|o| o.kind), Some(crate::block::OWordKind::Sub));
-    let b = parse(Dialect::LinuxCnc, "O<probe> call [1]").unwrap();
     assert_eq!(
-        b.oword.map(|o| o.kind),
-        Some(crate::block::OWordKind::Other)
+        oword(&b),
+        (OLabel::Number(Value::Number(100.0)), OKeyword::Sub, 0)
     );
+    let b = parse(Dialect::LinuxCnc, "O<Probe Tool> CALL [1] [#2+1] #3 (why)").unwrap();
+    assert_eq!(
+        oword(&b),
+        (OLabel::Name("probetool".into()), OKeyword::Call, 3)
+    );
+    assert_eq!(b.comment.as_deref(), Some("why"));
+    let b = parse(Dialect::LinuxCnc, "N10 o[#1+2] if [#1 gt 2] ; note").unwrap();
+    assert!(matches!(
+        oword(&b),
+        (OLabel::Number(Value::Expr(_)), OKeyword::If, 1)
+    ));
+    let b = parse(Dialect::LinuxCnc, "o<053o110>  else").unwrap();
+    assert_eq!(
+        oword(&b),
+        (OLabel::Name("053o110".into()), OKeyword::Else, 0)
+    );
+    // Blanks inside numbers: `1 2 3` is one argument.
+    let b = parse(Dialect::LinuxCnc, "o1 call 1 2 3").unwrap();
+    assert_eq!(b.oargs, vec![Value::Number(123.0)]);
+    let b = parse(Dialect::LinuxCnc, "o1 endsub [3*4]").unwrap();
+    assert_eq!(oword(&b).2, 1);
+    for kw in [
+        "return",
+        "elseif [1]",
+        "endif",
+        "while [1]",
+        "endwhile",
+        "do",
+        "repeat [2]",
+        "endrepeat",
+        "break",
+        "continue",
+    ] {
+        assert!(
+            parse(Dialect::LinuxCnc, &format!("o7 {kw}")).is_ok(),
+            "{kw}"
+        );
+    }
+    // A numbered program (Fanuc style), in both dialects.
+    let b = parse(Dialect::LinuxCnc, "O1 (Example 1) ; main").unwrap();
+    assert_eq!(
+        oword(&b),
+        (OLabel::Number(Value::Number(1.0)), OKeyword::Program, 0)
+    );
+    let b = parse(Dialect::Fanuc, "O1234 (PART NAME)").unwrap();
+    assert_eq!(
+        oword(&b),
+        (OLabel::Number(Value::Number(1234.0)), OKeyword::Program, 0)
+    );
+}
+
+#[test]
+fn oword_misuse_is_a_syntax_error() {
+    let code = |s: &str| parse(Dialect::LinuxCnc, s).unwrap_err();
+    let e = code("o100 call [1] G1 X2");
+    assert_eq!((e.code, e.offset), (Code::ControlFlow, 14));
+    assert_eq!(code("G1 X1 o100 call").code, Code::ControlFlow);
+    assert_eq!(code("o100 endif [1]").code, Code::ControlFlow);
+    assert_eq!(code("o100 if").code, Code::MissingValue);
+    assert_eq!(code("o100 return [1] [2]").code, Code::ControlFlow);
+    assert_eq!(code("o100 frobnicate").code, Code::UnknownWord);
+    assert_eq!(code("o<x>").code, Code::ControlFlow);
+    assert_eq!(code("o sub").code, Code::ControlFlow);
+    assert_eq!(code("o<x call").code, Code::ExprSyntax);
+    let many = format!("o1 call {}", "[1] ".repeat(31));
+    assert_eq!(code(&many).code, Code::ControlFlow);
 }
 
 #[test]
