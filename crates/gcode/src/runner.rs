@@ -318,9 +318,23 @@ impl Core {
                 self.done = true;
             }
         }
+        if self.diags.is_empty() && error.is_none() && remap.is_none() {
+            return;
+        }
+        let mut fresh = |d: &Diagnostic| {
+            !repeats
+                || self.seen.insert(Seen {
+                    file: info.file,
+                    line: d.span.line,
+                    col: d.span.col,
+                    code: d.code.as_str(),
+                })
+        };
+        let mut given: Vec<Diagnostic> = self.diags.drain(mark..).filter(|d| fresh(d)).collect();
+        let mut error = error.filter(|d| fresh(d));
         if let Some(origin) = remap {
-            let file = String::from(self.flow.file_name(info.file));
-            for d in self.diags[mark..].iter_mut().chain(error.as_mut()) {
+            let file = self.flow.file_name(info.file);
+            for d in given.iter_mut().chain(error.as_mut()) {
                 d.message = format!("{file}:{}:{}: {}", d.span.line, d.span.col, d.message);
                 d.span = origin.span;
             }
@@ -334,25 +348,8 @@ impl Core {
                 }
             }
         }
-        let fresh = |seen: &mut BTreeSet<Seen>, d: &Diagnostic| {
-            !repeats
-                || seen.insert(Seen {
-                    file: info.file,
-                    line: d.span.line,
-                    col: d.span.col,
-                    code: d.code.as_str(),
-                })
-        };
-        for d in self.diags.drain(..) {
-            if fresh(&mut self.seen, &d) {
-                self.before.push_back(d);
-            }
-        }
-        if let Some(d) = error
-            && fresh(&mut self.seen, &d)
-        {
-            self.after.push_back(d);
-        }
+        self.before.extend(given);
+        self.after.extend(error);
     }
 
     /// The executed-blocks limit is reached at a kept line.

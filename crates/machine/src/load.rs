@@ -38,6 +38,7 @@ impl Machine {
     }
 
     /// Reads, parses and validates a machine file; errors are labelled with the path.
+    /// Relative `gcode.subroutine_path` entries are taken relative to the file's directory.
     pub fn load(path: impl AsRef<Path>) -> Result<Machine, MachineError> {
         let path = path.as_ref();
         let source_name = path.display().to_string();
@@ -50,7 +51,14 @@ impl Machine {
                 format!("cannot read file: {e}"),
             )
         })?;
-        Machine::from_toml_str(&text, &source_name)
+        let mut machine = Machine::from_toml_str(&text, &source_name)?;
+        let dir = path.parent().unwrap_or(Path::new(""));
+        for p in &mut machine.gcode.subroutine_path {
+            if p.is_relative() {
+                *p = dir.join(&*p);
+            }
+        }
+        Ok(machine)
     }
 }
 

@@ -1,6 +1,9 @@
 //! The validated machine description and its built-in default.
 
-use contour_gcode::config::{AXES, DEFAULT_ARC_RADIUS_TOLERANCE_MM, InterpConfig, Tool};
+use contour_gcode::config::{
+    AXES, DEFAULT_ARC_RADIUS_TOLERANCE_MM, DEFAULT_MAX_REPLAYED_BLOCKS, InterpConfig, Tool,
+};
+use std::path::PathBuf;
 
 use crate::servo::ServoParams;
 
@@ -189,10 +192,17 @@ impl Default for Dynamics {
 }
 
 /// The `[gcode]` section.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct GcodeSettings {
     /// Centre-format arc radius tolerance, mm (LinuxCNC's `CENTER_ARC_RADIUS_TOLERANCE_MM`).
     pub arc_radius_tolerance_mm: f64,
+    /// Directories searched, in order, for `name.ngc` when `o<name> call` names a subroutine
+    /// the program does not define (LinuxCNC's `SUBROUTINE_PATH`). [`Machine::load`] makes
+    /// relative entries relative to the machine file's directory.
+    pub subroutine_path: Vec<PathBuf>,
+    /// Most blocks run from loop and subroutine bodies before a program is stopped as one
+    /// that never ends.
+    pub max_replayed_blocks: u64,
 }
 
 /// Defaults of the built-in machine, shared by [`Machine::builtin`] and the loader.
@@ -248,18 +258,28 @@ impl Machine {
             tools: Vec::new(),
             gcode: GcodeSettings {
                 arc_radius_tolerance_mm: DEFAULT_ARC_RADIUS_TOLERANCE_MM,
+                subroutine_path: Vec::new(),
+                max_replayed_blocks: DEFAULT_MAX_REPLAYED_BLOCKS,
             },
             servo: [ServoParams::default(); AXES],
         }
     }
 
-    /// The interpreter settings of this machine: work offsets, tools, arc and path tolerance.
+    /// The interpreter settings of this machine: work offsets, tools, arc and path tolerance,
+    /// subroutine path and executed-blocks limit.
     pub fn interp_config(&self) -> InterpConfig {
         InterpConfig {
             work_offsets: self.work_offsets,
             tools: self.tools.clone(),
             arc_radius_tolerance_mm: self.gcode.arc_radius_tolerance_mm,
             path_tolerance_mm: self.tolerance.path_mm,
+            subroutine_path: self
+                .gcode
+                .subroutine_path
+                .iter()
+                .map(|p| p.to_string_lossy().into_owned())
+                .collect(),
+            max_replayed_blocks: self.gcode.max_replayed_blocks,
             ..InterpConfig::default()
         }
     }

@@ -108,6 +108,8 @@ pub(crate) struct RawTool {
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawGcode {
     pub arc_radius_tolerance_mm: Option<f64>,
+    pub subroutine_path: Option<Vec<String>>,
+    pub max_replayed_blocks: Option<i64>,
 }
 
 /// The servo keys of `[servo]` and of `[servo.<axis>]`.

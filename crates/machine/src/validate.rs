@@ -2,7 +2,10 @@
 
 use std::collections::HashMap;
 
-use contour_gcode::config::{AXES, DEFAULT_ARC_RADIUS_TOLERANCE_MM, Tool};
+use contour_gcode::config::{
+    AXES, DEFAULT_ARC_RADIUS_TOLERANCE_MM, DEFAULT_MAX_REPLAYED_BLOCKS, Tool,
+};
+use std::path::PathBuf;
 
 use crate::machine::{
     Axes, AxisLimits, Dynamics, DynamicsFactors, DynamicsMode, GcodeSettings, Interpolator,
@@ -24,6 +27,8 @@ const MAX_TOLERANCE_MM: f64 = 10.0;
 const MAX_DYNAMICS_FACTOR: f64 = 10.0;
 /// Range of `gcode.arc_radius_tolerance_mm`, mm (as LinuxCNC's INI allows).
 const ARC_RADIUS_TOLERANCE_MM: (f64, f64) = (0.001, DEFAULT_ARC_RADIUS_TOLERANCE_MM);
+/// Range of `gcode.max_replayed_blocks`.
+const MAX_REPLAYED_BLOCKS: (i64, i64) = (1, 1_000_000_000_000);
 /// Longest machine name.
 const MAX_NAME_LEN: usize = 64;
 
@@ -279,19 +284,40 @@ fn tools(path: &KeyPath, raw: Vec<RawTool>) -> Result<Vec<Tool>> {
 }
 
 fn gcode(path: &KeyPath, raw: RawGcode) -> Result<GcodeSettings> {
-    let path = path.key("arc_radius_tolerance_mm");
+    let arc_path = path.key("arc_radius_tolerance_mm");
     let value = raw
         .arc_radius_tolerance_mm
         .unwrap_or(DEFAULT_ARC_RADIUS_TOLERANCE_MM);
     let (lo, hi) = ARC_RADIUS_TOLERANCE_MM;
     if !(lo..=hi).contains(&value) {
         return Err(problem(
-            &path,
+            &arc_path,
             format!("must be a number in [{lo}, {hi}] mm, got {value}"),
         ));
     }
+    let dirs = raw.subroutine_path.unwrap_or_default();
+    if dirs.iter().any(|d| d.trim().is_empty()) {
+        return Err(problem(
+            &path.key("subroutine_path"),
+            "entries must be directory names, not empty strings",
+        ));
+    }
+    let limit_path = path.key("max_replayed_blocks");
+    let max_replayed_blocks = match raw.max_replayed_blocks {
+        None => DEFAULT_MAX_REPLAYED_BLOCKS,
+        Some(n) if (MAX_REPLAYED_BLOCKS.0..=MAX_REPLAYED_BLOCKS.1).contains(&n) => n as u64,
+        Some(n) => {
+            let (lo, hi) = MAX_REPLAYED_BLOCKS;
+            return Err(problem(
+                &limit_path,
+                format!("must be an integer in [{lo}, {hi}], got {n}"),
+            ));
+        }
+    };
     Ok(GcodeSettings {
         arc_radius_tolerance_mm: value,
+        subroutine_path: dirs.into_iter().map(PathBuf::from).collect(),
+        max_replayed_blocks,
     })
 }
 

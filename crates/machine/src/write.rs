@@ -81,6 +81,18 @@ impl Machine {
             "arc_radius_tolerance_mm = {}",
             num(self.gcode.arc_radius_tolerance_mm)
         )?;
+        let dirs: Vec<String> = self
+            .gcode
+            .subroutine_path
+            .iter()
+            .map(|p| toml::Value::String(p.to_string_lossy().into_owned()).to_string())
+            .collect();
+        writeln!(out, "subroutine_path = [{}]", dirs.join(", "))?;
+        writeln!(
+            out,
+            "max_replayed_blocks = {}",
+            self.gcode.max_replayed_blocks
+        )?;
 
         // X's parameters for every axis, then a full table for each axis that differs.
         let base = self.servo[0];

@@ -405,6 +405,25 @@ fn arc_radius_tolerance_range() {
 }
 
 #[test]
+fn gcode_flow_settings_ranges() {
+    for bad in ["0", "-5", "1000000000001"] {
+        let text = format!("[gcode]\nmax_replayed_blocks = {bad}\n");
+        check(
+            &text,
+            ErrorKind::Invalid,
+            "gcode.max_replayed_blocks",
+            "must be an integer in [1, ",
+        );
+    }
+    check(
+        "[gcode]\nsubroutine_path = [\"subs\", \" \"]\n",
+        ErrorKind::Invalid,
+        "gcode.subroutine_path",
+        "entries must be directory names",
+    );
+}
+
+#[test]
 fn bad_machine_name() {
     for bad in [
         "\"\"",

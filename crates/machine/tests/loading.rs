@@ -164,6 +164,36 @@ fn interp_config_conversion() {
 }
 
 #[test]
+fn subroutine_path_is_relative_to_the_machine_file() {
+    let dir = std::env::temp_dir().join(format!("contour-machine-subs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("m.toml");
+    std::fs::write(
+        &file,
+        "[gcode]\nsubroutine_path = [\"subs\", \"/opt/ngc\"]\nmax_replayed_blocks = 5000\n",
+    )
+    .unwrap();
+    let m = Machine::load(&file).unwrap();
+    assert_eq!(
+        m.gcode.subroutine_path,
+        [dir.join("subs"), PathBuf::from("/opt/ngc")]
+    );
+    let config = m.interp_config();
+    assert_eq!(
+        config.subroutine_path,
+        [
+            dir.join("subs").to_string_lossy().into_owned(),
+            String::from("/opt/ngc")
+        ]
+    );
+    assert_eq!(config.max_replayed_blocks, 5000);
+    // Written back, the resolved paths load again unchanged.
+    let back = Machine::from_toml_str(&m.to_toml_string(), "back.toml").unwrap();
+    assert_eq!(back, m);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn default_sample_equals_builtin() {
     assert_eq!(
         Machine::load(sample("default.toml")).unwrap(),

@@ -101,7 +101,11 @@ fn machine() -> impl Strategy<Value = Machine> {
         (factors(), factors(), factors(), factors(), factors()),
         prop::array::uniform6(offset()),
         tools(),
-        0.001..=DEFAULT_ARC_RADIUS_TOLERANCE_MM,
+        (
+            0.001..=DEFAULT_ARC_RADIUS_TOLERANCE_MM,
+            prop::collection::vec("[A-Za-z0-9_ ./\\\\\"-]{1,20}", 0..3),
+            1u64..=1_000_000_000_000,
+        ),
         servo(),
     )
         .prop_map(
@@ -114,7 +118,7 @@ fn machine() -> impl Strategy<Value = Machine> {
                 d,
                 work_offsets,
                 tools,
-                arc,
+                (arc, dirs, max_replayed_blocks),
                 servo,
             )| {
                 Machine {
@@ -136,6 +140,12 @@ fn machine() -> impl Strategy<Value = Machine> {
                     tools,
                     gcode: GcodeSettings {
                         arc_radius_tolerance_mm: arc,
+                        subroutine_path: dirs
+                            .into_iter()
+                            .filter(|d: &String| !d.trim().is_empty())
+                            .map(std::path::PathBuf::from)
+                            .collect(),
+                        max_replayed_blocks,
                     },
                     servo,
                 }

@@ -612,7 +612,7 @@ impl Flow {
                 ),
             ));
         }
-        self.skip_ended(out);
+        self.skip_ended("the end of the file", out);
     }
 
     /// The end of the program: constructs the main program left open are reported.

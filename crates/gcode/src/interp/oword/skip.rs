@@ -55,7 +55,7 @@ impl Flow {
             return;
         };
         if o.keyword == OKeyword::EndSub && self.frames.len() > 1 {
-            self.skip_ended(out);
+            self.skip_ended("the end of the subroutine", out);
             self.oword(block, info, live_text, interp, out);
             return;
         }
@@ -91,14 +91,14 @@ impl Flow {
         }
     }
 
-    /// Ends a skip that cannot reach its end (end of a body or of the file): the construct is
-    /// reported as open and closed.
-    pub(super) fn skip_ended(&mut self, out: &mut Vec<Diagnostic>) {
+    /// Ends a skip that cannot reach its end (end of a body or of the file, named by `when`):
+    /// the construct is reported as open and closed.
+    pub(super) fn skip_ended(&mut self, when: &str, out: &mut Vec<Diagnostic>) {
         let Some(skip) = self.skip.take() else { return };
         if let Some(i) = self.position(&skip.label) {
             let frame = self.top_mut();
             for o in frame.open.split_off(i).iter().rev() {
-                out.push(unclosed(o, "the end of its block"));
+                out.push(unclosed(o, when));
             }
         }
     }
@@ -106,7 +106,7 @@ impl Flow {
     /// The running subroutine's body ended without `endsub`, `return` or `M99`: it returns
     /// (or runs again while an `L` count is left).
     pub fn body_end(&mut self, interp: &mut Interpreter, out: &mut Vec<Diagnostic>) {
-        self.skip_ended(out);
+        self.skip_ended("the end of the subroutine", out);
         let n = self.frames.len() - 1;
         let Some(body) = self.frames[n].body.as_mut() else {
             return;
