@@ -42,6 +42,8 @@ const GOOD: &[Good] = &[
     ("params-expressions.ngc", Dialect::LinuxCnc, &[]),
     ("cam-contour.ngc", Dialect::LinuxCnc, &[]),
     ("cam-raster.mpf", Dialect::Siemens, &[]),
+    ("subroutines-loops.ngc", Dialect::LinuxCnc, &[]),
+    ("fanuc-subprograms.nc", Dialect::Fanuc, &[]),
 ];
 
 /// Diagnostics in good samples that are contour bugs or gaps, as `(file, line, code)`.
@@ -306,6 +308,49 @@ fn parameters_follow_rs274_rules() {
         assert!((got - v).abs() < 1e-9, "#{n} = {got}, expected {v}");
     }
     assert_eq!(p.get_named("_safe_z"), Some(5.0));
+}
+
+#[test]
+fn subroutines_and_loops_run_as_programmed() {
+    let (diags, moves) = run_file("subroutines-loops.ngc");
+    assert!(diags.is_empty(), "{diags:?}");
+    assert_eq!(moves.len(), 144);
+    // Six holes drilled to Z-4 on the bolt circle, by the line inside o<peck>.
+    let bottoms: Vec<[f64; 2]> = moves
+        .iter()
+        .filter(|m| m.end[2] == -4.0 && m.line == 20)
+        .map(|m| [m.end[0], m.end[1]])
+        .collect();
+    assert_eq!(bottoms.len(), 6);
+    for (k, b) in bottoms.iter().enumerate() {
+        let a = (60.0 * k as f64).to_radians();
+        assert!((b[0] - (60.0 + 30.0 * a.cos())).abs() < 1e-9, "{b:?}");
+        assert!((b[1] - (50.0 + 30.0 * a.sin())).abs() < 1e-9, "{b:?}");
+    }
+    // Three depths of four laps of seven moves from o<square>; the 16 mm lap at 400 mm/min.
+    let laps: Vec<_> = moves.iter().filter(|m| (35..=41).contains(&m.line)).collect();
+    assert_eq!(laps.len(), 84);
+    let slow = laps
+        .iter()
+        .filter(|m| m.feed == contour::gcode::command::Feed::Velocity(400.0 / 60.0))
+        .count();
+    assert_eq!(slow, 21);
+    // M73 in o<square> restores G90 after each lap: the pocket ends back at the centre.
+    assert_eq!(moves.last().map(|m| m.end), Some([60.0, 50.0, 5.0, 0.0, 0.0, 0.0]));
+
+    let input = open(&Path::new(SAMPLES).join("fanuc-subprograms.nc"));
+    let mut program = Program::new(input, Dialect::Fanuc, config());
+    let moves: Vec<_> = program
+        .by_ref()
+        .filter_map(|o| match o {
+            Output::Command(Command::Move(m)) => Some(m),
+            _ => None,
+        })
+        .collect();
+    // Seven holes (L4, then P32001: three more), each with its square from O2002.
+    assert_eq!(moves.iter().filter(|m| m.line == 15).count(), 7);
+    assert_eq!(moves.iter().filter(|m| m.line == 24).count(), 7);
+    assert_eq!(program.interpreter().params().get(1), Some(7.0));
 }
 
 /// `; expect: LINE:COL: error[CODE]` from the first line, and whether `; options: strict`
