@@ -3,7 +3,8 @@
 //! - programs LinuxCNC accepts give no errors but `unsupported` ones (and what follows them);
 //! - the programs LinuxCNC rejects fail, with the code named in `LINUXCNC_REJECTS`;
 //! - `interp/bad` files fail; the arc ones with exactly the message on their first line;
-//! - `interp/good` files pass, with the arc centre of LinuxCNC's expected canon output.
+//! - `interp/good` files pass, with the arc centre of LinuxCNC's expected canon output;
+//! - the programs with O-word subroutines and loops in `O_WORD_PROGRAMS` check clean.
 //!
 //! `CONTOUR_CORPUS` overrides the corpus location; without the corpus every test here is
 //! skipped (with a message), so that a fresh clone passes; `.ci/run` requires it.
@@ -47,6 +48,25 @@ const LINUXCNC_REJECTS: &[(&str, Code)] = &[
     (
         "linuxcnc/trajectory-planner/diagnostic/spiral_aggressive.ngc",
         Code::ArcRadius,
+    ),
+];
+
+/// Programs with O-word subroutines, loops and conditionals that check clean, with their
+/// number of moves.
+const O_WORD_PROGRAMS: &[(&str, usize)] = &[
+    ("camotics/genes-encoder__genes-encoder.ngc", 5002),
+    (
+        "linuxcnc/trajectory-planner/quick-tests/straight_segments.ngc",
+        2005,
+    ),
+    (
+        "linuxcnc/trajectory-planner/diagnostic/default_tolerance_check.ngc",
+        50,
+    ),
+    ("linuxcnc/trajectory-planner/diagnostic/lineno-test.ngc", 20),
+    (
+        "linuxcnc/trajectory-planner/spindle/straight_spindleon.ngc",
+        2002,
     ),
 ];
 
@@ -141,6 +161,27 @@ fn accepted_programs_have_only_unsupported_errors() {
     }
     assert!(checked >= 150, "only {checked} programs found");
     assert!(moves > 300_000, "only {moves} moves");
+}
+
+#[test]
+fn oword_programs_check_clean() {
+    let Some(root) = corpus() else { return };
+    for &(rel, expected) in O_WORD_PROGRAMS {
+        let r = run(&root.join(rel), false);
+        let errors: Vec<String> = r
+            .diags
+            .iter()
+            .filter(|d| d.is_error())
+            .map(|d| d.to_string())
+            .collect();
+        assert!(errors.is_empty(), "{rel}: {errors:#?}");
+        let moves = r
+            .commands
+            .iter()
+            .filter(|c| matches!(c, Command::Move(_)))
+            .count();
+        assert_eq!(moves, expected, "{rel}");
+    }
 }
 
 #[test]

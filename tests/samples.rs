@@ -328,7 +328,10 @@ fn subroutines_and_loops_run_as_programmed() {
         assert!((b[1] - (50.0 + 30.0 * a.sin())).abs() < 1e-9, "{b:?}");
     }
     // Three depths of four laps of seven moves from o<square>; the 16 mm lap at 400 mm/min.
-    let laps: Vec<_> = moves.iter().filter(|m| (35..=41).contains(&m.line)).collect();
+    let laps: Vec<_> = moves
+        .iter()
+        .filter(|m| (35..=41).contains(&m.line))
+        .collect();
     assert_eq!(laps.len(), 84);
     let slow = laps
         .iter()
@@ -336,7 +339,10 @@ fn subroutines_and_loops_run_as_programmed() {
         .count();
     assert_eq!(slow, 21);
     // M73 in o<square> restores G90 after each lap: the pocket ends back at the centre.
-    assert_eq!(moves.last().map(|m| m.end), Some([60.0, 50.0, 5.0, 0.0, 0.0, 0.0]));
+    assert_eq!(
+        moves.last().map(|m| m.end),
+        Some([60.0, 50.0, 5.0, 0.0, 0.0, 0.0])
+    );
 
     let input = open(&Path::new(SAMPLES).join("fanuc-subprograms.nc"));
     let mut program = Program::new(input, Dialect::Fanuc, config());
