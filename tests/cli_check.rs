@@ -150,3 +150,59 @@ fn a_closed_pipe_ends_the_output_quietly() {
     const SIGPIPE: i32 = 13;
     assert_eq!(out.status.signal(), Some(SIGPIPE), "{:?}", out.status);
 }
+
+#[test]
+fn an_endless_loop_stops_at_the_machines_block_limit() {
+    let machine = write(
+        "limit.toml",
+        b"[gcode]\nmax_replayed_blocks = 20000\nsubroutine_path = [\"subs\"]\n",
+    );
+    let p = write(
+        "endless.ngc",
+        b"G21 G91 F600\no1 while [1]\nG1 X1\no1 endwhile\nM2\n",
+    );
+    let start = std::time::Instant::now();
+    let (code, _, err) = contour(&["check", "--machine", &machine, &p]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains(&format!(
+            "{p}:4:1: error[flow-limit]: more than 20000 blocks"
+        )),
+        "{err}"
+    );
+    assert!(start.elapsed().as_secs() < 30);
+}
+
+#[test]
+fn file_subroutines_come_from_the_machines_subroutine_path() {
+    let machine = write(
+        "subs-machine.toml",
+        b"[gcode]\nsubroutine_path = [\"subs\"]\n",
+    );
+    let dir = std::path::Path::new(&machine).with_file_name("subs");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("hole.ngc"),
+        "o<hole> sub\nG0 X#1 Y#2\nG1 Z-1 F100\nG2 X1\nG0 Z1\no<hole> endsub\n",
+    )
+    .unwrap();
+    let p = write(
+        "holes.ngc",
+        b"G21 G90\no<hole> call [1] [2]\no<hole> call [3] [4]\nM2\n",
+    );
+    let (code, _, err) = contour(&["check", "--machine", &machine, &p]);
+    assert_eq!(code, 1);
+    // The error inside the file is reported at each call, with the file's place.
+    let sub = dir.join("hole.ngc");
+    assert!(
+        err.contains(&format!(
+            "{p}:2:1: error[arc-geometry]: {}:4:1: R i j k words all missing for arc",
+            sub.display()
+        )),
+        "{err}"
+    );
+    assert!(err.contains("o<hole> call [1] [2]"), "{err}");
+    let (code, out, _) = contour(&["check", "--json", &p]);
+    assert_eq!(code, 1);
+    assert!(out.contains("undefined-sub"), "{out}");
+}

@@ -367,8 +367,9 @@ impl Core {
             Code::FlowLimit,
             span,
             format!(
-                "more than {} blocks ran from loop and subroutine bodies (the interpreter's \
-                 max_replayed_blocks): the program looks like it never ends",
+                "more than {} blocks ran from loop and subroutine bodies (the limit \
+                 max_replayed_blocks, [gcode] in the machine file): the program looks like it \
+                 never ends",
                 self.flow.replay_limit()
             ),
         ));

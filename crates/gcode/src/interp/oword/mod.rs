@@ -491,7 +491,7 @@ impl Flow {
                 line_span(info, 0, 1),
                 format!(
                     "the program's subroutines and loops need more than {} bytes of kept lines \
-                     (the interpreter's max_kept_bytes)",
+                     (the interpreter's limit max_kept_bytes)",
                     self.max_kept
                 ),
             ));
