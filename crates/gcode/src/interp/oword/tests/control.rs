@@ -130,3 +130,55 @@ fn errors_inside_loops_are_given_once() {
         r.diags
     );
 }
+
+#[test]
+fn skips_pass_over_other_labels() {
+    let r = ok(
+        "F600\no1 if [0]\no2 if [1]\nG1 X1\no2 else\nG1 X2\no2 endif\no1 else\nG1 X3\n\
+                o1 endif\nM2\n",
+    );
+    assert_eq!(r.xs(), [3.0]);
+}
+
+#[test]
+fn a_definition_inside_a_loop_is_read_once() {
+    let r = ok(
+        "G91 F600\no1 repeat [3]\no100 sub\nG1 Y1\no100 endsub\no100 call\nG1 X1\n\
+                o1 endrepeat\nM2\n",
+    );
+    assert_eq!(r.moves().len(), 6);
+    assert_eq!(r.lines(), [4, 7, 4, 7, 4, 7]);
+}
+
+#[test]
+fn a_definition_in_a_skipped_branch_is_still_read() {
+    let r = ok("F600\no1 if [0]\no100 sub\nG1 X1\no100 endsub\no1 endif\no100 call\nM2\n");
+    assert_eq!(r.xs(), [1.0]);
+}
+
+#[test]
+fn loops_after_a_long_program_start() {
+    // More than the restart tape keeps: the window is dropped, then kept again for a loop.
+    let mut src = String::from("G21 G91 F600\n");
+    for _ in 0..40_000 {
+        src.push_str("G1 X0.001\n");
+    }
+    src.push_str("o1 repeat [3]\nG1 Y1\no1 endrepeat\nG1 Z1\nM2\n");
+    let r = ok(&src);
+    let m = r.moves();
+    assert_eq!(m.len(), 40_004);
+    assert_eq!(r.lines()[40_000..], [40_003, 40_003, 40_003, 40_005]);
+    assert!((m[40_003].end[0] - 40.0).abs() < 1e-6);
+    assert_eq!(m[40_003].end[1], 3.0);
+}
+
+#[test]
+fn return_from_inside_loops() {
+    let r = ok(
+        "G91 F600\no1 sub\no2 while [1]\no3 repeat [5]\nG1 X1\no4 if [#<_x> GE 2]\n\
+                o1 return [7]\no4 endif\n#<_x>=[#<_x>+1]\no3 endrepeat\no2 endwhile\no1 endsub\n\
+                #<_x>=0\no1 call\nG1 Y#<_value>\nM2\n",
+    );
+    assert_eq!(r.moves().len(), 4);
+    assert_eq!(r.moves()[3].end[1], 7.0);
+}

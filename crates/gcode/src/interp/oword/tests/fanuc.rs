@@ -106,3 +106,40 @@ fn m98_needs_a_program_number() {
         ]
     );
 }
+
+#[test]
+fn main_lines_read_ahead_run_after_the_call() {
+    // The search for O100 passes G1 X1 and O200; both are there afterwards.
+    let r = run(
+        "G91 F600\nM98 P100\nG1 X1\nM98 P200\nO200\nG1 Z1\nM99\nO100\nG1 Y1\nM99\n\
+                 G1 X2\nM2\n",
+    );
+    assert!(r.diags.is_empty(), "{:?}", r.diags);
+    assert_eq!(r.lines(), [9, 3, 6, 11]);
+}
+
+#[test]
+fn numbered_programs_called_from_o_subs() {
+    let r = run("G91 F600\no1 sub\nM98 P5 L2\no1 endsub\no1 call\nM2\nO5\nG1 X1\nM99\n");
+    assert!(r.diags.is_empty(), "{:?}", r.diags);
+    assert_eq!(r.xs(), [1.0, 2.0]);
+}
+
+#[test]
+fn a_long_main_program_cannot_restart() {
+    let mut src = String::from("%\nO1\nG91 F600\n");
+    for _ in 0..40_000 {
+        src.push_str("G1 X1\n");
+    }
+    src.push_str("M99\n%\n");
+    let r = fanuc(&src);
+    assert_eq!(r.errors(), [(40_004, Code::FlowLimit)]);
+    assert_eq!(r.moves().len(), 40_000);
+}
+
+#[test]
+fn a_program_without_m99_is_reported_and_still_returns() {
+    let r = fanuc("%\nO1\nG91 F600\nM98 P5\nG1 Y1\nM30\nO5\nG1 X1\nO6\nG1 Z1\nM99\n%\n");
+    assert_eq!(r.errors(), [(7, Code::ControlFlow)]);
+    assert_eq!(r.lines(), [8, 5]);
+}

@@ -130,6 +130,8 @@ fn subroutine_files_are_found_on_the_path() {
     )
     .unwrap();
     std::fs::write(dir.join("broken.ngc"), "o<broken> sub\nG1 X1\n").unwrap();
+    std::fs::write(dir.join("123.ngc"), "o123 sub\nG0 Z#1\no123 endsub\n").unwrap();
+    std::fs::write(dir.join("other.ngc"), "o<else> sub\no<else> endsub\n").unwrap();
     let config = InterpConfig {
         subroutine_path: vec![
             String::from("/nonexistent"),
@@ -146,14 +148,22 @@ fn subroutine_files_are_found_on_the_path() {
     assert_eq!(r.xs(), [2.0, 2.0, 0.0, 0.0, 5.0, 6.0, 6.0, 5.0, 5.0]);
     // Moves of a file subroutine carry the line of the call in the program.
     assert_eq!(r.lines(), [2, 2, 2, 2, 3, 4, 4, 4, 4]);
+    let r = run_with(Dialect::LinuxCnc, "o123 call [4]\nM2\n", config.clone());
+    assert!(r.diags.is_empty(), "{:?}", r.diags);
+    assert_eq!(r.moves()[0].end[2], 4.0);
     let r = run_with(
         Dialect::LinuxCnc,
-        "o<broken> call\no<missing> call\nM2\n",
+        "o<broken> call\no<missing> call\no<other> call\no<a.b> call\nM2\n",
         config,
     );
     assert_eq!(
         r.errors(),
-        [(1, Code::ControlFlow), (2, Code::UndefinedSub)],
+        [
+            (1, Code::ControlFlow),
+            (2, Code::UndefinedSub),
+            (3, Code::UndefinedSub),
+            (4, Code::UndefinedSub)
+        ],
         "{:?}",
         r.diags
     );
