@@ -85,6 +85,18 @@ struct Core {
     opened_with_percent: Option<bool>,
     last_line: u32,
     done: bool,
+    /// The line that ran last, until its diagnostics are given.
+    line: Option<LineEnd>,
+}
+
+/// A line that ran, waiting for its diagnostics to be given (after a subroutine file it
+/// called for was read).
+#[derive(Debug)]
+struct LineEnd {
+    info: LineInfo,
+    repeats: bool,
+    remap: Option<crate::interp::oword::Origin>,
+    error: Option<Diagnostic>,
 }
 
 /// A diagnostic's place and code, to give it once for lines that run again.
@@ -116,6 +128,7 @@ impl<S: LineSource> Runner<S> {
                 opened_with_percent: None,
                 last_line: 0,
                 done: false,
+                line: None,
             },
         }
     }
@@ -188,7 +201,7 @@ impl<S: LineSource> Runner<S> {
                 &mut core.interp,
                 &mut core.diags,
             );
-            core.before.extend(core.diags.drain(..));
+            core.end_line();
         }
     }
 }
@@ -278,7 +291,6 @@ impl Core {
         } else {
             self.flow.origin()
         };
-        let mark = self.diags.len();
         let mut error = None;
         if self.flow.skipping() {
             self.flow.skip_line(
@@ -318,6 +330,29 @@ impl Core {
                 self.done = true;
             }
         }
+        self.line = Some(LineEnd {
+            info: *info,
+            repeats,
+            remap,
+            error,
+        });
+        if self.flow.wants_file().is_none() {
+            self.end_line();
+        }
+    }
+
+    /// Gives the diagnostics of the line that ran (once for a line that runs again), and
+    /// reports the lines of a subroutine file at their call.
+    fn end_line(&mut self) {
+        let Some(LineEnd {
+            info,
+            repeats,
+            remap,
+            error,
+        }) = self.line.take()
+        else {
+            return;
+        };
         if self.diags.is_empty() && error.is_none() && remap.is_none() {
             return;
         }
@@ -330,7 +365,7 @@ impl Core {
                     code: d.code.as_str(),
                 })
         };
-        let mut given: Vec<Diagnostic> = self.diags.drain(mark..).filter(|d| fresh(d)).collect();
+        let mut given: Vec<Diagnostic> = self.diags.drain(..).filter(|d| fresh(d)).collect();
         let mut error = error.filter(|d| fresh(d));
         if let Some(origin) = remap {
             let file = self.flow.file_name(info.file);

@@ -39,6 +39,11 @@ impl Flow {
                 ),
             )),
             Some(_) => self.enter(label, Style::OSub, &args, 1, origin, interp),
+            None if self.missing.contains(&label) => Err(Diagnostic::error(
+                Code::UndefinedSub,
+                site,
+                format!("o{label} is not defined, and no subroutine file defines it"),
+            )),
             None => {
                 self.pending = Some(Pending {
                     name: label,
@@ -142,8 +147,11 @@ impl Flow {
                 false
             }
         };
-        if defined && let Err(mut e) = self.enter(p.name, Style::OSub, &p.args, 1, p.origin, interp)
-        {
+        if !defined {
+            self.missing.insert(p.name);
+            return;
+        }
+        if let Err(mut e) = self.enter(p.name, Style::OSub, &p.args, 1, p.origin, interp) {
             e.span = p.site;
             out.push(e);
         }

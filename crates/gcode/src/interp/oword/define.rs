@@ -242,6 +242,11 @@ impl Flow {
         out: &mut Vec<Diagnostic>,
     ) -> bool {
         let Ok(id) = FileId::try_from(self.files.len() + 1) else {
+            out.push(Diagnostic::error(
+                Code::FlowLimit,
+                site,
+                format!("{}: more subroutine files than contour reads", file.path),
+            ));
             return false;
         };
         self.files.push(file.path.clone());

@@ -265,6 +265,8 @@ pub struct Flow {
     subs: BTreeMap<String, Sub>,
     /// Display names of loaded subroutine files; file `n` is `files[n - 1]`.
     files: Vec<String>,
+    /// Subroutines looked up on the path in vain (not looked up again).
+    missing: alloc::collections::BTreeSet<String>,
     window: Window,
     /// Sequence number of the next main-program line read from the input.
     next_live: u64,
@@ -295,10 +297,12 @@ impl Flow {
     pub fn new(dialect: Dialect, config: &InterpConfig) -> Flow {
         Flow {
             max_replayed: config.max_replayed_blocks,
-            max_kept: config.max_kept_bytes,
+            // Kept text is addressed with 32-bit offsets.
+            max_kept: config.max_kept_bytes.min(u32::MAX as usize / 2),
             store: Lines::default(),
             subs: BTreeMap::new(),
             files: Vec::new(),
+            missing: alloc::collections::BTreeSet::new(),
             window: Window::default(),
             next_live: 0,
             main_pc: 0,

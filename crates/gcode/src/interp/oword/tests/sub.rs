@@ -174,3 +174,11 @@ fn subroutine_files_are_found_on_the_path() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_missing_subroutine_is_looked_up_once() {
+    // Called in a loop: one error (given once), the program goes on.
+    let r = run("G91 F600\no1 repeat [3]\no<nope> call\nG1 X1\no1 endrepeat\nM2\n");
+    assert_eq!(r.errors(), [(3, Code::UndefinedSub)]);
+    assert_eq!(r.xs(), [1.0, 2.0, 3.0]);
+}
