@@ -330,6 +330,13 @@ impl Core {
                 self.done = true;
             }
         }
+        if self.diags.is_empty()
+            && error.is_none()
+            && remap.is_none()
+            && self.flow.wants_file().is_none()
+        {
+            return;
+        }
         self.line = Some(LineEnd {
             info: *info,
             repeats,

@@ -89,3 +89,26 @@ fn huge_values_are_out_of_range_everywhere() {
         );
     }
 }
+
+#[test]
+fn own_seeds_replay_with_their_checks() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fuzz/corpus/program");
+    let mut seeds = 0;
+    for entry in std::fs::read_dir(dir).expect("fuzz/corpus/program") {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if !name.starts_with("seed-") {
+            continue;
+        }
+        let codes = replay(&std::fs::read(&path).unwrap());
+        if name == "seed-oword-linuxcnc" {
+            // The stray `o4 endif` and the call of an undefined subroutine.
+            assert_eq!(codes, [Code::ControlFlow, Code::UndefinedSub], "{name}");
+        }
+        if name == "seed-m98-fanuc" {
+            assert!(codes.is_empty(), "{name}: {codes:?}");
+        }
+        seeds += 1;
+    }
+    assert!(seeds >= 17, "only {seeds} seeds");
+}

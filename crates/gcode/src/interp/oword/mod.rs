@@ -433,9 +433,8 @@ impl Flow {
         }
         let seq = self.next_live;
         self.next_live += 1;
-        if parsed && !block.is_empty() {
-            if !self.started
-                && self.scan.is_none()
+        if !self.started && parsed && !block.is_empty() {
+            if self.scan.is_none()
                 && block.oword.as_ref().map(|o| o.keyword) == Some(OKeyword::Program)
             {
                 self.main_number = Some(seq);
@@ -450,8 +449,10 @@ impl Flow {
                 .lines
                 .push(info.number, info.start, info.file, text);
             self.check_window(info, out);
-        } else {
+        } else if self.window.lines.len() > 0 {
             self.window.reset(seq + 1);
+        } else {
+            self.window.base = seq + 1;
         }
         if self.scan.is_some() {
             return Route::Kept;
