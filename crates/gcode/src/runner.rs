@@ -247,6 +247,12 @@ impl Core {
             start: line.start,
             file: MAIN_FILE,
         };
+        if parsed.is_ok() && self.block.oword.is_none() && self.flow.is_plain() {
+            self.flow
+                .plain_line(&info, line.text, self.block.is_empty(), &mut self.diags);
+            self.run_plain(&info);
+            return;
+        }
         let route = self.flow.route_live(
             &info,
             line.text,
@@ -259,6 +265,28 @@ impl Core {
         self.before.extend(self.diags.drain(..));
         if route == Route::Run {
             self.run(&info, parsed, Some(line.text));
+        }
+    }
+
+    /// Runs a block of the main program outside any O-word construct (the common case: the
+    /// same as [`Core::run`] without skips, O words and repeated lines).
+    fn run_plain(&mut self, info: &LineInfo) {
+        if self.skip_deleted && self.block.delete_level.is_some() {
+            return;
+        }
+        let r = self.interp.execute(&self.block, &mut self.diags);
+        if let Some(req) = self.interp.take_flow() {
+            self.flow
+                .request(req, info, &mut self.interp, &mut self.diags);
+        }
+        if !self.diags.is_empty() {
+            self.before.extend(self.diags.drain(..));
+        }
+        if let Err(d) = r {
+            self.after.push_back(d);
+        }
+        if self.interp.ended() {
+            self.done = true;
         }
     }
 

@@ -399,6 +399,17 @@ impl Flow {
         self.replaying || self.frames.len() > 1 || self.frames[0].open.iter().any(Open::is_loop)
     }
 
+    /// True when a line without an O word may go straight to the interpreter after
+    /// [`Flow::route_live`]: no definition, search or skip in progress, no subroutine running,
+    /// no construct open.
+    pub fn is_plain(&self) -> bool {
+        self.def.is_none()
+            && self.scan.is_none()
+            && self.skip.is_none()
+            && self.frames.len() == 1
+            && self.frames[0].open.is_empty()
+    }
+
     /// True while lines are skipped to the end of a branch or loop.
     pub fn skipping(&self) -> bool {
         self.skip.is_some()
@@ -441,6 +452,35 @@ impl Flow {
             }
             self.started = true;
         }
+        self.main_stream(seq, info, text, out)
+    }
+
+    /// A line without an O word read from the source while [`Flow::is_plain`]: counted, and
+    /// kept while the main program can still be restarted.
+    #[inline]
+    pub fn plain_line(
+        &mut self,
+        info: &LineInfo,
+        text: &[u8],
+        empty: bool,
+        out: &mut Vec<Diagnostic>,
+    ) {
+        let seq = self.next_live;
+        self.next_live += 1;
+        self.started |= !empty;
+        self.main_stream(seq, info, text, out);
+    }
+
+    /// Keeps main-program line `seq` in the window where needed; runs it unless it is read
+    /// ahead.
+    #[inline]
+    fn main_stream(
+        &mut self,
+        seq: u64,
+        info: &LineInfo,
+        text: &[u8],
+        out: &mut Vec<Diagnostic>,
+    ) -> Route {
         if self.needs_window(seq) {
             if self.window.lines.len() == 0 {
                 self.window.base = seq;
