@@ -30,7 +30,7 @@ pub const CALL_PARAMS: usize = 30;
 /// The parameter store. Numbered parameters start at 0; named ones are undefined until set.
 /// `#<_name>` (leading underscore) is global; `#<name>` is local to the call level that sets
 /// it: a subroutine starts without the caller's local names and they are back on return.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Params {
     numbered: Vec<f64>,
     globals: BTreeMap<String, f64>,

@@ -76,7 +76,7 @@ pub enum PathMode {
 }
 
 /// Everything modal.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct State {
     /// Current position, machine coordinates.
     pub pos: Axes,

@@ -6,9 +6,10 @@
 //! The program may stand anywhere after the call (usually after the main program's M30): the
 //! rest of the file is read ahead until it is found, keeping the main-program lines passed
 //! over for later. `#1`..`#30` and every other parameter are shared with the caller. `M99` in
-//! the main program restarts it from its first line, as on Fanuc (an endless program: the
-//! executed-blocks limit stops it); a main program longer than [`RESTART_BYTES`] cannot be
-//! restarted.
+//! the main program restarts it from its first line, as on Fanuc (an endless program): a pass
+//! that ends in the same state and with the same parameters as the pass before is reported as
+//! repeating without end, other passes run until the executed-blocks limit stops them; a main
+//! program longer than [`RESTART_BYTES`] cannot be restarted.
 
 use super::define::mixed_m98;
 use super::*;
@@ -24,6 +25,14 @@ pub struct FlowRequest {
     pub save: Option<Box<State>>,
     /// The M word that asked.
     pub site: Span,
+}
+
+/// What a pass of the main program leaves behind: the modal state (position included) and
+/// the parameters. Two passes that end the same repeat without end.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Pass {
+    state: State,
+    params: crate::interp::Params,
 }
 
 /// An `M98` call.
@@ -131,6 +140,21 @@ impl Flow {
             }
             Some(_) => self.leave(None, site, interp),
             None if self.tape => {
+                let pass = Pass {
+                    state: interp.state.clone(),
+                    params: interp.params.clone(),
+                };
+                if self.restarted.as_deref() == Some(&pass) {
+                    out.push(Diagnostic::error(
+                        Code::FlowLimit,
+                        site,
+                        "M99 restarts the main program from its first line, and this pass \
+                         ended as the one before it: the program repeats without end",
+                    ));
+                    self.halted = true;
+                    return;
+                }
+                self.restarted = Some(Box::new(pass));
                 self.main_pc = self.window.base;
                 self.frames[0].open.clear();
             }

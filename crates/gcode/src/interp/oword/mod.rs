@@ -274,6 +274,9 @@ pub struct Flow {
     main_pc: u64,
     /// The window keeps the main program from its first line (for an M99 restart).
     tape: bool,
+    /// The interpreter's modal state and parameters at the last M99 restart of the main
+    /// program: a pass that ends the same would repeat without end.
+    restarted: Option<Box<fanuc::Pass>>,
     /// Sequence number of the main program's number line (`O1000`), a no-op when rerun.
     main_number: Option<u64>,
     /// A main-program block other than comments has been read.
@@ -307,6 +310,7 @@ impl Flow {
             next_live: 0,
             main_pc: 0,
             tape: dialect != Dialect::Siemens,
+            restarted: None,
             main_number: None,
             started: false,
             frames: alloc::vec![Frame::default()],

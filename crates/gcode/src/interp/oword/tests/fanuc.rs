@@ -75,6 +75,14 @@ fn m99_in_the_main_program_restarts_it_until_the_limit() {
     assert_eq!(r.errors(), [(2, Code::FlowLimit)], "{:?}", r.diags);
     // 4 lines a pass: 25 passes and a bit.
     assert!(r.moves().len() >= 25, "{}", r.moves().len());
+    // A pass that ends as the one before: reported at once, after two passes.
+    let r = fanuc("%\nO1\nG90 F600\nG1 X1\nG1 X0\nM99\n%\n");
+    assert_eq!(r.errors(), [(6, Code::FlowLimit)], "{:?}", r.diags);
+    assert_eq!(r.moves().len(), 4);
+    // A counter makes each pass differ until it ends the program.
+    let r = run("G91 F600\nG1 X1\n#1=[#1+1]\nM98 P9 L[#1 GE 3]\nM99\nO9\nM30\nM99\n");
+    assert!(r.diags.is_empty(), "{:?}", r.diags);
+    assert_eq!(r.moves().len(), 3);
     // With block delete on, /M99 is skipped and the program ends.
     let r: Vec<Output> = Program::new(
         "%\nO1\nG91 F600\nG1 X1\n/M99\nM30\n%\n".as_bytes(),
