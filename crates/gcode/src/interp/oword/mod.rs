@@ -404,7 +404,7 @@ impl Flow {
     }
 
     /// True when a line without an O word may go straight to the interpreter after
-    /// [`Flow::route_live`]: no definition, search or skip in progress, no subroutine running,
+    /// [`Flow::plain_line`]: no definition, search or skip in progress, no subroutine running,
     /// no construct open.
     pub fn is_plain(&self) -> bool {
         self.def.is_none()
@@ -573,10 +573,7 @@ impl Flow {
             OKeyword::Program | OKeyword::Sub => Err(Diagnostic::error(
                 Code::ControlFlow,
                 site,
-                format!(
-                    "o{label} cannot be defined here: subroutines are defined outside \
-                     subroutines and not inside subroutine files' bodies"
-                ),
+                format!("o{label} cannot be defined inside a running subroutine"),
             )),
             OKeyword::Call => self.call(label, block, info, site, interp),
             OKeyword::Return | OKeyword::EndSub => {
