@@ -38,8 +38,9 @@ pub struct InterpConfig {
     /// program stops with a `flow-limit` error, so that a loop that never ends cannot hang a
     /// check.
     pub max_replayed_blocks: u64,
-    /// Most bytes of source lines kept for subroutine and loop bodies; beyond, the program
-    /// stops with a `flow-limit` error.
+    /// Most bytes of source lines kept for subroutine and loop bodies (besides the first MiB
+    /// of the main program, kept for an M99 restart); beyond, the program stops with a
+    /// `flow-limit` error.
     pub max_kept_bytes: usize,
 }
 

@@ -1,6 +1,7 @@
 //! Every misuse gets its diagnostic at its line, and the program goes on.
 
 use super::*;
+use std::format;
 
 fn errors(src: &str) -> Vec<(u32, Code)> {
     run(src).errors()
@@ -149,4 +150,34 @@ fn errors_in_subroutine_bodies_point_inside() {
     let r = run("o1 sub\nG2 X1\no1 endsub\no1 call\no1 call\nM2\n");
     // Given once although it ran twice.
     assert_eq!(r.errors(), [(2, Code::ArcGeometry)]);
+}
+
+#[test]
+fn kept_lines_have_a_limit() {
+    let config = InterpConfig {
+        max_kept_bytes: 2000,
+        ..InterpConfig::default()
+    };
+    let body = "G1 X0.001 Y0.001\n".repeat(100);
+    // A subroutine body.
+    let r = run_with(
+        Dialect::LinuxCnc,
+        &format!("G91 F600\no1 sub\n{body}o1 endsub\no1 call\nM2\n"),
+        config.clone(),
+    );
+    assert_eq!(r.errors().len(), 1, "{:?}", r.diags);
+    let (line, code) = r.errors()[0];
+    assert_eq!(code, Code::FlowLimit);
+    assert!(line > 3 && line < 100, "{line}");
+    assert!(r.moves().is_empty());
+    // A loop body, past the first MiB that is kept for a restart anyway.
+    let start = "G1 X0.001\n".repeat(40_000);
+    let r = run_with(
+        Dialect::LinuxCnc,
+        &format!("G91 F600\n{start}o1 repeat [2]\n{body}o1 endrepeat\nM2\n"),
+        config,
+    );
+    assert_eq!(r.errors().len(), 1, "{:?}", r.diags);
+    assert_eq!(r.errors()[0].1, Code::FlowLimit);
+    assert!(r.moves().len() < 40_100);
 }
