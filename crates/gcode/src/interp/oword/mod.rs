@@ -472,6 +472,13 @@ impl Flow {
         let seq = self.next_live;
         self.next_live += 1;
         self.started |= !empty;
+        if !self.tape && self.window.lines.len() == 0 {
+            // Nothing is kept: only the numbers move on.
+            self.window.base = seq + 1;
+            self.main_pc = seq + 1;
+            self.here = seq;
+            return;
+        }
         self.main_stream(seq, info, text, out);
     }
 
