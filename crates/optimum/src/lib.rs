@@ -1,0 +1,111 @@
+//! The jerk-limited time-optimal traversal of a planned path: the reference that plans are
+//! measured against.
+//!
+//! [`optimum`] takes the planner's inputs ([`contour_plan::offline::Input`]: segments with
+//! their curves, feeds and modes, exact stops, dwells) and the machine
+//! ([`contour_plan::ceiling::MachineLimits`]) and computes, offline, the shortest time in
+//! which the path can be traversed within the programmed feed and every axis's velocity,
+//! acceleration and (under SOFT) jerk limit, with the dynamics factors of each segment's
+//! mode. It uses the conventions of [`contour_plan::program_lower_bound`] (the velocity- and
+//! acceleration-only bound): the motion is at rest at the program's ends, at corners, exact
+//! stops and dwells ([`section`]), feeds cap the path speed as there, and the chord-error cap
+//! at the interpolation period applies. Where the curvature jumps (a knot of a degree-2
+//! NURBS, a line-arc junction) the jerk is the sampled one the verifier checks
+//! ([`reserve`]).
+//!
+//! **Method.** Each rest-to-rest section is solved alone, over the squared path speed
+//! `b(s) = v²` at the nodes of an arc-length grid ([`grid`]: at least
+//! [`Settings::cells_per_section`] cells, graded in time towards rest). Velocity and
+//! acceleration limits are linear in `b`; the time is convex in `b`; the jerk limits are not
+//! convex and are replaced, around the current profile, by an inner linear approximation
+//! ([`problem`]). The resulting second-order cone programs are solved in sequence (a
+//! convex-concave procedure: every iterate is feasible and no slower than the last) until a
+//! step gains less than [`Settings::tolerance`] ([`solve`]). The answer is then sampled at the
+//! machine's period and checked with the verifier's finite differences ([`check`]); a motion
+//! over a limit is slowed down uniformly until it passes, so the reported duration is the
+//! time of a motion that passes the project's verification.
+//!
+//! **Accuracy.** The grid constrains the profile at its nodes, and the iteration stops at a
+//! local optimum of a non-convex problem, so the figure is an estimate of the optimum from
+//! above: within 0.1 % of Ruckig's time-optimal duration on straight moves of 0.01-500 mm and
+//! within 0.5 % of [`contour_plan::program_lower_bound`] when the jerk limit is huge (the
+//! tests in `tests/`). A section takes a few tenths of a second to a few seconds.
+#![forbid(unsafe_code)]
+
+pub mod check;
+mod error;
+pub mod estimate;
+mod feasible;
+pub mod grid;
+pub mod limits;
+pub mod node;
+pub mod problem;
+pub mod reserve;
+pub mod rows;
+pub mod section;
+mod settings;
+pub mod solve;
+mod start;
+pub mod timing;
+
+use contour_plan::ceiling::MachineLimits;
+use contour_plan::offline::Input;
+
+pub use check::{Checked, Peaks};
+pub use error::OptimumError;
+pub use settings::{MIN_CELLS, Settings};
+pub use solve::{ProfilePoint, SectionOptimum};
+
+/// The jerk-limited optimum of a program.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Optimum {
+    /// Total duration: the sections' motion plus the dwells, s.
+    pub duration_s: f64,
+    /// Time in motion, s.
+    pub motion_s: f64,
+    /// Time dwelling (G4), s.
+    pub dwell_s: f64,
+    /// Every rest-to-rest section in program order.
+    pub sections: Vec<SectionOptimum>,
+}
+
+impl Optimum {
+    /// Grid cells over all sections.
+    pub fn cells(&self) -> usize {
+        self.sections.iter().map(|s| s.cells).sum()
+    }
+
+    /// The largest slow-down any section needed to pass the sampled check (1 for none).
+    pub fn worst_scale(&self) -> f64 {
+        self.sections
+            .iter()
+            .map(|s| s.checked.scale)
+            .fold(1.0, f64::max)
+    }
+}
+
+/// The jerk-limited time-optimal traversal of `inputs` on machine `m`, computed with
+/// `settings`; see the crate documentation for the method and its conventions.
+pub fn optimum(
+    inputs: &[Input],
+    m: &MachineLimits,
+    settings: &Settings,
+) -> Result<Optimum, OptimumError> {
+    settings.validate()?;
+    if !(m.period_s > 0.0 && m.period_s.is_finite()) {
+        return Err(OptimumError::BadPeriod);
+    }
+    let split = section::split(inputs);
+    let sections = split
+        .sections
+        .iter()
+        .map(|s| solve::solve_section(s, m, settings))
+        .collect::<Result<Vec<_>, _>>()?;
+    let motion_s = sections.iter().map(|s| s.duration_s).sum();
+    Ok(Optimum {
+        duration_s: motion_s + split.dwell_s,
+        motion_s,
+        dwell_s: split.dwell_s,
+        sections,
+    })
+}
