@@ -135,6 +135,9 @@ fn peaks(sm: &Samples, limits: &[SegmentLimits], period_s: f64) -> Peaks {
                             .map(|l| l.jerk_mm_s3[ax])
                             .fold(f64::INFINITY, f64::min);
                         let j = (x(k + 1) - 3.0 * x(k) + 3.0 * x(k - 1) - x(k - 2)) / t3;
+                        if ratio(j, j_lim) > out.jerk && std::env::var("OPT_JDBG").is_ok() && ax == 0 {
+                            eprintln!("jerk max at k {k} of {n}: {} ", ratio(j, j_lim));
+                        }
                         out.jerk = out.jerk.max(ratio(j, j_lim));
                     }
                 }

@@ -36,6 +36,8 @@ const FINE_PER_CELL: usize = 8;
 const MIN_FINE_PER_SEGMENT: usize = 8;
 /// Halvings of the first and last fine step towards the section's ends.
 const END_HALVINGS: u32 = 40;
+/// The halvings stop this close to an end, as a share of the section's length.
+const MIN_END_DISTANCE: f64 = 1e-12;
 /// A regular node closer than this share of the local spacing to a junction or knot is
 /// dropped.
 pub const FORCED_GAP: f64 = 0.3;
@@ -135,11 +137,16 @@ fn fine_steps(
         let mut pts: Vec<f64> = (0..=m).map(|i| len * i as f64 / m as f64).collect();
         pts[m] = len;
         let h = len / m as f64;
+        // Halvings towards the section's ends, while the points stay distinct from the end in
+        // floating point.
+        let halvings = (1..=END_HALVINGS)
+            .map(|i| h * 0.5f64.powi(i as i32))
+            .take_while(|d| *d > MIN_END_DISTANCE * total);
         if k == 0 {
-            pts.extend((1..=END_HALVINGS).map(|i| h * 0.5f64.powi(i as i32)));
+            pts.extend(halvings.clone());
         }
         if k == last {
-            pts.extend((1..=END_HALVINGS).map(|i| len - h * 0.5f64.powi(i as i32)));
+            pts.extend(halvings.map(|d| len - d));
         }
         for piece in 1..seg.curve.piece_count() {
             pts.push(seg.curve.piece_s_range(piece).0);
@@ -152,10 +159,10 @@ fn fine_steps(
             let mid = 0.5 * (a + b);
             let (side, cap) = ev.probe(k, mid)?;
             let s_sec = ev.start_of(k) + mid;
-            let v = speed_estimate(&side, cap, &limits[k])
-                .min(ramp_speed(s_sec, start_lim))
-                .min(ramp_speed(total - s_sec, end_lim));
             let ds = b - a;
+            let v = speed_estimate(&side, cap, &limits[k])
+                .min(ramp_speed(s_sec.max(0.5 * ds), start_lim))
+                .min(ramp_speed((total - s_sec).max(0.5 * ds), end_lim));
             let kappa = side.d2.iter().map(|x| x * x).sum::<f64>().sqrt();
             out.push(Fine {
                 seg: k,

@@ -3,7 +3,8 @@
 //! Variables (scaled so that they are of order one): `b_i / b_ref`, `v_i / v_ref` and the
 //! cell times `t_i · v_ref / L` (`v_ref² = b_ref` the largest upper bound, `L` the section's
 //! length). The objective is the section's time `Σ t_i` with, for every cell,
-//! `t_i (v_i + v_{i+1}) ≥ 2 Δs_i` and for every node `v_i² ≤ b_i` (rotated cones): the
+//! `t_i (v_i + v_{i+1}) ≥ 2 Δs_i` (next to rest `t v ≥ f Δs`, [`crate::timing::RestCells`])
+//! and for every node `v_i² ≤ b_i` (rotated cones): the
 //! exact time of a profile with `b` linear on every cell, convex in `b` (Verscheure et al.
 //! 2009). The velocity and acceleration rows are linear in `b`. A jerk row
 //! `sqrt(b_i)·|L(b)| + R(b) ≤ J` is not convex; it is replaced by its inner approximation at
@@ -13,7 +14,9 @@
 //! `(v⁰_i / J)·|L(b)| + b_i / (2 b⁰_i) + R(b) / J ≤ 3/2`
 //!
 //! implies the jerk row (exactly when there is no reserve `R`, up to the reserve's change of
-//! speed otherwise) and is tight at `b = b⁰`. So `b⁰` is feasible, every answer is a profile
+//! speed otherwise) and is tight at `b = b⁰`. A cell row `|Δa(b)| ≤ (J − R̄)·Δt(b)` is
+//! replaced in the same way by the tangent of the convex cell time `Δt`, which lies below it
+//! (the reserve `R̄`, the mean of the cell's two nodes', is taken at `Δt⁰`). So `b⁰` is feasible, every answer is a profile
 //! within the limits, and each subproblem's time is at most the last one's.
 
 use clarabel::algebra::CscMatrix;
@@ -26,7 +29,11 @@ use crate::rows::Rows;
 
 /// Smallest `b⁰ / b_ref` a tangent is taken at (an interior node of a feasible profile is
 /// never at rest; this guards the division).
-const MIN_B_RATIO: f64 = 1e-14;
+const MIN_B_RATIO: f64 = 1e-30;
+
+/// An upper bound of `b` more than this many times its scale is left out (implied by the
+/// jerk rows, which keep `b` within 3 b⁰ = its scale).
+const IMPLIED_BOUND: f64 = 10.0;
 
 /// A sparse matrix under construction, by triplets.
 #[derive(Default)]
@@ -68,12 +75,39 @@ pub struct Answer {
 pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<Answer, String> {
     let n = s_mm.len();
     let cells = n - 1;
-    let length = s_mm[n - 1] - s_mm[0];
-    let b_ref = rows.upper.iter().copied().fold(0.0, f64::max);
-    if !(b_ref > 0.0 && b_ref.is_finite() && length > 0.0) {
+    let top = rows.upper.iter().copied().fold(0.0, f64::max);
+    if !(top > 0.0 && top.is_finite()) {
         return Err("no speed allowed".into());
     }
-    let v_ref = b_ref.sqrt();
+    // Per-node scales: where the answer can go. A jerk row keeps `b` within 3 b⁰ (its
+    // tangent term alone); elsewhere (BRISK) the upper bound is the scale. 1 at the ends
+    // (fixed at rest).
+    let mut jerk_limited = vec![false; n];
+    for row in &rows.jerk {
+        jerk_limited[row.node] = true;
+    }
+    let beta: Vec<f64> = (0..n)
+        .map(|i| {
+            if i == 0 || i == n - 1 {
+                1.0
+            } else if jerk_limited[i] {
+                rows.upper[i].min(3.0 * b0[i]).max(MIN_B_RATIO * top)
+            } else {
+                rows.upper[i]
+            }
+        })
+        .collect();
+    let gamma: Vec<f64> = (0..n)
+        .map(|i| if i == 0 || i == n - 1 { 0.0 } else { beta[i].sqrt() })
+        .collect();
+    // Cell time scales: the time of the cell at the scaled speeds.
+    let tau: Vec<f64> = (0..cells)
+        .map(|i| rows.rest.factor(i, cells) * (s_mm[i + 1] - s_mm[i]) / (gamma[i] + gamma[i + 1]))
+        .collect();
+    if tau.iter().any(|t| !t.is_finite()) {
+        return Err("a cell at rest".into());
+    }
+    let tau_total: f64 = tau.iter().sum();
     let (ib, iv, it) = (0, n, 2 * n);
     let vars = 2 * n + cells;
     let mut a = Triplets::default();
@@ -89,22 +123,26 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
     // Linear rows.
     let mut linear = 0;
     for i in 1..n - 1 {
-        let r = a.row(rows.upper[i] / b_ref);
-        a.add(r, ib + i, 1.0);
-        linear += 1;
+        // Far above what the jerk rows allow, the bound is implied (and would only spoil the
+        // solver's scaling).
+        if rows.upper[i] <= IMPLIED_BOUND * beta[i] {
+            let r = a.row(rows.upper[i] / beta[i]);
+            a.add(r, ib + i, 1.0);
+            linear += 1;
+        }
     }
     for row in &rows.accel {
         for sign in [1.0, -1.0] {
             let r = a.row(1.0);
             for c in &row.coefs {
-                a.add(r, ib + c.node, sign * c.value * b_ref / row.limit);
+                a.add(r, ib + c.node, sign * c.value * beta[c.node] / row.limit);
             }
             linear += 1;
         }
     }
     for row in &rows.jerk {
         let i = row.node;
-        let b0i = b0[i].max(MIN_B_RATIO * b_ref);
+        let b0i = b0[i].max(MIN_B_RATIO * top);
         let v0 = b0i.sqrt();
         let start = terms.partition_point(|t| (t.node, t.axis) < (i, row.axis));
         let reserve = terms[start..]
@@ -113,18 +151,52 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
         for sign in [1.0, -1.0] {
             let r = a.row(1.5);
             for c in &row.coefs {
-                a.add(r, ib + c.node, sign * v0 * c.value * b_ref / row.limit);
+                a.add(r, ib + c.node, sign * v0 * c.value * beta[c.node] / row.limit);
             }
-            a.add(r, ib + i, 0.5 * b_ref / b0i);
+            a.add(r, ib + i, 0.5 * beta[i] / b0i);
             for t in reserve.clone() {
-                a.add(r, ib + t.on, t.coef * b_ref / row.limit);
+                a.add(r, ib + t.on, t.coef * beta[t.on] / row.limit);
+            }
+            linear += 1;
+        }
+    }
+    let v0: Vec<f64> = b0.iter().map(|x| x.max(0.0).sqrt()).collect();
+    for row in &rows.cells {
+        let i = row.cell;
+        let speed = v0[i] + v0[i + 1];
+        if speed <= 0.0 {
+            return Err("a cell at rest".into());
+        }
+        let dt0 = rows.rest.factor(i, cells) * (s_mm[i + 1] - s_mm[i]) / speed;
+        // Tangent of the convex cell time: |∂Δt/∂b_k| b⁰_k / Δt⁰ = v⁰_k / (2 (v⁰_i + v⁰_{i+1})).
+        let ends: [(usize, f64); 2] = [i, i + 1].map(|k| {
+            let moving = k != 0 && k != n - 1 && v0[k] > 0.0;
+            (k, if moving { 0.5 / (v0[k] * speed) } else { 0.0 })
+        });
+        let slack: f64 = ends.iter().map(|&(k, g)| g * b0[k]).sum();
+        let reserve = [i, i + 1].map(|k| {
+            let start = terms.partition_point(|t| (t.node, t.axis) < (k, row.axis));
+            terms[start..]
+                .iter()
+                .take_while(move |t| t.node == k && t.axis == row.axis)
+        });
+        for sign in [1.0, -1.0] {
+            let r = a.row(1.0 + slack);
+            for c in &row.coefs {
+                a.add(r, ib + c.node, sign * c.value * beta[c.node] / (row.limit * dt0));
+            }
+            for &(k, g) in &ends {
+                a.add(r, ib + k, g * beta[k]);
+            }
+            for t in reserve.iter().flat_map(|r| r.clone()) {
+                a.add(r, ib + t.on, 0.5 * t.coef * beta[t.on] / row.limit);
             }
             linear += 1;
         }
     }
     cones.push(SupportedConeT::NonnegativeConeT(linear));
 
-    // v_i² ≤ b_i: (b + 1, b − 1, 2v) in the second-order cone.
+    // v_i² ≤ b_i (with v = γ y, b = β x, γ² = β: y² ≤ x): (x + 1, x − 1, 2y) in the cone.
     for i in 1..n - 1 {
         let r = a.row(1.0);
         a.add(r, ib + i, -1.0);
@@ -134,18 +206,20 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
         a.add(r, iv + i, -2.0);
         cones.push(SupportedConeT::SecondOrderConeT(3));
     }
-    // t_i (v_i + v_{i+1}) ≥ 2 Δs_i: (t + u, t − u, 2 sqrt(2 Δs)) with u = v_i + v_{i+1}.
+    // t_i (v_i + v_{i+1}) ≥ 2 Δs_i with t = τ z: z·u ≥ 1, u = (γ_i y_i + γ_{i+1} y_{i+1}) /
+    // (γ_i + γ_{i+1}), as (z + u, z − u, 2) in the cone.
     for i in 0..cells {
-        let ds = (s_mm[i + 1] - s_mm[i]) / length;
+        let g = gamma[i] + gamma[i + 1];
+        let (wa, wb) = (gamma[i] / g, gamma[i + 1] / g);
         let r = a.row(0.0);
         a.add(r, it + i, -1.0);
-        a.add(r, iv + i, -1.0);
-        a.add(r, iv + i + 1, -1.0);
+        a.add(r, iv + i, -wa);
+        a.add(r, iv + i + 1, -wb);
         let r = a.row(0.0);
         a.add(r, it + i, -1.0);
-        a.add(r, iv + i, 1.0);
-        a.add(r, iv + i + 1, 1.0);
-        a.row(2.0 * (2.0 * ds.max(0.0)).sqrt());
+        a.add(r, iv + i, wa);
+        a.add(r, iv + i + 1, wb);
+        a.row(2.0);
         cones.push(SupportedConeT::SecondOrderConeT(3));
     }
 
@@ -153,29 +227,26 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
     let mat = CscMatrix::new_from_triplets(m, vars, a.rows, a.cols, a.vals);
     let p = CscMatrix::zeros((vars, vars));
     let mut q = vec![0.0; vars];
-    for x in &mut q[it..] {
-        *x = 1.0;
+    for (x, t) in q[it..].iter_mut().zip(&tau) {
+        *x = t / tau_total;
     }
     let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
+        .verbose(std::env::var("OPT_VERBOSE").is_ok())
         .max_iter(200)
         .build()
         .map_err(|e| e.to_string())?;
-    let mut solver =
-        DefaultSolver::new(&p, &q, &mat, &a.rhs, &cones, settings).map_err(|e| e.to_string())?;
+    let mut solver = DefaultSolver::new(&p, &q, &mat, &a.rhs, &cones, settings)
+        .map_err(|e| e.to_string())?;
     solver.solve();
     let sol = &solver.solution;
-    if !matches!(
-        sol.status,
-        SolverStatus::Solved | SolverStatus::AlmostSolved
-    ) {
+    if !matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
         return Err(format!("{:?}", sol.status));
     }
     let b = (0..n)
-        .map(|i| (sol.x[ib + i] * b_ref).clamp(0.0, rows.upper[i]))
+        .map(|i| (sol.x[ib + i] * beta[i]).clamp(0.0, rows.upper[i]))
         .collect();
     Ok(Answer {
         b,
-        time_s: sol.obj_val * length / v_ref,
+        time_s: sol.obj_val * tau_total,
     })
 }

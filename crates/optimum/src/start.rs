@@ -1,12 +1,16 @@
 //! The feasible profile the iteration starts from: the smallest of the speed caps at every
 //! node (upper bound, centripetal `A_i / |K_i|`, curvature-rate `(J_i / |K'_i|)^(2/3)`,
 //! curvature-step caps `J_i T / (0.75 |ΔK_i|)`, all in `b = v²`), eroded and averaged over a
-//! few neighbours so that it has no kinks, then under the jerk-limited ramps from rest at
-//! both ends, and scaled into the constraints ([`crate::feasible::max_scale`]).
+//! few neighbours so that it has no kinks, then under the time-optimal rest-to-rest S-curve
+//! over the section's length with its smallest tangential acceleration and jerk limits
+//! ([`contour_plan::scurve::rest_to_rest`]; the optimum itself on a line), and scaled into
+//! the constraints ([`crate::feasible::max_scale`]).
 
 use contour_geom::AXES;
 
-use crate::estimate::{ramp_speed, tangential_limits};
+use contour_plan::scurve::{Kinematics, Profile, rest_to_rest};
+
+use crate::estimate::tangential_limits;
 use crate::feasible::max_scale;
 use crate::limits::SegmentLimits;
 use crate::node::{Node, TINY};
@@ -86,6 +90,48 @@ fn average(x: &[f64], r: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Under BRISK the S-curve's jerk is this many times its acceleration per second.
+const BRISK_JERK_PER_S: f64 = 1e6;
+
+/// The rest-to-rest S-curve over the section with the smallest tangential limits of its
+/// nodes and the highest speed cap.
+fn scurve(nodes: &[Node], rows: &Rows, limits: &[SegmentLimits]) -> Profile {
+    let (mut a, mut j) = (f64::INFINITY, f64::INFINITY);
+    for n in nodes {
+        for side in n.sides() {
+            let t = tangential_limits(side, &limits[side.seg]);
+            a = a.min(t.acceleration_mm_s2);
+            j = j.min(t.jerk_mm_s3);
+        }
+    }
+    if !j.is_finite() {
+        j = a * BRISK_JERK_PER_S;
+    }
+    let v = rows.upper.iter().copied().fold(0.0, f64::max).sqrt();
+    rest_to_rest(
+        nodes[nodes.len() - 1].s_mm,
+        &Kinematics {
+            v_max: v,
+            a_max: a,
+            j_max: j,
+        },
+    )
+}
+
+/// Speed (mm/s) of `profile` where it has covered `s_mm`.
+fn speed_at(profile: &Profile, s_mm: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, profile.duration());
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if profile.state_at(mid).s < s_mm {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    profile.state_at(0.5 * (lo + hi)).v.max(0.0)
+}
+
 /// A feasible start on `nodes` for `rows`, with the curvature-step reserves of `steps`.
 pub fn start(
     nodes: &[Node],
@@ -102,18 +148,11 @@ pub fn start(
         ),
         AVERAGE,
     );
-    let first = &nodes[0].right;
-    let last = &nodes[n - 1].left;
-    let (lim0, lim1) = (
-        tangential_limits(first, &limits[first.seg]),
-        tangential_limits(last, &limits[last.seg]),
-    );
-    let total = nodes[n - 1].s_mm;
+    let profile = scurve(nodes, rows, limits);
     let mut b: Vec<f64> = (0..n)
         .map(|i| {
-            let s = nodes[i].s_mm;
-            let ramp = ramp_speed(s, &lim0).min(ramp_speed(total - s, &lim1));
-            smooth[i].min(ramp * ramp)
+            let v = speed_at(&profile, nodes[i].s_mm);
+            smooth[i].min(v * v)
         })
         .collect();
     b[0] = 0.0;
@@ -121,8 +160,8 @@ pub fn start(
     let s: Vec<f64> = nodes.iter().map(|p| p.s_mm).collect();
     // The reserves depend on the node times, which the scale changes: twice is enough.
     for _ in 0..2 {
-        let t = node_times(&s, &b).unwrap_or_else(|| vec![0.0; n]);
-        let lambda = max_scale(rows, &terms(steps, &t, period_s), &b) * (1.0 - MARGIN);
+        let t = node_times(&s, &b, &rows.rest).unwrap_or_else(|| vec![0.0; n]);
+        let lambda = max_scale(&s, rows, &terms(steps, &t, period_s), &b) * (1.0 - MARGIN);
         for x in &mut b {
             *x *= lambda;
         }
