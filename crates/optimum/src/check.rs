@@ -1,4 +1,4 @@
-//! The sampled check: the motion `s(t)` ([`crate::timing::TimeSpline`]) sampled at the
+//! The sampled check: the motion `s(t)` ([`crate::timing::Motion`]) sampled at the
 //! interpolation period, each sample's position on the path, and the per-axis finite
 //! differences the verifier takes ([`contour_plan::verify`]): velocity
 //! `(x[k] − x[k−1]) / T`, acceleration `(x[k+1] − 2x[k] + x[k−1]) / T²`, jerk
@@ -16,7 +16,7 @@ use contour_geom::{AXES, Cursor, Point};
 
 use crate::limits::SegmentLimits;
 use crate::section::Section;
-use crate::timing::TimeSpline;
+use crate::timing::Motion;
 
 /// Velocity ratios up to `1 +` this pass (as `contour simulate --verify`).
 pub const VELOCITY_TOLERANCE: f64 = 1e-6;
@@ -72,9 +72,9 @@ struct Samples {
     seg: Vec<usize>,
 }
 
-/// Samples the motion `spline` slowed by `scale` along `section` at `period_s`.
-fn sample(section: &Section, spline: &TimeSpline, scale: f64, period_s: f64) -> Samples {
-    let duration = spline.duration_s() * scale;
+/// Samples the motion `motion` slowed by `scale` along `section` at `period_s`.
+fn sample(section: &Section, motion: &Motion, scale: f64, period_s: f64) -> Samples {
+    let duration = motion.duration_s() * scale;
     let steps = (duration / period_s).ceil() as usize;
     let mut ends = Vec::with_capacity(section.segments.len());
     let mut s = 0.0;
@@ -90,7 +90,10 @@ fn sample(section: &Section, spline: &TimeSpline, scale: f64, period_s: f64) -> 
     let last = section.segments.len() - 1;
     for k in 0..steps + 2 * PAD + 1 {
         let t = (k as f64 - PAD as f64) * period_s / scale;
-        let s = spline.eval(t, &mut cell).clamp(0.0, s);
+        let s = motion.position(t, &mut cell).clamp(0.0, s);
+        if std::env::var("OPT_SDBG").is_ok() && (76..86).contains(&k) {
+            eprintln!("k {k} t {t:e} s {s:e} cell {cell}");
+        }
         while k_seg < last && s > ends[k_seg] {
             k_seg += 1;
             cursor = Cursor::default();
@@ -135,7 +138,10 @@ fn peaks(sm: &Samples, limits: &[SegmentLimits], period_s: f64) -> Peaks {
                             .map(|l| l.jerk_mm_s3[ax])
                             .fold(f64::INFINITY, f64::min);
                         let j = (x(k + 1) - 3.0 * x(k) + 3.0 * x(k - 1) - x(k - 2)) / t3;
-                        if ratio(j, j_lim) > out.jerk && std::env::var("OPT_JDBG").is_ok() && ax == 0 {
+                        if ratio(j, j_lim) > out.jerk
+                            && std::env::var("OPT_JDBG").is_ok()
+                            && ax == 0
+                        {
                             eprintln!("jerk max at k {k} of {n}: {} ", ratio(j, j_lim));
                         }
                         out.jerk = out.jerk.max(ratio(j, j_lim));
@@ -147,23 +153,23 @@ fn peaks(sm: &Samples, limits: &[SegmentLimits], period_s: f64) -> Peaks {
     out
 }
 
-/// Checks the motion `spline` along `section` (segments under `limits`) at `period_s`,
+/// Checks the motion `motion` along `section` (segments under `limits`) at `period_s`,
 /// slowing it down until it passes (at most a few rounds; the last round's ratios are
 /// reported either way).
 pub fn check(
     section: &Section,
     limits: &[SegmentLimits],
-    spline: &TimeSpline,
+    motion: &Motion,
     period_s: f64,
 ) -> Checked {
     let mut scale = 1.0;
-    let mut found = peaks(&sample(section, spline, scale, period_s), limits, period_s);
+    let mut found = peaks(&sample(section, motion, scale, period_s), limits, period_s);
     for _ in 0..MAX_ROUNDS {
         if found.pass() {
             break;
         }
         scale *= found.slow_down() * (1.0 + 1e-9);
-        found = peaks(&sample(section, spline, scale, period_s), limits, period_s);
+        found = peaks(&sample(section, motion, scale, period_s), limits, period_s);
     }
     Checked {
         scale,

@@ -19,9 +19,8 @@ pub fn reserve_at(terms: &[Term], node: usize, axis: usize, b: &[f64]) -> f64 {
         .sum()
 }
 
-/// Largest `λ` in `[0, 1]` such that `λ·b` (nodes at `s_mm`) meets `rows` with the reserve
-/// `terms` (the mean jerk over a cell scales as `λ^1.5`, as the jerk at a node).
-pub fn max_scale(s_mm: &[f64], rows: &Rows, terms: &[Term], b: &[f64]) -> f64 {
+/// Largest `λ` in `[0, 1]` such that `λ·b` meets `rows` with the reserve `terms`.
+pub fn max_scale(rows: &Rows, terms: &[Term], b: &[f64]) -> f64 {
     let mut lambda: f64 = 1.0;
     for (x, up) in b.iter().zip(&rows.upper) {
         if *x > *up {
@@ -38,21 +37,16 @@ pub fn max_scale(s_mm: &[f64], rows: &Rows, terms: &[Term], b: &[f64]) -> f64 {
         let p = b[r.node].max(0.0).sqrt() * form(&r.coefs, b).abs();
         let q = reserve_at(terms, r.node, r.axis, b);
         if p + q > r.limit {
-            lambda = lambda.min(jerk_scale(p, q, r.limit));
-        }
-    }
-    let cells = s_mm.len() - 1;
-    for r in &rows.cells {
-        let i = r.cell;
-        let speed = b[i].max(0.0).sqrt() + b[i + 1].max(0.0).sqrt();
-        if speed <= 0.0 {
-            continue;
-        }
-        let dt = rows.rest.factor(i, cells) * (s_mm[i + 1] - s_mm[i]) / speed;
-        let p = form(&r.coefs, b).abs() / dt;
-        let q = 0.5
-            * (reserve_at(terms, i, r.axis, b) + reserve_at(terms, i + 1, r.axis, b));
-        if p + q > r.limit {
+            if std::env::var("OPT_LDBG").is_ok() && jerk_scale(p, q, r.limit) < 0.99 {
+                eprintln!(
+                    "jerk row node {} axis {} ratio {} coefs {:?} b {:?}",
+                    r.node,
+                    r.axis,
+                    (p + q) / r.limit,
+                    r.coefs,
+                    &b[r.node.saturating_sub(2)..(r.node + 3).min(b.len())]
+                );
+            }
             lambda = lambda.min(jerk_scale(p, q, r.limit));
         }
     }

@@ -14,9 +14,7 @@
 //! `(v⁰_i / J)·|L(b)| + b_i / (2 b⁰_i) + R(b) / J ≤ 3/2`
 //!
 //! implies the jerk row (exactly when there is no reserve `R`, up to the reserve's change of
-//! speed otherwise) and is tight at `b = b⁰`. A cell row `|Δa(b)| ≤ (J − R̄)·Δt(b)` is
-//! replaced in the same way by the tangent of the convex cell time `Δt`, which lies below it
-//! (the reserve `R̄`, the mean of the cell's two nodes', is taken at `Δt⁰`). So `b⁰` is feasible, every answer is a profile
+//! speed otherwise) and is tight at `b = b⁰`. So `b⁰` is feasible, every answer is a profile
 //! within the limits, and each subproblem's time is at most the last one's.
 
 use clarabel::algebra::CscMatrix;
@@ -98,7 +96,13 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
         })
         .collect();
     let gamma: Vec<f64> = (0..n)
-        .map(|i| if i == 0 || i == n - 1 { 0.0 } else { beta[i].sqrt() })
+        .map(|i| {
+            if i == 0 || i == n - 1 {
+                0.0
+            } else {
+                beta[i].sqrt()
+            }
+        })
         .collect();
     // Cell time scales: the time of the cell at the scaled speeds.
     let tau: Vec<f64> = (0..cells)
@@ -151,45 +155,15 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
         for sign in [1.0, -1.0] {
             let r = a.row(1.5);
             for c in &row.coefs {
-                a.add(r, ib + c.node, sign * v0 * c.value * beta[c.node] / row.limit);
+                a.add(
+                    r,
+                    ib + c.node,
+                    sign * v0 * c.value * beta[c.node] / row.limit,
+                );
             }
             a.add(r, ib + i, 0.5 * beta[i] / b0i);
             for t in reserve.clone() {
                 a.add(r, ib + t.on, t.coef * beta[t.on] / row.limit);
-            }
-            linear += 1;
-        }
-    }
-    let v0: Vec<f64> = b0.iter().map(|x| x.max(0.0).sqrt()).collect();
-    for row in &rows.cells {
-        let i = row.cell;
-        let speed = v0[i] + v0[i + 1];
-        if speed <= 0.0 {
-            return Err("a cell at rest".into());
-        }
-        let dt0 = rows.rest.factor(i, cells) * (s_mm[i + 1] - s_mm[i]) / speed;
-        // Tangent of the convex cell time: |∂Δt/∂b_k| b⁰_k / Δt⁰ = v⁰_k / (2 (v⁰_i + v⁰_{i+1})).
-        let ends: [(usize, f64); 2] = [i, i + 1].map(|k| {
-            let moving = k != 0 && k != n - 1 && v0[k] > 0.0;
-            (k, if moving { 0.5 / (v0[k] * speed) } else { 0.0 })
-        });
-        let slack: f64 = ends.iter().map(|&(k, g)| g * b0[k]).sum();
-        let reserve = [i, i + 1].map(|k| {
-            let start = terms.partition_point(|t| (t.node, t.axis) < (k, row.axis));
-            terms[start..]
-                .iter()
-                .take_while(move |t| t.node == k && t.axis == row.axis)
-        });
-        for sign in [1.0, -1.0] {
-            let r = a.row(1.0 + slack);
-            for c in &row.coefs {
-                a.add(r, ib + c.node, sign * c.value * beta[c.node] / (row.limit * dt0));
-            }
-            for &(k, g) in &ends {
-                a.add(r, ib + k, g * beta[k]);
-            }
-            for t in reserve.iter().flat_map(|r| r.clone()) {
-                a.add(r, ib + t.on, 0.5 * t.coef * beta[t.on] / row.limit);
             }
             linear += 1;
         }
@@ -233,13 +207,18 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
     let settings = DefaultSettingsBuilder::default()
         .verbose(std::env::var("OPT_VERBOSE").is_ok())
         .max_iter(200)
+        .iterative_refinement_enable(std::env::var("OPT_NOREF").is_err())
+        .equilibrate_enable(std::env::var("OPT_NOEQ").is_err())
         .build()
         .map_err(|e| e.to_string())?;
-    let mut solver = DefaultSolver::new(&p, &q, &mat, &a.rhs, &cones, settings)
-        .map_err(|e| e.to_string())?;
+    let mut solver =
+        DefaultSolver::new(&p, &q, &mat, &a.rhs, &cones, settings).map_err(|e| e.to_string())?;
     solver.solve();
     let sol = &solver.solution;
-    if !matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+    if !matches!(
+        sol.status,
+        SolverStatus::Solved | SolverStatus::AlmostSolved
+    ) {
         return Err(format!("{:?}", sol.status));
     }
     let b = (0..n)

@@ -1,29 +1,38 @@
 //! The discretised constraints of a section's grid, linear in the squared path speed
 //! `b = v²` at the nodes.
 //!
-//! At node `i` with one-sided derivatives `T = C'`, `K = C''`, `K' = C'''` (per side where
-//! the curvature jumps), and `b'`, `b''` from three-point finite differences on the
-//! non-uniform grid, axis `a` sees
+//! **The profile between the nodes** is the one the sampled check follows
+//! ([`crate::timing::Motion`]): on every cell `b(s)` is the cubic Hermite interpolant of the
+//! node values and the node slopes `b'_k`, so the path acceleration `b'/2` is continuous.
+//! The slope at a node is the five-point difference on the non-uniform grid, except at the
+//! [`REST_NODES`] nodes nearest to either rest, where it is the slope of the law of a start
+//! from rest (`b ∝ d^(4/3)` under SOFT, a jerk-limited start from zero acceleration; `b ∝ d`
+//! under BRISK; `d` the distance from rest): `f·b/d` with `f` = 4/3 or 1. Differences of
+//! `b ∝ d^(4/3)` misjudge its slope there (by a seventh at the first node of a grid uniform
+//! in time), and the Hermite `b''` four times that. A slope is a linear form in `b`
+//! ([`Rows::slopes`]).
+//!
+//! With one-sided derivatives `T = C'`, `K = C''`, `K' = C'''` of the path (per side where
+//! the curvature jumps), axis `a` sees
 //! - velocity `T_a v` (in the upper bound of `b`, [`crate::node::Node::b_cap`]);
-//! - acceleration `K_a b + T_a b'/2`, within `±A_a`: an [`AccelRow`];
-//! - jerk `v (K'_a b + 1.5 K_a b' + 0.5 T_a b'')` under SOFT, within `±J_a` less the
-//!   curvature-step reserve ([`crate::reserve`]): a [`JerkRow`];
-//! - and across every cell under SOFT, the change of the acceleration within the jerk limit
-//!   times the cell's time: a [`CellRow`].
+//! - acceleration `K_a b + T_a b'/2` at every node, within `±A_a`: an [`AccelRow`];
+//! - jerk `v (K'_a b + 1.5 K_a b' + 0.5 T_a b'')` under SOFT at both ends of every cell
+//!   between the two next to rest, with the Hermite interpolant's `b''` there, within `±J_a`
+//!   less the curvature-step reserve ([`crate::reserve`]): a [`JerkRow`]. The interpolant's
+//!   `b''` is linear along the cell, so on a line the jerk is bounded between the ends.
 //!
 //! At the section's ends `b = 0`. The first and last [`REST_NODES`] nodes are bounded by the
 //! fastest start from rest along the end tangent, at their distance `d` from the end:
 //! `b ≤ (J²/4)·(6d/J)^(4/3)` (jerk `J` from zero acceleration) and `b ≤ 2 A d` (`A`, `J` the
-//! tangential limits, [`tangential_limits`]). This keeps the acceleration at rest zero (under
-//! SOFT) however short the cells, and holds the profile to the jerk-limited start where the
-//! three-point differences of `b ∝ s^(4/3)` misjudge `b''` (by a third at the first node, a
-//! tenth at the second, as `1/k²`).
+//! tangential limits, [`tangential_limits`]). On the first and last cell this is the jerk
+//! limit of their law; beyond, it holds the profile to the jerk-limited start where
+//! differences of `b ∝ s^(4/3)` misjudge its derivatives.
 
 use contour_geom::AXES;
 
 use crate::estimate::{TangentialLimits, tangential_limits};
 use crate::limits::SegmentLimits;
-use crate::node::{Node, TINY};
+use crate::node::{Node, Side, TINY};
 use crate::timing::RestCells;
 
 /// Nodes at either end bounded by the jerk-limited start from rest.
@@ -38,43 +47,29 @@ pub struct Coef {
     pub value: f64,
 }
 
+/// Points of the finite-difference stencil of a node slope.
+pub const SLOPE_POINTS: usize = 5;
+
 /// `|Σ coef·b| ≤ limit`: an axis acceleration at a node, mm/s².
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct AccelRow {
     /// The form, 1/mm (acceleration in mm/s² for `b` in mm²/s²).
-    pub coefs: [Coef; 3],
+    pub coefs: Vec<Coef>,
     /// The limit, mm/s².
     pub limit: f64,
 }
 
-/// `sqrt(b[node]) · |Σ coef·b| + reserve ≤ limit`: an axis jerk at a node, mm/s³.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// `sqrt(b[node]) · |Σ coef·b| + reserve ≤ limit`: an axis jerk at one end (`node`) of a
+/// cell, mm/s³.
+#[derive(Debug, Clone, PartialEq)]
 pub struct JerkRow {
-    /// Node index.
+    /// The node at the cell's end.
     pub node: usize,
     /// Axis.
     pub axis: usize,
-    /// The form `L(b)`, 1/mm² (`v·L` in mm/s³).
-    pub coefs: [Coef; 3],
+    /// The form `L(b)` on the cell's nodes and their neighbours, 1/mm² (`v·L` in mm/s³).
+    pub coefs: Vec<Coef>,
     /// The limit, mm/s³.
-    pub limit: f64,
-}
-
-/// `|Σ coef·b| ≤ (J − reserve)·Δt(b)`: the change of an axis acceleration across a cell
-/// within what the jerk limit allows in the cell's time `Δt = f Δs / (v_i + v_{i+1})`
-/// ([`crate::timing::RestCells`]). The mean of the jerk over the cell, a time-domain form of
-/// the jerk row that holds where the speed vanishes (where `v·b''` would let the
-/// acceleration step at a node passed at almost no speed).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CellRow {
-    /// The cell, between nodes `cell` and `cell + 1`.
-    pub cell: usize,
-    /// Axis.
-    pub axis: usize,
-    /// The form: acceleration at the cell's end minus at its start (one-sided), on nodes
-    /// `cell − 1 ..= cell + 2`, 1/mm.
-    pub coefs: [Coef; 4],
-    /// The jerk limit, mm/s³.
     pub limit: f64,
 }
 
@@ -88,29 +83,39 @@ pub fn form(coefs: &[Coef], b: &[f64]) -> f64 {
 pub struct Rows {
     /// Upper bound of `b` per node, mm²/s² (0 at the ends).
     pub upper: Vec<f64>,
+    /// The slope `b'` at every node as a form in `b`, 1/mm (zero at the ends).
+    pub slopes: Vec<Vec<Coef>>,
     /// Acceleration rows.
     pub accel: Vec<AccelRow>,
     /// Jerk rows (SOFT sides only).
     pub jerk: Vec<JerkRow>,
-    /// Cell jerk rows (SOFT cells only).
-    pub cells: Vec<CellRow>,
     /// How the cells next to rest are crossed (SOFT or BRISK start and end).
     pub rest: RestCells,
 }
 
-/// Three-point weights of the first and second derivative at the middle of nodes spaced
-/// `h0` and `h1` (mm).
-struct Weights {
-    d1: [f64; 3],
-    d2: [f64; 3],
+impl Rows {
+    /// The node slopes of `b`, mm/s² (`b'` in (mm²/s²)/mm).
+    pub fn slope_values(&self, b: &[f64]) -> Vec<f64> {
+        self.slopes.iter().map(|f| form(f, b)).collect()
+    }
 }
 
-fn weights(h0: f64, h1: f64) -> Weights {
-    let sum = h0 + h1;
-    Weights {
-        d1: [-h1 / (h0 * sum), (h1 - h0) / (h0 * h1), h0 / (h1 * sum)],
-        d2: [2.0 / (h0 * sum), -2.0 / (h0 * h1), 2.0 / (h1 * sum)],
-    }
+/// Weights of the first derivative at `x0` of the polynomial through the points `xs`
+/// (distinct): the derivatives of the Lagrange basis at `x0`.
+fn slope_weights(xs: &[f64], x0: f64) -> Vec<f64> {
+    (0..xs.len())
+        .map(|j| {
+            let mut w = 0.0;
+            for m in (0..xs.len()).filter(|&m| m != j) {
+                let mut term = 1.0 / (xs[j] - xs[m]);
+                for l in (0..xs.len()).filter(|&l| l != j && l != m) {
+                    term *= (x0 - xs[l]) / (xs[j] - xs[l]);
+                }
+                w += term;
+            }
+            w
+        })
+        .collect()
 }
 
 /// Largest `b` (mm²/s²) a start from rest (at zero acceleration under a finite jerk limit)
@@ -124,7 +129,43 @@ pub fn rest_cap(d_mm: f64, lim: &TangentialLimits) -> f64 {
     b
 }
 
-/// The rows of `nodes` (at least three) whose sides run under `limits` (by segment).
+/// True when `side` loads axis `a`.
+fn moves(side: &Side, a: usize) -> bool {
+    side.d1[a].abs() > TINY || side.d2[a].abs() > TINY || side.d3[a].abs() > TINY
+}
+
+/// Adds `scale · f` into the form `out`.
+fn accumulate(out: &mut Vec<Coef>, f: &[Coef], scale: f64) {
+    for c in f {
+        if c.value == 0.0 {
+            continue;
+        }
+        match out.iter_mut().find(|o| o.node == c.node) {
+            Some(o) => o.value += scale * c.value,
+            None => out.push(Coef {
+                node: c.node,
+                value: scale * c.value,
+            }),
+        }
+    }
+}
+
+/// A single-coefficient form on `node`.
+fn single(node: usize, value: f64) -> Vec<Coef> {
+    vec![Coef { node, value }]
+}
+
+/// The slope factor `f` of a rest law (`b' = f b / h` at the cell's moving end): 4/3 for the
+/// jerk-limited start (`b ∝ s^(4/3)`), 1 for constant acceleration.
+pub fn slope_law(factor: f64) -> f64 {
+    if factor == RestCells::SOFT {
+        4.0 / 3.0
+    } else {
+        1.0
+    }
+}
+
+/// The rows of `nodes` (at least five) whose sides run under `limits` (by segment).
 pub fn rows(nodes: &[Node], limits: &[SegmentLimits]) -> Rows {
     let n = nodes.len();
     let mut upper: Vec<f64> = nodes.iter().map(|p| p.b_cap).collect();
@@ -142,107 +183,104 @@ pub fn rows(nodes: &[Node], limits: &[SegmentLimits]) -> Rows {
         let j = n - 1 - k;
         upper[j] = upper[j].min(rest_cap(s1 - nodes[j].s_mm, &lim_last));
     }
-
-    let law = |soft: bool| if soft { RestCells::SOFT } else { RestCells::BRISK };
-    let mut out = Rows {
-        upper,
-        accel: Vec::new(),
-        jerk: Vec::new(),
-        cells: Vec::new(),
-        rest: RestCells {
-            first: law(limits[first.seg].soft),
-            last: law(limits[last.seg].soft),
-        },
+    let law = |soft: bool| {
+        if soft {
+            RestCells::SOFT
+        } else {
+            RestCells::BRISK
+        }
     };
-    // Per node and axis, the acceleration form on the left and on the right side (`None`
-    // where the axis does not move; zero at the ends, at rest).
-    let mut acc_left: Vec<[Option<[Coef; 3]>; AXES]> = vec![[None; AXES]; n];
-    let mut acc_right = acc_left.clone();
-    for i in 1..n - 1 {
-        let w = weights(
-            nodes[i].s_mm - nodes[i - 1].s_mm,
-            nodes[i + 1].s_mm - nodes[i].s_mm,
-        );
-        let at = |k: usize, value: f64| Coef {
-            node: i + k - 1,
-            value,
+    let rest = RestCells {
+        first: law(limits[first.seg].soft),
+        last: law(limits[last.seg].soft),
+    };
+    let h = |i: usize| nodes[i + 1].s_mm - nodes[i].s_mm;
+
+    // Slopes: the rest laws near the ends, differences on five points elsewhere.
+    let mut slopes = vec![Vec::new(); n];
+    for (k, slope) in slopes.iter_mut().enumerate().take(n - 1).skip(1) {
+        *slope = if k <= REST_NODES.min(n / 2 - 1) {
+            single(k, slope_law(rest.first) / (nodes[k].s_mm - s0))
+        } else if k >= n - 1 - REST_NODES.min(n / 2 - 1) {
+            single(k, -slope_law(rest.last) / (s1 - nodes[k].s_mm))
+        } else {
+            let first = k.saturating_sub(SLOPE_POINTS / 2).min(n - SLOPE_POINTS);
+            let xs: Vec<f64> = (first..first + SLOPE_POINTS)
+                .map(|j| nodes[j].s_mm)
+                .collect();
+            slope_weights(&xs, nodes[k].s_mm)
+                .into_iter()
+                .enumerate()
+                .map(|(m, value)| Coef {
+                    node: first + m,
+                    value,
+                })
+                .collect()
         };
-        let centre = |m: usize| if m == 1 { 1.0 } else { 0.0 };
-        for (is_right, side) in [(false, &nodes[i].left), (true, &nodes[i].right)] {
-            let lim = &limits[side.seg];
-            let distinct = !is_right || nodes[i].left != nodes[i].right;
-            for a in 0..AXES {
-                let (t, k, k3) = (side.d1[a], side.d2[a], side.d3[a]);
-                if t.abs() <= TINY && k.abs() <= TINY && k3.abs() <= TINY {
-                    continue;
-                }
-                let acc: [Coef; 3] =
-                    core::array::from_fn(|m| at(m, k * centre(m) + 0.5 * t * w.d1[m]));
-                if is_right {
-                    acc_right[i][a] = Some(acc);
-                } else {
-                    acc_left[i][a] = Some(acc);
-                }
-                if !distinct {
-                    continue;
-                }
-                out.accel.push(AccelRow {
-                    coefs: acc,
-                    limit: lim.acceleration_mm_s2[a],
+    }
+
+    let mut accel = Vec::new();
+    for k in 1..n - 1 {
+        for side in nodes[k].sides() {
+            for a in (0..AXES).filter(|&a| moves(side, a)) {
+                let mut coefs = Vec::new();
+                accumulate(&mut coefs, &slopes[k], 0.5 * side.d1[a]);
+                accumulate(&mut coefs, &single(k, side.d2[a]), 1.0);
+                accel.push(AccelRow {
+                    coefs,
+                    limit: limits[side.seg].acceleration_mm_s2[a],
                 });
-                if lim.soft {
-                    out.jerk.push(JerkRow {
-                        node: i,
-                        axis: a,
-                        coefs: core::array::from_fn(|m| {
-                            at(m, k3 * centre(m) + 1.5 * k * w.d1[m] + 0.5 * t * w.d2[m])
-                        }),
-                        limit: lim.jerk_mm_s3[a],
-                    });
-                }
             }
         }
     }
-    for i in 0..n - 1 {
-        // The cell lies on the segment of node i's right side (and node i+1's left side).
-        let seg = if i == 0 {
-            nodes[1].left.seg
-        } else {
-            nodes[i].right.seg
-        };
-        let lim = &limits[seg];
+
+    let mut jerk = Vec::new();
+    for i in 1..n.saturating_sub(2) {
+        let hi = h(i);
+        let lim = &limits[nodes[i].right.seg];
         if !lim.soft {
             continue;
         }
-        for a in 0..AXES {
-            let (from, to) = (acc_right[i][a], acc_left[i + 1][a]);
-            if from.is_none() && to.is_none() {
-                continue;
+        let diff = [
+            Coef {
+                node: i,
+                value: -1.0,
+            },
+            Coef {
+                node: i + 1,
+                value: 1.0,
+            },
+        ];
+        for (node, far, side, sign) in [
+            (i, i + 1, &nodes[i].right, 1.0),
+            (i + 1, i, &nodes[i + 1].left, -1.0),
+        ] {
+            for a in (0..AXES).filter(|&a| moves(side, a)) {
+                let (t, k, k3) = (side.d1[a], side.d2[a], side.d3[a]);
+                let mut coefs = Vec::with_capacity(SLOPE_POINTS + 1);
+                // 0.5 T b'' with the Hermite b'' = sign (6 Δb / h² − (4 d_node + 2 d_far) / h).
+                accumulate(&mut coefs, &diff, 0.5 * t * sign * 6.0 / (hi * hi));
+                accumulate(&mut coefs, &slopes[node], -0.5 * t * sign * 4.0 / hi);
+                accumulate(&mut coefs, &slopes[far], -0.5 * t * sign * 2.0 / hi);
+                // 1.5 K b' + K' b at the end.
+                accumulate(&mut coefs, &slopes[node], 1.5 * k);
+                accumulate(&mut coefs, &single(node, k3), 1.0);
+                jerk.push(JerkRow {
+                    node,
+                    axis: a,
+                    coefs,
+                    limit: lim.jerk_mm_s3[a],
+                });
             }
-            let mut coefs = [Coef {
-                node: 0,
-                value: 0.0,
-            }; 4];
-            for (m, c) in coefs.iter_mut().enumerate() {
-                c.node = (i + m).saturating_sub(1).min(n - 1);
-            }
-            let mut put = |form: Option<[Coef; 3]>, sign: f64| {
-                for c in form.into_iter().flatten() {
-                    let slot = c.node + 1 - i;
-                    coefs[slot].value += sign * c.value;
-                }
-            };
-            put(to, 1.0);
-            put(from, -1.0);
-            out.cells.push(CellRow {
-                cell: i,
-                axis: a,
-                coefs,
-                limit: lim.jerk_mm_s3[a],
-            });
         }
     }
-    out
+    Rows {
+        upper,
+        slopes,
+        accel,
+        jerk,
+        rest,
+    }
 }
 
 #[cfg(test)]
@@ -250,15 +288,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn weights_are_exact_on_quadratics() {
-        let (h0, h1) = (0.3, 0.7);
-        let f = |x: f64| 2.0 + 3.0 * x + 5.0 * x * x;
-        let vals = [f(-h0), f(0.0), f(h1)];
-        let w = weights(h0, h1);
-        let d1: f64 = w.d1.iter().zip(&vals).map(|(a, b)| a * b).sum();
-        let d2: f64 = w.d2.iter().zip(&vals).map(|(a, b)| a * b).sum();
+    fn slope_weights_are_exact_on_quartics() {
+        let xs = [-0.9, -0.3, 0.0, 0.7, 1.6];
+        let f = |x: f64| 2.0 + 3.0 * x + 5.0 * x * x - x * x * x + 0.5 * x * x * x * x;
+        let vals: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
+        let d1: f64 = slope_weights(&xs, 0.0)
+            .iter()
+            .zip(&vals)
+            .map(|(a, b)| a * b)
+            .sum();
         assert!((d1 - 3.0).abs() < 1e-12, "{d1}");
-        assert!((d2 - 10.0).abs() < 1e-12, "{d2}");
     }
 
     #[test]

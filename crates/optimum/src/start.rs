@@ -26,14 +26,10 @@ const AVERAGE: usize = 3;
 const MARGIN: f64 = 1e-6;
 
 /// The smallest cap at every node, `b` in mm²/s².
-fn caps(
-    nodes: &[Node],
-    rows: &Rows,
-    limits: &[SegmentLimits],
-    steps: &[Step],
-    period_s: f64,
-) -> Vec<f64> {
-    let mut c: Vec<f64> = rows.upper.clone();
+fn caps(nodes: &[Node], limits: &[SegmentLimits], steps: &[Step], period_s: f64) -> Vec<f64> {
+    // The nodes' own caps: the rest caps of `rows.upper` would spread into the neighbours
+    // of the ends under the erosion (the S-curve keeps the start from rest).
+    let mut c: Vec<f64> = nodes.iter().map(|p| p.b_cap).collect();
     for (i, n) in nodes.iter().enumerate() {
         for side in n.sides() {
             let lim = &limits[side.seg];
@@ -143,7 +139,7 @@ pub fn start(
     let n = nodes.len();
     let smooth = average(
         &average(
-            &erode(&caps(nodes, rows, limits, steps, period_s), ERODE),
+            &erode(&caps(nodes, limits, steps, period_s), ERODE),
             AVERAGE,
         ),
         AVERAGE,
@@ -152,7 +148,7 @@ pub fn start(
     let mut b: Vec<f64> = (0..n)
         .map(|i| {
             let v = speed_at(&profile, nodes[i].s_mm);
-            smooth[i].min(v * v)
+            smooth[i].min(v * v).min(rows.upper[i])
         })
         .collect();
     b[0] = 0.0;
@@ -161,7 +157,7 @@ pub fn start(
     // The reserves depend on the node times, which the scale changes: twice is enough.
     for _ in 0..2 {
         let t = node_times(&s, &b, &rows.rest).unwrap_or_else(|| vec![0.0; n]);
-        let lambda = max_scale(&s, rows, &terms(steps, &t, period_s), &b) * (1.0 - MARGIN);
+        let lambda = max_scale(rows, &terms(steps, &t, period_s), &b) * (1.0 - MARGIN);
         for x in &mut b {
             *x *= lambda;
         }

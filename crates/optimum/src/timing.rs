@@ -1,17 +1,14 @@
-//! From a squared-speed profile on the grid to time: the node times, and a motion `s(t)`
-//! through them that can be sampled at the interpolation period.
+//! From a squared-speed profile on the grid to time.
 //!
-//! Node times take `b` linear in `s` on every cell (constant acceleration), which covers a
-//! cell of `Δs` in `2Δs / (v_i + v_{i+1})`, except next to rest ([`RestCells`]): the time the
-//! cone programs minimise. The motion
-//! is the cubic spline `s(t)` through the nodes with `ṡ = s̈ = 0` at both ends (the second and
-//! the last but one node give up their values for the two extra end conditions): twice
-//! continuously differentiable, so the path acceleration is continuous and the path jerk
-//! piecewise constant, as in a jerk-limited plan. Its knots are the nodes thinned to at least
-//! a minimum step in time ([`TimeSpline::through`]): near rest the grid's cells are far
-//! shorter than a period, and a spline with such short cells turns small errors of its
-//! acceleration into large jerks (a jerk-limited start `s = J t³/6` is one cubic, so a
-//! longer first cell loses nothing).
+//! [`node_times`] takes `b` linear on every cell (constant acceleration), which covers a cell
+//! of `Δs` in `2Δs / (v_i + v_{i+1})`, and the cells next to rest by their law
+//! ([`RestCells`]): the time the cone programs minimise and the reserves are placed with.
+//!
+//! [`Motion`] is the profile the constraints describe ([`crate::rows`]): the first and last
+//! cells follow their rest law, every other cell the cubic Hermite interpolant of the node
+//! values and slopes of `b`. Its cell times are the integrals of `ds / sqrt(b(s))`
+//! (Gauss–Legendre), and [`Motion::position`] inverts them, so that the motion can be sampled
+//! at any time.
 
 /// How long the two cells next to rest take: `factor · Δs / v`, `v` the speed at the cell's
 /// moving end. A start at constant acceleration (`b ∝ s`, BRISK) takes [`RestCells::BRISK`],
@@ -65,133 +62,59 @@ pub fn node_times(s_mm: &[f64], b: &[f64], rest: &RestCells) -> Option<Vec<f64>>
     Some(t)
 }
 
-/// Cells at either end whose time [`motion_times`] takes with a power law.
-pub const POWER_LAW_CELLS: usize = 16;
+/// Gauss–Legendre nodes and weights on `[0, 1]` (8 points).
+const GAUSS: [(f64, f64); 8] = [
+    (0.019_855_071_751_231_856, 0.050_614_268_145_188_13),
+    (0.101_666_761_293_186_63, 0.111_190_517_226_687_24),
+    (0.237_233_795_041_835_5, 0.156_853_322_938_943_64),
+    (0.408_282_678_752_175_1, 0.181_341_891_689_180_99),
+    (0.591_717_321_247_824_9, 0.181_341_891_689_180_99),
+    (0.762_766_204_958_164_5, 0.156_853_322_938_943_64),
+    (0.898_333_238_706_813_4, 0.111_190_517_226_687_24),
+    (0.980_144_928_248_768_1, 0.050_614_268_145_188_13),
+];
 
-/// Time (s) to go from distance `da` to `db` (mm, `0 < da < db`) from a rest, with
-/// `b = ba (d/da)^p` through `(da, ba)` and `(db, bb)` (mm²/s²): exact for the jerk-limited
-/// start (`p = 4/3`) and the constant-acceleration one (`p = 1`). `None` unless both speeds
-/// are positive and `p` lies in [`POWER_LAW_EXPONENTS`] (an accelerating start).
-fn power_law_time(da: f64, db: f64, ba: f64, bb: f64) -> Option<f64> {
-    if !(da > 0.0 && db > da && ba > 0.0 && bb > 0.0) {
-        return None;
-    }
-    let r = db / da;
-    let p = (bb / ba).ln() / r.ln();
-    if !POWER_LAW_EXPONENTS.contains(&p) {
-        return None;
-    }
-    let q = 1.0 - 0.5 * p;
-    let x = q * r.ln();
-    let integral = if x.abs() < 1e-12 { r.ln() } else { x.exp_m1() / q };
-    Some(da / ba.sqrt() * integral)
-}
-
-/// Exponents of `b` in the distance from rest that [`power_law_time`] accepts.
-pub const POWER_LAW_EXPONENTS: core::ops::RangeInclusive<f64> = 0.5..=2.5;
-
-/// Node times (s) for the motion through the profile: as [`node_times`], but the
-/// [`POWER_LAW_CELLS`] cells at either end, where `b` follows a power of the distance from
-/// rest rather than a line, are timed by [`power_law_time`]. Node times that pass the
-/// trapezoid's error near rest on to the motion would make it start faster than the profile
-/// allows.
-pub fn motion_times(s_mm: &[f64], b: &[f64], rest: &RestCells) -> Option<Vec<f64>> {
-    let n = s_mm.len();
-    let t = node_times(s_mm, b, rest)?;
-    let mut dt: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    let (s0, s1) = (s_mm[0], s_mm[n - 1]);
-    for i in 1..POWER_LAW_CELLS.min(n / 2) {
-        if let Some(t) = power_law_time(s_mm[i] - s0, s_mm[i + 1] - s0, b[i], b[i + 1]) {
-            dt[i] = t;
-        }
-        let j = n - 2 - i;
-        if let Some(t) = power_law_time(s1 - s_mm[j + 1], s1 - s_mm[j], b[j + 1], b[j]) {
-            dt[j] = t;
-        }
-    }
-    let mut out = Vec::with_capacity(n);
-    let mut now = 0.0;
-    out.push(now);
-    for d in dt {
-        now += d;
-        out.push(now);
-    }
-    Some(out)
-}
-
-/// The motion `s(t)` through the nodes, at rest at both ends.
+/// The motion along a section: `s(t)` of the profile between the nodes.
 #[derive(Debug, Clone)]
-pub struct TimeSpline {
-    /// Knot times, s.
+pub struct Motion {
+    s: Vec<f64>,
+    b: Vec<f64>,
+    /// Node slopes `b'`, (mm²/s²)/mm.
+    d: Vec<f64>,
+    rest: RestCells,
+    /// Node times, s.
     t: Vec<f64>,
-    /// Values at the knots, mm.
-    y: Vec<f64>,
-    /// Second derivatives at the knots, mm/s².
-    m: Vec<f64>,
 }
 
-impl TimeSpline {
-    /// The spline through the nodes `(t[i], s[i])` whose times are at least `min_step_s`
-    /// apart (the first and the last always kept; the step is reduced so that at least eight
-    /// cells remain); `None` as [`TimeSpline::new`].
-    pub fn through(t: &[f64], s: &[f64], min_step_s: f64) -> Option<TimeSpline> {
-        let n = t.len();
-        if n < 2 {
+impl Motion {
+    /// The motion through nodes at `s_mm` with squared speeds `b` and slopes `d` (at least
+    /// three nodes, at rest at both ends only). `None` when a cell's `b` does not stay
+    /// positive inside.
+    pub fn new(s_mm: &[f64], b: &[f64], d: &[f64], rest: RestCells) -> Option<Motion> {
+        let n = s_mm.len();
+        if n < 3 || b.len() != n || d.len() != n {
             return None;
         }
-        let end = t[n - 1];
-        let step = min_step_s.min(end / 8.0);
-        let mut keep = vec![0];
-        for i in 1..n - 1 {
-            if t[i] - t[keep[keep.len() - 1]] >= step && end - t[i] >= step {
-                keep.push(i);
-            }
+        let mut m = Motion {
+            s: s_mm.to_vec(),
+            b: b.to_vec(),
+            d: d.to_vec(),
+            rest,
+            t: Vec::with_capacity(n),
+        };
+        let mut now = 0.0;
+        m.t.push(now);
+        for i in 0..n - 1 {
+            let dt = m.cell_time(i, m.s[i + 1] - m.s[i])?;
+            now += dt;
+            m.t.push(now);
         }
-        keep.push(n - 1);
-        let tk: Vec<f64> = keep.iter().map(|&i| t[i]).collect();
-        let sk: Vec<f64> = keep.iter().map(|&i| s[i]).collect();
-        TimeSpline::new(&tk, &sk)
+        Some(m)
     }
 
-    /// The spline through `(t[i], s[i])` (at least five strictly increasing times), with zero
-    /// speed and acceleration at both ends; `None` for fewer nodes or repeated times.
-    pub fn new(t: &[f64], s: &[f64]) -> Option<TimeSpline> {
-        let n = t.len();
-        if n < 5 || s.len() != n || t.windows(2).any(|w| !(w[1] > w[0])) {
-            return None;
-        }
-        let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-        let mut y = s.to_vec();
-        // y[1] = y[0] + α M[1] and y[n-2] = y[n-1] + β M[n-2] give s' = 0 with s'' = 0.
-        let alpha = h[0] * h[0] / 6.0;
-        let beta = h[n - 2] * h[n - 2] / 6.0;
-        y[1] = y[0];
-        y[n - 2] = y[n - 1];
-        // Unknowns M[1..n-1]; equation i (1..n-1) in row i-1.
-        let k = n - 2;
-        let (mut sub, mut diag, mut sup, mut rhs) =
-            (vec![0.0; k], vec![0.0; k], vec![0.0; k], vec![0.0; k]);
-        for i in 1..n - 1 {
-            let r = i - 1;
-            sub[r] = h[i - 1] / 6.0;
-            diag[r] = (h[i - 1] + h[i]) / 3.0;
-            sup[r] = h[i] / 6.0;
-            rhs[r] = (y[i + 1] - y[i]) / h[i] - (y[i] - y[i - 1]) / h[i - 1];
-        }
-        diag[0] += alpha * (1.0 / h[1] + 1.0 / h[0]);
-        sub[1] -= alpha / h[1];
-        diag[k - 1] += beta * (1.0 / h[n - 2] + 1.0 / h[n - 3]);
-        sup[k - 2] -= beta / h[n - 3];
-        let inner = thomas(&sub, &diag, &sup, &rhs)?;
-        let mut m = vec![0.0; n];
-        m[1..n - 1].copy_from_slice(&inner);
-        y[1] = y[0] + alpha * m[1];
-        y[n - 2] = y[n - 1] + beta * m[n - 2];
-        Some(TimeSpline {
-            t: t.to_vec(),
-            y,
-            m,
-        })
+    /// Node times, s.
+    pub fn node_times(&self) -> &[f64] {
+        &self.t
     }
 
     /// The duration, s.
@@ -199,57 +122,125 @@ impl TimeSpline {
         self.t[self.t.len() - 1]
     }
 
-    /// `s(t)` in mm, held at the ends outside `[0, duration]`; `cell` is a cursor (start at
-    /// 0) for increasing `t`.
-    pub fn eval(&self, t: f64, cell: &mut usize) -> f64 {
-        let n = self.t.len();
-        if t <= self.t[0] {
-            return self.y[0];
+    /// `b` at `x` mm into interior cell `i` (Hermite).
+    fn b_in(&self, i: usize, x: f64) -> f64 {
+        let h = self.s[i + 1] - self.s[i];
+        let u = x / h;
+        let (u2, u3) = (u * u, u * u * u);
+        (2.0 * u3 - 3.0 * u2 + 1.0) * self.b[i]
+            + (u3 - 2.0 * u2 + u) * h * self.d[i]
+            + (-2.0 * u3 + 3.0 * u2) * self.b[i + 1]
+            + (u3 - u2) * h * self.d[i + 1]
+    }
+
+    /// Time (s) from the start of cell `i` to `x` mm into it; `None` where `b` is not
+    /// positive.
+    fn cell_time(&self, i: usize, x: f64) -> Option<f64> {
+        let cells = self.s.len() - 1;
+        let h = self.s[i + 1] - self.s[i];
+        if x <= 0.0 {
+            return Some(0.0);
         }
-        if t >= self.t[n - 1] {
-            return self.y[n - 1];
+        if i == 0 || i + 1 == cells {
+            // The rest law: b = b_end (d/h)^p with d the distance from rest.
+            let (b_end, factor) = if i == 0 {
+                (self.b[1], self.rest.first)
+            } else {
+                (self.b[i], self.rest.last)
+            };
+            if b_end <= 0.0 {
+                return None;
+            }
+            let whole = factor * h / b_end.sqrt();
+            return Some(if i == 0 {
+                whole * frac_pow(x / h, factor)
+            } else {
+                whole * (1.0 - frac_pow((h - x) / h, factor))
+            });
         }
-        if *cell >= n - 1 || self.t[*cell] > t {
+        let mut sum = 0.0;
+        for (u, w) in GAUSS {
+            let b = self.b_in(i, u * x);
+            if b <= 0.0 {
+                return None;
+            }
+            sum += w / b.sqrt();
+        }
+        Some(sum * x)
+    }
+
+    /// Arc length (mm) at time `t_s`, held at the ends outside the motion; `cell` is a cursor
+    /// (start at 0) for increasing times.
+    pub fn position(&self, t_s: f64, cell: &mut usize) -> f64 {
+        let n = self.s.len();
+        if t_s <= 0.0 {
+            return self.s[0];
+        }
+        if t_s >= self.t[n - 1] {
+            return self.s[n - 1];
+        }
+        if *cell >= n - 1 || self.t[*cell] > t_s {
             *cell = 0;
         }
-        while self.t[*cell + 1] < t {
+        while self.t[*cell + 1] < t_s {
             *cell += 1;
         }
         let i = *cell;
-        let h = self.t[i + 1] - self.t[i];
-        let (a, b) = (self.t[i + 1] - t, t - self.t[i]);
-        self.m[i] * a * a * a / (6.0 * h)
-            + self.m[i + 1] * b * b * b / (6.0 * h)
-            + (self.y[i] / h - self.m[i] * h / 6.0) * a
-            + (self.y[i + 1] / h - self.m[i + 1] * h / 6.0) * b
+        let h = self.s[i + 1] - self.s[i];
+        let tau = t_s - self.t[i];
+        let dt = self.t[i + 1] - self.t[i];
+        let cells = n - 1;
+        if i == 0 || i + 1 == cells {
+            let factor = if i == 0 {
+                self.rest.first
+            } else {
+                self.rest.last
+            };
+            let x = if i == 0 {
+                h * inverse_pow(tau / dt, factor)
+            } else {
+                h * (1.0 - inverse_pow(1.0 - tau / dt, factor))
+            };
+            return self.s[i] + x;
+        }
+        // Newton on T(x) = tau with T' = 1/sqrt(b), safeguarded by bisection.
+        let (mut lo, mut hi) = (0.0, h);
+        let mut x = h * tau / dt;
+        for _ in 0..60 {
+            let Some(tx) = self.cell_time(i, x) else {
+                break;
+            };
+            let f = tx - tau;
+            if f > 0.0 {
+                hi = x;
+            } else {
+                lo = x;
+            }
+            let step = f * self.b_in(i, x).max(0.0).sqrt();
+            if step.abs() <= 1e-15 * h || hi - lo <= 1e-15 * h {
+                x -= step;
+                break;
+            }
+            let next = x - step;
+            x = if next >= lo && next <= hi {
+                next
+            } else {
+                0.5 * (lo + hi)
+            };
+        }
+        self.s[i] + x
     }
 }
 
-/// Solves a tridiagonal system (`sub[0]` and `sup[k-1]` unused); `None` on a zero pivot.
-fn thomas(sub: &[f64], diag: &[f64], sup: &[f64], rhs: &[f64]) -> Option<Vec<f64>> {
-    let k = diag.len();
-    let mut c = vec![0.0; k];
-    let mut d = vec![0.0; k];
-    let mut piv = diag[0];
-    if piv == 0.0 {
-        return None;
-    }
-    c[0] = sup[0] / piv;
-    d[0] = rhs[0] / piv;
-    for i in 1..k {
-        piv = diag[i] - sub[i] * c[i - 1];
-        if piv == 0.0 || !piv.is_finite() {
-            return None;
-        }
-        c[i] = if i + 1 < k { sup[i] / piv } else { 0.0 };
-        d[i] = (rhs[i] - sub[i] * d[i - 1]) / piv;
-    }
-    let mut x = vec![0.0; k];
-    x[k - 1] = d[k - 1];
-    for i in (0..k - 1).rev() {
-        x[i] = d[i] - c[i] * x[i + 1];
-    }
-    Some(x)
+/// `(d/h)^(1/q)`, the share of a rest cell's time spent within `d` of rest, for the law of
+/// `factor` ([`RestCells`]): `q = 3` under SOFT, `q = 2` under BRISK.
+fn frac_pow(share: f64, factor: f64) -> f64 {
+    share.clamp(0.0, 1.0).powf(1.0 / factor)
+}
+
+/// Inverse of [`frac_pow`]: the distance share reached at a time share.
+fn inverse_pow(share: f64, factor: f64) -> f64 {
+    share.clamp(0.0, 1.0).powf(factor)
 }
 
 #[cfg(test)]
@@ -280,40 +271,31 @@ mod tests {
     }
 
     #[test]
-    fn power_law_times_are_exact_from_rest() {
-        // s = J t³/6, v = J t²/2: b = (J²/4)(6s/J)^(4/3).
-        let j = 5e4;
-        let state = |t: f64| (j * t * t * t / 6.0, (j * t * t / 2.0).powi(2));
-        let ((sa, ba), (sb, bb)) = (state(1e-3), state(1.7e-3));
-        assert!((power_law_time(sa, sb, ba, bb).unwrap() - 0.7e-3).abs() < 1e-15);
-        // Constant acceleration: b = 2 a s.
-        assert!((power_law_time(1.0, 4.0, 2.0, 8.0).unwrap() - 1.0).abs() < 1e-12);
-        // Slowing down away from rest is no start.
-        assert!(power_law_time(1.0, 4.0, 8.0, 2.0).is_none());
-    }
-
-    #[test]
-    fn spline_starts_and_ends_at_rest_and_interpolates() {
-        // A smooth rest-to-rest motion: s = 3τ² − 2τ³ scaled... sampled unevenly.
-        let t: Vec<f64> = (0..=40).map(|i| (i as f64 / 40.0).powf(1.2)).collect();
-        let s: Vec<f64> = t
+    fn motion_is_exact_on_a_constant_acceleration_profile_and_inverts_its_times() {
+        // Accelerate at 1000 mm/s² from rest over 4 mm, brake over 4 mm: b = 2000 s, then
+        // b = 2000 (8 − s); slopes ±2000, the corner node's slope 0 (its difference).
+        let s: Vec<f64> = (0..=8).map(|i| i as f64).collect();
+        let b: Vec<f64> = s.iter().map(|&x| 2000.0 * x.min(8.0 - x)).collect();
+        let mut d: Vec<f64> = s
             .iter()
-            .map(|&x| x * x * x * (10.0 - 15.0 * x + 6.0 * x * x))
+            .map(|&x| if x < 4.0 { 2000.0 } else { -2000.0 })
             .collect();
-        let sp = TimeSpline::new(&t, &s).unwrap();
+        d[4] = 0.0;
+        let brisk = RestCells {
+            first: RestCells::BRISK,
+            last: RestCells::BRISK,
+        };
+        let m = Motion::new(&s, &b, &d, brisk).unwrap();
+        // Linear cells integrate exactly: 1 mm from rest takes sqrt(2/1000) s.
+        assert!((m.node_times()[1] - (2.0f64 / 1000.0).sqrt()).abs() < 1e-12);
         let mut cur = 0;
-        for i in (2..38).step_by(5) {
-            assert!((sp.eval(t[i], &mut cur) - s[i]).abs() < 1e-12);
+        for k in 0..=8 {
+            let t = m.node_times()[k];
+            assert!((m.position(t, &mut cur) - s[k]).abs() < 1e-9, "node {k}");
         }
-        // Speed and acceleration vanish at the ends (finite differences of the spline).
-        let e = 1e-4;
-        let (mut c0, mut c1) = (0, 0);
-        let p = |x: f64, c: &mut usize| sp.eval(x, c);
-        let v0 = (p(e, &mut c0) - p(0.0, &mut c1)) / e;
-        assert!(v0.abs() < 1e-6, "{v0}");
-        let a0 = (p(2.0 * e, &mut c0) - 2.0 * p(e, &mut c1) + p(0.0, &mut 0)) / (e * e);
-        assert!(a0.abs() < 1e-2, "{a0}");
-        let end = sp.duration_s();
-        assert_eq!(sp.eval(end + 1.0, &mut 0), s[40]);
+        let mid = 0.5 * (m.node_times()[2] + m.node_times()[3]);
+        let x = m.position(mid, &mut 0);
+        assert!(x > 2.0 && x < 3.0);
+        assert_eq!(m.position(m.duration_s() + 1.0, &mut 0), 8.0);
     }
 }
