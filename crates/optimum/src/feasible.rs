@@ -34,19 +34,13 @@ pub fn max_scale(rows: &Rows, terms: &[Term], b: &[f64]) -> f64 {
         }
     }
     for r in &rows.jerk {
-        let p = b[r.node].max(0.0).sqrt() * form(&r.coefs, b).abs();
-        let q = reserve_at(terms, r.node, r.axis, b);
+        let p = form(&r.at, b).max(0.0).sqrt() * form(&r.coefs, b).abs();
+        let q: f64 = r
+            .reserve
+            .iter()
+            .map(|c| c.value * reserve_at(terms, c.node, r.axis, b))
+            .sum();
         if p + q > r.limit {
-            if std::env::var("OPT_LDBG").is_ok() && jerk_scale(p, q, r.limit) < 0.99 {
-                eprintln!(
-                    "jerk row node {} axis {} ratio {} coefs {:?} b {:?}",
-                    r.node,
-                    r.axis,
-                    (p + q) / r.limit,
-                    r.coefs,
-                    &b[r.node.saturating_sub(2)..(r.node + 3).min(b.len())]
-                );
-            }
             lambda = lambda.min(jerk_scale(p, q, r.limit));
         }
     }

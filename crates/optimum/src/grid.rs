@@ -25,11 +25,20 @@ use crate::limits::SegmentLimits;
 use crate::node::{Evaluator, Node, Place, TINY};
 use crate::reserve::{STEP_WEIGHT, significant_step};
 use crate::section::Section;
+use crate::settings::MIN_CELLS;
 
 /// Largest turn of the tangent per cell that the turning share of the measure allows, rad.
 pub const MAX_TURN_PER_CELL_RAD: f64 = 0.05;
 /// Most cells per section.
 pub const MAX_CELLS: usize = 400_000;
+/// Longest time of a cell at rest, in interpolation periods. Away from rest the added cells
+/// grow by [`REST_GROWTH`] of their time from rest. The profile leaves rest as
+/// `b ∝ s^(4/3)`, which the cells' interpolants follow only roughly where the cells are long
+/// (their distance from rest changes by large factors); the sampled jerk averages that over
+/// three periods, so the cells near rest are kept shorter than a period.
+pub const REST_CELL_PERIODS: f64 = 0.25;
+/// Growth of the added cells near rest per cell, as a share of the time from rest.
+pub const REST_GROWTH: f64 = 0.2;
 /// Fine samples of the measure per cell.
 const FINE_PER_CELL: usize = 8;
 /// Fewest fine samples per segment.
@@ -85,20 +94,37 @@ pub fn places(
     let (l, t, theta) = fine.iter().fold((0.0, 0.0, 0.0), |(a, b, c), f| {
         (a + f.ds, b + f.dt, c + f.dtheta)
     });
-    let n = (cells as f64)
+    let shares = if theta > 1e-6 { 3.0 } else { 2.0 };
+    let base = (cells as f64)
         .max((3.0 * theta / MAX_TURN_PER_CELL_RAD).ceil())
-        .min(MAX_CELLS as f64) as usize;
-    let weight = |f: &Fine| {
-        let turn = if theta > 1e-6 { f.dtheta / theta } else { 0.0 };
-        f.ds / l + f.dt / t + turn
-    };
-    let w_total: f64 = fine.iter().map(weight).sum();
+        .min(MAX_CELLS as f64);
+    // Estimated time from the start of every fine step, for the zones at rest.
+    let mut t_from_start = Vec::with_capacity(fine.len());
+    let mut now = 0.0;
+    for f in &fine {
+        t_from_start.push(now);
+        now += f.dt;
+    }
+    let shortest = REST_CELL_PERIODS * period_s;
+    // Weights in cells: the shares of `base` cells, plus cells near rest that last at most
+    // REST_CELL_PERIODS and grow by REST_GROWTH of their time from rest.
+    let weights: Vec<f64> = fine
+        .iter()
+        .zip(&t_from_start)
+        .map(|(f, &t0)| {
+            let turn = if theta > 1e-6 { f.dtheta / theta } else { 0.0 };
+            let w = base * (f.ds / l + f.dt / t + turn) / shares;
+            let near = t0.min(t - t0 - f.dt).max(0.0);
+            w + f.dt / shortest.max(REST_GROWTH * near)
+        })
+        .collect();
+    let w_total: f64 = weights.iter().sum();
+    let n = (w_total.round() as usize).clamp(MIN_CELLS, MAX_CELLS);
 
     let mut located: Vec<Located> = Vec::with_capacity(n + 2 * n_seg);
     let mut acc = 0.0;
     let mut k = 1;
-    for f in &fine {
-        let w = weight(f);
+    for (f, &w) in fine.iter().zip(&weights) {
         while k < n && (k as f64) * w_total / (n as f64) <= acc + w {
             let frac = if w > 0.0 {
                 ((k as f64) * w_total / (n as f64) - acc) / w

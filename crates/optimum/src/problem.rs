@@ -23,7 +23,7 @@ use clarabel::solver::{
 };
 
 use crate::reserve::Term;
-use crate::rows::Rows;
+use crate::rows::{Rows, form};
 
 /// Smallest `b⁰ / b_ref` a tangent is taken at (an interior node of a feasible profile is
 /// never at rest; this guards the division).
@@ -81,8 +81,8 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
     // tangent term alone); elsewhere (BRISK) the upper bound is the scale. 1 at the ends
     // (fixed at rest).
     let mut jerk_limited = vec![false; n];
-    for row in &rows.jerk {
-        jerk_limited[row.node] = true;
+    for row in rows.jerk.iter().filter(|r| r.at.len() == 1) {
+        jerk_limited[row.at[0].node] = true;
     }
     let beta: Vec<f64> = (0..n)
         .map(|i| {
@@ -145,13 +145,19 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
         }
     }
     for row in &rows.jerk {
-        let i = row.node;
-        let b0i = b0[i].max(MIN_B_RATIO * top);
+        let b0i = form(&row.at, b0).max(MIN_B_RATIO * top);
         let v0 = b0i.sqrt();
-        let start = terms.partition_point(|t| (t.node, t.axis) < (i, row.axis));
-        let reserve = terms[start..]
+        let reserve: Vec<(f64, &Term)> = row
+            .reserve
             .iter()
-            .take_while(|t| t.node == i && t.axis == row.axis);
+            .flat_map(|w| {
+                let start = terms.partition_point(|t| (t.node, t.axis) < (w.node, row.axis));
+                terms[start..]
+                    .iter()
+                    .take_while(move |t| t.node == w.node && t.axis == row.axis)
+                    .map(move |t| (w.value, t))
+            })
+            .collect();
         for sign in [1.0, -1.0] {
             let r = a.row(1.5);
             for c in &row.coefs {
@@ -161,9 +167,11 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
                     sign * v0 * c.value * beta[c.node] / row.limit,
                 );
             }
-            a.add(r, ib + i, 0.5 * beta[i] / b0i);
-            for t in reserve.clone() {
-                a.add(r, ib + t.on, t.coef * beta[t.on] / row.limit);
+            for c in &row.at {
+                a.add(r, ib + c.node, 0.5 * c.value * beta[c.node] / b0i);
+            }
+            for (w, t) in &reserve {
+                a.add(r, ib + t.on, w * t.coef * beta[t.on] / row.limit);
             }
             linear += 1;
         }

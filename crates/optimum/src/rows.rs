@@ -49,6 +49,9 @@ pub struct Coef {
 
 /// Points of the finite-difference stencil of a node slope.
 pub const SLOPE_POINTS: usize = 5;
+/// A cell whose `b` changes by more than this factor gets a jerk row at its middle
+/// ([`Rows::add_midpoints`]).
+pub const MIDPOINT_RATIO: f64 = 1.2;
 
 /// `|Σ coef·b| ≤ limit`: an axis acceleration at a node, mm/s².
 #[derive(Debug, Clone, PartialEq)]
@@ -59,12 +62,15 @@ pub struct AccelRow {
     pub limit: f64,
 }
 
-/// `sqrt(b[node]) · |Σ coef·b| + reserve ≤ limit`: an axis jerk at one end (`node`) of a
-/// cell, mm/s³.
+/// `sqrt(b_at) · |Σ coef·b| + reserve ≤ limit`: an axis jerk at one end of a cell or at its
+/// middle, mm/s³.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JerkRow {
-    /// The node at the cell's end.
-    pub node: usize,
+    /// `b` where the jerk is taken, as a form: the node's own at a cell's end, the Hermite
+    /// value at its middle.
+    pub at: Vec<Coef>,
+    /// The nodes whose curvature-step reserve applies, with their weights.
+    pub reserve: Vec<Coef>,
     /// Axis.
     pub axis: usize,
     /// The form `L(b)` on the cell's nodes and their neighbours, 1/mm² (`v·L` in mm/s³).
@@ -94,6 +100,68 @@ pub struct Rows {
 }
 
 impl Rows {
+    /// Adds rows at the middle of every cell (the two next to rest excepted): the
+    /// acceleration (the interpolant's slope is quadratic along a cell and can exceed its
+    /// ends'), and, under SOFT where the profile `b` (mm²/s²) changes along the cell by more
+    /// than [`MIDPOINT_RATIO`], the jerk (there the speed changes as much as `b''`, and
+    /// their product can exceed the values at the ends, near rest where `b ∝ d^(4/3)`). The
+    /// path's derivatives at the middle are the mean of the cell's two ends'.
+    pub fn add_midpoints(&mut self, nodes: &[Node], limits: &[SegmentLimits], b: &[f64]) {
+        let n = nodes.len();
+        for i in 1..n.saturating_sub(2) {
+            let (lo, hi) = (b[i].min(b[i + 1]), b[i].max(b[i + 1]));
+            let (l, r) = (&nodes[i].right, &nodes[i + 1].left);
+            let lim = &limits[l.seg];
+            let h = nodes[i + 1].s_mm - nodes[i].s_mm;
+            let pair = |x: f64, y: f64| {
+                vec![
+                    Coef { node: i, value: x },
+                    Coef {
+                        node: i + 1,
+                        value: y,
+                    },
+                ]
+            };
+            // Hermite value, slope and second derivative at the middle.
+            let mut at = pair(0.5, 0.5);
+            accumulate(&mut at, &self.slopes[i], h / 8.0);
+            accumulate(&mut at, &self.slopes[i + 1], -h / 8.0);
+            let mut slope = pair(-1.5 / h, 1.5 / h);
+            accumulate(&mut slope, &self.slopes[i], -0.25);
+            accumulate(&mut slope, &self.slopes[i + 1], -0.25);
+            let mut curve = Vec::new();
+            accumulate(&mut curve, &self.slopes[i + 1], 1.0 / h);
+            accumulate(&mut curve, &self.slopes[i], -1.0 / h);
+            let jerk_too = lim.soft && hi > MIDPOINT_RATIO * lo;
+            for a in (0..AXES).filter(|&a| moves(l, a) || moves(r, a)) {
+                let t = 0.5 * (l.d1[a] + r.d1[a]);
+                let k = 0.5 * (l.d2[a] + r.d2[a]);
+                let k3 = 0.5 * (l.d3[a] + r.d3[a]);
+                let mut coefs = Vec::new();
+                accumulate(&mut coefs, &at, k);
+                accumulate(&mut coefs, &slope, 0.5 * t);
+                self.accel.push(AccelRow {
+                    coefs,
+                    limit: lim.acceleration_mm_s2[a].min(limits[r.seg].acceleration_mm_s2[a]),
+                });
+                if !jerk_too {
+                    continue;
+                }
+                let mut coefs = Vec::new();
+                accumulate(&mut coefs, &at, k3);
+                accumulate(&mut coefs, &slope, 1.5 * k);
+                accumulate(&mut coefs, &curve, 0.5 * t);
+                self.jerk.push(JerkRow {
+                    at: at.clone(),
+                    reserve: pair(0.5, 0.5),
+                    axis: a,
+                    coefs,
+                    limit: lim.jerk_mm_s3[a],
+                });
+            }
+        }
+    }
+
     /// The node slopes of `b`, mm/s² (`b'` in (mm²/s²)/mm).
     pub fn slope_values(&self, b: &[f64]) -> Vec<f64> {
         self.slopes.iter().map(|f| form(f, b)).collect()
@@ -266,7 +334,8 @@ pub fn rows(nodes: &[Node], limits: &[SegmentLimits]) -> Rows {
                 accumulate(&mut coefs, &slopes[node], 1.5 * k);
                 accumulate(&mut coefs, &single(node, k3), 1.0);
                 jerk.push(JerkRow {
-                    node,
+                    at: single(node, 1.0),
+                    reserve: single(node, 1.0),
                     axis: a,
                     coefs,
                     limit: lim.jerk_mm_s3[a],

@@ -93,7 +93,7 @@ pub fn solve_section(
         .map(|p| ev.node(p))
         .collect::<Result<_, _>>()?;
     let s: Vec<f64> = nodes.iter().map(|p| p.s_mm).collect();
-    let rows = rows(&nodes, &limits);
+    let mut rows = rows(&nodes, &limits);
     let b_est: Vec<f64> = nodes
         .iter()
         .map(|p| {
@@ -109,6 +109,7 @@ pub fn solve_section(
     let solver_error = |status: String| OptimumError::Solver { line, status };
 
     let mut b = start(&nodes, &rows, &limits, &st, period_s);
+    rows.add_midpoints(&nodes, &limits, &b);
     let mut iterations = 0;
     if std::env::var("OPT_DUMP").is_ok() {
         for i in (0..12)

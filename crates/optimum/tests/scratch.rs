@@ -6,7 +6,7 @@ use contour_optimum::{Settings, optimum};
 fn scratch() {
     let m = low_jerk();
     for cells in [2000] {
-        for len in [0.3] {
+        for len in [0.01, 0.3, 5.0, 100.0, 500.0] {
             let text = format!("G1 X{len} F60000\nM2\n");
             let t0 = std::time::Instant::now();
             let st = Settings {
