@@ -50,8 +50,10 @@ pub struct Coef {
 /// Points of the finite-difference stencil of a node slope.
 pub const SLOPE_POINTS: usize = 5;
 /// A cell whose `b` changes by more than this factor gets a jerk row at its middle
-/// ([`Rows::add_midpoints`]).
+/// ([`Rows::add_inside`]).
 pub const MIDPOINT_RATIO: f64 = 1.2;
+/// Shares of a cell at which [`Rows::add_inside`] bounds the acceleration.
+pub const INSIDE_POINTS: [f64; 3] = [0.25, 0.5, 0.75];
 
 /// `|Σ coef·b| ≤ limit`: an axis acceleration at a node, mm/s².
 #[derive(Debug, Clone, PartialEq)]
@@ -100,64 +102,87 @@ pub struct Rows {
 }
 
 impl Rows {
-    /// Adds rows at the middle of every cell (the two next to rest excepted): the
-    /// acceleration (the interpolant's slope is quadratic along a cell and can exceed its
-    /// ends'), and, under SOFT where the profile `b` (mm²/s²) changes along the cell by more
-    /// than [`MIDPOINT_RATIO`], the jerk (there the speed changes as much as `b''`, and
-    /// their product can exceed the values at the ends, near rest where `b ∝ d^(4/3)`). The
-    /// path's derivatives at the middle are the mean of the cell's two ends'.
-    pub fn add_midpoints(&mut self, nodes: &[Node], limits: &[SegmentLimits], b: &[f64]) {
+    /// The Hermite interpolant's value, slope and second derivative at the share `u` of
+    /// cell `i` (of length `h` mm), as forms in `b`.
+    fn hermite_forms(&self, i: usize, h: f64, u: f64) -> [Vec<Coef>; 3] {
+        let pair = |x: f64, y: f64| {
+            vec![
+                Coef { node: i, value: x },
+                Coef {
+                    node: i + 1,
+                    value: y,
+                },
+            ]
+        };
+        let (u2, u3) = (u * u, u * u * u);
+        let mut at = pair(2.0 * u3 - 3.0 * u2 + 1.0, -2.0 * u3 + 3.0 * u2);
+        accumulate(&mut at, &self.slopes[i], (u3 - 2.0 * u2 + u) * h);
+        accumulate(&mut at, &self.slopes[i + 1], (u3 - u2) * h);
+        let mut slope = pair((6.0 * u2 - 6.0 * u) / h, (-6.0 * u2 + 6.0 * u) / h);
+        accumulate(&mut slope, &self.slopes[i], 3.0 * u2 - 4.0 * u + 1.0);
+        accumulate(&mut slope, &self.slopes[i + 1], 3.0 * u2 - 2.0 * u);
+        let mut curve = pair((12.0 * u - 6.0) / (h * h), (-12.0 * u + 6.0) / (h * h));
+        accumulate(&mut curve, &self.slopes[i], (6.0 * u - 4.0) / h);
+        accumulate(&mut curve, &self.slopes[i + 1], (6.0 * u - 2.0) / h);
+        [at, slope, curve]
+    }
+
+    /// Adds rows inside every cell (the two next to rest excepted): the acceleration at
+    /// [`INSIDE_POINTS`] (the interpolant's slope is quadratic along a cell and exceeds its
+    /// ends' where the profile turns, at the kinks of a profile limited by acceleration),
+    /// and, under SOFT where the profile `b` (mm²/s²) changes along the cell by more than
+    /// [`MIDPOINT_RATIO`], the jerk at the middle (there the speed changes as much as
+    /// `b''`, and their product can exceed the values at the ends, near rest where
+    /// `b ∝ d^(4/3)`). The path's derivatives inside are interpolated linearly between the
+    /// cell's two ends'.
+    pub fn add_inside(&mut self, nodes: &[Node], limits: &[SegmentLimits], b: &[f64]) {
         let n = nodes.len();
         for i in 1..n.saturating_sub(2) {
             let (lo, hi) = (b[i].min(b[i + 1]), b[i].max(b[i + 1]));
             let (l, r) = (&nodes[i].right, &nodes[i + 1].left);
             let lim = &limits[l.seg];
             let h = nodes[i + 1].s_mm - nodes[i].s_mm;
-            let pair = |x: f64, y: f64| {
-                vec![
-                    Coef { node: i, value: x },
-                    Coef {
-                        node: i + 1,
-                        value: y,
-                    },
-                ]
-            };
-            // Hermite value, slope and second derivative at the middle.
-            let mut at = pair(0.5, 0.5);
-            accumulate(&mut at, &self.slopes[i], h / 8.0);
-            accumulate(&mut at, &self.slopes[i + 1], -h / 8.0);
-            let mut slope = pair(-1.5 / h, 1.5 / h);
-            accumulate(&mut slope, &self.slopes[i], -0.25);
-            accumulate(&mut slope, &self.slopes[i + 1], -0.25);
-            let mut curve = Vec::new();
-            accumulate(&mut curve, &self.slopes[i + 1], 1.0 / h);
-            accumulate(&mut curve, &self.slopes[i], -1.0 / h);
             let jerk_too = lim.soft && hi > MIDPOINT_RATIO * lo;
-            for a in (0..AXES).filter(|&a| moves(l, a) || moves(r, a)) {
-                let t = 0.5 * (l.d1[a] + r.d1[a]);
-                let k = 0.5 * (l.d2[a] + r.d2[a]);
-                let k3 = 0.5 * (l.d3[a] + r.d3[a]);
-                let mut coefs = Vec::new();
-                accumulate(&mut coefs, &at, k);
-                accumulate(&mut coefs, &slope, 0.5 * t);
-                self.accel.push(AccelRow {
-                    coefs,
-                    limit: lim.acceleration_mm_s2[a].min(limits[r.seg].acceleration_mm_s2[a]),
-                });
-                if !jerk_too {
-                    continue;
+            for u in INSIDE_POINTS {
+                let [at, slope, curve] = self.hermite_forms(i, h, u);
+                let mid = |x: &[f64; AXES], y: &[f64; AXES], a: usize| (1.0 - u) * x[a] + u * y[a];
+                for a in (0..AXES).filter(|&a| moves(l, a) || moves(r, a)) {
+                    let (t, k, k3) = (
+                        mid(&l.d1, &r.d1, a),
+                        mid(&l.d2, &r.d2, a),
+                        mid(&l.d3, &r.d3, a),
+                    );
+                    let mut coefs = Vec::new();
+                    accumulate(&mut coefs, &at, k);
+                    accumulate(&mut coefs, &slope, 0.5 * t);
+                    self.accel.push(AccelRow {
+                        coefs,
+                        limit: lim.acceleration_mm_s2[a].min(limits[r.seg].acceleration_mm_s2[a]),
+                    });
+                    if !(jerk_too && u == 0.5) {
+                        continue;
+                    }
+                    let mut coefs = Vec::new();
+                    accumulate(&mut coefs, &at, k3);
+                    accumulate(&mut coefs, &slope, 1.5 * k);
+                    accumulate(&mut coefs, &curve, 0.5 * t);
+                    self.jerk.push(JerkRow {
+                        at: at.clone(),
+                        reserve: vec![
+                            Coef {
+                                node: i,
+                                value: 1.0 - u,
+                            },
+                            Coef {
+                                node: i + 1,
+                                value: u,
+                            },
+                        ],
+                        axis: a,
+                        coefs,
+                        limit: lim.jerk_mm_s3[a],
+                    });
                 }
-                let mut coefs = Vec::new();
-                accumulate(&mut coefs, &at, k3);
-                accumulate(&mut coefs, &slope, 1.5 * k);
-                accumulate(&mut coefs, &curve, 0.5 * t);
-                self.jerk.push(JerkRow {
-                    at: at.clone(),
-                    reserve: pair(0.5, 0.5),
-                    axis: a,
-                    coefs,
-                    limit: lim.jerk_mm_s3[a],
-                });
             }
         }
     }

@@ -109,7 +109,7 @@ pub fn solve_section(
     let solver_error = |status: String| OptimumError::Solver { line, status };
 
     let mut b = start(&nodes, &rows, &limits, &st, period_s);
-    rows.add_midpoints(&nodes, &limits, &b);
+    rows.add_inside(&nodes, &limits, &b);
     let mut iterations = 0;
     if std::env::var("OPT_DUMP").is_ok() {
         for i in (0..12)
