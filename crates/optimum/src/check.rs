@@ -91,9 +91,6 @@ fn sample(section: &Section, motion: &Motion, scale: f64, period_s: f64) -> Samp
     for k in 0..steps + 2 * PAD + 1 {
         let t = (k as f64 - PAD as f64) * period_s / scale;
         let s = motion.position(t, &mut cell).clamp(0.0, s);
-        if std::env::var("OPT_SDBG").is_ok() && (76..86).contains(&k) {
-            eprintln!("k {k} t {t:e} s {s:e} cell {cell}");
-        }
         while k_seg < last && s > ends[k_seg] {
             k_seg += 1;
             cursor = Cursor::default();
@@ -138,12 +135,6 @@ fn peaks(sm: &Samples, limits: &[SegmentLimits], period_s: f64) -> Peaks {
                             .map(|l| l.jerk_mm_s3[ax])
                             .fold(f64::INFINITY, f64::min);
                         let j = (x(k + 1) - 3.0 * x(k) + 3.0 * x(k - 1) - x(k - 2)) / t3;
-                        if ratio(j, j_lim) > out.jerk
-                            && std::env::var("OPT_JDBG").is_ok()
-                            && ax == 0
-                        {
-                            eprintln!("jerk max at k {k} of {n}: {} ", ratio(j, j_lim));
-                        }
                         out.jerk = out.jerk.max(ratio(j, j_lim));
                     }
                 }

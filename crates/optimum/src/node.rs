@@ -201,7 +201,9 @@ impl<'a> Evaluator<'a> {
                 lim.acceleration_mm_s2[i],
                 lim.jerk_mm_s3[i],
             );
-            let missing = !(vel > 0.0 && acc > 0.0) || (lim.soft && !(jerk > 0.0));
+            let missing = vel.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater)
+                || acc.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater)
+                || (lim.soft && jerk.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater));
             if (moves || curving) && missing {
                 return Err(OptimumError::MissingAxis { line, axis: i });
             }

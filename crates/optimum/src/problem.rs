@@ -126,11 +126,11 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
 
     // Linear rows.
     let mut linear = 0;
-    for i in 1..n - 1 {
+    for (i, (&up, &scale)) in rows.upper.iter().zip(&beta).enumerate().take(n - 1).skip(1) {
         // Far above what the jerk rows allow, the bound is implied (and would only spoil the
         // solver's scaling).
-        if rows.upper[i] <= IMPLIED_BOUND * beta[i] {
-            let r = a.row(rows.upper[i] / beta[i]);
+        if up <= IMPLIED_BOUND * scale {
+            let r = a.row(up / scale);
             a.add(r, ib + i, 1.0);
             linear += 1;
         }
@@ -213,10 +213,8 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
         *x = t / tau_total;
     }
     let settings = DefaultSettingsBuilder::default()
-        .verbose(std::env::var("OPT_VERBOSE").is_ok())
+        .verbose(false)
         .max_iter(200)
-        .iterative_refinement_enable(std::env::var("OPT_NOREF").is_err())
-        .equilibrate_enable(std::env::var("OPT_NOEQ").is_err())
         .build()
         .map_err(|e| e.to_string())?;
     let mut solver =

@@ -111,48 +111,20 @@ pub fn solve_section(
     let mut b = start(&nodes, &rows, &limits, &st, period_s);
     rows.add_inside(&nodes, &limits, &b);
     let mut iterations = 0;
-    if std::env::var("OPT_DUMP").is_ok() {
-        for i in (0..12)
-            .chain(s.len() / 2..s.len() / 2 + 3)
-            .chain(s.len() - 12..s.len())
-        {
-            eprintln!("{i} s {:e} b {:e} up {:e}", s[i], b[i], rows.upper[i]);
-        }
-    }
     for _ in 0..settings.max_iterations {
         pull_inside(&s, &rows, &st, &mut b, period_s);
         let before = time_of(&s, &b, &rows);
         let t =
             node_times(&s, &b, &rows.rest).ok_or_else(|| solver_error("a cell at rest".into()))?;
-        eprintln!(
-            "it {iterations} before {before} nodes {} accel {} jerk {} steps {} bmax {}",
-            s.len(),
-            rows.accel.len(),
-            rows.jerk.len(),
-            st.len(),
-            b.iter().copied().fold(0.0, f64::max)
-        );
         let answer =
             problem::solve(&s, &rows, &terms(&st, &t, period_s), &b).map_err(solver_error)?;
         iterations += 1;
-        if std::env::var("OPT_ZERO").is_ok() {
-            let z: Vec<usize> = (1..s.len() - 1).filter(|&i| answer.b[i] <= 0.0).collect();
-            eprintln!(
-                "zeros {:?} of {} ; b near: {:?}",
-                &z[..z.len().min(10)],
-                s.len(),
-                z.first().map(|&i| (
-                    &b[i.saturating_sub(2)..(i + 3).min(s.len())],
-                    &answer.b[i.saturating_sub(2)..(i + 3).min(s.len())],
-                    rows.upper[i]
-                ))
-            );
-        }
         let after = time_of(&s, &answer.b, &rows);
         if after < before {
             b = answer.b;
         }
-        if !(before - after > settings.tolerance * after) {
+        let gain = before - after;
+        if gain.is_nan() || gain <= settings.tolerance * after {
             break;
         }
     }
@@ -160,16 +132,6 @@ pub fn solve_section(
     let motion = Motion::new(&s, &b, &rows.slope_values(&b), rows.rest)
         .ok_or_else(|| solver_error("the profile leaves the positive speeds".into()))?;
     let t = motion.node_times().to_vec();
-    if std::env::var("OPT_MID").is_ok() {
-        let d = rows.slope_values(&b);
-        let m = s.len() / 2;
-        for i in m - 4..m + 4 {
-            eprintln!(
-                "node {i} s {:e} b {:e} d {:e} t {:e}",
-                s[i], b[i], d[i], t[i]
-            );
-        }
-    }
     let solved_s = motion.duration_s();
     let checked = check(section, &limits, &motion, period_s);
     let profile = s

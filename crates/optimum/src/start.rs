@@ -1,14 +1,18 @@
 //! The feasible profile the iteration starts from: the smallest of the speed caps at every
-//! node (upper bound, centripetal `A_i / |K_i|`, curvature-rate `(J_i / |K'_i|)^(2/3)`,
-//! curvature-step caps `J_i T / (0.75 |ΔK_i|)`, all in `b = v²`), eroded and averaged over a
-//! few neighbours so that it has no kinks, then under the time-optimal rest-to-rest S-curve
-//! over the section's length with its smallest tangential acceleration and jerk limits
-//! ([`contour_plan::scurve::rest_to_rest`]; the optimum itself on a line), and scaled into
-//! the constraints ([`crate::feasible::max_scale`]).
+//! node (feed, axis velocities, centripetal `A_i / |K_i|`, curvature-rate
+//! `(J_i / |K'_i|)^(2/3)`, all in `b = v²`), eroded and averaged over a few neighbours so
+//! that it has no kinks; under the time-optimal rest-to-rest S-curve over the section's
+//! length with its smallest tangential acceleration and jerk limits
+//! ([`contour_plan::scurve::rest_to_rest`]; the optimum itself on a line); under the
+//! valleys of the curvature steps (the speed reachable from the step's cap
+//! `J_i T / (0.75 |ΔK_i|)` within the distance from it, [`reachable_speed`]); scaled into
+//! the constraints ([`crate::feasible::max_scale`]). A few iterations then suffice where
+//! the profile is smooth; a dip that the start makes too steep costs one iteration per
+//! factor 3 of `b` it lies too low.
 
 use contour_geom::AXES;
 
-use contour_plan::scurve::{Kinematics, Profile, rest_to_rest};
+use contour_plan::scurve::{Kinematics, Profile, reachable_speed, rest_to_rest};
 
 use crate::estimate::tangential_limits;
 use crate::feasible::max_scale;
@@ -26,7 +30,7 @@ const AVERAGE: usize = 3;
 const MARGIN: f64 = 1e-6;
 
 /// The smallest cap at every node, `b` in mm²/s².
-fn caps(nodes: &[Node], limits: &[SegmentLimits], steps: &[Step], period_s: f64) -> Vec<f64> {
+fn caps(nodes: &[Node], limits: &[SegmentLimits]) -> Vec<f64> {
     // The nodes' own caps: the rest caps of `rows.upper` would spread into the neighbours
     // of the ends under the erosion (the S-curve keeps the start from rest).
     let mut c: Vec<f64> = nodes.iter().map(|p| p.b_cap).collect();
@@ -44,16 +48,20 @@ fn caps(nodes: &[Node], limits: &[SegmentLimits], steps: &[Step], period_s: f64)
             }
         }
     }
-    for st in steps {
-        let n = &nodes[st.node];
-        for (a, &dk) in st.dk.iter().enumerate() {
-            if dk > 0.0 {
-                let j = limits[n.left.seg].jerk_mm_s3[a].min(limits[n.right.seg].jerk_mm_s3[a]);
-                c[st.node] = c[st.node].min(j * period_s / (STEP_WEIGHT * dk));
-            }
+    c
+}
+
+/// The speed cap (mm/s) of the curvature step `st`.
+fn step_cap(nodes: &[Node], limits: &[SegmentLimits], st: &Step, period_s: f64) -> f64 {
+    let n = &nodes[st.node];
+    let mut b = n.b_cap;
+    for (a, &dk) in st.dk.iter().enumerate() {
+        if dk > 0.0 {
+            let j = limits[n.left.seg].jerk_mm_s3[a].min(limits[n.right.seg].jerk_mm_s3[a]);
+            b = b.min(j * period_s / (STEP_WEIGHT * dk));
         }
     }
-    c
+    b.sqrt()
 }
 
 /// The minimum over `r` neighbours of every interior value (ends excluded).
@@ -89,9 +97,8 @@ fn average(x: &[f64], r: usize) -> Vec<f64> {
 /// Under BRISK the S-curve's jerk is this many times its acceleration per second.
 const BRISK_JERK_PER_S: f64 = 1e6;
 
-/// The rest-to-rest S-curve over the section with the smallest tangential limits of its
-/// nodes and the highest speed cap.
-fn scurve(nodes: &[Node], rows: &Rows, limits: &[SegmentLimits]) -> Profile {
+/// The smallest tangential limits of the section's nodes and its highest speed cap.
+fn kinematics(nodes: &[Node], rows: &Rows, limits: &[SegmentLimits]) -> Kinematics {
     let (mut a, mut j) = (f64::INFINITY, f64::INFINITY);
     for n in nodes {
         for side in n.sides() {
@@ -103,15 +110,11 @@ fn scurve(nodes: &[Node], rows: &Rows, limits: &[SegmentLimits]) -> Profile {
     if !j.is_finite() {
         j = a * BRISK_JERK_PER_S;
     }
-    let v = rows.upper.iter().copied().fold(0.0, f64::max).sqrt();
-    rest_to_rest(
-        nodes[nodes.len() - 1].s_mm,
-        &Kinematics {
-            v_max: v,
-            a_max: a,
-            j_max: j,
-        },
-    )
+    Kinematics {
+        v_max: rows.upper.iter().copied().fold(0.0, f64::max).sqrt(),
+        a_max: a,
+        j_max: j,
+    }
 }
 
 /// Speed (mm/s) of `profile` where it has covered `s_mm`.
@@ -138,16 +141,22 @@ pub fn start(
 ) -> Vec<f64> {
     let n = nodes.len();
     let smooth = average(
-        &average(
-            &erode(&caps(nodes, limits, steps, period_s), ERODE),
-            AVERAGE,
-        ),
+        &average(&erode(&caps(nodes, limits), ERODE), AVERAGE),
         AVERAGE,
     );
-    let profile = scurve(nodes, rows, limits);
+    let kin = kinematics(nodes, rows, limits);
+    let profile = rest_to_rest(nodes[n - 1].s_mm, &kin);
+    let valleys: Vec<(f64, f64)> = steps
+        .iter()
+        .map(|st| (nodes[st.node].s_mm, step_cap(nodes, limits, st, period_s)))
+        .collect();
     let mut b: Vec<f64> = (0..n)
         .map(|i| {
-            let v = speed_at(&profile, nodes[i].s_mm);
+            let s = nodes[i].s_mm;
+            let mut v = speed_at(&profile, s);
+            for &(at, cap) in &valleys {
+                v = v.min(reachable_speed(cap.min(kin.v_max), (s - at).abs(), &kin));
+            }
             smooth[i].min(v * v).min(rows.upper[i])
         })
         .collect();
