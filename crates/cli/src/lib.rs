@@ -73,6 +73,10 @@ enum Command {
         /// Print one JSON object on stdout.
         #[arg(long)]
         json: bool,
+        /// Also compute the jerk-limited time-optimal traversal (much slower than planning)
+        /// and the ratio of the planned duration to it.
+        #[arg(long)]
+        optimum: bool,
         /// Print nothing but the diagnostics (no summary, no progress).
         #[arg(long, short)]
         quiet: bool,
@@ -271,8 +275,9 @@ pub fn main() -> ExitCode {
             file,
             program,
             json,
+            optimum,
             quiet: _,
-        } => simulate::run_plan(&file, &program, json),
+        } => simulate::run_plan(&file, &program, json, optimum),
         Command::Simulate {
             file,
             program,

@@ -201,8 +201,8 @@ fn plan_read(file: &FsPath, read: Read) -> Result<Planned, u8> {
     })
 }
 
-/// `contour plan`: the summary.
-pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool) -> u8 {
+/// `contour plan`: the summary; with `optimum`, the jerk-limited optimum and the ratio to it.
+pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool, optimum: bool) -> u8 {
     let read = match read_program(file, args) {
         Ok(r) => r,
         Err(code) => return code,
@@ -210,13 +210,26 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool) -> u8 {
     // The bound is taken on the planner's inputs: the path as executed (with its blends),
     // its exact stops and dwells, on the same machine, as the plan is.
     let bound = program_lower_bound(&read.inputs, &machine_limits(&read.machine), 0.05);
+    let optimum_s = if optimum {
+        let _solving = crate::progress::busy("jerk-limited optimum");
+        let m = machine_limits(&read.machine);
+        match contour_optimum::optimum(&read.inputs, &m, &contour_optimum::Settings::default()) {
+            Ok(o) => Some(o.duration_s),
+            Err(e) => {
+                eprintln!("{}: error: no optimum: {e}", file.display());
+                return EXIT_FAILED;
+            }
+        }
+    } else {
+        None
+    };
     let p = match plan_read(file, read) {
         Ok(p) => p,
         Err(code) => return code,
     };
     let st = &p.plan.stats;
     let b = &st.binding;
-    let summary = json!({
+    let mut summary = json!({
         "blocks": p.moves,
         "segments": p.path.segments.len(),
         "path_length_mm": p.programmed.length(),
@@ -241,6 +254,10 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool) -> u8 {
             "max_deviation_mm": p.smoothing.max_deviation_mm,
         },
     });
+    if let Some(o) = optimum_s {
+        summary["optimum_s"] = json!(o);
+        summary["ratio_to_optimum"] = json!(p.plan.duration_s / o);
+    }
     if as_json {
         println!("{summary}");
     } else if !crate::progress::quiet() {
@@ -254,6 +271,12 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool) -> u8 {
             bound.duration_s,
             p.plan.duration_s / bound.duration_s
         );
+        if let Some(o) = optimum_s {
+            println!(
+                "  jerk-limited optimum {o:.3} s (planned/optimum {:.3})",
+                p.plan.duration_s / o
+            );
+        }
         println!(
             "  time bound by: feed {:.3} s, axis/curvature {:.3} s, junctions {:.3} s, exact stops {:.3} s, lookahead window {:.3} s, free acceleration {:.3} s",
             b.feed_s, b.geometry_s, b.junction_s, b.stop_s, b.window_s, b.free_s

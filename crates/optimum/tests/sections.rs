@@ -46,7 +46,11 @@ fn the_feed_caps_the_speed() {
         .fold(0.0, f64::max);
     assert!(top <= 10.0 * (1.0 + 1e-6), "{top}");
     let exact = 2.0 + 2.0 * (10.0f64 / 50_000.0).sqrt();
-    assert!((o.duration_s / exact - 1.0).abs() < 2e-3, "{}", o.duration_s);
+    assert!(
+        (o.duration_s / exact - 1.0).abs() < 2e-3,
+        "{}",
+        o.duration_s
+    );
 }
 
 #[test]
