@@ -1,6 +1,6 @@
 //! The sampled check: the motion `s(t)` ([`crate::timing::Motion`]) sampled at the
 //! interpolation period, each sample's position on the path, and the per-axis finite
-//! differences the verifier takes ([`contour_plan::verify`]): velocity
+//! differences the verifier takes ([`contour_plan::verify()`]): velocity
 //! `(x[k] − x[k−1]) / T`, acceleration `(x[k+1] − 2x[k] + x[k−1]) / T²`, jerk
 //! `(x[k+1] − 3x[k] + 3x[k−1] − x[k−2]) / T³` (where all four samples run under SOFT). The
 //! limits are each sample's segment's (dynamics factors applied; a velocity difference takes

@@ -8,8 +8,10 @@
 //! [`crate::estimate::speed_estimate`] and the jerk-limited speeds reachable from either end
 //! of the section ([`crate::estimate::ramp_speed`]).
 //!
-//! There are at least [`crate::Settings::cells_per_section`] cells, and enough that the
-//! turning share leaves each cell at most [`MAX_TURN_PER_CELL_RAD`]. Every segment junction
+//! These shares make at least [`crate::Settings::cells_per_section`] cells, and enough that
+//! the turning share leaves each cell at most [`MAX_TURN_PER_CELL_RAD`]. Near either rest,
+//! cells are added that last at most [`REST_CELL_PERIODS`] and grow by [`REST_GROWTH`] of
+//! their time from rest, a few dozen per end. Every segment junction
 //! and every knot is a node (its two sides are evaluated separately, see [`crate::node`]); a
 //! regular node closer to one than [`FORCED_GAP`] of the local spacing is dropped. Around a
 //! curvature jump under SOFT whose acceleration step takes a noticeable share of the sampled

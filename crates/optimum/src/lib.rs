@@ -15,21 +15,27 @@
 //!
 //! **Method.** Each rest-to-rest section is solved alone, over the squared path speed
 //! `b(s) = v²` at the nodes of an arc-length grid ([`grid`]: at least
-//! [`Settings::cells_per_section`] cells, graded in time towards rest). Velocity and
-//! acceleration limits are linear in `b`; the time is convex in `b`; the jerk limits are not
-//! convex and are replaced, around the current profile, by an inner linear approximation
-//! ([`problem`]). The resulting second-order cone programs are solved in sequence (a
-//! convex-concave procedure: every iterate is feasible and no slower than the last) until a
-//! step gains less than [`Settings::tolerance`] ([`solve`]). The answer is then sampled at the
-//! machine's period and checked with the verifier's finite differences ([`check`]); a motion
-//! over a limit is slowed down uniformly until it passes, so the reported duration is the
-//! time of a motion that passes the project's verification.
+//! [`Settings::cells_per_section`] cells, graded in time towards rest, shorter than a
+//! quarter period there). Between the nodes the profile is the cubic Hermite interpolant of
+//! `b` with finite-difference slopes ([`rows`]), so the path acceleration is continuous.
+//! Velocity and acceleration limits are linear in `b`; the time is convex in `b`; the jerk
+//! limits are not convex and are replaced, around the current profile, by an inner linear
+//! approximation ([`problem`]). The resulting second-order cone programs are solved in
+//! sequence (a convex-concave procedure: every iterate is feasible and no slower than the
+//! last) until a step gains less than [`Settings::tolerance`] ([`solve`]). The motion between
+//! the nodes is then sampled at the machine's period and checked with the verifier's finite
+//! differences ([`check`]); a motion over a limit is slowed down uniformly until it passes,
+//! so the reported duration is the time of a motion that passes the project's verification
+//! (velocity and acceleration within 1e-6, jerk within 1 %).
 //!
-//! **Accuracy.** The grid constrains the profile at its nodes, and the iteration stops at a
-//! local optimum of a non-convex problem, so the figure is an estimate of the optimum from
-//! above: within 0.1 % of Ruckig's time-optimal duration on straight moves of 0.01-500 mm and
-//! within 0.5 % of [`contour_plan::program_lower_bound`] when the jerk limit is huge (the
-//! tests in `tests/`). A section takes a few tenths of a second to a few seconds.
+//! **Accuracy.** The constraints hold at the nodes and a few points inside the cells, and
+//! the iteration stops at a local optimum of a non-convex problem, so the figure is an
+//! estimate of the optimum from above. With the default 2000 cells: within 0.06 % of
+//! Ruckig's time-optimal duration on straight moves of 0.01-500 mm, within 0.1 % of
+//! [`contour_plan::program_lower_bound`] when the jerk limit is 1e9 mm/s³ on arcs, helices
+//! and NURBS (`tests/`). **Speed.** One to four seconds per section on a smooth path (three
+//! or four cone programs of a few thousand nodes); sections with curvature steps (line-arc
+//! junctions, degree-2 NURBS) take ten to thirty iterations, tens of seconds.
 #![forbid(unsafe_code)]
 
 pub mod check;

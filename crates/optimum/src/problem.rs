@@ -1,17 +1,18 @@
 //! One convex subproblem of the iteration, a second-order cone program solved by Clarabel.
 //!
-//! Variables (scaled so that they are of order one): `b_i / b_ref`, `v_i / v_ref` and the
-//! cell times `t_i · v_ref / L` (`v_ref² = b_ref` the largest upper bound, `L` the section's
-//! length). The objective is the section's time `Σ t_i` with, for every cell,
-//! `t_i (v_i + v_{i+1}) ≥ 2 Δs_i` (next to rest `t v ≥ f Δs`, [`crate::timing::RestCells`])
-//! and for every node `v_i² ≤ b_i` (rotated cones): the
-//! exact time of a profile with `b` linear on every cell, convex in `b` (Verscheure et al.
-//! 2009). The velocity and acceleration rows are linear in `b`. A jerk row
-//! `sqrt(b_i)·|L(b)| + R(b) ≤ J` is not convex; it is replaced by its inner approximation at
-//! the current profile `b⁰`: `J / sqrt(b_i)` is convex, so its tangent at `b⁰_i` lies below
-//! it, and
+//! Variables, scaled per node so that they are of order one: `b_i = β_i x_i`,
+//! `v_i = sqrt(β_i) y_i` and the cell times `t_i = τ_i z_i` (`β_i` where `b_i` can go in
+//! this step, `τ_i` the cell's time at those speeds). The objective is the section's time
+//! `Σ t_i` with, for every cell, `t_i (v_i + v_{i+1}) ≥ 2 Δs_i` (next to rest `t v ≥ f Δs`,
+//! [`crate::timing::RestCells`]) and for every node `v_i² ≤ b_i` (rotated cones): the exact
+//! time of a profile with `b` linear on every cell, convex in `b` (Verscheure et al. 2009),
+//! within a fraction of a per cent of the time of the Hermite profile the rows describe. The
+//! velocity and acceleration rows are linear in `b`. A jerk row `sqrt(b_at)·|L(b)| + R(b) ≤ J`
+//! (`b_at` a form in `b`, [`crate::rows::JerkRow`]) is not convex; it is replaced by its
+//! inner approximation at the current profile `b⁰`: `J / sqrt(b_at)` is convex, so its
+//! tangent at `b⁰_at` lies below it, and
 //!
-//! `(v⁰_i / J)·|L(b)| + b_i / (2 b⁰_i) + R(b) / J ≤ 3/2`
+//! `(v⁰ / J)·|L(b)| + b_at / (2 b⁰_at) + R(b) / J ≤ 3/2`
 //!
 //! implies the jerk row (exactly when there is no reserve `R`, up to the reserve's change of
 //! speed otherwise) and is tight at `b = b⁰`. So `b⁰` is feasible, every answer is a profile
@@ -25,7 +26,7 @@ use clarabel::solver::{
 use crate::reserve::Term;
 use crate::rows::{Rows, form};
 
-/// Smallest `b⁰ / b_ref` a tangent is taken at (an interior node of a feasible profile is
+/// Smallest `b⁰` a tangent is taken at, as a share of the largest upper bound (an interior node of a feasible profile is
 /// never at rest; this guards the division).
 const MIN_B_RATIO: f64 = 1e-30;
 

@@ -3,7 +3,7 @@
 //! Where the curvature vector jumps (a knot of a degree-2 NURBS, a line-arc junction), axis
 //! `i`'s acceleration steps by `Δa_i = |ΔK_i| v²` as the path passes. The continuous jerk
 //! is then unbounded, so the limit is the one the verifier checks
-//! ([`contour_plan::verify`]): the third difference of the setpoints over one period `T`,
+//! ([`contour_plan::verify()`]): the third difference of the setpoints over one period `T`,
 //! which is the jerk averaged under a quadratic B-spline `B` three periods wide. A step at
 //! time `τ` adds `Δa_i · B((τ − c)/T) / T` to the stencil centred at `c`, at most
 //! [`STEP_WEIGHT`]` · Δa_i / T`, and the continuous jerk adds its `B`-weighted mean over
