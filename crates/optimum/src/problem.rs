@@ -26,8 +26,8 @@ use clarabel::solver::{
 use crate::reserve::Term;
 use crate::rows::{Rows, form};
 
-/// Smallest `b⁰` a tangent is taken at, as a share of the largest upper bound (an interior node of a feasible profile is
-/// never at rest; this guards the division).
+/// Smallest `b⁰` a tangent is taken at, as a share of the largest upper bound (an interior
+/// node of a feasible profile is never at rest; this guards the division).
 const MIN_B_RATIO: f64 = 1e-30;
 
 /// An upper bound of `b` more than this many times its scale is left out (implied by the
