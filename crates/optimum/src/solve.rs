@@ -16,6 +16,9 @@ use crate::start::start;
 use crate::timing::{Motion, node_times};
 use crate::{OptimumError, Settings, problem};
 
+/// Fewest nodes the rows need (five-point slopes).
+const MIN_NODES: usize = 6;
+
 /// A point of the optimal profile.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProfilePoint {
@@ -92,6 +95,12 @@ pub fn solve_section(
         .into_iter()
         .map(|p| ev.node(p))
         .collect::<Result<_, _>>()?;
+    if nodes.len() < MIN_NODES {
+        return Err(OptimumError::Solver {
+            line: section.line(),
+            status: "too few grid nodes".into(),
+        });
+    }
     let s: Vec<f64> = nodes.iter().map(|p| p.s_mm).collect();
     let mut rows = rows(&nodes, &limits);
     let b_est: Vec<f64> = nodes
