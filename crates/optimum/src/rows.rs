@@ -19,7 +19,9 @@
 //! - jerk `v (K'_a b + 1.5 K_a b' + 0.5 T_a b'')` under SOFT at both ends of every cell
 //!   between the two next to rest, with the Hermite interpolant's `b''` there, within `±J_a`
 //!   less the curvature-step reserve ([`crate::reserve`]): a [`JerkRow`]. The interpolant's
-//!   `b''` is linear along the cell, so on a line the jerk is bounded between the ends.
+//!   `b''` is linear along the cell, so on a line the jerk is bounded between the ends;
+//! - and inside the cells ([`Rows::add_inside`]) the acceleration at the quarter points and,
+//!   where the speed changes fast along a cell, the jerk at its middle.
 //!
 //! At the section's ends `b = 0`. The first and last [`REST_NODES`] nodes are bounded by the
 //! fastest start from rest along the end tangent, at their distance `d` from the end:
