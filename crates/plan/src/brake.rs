@@ -129,6 +129,16 @@ pub fn shortest(v0: f64, a0: f64, v1: f64, a_max: f64, j_max: f64) -> Brake {
     with_peak(v0, a0, v1, peak.min(no_hold).max(1e-300), j_max)
 }
 
+/// The shortest jerk-limited speed-up from `(v0, a0)` to `v1 > v0` with zero acceleration at
+/// its end: the braking from `−v0` to `−v1` mirrored.
+pub fn speed_up(v0: f64, a0: f64, v1: f64, a_max: f64, j_max: f64) -> Brake {
+    let mut b = shortest(-v0, -a0, -v1, a_max, j_max);
+    for phase in b.phases.iter_mut() {
+        phase.1 = -phase.1;
+    }
+    b
+}
+
 /// The braking from `(v0, a0)` to `v1` with peak deceleration `peak` (> 0): ramp to `−peak`,
 /// hold, ramp to zero.
 fn with_peak(v0: f64, a0: f64, v1: f64, peak: f64, j_max: f64) -> Brake {

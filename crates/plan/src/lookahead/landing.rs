@@ -6,7 +6,7 @@
 use super::safety::Verdict;
 use super::state::{Budget, Landing, State};
 use super::{Planner, REL_EPS};
-use crate::brake::{brake_distance, landing, shortest};
+use crate::brake::{brake_distance, landing, shortest, speed_up};
 use crate::scurve::{Kinematics, rest_to_rest};
 
 /// From rest, a stop at most this far ahead (mm) is reached by one closed-form rest-to-rest
@@ -124,11 +124,7 @@ impl Planner {
             if self.v + self.a * self.a / (2.0 * jmax) >= c {
                 return false;
             }
-            // The approach is a braking from −v to −c mirrored.
-            let mut b = shortest(-self.v, -self.a, -c, amax, jmax);
-            for phase in b.phases.iter_mut() {
-                phase.1 = -phase.1;
-            }
+            let b = speed_up(self.v, self.a, c, amax, jmax);
             let at = self.s + b.distance(self.v, self.a);
             let (mut a_in, mut j_in, mut lowest) = (amax, jmax, f64::INFINITY);
             let mut i = i0;
@@ -178,9 +174,9 @@ impl Planner {
 
     /// At rest on a stop point with the next stop ahead (a stop junction, or the end of a
     /// finished program or before a stop) and every interval up to it allowing the same speed,
-    /// acceleration and jerk (a line between exact stops): speeds up exactly as the time-optimal rest-to-rest profile
-    /// within those limits does ([`rest_to_rest`]), to its peak speed, followed as a landing
-    /// period by period; the steps then cruise and land on the stop as on any other. The
+    /// acceleration and jerk (a line between exact stops): speeds up exactly as the
+    /// time-optimal rest-to-rest profile within those limits does ([`rest_to_rest`]), to its
+    /// peak speed, followed as a landing period by period; the steps then cruise and land on the stop as on any other. The
     /// period-by-period steps alone would reach the stop periods later. A stop at most
     /// [`SHORT_MOVE_MM`] ahead is reached at once (the steps keep a margin of 1e-9 mm before
     /// a stop, so they cannot start a move shorter than that). False when there is no such
@@ -196,14 +192,11 @@ impl Planner {
                 // At rest inside a segment (a hold, an override of zero): the steps go on.
                 return false;
             }
-            // The approach to the peak speed: a braking from 0 to −v_p, mirrored.
+            // The approach to the profile's peak speed.
             let peak = profile.phases().iter().zip(profile.phase_starts());
             let peak = peak.map(|(p, &t)| profile.state_at(t + p.duration).v);
             let vp = peak.fold(0.0, f64::max).min(ahead.limits.v_max);
-            let mut up = shortest(0.0, 0.0, -vp, ahead.limits.a_max, ahead.limits.j_max);
-            for phase in up.phases.iter_mut() {
-                phase.1 = -phase.1;
-            }
+            let up = speed_up(0.0, 0.0, vp, ahead.limits.a_max, ahead.limits.j_max);
             let at = self.s + up.distance(0.0, 0.0);
             if !(vp > 0.0 && at < ahead.at) {
                 return false;
@@ -398,9 +391,9 @@ impl Planner {
 
     /// Runs a landing's braking to its end, and sets the end state exactly to its speed with
     /// zero acceleration (and to its position, at rest, on a stop) when the braking does end
-    /// there (up to rounding: 1e-9 mm, 1e-6 relative speed). A braking that does not (a recovery can
-    /// build one from a state whose deceleration overshoots its target while being ramped
-    /// out) leaves the state where its pieces end, at rest if the speed is down to 1e-9 mm/s:
+    /// there (up to rounding: 1e-9 mm, 1e-6 relative speed). A braking that does not (a
+    /// recovery can build one from a state whose deceleration overshoots its target while
+    /// being ramped out) leaves the state where its pieces end, at rest if the speed is down to 1e-9 mm/s:
     /// snapping it would jump the speed (and the position, past the end of the path).
     fn run_brake(&mut self, l: &Landing) {
         for &(tau, j) in &l.brake.phases {
