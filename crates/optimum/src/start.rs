@@ -66,30 +66,22 @@ fn step_cap(nodes: &[Node], limits: &[SegmentLimits], st: &Step, period_s: f64) 
 
 /// The minimum over `r` neighbours of every interior value (ends excluded).
 fn erode(x: &[f64], r: usize) -> Vec<f64> {
-    let n = x.len();
-    (0..n)
-        .map(|i| {
-            let (lo, hi) = (i.saturating_sub(r).max(1), (i + r).min(n - 2));
-            if lo > hi {
-                x[i]
-            } else {
-                x[lo..=hi].iter().copied().fold(f64::INFINITY, f64::min)
-            }
-        })
-        .collect()
+    over_neighbours(x, r, |w| w.iter().copied().fold(f64::INFINITY, f64::min))
 }
 
 /// The mean over `r` neighbours of every interior value (ends excluded).
 fn average(x: &[f64], r: usize) -> Vec<f64> {
+    over_neighbours(x, r, |w| w.iter().sum::<f64>() / w.len() as f64)
+}
+
+/// `reduce` of the interior values within `r` of every value (the ends themselves excluded;
+/// a value with no interior neighbour is kept).
+fn over_neighbours(x: &[f64], r: usize, reduce: impl Fn(&[f64]) -> f64) -> Vec<f64> {
     let n = x.len();
     (0..n)
         .map(|i| {
             let (lo, hi) = (i.saturating_sub(r).max(1), (i + r).min(n - 2));
-            if lo > hi {
-                x[i]
-            } else {
-                x[lo..=hi].iter().sum::<f64>() / (hi - lo + 1) as f64
-            }
+            if lo > hi { x[i] } else { reduce(&x[lo..=hi]) }
         })
         .collect()
 }
