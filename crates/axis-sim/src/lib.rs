@@ -12,6 +12,7 @@
 //!   against the machine limits, and setpoints that arrive late.
 //!
 //! The crate does no I/O: the transport loop and the printing live in the CLI.
+#![forbid(unsafe_code)]
 
 use contour_ipc::{AXES, FLAG_END_OF_PROGRAM, Setpoint};
 

@@ -15,6 +15,7 @@
 //! }
 //! assert_eq!(moves, 2);
 //! ```
+#![forbid(unsafe_code)]
 #![no_std]
 
 extern crate alloc;

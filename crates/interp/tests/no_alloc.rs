@@ -25,6 +25,7 @@ fn calls() -> u64 {
     CALLS.with(Cell::get)
 }
 
+// SAFETY: every call forwards to the system allocator unchanged; the count is an atomic.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         count();

@@ -22,6 +22,7 @@
 //! ```
 //!
 //! Every key, with its unit, default and range, is listed in the crate's `README.md`.
+#![forbid(unsafe_code)]
 
 mod error;
 mod load;

@@ -11,6 +11,7 @@
 //! loop does; [`mod@verify`] checks a sampled trace against the limits and the path; [`bound`] is
 //! the velocity- and acceleration-limited lower bound that plans are compared with;
 //! [`scurve`] holds closed-form rest-to-rest S-curves (the reference for a straight line).
+#![forbid(unsafe_code)]
 #![no_std]
 
 extern crate alloc;

@@ -18,6 +18,7 @@
 //! constant-step) for LinuxCNC, Fanuc or Siemens, with coordinates rounded as CAM posts
 //! round them (3 decimals in mm, 4 in inch) or as their exact twin (9 or 10 decimals), from
 //! the same geometry.
+#![forbid(unsafe_code)]
 
 use std::io::{self, Write};
 
