@@ -1,4 +1,4 @@
-; expect: 16:1: error[nurbs-knot-decreasing]
+; expect: 12:1: error[nurbs-knot-decreasing]
 %
 O2001 (BAD)
 G21 G90 G17

@@ -328,6 +328,17 @@ impl Curve {
                     }
                     return Ok(Step::Consumed);
                 };
+                // A knot is checked against the one before it where it is written.
+                let prev = self.knots.last().copied().unwrap_or(f64::NEG_INFINITY);
+                if !(k.is_finite() && k >= prev) {
+                    return Err(err(
+                        ctx,
+                        Code::NurbsKnotDecreasing,
+                        format!(
+                            "knot K{k} is smaller than the knot before it ({prev}) or not finite"
+                        ),
+                    ));
+                }
                 if !w.has_axes() {
                     self.knots.push(k);
                     let done = knot_only + 1;
@@ -351,6 +362,13 @@ impl Curve {
                     ));
                 }
                 let weight = w.take(b'R').unwrap_or(1.0);
+                if !(weight.is_finite() && weight > 0.0 && weight <= MAX_WEIGHT) {
+                    return Err(err(
+                        ctx,
+                        Code::NurbsWeight,
+                        format!("weight R{weight} must be positive and at most {MAX_WEIGHT}"),
+                    ));
+                }
                 let p = point(w, st, config, self.last);
                 if self.points.is_empty() {
                     let off = (0..6).map(|i| (p[i] - st.pos[i]).abs()).fold(0.0, f64::max);

@@ -411,6 +411,33 @@ fn fanuc_nurbs_errors() {
         first_error(Dialect::Fanuc, &early).message,
         "NURBS INTERPOLATION MODE TURNED OFF BEFORE NURBS INTERPOLATION ENDS"
     );
+    // A decreasing knot or a bad weight is reported on the block that holds it, not where
+    // the curve ends.
+    let line_of = |text: &str, needle: &str| {
+        1 + text.lines().position(|l| l.contains(needle)).unwrap() as u32
+    };
+    let knot_back = FANUC_NX.replacen("X20. Y20. Z1. K1.", "X20. Y20. Z1. K-1.", 1);
+    let e = first_error(Dialect::Fanuc, &knot_back);
+    assert_eq!(e.span.line, line_of(&knot_back, "K-1."), "{}", e.message);
+    let e = first_error(Dialect::Fanuc, &bad_weight);
+    assert_eq!(e.span.line, line_of(&bad_weight, "R0"), "{}", e.message);
+    let knot_only_back = FANUC_NX.replacen("K2.\nK2.\nK2.", "K2.\nK1.5\nK2.", 1);
+    let e = first_error(Dialect::Fanuc, &knot_only_back);
+    assert_eq!(e.code, Code::NurbsKnotDecreasing);
+    assert_eq!(
+        e.span.line,
+        line_of(&knot_only_back, "K1.5"),
+        "{}",
+        e.message
+    );
+    // Only one diagnostic for the broken curve: the blocks after it up to its end are
+    // skipped quietly.
+    let errors = run(Dialect::Fanuc, &knot_only_back)
+        .1
+        .iter()
+        .filter(|d| d.is_error())
+        .count();
+    assert_eq!(errors, 1);
     let inverse = FANUC_NX.replacen("G05 P10000", "G93", 1);
     assert_eq!(first_error(Dialect::Fanuc, &inverse).code, Code::NurbsOrder);
 }
