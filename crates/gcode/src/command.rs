@@ -2,6 +2,7 @@
 //! program order.
 
 use crate::diag::Span;
+use alloc::boxed::Box;
 use alloc::string::String;
 use alloc::vec::Vec;
 
@@ -179,6 +180,20 @@ pub struct Move {
     pub feed: Feed,
     /// Modes in force.
     pub modes: Modes,
+    /// The move as programmed, when cutter radius compensation offset it (`None` otherwise).
+    pub programmed: Option<Box<Programmed>>,
+}
+
+/// A programmed move behind a move that cutter radius compensation offset: the path before
+/// the offset. A corner that compensation rounded has `start == end` (the programmed corner).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Programmed {
+    /// Start, machine coordinates.
+    pub start: Axes,
+    /// End, machine coordinates.
+    pub end: Axes,
+    /// Line or arc as programmed.
+    pub geometry: Geometry,
 }
 
 /// Spindle direction.

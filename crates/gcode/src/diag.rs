@@ -100,6 +100,11 @@ codes! {
     ArcRadius => "arc-radius",
     /// Any other impossible arc (zero radius, R too small, mixed format, wrong plane...).
     ArcGeometry => "arc-geometry",
+    /// Cutter radius compensation: a path the offset tool cannot follow without gouging (a
+    /// concave corner it does not fit in, an arc not larger than the tool, an entry move not
+    /// longer than the radius), or a code it does not allow while on (G41 when on, a plane or
+    /// work offset change, G53, G28, M6, splines, an arc right after G40...).
+    CutterComp => "cutter-comp",
     /// NURBS: number of knots does not match control points and order.
     NurbsKnotCount => "nurbs-knot-count",
     /// NURBS: a knot smaller than the one before it.

@@ -417,6 +417,7 @@ impl Core {
                     }
                 }
             }
+            self.interp.relabel_waiting(origin.line, origin.span);
         }
         self.before.extend(given);
         self.after.extend(error);

@@ -39,6 +39,7 @@ fn main() {
             feed_forward: false,
             smoothing_mm: 0.0,
         },
+        programmed: None,
     };
     path.push(&m, 1e-6).expect("line");
     let segment = Arc::new(path.segments.pop().expect("segment"));

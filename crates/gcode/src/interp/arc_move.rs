@@ -134,8 +134,8 @@ impl Interpreter {
             }),
             feed,
             modes: st.move_modes(&self.config, false),
+            programmed: None,
         };
-        self.push_move(st, mv);
-        Ok(())
+        self.push_move(ctx, st, mv)
     }
 }

@@ -83,6 +83,7 @@ pub fn g_group(dialect: Dialect, g: GCode) -> Option<Group> {
         200 | 210 => Units,
         700 | 710 | 7000 | 7100 if siemens => Units,
         400 | 410 | 420 => CutterComp,
+        411 | 421 if dialect == Dialect::LinuxCnc => CutterComp,
         430 | 490 => ToolLength,
         980 | 990 => CannedReturn,
         540 | 550 | 560 | 570 | 580 | 590 => CoordSystem,
@@ -93,7 +94,7 @@ pub fn g_group(dialect: Dialect, g: GCode) -> Option<Group> {
         960 | 970 => SpindleMode,
         // Known codes contour does not implement: reported as unsupported by the interpreter.
         330 | 331 | 382..=385 | 730 | 760 | 810..=890 => Motion,
-        171 | 181 | 191 | 591 | 592 | 593 | 150 | 160 | 680 | 690 | 70 | 80 | 411 | 421 => NonModal,
+        171 | 181 | 191 | 591 | 592 | 593 | 150 | 160 | 680 | 690 | 70 | 80 => NonModal,
         431 | 432 => ToolLength,
         _ => return None,
     })
@@ -103,7 +104,6 @@ pub fn g_group(dialect: Dialect, g: GCode) -> Option<Group> {
 pub fn g_unsupported(g: GCode) -> Option<&'static str> {
     Some(match g {
         730 | 760 | 810..=890 => "canned cycles (G73, G76, G81-G89) are not supported",
-        410 | 420 | 411 | 421 => "cutter radius compensation (G41/G42) is not supported",
         150 | 160 => "polar coordinates (G15/G16) are not supported",
         330 | 331 => "spindle-synchronised motion (G33) is not supported",
         382..=385 => "probing (G38.x) is not supported",

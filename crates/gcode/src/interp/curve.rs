@@ -457,6 +457,7 @@ impl Curve {
             geometry: Geometry::Nurbs(nurbs),
             feed: self.feed,
             modes: self.modes,
+            programmed: None,
         }))
     }
 }
@@ -543,5 +544,6 @@ pub fn bezier(
         geometry: Geometry::Nurbs(nurbs),
         feed: Feed::Rapid,
         modes: st.move_modes(config, false),
+        programmed: None,
     })
 }

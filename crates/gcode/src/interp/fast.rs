@@ -12,6 +12,8 @@ impl Interpreter {
     pub(super) fn try_fast(&mut self, block: &Block) -> bool {
         if !self.fast_path
             || self.curve.is_some()
+            || self.state.comp.is_some()
+            || !self.comp.is_idle()
             || !block.assigns.is_empty()
             || !block.keywords.is_empty()
             || !block.calls.is_empty()
@@ -75,6 +77,7 @@ impl Interpreter {
             geometry: Geometry::Line,
             feed: feed_of_move,
             modes: st.move_modes(&self.config, matches!(feed_of_move, Feed::Rapid)),
+            programmed: None,
         };
         self.state.motion = motion;
         self.state.feed = feed;

@@ -8,6 +8,7 @@ mod arc;
 mod arc_move;
 mod cfmt;
 mod codes;
+mod comp;
 mod curve;
 mod fast;
 mod modal;
@@ -65,6 +66,8 @@ pub struct Interpreter {
     curve: Option<Box<Curve>>,
     words: Option<Box<Words>>,
     out: VecDeque<Command>,
+    /// Cutter radius compensation between the moves made and `out`.
+    comp: comp::Stage,
     warnings: Vec<Diagnostic>,
     ended: bool,
     fast_path: bool,
@@ -85,6 +88,7 @@ impl Interpreter {
             curve: None,
             words: Some(Box::default()),
             out: VecDeque::new(),
+            comp: comp::Stage::default(),
             warnings: Vec::new(),
             ended: false,
             fast_path: true,
@@ -140,6 +144,7 @@ impl Interpreter {
         // A curve is never rolled back: an error breaks it as a whole, so it is taken, not copied.
         let mut curve = self.curve.take();
         let mark = self.out.len();
+        let comp = self.comp.clone();
         let mut result = self.run_block(block, &mut st, &mut curve, diags);
         if result.is_ok() && st.pos.iter().any(|p| p.abs() > MAX_POSITION) {
             let ctx = Ctx { block };
@@ -164,6 +169,7 @@ impl Interpreter {
             }
             Err(e) => {
                 self.out.truncate(mark);
+                self.comp = comp;
                 self.request = None;
                 // A broken curve is dropped as a whole; its remaining blocks are skipped.
                 if let Some(mut c) = curve {
@@ -190,8 +196,10 @@ impl Interpreter {
         &mut self.out
     }
 
-    /// Ends the program: closes an open BSPLINE, reports an unfinished G5.2/G6.2 curve.
+    /// Ends the program: closes an open BSPLINE, reports an unfinished G5.2/G6.2 curve, lets
+    /// the move that cutter compensation holds back go out.
     pub fn finish(&mut self, last_line: u32) -> BlockResult {
+        self.comp.flush(&mut self.out);
         let Some(curve) = self.curve.take() else {
             return Ok(());
         };
@@ -275,6 +283,7 @@ impl Interpreter {
                 return Err(ctx.err(Code::Unsupported, at, format!("G{}: {why}", fmt_code(g))));
             }
         }
+        self.comp_rules(ctx, w, st)?;
         let block = ctx.block;
         st.exact_stop_here = w.has_g(90);
         // A Siemens B-spline ends before any block that is not one of its points.
@@ -552,13 +561,13 @@ impl Interpreter {
                 curve::Step::Consumed => return Ok(()),
                 curve::Step::Finished(mv) => {
                     *curve = None;
-                    self.push_move(st, *mv);
+                    self.push_move(ctx, st, *mv)?;
                     return Ok(());
                 }
                 curve::Step::Closed(mv) => {
                     *curve = None;
                     if let Some(mv) = mv {
-                        self.push_move(st, *mv);
+                        self.push_move(ctx, st, *mv)?;
                     }
                 }
             }
@@ -599,8 +608,7 @@ impl Interpreter {
             )),
             Motion::Rapid => {
                 let t = self.target(ctx, w, st, g53)?;
-                self.straight(ctx, st, t, Feed::Rapid);
-                Ok(())
+                self.straight(ctx, st, t, Feed::Rapid)
             }
             Motion::Linear => {
                 let t = self.target(ctx, w, st, g53)?;
@@ -611,8 +619,7 @@ impl Interpreter {
                     "Cannot do g1 with zero feed rate",
                     "F word missing with inverse time g1 move",
                 )?;
-                self.straight(ctx, st, t, feed);
-                Ok(())
+                self.straight(ctx, st, t, feed)
             }
             Motion::Arc { clockwise } => self.arc(ctx, w, st, clockwise, at),
             Motion::Cubic | Motion::Quadratic => {
@@ -624,7 +631,7 @@ impl Interpreter {
                     "Cannot make a spline with zero feed rate",
                     "F word missing with inverse time spline move",
                 )?;
-                self.push_move(st, Move { feed, ..mv });
+                self.push_move(ctx, st, Move { feed, ..mv })?;
                 Ok(())
             }
             Motion::Nurbs52 | Motion::Nurbs62 | Motion::Bspline => {
@@ -652,7 +659,7 @@ impl Interpreter {
                         bspline_kw,
                     },
                 )? {
-                    curve::Step::Finished(mv) => self.push_move(st, *mv),
+                    curve::Step::Finished(mv) => self.push_move(ctx, st, *mv)?,
                     _ => *curve = Some(Box::new(c)),
                 }
                 Ok(())
@@ -662,16 +669,13 @@ impl Interpreter {
 
     fn close_curve(&mut self, ctx: &Ctx<'_>, st: &mut State, c: Curve) -> BlockResult {
         match c.close_at_end() {
-            Ok(Some(mv)) => {
-                self.push_move(st, *mv);
-                Ok(())
-            }
+            Ok(Some(mv)) => self.push_move(ctx, st, *mv),
             Ok(None) => Ok(()),
             Err((code, msg)) => Err(ctx.err(code, ctx.whole(), msg)),
         }
     }
 
-    fn straight(&mut self, ctx: &Ctx<'_>, st: &mut State, to: Axes, feed: Feed) {
+    fn straight(&mut self, ctx: &Ctx<'_>, st: &mut State, to: Axes, feed: Feed) -> BlockResult {
         let mv = Move {
             line: ctx.block.line,
             start: st.pos,
@@ -679,21 +683,53 @@ impl Interpreter {
             geometry: Geometry::Line,
             feed,
             modes: st.move_modes(&self.config, matches!(feed, Feed::Rapid)),
+            programmed: None,
         };
-        self.push_move(st, mv);
+        self.push_move(ctx, st, mv)
     }
 
-    fn push_move(&mut self, st: &mut State, mv: Move) {
-        st.pos = mv.end;
-        self.out.push_back(Command::Move(mv));
+    /// A move made by the block: out, or through cutter radius compensation.
+    fn push_move(&mut self, ctx: &Ctx<'_>, st: &mut State, mv: Move) -> BlockResult {
+        let end = mv.end;
+        if st.comp.is_none() && self.comp.is_idle() {
+            self.out.push_back(Command::Move(mv));
+        } else {
+            self.comp
+                .take(st.comp, st.plane, st.pos, mv, &mut self.out)
+                .map_err(|msg| ctx.err(Code::CutterComp, ctx.whole(), msg))?;
+        }
+        st.pos = end;
+        Ok(())
     }
 
     fn event(&mut self, ctx: &Ctx<'_>, event: Event) {
-        self.out.push_back(Command::Event {
+        self.push_event(Command::Event {
             line: ctx.block.line,
             span: ctx.span(ctx.whole()),
             event,
         });
+    }
+
+    /// An event in order with the moves: behind a move that cutter compensation holds back,
+    /// except program stops and the end, which let it go out first.
+    fn push_event(&mut self, c: Command) {
+        match &c {
+            Command::Event {
+                event: Event::End, ..
+            } => self.comp.end(&mut self.out),
+            Command::Event {
+                event: Event::Stop | Event::OptionalStop,
+                ..
+            } => self.comp.flush(&mut self.out),
+            _ => {}
+        }
+        self.comp.pass(c, &mut self.out);
+    }
+
+    /// Gives the commands that cutter compensation holds back the line `line` and place
+    /// `span` (those of the call of the subroutine file whose lines made them).
+    pub(crate) fn relabel_waiting(&mut self, line: u32, span: Span) {
+        self.comp.relabel(line, span);
     }
 }
 

@@ -18,7 +18,7 @@ impl Interpreter {
                 190 => st.plane = Plane::Yz,
                 200 | 700 | 7000 => st.inch = true,
                 210 | 710 | 7100 => st.inch = false,
-                400 => {}
+                400 | 410 | 420 | 411 | 421 => {}
                 430 => {
                     let h = match w.take(b'H') {
                         Some(h) => whole_number(h).ok_or_else(|| {
@@ -94,7 +94,8 @@ impl Interpreter {
         }
         w.take_named(NamedAddress::Otol);
         w.take_named(NamedAddress::Atol);
-        Ok(())
+        // Group 7 after the plane and the units, as in LinuxCNC's order of execution.
+        self.cutter_comp_code(ctx, w, st)
     }
 
     pub(super) fn dwell_seconds(
@@ -198,7 +199,7 @@ impl Interpreter {
             });
         }
         for event in events {
-            self.out.push_back(Command::Event {
+            self.push_event(Command::Event {
                 line: site.line,
                 span: site,
                 event,

@@ -22,9 +22,8 @@ impl Interpreter {
                 *h = self.params.get(base + i).unwrap_or(0.0);
             }
         }
-        self.straight(ctx, st, via, Feed::Rapid);
-        self.straight(ctx, st, home, Feed::Rapid);
-        Ok(())
+        self.straight(ctx, st, via, Feed::Rapid)?;
+        self.straight(ctx, st, home, Feed::Rapid)
     }
 
     /// G10 L2 (set a work offset) and G10 L20 (set it so that the current point gets the

@@ -110,6 +110,8 @@ pub struct State {
     pub g92: Axes,
     /// G43 tool length along Z, mm.
     pub tool_length_mm: f64,
+    /// Cutter radius compensation (G41/G42); `None` = G40.
+    pub comp: Option<super::comp::Mode>,
     /// Path mode.
     pub path: PathMode,
     /// G64 P, mm.
@@ -162,6 +164,7 @@ impl State {
             work_offsets: Rc::new(config.work_offsets),
             g92: [0.0; 6],
             tool_length_mm: 0.0,
+            comp: None,
             path: PathMode::Blend(BlendKind::G64),
             p_tolerance_mm: None,
             adis_mm: 0.0,

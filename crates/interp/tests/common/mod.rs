@@ -41,6 +41,7 @@ pub fn line(line: u32, start: Axes, end: Axes) -> Arc<Segment> {
         geometry: Geometry::Line,
         feed: Feed::Velocity(40.0),
         modes: modes(),
+        programmed: None,
     })
 }
 
@@ -61,6 +62,7 @@ pub fn arc(line: u32, start: Axes, end: Axes, center: Axes, clockwise: bool) -> 
         }),
         feed: Feed::Velocity(40.0),
         modes: modes(),
+        programmed: None,
     })
 }
 
@@ -98,6 +100,7 @@ pub fn nurbs(line: u32, n: usize) -> Arc<Segment> {
         }),
         feed: Feed::Velocity(40.0),
         modes: modes(),
+        programmed: None,
     })
 }
 
