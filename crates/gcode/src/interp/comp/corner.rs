@@ -110,9 +110,9 @@ pub fn into_line(f: &Frame, p: V2, before: &Before) -> Result<(Corner, V2), Goug
     let end = step(p, f.radius, alpha + gamma);
     let mid = step(f.prog, f.radius, alpha + gamma);
     // Over the top of an arc into a line going back along it ("h"): stay outside.
-    let h_shape = beta > PI - SMALL_RAD
-        && matches!(before, Before::Arc { ccw, .. } if !inside(f.side, *ccw));
-    let concave = beta < -SMALL_RAD || beta > PI + SMALL_RAD || h_shape;
+    let h_shape =
+        beta > PI - SMALL_RAD && matches!(before, Before::Arc { ccw, .. } if !inside(f.side, *ccw));
+    let concave = !(-SMALL_RAD..=PI + SMALL_RAD).contains(&beta) || h_shape;
     if !concave {
         let corner = if beta > SMALL_RAD {
             Corner::Round { mid }
@@ -122,7 +122,11 @@ pub fn into_line(f: &Frame, p: V2, before: &Before) -> Result<(Corner, V2), Goug
         return Ok((corner, end));
     }
     let at = match *before {
-        Before::Arc { center, end: e, ccw } => arc_to_line(f, p, center, e, ccw)?,
+        Before::Arc {
+            center,
+            end: e,
+            ccw,
+        } => arc_to_line(f, p, center, e, ccw)?,
         Before::Line | Before::Gone => {
             // Half the inside corner is in (PI/2, 5PI/4]: never zero.
             let half = (beta + PI) / 2.0;
@@ -137,7 +141,11 @@ pub fn into_line(f: &Frame, p: V2, before: &Before) -> Result<(Corner, V2), Goug
 fn arc_to_line(f: &Frame, p: V2, center: V2, end: V2, ccw: bool) -> Result<V2, Gouge> {
     let old = dist(center, end);
     let base = angle(f.prog, p);
-    let theta = if ccw { base + FRAC_PI_2 } else { base - FRAC_PI_2 };
+    let theta = if ccw {
+        base + FRAC_PI_2
+    } else {
+        base - FRAC_PI_2
+    };
     let phi = angle(f.prog, center);
     let tool_inside = inside(f.side, ccw);
     let uncomp = if tool_inside {
@@ -198,8 +206,7 @@ pub fn into_arc(f: &Frame, a: &ArcTo, before: &Before) -> Result<(Corner, V2), G
     };
     let end = step(a.end, f.radius, gamma);
     // Tangent over the top of two humps ("m"), or a line onto the top of an arc: outside.
-    let concave = beta < -SMALL_RAD
-        || beta > PI + SMALL_RAD
+    let concave = !(-SMALL_RAD..=PI + SMALL_RAD).contains(&beta)
         || ((beta - PI).abs() < SMALL_RAD && !tool_inside);
     if concave {
         let at = match *before {
@@ -237,7 +244,14 @@ fn line_to_arc(f: &Frame, a: &ArcTo, arc_radius: f64, theta: f64, beta: f64) -> 
             return Err(ARC_CONCAVE);
         }
         let s = libm::asin(l);
-        (d, if a.ccw { theta + PI - s } else { theta + PI + s })
+        (
+            d,
+            if a.ccw {
+                theta + PI - s
+            } else {
+                theta + PI + s
+            },
+        )
     };
     Ok(step(a.center, from_center, angle_from_center))
 }

@@ -110,7 +110,9 @@ impl Stage {
         for c in &mut self.held {
             match c {
                 Command::Move(m) => m.line = line,
-                Command::Event { line: l, span: s, .. } => (*l, *s) = (line, span),
+                Command::Event {
+                    line: l, span: s, ..
+                } => (*l, *s) = (line, span),
             }
         }
     }

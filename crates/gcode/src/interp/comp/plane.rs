@@ -84,7 +84,10 @@ mod tests {
     fn points_move_in_and_out_of_the_plane() {
         let p = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
         assert_eq!(of(Plane::Zx, &p), [3.0, 1.0]);
-        assert_eq!(with(Plane::Zx, p, [7.0, 8.0]), [8.0, 2.0, 7.0, 4.0, 5.0, 6.0]);
+        assert_eq!(
+            with(Plane::Zx, p, [7.0, 8.0]),
+            [8.0, 2.0, 7.0, 4.0, 5.0, 6.0]
+        );
         assert_eq!(around_half_turn(1.6 * PI), 1.6 * PI - TAU);
         assert_eq!(around_half_turn(-0.6 * PI), -0.6 * PI + TAU);
     }

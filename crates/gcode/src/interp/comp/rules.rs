@@ -16,7 +16,12 @@ use alloc::string::String;
 impl Interpreter {
     /// Rejects the codes a block may not use while compensation is on (the state `st` at
     /// the block's start), at the code.
-    pub(in crate::interp) fn comp_rules(&self, ctx: &Ctx<'_>, w: &Words, st: &State) -> BlockResult {
+    pub(in crate::interp) fn comp_rules(
+        &self,
+        ctx: &Ctx<'_>,
+        w: &Words,
+        st: &State,
+    ) -> BlockResult {
         if st.comp.is_none() {
             return Ok(());
         }
@@ -59,13 +64,7 @@ impl Interpreter {
             return fail(at, String::from(msg));
         }
         if let Some(&(_, at)) = ctx.block.keywords.iter().find(|k| k.0 == Keyword::Bspline) {
-            return fail(
-                At {
-                    offset: at,
-                    len: 7,
-                },
-                String::from(SPLINE),
-            );
+            return fail(At { offset: at, len: 7 }, String::from(SPLINE));
         }
         for &(m, at) in &w.m {
             match m {
@@ -78,7 +77,9 @@ impl Interpreter {
                 48..=53 => {
                     return fail(
                         at,
-                        format!("Cannot change overrides (M{m}) with cutter radius compensation on"),
+                        format!(
+                            "Cannot change overrides (M{m}) with cutter radius compensation on"
+                        ),
                     );
                 }
                 _ => {}
@@ -90,7 +91,9 @@ impl Interpreter {
     /// `G10 L2`/`L20` of the active work offset (P0 or its own P).
     fn g10_sets_active_system(&self, w: &Words, st: &State) -> bool {
         let l = w.peek(Address::Letter(b'L')).map(|s| s.value);
-        let p = w.peek(Address::Letter(b'P')).and_then(|s| whole_number(s.value));
+        let p = w
+            .peek(Address::Letter(b'P'))
+            .and_then(|s| whole_number(s.value));
         matches!(l, Some(2.0 | 20.0))
             && p.is_some_and(|p| p == 0 || (st.coord < 6 && p as usize == st.coord + 1))
     }
@@ -102,7 +105,9 @@ impl Interpreter {
         w: &mut Words,
         st: &mut State,
     ) -> BlockResult {
-        let Some(&(g, at)) = w.g.iter().find(|(g, _)| matches!(g, 400 | 410 | 420 | 411 | 421))
+        let Some(&(g, at)) =
+            w.g.iter()
+                .find(|(g, _)| matches!(g, 400 | 410 | 420 | 411 | 421))
         else {
             return Ok(());
         };
@@ -157,9 +162,7 @@ impl Interpreter {
                         format!("G{} requires D word to be a whole number", fmt_code(g)),
                     )
                 })?,
-                None if self.dialect == Dialect::Siemens && st.tool_loaded == 0 => {
-                    st.tool_selected
-                }
+                None if self.dialect == Dialect::Siemens && st.tool_loaded == 0 => st.tool_selected,
                 None => st.tool_loaded,
             };
             self.tool_radius_mm(tool).ok_or_else(|| {

@@ -49,7 +49,11 @@ fn ok(src: &str) -> Vec<Move> {
     assert!(diags.is_empty(), "{diags:?}");
     let m = moves(&cmds);
     for w in m.windows(2) {
-        assert_eq!(w[0].end, w[1].start, "moves do not chain at line {}", w[1].line);
+        assert_eq!(
+            w[0].end, w[1].start,
+            "moves do not chain at line {}",
+            w[1].line
+        );
     }
     m
 }
@@ -102,7 +106,10 @@ fn outside_corners_are_arcs_round_the_programmed_corner() {
     assert_at("exit", &m[9].end, [-5.0, -5.0]);
     assert!(m[9].programmed.is_some());
     let p = m[4].programmed.as_ref().expect("programmed");
-    assert_eq!((p.start[0], p.start[1], p.end[0], p.end[1]), (10.0, 0.0, 10.0, 10.0));
+    assert_eq!(
+        (p.start[0], p.start[1], p.end[0], p.end[1]),
+        (10.0, 0.0, 10.0, 10.0)
+    );
 }
 
 #[test]
@@ -161,7 +168,8 @@ fn line_arc_corners_follow_the_arc_direction() {
 #[test]
 fn arc_to_arc_inside_corner_is_where_the_offset_circles_cross() {
     // Two arcs meeting in a cusp pointing into the material of the tool's side.
-    let src = "G0 X-10 Y-5\nG41 D1\nG1 X-10 Y0 F600\nG2 X0 Y0 I5 J0\nG2 X10 Y0 I5 J0\nG40 G1 X10 Y-5\n";
+    let src =
+        "G0 X-10 Y-5\nG41 D1\nG1 X-10 Y0 F600\nG2 X0 Y0 I5 J0\nG2 X10 Y0 I5 J0\nG40 G1 X10 Y-5\n";
     let m = ok(src);
     // Entry, the two arcs joined where their offset circles (radius 6 round (-5,0), (5,0))
     // cross: (0, sqrt(11)), exit.
@@ -279,7 +287,10 @@ fn xz_plane_offsets_in_z_and_x() {
 #[test]
 fn rapids_go_round_outside_corners_in_a_straight_line() {
     let m = ok("G0 X-5 Y-5\nG42 D1\nG0 X0 Y0\nX10\nY10\nG40\n");
-    assert!(m.iter().all(|m| m.geometry == Geometry::Line && m.feed == Feed::Rapid));
+    assert!(
+        m.iter()
+            .all(|m| m.geometry == Geometry::Line && m.feed == Feed::Rapid)
+    );
     assert_at("corner", &m[3].end, [11.0, 0.0]);
 }
 
@@ -315,7 +326,11 @@ fn stops_let_the_pending_move_go_out_and_end_compensation() {
 #[test]
 fn each_error_is_at_its_line() {
     let cases: &[(&str, u32, &str)] = &[
-        ("G41 D1\nG42 D1\n", 2, "Cannot turn cutter radius comp on when on"),
+        (
+            "G41 D1\nG42 D1\n",
+            2,
+            "Cannot turn cutter radius comp on when on",
+        ),
         ("G19\nG41 D1\n", 2, "allowed only in XY, XZ planes"),
         ("G41 D1\nG18\n", 2, "Cannot change planes"),
         ("G41 D1\nG17\nG0 X-5\n", 0, ""),
@@ -323,10 +338,26 @@ fn each_error_is_at_its_line() {
         ("G41 D-1\n", 1, "Negative D word"),
         ("G41 D1.5\n", 1, "G41 requires D word to be a whole number"),
         ("G41.1\n", 1, "G41.1 with no D word"),
-        ("G41.1 D1 L2\n", 1, "G41.1 with L word, but plane is not G18"),
-        ("G41 D1\nG1 X0.5 F600\n", 2, "entry move is not greater than the tool radius"),
-        ("G41 D1\nG1 Z-1 F600\n", 2, "entry move is not greater than the tool radius"),
-        ("G41 D1\nG3 X1 I0.5 F600\n", 2, "entry arc is not greater than the tool radius"),
+        (
+            "G41.1 D1 L2\n",
+            1,
+            "G41.1 with L word, but plane is not G18",
+        ),
+        (
+            "G41 D1\nG1 X0.5 F600\n",
+            2,
+            "entry move is not greater than the tool radius",
+        ),
+        (
+            "G41 D1\nG1 Z-1 F600\n",
+            2,
+            "entry move is not greater than the tool radius",
+        ),
+        (
+            "G41 D1\nG3 X1 I0.5 F600\n",
+            2,
+            "entry arc is not greater than the tool radius",
+        ),
         ("G41 D1\nG53 G0 X0\n", 2, "G53"),
         ("G41 D1\nG28\n", 2, "G28 or G30"),
         ("G41 D1\nG92 X0\n", 2, "axis offsets"),
@@ -393,3 +424,24 @@ fn fast_path_and_general_path_agree_under_compensation() {
     assert_eq!(fast, slow);
 }
 
+#[test]
+fn line_into_an_arc_bending_away_is_trimmed_on_its_offset_circle() {
+    // Left of travel, outside a clockwise arc that starts turning left: an inside corner.
+    let h = 5.0 * core::f64::consts::FRAC_1_SQRT_2;
+    let src = std::format!(
+        "G0 X-5\nG41 D1\nG1 X0 F600\nX10\nG2 X{:?} Y0 I{h:?} J{:?}\nG40 G1 X30\n",
+        10.0 + 2.0 * h,
+        -h
+    );
+    let m = ok(&src);
+    let arc = m.iter().find(|m| m.line == 5).expect("the arc");
+    let Geometry::Arc(a) = &arc.geometry else {
+        panic!("{arc:?}");
+    };
+    // The offset line y = 1 meets the offset circle (radius 6) before the corner.
+    let at = arc.start;
+    assert!((at[1] - 1.0).abs() < 1e-12 && at[0] < 10.0, "{at:?}");
+    let r = libm::hypot(at[0] - a.center[0], at[1] - a.center[1]);
+    assert!((r - 6.0).abs() < 1e-9, "{r}");
+    assert!((a.start_radius_mm - 6.0).abs() < 1e-9);
+}
