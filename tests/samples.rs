@@ -44,6 +44,7 @@ const GOOD: &[Good] = &[
     ("cam-raster.mpf", Dialect::Siemens, &[]),
     ("subroutines-loops.ngc", Dialect::LinuxCnc, &[]),
     ("fanuc-subprograms.nc", Dialect::Fanuc, &[]),
+    ("cutter-comp.ngc", Dialect::LinuxCnc, &[]),
 ];
 
 /// Diagnostics in good samples that are contour bugs or gaps, as `(file, line, code)`.
@@ -453,4 +454,43 @@ fn dense_finishing_pass_streams_without_errors() {
     }
     assert!(errors.is_empty(), "{errors:#?}");
     assert!(moves >= 100_000, "{moves} moves");
+}
+
+#[test]
+fn cutter_comp_offsets_the_plate_and_the_pocket_by_the_radius() {
+    let (diags, moves) = run_file("cutter-comp.ngc");
+    assert!(diags.is_empty(), "{diags:?}");
+    let on_line = |line: u32| -> Vec<&contour::gcode::command::Move> {
+        moves.iter().filter(|m| m.line == line).collect()
+    };
+    let near = |a: f64, b: f64| (a - b).abs() < 1e-9;
+    // The top side (line 12), 3 mm outside; the arc round the corner before it is line 12's.
+    let top: Vec<_> = on_line(12)
+        .into_iter()
+        .filter(|m| m.geometry == Geometry::Line)
+        .collect();
+    assert_eq!(top.len(), 1);
+    assert!(near(top[0].start[1], 43.0) && near(top[0].start[0], 5.0), "{:?}", top[0]);
+    assert!(near(top[0].end[0], 55.0) && near(top[0].end[1], 43.0), "{:?}", top[0]);
+    // The notch (line 17): the tool inside the R10 arc, at radius 7; the corners before
+    // and after it are outside ones, rounded by arcs of the cutter's radius.
+    let radius = |m: &contour::gcode::command::Move| match &m.geometry {
+        Geometry::Arc(a) => Some((a.start_radius_mm, a.end_radius_mm)),
+        _ => None,
+    };
+    let notch: Vec<_> = on_line(17).into_iter().filter_map(radius).collect();
+    assert_eq!(notch.len(), 2, "a corner arc and the notch");
+    assert!(near(notch[0].0, 3.0) && near(notch[1].0, 7.0), "{notch:?}");
+    // The plunge (line 9) went down where the entry ended, on the offset of the left side.
+    let plunge = on_line(9);
+    assert!(near(plunge[0].start[0], -3.0) && plunge[0].end[2] == -3.0, "{plunge:?}");
+    // The pocket wall (line 27): a 5 mm radius, from where the entry's offset meets it.
+    let wall = radius(on_line(27)[0]).unwrap();
+    assert!(near(wall.0, 5.0) && near(wall.1, 5.0), "{wall:?}");
+    assert!(near(on_line(27)[0].start[0], 49.0) && near(on_line(27)[0].start[1], 25.0));
+    // Every offset move keeps its programmed move; the exits end on the programmed points.
+    assert!(moves.iter().filter(|m| m.line == 10).all(|m| m.programmed.is_some()));
+    let exit = on_line(21)[0];
+    assert!(near(exit.start[0], -3.0) && near(exit.start[1], 25.0));
+    assert_eq!((exit.end[0], exit.end[1]), (-15.0, 30.0));
 }

@@ -6,6 +6,7 @@
 //! the same rule as the real-time loop.
 
 use crate::check::{machine, open};
+use crate::plot::contour::Contour;
 use crate::progress::{Bar, Unit};
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
 use contour_gcode::Severity;
@@ -85,6 +86,8 @@ pub(crate) struct Planned {
     pub window: usize,
     /// What the smoothing of dense lines did.
     pub smoothing: SmoothingStats,
+    /// The contour as programmed behind cutter-compensated moves.
+    pub contour: Contour,
 }
 
 /// A program read and turned into planner inputs.
@@ -99,6 +102,8 @@ pub(crate) struct Read {
     pub inputs: Vec<Input>,
     /// What the smoothing of dense lines did.
     pub smoothing: SmoothingStats,
+    /// The contour as programmed behind cutter-compensated moves.
+    pub contour: Contour,
 }
 
 /// Reads `file` on the machine of `args` into planner inputs, printing every diagnostic;
@@ -115,10 +120,14 @@ pub(crate) fn read_program(file: &FsPath, args: &ProgramArgs) -> Result<Read, u8
     let mut builder = Builder::for_machine(machine_limits(&m));
     let mut blocks = 0;
     let mut failed = false;
+    let mut contour = Contour::default();
     for item in program {
         match item {
             Output::Command(c) => {
-                blocks += usize::from(matches!(c, Command::Move(_)));
+                if let Command::Move(mv) = &c {
+                    blocks += 1;
+                    contour.push(mv, m.gcode.arc_radius_tolerance_mm);
+                }
                 if let Err(e) = builder.command(&c, m.gcode.arc_radius_tolerance_mm) {
                     eprintln!(
                         "{}:{}: error: cannot build the path: {:?}",
@@ -146,6 +155,7 @@ pub(crate) fn read_program(file: &FsPath, args: &ProgramArgs) -> Result<Read, u8
         programmed,
         inputs,
         smoothing,
+        contour,
     })
 }
 
@@ -162,6 +172,7 @@ fn plan_read(file: &FsPath, read: Read) -> Result<Planned, u8> {
         programmed,
         inputs,
         smoothing,
+        contour,
     } = read;
     let path = Path {
         segments: inputs
@@ -198,6 +209,7 @@ fn plan_read(file: &FsPath, read: Read) -> Result<Planned, u8> {
         rotary,
         window,
         smoothing,
+        contour,
     })
 }
 

@@ -36,8 +36,11 @@ pub struct PlanInfo {
     pub blocks: Option<usize>,
     /// Length of the programmed path, mm.
     pub programmed_length_mm: Option<f64>,
-    /// The programmed path as a polyline in X Y Z, mm (corners unblended).
+    /// The programmed path as a polyline in X Y Z, mm (corners unblended; with cutter
+    /// compensation the offset path, which the planner gets).
     pub programmed: Vec<[f64; 3]>,
+    /// The contour as programmed behind cutter-compensated moves, polylines in X Y Z, mm.
+    pub contour: Vec<Vec<[f64; 3]>>,
     /// Programmed feed at each sample of the trace, mm/s (NaN on rapids and inverse time).
     pub feed_mm_s: Vec<f64>,
     /// Whether each sample of the trace is on a rapid (G0) move.
@@ -262,6 +265,7 @@ impl PlanInfo {
             blocks: Some(p.moves),
             programmed_length_mm: Some(p.programmed.length()),
             programmed,
+            contour: p.contour.stretches.clone(),
             feed_mm_s,
             rapid,
             window_limited_s,

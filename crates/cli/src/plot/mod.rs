@@ -12,6 +12,7 @@
 //! are refused with `--trace`.
 
 mod colour;
+pub(crate) mod contour;
 mod data;
 mod decimate;
 mod kinematics;

@@ -23,6 +23,8 @@ const RAPID: usize = BINS;
 const RAPID_COLOUR: RGBColor = RGBColor(225, 70, 70);
 /// How the programmed path is drawn.
 const PROGRAMMED_COLOUR: RGBColor = RGBColor(170, 170, 170);
+/// How the contour behind cutter-compensated moves is drawn (thin, dark blue).
+const CONTOUR_COLOUR: RGBColor = RGBColor(40, 60, 170);
 /// How the programmed points are drawn (magenta: in neither the speed scale nor the rapids).
 pub const POINT_COLOUR: RGBColor = RGBColor(220, 0, 150);
 /// Half the width of a point's cross, px.
@@ -101,6 +103,9 @@ where
     let mut keys = Vec::new();
     if !plot.info.programmed.is_empty() {
         keys.push(Key::Line("programmed", PROGRAMMED_COLOUR));
+    }
+    if !plot.info.contour.is_empty() {
+        keys.push(Key::Line("before cutter comp", CONTOUR_COLOUR));
     }
     if plot.info.rapid.contains(&true) {
         keys.push(Key::Line("rapid (G0)", RAPID_COLOUR));
@@ -266,6 +271,12 @@ where
     };
     for run in runs(&programmed, |_| 0, tol, 0.0) {
         draw_clipped(&mut chart, &run.points, PROGRAMMED_COLOUR.stroke_width(1))?;
+    }
+    for stretch in &plot.info.contour {
+        let points: Vec<(f64, f64)> = stretch.iter().map(|p| view.project(*p)).collect();
+        for run in runs(&points, |_| 0, tol, 0.0) {
+            draw_clipped(&mut chart, &run.points, CONTOUR_COLOUR.stroke_width(1))?;
+        }
     }
     let scale = &plot.scale;
     let path = match zoom {

@@ -709,28 +709,6 @@ impl Interpreter {
             event,
         });
     }
-
-    /// An event in order with the moves: behind a move that cutter compensation holds back,
-    /// except program stops and the end, which let it go out first.
-    fn push_event(&mut self, c: Command) {
-        match &c {
-            Command::Event {
-                event: Event::End, ..
-            } => self.comp.end(&mut self.out),
-            Command::Event {
-                event: Event::Stop | Event::OptionalStop,
-                ..
-            } => self.comp.flush(&mut self.out),
-            _ => {}
-        }
-        self.comp.pass(c, &mut self.out);
-    }
-
-    /// Gives the commands that cutter compensation holds back the line `line` and place
-    /// `span` (those of the call of the subroutine file whose lines made them).
-    pub(crate) fn relabel_waiting(&mut self, line: u32, span: Span) {
-        self.comp.relabel(line, span);
-    }
 }
 
 /// Where an assignment goes.

@@ -17,6 +17,7 @@
 //! rest, and `plan`, `simulate` and `run` do not plan a program with errors.
 
 mod corner;
+mod hooks;
 mod moves;
 mod plane;
 mod rules;
