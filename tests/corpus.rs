@@ -2,7 +2,8 @@
 //! CAMotics) goes through the front end:
 //! - programs LinuxCNC accepts give no errors but `unsupported` ones (and what follows them);
 //! - the programs LinuxCNC rejects fail, with the code named in `LINUXCNC_REJECTS`;
-//! - `interp/bad` files fail; the arc ones with exactly the message on their first line;
+//! - `interp/bad` files fail; the arc and cutter compensation ones with exactly the message
+//!   on their first line;
 //! - `interp/good` files pass, with the arc centre of LinuxCNC's expected canon output;
 //! - the programs with O-word subroutines and loops in `O_WORD_PROGRAMS` check clean.
 //!
@@ -185,10 +186,10 @@ fn oword_programs_check_clean() {
 }
 
 #[test]
-fn linuxcnc_bad_programs_fail_with_their_arc_message() {
+fn linuxcnc_bad_programs_fail_with_their_arc_and_cutter_comp_messages() {
     let Some(root) = corpus() else { return };
     let dir = root.join("linuxcnc/interp/bad");
-    let mut arcs = 0;
+    let (mut arcs, mut comps) = (0, 0);
     for path in programs(&dir) {
         let first = std::fs::read_to_string(&path)
             .unwrap()
@@ -208,8 +209,17 @@ fn linuxcnc_bad_programs_fail_with_their_arc_message() {
             assert_eq!(errors[0].code, Code::ArcRadius);
             arcs += 1;
         }
+        if path
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with("ccomp-"))
+        {
+            assert_eq!(errors[0].message, expected, "{}", path.display());
+            assert_eq!(errors[0].code, Code::CutterComp);
+            comps += 1;
+        }
     }
     assert_eq!(arcs, 6);
+    assert_eq!(comps, 2);
 }
 
 #[test]

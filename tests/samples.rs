@@ -470,8 +470,16 @@ fn cutter_comp_offsets_the_plate_and_the_pocket_by_the_radius() {
         .filter(|m| m.geometry == Geometry::Line)
         .collect();
     assert_eq!(top.len(), 1);
-    assert!(near(top[0].start[1], 43.0) && near(top[0].start[0], 5.0), "{:?}", top[0]);
-    assert!(near(top[0].end[0], 55.0) && near(top[0].end[1], 43.0), "{:?}", top[0]);
+    assert!(
+        near(top[0].start[1], 43.0) && near(top[0].start[0], 5.0),
+        "{:?}",
+        top[0]
+    );
+    assert!(
+        near(top[0].end[0], 55.0) && near(top[0].end[1], 43.0),
+        "{:?}",
+        top[0]
+    );
     // The notch (line 17): the tool inside the R10 arc, at radius 7; the corners before
     // and after it are outside ones, rounded by arcs of the cutter's radius.
     let radius = |m: &contour::gcode::command::Move| match &m.geometry {
@@ -483,13 +491,21 @@ fn cutter_comp_offsets_the_plate_and_the_pocket_by_the_radius() {
     assert!(near(notch[0].0, 3.0) && near(notch[1].0, 7.0), "{notch:?}");
     // The plunge (line 9) went down where the entry ended, on the offset of the left side.
     let plunge = on_line(9);
-    assert!(near(plunge[0].start[0], -3.0) && plunge[0].end[2] == -3.0, "{plunge:?}");
+    assert!(
+        near(plunge[0].start[0], -3.0) && plunge[0].end[2] == -3.0,
+        "{plunge:?}"
+    );
     // The pocket wall (line 27): a 5 mm radius, from where the entry's offset meets it.
     let wall = radius(on_line(27)[0]).unwrap();
     assert!(near(wall.0, 5.0) && near(wall.1, 5.0), "{wall:?}");
     assert!(near(on_line(27)[0].start[0], 49.0) && near(on_line(27)[0].start[1], 25.0));
     // Every offset move keeps its programmed move; the exits end on the programmed points.
-    assert!(moves.iter().filter(|m| m.line == 10).all(|m| m.programmed.is_some()));
+    assert!(
+        moves
+            .iter()
+            .filter(|m| m.line == 10)
+            .all(|m| m.programmed.is_some())
+    );
     let exit = on_line(21)[0];
     assert!(near(exit.start[0], -3.0) && near(exit.start[1], 25.0));
     assert_eq!((exit.end[0], exit.end[1]), (-15.0, 30.0));
