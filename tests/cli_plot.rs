@@ -142,6 +142,21 @@ fn a_program_becomes_an_svg_with_the_toolpath_coloured_by_speed() {
 }
 
 #[test]
+fn cutter_compensation_draws_the_contour_beside_the_offset_path() {
+    let contour_line = |svg: &str| svg.contains("before cutter comp") && svg.contains("#283CAA");
+    let out = temp("comp.svg");
+    let (code, _, stderr) = contour(&["plot", "gcode-samples/cutter-comp.ngc", "-o", &out]);
+    assert_eq!(code, 0, "{stderr}");
+    let svg = assert_svg(&out, (1600, 1400));
+    assert!(contour_line(&svg), "no contour before cutter compensation");
+    // Without compensation there is none.
+    let out = temp("no-comp.svg");
+    let (code, _, stderr) = contour(&["plot", SAMPLE, "-o", &out]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(!contour_line(&assert_svg(&out, (1600, 1400))));
+}
+
+#[test]
 fn a_program_becomes_a_png_of_the_asked_size() {
     let out = temp("program.png");
     let (code, stdout, stderr) = contour(&[

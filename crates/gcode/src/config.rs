@@ -16,7 +16,7 @@ pub struct Tool {
     pub number: u32,
     /// Tool length offset applied along Z by `G43 H<number>`, mm.
     pub length_mm: f64,
-    /// Cutter diameter, mm (carried for reports; cutter compensation is not supported).
+    /// Cutter diameter, mm: cutter radius compensation (G41/G42 D) offsets by half of it.
     pub diameter_mm: f64,
 }
 

@@ -40,7 +40,7 @@ impl Interpreter {
                     }
                     "Cannot change planes with cutter radius compensation on"
                 }
-                530 if linuxcnc => "Cannot use G53 with cutter radius comp",
+                530 => "Cannot use G53 with cutter radius comp",
                 280 | 300 => "Cannot use G28 or G30 with cutter radius comp",
                 520 | 920..=923 => "Cannot change axis offsets with cutter radius comp",
                 540..=590 | 591..=593 | 5000 => {
