@@ -475,6 +475,7 @@ impl Curve {
             geometry: Geometry::Nurbs(nurbs),
             feed: self.feed,
             modes: self.modes,
+            programmed: None,
         }))
     }
 }
@@ -561,5 +562,6 @@ pub fn bezier(
         geometry: Geometry::Nurbs(nurbs),
         feed: Feed::Rapid,
         modes: st.move_modes(config, false),
+        programmed: None,
     })
 }
