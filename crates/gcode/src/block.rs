@@ -127,6 +127,9 @@ pub enum Keyword {
     Compcad,
     /// Compressor off.
     Compof,
+    /// `MCALL`: with a cycle call on the line, call it after every later block with axis
+    /// words; alone, end the modal call.
+    Mcall,
 }
 
 impl Keyword {
@@ -147,6 +150,7 @@ impl Keyword {
             b"COMPCURV" => Keyword::Compcurv,
             b"COMPCAD" => Keyword::Compcad,
             b"COMPOF" => Keyword::Compof,
+            b"MCALL" => Keyword::Mcall,
             _ => return None,
         })
     }
@@ -172,6 +176,13 @@ pub enum Procedure {
     Cycle832,
     /// `MSG("text")` operator message.
     Msg,
+    /// `CYCLE81(RTP, RFP, SDIS, DP, DPR)` drilling.
+    Cycle81,
+    /// `CYCLE82(RTP, RFP, SDIS, DP, DPR, DTB)` drilling with a dwell at the bottom.
+    Cycle82,
+    /// `CYCLE83(RTP, RFP, SDIS, DP, DPR, FDEP, FDPR, DAM, DTB, DTS, FRF, VARI, _AXN, _MDEP,
+    /// _VRT, _DTD, _DIS1)` deep-hole drilling.
+    Cycle83,
 }
 
 /// A procedure call with its arguments.

@@ -132,8 +132,13 @@ codes! {
     /// subroutine path, or `M98` of a program that the file does not hold.
     UndefinedSub => "undefined-sub",
     /// Subroutine calls nested too deep, or loops and subroutines that execute more blocks or
-    /// need more stored lines than the interpreter's limits allow.
+    /// need more stored lines than the interpreter's limits allow; a canned cycle that would
+    /// make more moves than that limit.
     FlowLimit => "flow-limit",
+    /// A canned cycle that cannot run: R below the bottom, a Q that is not positive, a repeat
+    /// count that is not a positive integer, rotary-axis words, inverse-time feed, a spindle
+    /// not turning as the cycle needs, a Siemens cycle's planes in the wrong order.
+    CannedCycle => "canned-cycle",
 }
 
 /// One finding about the program, with its place.

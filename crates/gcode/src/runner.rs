@@ -408,6 +408,7 @@ impl Core {
                 d.message = format!("{file}:{}:{}: {}", d.span.line, d.span.col, d.message);
                 d.span = origin.span;
             }
+            self.interp.relabel_cycle(origin.line, origin.span);
             for c in self.interp.commands().iter_mut() {
                 match c {
                     Command::Move(m) => m.line = origin.line,

@@ -91,21 +91,32 @@ pub fn g_group(dialect: Dialect, g: GCode) -> Option<Group> {
         600 | 6410 | 6420 | 6450 if siemens => PathControl,
         6010 | 6020 | 6030 if siemens => ExactStopCriterion,
         960 | 970 => SpindleMode,
+        730 | 740 | 810..=890 => Motion,
         // Known codes contour does not implement: reported as unsupported by the interpreter.
-        330 | 331 | 382..=385 | 730 | 760 | 810..=890 => Motion,
+        330 | 331 | 382..=385 | 760 => Motion,
+        700 | 710 | 711 | 712 | 720 | 721 | 722 if !siemens => NonModal,
         171 | 181 | 191 | 591 | 592 | 593 | 150 | 160 | 680 | 690 | 70 | 80 | 411 | 421 => NonModal,
         431 | 432 => ToolLength,
         _ => return None,
     })
 }
 
-/// Known G codes that contour rejects with an `unsupported` diagnostic, and why.
-pub fn g_unsupported(g: GCode) -> Option<&'static str> {
+/// Known G codes that contour rejects with an `unsupported` diagnostic in `dialect`, and why.
+pub fn g_unsupported(dialect: Dialect, g: GCode) -> Option<&'static str> {
+    let siemens = dialect == Dialect::Siemens;
     Some(match g {
-        730 | 760 | 810..=890 => "canned cycles (G73, G76, G81-G89) are not supported",
+        730 | 740 | 810..=890 if siemens => {
+            "G73, G74, G81-G89 are not Siemens codes (Siemens drills with CYCLE81-CYCLE83)"
+        }
+        760 => "G76 (LinuxCNC threading, Fanuc fine boring) needs spindle synchronisation or an oriented spindle stop, which contour does not model",
+        870 => "G87 back boring needs an oriented spindle stop (M19), which contour's events do not have",
+        880 => "G88 stops for the operator to retract the tool by hand, which a planned program cannot model",
+        700 | 710 | 711 | 712 | 720 | 721 | 722 if !siemens => {
+            "lathe cycles (G70, G71, G72) are not supported"
+        }
         410 | 420 | 411 | 421 => "cutter radius compensation (G41/G42) is not supported",
         150 | 160 => "polar coordinates (G15/G16) are not supported",
-        330 | 331 => "spindle-synchronised motion (G33) is not supported",
+        330 | 331 => "spindle-synchronised motion (G33, G33.1) is not supported",
         382..=385 => "probing (G38.x) is not supported",
         520 => "G52 local offsets are not supported",
         171 | 181 | 191 => "planes G17.1, G18.1, G19.1 (UVW) are not supported",

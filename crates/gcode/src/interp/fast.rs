@@ -12,6 +12,7 @@ impl Interpreter {
     pub(super) fn try_fast(&mut self, block: &Block) -> bool {
         if !self.fast_path
             || self.curve.is_some()
+            || self.state.cycle.modal_call.is_some()
             || !block.assigns.is_empty()
             || !block.keywords.is_empty()
             || !block.calls.is_empty()

@@ -9,6 +9,7 @@ mod arc_move;
 mod cfmt;
 mod codes;
 mod curve;
+mod cycles;
 mod fast;
 mod modal;
 mod nurbs;
@@ -70,6 +71,8 @@ pub struct Interpreter {
     fast_path: bool,
     /// What the last block asked of the control flow (M73, M98, M99).
     request: Option<oword::FlowRequest>,
+    /// The canned cycle of the last block, expanded while its commands are taken.
+    cycle: Option<Box<cycles::Expansion>>,
 }
 
 impl Interpreter {
@@ -89,6 +92,7 @@ impl Interpreter {
             ended: false,
             fast_path: true,
             request: None,
+            cycle: None,
         }
     }
 
@@ -133,6 +137,7 @@ impl Interpreter {
     /// or [`Interpreter::commands`]); warnings go to `diags`. On error the block has no effect:
     /// nothing is queued and the error is returned.
     pub fn execute(&mut self, block: &Block, diags: &mut Vec<Diagnostic>) -> BlockResult {
+        self.flush_cycle();
         if self.ended || block.percent || self.try_fast(block) {
             return Ok(());
         }
@@ -160,11 +165,15 @@ impl Interpreter {
                 st.exact_stop_here = false;
                 self.state = st;
                 self.curve = curve;
+                if let Some(x) = self.cycle.as_mut() {
+                    x.set_tail(self.out.split_off(x.mark));
+                }
                 Ok(())
             }
             Err(e) => {
                 self.out.truncate(mark);
                 self.request = None;
+                self.cycle = None;
                 // A broken curve is dropped as a whole; its remaining blocks are skipped.
                 if let Some(mut c) = curve {
                     c.poison();
@@ -180,18 +189,45 @@ impl Interpreter {
         self.request.take()
     }
 
-    /// The next queued command, in program order.
+    /// The next queued command, in program order. A canned cycle is expanded here, a hole
+    /// at a time: take a block's commands before executing the next one and a cycle of any
+    /// size keeps constant memory (executing first makes the rest of it at once).
     pub fn pop_command(&mut self) -> Option<Command> {
-        self.out.pop_front()
+        if let Some(c) = self.out.pop_front() {
+            return Some(c);
+        }
+        let c = self.cycle.as_mut()?.next_command();
+        if c.is_none() {
+            self.cycle = None;
+        }
+        c
     }
 
-    /// The queue of executed commands not yet taken.
+    /// The queue of executed commands not yet taken, without the rest of a canned cycle
+    /// still being expanded (see [`Interpreter::relabel_cycle`]).
     pub fn commands(&mut self) -> &mut VecDeque<Command> {
         &mut self.out
     }
 
+    /// Gives the commands of the canned cycle still being expanded `line` and `span`.
+    pub fn relabel_cycle(&mut self, line: u32, span: Span) {
+        if let Some(x) = self.cycle.as_mut() {
+            x.relabel(line, span);
+        }
+    }
+
+    /// Expands the rest of a pending canned cycle into the queue.
+    fn flush_cycle(&mut self) {
+        if let Some(mut x) = self.cycle.take() {
+            while let Some(c) = x.next_command() {
+                self.out.push_back(c);
+            }
+        }
+    }
+
     /// Ends the program: closes an open BSPLINE, reports an unfinished G5.2/G6.2 curve.
     pub fn finish(&mut self, last_line: u32) -> BlockResult {
+        self.flush_cycle();
         let Some(curve) = self.curve.take() else {
             return Ok(());
         };
@@ -271,7 +307,7 @@ impl Interpreter {
         curve: &mut Option<Box<Curve>>,
     ) -> BlockResult {
         for &(g, at) in &w.g {
-            if let Some(why) = g_unsupported(g) {
+            if let Some(why) = g_unsupported(self.dialect, g) {
                 return Err(ctx.err(Code::Unsupported, at, format!("G{}: {why}", fmt_code(g))));
             }
         }
@@ -305,6 +341,8 @@ impl Interpreter {
                     });
                     self.event(ctx, Event::Message(text.unwrap_or_default()));
                 }
+                // Drilling cycles run after the block's motion.
+                Procedure::Cycle81 | Procedure::Cycle82 | Procedure::Cycle83 => {}
                 Procedure::Cycle832 => state::cycle832(st, &call.args).map_err(|m| {
                     ctx.err(
                         Code::MissingWord,
@@ -422,6 +460,7 @@ impl Interpreter {
                 Keyword::Compcurv => st.compressor = Compressor::Curvature,
                 Keyword::Compcad => st.compressor = Compressor::Cad,
                 Keyword::Compof => st.compressor = Compressor::Off,
+                Keyword::Mcall => {}
             }
         }
         // Dwell.
@@ -433,6 +472,7 @@ impl Interpreter {
         self.apply_modal_codes(ctx, w, st)?;
         // Group 0 codes that move or set offsets, then motion.
         let g53 = w.has_g(530);
+        let axes_given = w.has_axes();
         if let Some(&(g, _)) = w.g.iter().find(|(g, _)| matches!(g, 280 | 300)) {
             self.home(ctx, w, st, g)?;
         } else if let Some(&(_, at)) = w.g.iter().find(|(g, _)| *g == 100) {
@@ -441,6 +481,9 @@ impl Interpreter {
             self.set_g92(ctx, w, st, g, at)?;
         } else {
             self.motion(ctx, w, st, curve, g53, bspline_kw)?;
+        }
+        if self.dialect == Dialect::Siemens {
+            self.siemens_cycles(ctx, w, st, axes_given)?;
         }
         // Stops, program end, subprogram call and return.
         for i in 0..w.m.len() {
@@ -518,6 +561,7 @@ impl Interpreter {
         g53: bool,
         bspline_kw: bool,
     ) -> BlockResult {
+        let before = st.motion;
         let explicit =
             w.g.iter()
                 .find(|(g, _)| g_group(self.dialect, *g) == Some(Group::Motion) && *g != 800)
@@ -579,6 +623,13 @@ impl Interpreter {
         if bspline_kw {
             st.motion = Motion::Bspline;
         }
+        if let Motion::Cycle(code) = st.motion {
+            if explicit.is_none() && !w.has_unused_axes() {
+                return Ok(());
+            }
+            let continues = before == st.motion && !w.has_g(800);
+            return self.canned_cycle(ctx, w, st, code, continues);
+        }
         let has_axes = w.has_unused_axes();
         let starts_curve = matches!(st.motion, Motion::Nurbs52 | Motion::Nurbs62)
             && (explicit.is_some() || has_axes || w.has(b'K'));
@@ -627,6 +678,8 @@ impl Interpreter {
                 self.push_move(st, Move { feed, ..mv });
                 Ok(())
             }
+            // Handled above.
+            Motion::Cycle(_) => Ok(()),
             Motion::Nurbs52 | Motion::Nurbs62 | Motion::Bspline => {
                 if st.feed_mode != FeedMode::PerMinute
                     && (self.dialect == Dialect::Fanuc || st.motion == Motion::Nurbs62)
@@ -737,6 +790,7 @@ impl Ctx<'_> {
             EvalError::Undefined(m) => self.err(Code::ParamUndefined, at, m),
             EvalError::Range(m) => self.err(Code::ParamRange, at, m),
             EvalError::Domain(m) => self.err(Code::MathDomain, at, m),
+            EvalError::Unsupported(m) => self.err(Code::Unsupported, at, m),
         }
     }
 }

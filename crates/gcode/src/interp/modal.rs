@@ -71,7 +71,9 @@ impl Interpreter {
                 910 => st.absolute = false,
                 901 => st.arc_absolute = true,
                 911 => st.arc_absolute = false,
-                960 | 970 | 980 | 990 | 6010 | 6020 | 6030 | 690 => {}
+                980 => st.cycle.retract_to_r = false,
+                990 => st.cycle.retract_to_r = true,
+                960 | 970 | 6010 | 6020 | 6030 | 690 => {}
                 50 if self.dialect == Dialect::Fanuc => {
                     let p = w.take(b'P').unwrap_or(0.0);
                     st.high_precision = p != 0.0;

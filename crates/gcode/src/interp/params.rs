@@ -22,6 +22,8 @@ pub enum EvalError {
     Range(String),
     /// Division by zero or a function outside its domain.
     Domain(String),
+    /// A parameter contour knows but does not provide (LinuxCNC `#<_hal[...]>`, `#<_ini[...]>`).
+    Unsupported(String),
 }
 
 /// Numbered parameters that a subroutine call sets from its arguments and restores on return.
@@ -153,9 +155,7 @@ impl Params {
                 let n = Params::index(sub(*i)?)?;
                 self.numbered[n]
             }
-            Expr::Named(name) => self.get_named(name).ok_or_else(|| {
-                EvalError::Undefined(format!("Named parameter #<{name}> not defined"))
-            })?,
+            Expr::Named(name) => self.get_named(name).ok_or_else(|| unknown_named(name))?,
             Expr::Exists(name) => f64::from(u8::from(self.scope(name).contains_key(name))),
             Expr::Neg(i) => -sub(*i)?,
             Expr::Unary(f, i) => unary(*f, sub(*i)?)?,
@@ -169,6 +169,18 @@ impl Params {
                 "expression result is not a finite number",
             )))
         }
+    }
+}
+
+/// The error of reading `#<name>` that was never set: `unsupported` for LinuxCNC's HAL pin and
+/// INI file parameters, undefined otherwise.
+fn unknown_named(name: &str) -> EvalError {
+    if name.starts_with("_hal[") || name.starts_with("_ini[") {
+        EvalError::Unsupported(format!(
+            "#<{name}>: HAL pins and INI file values (#<_hal[...]>, #<_ini[...]>) are not supported"
+        ))
+    } else {
+        EvalError::Undefined(format!("Named parameter #<{name}> not defined"))
     }
 }
 

@@ -130,6 +130,16 @@ impl Interpreter {
                 }
             }
         }
+        // E belongs to G76 and M66-M68 (unsupported codes: M codes fail while reading).
+        if let Some(at) = w.at(Address::Letter(b'E'))
+            && !w.has_g(760)
+        {
+            return Err(ctx.err(
+                Code::UnknownWord,
+                at,
+                "E word without a code that takes it (only G76 and M66-M68 take E)",
+            ));
+        }
         if w.m.len() > 4 {
             return Err(ctx.err(
                 Code::TooManyM,

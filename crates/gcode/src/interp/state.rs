@@ -1,5 +1,6 @@
 //! The modal state of the interpreter and its unit and offset arithmetic.
 
+use super::cycles::{CycleCode, CycleModes};
 use crate::block::Arg;
 use crate::command::{
     Axes, BlendKind, Compressor, Dynamics, Modes, PathControl, Plane, SpindleDir,
@@ -34,6 +35,8 @@ pub enum Motion {
     Nurbs62,
     /// Siemens BSPLINE.
     Bspline,
+    /// A canned cycle (G73, G74, G81-G89): axis words drill at the point.
+    Cycle(CycleCode),
 }
 
 impl Motion {
@@ -48,7 +51,7 @@ impl Motion {
             51 if dialect != Dialect::Fanuc => Motion::Quadratic,
             52 => Motion::Nurbs52,
             62 => Motion::Nurbs62,
-            _ => Motion::None,
+            _ => CycleCode::from_g(g).map_or(Motion::None, Motion::Cycle),
         }
     }
 }
@@ -140,6 +143,8 @@ pub struct State {
     pub exact_stop_here: bool,
     /// P, Q of the last G5 (for tangent continuation when I, J are omitted), program units.
     pub last_g5_pq: Option<[f64; 2]>,
+    /// Canned cycles: G98/G99, the sticky words, the Siemens modal call.
+    pub cycle: CycleModes,
 }
 
 impl State {
@@ -187,6 +192,7 @@ impl State {
             },
             last_g5_pq: None,
             exact_stop_here: false,
+            cycle: CycleModes::default(),
         }
     }
 

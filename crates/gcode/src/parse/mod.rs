@@ -509,6 +509,9 @@ impl LineParser {
                 let procedure = match upper.as_slice() {
                     b"CYCLE832" => Procedure::Cycle832,
                     b"MSG" => Procedure::Msg,
+                    b"CYCLE81" => Procedure::Cycle81,
+                    b"CYCLE82" => Procedure::Cycle82,
+                    b"CYCLE83" => Procedure::Cycle83,
                     _ => {
                         return Err(ParseError::new(
                             Code::Unsupported,
@@ -610,11 +613,12 @@ impl LineParser {
 }
 
 /// Letters that start a word. R is a Siemens R parameter (unsupported) and U V W are not
-/// Siemens addresses; in the other dialects U V W parse and are rejected as axes later.
+/// Siemens addresses; in the other dialects U V W parse and are rejected as axes later, and E
+/// (of G76 and M66-M68) is rejected with its code.
 fn is_word_letter(dialect: Dialect, l: u8) -> bool {
     match l {
         b'A'..=b'D' | b'F'..=b'M' | b'P' | b'Q' | b'S' | b'T' | b'X'..=b'Z' => true,
-        b'R' | b'U'..=b'W' => dialect != Dialect::Siemens,
+        b'E' | b'R' | b'U'..=b'W' => dialect != Dialect::Siemens,
         _ => false,
     }
 }
