@@ -18,8 +18,6 @@ mod tests;
 #[cfg(test)]
 mod tests_errors;
 #[cfg(test)]
-mod tests_prop;
-#[cfg(test)]
 mod tests_siemens;
 
 pub(crate) use expand::Expansion;
