@@ -44,6 +44,8 @@ const GOOD: &[Good] = &[
     ("cam-raster.mpf", Dialect::Siemens, &[]),
     ("subroutines-loops.ngc", Dialect::LinuxCnc, &[]),
     ("fanuc-subprograms.nc", Dialect::Fanuc, &[]),
+    ("canned-cycles.ngc", Dialect::LinuxCnc, &[]),
+    ("siemens-drilling.mpf", Dialect::Siemens, &[]),
 ];
 
 /// Diagnostics in good samples that are contour bugs or gaps, as `(file, line, code)`.
