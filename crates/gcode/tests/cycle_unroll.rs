@@ -175,7 +175,10 @@ fn programs(plane: usize, absolute: bool, blocks: &[Block]) -> (String, String) 
     );
     let mut prog = head.clone();
     let mut hand = Hand {
-        text: format!("G21 G{} G61 F600 S1000 M3\nG0 X0 Y0 Z0\nG90\n", [17, 18, 19][plane]),
+        text: format!(
+            "G21 G{} G61 F600 S1000 M3\nG0 X0 Y0 Z0\nG90\n",
+            [17, 18, 19][plane]
+        ),
         at: [0.0; 6],
         axes,
     };
@@ -220,7 +223,14 @@ fn programs(plane: usize, absolute: bool, blocks: &[Block]) -> (String, String) 
                 prog.push_str(&words);
                 prog.push('\n');
                 let step = [q(c.a.into()), q(c.b.into())];
-                drill(&mut hand, &state, step, absolute, g99, c.repeats.unwrap_or(1));
+                drill(
+                    &mut hand,
+                    &state,
+                    step,
+                    absolute,
+                    g99,
+                    c.repeats.unwrap_or(1),
+                );
                 active = Some(state);
             }
             Block::Sticky(x, y) => {

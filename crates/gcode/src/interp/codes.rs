@@ -108,9 +108,15 @@ pub fn g_unsupported(dialect: Dialect, g: GCode) -> Option<&'static str> {
         730 | 740 | 810..=890 if siemens => {
             "G73, G74, G81-G89 are not Siemens codes (Siemens drills with CYCLE81-CYCLE83)"
         }
-        760 => "G76 (LinuxCNC threading, Fanuc fine boring) needs spindle synchronisation or an oriented spindle stop, which contour does not model",
-        870 => "G87 back boring needs an oriented spindle stop (M19), which contour's events do not have",
-        880 => "G88 stops for the operator to retract the tool by hand, which a planned program cannot model",
+        760 => {
+            "G76 (LinuxCNC threading, Fanuc fine boring) needs spindle synchronisation or an oriented spindle stop, which contour does not model"
+        }
+        870 => {
+            "G87 back boring needs an oriented spindle stop (M19), which contour's events do not have"
+        }
+        880 => {
+            "G88 stops for the operator to retract the tool by hand, which a planned program cannot model"
+        }
         700 | 710 | 711 | 712 | 720 | 721 | 722 if !siemens => {
             "lathe cycles (G70, G71, G72) are not supported"
         }

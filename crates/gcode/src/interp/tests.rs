@@ -203,7 +203,10 @@ fn block_rules() {
     assert_eq!(first_error(L, "X1\n").code, Code::NoMotionMode);
     assert_eq!(first_error(L, "G1.23 X1\n").code, Code::BadCode);
     assert_eq!(first_error(L, "G-1\n").code, Code::BadCode);
-    assert_eq!(first_error(L, "G88 X1 Y1 Z-1 R1 P1\n").code, Code::Unsupported);
+    assert_eq!(
+        first_error(L, "G88 X1 Y1 Z-1 R1 P1\n").code,
+        Code::Unsupported
+    );
     assert_eq!(first_error(L, "G41 D1\n").code, Code::Unsupported);
     assert!(ok(L, "M7 M8\nG80 G1 X1 F1\nM2").len() == 1);
 }

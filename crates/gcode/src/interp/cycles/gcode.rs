@@ -32,7 +32,10 @@ impl Interpreter {
         for &l in b"ABC" {
             if let Some(at) = w.at(Address::Letter(l)) {
                 let name = (l as char).to_ascii_lowercase();
-                return Err(cycle_err(at, format!("Cannot put an {name} in canned cycle")));
+                return Err(cycle_err(
+                    at,
+                    format!("Cannot put an {name} in canned cycle"),
+                ));
             }
         }
         if st.feed_mode == FeedMode::InverseTime {
@@ -199,7 +202,7 @@ impl Interpreter {
             } else {
                 p
             };
-            if !(s >= 0.0) {
+            if s < 0.0 {
                 return Err(ctx.err(Code::CannedCycle, at, "Dwell time must not be negative"));
             }
             Ok(Some(Pause::Dwell(s)))
@@ -230,7 +233,7 @@ impl Interpreter {
                         ));
                     }
                 };
-                if !(q > 0.0) {
+                if q <= 0.0 {
                     return Err(ctx.err(Code::CannedCycle, at, "Negative or zero Q value used"));
                 }
                 sticky.q = q;
@@ -254,9 +257,17 @@ impl Interpreter {
             }
             CycleCode::G84 | CycleCode::G74 => {
                 let (forward, reverse, what) = if code == CycleCode::G84 {
-                    (SpindleDir::Clockwise, SpindleDir::CounterClockwise, "clockwise ")
+                    (
+                        SpindleDir::Clockwise,
+                        SpindleDir::CounterClockwise,
+                        "clockwise ",
+                    )
                 } else {
-                    (SpindleDir::CounterClockwise, SpindleDir::Clockwise, "counterclockwise ")
+                    (
+                        SpindleDir::CounterClockwise,
+                        SpindleDir::Clockwise,
+                        "counterclockwise ",
+                    )
                 };
                 turning(Some(forward), what)?;
                 body.at_bottom = [Some(Pause::Spindle(reverse)), dwell(w, sticky, false)?];
@@ -289,7 +300,7 @@ impl Interpreter {
     ) -> BlockResult {
         let limit = self.config.max_replayed_blocks;
         let bound = hole.commands_bound();
-        if !(bound <= limit as f64) {
+        if bound > limit as f64 {
             return Err(ctx.err(
                 Code::FlowLimit,
                 ctx.whole(),

@@ -122,16 +122,18 @@ impl Interpreter {
             ));
         }
         let cycle = match call {
-            Some(c) => Some(Rc::new(SiemensCycle::from_call(c).map_err(|(code, m)| {
-                ctx.err(
-                    code,
-                    At {
-                        offset: c.offset,
-                        len: 7,
-                    },
-                    m,
-                )
-            })?)),
+            Some(c) => Some(Rc::new(SiemensCycle::from_call(c).map_err(
+                |(code, m)| {
+                    ctx.err(
+                        code,
+                        At {
+                            offset: c.offset,
+                            len: 7,
+                        },
+                        m,
+                    )
+                },
+            )?)),
             None => None,
         };
         if block.keywords.iter().any(|k| k.0 == Keyword::Mcall) {
@@ -180,13 +182,17 @@ impl Interpreter {
         if rtp < rfp {
             return Err(err(
                 Code::CannedCycle,
-                format!("{name}: the retraction plane RTP {rtp} lies below the reference plane RFP {rfp}"),
+                format!(
+                    "{name}: the retraction plane RTP {rtp} lies below the reference plane RFP {rfp}"
+                ),
             ));
         }
         if depth >= rfp + sdis {
             return Err(err(
                 Code::CannedCycle,
-                format!("{name}: the final depth {depth} does not lie below the reference plane plus the safety distance"),
+                format!(
+                    "{name}: the final depth {depth} does not lie below the reference plane plus the safety distance"
+                ),
             ));
         }
         let (a, b, n) = st.plane.axes();
@@ -290,8 +296,8 @@ impl Interpreter {
         };
         let each = dwell(c.args[DTB])?;
         let back = match c.args[VARI].unwrap_or(0.0) {
-            v if v == 0.0 => Back::Feed(c.nonzero(VRT).map_or(1.0, |v| v.abs() * scale)),
-            v if v == 1.0 => {
+            0.0 => Back::Feed(c.nonzero(VRT).map_or(1.0, |v| v.abs() * scale)),
+            1.0 => {
                 let hole_mm = (rfp - depth) * scale;
                 let auto = if hole_mm <= 30.0 {
                     0.6
@@ -307,7 +313,9 @@ impl Interpreter {
             v => {
                 return Err(err(
                     Code::Unsupported,
-                    format!("CYCLE83 VARI={v}: only 0 (chip breaking) and 1 (chip removal) are supported"),
+                    format!(
+                        "CYCLE83 VARI={v}: only 0 (chip breaking) and 1 (chip removal) are supported"
+                    ),
                 ));
             }
         };

@@ -95,7 +95,11 @@ fn g81_drills_and_sticky_blocks_drill_again() {
     );
     assert_eq!(ends(&c, 5)[2], (20.0, 7.0, -4.0, F));
     let m = moves(&c);
-    assert!(m.iter().filter(|m| m.line >= 3).all(|m| m.modes.path == PathControl::ExactPath));
+    assert!(
+        m.iter()
+            .filter(|m| m.line >= 3)
+            .all(|m| m.modes.path == PathControl::ExactPath)
+    );
     assert_eq!(m.last().unwrap().feed, Feed::Rapid);
     assert!(matches!(m[3].feed, Feed::Velocity(v) if (v - 10.0).abs() < 1e-12));
 }
@@ -106,7 +110,11 @@ fn g99_retracts_to_r_and_g98_to_the_level_of_the_block() {
     assert_eq!(ends(&c, 3).last(), Some(&(10.0, 0.0, 2.0, R)));
     assert_eq!(
         ends(&c, 4),
-        [(20.0, 0.0, 2.0, R), (20.0, 0.0, -3.0, F), (20.0, 0.0, 2.0, R)]
+        [
+            (20.0, 0.0, 2.0, R),
+            (20.0, 0.0, -3.0, F),
+            (20.0, 0.0, 2.0, R)
+        ]
     );
     // G98 after G99: the block starts at R, so it returns to R (LinuxCNC).
     assert_eq!(ends(&c, 5).last(), Some(&(30.0, 0.0, 2.0, R)));
@@ -217,7 +225,10 @@ fn tapping_reverses_the_spindle_at_the_bottom_and_feeds_out() {
 #[test]
 fn boring_cycles_feed_out_or_stop_the_spindle() {
     let c = ok(L, &prog("G85 X1 Z-4 R1"));
-    assert_eq!(&ends(&c, 3)[2..], [(1.0, 0.0, -4.0, F), (1.0, 0.0, 1.0, F), (1.0, 0.0, 10.0, R)]);
+    assert_eq!(
+        &ends(&c, 3)[2..],
+        [(1.0, 0.0, -4.0, F), (1.0, 0.0, 1.0, F), (1.0, 0.0, 10.0, R)]
+    );
     let c = ok(L, &prog("G89 X1 Z-4 R1 P1"));
     assert_eq!(events(&c, 3), [Event::Dwell(1.0)]);
     assert_eq!(ends(&c, 3)[3], (1.0, 0.0, 1.0, F));
@@ -230,7 +241,10 @@ fn boring_cycles_feed_out_or_stop_the_spindle() {
             Event::Spindle(SpindleDir::Clockwise)
         ]
     );
-    assert_eq!(&ends(&c, 3)[2..], [(1.0, 0.0, -4.0, F), (1.0, 0.0, 10.0, R)]);
+    assert_eq!(
+        &ends(&c, 3)[2..],
+        [(1.0, 0.0, -4.0, F), (1.0, 0.0, 10.0, R)]
+    );
 }
 
 #[test]
@@ -244,7 +258,12 @@ fn incremental_repeats_step_in_the_plane() {
         let y = (k + 1) as f64;
         assert_eq!(
             hole,
-            [(x, y, 10.0, R), (x, y, 2.0, R), (x, y, -3.0, F), (x, y, 10.0, R)]
+            [
+                (x, y, 10.0, R),
+                (x, y, 2.0, R),
+                (x, y, -3.0, F),
+                (x, y, 10.0, R)
+            ]
         );
     }
     // Absolute repeats drill the same hole again.
@@ -282,7 +301,10 @@ fn inch_programs_scale_every_level_and_the_peck() {
     let z: Vec<f64> = ends(&c, 3).iter().map(|e| e.2).collect();
     let mm = |v: f64| v * 25.4;
     // In the plane at 1 in, down to R, the first peck one Q below R, out to R, back in.
-    assert_eq!(z[..5], [mm(1.0), mm(0.1), mm(0.1) - mm(0.1), mm(0.1), 0.254]);
+    assert_eq!(
+        z[..5],
+        [mm(1.0), mm(0.1), mm(0.1) - mm(0.1), mm(0.1), 0.254]
+    );
     assert_eq!(z[5], -mm(0.1));
     assert_eq!(*z.last().unwrap(), mm(1.0));
 }
@@ -311,7 +333,10 @@ fn work_offsets_apply_to_r_and_z() {
 
 #[test]
 fn another_motion_code_ends_the_cycle() {
-    let c = ok(L, &prog("G81 X1 Z-1 R1\nG0 X5\nG1 X6\nG81 X7 Z-2 R1\nG80\nG0 X0"));
+    let c = ok(
+        L,
+        &prog("G81 X1 Z-1 R1\nG0 X5\nG1 X6\nG81 X7 Z-2 R1\nG80\nG0 X0"),
+    );
     assert_eq!(ends(&c, 4), [(5.0, 0.0, 10.0, R)]);
     assert_eq!(ends(&c, 5), [(6.0, 0.0, 10.0, F)]);
     assert_eq!(ends(&c, 6).len(), 4);
@@ -323,7 +348,10 @@ fn another_motion_code_ends_the_cycle() {
 fn a_new_cycle_needs_its_words_again() {
     let (_, d) = run(L, &prog("G81 X1 Z-1 R1\nG82 X2 P1"));
     assert_eq!((d[0].code, d[0].span.line), (Code::MissingWord, 4));
-    assert_eq!(d[0].message, "R clearance plane unspecified in canned cycle");
+    assert_eq!(
+        d[0].message,
+        "R clearance plane unspecified in canned cycle"
+    );
     let (_, d) = run(L, &prog("G81 X1 Z-1 R1\nG83 X2 R1 Z-2"));
     assert_eq!(d[0].message, "Q word missing with G83");
 }
@@ -331,7 +359,10 @@ fn a_new_cycle_needs_its_words_again() {
 #[test]
 fn fanuc_dwells_in_milliseconds_and_repeats_with_k() {
     let f = Dialect::Fanuc;
-    let c = ok(f, "G21 G90 F100\nG0 X0 Y0 Z10\nG82 X1 Z-1 R1 P500\nG91 G81 X5 Z-2 R-9 K2\nM30");
+    let c = ok(
+        f,
+        "G21 G90 F100\nG0 X0 Y0 Z10\nG82 X1 Z-1 R1 P500\nG91 G81 X5 Z-2 R-9 K2\nM30",
+    );
     assert_eq!(events(&c, 3), [Event::Dwell(0.5)]);
     let holes: Vec<f64> = ends(&c, 4).iter().filter(|e| !e.3).map(|e| e.0).collect();
     assert_eq!(holes, [6.0, 11.0]);
@@ -349,8 +380,18 @@ fn every_command_of_the_cycle_carries_its_line_and_stops_follow_it() {
         Command::Move(m) => m.line == 3,
         Command::Event { line, .. } => *line == 3,
     }));
-    let stop = c.iter().position(|c| matches!(c, Command::Event { event: Event::Stop, .. }));
-    let last_move = c.iter().rposition(|c| matches!(c, Command::Move(m) if m.line == 3));
+    let stop = c.iter().position(|c| {
+        matches!(
+            c,
+            Command::Event {
+                event: Event::Stop,
+                ..
+            }
+        )
+    });
+    let last_move = c
+        .iter()
+        .rposition(|c| matches!(c, Command::Move(m) if m.line == 3));
     assert!(stop > last_move);
 }
 
@@ -358,7 +399,11 @@ fn every_command_of_the_cycle_carries_its_line_and_stops_follow_it() {
 fn cycles_run_in_subroutines_and_loops() {
     let src = prog("o100 sub\nG81 X#1 Z-1 R1\no100 endsub\no100 call [3]\no100 call [4]");
     let c = ok(L, &src);
-    let holes: Vec<f64> = moves(&c).iter().filter(|m| m.feed != Feed::Rapid).map(|m| m.end[0]).collect();
+    let holes: Vec<f64> = moves(&c)
+        .iter()
+        .filter(|m| m.feed != Feed::Rapid)
+        .map(|m| m.end[0])
+        .collect();
     assert_eq!(holes, [3.0, 4.0]);
 }
 
@@ -371,7 +416,10 @@ fn the_expansion_is_made_while_the_commands_are_taken() {
     let parser = LineParser::new(L);
     let mut block = Block::default();
     let mut diags = Vec::new();
-    for (i, line) in ["G0 Z10 F100", "G91 G83 X1 Z-20 R-9 Q0.5 L5000"].iter().enumerate() {
+    for (i, line) in ["G0 Z10 F100", "G91 G83 X1 Z-20 R-9 Q0.5 L5000"]
+        .iter()
+        .enumerate()
+    {
         parser.parse(line.as_bytes(), &mut block).unwrap();
         block.line = i as u32 + 1;
         interp.execute(&block, &mut diags).unwrap();

@@ -28,10 +28,19 @@ fn error(d: Dialect, body: &str) -> (Code, u32, String) {
 #[test]
 fn missing_words_are_errors_at_their_line() {
     let cases = [
-        ("G81 X1 Z-1", "R clearance plane unspecified in canned cycle"),
+        (
+            "G81 X1 Z-1",
+            "R clearance plane unspecified in canned cycle",
+        ),
         ("G81 X1 R1", "Z value unspecified in XY plane canned cycle"),
-        ("G18 G81 X1 Z1 R1", "Y value unspecified in XZ plane canned cycle"),
-        ("G19 G81 Y1 Z1 R1", "X value unspecified in YZ plane canned cycle"),
+        (
+            "G18 G81 X1 Z1 R1",
+            "Y value unspecified in XZ plane canned cycle",
+        ),
+        (
+            "G19 G81 Y1 Z1 R1",
+            "X value unspecified in YZ plane canned cycle",
+        ),
         ("G83 X1 Z-1 R1", "Q word missing with G83"),
         ("G73 X1 Z-1 R1", "Q word missing with G73"),
         ("G82 X1 Z-1 R1", "Dwell time P word missing with G82"),
@@ -40,7 +49,11 @@ fn missing_words_are_errors_at_their_line() {
     ];
     for (block, msg) in cases {
         let (code, line, m) = error(L, &format!("G0 Z5\n{block}"));
-        assert_eq!((code, line, m.as_str()), (Code::MissingWord, 4, msg), "{block}");
+        assert_eq!(
+            (code, line, m.as_str()),
+            (Code::MissingWord, 4, msg),
+            "{block}"
+        );
     }
 }
 
@@ -52,18 +65,31 @@ fn impossible_cycles_are_canned_cycle_errors() {
         ("G83 X1 Z-1 R1 Q0", "Negative or zero Q value used"),
         ("G73 X1 Z-1 R1 Q-1", "Negative or zero Q value used"),
         ("G81 X1 Z-1 R1 L0", "Cannot do zero repeats of cycle"),
-        ("G81 X1 Z-1 R1 L1.5", "L (the number of repeats) must be a non-negative integer"),
+        (
+            "G81 X1 Z-1 R1 L1.5",
+            "L (the number of repeats) must be a non-negative integer",
+        ),
         ("G81 X1 Z-1 R1 A90", "Cannot put an a in canned cycle"),
         ("G82 X1 Z-1 R1 P-1", "Dwell time must not be negative"),
-        ("G93 G81 X1 Z-1 R1 F10", "Cannot use inverse time feed with canned cycles"),
+        (
+            "G93 G81 X1 Z-1 R1 F10",
+            "Cannot use inverse time feed with canned cycles",
+        ),
         ("M4\nG84 X1 Z-1 R1", "Spindle not turning clockwise in G84"),
-        ("G74 X1 Z-1 R1", "Spindle not turning counterclockwise in G74"),
+        (
+            "G74 X1 Z-1 R1",
+            "Spindle not turning counterclockwise in G74",
+        ),
         ("M5\nG86 X1 Z-1 R1 P1", "Spindle not turning in G86"),
     ];
     for (block, msg) in cases {
         let line = 3 + block.lines().count() as u32;
         let (code, at, m) = error(L, &format!("G0 Z5\n{block}\nG94 M3"));
-        assert_eq!((code, at, m.as_str()), (Code::CannedCycle, line, msg), "{block}");
+        assert_eq!(
+            (code, at, m.as_str()),
+            (Code::CannedCycle, line, msg),
+            "{block}"
+        );
     }
 }
 
@@ -101,7 +127,11 @@ fn known_codes_that_stay_unsupported_say_why() {
     let cases = [
         (L, "G87 X1 Z-1 R1 I1 J0 K-0.5", "oriented spindle stop"),
         (L, "G88 X1 Z-1 R1 P1", "by hand"),
-        (L, "G76 P0.05 Z-1 I-0.075 J0.008 K0.045", "spindle synchronisation"),
+        (
+            L,
+            "G76 P0.05 Z-1 I-0.075 J0.008 K0.045",
+            "spindle synchronisation",
+        ),
         (L, "G33 Z-1 K0.1", "spindle-synchronised"),
         (L, "G33.1 Z-1 K0.1", "spindle-synchronised"),
         (L, "G70 Q1", "lathe cycles"),
@@ -117,7 +147,11 @@ fn known_codes_that_stay_unsupported_say_why() {
         (L, "G0 X#<_hal[motion.spindle-speed]>", "HAL pins"),
         (L, "#1 = #<_ini[traj]max_velocity>", "INI"),
         (Dialect::Siemens, "G81 X1 Z-1", "CYCLE81"),
-        (Dialect::Fanuc, "G76 X1 Z-1 R1 Q0.1", "oriented spindle stop"),
+        (
+            Dialect::Fanuc,
+            "G76 X1 Z-1 R1 Q0.1",
+            "oriented spindle stop",
+        ),
     ];
     for (d, block, why) in cases {
         let (code, line, m) = error(d, block);

@@ -83,7 +83,14 @@ fn cycle83_chip_removal_leaves_the_hole_and_returns_near_the_depth() {
     let m: Vec<(f64, bool)> = ends(&c, 3).iter().map(|e| (e.2, e.3)).collect();
     assert_eq!(
         m,
-        [(2.0, R), (-3.0, F), (2.0, R), (-2.5, R), (-5.0, F), (10.0, R)]
+        [
+            (2.0, R),
+            (-3.0, F),
+            (2.0, R),
+            (-2.5, R),
+            (-5.0, F),
+            (10.0, R)
+        ]
     );
     assert_eq!(
         events(&c, 3),
@@ -110,17 +117,53 @@ fn siemens_cycle_errors_are_at_their_line() {
         ("CYCLE81(, 0, 2, -5)", Code::MissingWord, "RTP"),
         ("CYCLE81(10, , 2, -5)", Code::MissingWord, "RFP"),
         ("CYCLE81(10, 0, 2)", Code::MissingWord, "DP or DPR"),
-        ("CYCLE81(10, 0, 2, 5)", Code::CannedCycle, "below the reference plane"),
-        ("CYCLE81(-1, 0, 2, -5)", Code::CannedCycle, "retraction plane"),
-        ("CYCLE81(10, 0, 2, -5, 1, 2)", Code::MissingWord, "at most 5"),
+        (
+            "CYCLE81(10, 0, 2, 5)",
+            Code::CannedCycle,
+            "below the reference plane",
+        ),
+        (
+            "CYCLE81(-1, 0, 2, -5)",
+            Code::CannedCycle,
+            "retraction plane",
+        ),
+        (
+            "CYCLE81(10, 0, 2, -5, 1, 2)",
+            Code::MissingWord,
+            "at most 5",
+        ),
         ("CYCLE81(10, 0, _X, -5)", Code::Unsupported, "only numbers"),
         ("CYCLE83(10, 0, 2, -5)", Code::MissingWord, "FDEP or FDPR"),
-        ("CYCLE83(10, 0, 2, -5, , -2, , 1)", Code::Unsupported, "degression"),
-        ("CYCLE83(10, 0, 2, -5, , -2, , , , , , 2)", Code::Unsupported, "VARI=2"),
-        ("CYCLE83(10, 0, 2, -5, , -2, , , , , , , 1)", Code::Unsupported, "_AXN"),
-        ("CYCLE83(10, 0, 2, -5, , -2, , , , , 2)", Code::CannedCycle, "FRF"),
-        ("G93\nCYCLE81(10, 0, 2, -5)", Code::CannedCycle, "inverse-time"),
-        ("CYCLE81(10, 0, 2, -5) CYCLE82(10, 0, 2, -5)", Code::CannedCycle, "one drilling"),
+        (
+            "CYCLE83(10, 0, 2, -5, , -2, , 1)",
+            Code::Unsupported,
+            "degression",
+        ),
+        (
+            "CYCLE83(10, 0, 2, -5, , -2, , , , , , 2)",
+            Code::Unsupported,
+            "VARI=2",
+        ),
+        (
+            "CYCLE83(10, 0, 2, -5, , -2, , , , , , , 1)",
+            Code::Unsupported,
+            "_AXN",
+        ),
+        (
+            "CYCLE83(10, 0, 2, -5, , -2, , , , , 2)",
+            Code::CannedCycle,
+            "FRF",
+        ),
+        (
+            "G93\nCYCLE81(10, 0, 2, -5)",
+            Code::CannedCycle,
+            "inverse-time",
+        ),
+        (
+            "CYCLE81(10, 0, 2, -5) CYCLE82(10, 0, 2, -5)",
+            Code::CannedCycle,
+            "one drilling",
+        ),
     ];
     for (body, code, why) in cases {
         let (c, d) = run(S, &prog(body));
