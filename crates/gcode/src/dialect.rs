@@ -44,9 +44,10 @@ impl Dialect {
 ///
 /// Heuristics, strongest first; each hit adds to the dialect's score, the highest score wins,
 /// ties and no hits give LinuxCNC:
-/// - Siemens: a `%_N_` header, `;$PATH=`, the keywords `BSPLINE`, `CYCLE832`, `SOFT`, `BRISK`,
-///   `FFWON`, `DYNNORM`..`DYNFINISH`, `COMPCAD`/`COMPON`/`COMPCURV`, `TRAORI`, `MSG(`, or a
-///   `NAME=` address such as `SD=`, `PL=`, `ADIS=`, `CTOL=`.
+/// - Siemens: a `%_N_` header, `;$PATH=`, the keywords `BSPLINE`, `CYCLE832`, `CYCLE81(` to
+///   `CYCLE83(`, `MCALL`, `SOFT`, `BRISK`, `FFWON`, `DYNNORM`..`DYNFINISH`,
+///   `COMPCAD`/`COMPON`/`COMPCURV`, `TRAORI`, `MSG(`, or a `NAME=` address such as `SD=`,
+///   `PL=`, `ADIS=`, `CTOL=`.
 /// - Fanuc: a line starting with `O` and digits (program number), `G06.2`/`G6.2` followed by
 ///   bare `K` lines, `G05 P10000`, `G05.1 Q1`, `M98`/`M99`.
 /// - LinuxCNC: `#<` named parameters, `o<` or `oNNN sub|call|if|while` words, `G5.2`, `G64 P`.
@@ -89,6 +90,10 @@ pub fn detect(head: &[u8]) -> Dialect {
     for kw in [
         &b"BSPLINE"[..],
         b"CYCLE832",
+        b"CYCLE81(",
+        b"CYCLE82(",
+        b"CYCLE83(",
+        b"MCALL",
         b"SOFT",
         b"BRISK",
         b"FFWON",
@@ -159,6 +164,10 @@ mod tests {
         assert_eq!(detect(b"%_N_PART_MPF\nG1 X10\n"), Dialect::Siemens);
         assert_eq!(detect(b"G1 X0\nBSPLINE SD=3 X1 PL=1\n"), Dialect::Siemens);
         assert_eq!(detect(b"CYCLE832(0.01,_FINISH,1)\n"), Dialect::Siemens);
+        assert_eq!(
+            detect(b"G0 X10 Y10\nMCALL CYCLE81(10, 0, 2, -5)\nX20\nMCALL\n"),
+            Dialect::Siemens
+        );
         assert_eq!(detect(b"%\nO1000 (PART)\nG01 X0\n"), Dialect::Fanuc);
         assert_eq!(
             detect(b"G05 P10000\nG06.2 P4 K0. X0 Y0\nK1.\n"),
