@@ -440,3 +440,34 @@ fn the_expansion_is_made_while_the_commands_are_taken() {
     }
     assert_eq!(interp.position()[0], 5000.0);
 }
+
+#[test]
+fn a_cycle_in_a_subroutine_file_is_reported_at_the_call() {
+    let dir = std::env::temp_dir().join(std::format!("contour-cycles-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("drill.ngc"),
+        "o<drill> sub\nG98 G83 X#1 Z-5 R1 Q1 L2\nG80\no<drill> endsub\n",
+    )
+    .unwrap();
+    let config = InterpConfig {
+        subroutine_path: std::vec![dir.to_string_lossy().into_owned()],
+        ..InterpConfig::default()
+    };
+    let src = "G21 G90 F600\nG0 X0 Y0 Z10\no<drill> call [5]\nG0 X0\nM2\n";
+    let c: Vec<Command> = Program::new(src.as_bytes(), L, config)
+        .filter_map(|o| match o {
+            Output::Command(c) => Some(c),
+            Output::Diagnostic(d) => panic!("{d}"),
+        })
+        .collect();
+    let m = moves(&c);
+    // The same hole twice (G90, L2), five pecks of three moves each, all on the call's line 3;
+    // the second hole has no move in the plane.
+    assert_eq!(
+        m.iter().filter(|m| m.line == 3).count(),
+        (2 + 5 * 3 + 2) + (1 + 5 * 3 + 2)
+    );
+    assert!(m.iter().all(|m| [2, 3, 4].contains(&m.line)));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
