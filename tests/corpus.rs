@@ -117,6 +117,7 @@ fn accepted_programs_have_only_unsupported_errors() {
     let Some(root) = corpus() else { return };
     let mut checked = 0;
     let mut moves = 0;
+    let mut failing = Vec::new();
     for path in programs(&root) {
         let rel = path
             .strip_prefix(&root)
@@ -128,6 +129,9 @@ fn accepted_programs_have_only_unsupported_errors() {
         }
         let r = run(&path, false);
         let errors: Vec<&Diagnostic> = r.diags.iter().filter(|d| d.is_error()).collect();
+        if let Some(first) = errors.first() {
+            failing.push(format!("{rel}: {first}"));
+        }
         if let Some((_, code)) = LINUXCNC_REJECTS.iter().find(|(f, _)| *f == rel) {
             assert!(
                 errors.iter().any(|d| d.code == *code),
@@ -158,6 +162,14 @@ fn accepted_programs_have_only_unsupported_errors() {
             .filter(|c| matches!(c, Command::Move(_)))
             .count();
         checked += 1;
+    }
+    // `cargo test --test corpus -- --nocapture` shows the count and the first error of each.
+    println!(
+        "{} of {checked} corpus programs check clean; the others, with their first error:",
+        checked - failing.len()
+    );
+    for f in &failing {
+        println!("  {f}");
     }
     assert!(checked >= 150, "only {checked} programs found");
     assert!(moves > 300_000, "only {moves} moves");
