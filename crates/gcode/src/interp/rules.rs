@@ -130,9 +130,10 @@ impl Interpreter {
                 }
             }
         }
-        // E belongs to G76 and M66-M68 (unsupported codes: M codes fail while reading).
+        // E belongs to G76 and M66-M68: with an unsupported code on the line, that code's
+        // error is given (M codes fail while reading).
         if let Some(at) = w.at(Address::Letter(b'E'))
-            && !w.has_g(760)
+            && !w.g.iter().any(|&(g, _)| g_unsupported(self.dialect, g).is_some())
         {
             return Err(ctx.err(
                 Code::UnknownWord,

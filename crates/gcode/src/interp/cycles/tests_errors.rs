@@ -144,6 +144,7 @@ fn known_codes_that_stay_unsupported_say_why() {
         (L, "M68 E0 Q1", "M68"),
         (L, "M66 P0 L3 Q5", "M66"),
         (L, "G76 P0.05 Z-1 E0.045", "G76"),
+        (L, "G70 Q1 E0", "lathe cycles"),
         (L, "G0 X#<_hal[motion.spindle-speed]>", "HAL pins"),
         (L, "#1 = #<_ini[traj]max_velocity>", "INI"),
         (Dialect::Siemens, "G81 X1 Z-1", "CYCLE81"),
