@@ -77,10 +77,15 @@ struct Hand {
 }
 
 impl Hand {
+    /// A cycle's move: none when the tool is there (the expansion leaves those out).
     fn go(&mut self, to: Axes, feed: bool) {
-        if to == self.at {
-            return;
+        if to != self.at {
+            self.line_to(to, feed);
         }
+    }
+
+    /// A programmed move, also of zero length.
+    fn line_to(&mut self, to: Axes, feed: bool) {
         let g = if feed { 1 } else { 0 };
         writeln!(self.text, "G{g} X{} Y{} Z{}", to[0], to[1], to[2]).unwrap();
         self.at = to;
@@ -242,7 +247,7 @@ fn programs(plane: usize, absolute: bool, blocks: &[Block]) -> (String, String) 
                         let mut to = hand.at;
                         to[a] = if absolute { step[0] } else { to[a] + step[0] };
                         to[b] = if absolute { step[1] } else { to[b] + step[1] };
-                        hand.go(to, false);
+                        hand.line_to(to, false);
                     }
                 }
             }
@@ -253,7 +258,7 @@ fn programs(plane: usize, absolute: bool, blocks: &[Block]) -> (String, String) 
                 for i in 0..3 {
                     to[i] = if absolute { v[i] } else { to[i] + v[i] };
                 }
-                hand.go(to, false);
+                hand.line_to(to, false);
                 active = None;
             }
             Block::Retract(on) => {

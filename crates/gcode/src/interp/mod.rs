@@ -165,9 +165,7 @@ impl Interpreter {
                 st.exact_stop_here = false;
                 self.state = st;
                 self.curve = curve;
-                if let Some(x) = self.cycle.as_mut() {
-                    x.set_tail(self.out.split_off(x.mark));
-                }
+                self.commit_cycle();
                 Ok(())
             }
             Err(e) => {
@@ -189,40 +187,16 @@ impl Interpreter {
         self.request.take()
     }
 
-    /// The next queued command, in program order. A canned cycle is expanded here, a hole
-    /// at a time: take a block's commands before executing the next one and a cycle of any
-    /// size keeps constant memory (executing first makes the rest of it at once).
+    /// The next queued command, in program order (a canned cycle is expanded here: see
+    /// [`Interpreter::next_cycle_command`]).
     pub fn pop_command(&mut self) -> Option<Command> {
-        if let Some(c) = self.out.pop_front() {
-            return Some(c);
-        }
-        let c = self.cycle.as_mut()?.next_command();
-        if c.is_none() {
-            self.cycle = None;
-        }
-        c
+        self.out.pop_front().or_else(|| self.next_cycle_command())
     }
 
     /// The queue of executed commands not yet taken, without the rest of a canned cycle
-    /// still being expanded (see [`Interpreter::relabel_cycle`]).
+    /// still being expanded.
     pub fn commands(&mut self) -> &mut VecDeque<Command> {
         &mut self.out
-    }
-
-    /// Gives the commands of the canned cycle still being expanded `line` and `span`.
-    pub fn relabel_cycle(&mut self, line: u32, span: Span) {
-        if let Some(x) = self.cycle.as_mut() {
-            x.relabel(line, span);
-        }
-    }
-
-    /// Expands the rest of a pending canned cycle into the queue.
-    fn flush_cycle(&mut self) {
-        if let Some(mut x) = self.cycle.take() {
-            while let Some(c) = x.next_command() {
-                self.out.push_back(c);
-            }
-        }
     }
 
     /// Ends the program: closes an open BSPLINE, reports an unfinished G5.2/G6.2 curve.
@@ -341,8 +315,7 @@ impl Interpreter {
                     });
                     self.event(ctx, Event::Message(text.unwrap_or_default()));
                 }
-                // Drilling cycles run after the block's motion.
-                Procedure::Cycle81 | Procedure::Cycle82 | Procedure::Cycle83 => {}
+                Procedure::Cycle81 | Procedure::Cycle82 | Procedure::Cycle83 => {} // after motion
                 Procedure::Cycle832 => state::cycle832(st, &call.args).map_err(|m| {
                     ctx.err(
                         Code::MissingWord,
@@ -482,9 +455,7 @@ impl Interpreter {
         } else {
             self.motion(ctx, w, st, curve, g53, bspline_kw)?;
         }
-        if self.dialect == Dialect::Siemens {
-            self.siemens_cycles(ctx, w, st, axes_given)?;
-        }
+        self.siemens_cycles(ctx, w, st, axes_given)?;
         // Stops, program end, subprogram call and return.
         for i in 0..w.m.len() {
             match w.m[i].0 {
@@ -624,11 +595,7 @@ impl Interpreter {
             st.motion = Motion::Bspline;
         }
         if let Motion::Cycle(code) = st.motion {
-            if explicit.is_none() && !w.has_unused_axes() {
-                return Ok(());
-            }
-            let continues = before == st.motion && !w.has_g(800);
-            return self.canned_cycle(ctx, w, st, code, continues);
+            return self.cycle_block(ctx, w, st, code, explicit.is_some(), before);
         }
         let has_axes = w.has_unused_axes();
         let starts_curve = matches!(st.motion, Motion::Nurbs52 | Motion::Nurbs62)
@@ -678,8 +645,7 @@ impl Interpreter {
                 self.push_move(st, Move { feed, ..mv });
                 Ok(())
             }
-            // Handled above.
-            Motion::Cycle(_) => Ok(()),
+            Motion::Cycle(_) => Ok(()), // run above
             Motion::Nurbs52 | Motion::Nurbs62 | Motion::Bspline => {
                 if st.feed_mode != FeedMode::PerMinute
                     && (self.dialect == Dialect::Fanuc || st.motion == Motion::Nurbs62)

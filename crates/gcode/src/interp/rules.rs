@@ -133,7 +133,10 @@ impl Interpreter {
         // E belongs to G76 and M66-M68: with an unsupported code on the line, that code's
         // error is given (M codes fail while reading).
         if let Some(at) = w.at(Address::Letter(b'E'))
-            && !w.g.iter().any(|&(g, _)| g_unsupported(self.dialect, g).is_some())
+            && !w
+                .g
+                .iter()
+                .any(|&(g, _)| g_unsupported(self.dialect, g).is_some())
         {
             return Err(ctx.err(
                 Code::UnknownWord,

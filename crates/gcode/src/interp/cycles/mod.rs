@@ -23,7 +23,67 @@ mod tests_siemens;
 pub(crate) use expand::Expansion;
 pub use siemens::SiemensCycle;
 
+use super::state::{Motion, State};
+use super::words::Words;
+use super::{BlockResult, Ctx, Interpreter};
+use crate::command::Command;
+use crate::diag::Span;
 use alloc::rc::Rc;
+
+impl Interpreter {
+    /// A block in cycle mode `code` (`before`: the motion mode before the block): the cycle
+    /// runs when the block names it or has axis words; it continues (sticky words) when the
+    /// same cycle was in effect and no G80 is on the line.
+    pub(super) fn cycle_block(
+        &mut self,
+        ctx: &Ctx<'_>,
+        w: &mut Words,
+        st: &mut State,
+        code: CycleCode,
+        named: bool,
+        before: Motion,
+    ) -> BlockResult {
+        if !named && !w.has_unused_axes() {
+            return Ok(());
+        }
+        let continues = before == st.motion && !w.has_g(800);
+        self.canned_cycle(ctx, w, st, code, continues)
+    }
+
+    /// The next command of the canned cycle being expanded. The expansion makes a hole (or a
+    /// peck) at a time: when a block's commands are taken before the next block executes (as
+    /// the runner does), a cycle of any size keeps constant memory.
+    pub fn next_cycle_command(&mut self) -> Option<Command> {
+        let c = self.cycle.as_mut()?.next_command();
+        if c.is_none() {
+            self.cycle = None;
+        }
+        c
+    }
+
+    /// Gives the commands of the canned cycle still being expanded `line` and `span`.
+    pub fn relabel_cycle(&mut self, line: u32, span: Span) {
+        if let Some(x) = self.cycle.as_mut() {
+            x.relabel(line, span);
+        }
+    }
+
+    /// Expands the rest of a pending canned cycle into the queue (before the next block).
+    pub(super) fn flush_cycle(&mut self) {
+        if let Some(mut x) = self.cycle.take() {
+            while let Some(c) = x.next_command() {
+                self.out.push_back(c);
+            }
+        }
+    }
+
+    /// The block committed: the commands it queued after its cycle follow the cycle.
+    pub(super) fn commit_cycle(&mut self) {
+        if let Some(x) = self.cycle.as_mut() {
+            x.set_tail(self.out.split_off(x.mark));
+        }
+    }
+}
 
 /// The canned cycle a motion mode runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

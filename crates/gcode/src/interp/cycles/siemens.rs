@@ -103,6 +103,9 @@ impl Interpreter {
         st: &mut State,
         axes: bool,
     ) -> BlockResult {
+        if self.dialect != Dialect::Siemens {
+            return Ok(());
+        }
         let block = ctx.block;
         let mut calls = block.calls.iter().filter(|c| {
             matches!(

@@ -456,8 +456,8 @@ fn a_cycle_in_a_subroutine_file_is_reported_at_the_call() {
     };
     let src = "G21 G90 F600\nG0 X0 Y0 Z10\no<drill> call [5]\nG0 X0\nM2\n";
     let c: Vec<Command> = Program::new(src.as_bytes(), L, config)
-        .filter_map(|o| match o {
-            Output::Command(c) => Some(c),
+        .map(|o| match o {
+            Output::Command(c) => c,
             Output::Diagnostic(d) => panic!("{d}"),
         })
         .collect();
