@@ -31,10 +31,12 @@ impl Interpreter {
         let cycle_err = |at: At, msg: String| ctx.err(Code::CannedCycle, at, msg);
         for &l in b"ABC" {
             if let Some(at) = w.at(Address::Letter(l)) {
+                // LinuxCNC's texts: "an a", "a b", "a c".
+                let article = if l == b'A' { "an" } else { "a" };
                 let name = (l as char).to_ascii_lowercase();
                 return Err(cycle_err(
                     at,
-                    format!("Cannot put an {name} in canned cycle"),
+                    format!("Cannot put {article} {name} in canned cycle"),
                 ));
             }
         }

@@ -70,6 +70,7 @@ fn impossible_cycles_are_canned_cycle_errors() {
             "L (the number of repeats) must be a non-negative integer",
         ),
         ("G81 X1 Z-1 R1 A90", "Cannot put an a in canned cycle"),
+        ("G81 X1 Z-1 R1 C90", "Cannot put a c in canned cycle"),
         ("G82 X1 Z-1 R1 P-1", "Dwell time must not be negative"),
         (
             "G93 G81 X1 Z-1 R1 F10",
