@@ -45,6 +45,8 @@ const GOOD: &[Good] = &[
     ("subroutines-loops.ngc", Dialect::LinuxCnc, &[]),
     ("fanuc-subprograms.nc", Dialect::Fanuc, &[]),
     ("cutter-comp.ngc", Dialect::LinuxCnc, &[]),
+    ("canned-cycles.ngc", Dialect::LinuxCnc, &[]),
+    ("siemens-drilling.mpf", Dialect::Siemens, &[]),
 ];
 
 /// Diagnostics in good samples that are contour bugs or gaps, as `(file, line, code)`.

@@ -14,6 +14,7 @@ impl Interpreter {
             || self.curve.is_some()
             || self.state.comp.is_some()
             || !self.comp.is_idle()
+            || self.state.cycle.modal_call.is_some()
             || !block.assigns.is_empty()
             || !block.keywords.is_empty()
             || !block.calls.is_empty()

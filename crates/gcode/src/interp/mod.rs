@@ -10,6 +10,7 @@ mod cfmt;
 mod codes;
 mod comp;
 mod curve;
+mod cycles;
 mod fast;
 mod modal;
 mod nurbs;
@@ -73,6 +74,8 @@ pub struct Interpreter {
     fast_path: bool,
     /// What the last block asked of the control flow (M73, M98, M99).
     request: Option<oword::FlowRequest>,
+    /// The canned cycle of the last block, expanded while its commands are taken.
+    cycle: Option<Box<cycles::Expansion>>,
 }
 
 impl Interpreter {
@@ -93,6 +96,7 @@ impl Interpreter {
             ended: false,
             fast_path: true,
             request: None,
+            cycle: None,
         }
     }
 
@@ -137,6 +141,7 @@ impl Interpreter {
     /// or [`Interpreter::commands`]); warnings go to `diags`. On error the block has no effect:
     /// nothing is queued and the error is returned.
     pub fn execute(&mut self, block: &Block, diags: &mut Vec<Diagnostic>) -> BlockResult {
+        self.flush_cycle();
         if self.ended || block.percent || self.try_fast(block) {
             return Ok(());
         }
@@ -165,12 +170,14 @@ impl Interpreter {
                 st.exact_stop_here = false;
                 self.state = st;
                 self.curve = curve;
+                self.commit_cycle();
                 Ok(())
             }
             Err(e) => {
                 self.out.truncate(mark);
                 self.comp = comp;
                 self.request = None;
+                self.cycle = None;
                 // A broken curve is dropped as a whole; its remaining blocks are skipped.
                 if let Some(mut c) = curve {
                     c.poison();
@@ -186,12 +193,14 @@ impl Interpreter {
         self.request.take()
     }
 
-    /// The next queued command, in program order.
+    /// The next queued command, in program order (a canned cycle is expanded here: see
+    /// [`Interpreter::next_cycle_command`]).
     pub fn pop_command(&mut self) -> Option<Command> {
-        self.out.pop_front()
+        self.out.pop_front().or_else(|| self.next_cycle_command())
     }
 
-    /// The queue of executed commands not yet taken.
+    /// The queue of executed commands not yet taken, without the rest of a canned cycle
+    /// still being expanded.
     pub fn commands(&mut self) -> &mut VecDeque<Command> {
         &mut self.out
     }
@@ -199,6 +208,7 @@ impl Interpreter {
     /// Ends the program: closes an open BSPLINE, reports an unfinished G5.2/G6.2 curve, lets
     /// the move that cutter compensation holds back go out.
     pub fn finish(&mut self, last_line: u32) -> BlockResult {
+        self.flush_cycle();
         self.comp.flush(&mut self.out);
         let Some(curve) = self.curve.take() else {
             return Ok(());
@@ -279,7 +289,7 @@ impl Interpreter {
         curve: &mut Option<Box<Curve>>,
     ) -> BlockResult {
         for &(g, at) in &w.g {
-            if let Some(why) = g_unsupported(g) {
+            if let Some(why) = g_unsupported(self.dialect, g) {
                 return Err(ctx.err(Code::Unsupported, at, format!("G{}: {why}", fmt_code(g))));
             }
         }
@@ -314,6 +324,7 @@ impl Interpreter {
                     });
                     self.event(ctx, Event::Message(text.unwrap_or_default()));
                 }
+                Procedure::Cycle81 | Procedure::Cycle82 | Procedure::Cycle83 => {} // after motion
                 Procedure::Cycle832 => state::cycle832(st, &call.args).map_err(|m| {
                     ctx.err(
                         Code::MissingWord,
@@ -431,6 +442,7 @@ impl Interpreter {
                 Keyword::Compcurv => st.compressor = Compressor::Curvature,
                 Keyword::Compcad => st.compressor = Compressor::Cad,
                 Keyword::Compof => st.compressor = Compressor::Off,
+                Keyword::Mcall => {}
             }
         }
         // Dwell.
@@ -442,6 +454,7 @@ impl Interpreter {
         self.apply_modal_codes(ctx, w, st)?;
         // Group 0 codes that move or set offsets, then motion.
         let g53 = w.has_g(530);
+        let axes_given = w.has_axes();
         if let Some(&(g, _)) = w.g.iter().find(|(g, _)| matches!(g, 280 | 300)) {
             self.home(ctx, w, st, g)?;
         } else if let Some(&(_, at)) = w.g.iter().find(|(g, _)| *g == 100) {
@@ -451,6 +464,7 @@ impl Interpreter {
         } else {
             self.motion(ctx, w, st, curve, g53, bspline_kw)?;
         }
+        self.siemens_cycles(ctx, w, st, axes_given)?;
         // Stops, program end, subprogram call and return.
         for i in 0..w.m.len() {
             match w.m[i].0 {
@@ -527,6 +541,7 @@ impl Interpreter {
         g53: bool,
         bspline_kw: bool,
     ) -> BlockResult {
+        let before = st.motion;
         let explicit =
             w.g.iter()
                 .find(|(g, _)| g_group(self.dialect, *g) == Some(Group::Motion) && *g != 800)
@@ -588,6 +603,9 @@ impl Interpreter {
         if bspline_kw {
             st.motion = Motion::Bspline;
         }
+        if let Motion::Cycle(code) = st.motion {
+            return self.cycle_block(ctx, w, st, code, explicit.is_some(), before);
+        }
         let has_axes = w.has_unused_axes();
         let starts_curve = matches!(st.motion, Motion::Nurbs52 | Motion::Nurbs62)
             && (explicit.is_some() || has_axes || w.has(b'K'));
@@ -634,6 +652,7 @@ impl Interpreter {
                 self.push_move(ctx, st, Move { feed, ..mv })?;
                 Ok(())
             }
+            Motion::Cycle(_) => Ok(()), // run above
             Motion::Nurbs52 | Motion::Nurbs62 | Motion::Bspline => {
                 if st.feed_mode != FeedMode::PerMinute
                     && (self.dialect == Dialect::Fanuc || st.motion == Motion::Nurbs62)
@@ -751,6 +770,7 @@ impl Ctx<'_> {
             EvalError::Undefined(m) => self.err(Code::ParamUndefined, at, m),
             EvalError::Range(m) => self.err(Code::ParamRange, at, m),
             EvalError::Domain(m) => self.err(Code::MathDomain, at, m),
+            EvalError::Unsupported(m) => self.err(Code::Unsupported, at, m),
         }
     }
 }

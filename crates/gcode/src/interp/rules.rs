@@ -130,6 +130,20 @@ impl Interpreter {
                 }
             }
         }
+        // E belongs to G76 and M66-M68: with an unsupported code on the line, that code's
+        // error is given (M codes fail while reading).
+        if let Some(at) = w.at(Address::Letter(b'E'))
+            && !w
+                .g
+                .iter()
+                .any(|&(g, _)| g_unsupported(self.dialect, g).is_some())
+        {
+            return Err(ctx.err(
+                Code::UnknownWord,
+                at,
+                "E word without a code that takes it (only G76 and M66-M68 take E)",
+            ));
+        }
         if w.m.len() > 4 {
             return Err(ctx.err(
                 Code::TooManyM,
