@@ -13,7 +13,7 @@ use contour::gcode::Dialect;
 use contour::gcode::command::Command as GCommand;
 use contour::gcode::program::{Output as GOutput, Program};
 use contour::machine::Machine;
-use contour::plan::{Limits, Path};
+use contour::plan::Path;
 use serde_json::Value;
 use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::os::unix::net::UnixStream;
@@ -603,23 +603,6 @@ fn departs_at(received: &str, reference: &str, acts: u64) {
     );
 }
 
-/// The built-in machine's axis limits.
-fn machine_limits(m: &Machine) -> Limits {
-    let mut l = Limits {
-        velocity: [0.0; 6],
-        rapid: [0.0; 6],
-        acceleration: [0.0; 6],
-        jerk: [0.0; 6],
-    };
-    for (i, a) in [m.axes.x, m.axes.y, m.axes.z].iter().enumerate() {
-        l.velocity[i] = a.max_velocity_mm_s;
-        l.rapid[i] = a.max_rapid_mm_s;
-        l.acceleration[i] = a.max_acceleration_mm_s2;
-        l.jerk[i] = a.max_jerk_mm_s3;
-    }
-    l
-}
-
 /// Runs the verifier over the received trace of `program` (on the built-in machine): every
 /// limit (jerk to 1 %), the path tolerance and, when `ends` is set, the end point.
 fn assert_verified(program: &str, trace: &str, ends: bool) {
@@ -634,7 +617,7 @@ fn assert_verified(program: &str, trace: &str, ends: bool) {
         .iter()
         .map(|c| [c[1], c[2], c[3], 0.0, 0.0, 0.0])
         .collect();
-    let report = contour::plan::verify::verify(&samples, PERIOD_S, &path, &machine_limits(&m));
+    let report = contour::plan::verify::verify(&samples, PERIOD_S, &path, &m.axis_limits());
     let end_mm = if ends { 1e-9 } else { f64::INFINITY };
     if let Err(v) = report.within(1e-6, 1e-6, 0.01, m.tolerance.path_mm + 1e-6, end_mm) {
         panic!("{v:?}");

@@ -59,7 +59,7 @@ pub(crate) fn has_rotary(m: &Machine) -> bool {
 
 /// The servo parameters and limits the simulation runs with.
 fn sim_config(m: &Machine, late_after_us: f64) -> SimConfig {
-    let limits = crate::simulate::limits_of(m);
+    let limits = m.axis_limits();
     let mut max_velocity = [0.0; AXES];
     for (v, (feed, rapid)) in max_velocity
         .iter_mut()

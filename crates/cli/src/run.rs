@@ -19,7 +19,6 @@
 //! never from the system allocator; the summary's `alloc` reports the pool allocations and
 //! any fallback to the system allocator (a nonzero `fallbacks` is printed as a warning).
 
-use crate::simulate::machine_limits;
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
 use contour_interp::rt_alloc::LoopAlloc;
 use contour_interp::{
@@ -128,10 +127,10 @@ fn plan(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
         inputs,
         ..
     } = crate::simulate::read_program(file, args)?;
-    let ml = machine_limits(&m);
+    let ml = m.planner_limits();
     let offline = plan_all(inputs, ml, m.interpolator.lookahead_blocks as usize).map_err(|e| {
         eprintln!(
-            "{}:{}: error: cannot plan: {:?}",
+            "{}:{}: error: cannot plan: {}",
             file.display(),
             e.line,
             e.error

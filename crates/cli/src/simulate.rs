@@ -11,9 +11,7 @@ use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
 use contour_gcode::Severity;
 use contour_gcode::command::Command;
 use contour_gcode::program::Output;
-use contour_machine::DynamicsMode;
 use contour_machine::Machine;
-use contour_plan::ceiling::{DynamicsTable, MachineLimits};
 use contour_plan::compress::SmoothingStats;
 use contour_plan::offline::{Builder, Input, Offline, plan_all, sample, sample_count};
 use contour_plan::verify::verify_executed;
@@ -22,48 +20,6 @@ use serde_json::json;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path as FsPath, PathBuf};
-
-/// The planner's view of the machine's axis limits.
-pub fn limits_of(m: &Machine) -> Limits {
-    let mut l = Limits {
-        velocity: [0.0; 6],
-        rapid: [0.0; 6],
-        acceleration: [0.0; 6],
-        jerk: [0.0; 6],
-    };
-    let axes = [
-        Some(m.axes.x),
-        Some(m.axes.y),
-        Some(m.axes.z),
-        m.axes.a,
-        m.axes.b,
-        m.axes.c,
-    ];
-    for (i, a) in axes.iter().enumerate() {
-        if let Some(a) = a {
-            l.velocity[i] = a.max_velocity_mm_s;
-            l.rapid[i] = a.max_rapid_mm_s;
-            l.acceleration[i] = a.max_acceleration_mm_s2;
-            l.jerk[i] = a.max_jerk_mm_s3;
-        }
-    }
-    l
-}
-
-/// The planner's view of the machine: limits, dynamics factors, period, chord tolerance.
-pub fn machine_limits(m: &Machine) -> MachineLimits {
-    let mut dynamics = DynamicsTable::default();
-    for (k, mode) in DynamicsMode::ALL.iter().enumerate() {
-        let f = m.dynamics.factors(*mode);
-        dynamics.factors[k] = (f.acceleration, f.jerk);
-    }
-    MachineLimits {
-        limits: limits_of(m),
-        dynamics,
-        period_s: f64::from(m.interpolator.period_us) * 1e-6,
-        chord_mm: m.tolerance.chord_mm,
-    }
-}
 
 /// A planned program.
 pub(crate) struct Planned {
@@ -112,7 +68,7 @@ pub(crate) fn read_program(file: &FsPath, args: &ProgramArgs) -> Result<Read, u8
         eprintln!("contour: {e}");
         EXIT_USAGE
     })?;
-    let mut builder = Builder::for_machine(machine_limits(&m));
+    let mut builder = Builder::for_machine(m.planner_limits());
     let mut blocks = 0;
     let mut failed = false;
     for item in program {
@@ -121,7 +77,7 @@ pub(crate) fn read_program(file: &FsPath, args: &ProgramArgs) -> Result<Read, u8
                 blocks += usize::from(matches!(c, Command::Move(_)));
                 if let Err(e) = builder.command(&c, m.gcode.arc_radius_tolerance_mm) {
                     eprintln!(
-                        "{}:{}: error: cannot build the path: {:?}",
+                        "{}:{}: error: cannot build the path: {}",
                         file.display(),
                         e.line,
                         e.error
@@ -172,7 +128,7 @@ fn plan_read(file: &FsPath, read: Read) -> Result<Planned, u8> {
             })
             .collect(),
     };
-    let ml = machine_limits(&m);
+    let ml = m.planner_limits();
     let window = m.interpolator.lookahead_blocks as usize;
     let planned = {
         let _planning = crate::progress::busy("planning");
@@ -180,14 +136,14 @@ fn plan_read(file: &FsPath, read: Read) -> Result<Planned, u8> {
     };
     let plan = planned.map_err(|e| {
         eprintln!(
-            "{}:{}: error: cannot plan: {:?}",
+            "{}:{}: error: cannot plan: {}",
             file.display(),
             e.line,
             e.error
         );
         EXIT_FAILED
     })?;
-    let rotary = m.axes.a.is_some() || m.axes.b.is_some() || m.axes.c.is_some();
+    let rotary = m.has_rotary_axes();
     Ok(Planned {
         programmed,
         path,
@@ -209,10 +165,10 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool, optimum: bool)
     };
     // The bound is taken on the planner's inputs: the path as executed (with its blends),
     // its exact stops and dwells, on the same machine, as the plan is.
-    let bound = program_lower_bound(&read.inputs, &machine_limits(&read.machine), 0.05);
+    let bound = program_lower_bound(&read.inputs, &read.machine.planner_limits(), 0.05);
     let optimum_s = if optimum {
         let _solving = crate::progress::busy("jerk-limited optimum");
-        let m = machine_limits(&read.machine);
+        let m = read.machine.planner_limits();
         match contour_optimum::optimum(&read.inputs, &m, &contour_optimum::Settings::default()) {
             Ok(o) => Some(o.duration_s),
             Err(e) => {
@@ -405,7 +361,7 @@ pub fn run_simulate(
             "ok": result.is_ok(),
         });
         if let Err(v) = result {
-            eprintln!("{}: verify failed: {v:?}", file.display());
+            eprintln!("{}: verify failed: {v}", file.display());
             code = EXIT_FAILED;
         }
     }

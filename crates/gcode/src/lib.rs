@@ -27,6 +27,7 @@ pub mod config;
 pub mod diag;
 pub mod dialect;
 pub mod interp;
+mod messages;
 pub mod number;
 pub mod parse;
 #[cfg(feature = "std")]

@@ -28,6 +28,8 @@ mod load;
 mod locate;
 mod machine;
 mod path;
+#[cfg(feature = "plan")]
+mod planner;
 mod raw;
 mod servo;
 mod suggest;

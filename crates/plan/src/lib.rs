@@ -25,6 +25,7 @@ pub mod corner;
 mod fit;
 pub mod limits;
 pub mod lookahead;
+mod messages;
 pub mod offline;
 pub mod path;
 pub mod piece;

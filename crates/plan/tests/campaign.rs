@@ -248,7 +248,7 @@ fn the_campaign_plans_as_plan_all_does() {
         let Ok((_, inputs)) = run::read(&c.program, &c.machine) else {
             continue;
         };
-        let m = run::machine_limits(&c.machine);
+        let m = c.machine.planner_limits();
         let window = c.machine.interpolator.lookahead_blocks as usize;
         let ours = run::plan(inputs.clone(), m, window, &[]).unwrap();
         let theirs = contour_plan::offline::plan_all(inputs, m, window).unwrap();

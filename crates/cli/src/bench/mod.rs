@@ -39,7 +39,6 @@ mod breakdown;
 
 use crate::check::{machine, open};
 use crate::report::render;
-use crate::simulate::machine_limits;
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
 use breakdown::{Breakdown, CycleLog};
 use contour_gcode::program::{Output, Program};
@@ -125,7 +124,7 @@ fn plan<R: BufRead>(
     m: &Machine,
 ) -> Result<Planned, u8> {
     let name = file.map_or_else(|| "<built-in>".to_owned(), |f| f.display().to_string());
-    let mut builder = Builder::for_machine(machine_limits(m));
+    let mut builder = Builder::for_machine(m.planner_limits());
     let mut moves = 0;
     let mut failed = false;
     for item in program {
@@ -134,7 +133,7 @@ fn plan<R: BufRead>(
                 moves += usize::from(matches!(c, contour_gcode::command::Command::Move(_)));
                 if let Err(e) = builder.command(&c, m.gcode.arc_radius_tolerance_mm) {
                     eprintln!(
-                        "{name}:{}: error: cannot build the path: {:?}",
+                        "{name}:{}: error: cannot build the path: {}",
                         e.line, e.error
                     );
                     failed = true;
@@ -154,8 +153,8 @@ fn plan<R: BufRead>(
     }
     let (programmed, inputs) = builder.finish();
     let window = m.interpolator.lookahead_blocks as usize;
-    let plan = plan_all(inputs, machine_limits(m), window).map_err(|e| {
-        eprintln!("{name}:{}: error: cannot plan: {:?}", e.line, e.error);
+    let plan = plan_all(inputs, m.planner_limits(), window).map_err(|e| {
+        eprintln!("{name}:{}: error: cannot plan: {}", e.line, e.error);
         EXIT_FAILED
     })?;
     if plan.pieces.is_empty() || plan.duration_s <= 0.0 {
@@ -355,7 +354,7 @@ pub fn run(
         Ok(p) => p,
         Err(code) => return code,
     };
-    let period_s = machine_limits(&m).period_s;
+    let period_s = m.planner_limits().period_s;
     let axes = 3 + [m.axes.a, m.axes.b, m.axes.c]
         .iter()
         .filter(|a| a.is_some())

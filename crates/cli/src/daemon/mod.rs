@@ -32,7 +32,6 @@ pub use server::default_socket_path;
 
 use crate::EXIT_USAGE;
 use crate::axis_sim::load_machine;
-use crate::simulate::machine_limits;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -84,7 +83,7 @@ fn start(args: &DaemonArgs) -> Result<(), String> {
         let _ = std::fs::remove_file(&path);
     })?;
     let setup = motion::Setup {
-        limits: machine_limits(&m),
+        limits: m.planner_limits(),
         window_blocks: m.interpolator.lookahead_blocks as usize,
         period_us: m.interpolator.period_us,
         service: service.clone(),
@@ -105,7 +104,7 @@ fn start(args: &DaemonArgs) -> Result<(), String> {
             requests,
             interp: m.interp_config(),
             arc_radius_tolerance_mm: m.gcode.arc_radius_tolerance_mm,
-            limits: machine_limits(&m),
+            limits: m.planner_limits(),
         },
     );
     Ok(())

@@ -498,7 +498,7 @@ impl Motion {
                 a.plan_error = Some(json!({
                     "line": e.line, "col": 1, "start": 0, "end": 0,
                     "severity": "error", "code": "plan",
-                    "message": format!("cannot plan: {:?}", e.error),
+                    "message": format!("cannot plan: {}", e.error),
                 }));
                 a.inputs = None;
                 a.lead.receive(Logged::Finish);

@@ -152,7 +152,7 @@ fn stream<R: Read>(
                         error = Some(json!({
                             "line": e.line, "col": 1, "start": 0, "end": 0,
                             "severity": "error", "code": "path",
-                            "message": format!("cannot build the path: {:?}", e.error),
+                            "message": format!("cannot build the path: {}", e.error),
                         }));
                         break;
                     }

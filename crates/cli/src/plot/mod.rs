@@ -268,7 +268,7 @@ fn gather(args: &PlotArgs) -> Result<Plot, u8> {
                 title,
                 trace,
                 PlanInfo::default(),
-                crate::simulate::limits_of(&machine),
+                machine.axis_limits(),
                 None,
                 None,
             )

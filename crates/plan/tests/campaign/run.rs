@@ -14,8 +14,8 @@
 
 use contour_gcode::command::Dynamics;
 use contour_gcode::{Output, Program};
-use contour_machine::{DynamicsMode, Machine};
-use contour_plan::ceiling::{DynamicsTable, MachineLimits};
+use contour_machine::Machine;
+use contour_plan::ceiling::MachineLimits;
 use contour_plan::lookahead::Planner;
 use contour_plan::offline::{Builder, Input, sample, sample_count};
 use contour_plan::verify::{Check, verify_executed};
@@ -27,7 +27,7 @@ use std::fmt;
 pub const MAX_MOTION_S: f64 = 60.0;
 /// Axis names for the reports.
 const AXIS_NAMES: [&str; 6] = ["X", "Y", "Z", "A", "B", "C"];
-/// The DYN modes in the order of [`DynamicsTable::factors`].
+/// The DYN modes in the order of [`contour_plan::ceiling::DynamicsTable::factors`].
 const MODES: [Dynamics; 5] = [
     Dynamics::Norm,
     Dynamics::Pos,
@@ -35,38 +35,6 @@ const MODES: [Dynamics; 5] = [
     Dynamics::SemiFinish,
     Dynamics::Finish,
 ];
-
-/// The planner's view of the machine's axis limits (as `contour simulate` takes them).
-pub fn limits_of(m: &Machine) -> Limits {
-    let mut l = Limits {
-        velocity: [0.0; 6],
-        rapid: [0.0; 6],
-        acceleration: [0.0; 6],
-        jerk: [0.0; 6],
-    };
-    for (i, a) in [m.axes.x, m.axes.y, m.axes.z].iter().enumerate() {
-        l.velocity[i] = a.max_velocity_mm_s;
-        l.rapid[i] = a.max_rapid_mm_s;
-        l.acceleration[i] = a.max_acceleration_mm_s2;
-        l.jerk[i] = a.max_jerk_mm_s3;
-    }
-    l
-}
-
-/// The planner's view of the machine: limits, DYN factors, period, chord tolerance.
-pub fn machine_limits(m: &Machine) -> MachineLimits {
-    let mut dynamics = DynamicsTable::default();
-    for (k, mode) in DynamicsMode::ALL.iter().enumerate() {
-        let f = m.dynamics.factors(*mode);
-        dynamics.factors[k] = (f.acceleration, f.jerk);
-    }
-    MachineLimits {
-        limits: limits_of(m),
-        dynamics,
-        period_s: f64::from(m.interpolator.period_us) * 1e-6,
-        chord_mm: m.tolerance.chord_mm,
-    }
-}
 
 /// Which limits a violation broke.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -193,7 +161,7 @@ pub struct Passed {
 pub fn read(program: &str, machine: &Machine) -> Result<(Path, Vec<Input>), Failure> {
     let text = program.as_bytes();
     let dialect = contour_gcode::dialect::detect(text);
-    let mut b = Builder::for_machine(machine_limits(machine));
+    let mut b = Builder::for_machine(machine.planner_limits());
     for o in Program::new(text, dialect, machine.interp_config()) {
         match o {
             Output::Command(c) => b
@@ -375,7 +343,7 @@ pub fn check(
     controls: &[TimedControl],
 ) -> Result<Passed, Failure> {
     let (programmed, inputs) = read(program, machine)?;
-    let ml = machine_limits(machine);
+    let ml = machine.planner_limits();
     let window = machine.interpolator.lookahead_blocks as usize;
     let pieces = plan(inputs, ml, window, controls)?;
     if pieces.is_empty() {
