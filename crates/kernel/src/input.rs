@@ -122,6 +122,11 @@ impl InputStage {
         self.finished
     }
 
+    /// The machine's arc radius tolerance, mm.
+    pub fn arc_radius_tolerance_mm(&self) -> f64 {
+        self.arc_radius_tolerance_mm
+    }
+
     /// The end of the input so far.
     pub fn position(&self) -> Axes {
         self.position

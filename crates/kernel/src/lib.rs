@@ -24,6 +24,7 @@ mod shared;
 mod trace;
 
 pub use contour_interp::{FLAG_END, FLAG_STARVED, Output};
+pub use contour_plan::Sample;
 pub use cycle::Cycle;
 pub use error::KernelError;
 pub use kernel::Kernel;

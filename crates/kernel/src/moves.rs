@@ -12,6 +12,8 @@ use contour_gcode::command::{
 use contour_gcode::diag::Span;
 use contour_gcode::interp::uniform_knots;
 
+/// Smallest arc radius, mm (LinuxCNC's `RADIUS_TOLERANCE`).
+const MIN_RADIUS_MM: f64 = 0.00127;
 /// How far the first NURBS control point may lie from the start, mm.
 const NURBS_START_TOLERANCE_MM: f64 = 1e-9;
 
@@ -80,6 +82,24 @@ fn check_point(p: &Axes, what: &str, line: u32) -> Result<(), KernelError> {
     }
 }
 
+/// LinuxCNC's rule for an arc's radii, as the interpreter applies it to G2/G3 with a
+/// centre: both at least [`MIN_RADIUS_MM`], and their difference at most 100 times the
+/// machine's arc radius tolerance, or within it when above 0.1 % of the radius.
+fn check_radii(r1: f64, r2: f64, tolerance_mm: f64, line: u32) -> Result<(), KernelError> {
+    if !(r1 >= MIN_RADIUS_MM && r2 >= MIN_RADIUS_MM) {
+        return Err(KernelError::Argument(format!(
+            "line {line}: zero-radius arc (radii {r1} and {r2} mm)"
+        )));
+    }
+    let abs_err = (r1 - r2).abs();
+    if abs_err > 100.0 * tolerance_mm || (abs_err / r1.max(r2) > 0.001 && abs_err > tolerance_mm) {
+        return Err(KernelError::Argument(format!(
+            "line {line}: the radius to the end of the arc ({r2} mm) differs from the radius to its start ({r1} mm)"
+        )));
+    }
+    Ok(())
+}
+
 impl Kernel {
     /// How the junctions of the next direct moves are treated (`tpSetTermCond`): an exact
     /// stop after every move, the exact path (stops at corners), or blending within a
@@ -135,14 +155,16 @@ impl Kernel {
         center[i] = arc.center[i];
         center[j] = arc.center[j];
         center[n] = start[n];
-        let radius = |p: &Axes| (p[i] - center[i]).hypot(p[j] - center[j]);
+        let radius = |p: &Axes| libm::hypot(p[i] - center[i], p[j] - center[j]);
+        let (r1, r2) = (radius(&start), radius(&arc.end));
+        check_radii(r1, r2, self.input.arc_radius_tolerance_mm(), line)?;
         let geometry = Geometry::Arc(Arc {
             plane: arc.plane,
             center,
             clockwise: arc.clockwise,
             extra_turns: arc.extra_turns,
-            start_radius_mm: radius(&start),
-            end_radius_mm: radius(&arc.end),
+            start_radius_mm: r1,
+            end_radius_mm: r2,
         });
         self.push_move(arc.end, geometry, feed, line)
     }
