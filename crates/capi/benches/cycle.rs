@@ -4,7 +4,7 @@
 //!
 //! Run: `cargo bench -p contour-capi`.
 
-use contour::{ContourKernel, ContourSetpoint, ContourStatus};
+use contour_ffi::{ContourKernel, ContourSetpoint, ContourStatus};
 use contour_interp::channel;
 use contour_machine::Machine;
 use contour_plan::offline::{Builder, plan_all, sample_count};
@@ -34,7 +34,7 @@ fn handle(text: &[u8], m: &Machine, capacity: usize) -> *mut ContourKernel {
     let mut h = std::ptr::null_mut();
     // SAFETY: valid pointers and lengths; the handle is freed by the caller.
     unsafe {
-        let s = contour::contour_new_from_toml(
+        let s = contour_ffi::contour_new_from_toml(
             toml.as_ptr().cast(),
             toml.len(),
             capacity,
@@ -43,12 +43,12 @@ fn handle(text: &[u8], m: &Machine, capacity: usize) -> *mut ContourKernel {
         );
         assert_eq!(s, ContourStatus::Ok);
         assert_eq!(
-            contour::contour_push_program(h, text.as_ptr().cast(), text.len(), 0),
+            contour_ffi::contour_push_program(h, text.as_ptr().cast(), text.len(), 0),
             ContourStatus::Ok
         );
-        assert_eq!(contour::contour_finish(h), ContourStatus::Ok);
+        assert_eq!(contour_ffi::contour_finish(h), ContourStatus::Ok);
         assert_eq!(
-            contour::contour_plan_ahead(h, std::ptr::null_mut()),
+            contour_ffi::contour_plan_ahead(h, std::ptr::null_mut()),
             ContourStatus::Ok
         );
     }
@@ -94,12 +94,12 @@ fn bench_program(c: &mut Criterion, name: &str, file: &str) {
                 let start = Instant::now();
                 for k in 0..n {
                     // SAFETY: a live handle and a writable setpoint.
-                    black_box(unsafe { contour::contour_cycle(h, black_box(k), &mut sp) });
+                    black_box(unsafe { contour_ffi::contour_cycle(h, black_box(k), &mut sp) });
                     black_box(&sp);
                 }
                 total += start.elapsed();
                 // SAFETY: the handle from `handle`, freed once.
-                unsafe { contour::contour_free(h) };
+                unsafe { contour_ffi::contour_free(h) };
             }
             total
         })

@@ -5,7 +5,7 @@
 mod common;
 
 use common::*;
-use contour::*;
+use contour_ffi::*;
 use contour_gcode::command::{Command, Feed, Geometry, Move, Nurbs};
 use contour_machine::Machine;
 use contour_plan::Path;

@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use contour::ContourSetpoint;
+use contour_ffi::ContourSetpoint;
 use contour_gcode::{Output, Program};
 use contour_machine::Machine;
 use contour_plan::verify::verify;
@@ -73,8 +73,8 @@ fn overrides_slow_down_and_speed_up_within_the_limits() {
     k.finish();
     // SAFETY (in the closure): a live handle.
     let trace = k.run(200_000, |k, c| match c {
-        4000 => ok(unsafe { contour::contour_set_feed_override(k.0, 0.3) }),
-        16000 => ok(unsafe { contour::contour_set_feed_override(k.0, 1.5) }),
+        4000 => ok(unsafe { contour_ffi::contour_set_feed_override(k.0, 0.3) }),
+        16000 => ok(unsafe { contour_ffi::contour_set_feed_override(k.0, 1.5) }),
         _ => {}
     });
     assert!(k.is_done());
@@ -99,8 +99,8 @@ fn a_hold_stops_along_the_path_and_resume_finishes_the_program() {
     k.finish();
     // SAFETY (in the closure): a live handle.
     let trace = k.run(200_000, |k, c| match c {
-        5000 => ok(unsafe { contour::contour_hold(k.0) }),
-        9000 => ok(unsafe { contour::contour_resume(k.0) }),
+        5000 => ok(unsafe { contour_ffi::contour_hold(k.0) }),
+        9000 => ok(unsafe { contour_ffi::contour_resume(k.0) }),
         _ => {}
     });
     assert!(k.is_done());
@@ -131,7 +131,7 @@ fn an_abort_stops_and_new_input_runs_from_where_it_stopped() {
     for c in 0..20_000u64 {
         if c == 6000 {
             // SAFETY: a live handle.
-            ok(unsafe { contour::contour_abort(k.0) });
+            ok(unsafe { contour_ffi::contour_abort(k.0) });
         }
         ok(k.plan());
         trace.push(k.cycle(c));
@@ -146,12 +146,12 @@ fn an_abort_stops_and_new_input_runs_from_where_it_stopped() {
     );
     let mut idle = false;
     // SAFETY: a live handle and a writable bool.
-    ok(unsafe { contour::contour_is_idle(k.0, &mut idle) });
+    ok(unsafe { contour_ffi::contour_is_idle(k.0, &mut idle) });
     assert!(idle);
     let at = trace.last().unwrap().position;
     let mut from = [0.0; 6];
     // SAFETY: a live handle and 6 writable doubles.
-    ok(unsafe { contour::contour_position(k.0, &mut from) });
+    ok(unsafe { contour_ffi::contour_position(k.0, &mut from) });
     assert_eq!(from, at, "new input starts where the motion stopped");
     // Back to the origin with a direct move, then the end.
     ok(k.line([0.0; 6], 50.0, 100));
@@ -161,7 +161,7 @@ fn an_abort_stops_and_new_input_runs_from_where_it_stopped() {
         ok(k.plan());
         let sp = k.cycle(c);
         tail.push(sp);
-        if sp.flags & contour::CONTOUR_FLAG_END != 0 {
+        if sp.flags & contour_ffi::CONTOUR_FLAG_END != 0 {
             break;
         }
     }

@@ -1,4 +1,4 @@
-//! `include/contour.h` is what cbindgen generates from this crate now: a change to the ABI
+//! `include/contour.h` is what cbindgen generates from `contour-ffi` now: a change to the ABI
 //! without regenerating the header fails here. `CONTOUR_BLESS=1` rewrites the header.
 
 use std::path::Path;
@@ -9,7 +9,7 @@ fn the_checked_in_header_is_up_to_date() {
     let config = cbindgen::Config::from_file(dir.join("cbindgen.toml")).unwrap();
     let mut generated = Vec::new();
     cbindgen::Builder::new()
-        .with_crate(dir)
+        .with_crate(dir.join("../ffi"))
         .with_config(config)
         .generate()
         .expect("cbindgen parses the crate")

@@ -5,7 +5,7 @@
 mod common;
 
 use common::*;
-use contour::CONTOUR_FLAG_END;
+use contour_ffi::CONTOUR_FLAG_END;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 

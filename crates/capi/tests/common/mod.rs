@@ -1,7 +1,7 @@
 //! A safe wrapper over the C ABI for the tests, calling it exactly as C would.
 #![allow(dead_code)] // each test binary uses part of it
 
-use contour::*;
+use contour_ffi::*;
 use std::ptr::{null, null_mut};
 
 /// An owned handle.

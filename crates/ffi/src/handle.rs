@@ -37,6 +37,16 @@ impl ContourKernel {
     }
 }
 
+// The handle's sides are used from the planning and the real-time thread: both must be
+// `Send`, and the controls `Sync`.
+const _: () = {
+    const fn send<T: Send>() {}
+    const fn sync<T: Sync>() {}
+    send::<Kernel>();
+    send::<Cycle>();
+    sync::<Controls>();
+};
+
 thread_local! {
     /// The message of this thread's last failed call.
     static LAST_ERROR: RefCell<String> = const { RefCell::new(String::new()) };
