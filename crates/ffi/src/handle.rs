@@ -37,12 +37,15 @@ impl ContourKernel {
     }
 }
 
-// The handle's sides are used from the planning and the real-time thread: both must be
-// `Send`, and the controls `Sync`.
+// The real-time side goes to another thread: it must be `Send`, and the controls `Sync`.
+// The planning side is not `Send` (the interpreter shares parts of its state through `Rc`,
+// all of them inside the `Kernel`): the threading rule makes that sound, since planning
+// calls never overlap and the caller orders them (a C thread that takes over the planning
+// synchronises with the previous one, as it must for any non-thread-safe C object), so the
+// non-atomic counts are never touched by two threads at once.
 const _: () = {
     const fn send<T: Send>() {}
     const fn sync<T: Sync>() {}
-    send::<Kernel>();
     send::<Cycle>();
     sync::<Controls>();
 };
