@@ -59,7 +59,7 @@ pub unsafe extern "C" fn contour_new_from_toml(
         return fail(ContourStatus::NullPointer, "the machine text is NULL");
     };
     let machine = match std::str::from_utf8(text) {
-        Ok(t) => Machine::from_toml_str(t, "machine").map_err(KernelError::Machine),
+        Ok(t) => Machine::from_toml_str(t, "machine file").map_err(KernelError::Machine),
         Err(e) => Err(KernelError::Argument(format!(
             "the machine text is not UTF-8: {e}"
         ))),

@@ -27,7 +27,7 @@ pub enum KernelError {
 impl fmt::Display for KernelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            KernelError::Machine(e) => write!(f, "machine: {e}"),
+            KernelError::Machine(e) => e.fmt(f),
             KernelError::Program(d) => write!(f, "program: {d}"),
             KernelError::Path(e) => e.fmt(f),
             KernelError::Plan(e) => e.fmt(f),
