@@ -17,8 +17,10 @@ cargo build --quiet --release -p contour-capi --manifest-path "$root/Cargo.toml"
 if [ ! -x "$exe" ] || [ "$here/main.c" -nt "$exe" ] || [ "$lib" -nt "$exe" ] \
     || [ "$root/crates/capi/include/contour.h" -nt "$exe" ]; then
     mkdir -p "$(dirname "$exe")"
-    # The static library needs what Rust's standard library links on Linux.
+    # The static library needs what Rust's standard library links on Linux. Built beside
+    # and renamed into place, so that a run of the previous build is never disturbed.
     "${CC:-cc}" -std=c11 -O2 -Wall -Wextra -Werror -I "$root/crates/capi/include" \
-        "$here/main.c" "$lib" -lpthread -ldl -lm -lrt -lgcc_s -lc -o "$exe"
+        "$here/main.c" "$lib" -lpthread -ldl -lm -lrt -lgcc_s -lc -o "$exe.$$"
+    mv -f "$exe.$$" "$exe"
 fi
 exec "$exe" "$@"

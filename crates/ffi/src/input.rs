@@ -75,8 +75,8 @@ pub unsafe extern "C" fn contour_set_path_control(
 }
 
 /// A straight move to `end` (6 positions) at `feed_mm_s` (> 0) (`tpAddLine`); `line` is
-/// reported in the setpoints. The move's end corner waits for the next move (it may be
-/// blended) until `contour_flush` or `contour_finish`.
+/// reported in the setpoints. The move waits for the next (their corner may be blended)
+/// until `contour_flush` or `contour_finish`.
 ///
 /// # Safety
 /// `h` is a live handle; `end` points to 6 doubles. Planning thread.
@@ -219,17 +219,15 @@ pub unsafe extern "C" fn contour_add_stop(h: *mut ContourKernel, line: u32) -> C
     planning(h, |k| k.add_stop(line))
 }
 
-/// Makes the moves received final: the last one no longer waits for the next, so it is
-/// planned (ending at rest unless more moves come in time).
+/// Ends the moves received with an exact stop, so that they are planned at once: the last
+/// one no longer waits for the next (whose corner with it could be blended), and the motion
+/// lands exactly on its end (`contour_is_idle` then turns true). Later moves start there.
 ///
 /// # Safety
 /// `h` is a live handle. Planning thread.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn contour_flush(h: *mut ContourKernel) -> ContourStatus {
-    planning(h, |k| {
-        k.flush();
-        Ok(())
-    })
+    planning(h, |k| k.flush())
 }
 
 /// No input follows: once everything received has run, the cycle reports

@@ -107,9 +107,16 @@ impl InputStage {
         }
     }
 
-    /// Makes every move received final (the last one no longer waits for the next).
-    pub fn flush(&mut self) {
-        self.builder.finish();
+    /// Ends the moves received with an exact stop: the last one no longer waits for the
+    /// next, and the motion lands exactly on its end.
+    pub fn flush(&mut self) -> Result<(), KernelError> {
+        let span = contour_gcode::Span::default();
+        let stop = contour_gcode::command::Event::Stop;
+        self.push_command(&Command::Event {
+            line: 0,
+            span,
+            event: stop,
+        })
     }
 
     /// No input follows: the program ends once what was received has run.
@@ -140,6 +147,11 @@ impl InputStage {
                 return Ok(Some(input));
             }
             let Some(program) = self.program.as_mut() else {
+                if self.finished {
+                    // No more input: the last move is final.
+                    self.builder.finish();
+                    return Ok(self.builder.pop());
+                }
                 return Ok(None);
             };
             match program.next() {

@@ -126,16 +126,15 @@ impl Kernel {
         self.input.push_command(c)
     }
 
-    /// Makes the moves received final: the last one no longer waits for the next (whose
-    /// corner with it could be blended), so it is planned, ending at rest unless more
-    /// input comes in time.
-    pub fn flush(&mut self) {
-        self.input.flush();
+    /// Ends the direct moves received with an exact stop, so that they are planned at once:
+    /// the last one no longer waits for the next (whose corner with it could be blended),
+    /// and the motion lands exactly on its end. Moves pushed later start from rest there.
+    pub fn flush(&mut self) -> Result<(), KernelError> {
+        self.input.flush()
     }
 
     /// No input follows: once everything received has run, the cycle outputs the end.
     pub fn finish(&mut self) {
-        self.input.flush();
         self.input.finish();
     }
 
