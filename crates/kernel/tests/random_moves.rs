@@ -294,6 +294,8 @@ proptest! {
     #![proptest_config(ProptestConfig {
         cases: 24,
         rng_seed: RngSeed::Fixed(17),
+        // The cases are fixed; failures found are kept as the tests above, not in a file.
+        failure_persistence: None,
         ..ProptestConfig::default()
     })]
 
