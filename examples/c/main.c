@@ -168,8 +168,12 @@ int main(int argc, char **argv) {
     return 0;
 
 failed:
-    report(program_path, s);
-    if (realtime) { atomic_store(&planner.stop, true); pthread_join(thread, NULL); }
+    if (realtime) {
+        atomic_store(&planner.stop, true);
+        pthread_join(thread, NULL);
+    }
+    /* A failure of the planning thread was reported there (the message is per thread). */
+    if (!realtime || atomic_load(&planner.status) == CONTOUR_STATUS_OK) report(program_path, s);
     fclose(out);
     remove(out_path); /* as contour simulate: no trace of a program that fails */
     contour_free(h);
