@@ -109,6 +109,7 @@ fn a_nurbs_ends_on_its_last_control_point_within_the_limits() {
             feed_forward: false,
             smoothing_mm: 0.0,
         },
+        programmed: None,
     };
     let _ = Command::Move(mv.clone());
     let mut path = Path::default();
@@ -139,8 +140,8 @@ fn failures_are_statuses_with_messages() {
         ..ContourMachineLimits::default()
     };
     let mut h = null_mut();
-    // SAFETY: valid pointers.
     assert_eq!(
+        // SAFETY: valid pointers.
         unsafe { contour_new(&limits, 8, null(), &mut h) },
         ContourStatus::Machine
     );

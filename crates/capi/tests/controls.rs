@@ -71,10 +71,15 @@ fn overrides_slow_down_and_speed_up_within_the_limits() {
     let k = K::builtin(CAPACITY);
     ok(k.program(PROGRAM));
     k.finish();
-    // SAFETY (in the closure): a live handle.
     let trace = k.run(200_000, |k, c| match c {
-        4000 => ok(unsafe { contour_ffi::contour_set_feed_override(k.0, 0.3) }),
-        16000 => ok(unsafe { contour_ffi::contour_set_feed_override(k.0, 1.5) }),
+        4000 => {
+            // SAFETY: a live handle.
+            ok(unsafe { contour_ffi::contour_set_feed_override(k.0, 0.3) })
+        }
+        16000 => {
+            // SAFETY: a live handle.
+            ok(unsafe { contour_ffi::contour_set_feed_override(k.0, 1.5) })
+        }
         _ => {}
     });
     assert!(k.is_done());
@@ -97,10 +102,15 @@ fn a_hold_stops_along_the_path_and_resume_finishes_the_program() {
     let k = K::builtin(CAPACITY);
     ok(k.program(PROGRAM));
     k.finish();
-    // SAFETY (in the closure): a live handle.
     let trace = k.run(200_000, |k, c| match c {
-        5000 => ok(unsafe { contour_ffi::contour_hold(k.0) }),
-        9000 => ok(unsafe { contour_ffi::contour_resume(k.0) }),
+        5000 => {
+            // SAFETY: a live handle.
+            ok(unsafe { contour_ffi::contour_hold(k.0) })
+        }
+        9000 => {
+            // SAFETY: a live handle.
+            ok(unsafe { contour_ffi::contour_resume(k.0) })
+        }
         _ => {}
     });
     assert!(k.is_done());

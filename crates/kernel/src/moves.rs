@@ -132,6 +132,7 @@ impl Kernel {
             geometry,
             feed,
             modes: self.modes,
+            programmed: None,
         };
         self.input.push_command(&Command::Move(m))
     }

@@ -111,6 +111,7 @@ fn to_move(step: &Step, start: Axes, path: PathControl, line: u32) -> Option<Mov
         geometry,
         feed,
         modes: modes(path),
+        programmed: None,
     })
 }
 
