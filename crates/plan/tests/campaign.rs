@@ -338,7 +338,6 @@ fn an_override_on_feed_lines_keeps_the_corner_stop() {
 /// steps (no safe jerk) at 0.088 and 0.136 s, then a braking at constant deceleration that
 /// runs 1.4 µm past the end at 0.9 mm/s, where the samples stop: jerk Y 902 x at t = 0.2085 s.
 #[test]
-#[ignore = "fails: a recovery braking overruns the end of a rest-to-rest G3 arc (jerk Y 902 x)"]
 fn a_rest_to_rest_arc_stops_at_its_end() {
     assert_regression_passes("rest_to_rest_arc_overruns_its_end", &[]);
 }
@@ -347,7 +346,6 @@ fn a_rest_to_rest_arc_stops_at_its_end() {
 /// 0.045 s, then a braking at -168 mm/s² and zero jerk runs 1.5 µm past the end: jerk Z 276 x
 /// at t = 0.0724 s.
 #[test]
-#[ignore = "fails: a recovery braking after a G0-G1 blend overruns the end of the last line"]
 fn a_rapid_blended_into_a_short_last_line_stops_at_its_end() {
     assert_regression_passes("rapid_blend_into_a_short_line_overruns_the_end", &[]);
 }
@@ -380,7 +378,6 @@ fn a_degree_2_bspline_keeps_the_jerk_limit() {
 /// Seed 1484: a rational Fanuc G06.2 P5 (degree 4) with a double interior knot: jerk Y
 /// 1.0202 x at t = 0.1013 s (two recovery steps at 0.070 s).
 #[test]
-#[ignore = "fails: jerk Y 1.020 x on a Fanuc G06.2 P5 with a double knot"]
 fn a_degree_4_nurbs_with_a_double_knot_keeps_the_jerk_limit() {
     assert_regression_passes("fanuc_degree_4_repeated_knot_jerk", &[]);
 }
@@ -422,7 +419,6 @@ fn a_nurbs_into_a_line_stops_at_the_corner() {
 /// then a braking at -94 mm/s² and zero jerk passes the corner at 0.15 mm/s: jerk X 11.5 x at
 /// t = 0.1389 s.
 #[test]
-#[ignore = "fails: a recovery braking passes the corner from a G0 into a G2 at 0.15 mm/s"]
 fn a_rapid_into_an_arc_stops_at_the_corner() {
     assert_regression_passes("rapid_into_an_arc_misses_the_corner", &[]);
 }

@@ -46,10 +46,10 @@ impl Planner {
                 budget,
             } => (at, 0.0, budget, true),
             // Arriving at q's ceiling with zero acceleration must leave everything after q
-            // reachable: q dominates its next lower interval, or the arrival state is safe.
+            // reachable (q dominating its next lower interval is not enough: a stop after
+            // that one may not be).
             Verdict::Ceiling { q, budget }
-                if budget.is_finite()
-                    && (self.win.dominates_next(q) || self.arrival_is_safe(q, h, floor)) =>
+                if budget.is_finite() && self.arrival_is_safe(q, h, floor) =>
             {
                 (self.win.get(q).s0, self.win.ceiling(q), budget, false)
             }

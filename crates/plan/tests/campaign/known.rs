@@ -7,7 +7,6 @@
 /// `known_failures_still_fail` reports it passing. Each kind is kept shrunk as a regression
 /// test in `campaign.rs`.
 pub const KNOWN_FAILURES: &[(u64, &str)] = &[
-    (598, "jerk Y 150 x: recovery braking overruns a stop"),
     (
         1209,
         "jerk Z 6.3 x: override change or hold (with controls)",
@@ -16,7 +15,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         1275,
         "jerk Z 4162 x: override change or hold, passed at speed (with controls)",
     ),
-    (1484, "jerk Y 1.020 x: jerk over the limit on a NURBS"),
     (
         2604,
         "jerk X 1990 x: override change or hold, passed at speed (with controls)",
@@ -25,7 +23,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         2627,
         "jerk Y 127 x: override change or hold (with controls)",
     ),
-    (3017, "jerk Y 311 x: recovery braking overruns a stop"),
     (
         3685,
         "jerk Y 1.573 x: override change or hold on short lines (with controls)",
@@ -44,7 +41,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         5615,
         "acceleration Y 4.998 x: BRISK: recovery braking overruns a stop",
     ),
-    (6939, "jerk Y 690 x: recovery braking overruns a stop"),
     (
         8882,
         "jerk X 920 x: recovery braking overruns a stop (with controls)",
@@ -61,7 +57,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         11715,
         "jerk X 12876 x: recovery braking overruns a stop (with controls)",
     ),
-    (12373, "jerk X 92 x: recovery braking overruns a stop"),
     (
         12453,
         "jerk X under Finish 1.018 x: jerk over the limit on a NURBS",
@@ -75,7 +70,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         15719,
         "jerk Z 2754 x: recovery braking overruns a stop (with controls)",
     ),
-    (15990, "jerk Y 881 x: recovery braking overruns a stop"),
     (
         16090,
         "jerk Z 2716 x: override change braking for a corner, passed at speed (with controls)",
@@ -85,7 +79,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         "jerk Y 392 x: override change or hold on short lines (with controls)",
     ),
     (17561, "jerk X 1.043 x: jerk over the limit on a NURBS"),
-    (17908, "jerk Y 5631 x: recovery braking overruns a stop"),
     (18950, "jerk X 4612 x: corner after a curve passed at speed"),
     (
         21058,
@@ -96,13 +89,11 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         21994,
         "jerk X 2484 x: recovery braking overruns a stop (with controls)",
     ),
-    (24299, "jerk Y 43 x: recovery braking overruns a stop"),
     (
         24608,
         "acceleration Y 1.179 x: BRISK: recovery braking overruns a stop",
     ),
     (25107, "jerk X 1.012 x: jerk over the limit on a NURBS"),
-    (25476, "jerk Z 285 x: recovery braking overruns a stop"),
     (
         26931,
         "jerk Z 1395 x: recovery braking overruns a stop (with controls)",
@@ -111,10 +102,8 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         27677,
         "jerk Z 218 x: override change braking for a corner, passed at speed (with controls)",
     ),
-    (28155, "jerk X 155 x: recovery braking overruns a stop"),
     (
         28346,
         "jerk X 4055 x: override change braking for a corner, passed at speed (with controls)",
     ),
-    (28784, "jerk X 125 x: recovery braking overruns a stop"),
 ];
