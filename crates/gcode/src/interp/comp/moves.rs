@@ -403,7 +403,11 @@ fn feed_of(mv: &Move, from: &Axes, plane: Plane) -> Feed {
             );
             libm::hypot(sweep * a.start_radius_mm, mv.end[n] - from[n])
         }
-        _ => libm::sqrt((0..3).map(|i| (mv.end[i] - from[i]).powi(2)).sum()),
+        _ => libm::sqrt(
+            (0..3)
+                .map(|i| (mv.end[i] - from[i]) * (mv.end[i] - from[i]))
+                .sum(),
+        ),
     };
     if t > 0.0 && len > 0.0 {
         Feed::Velocity(len / t)

@@ -47,7 +47,7 @@ pub fn sweep(start: V2, center: V2, ccw: bool, extra_turns: u32, end: V2) -> f64
     let a = angle(center, start);
     let b = angle(center, end);
     let mut phi = if ccw { b - a } else { a - b };
-    phi = phi.rem_euclid(TAU);
+    phi -= TAU * libm::floor(phi / TAU);
     if phi <= 1e-12 {
         phi += TAU;
     }
