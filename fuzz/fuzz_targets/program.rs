@@ -1,4 +1,6 @@
-//! A whole program through `Program` with the default `InterpConfig`.
+//! A whole program through `Program` with the default `InterpConfig`, but at most
+//! [`MAX_REPLAYED_BLOCKS`] replayed lines or cycle moves (a loop or a tiny peck that runs for
+//! millions of blocks is the flow-limit error's job, not a slow input's).
 //!
 //! The first byte picks the dialect (0 LinuxCNC, 1 Fanuc, 2 Siemens, 3 auto-detect with
 //! `dialect::detect`, by `byte % 4`); the rest is the program. Every output is consumed.
@@ -12,6 +14,9 @@ use contour_gcode::config::InterpConfig;
 use contour_gcode::{Dialect, Output, Program};
 use libfuzzer_sys::fuzz_target;
 
+/// The fuzzed programs' limit on replayed blocks.
+const MAX_REPLAYED_BLOCKS: u64 = 10_000;
+
 fuzz_target!(|data: &[u8]| {
     let Some((&selector, src)) = data.split_first() else {
         return;
@@ -22,7 +27,11 @@ fuzz_target!(|data: &[u8]| {
         2 => Dialect::Siemens,
         _ => contour_gcode::dialect::detect(src),
     };
-    for (i, out) in Program::new(src, dialect, InterpConfig::default()).enumerate() {
+    let config = InterpConfig {
+        max_replayed_blocks: MAX_REPLAYED_BLOCKS,
+        ..InterpConfig::default()
+    };
+    for (i, out) in Program::new(src, dialect, config).enumerate() {
         match out {
             Output::Command(Command::Move(m)) => {
                 finite_axes("start", &m.start, i, &m);
