@@ -1,6 +1,8 @@
 //! G and M code numbers, their modal groups, and validation of the number itself.
 
 use crate::dialect::Dialect;
+use alloc::format;
+use alloc::string::String;
 
 /// Modal groups (RS274/NGC Table 4 with LinuxCNC and Siemens additions).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -167,4 +169,13 @@ pub fn m_group(dialect: Dialect, m: u16) -> Option<MGroup> {
         73 if dialect == Dialect::LinuxCnc => MGroup::ModalState,
         _ => return None,
     })
+}
+
+/// `62` → `6.2`, `10` → `1`.
+pub(crate) fn fmt_code(g: GCode) -> String {
+    if g.is_multiple_of(10) {
+        format!("{}", g / 10)
+    } else {
+        format!("{}.{}", g / 10, g % 10)
+    }
 }

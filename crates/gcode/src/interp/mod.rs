@@ -38,11 +38,11 @@ use alloc::collections::VecDeque;
 use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
-use codes::{MGroup, g_group, g_unsupported, m_group, m_key};
+use codes::{MGroup, fmt_code, g_group, g_unsupported, m_group, m_key};
 use curve::Curve;
 use params::EvalError;
 use state::{FeedMode, Motion, PathMode, State};
-use words::{At, Slot, Words};
+use words::{At, Slot, Words, whole_number};
 
 const AXIS_LETTERS: [u8; 6] = *b"XYZABC";
 
@@ -786,21 +786,6 @@ fn message_of(comment: &str) -> Option<String> {
         }
     }
     None
-}
-
-/// A value that must be a non-negative integer (T, H), within LinuxCNC's 1e-4.
-fn whole_number(v: f64) -> Option<u32> {
-    let r = libm::round(v);
-    ((v - r).abs() <= 1e-4 && (0.0..=u32::MAX as f64).contains(&r)).then_some(r as u32)
-}
-
-/// `62` → `6.2`, `10` → `1`.
-fn fmt_code(g: GCode) -> String {
-    if g.is_multiple_of(10) {
-        format!("{}", g / 10)
-    } else {
-        format!("{}.{}", g / 10, g % 10)
-    }
 }
 
 #[cfg(test)]

@@ -158,3 +158,9 @@ impl Words {
         self.m.iter().any(|&(x, _)| x == m)
     }
 }
+
+/// A value that must be a non-negative integer (T, H), within LinuxCNC's 1e-4.
+pub(crate) fn whole_number(v: f64) -> Option<u32> {
+    let r = libm::round(v);
+    ((v - r).abs() <= 1e-4 && (0.0..=u32::MAX as f64).contains(&r)).then_some(r as u32)
+}
