@@ -4,6 +4,9 @@
 //! machine period (`--realtime`); and fails, leaving no trace, where `simulate` fails.
 //! Skipped, with a message, when there is no C compiler (`cc`, or `CC`).
 
+mod common;
+
+use common::programs_in;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -49,21 +52,6 @@ fn simulate(file: &Path, out: &Path, extra: &[&str]) -> Output {
         .args(extra)
         .output()
         .unwrap()
-}
-
-fn programs(dir: &str) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| {
-            matches!(
-                p.extension().and_then(|e| e.to_str()),
-                Some("ngc" | "nc" | "mpf")
-            )
-        })
-        .collect();
-    files.sort();
-    files
 }
 
 /// Runs both on `file` and compares the traces; `false` when the C example reported starved
@@ -117,7 +105,7 @@ fn the_c_example_writes_the_trace_of_contour_simulate_on_every_sample() {
     if !have_cc() {
         return;
     }
-    let files = programs("gcode-samples");
+    let files = programs_in(Path::new("gcode-samples"));
     assert!(files.len() >= 10);
     for file in &files {
         assert_same_trace(file, &[], false);
@@ -131,7 +119,7 @@ fn the_c_example_fails_where_simulate_fails_and_leaves_no_trace() {
         return;
     }
     let mut failures = 0;
-    for file in programs("gcode-samples/bad") {
+    for file in programs_in(Path::new("gcode-samples/bad")) {
         let name = file.display();
         if simulate(&file, &scratch("bad.sim.csv"), &[])
             .status

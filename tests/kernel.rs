@@ -3,23 +3,16 @@
 //! byte on every program of `gcode-samples/`, on the built-in machine and on
 //! `small-router.toml`; and a program with an error stops with the error's line.
 
+mod common;
+
+use common::programs_in;
 use contour::machine::Machine;
 use contour::{Kernel, KernelError, trace_header, write_trace_row};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn samples() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir("gcode-samples")
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| {
-            matches!(
-                p.extension().and_then(|e| e.to_str()),
-                Some("ngc" | "nc" | "mpf")
-            )
-        })
-        .collect();
-    files.sort();
+    let files = programs_in(Path::new("gcode-samples"));
     assert!(files.len() >= 10, "the samples are there");
     files
 }

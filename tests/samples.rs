@@ -6,6 +6,9 @@
 //! tolerates exactly those diagnostics and fails when one of them goes away, so that the entry
 //! is removed together with the fix.
 
+mod common;
+
+use common::programs_in;
 use contour::gcode::command::{Command, Geometry};
 use contour::gcode::program::{DETECT_BYTES, detect};
 use contour::gcode::{Code, Diagnostic, Dialect, Output, Program};
@@ -13,7 +16,7 @@ use contour::machine::Machine;
 use std::collections::BTreeSet;
 use std::fs::File;
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const SAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/gcode-samples");
 
@@ -106,22 +109,6 @@ fn describe(d: &Diagnostic) -> String {
         d.severity,
         d.code.as_str()
     )
-}
-
-fn programs_in(dir: &Path) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| {
-            p.is_file()
-                && matches!(
-                    p.extension().and_then(|e| e.to_str()),
-                    Some("ngc" | "nc" | "mpf")
-                )
-        })
-        .collect();
-    files.sort();
-    files
 }
 
 fn dialect_of_extension(path: &Path) -> Dialect {

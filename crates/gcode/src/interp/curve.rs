@@ -1,7 +1,7 @@
 //! Multi-block curves in progress (G5.2/G5.3, G6.2, BSPLINE) and single-block Béziers
 //! (G5, G5.1), all assembled into validated NURBS moves.
 
-use super::nurbs::{bspline_knots, uniform_knots, validate};
+use super::nurbs::{bspline_knots, uniform_knots, validate, weight_ok};
 use super::state::State;
 use super::words::Words;
 use super::{AXIS_LETTERS, Ctx};
@@ -362,7 +362,7 @@ impl Curve {
                     ));
                 }
                 let weight = w.take(b'R').unwrap_or(1.0);
-                if !(weight.is_finite() && weight > 0.0 && weight <= MAX_WEIGHT) {
+                if !weight_ok(weight, MAX_WEIGHT) {
                     return Err(err(
                         ctx,
                         Code::NurbsWeight,

@@ -106,10 +106,7 @@ pub fn validate(
             ));
         }
     }
-    if let Some(i) = weights
-        .iter()
-        .position(|w| !(w.is_finite() && *w > 0.0 && *w <= max_weight))
-    {
+    if let Some(i) = weights.iter().position(|&w| !weight_ok(w, max_weight)) {
         return Err((
             Code::NurbsWeight,
             format!(
@@ -125,6 +122,11 @@ pub fn validate(
         points,
         weights,
     })
+}
+
+/// A control point's weight is finite, positive and at most `max_weight`.
+pub fn weight_ok(weight: f64, max_weight: f64) -> bool {
+    weight.is_finite() && weight > 0.0 && weight <= max_weight
 }
 
 /// LinuxCNC's G5.2 knot vector: clamped uniform integers for `count` points of `order`.

@@ -147,12 +147,7 @@ impl Stage {
             programmed: Some(prog),
             ..mv
         };
-        self.tool = Some(offset.end);
-        self.pending = Some(Pending {
-            mv: offset,
-            start: c,
-            check,
-        });
+        self.hold(offset, c, check);
         self.entered = true;
         Ok(())
     }
@@ -276,13 +271,15 @@ impl Stage {
             programmed: Some(programmed_mv),
             ..mv
         };
-        self.tool = Some(offset.end);
-        self.pending = Some(Pending {
-            mv: offset,
-            start,
-            check,
-        });
+        self.hold(offset, start, check);
         Ok(())
+    }
+
+    /// Holds the offset move `mv` (starting at `start` in the plane) back until the next
+    /// corner decides its end; the tool stands at its end meanwhile.
+    fn hold(&mut self, mv: Move, start: V2, check: Check) {
+        self.tool = Some(mv.end);
+        self.pending = Some(Pending { mv, start, check });
     }
 
     /// Ends the pending move at `x` (and what waits behind it there) and lets them go out;
