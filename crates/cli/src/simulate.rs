@@ -178,11 +178,11 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool, optimum: bool)
     // The bound is taken on the planner's inputs: the path as executed (with its blends),
     // its exact stops and dwells, on the same machine, as the plan is.
     let bound = program_lower_bound(&read.inputs, &read.machine.planner_limits(), 0.05);
-    let optimum_s = if optimum {
+    let reference = if optimum {
         let _solving = crate::progress::busy("jerk-limited optimum");
         let m = read.machine.planner_limits();
         match contour_optimum::optimum(&read.inputs, &m, &contour_optimum::Settings::default()) {
-            Ok(o) => Some(o.duration_s),
+            Ok(o) => Some(o),
             Err(e) => {
                 eprintln!("{}: error: no optimum: {e}", file.display());
                 return EXIT_FAILED;
@@ -222,9 +222,13 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool, optimum: bool)
             "max_deviation_mm": p.smoothing.max_deviation_mm,
         },
     });
-    if let Some(o) = optimum_s {
-        summary["optimum_s"] = json!(o);
-        summary["ratio_to_optimum"] = json!(p.plan.duration_s / o);
+    if let Some(o) = &reference {
+        let stalls = o.stalls();
+        summary["optimum_s"] = json!(o.duration_s);
+        summary["ratio_to_optimum"] = json!(p.plan.duration_s / o.duration_s);
+        summary["optimum_sections"] = json!(o.sections.len());
+        summary["optimum_stalled_sections"] = json!(stalls.sections);
+        summary["optimum_stalled_gain"] = json!(stalls.largest_gain);
     }
     if as_json {
         println!("{summary}");
@@ -239,11 +243,21 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool, optimum: bool)
             bound.duration_s,
             p.plan.duration_s / bound.duration_s
         );
-        if let Some(o) = optimum_s {
+        if let Some(o) = &reference {
             println!(
-                "  jerk-limited optimum {o:.3} s (planned/optimum {:.3})",
-                p.plan.duration_s / o
+                "  jerk-limited optimum {:.3} s (planned/optimum {:.3})",
+                o.duration_s,
+                p.plan.duration_s / o.duration_s
             );
+            let stalls = o.stalls();
+            if stalls.sections > 0 {
+                println!(
+                    "  {} of {} sections of the optimum ended where the solver stalled (the step before gained {:.1e} of the time at most)",
+                    stalls.sections,
+                    o.sections.len(),
+                    stalls.largest_gain
+                );
+            }
         }
         println!(
             "  time bound by: feed {:.3} s, axis/curvature {:.3} s, junctions {:.3} s, exact stops {:.3} s, lookahead window {:.3} s, free acceleration {:.3} s",

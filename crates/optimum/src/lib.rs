@@ -35,7 +35,11 @@
 //! [`contour_plan::program_lower_bound`] when the jerk limit is 1e9 mm/s³ on arcs, helices
 //! and NURBS (`tests/`). **Speed.** One to four seconds per section on a smooth path (three
 //! or four cone programs of a few thousand nodes); sections with curvature steps (line-arc
-//! junctions, degree-2 NURBS) take ten to thirty iterations, tens of seconds.
+//! junctions, degree-2 NURBS) take ten to thirty iterations, tens of seconds. Sections are
+//! solved on all cores. **Stalls.** When the cone solver stops short of its tolerances on a
+//! subproblem, its last iterate is pulled inside the constraints and the iteration goes on
+//! or, gaining less than the tolerance, ends; [`Optimum::stalls`] says where that happened
+//! and how much the step before gained.
 #![forbid(unsafe_code)]
 
 pub mod check;
@@ -81,6 +85,16 @@ impl Optimum {
         self.sections.iter().map(|s| s.cells).sum()
     }
 
+    /// The sections whose iteration ended on a stalled solver
+    /// ([`SectionOptimum::stalled_gain`]).
+    pub fn stalls(&self) -> Stalls {
+        let gains = self.sections.iter().filter_map(|s| s.stalled_gain);
+        Stalls {
+            sections: gains.clone().count(),
+            largest_gain: gains.fold(0.0, f64::max),
+        }
+    }
+
     /// The largest slow-down any section needed to pass the sampled check (1 for none).
     pub fn worst_scale(&self) -> f64 {
         self.sections
@@ -88,6 +102,17 @@ impl Optimum {
             .map(|s| s.checked.scale)
             .fold(1.0, f64::max)
     }
+}
+
+/// How many sections ended on a stalled solver, and the largest relative gain of the step
+/// before the stall (0 when none stalled; infinite when a first subproblem stalled): the
+/// answer is within about that share of converged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stalls {
+    /// Sections that ended on a stall.
+    pub sections: usize,
+    /// The largest relative gain of their last converged step.
+    pub largest_gain: f64,
 }
 
 /// The jerk-limited time-optimal traversal of `inputs` on machine `m`, computed with
@@ -102,11 +127,7 @@ pub fn optimum(
         return Err(OptimumError::BadPeriod);
     }
     let split = section::split(inputs);
-    let sections = split
-        .sections
-        .iter()
-        .map(|s| solve::solve_section(s, m, settings))
-        .collect::<Result<Vec<_>, _>>()?;
+    let sections = solve_all(&split.sections, m, settings)?;
     let motion_s = sections.iter().map(|s| s.duration_s).sum();
     Ok(Optimum {
         duration_s: motion_s + split.dwell_s,
@@ -114,4 +135,42 @@ pub fn optimum(
         dwell_s: split.dwell_s,
         sections,
     })
+}
+
+/// Every section solved, on as many threads as the machine has cores (the sections are
+/// independent, so the answer does not depend on the thread count); the first error in
+/// program order wins.
+fn solve_all(
+    sections: &[section::Section],
+    m: &MachineLimits,
+    settings: &Settings,
+) -> Result<Vec<SectionOptimum>, OptimumError> {
+    let threads = std::thread::available_parallelism().map_or(1, usize::from);
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut answers: Vec<Option<Result<SectionOptimum, OptimumError>>> =
+        (0..sections.len()).map(|_| None).collect();
+    let solved = std::sync::Mutex::new(&mut answers);
+    std::thread::scope(|scope| {
+        for _ in 0..threads.min(sections.len()) {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(section) = sections.get(i) else {
+                        break;
+                    };
+                    let answer = solve::solve_section(section, m, settings);
+                    let failed = answer.is_err();
+                    solved.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(answer);
+                    if failed {
+                        // Later sections cannot change the outcome.
+                        next.fetch_max(sections.len(), std::sync::atomic::Ordering::Relaxed);
+                    }
+                }
+            });
+        }
+    });
+    answers
+        .into_iter()
+        .map_while(|a| a)
+        .collect::<Result<Vec<_>, _>>()
 }

@@ -67,6 +67,11 @@ pub struct Answer {
     pub b: Vec<f64>,
     /// The solver's objective, the section's time in s.
     pub time_s: f64,
+    /// Whether the solver reached its tolerances. When it stalls short of them (insufficient
+    /// progress, iteration limit) its last iterate is returned: the caller pulls it inside
+    /// the constraints before use, so it is still a profile within the limits, only perhaps
+    /// not the subproblem's best.
+    pub converged: bool,
 }
 
 /// Solves the subproblem at the profile `b0` (mm²/s², feasible) for nodes at `s_mm` with
@@ -222,17 +227,21 @@ pub fn solve(s_mm: &[f64], rows: &Rows, terms: &[Term], b0: &[f64]) -> Result<An
         DefaultSolver::new(&p, &q, &mat, &a.rhs, &cones, settings).map_err(|e| e.to_string())?;
     solver.solve();
     let sol = &solver.solution;
-    if !matches!(
-        sol.status,
-        SolverStatus::Solved | SolverStatus::AlmostSolved
-    ) {
-        return Err(format!("{:?}", sol.status));
-    }
+    let converged = match sol.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => true,
+        SolverStatus::InsufficientProgress | SolverStatus::MaxIterations
+            if sol.x.iter().all(|x| x.is_finite()) =>
+        {
+            false
+        }
+        status => return Err(format!("{status:?}")),
+    };
     let b = (0..n)
         .map(|i| (sol.x[ib + i] * beta[i]).clamp(0.0, rows.upper[i]))
         .collect();
     Ok(Answer {
         b,
         time_s: sol.obj_val * tau_total,
+        converged,
     })
 }

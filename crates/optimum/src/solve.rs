@@ -46,6 +46,11 @@ pub struct SectionOptimum {
     pub cells: usize,
     /// Convex subproblems solved.
     pub iterations: usize,
+    /// `Some` when the iteration ended on a subproblem the solver could not finish (its last
+    /// iterate, pulled inside the constraints, gained less than the tolerance): the relative
+    /// gain of the step before, which bounds how far from converged the section may be
+    /// (infinite when the first subproblem stalled).
+    pub stalled_gain: Option<f64>,
     /// What the sampled check found, and the slow-down it needed.
     pub checked: Checked,
     /// The profile at the grid nodes (slowed down by the check's factor).
@@ -120,6 +125,8 @@ pub fn solve_section(
     let mut b = start(&nodes, &rows, &limits, &st, period_s);
     rows.add_inside(&nodes, &limits, &b);
     let mut iterations = 0;
+    let mut last_gain = f64::INFINITY;
+    let mut stalled_gain = None;
     for _ in 0..settings.max_iterations {
         pull_inside(&s, &rows, &st, &mut b, period_s);
         let before = time_of(&s, &b, &rows);
@@ -128,14 +135,22 @@ pub fn solve_section(
         let answer =
             problem::solve(&s, &rows, &terms(&st, &t, period_s), &b).map_err(solver_error)?;
         iterations += 1;
-        let after = time_of(&s, &answer.b, &rows);
+        let mut candidate = answer.b;
+        if !answer.converged {
+            pull_inside(&s, &rows, &st, &mut candidate, period_s);
+        }
+        let after = time_of(&s, &candidate, &rows);
         if after < before {
-            b = answer.b;
+            b = candidate;
         }
         let gain = before - after;
         if gain.is_nan() || gain <= settings.tolerance * after {
+            if !answer.converged {
+                stalled_gain = Some(last_gain);
+            }
             break;
         }
+        last_gain = gain / after;
     }
     pull_inside(&s, &rows, &st, &mut b, period_s);
     let motion = Motion::new(&s, &b, &rows.slope_values(&b), rows.rest)
@@ -160,6 +175,7 @@ pub fn solve_section(
         solved_s,
         cells: nodes.len() - 1,
         iterations,
+        stalled_gain,
         checked,
         profile,
     })

@@ -80,3 +80,26 @@ fn bad_input_is_an_error() {
     let o = optimum(&[], &m, &coarse()).unwrap();
     assert_eq!((o.duration_s, o.sections.len()), (0.0, 0));
 }
+
+/// A solver that stalls short of its tolerances on a subproblem (Clarabel's insufficient
+/// progress, on this section of the dense finishing pass: a raster's step-over into the next
+/// pass) ends the section's iteration with the last profile made feasible, instead of failing
+/// the optimum; the step before the stall gained little, so the answer is near converged.
+#[test]
+fn a_stalled_subproblem_ends_the_iteration_with_a_feasible_profile() {
+    let m = common::builtin();
+    let text = "G21 G90 G64 P0.01 G54\nG0 X59.8 Y2 Z-3.58\nG1 X60 Y2 Z-3.612 F2400\n\
+                Y2.0833 Z-3.6220\nY2.1667 Z-3.6323\nY2.25 Z-3.6431\nX59.9543 Z-3.6353\n\
+                X59.9089 Z-3.6278\nM2\n";
+    let o = optimum(&inputs(text, &m), &m, &Settings::default()).unwrap();
+    for s in &o.sections {
+        assert!(s.checked.peaks.pass(), "line {}: {:?}", s.line, s.checked);
+        assert!(
+            s.stalled_gain.is_none_or(|g| g < 1e-3),
+            "line {}: {:?}",
+            s.line,
+            s.stalled_gain
+        );
+    }
+    assert!(o.stalls().largest_gain < 1e-3);
+}
