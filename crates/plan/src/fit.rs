@@ -154,18 +154,12 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
                 deviation_mm: trial.deviation_mm,
             });
         }
-        let over = trial.over;
-        // Halve every span over the band; the fixed ones cannot be.
-        let mut refined = Vec::with_capacity(inner.len() + over.len());
-        let mut over = over.iter().peekable();
+        let halved = spans_to_halve(&inner, total, &trial.over, fixed.len(), p.min_span_mm)?;
+        let mut refined = Vec::with_capacity(inner.len() + halved.len());
         for span in 0..=inner.len() {
             let a = if span == 0 { 0.0 } else { inner[span - 1] };
             let b = inner.get(span).copied().unwrap_or(total);
-            if over.peek() == Some(&&span) {
-                over.next();
-                if span < fixed.len() || b - a < 2.0 * p.min_span_mm {
-                    return None;
-                }
+            if halved.binary_search(&span).is_ok() {
                 refined.push(0.5 * (a + b));
             }
             if span < inner.len() {
@@ -175,6 +169,50 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
         inner = refined;
     }
     None
+}
+
+/// The spans to halve (sorted) where the spans `over` (sorted) leave the band, with
+/// `inner` the interior knots, `total` the parameter's end and the first `fixed` spans fixed:
+/// each span over the band, or, where it is already shorter than twice `min_span_mm`, its
+/// longer neighbours (a span next to one that cannot follow the data, as at a run's end,
+/// where the curvature must rise from zero: the rise needs shorter spans beside it). `None`
+/// when a fixed span is over or no span can be halved for one that is.
+fn spans_to_halve(
+    inner: &[f64],
+    total: f64,
+    over: &[usize],
+    fixed: usize,
+    min_span_mm: f64,
+) -> Option<Vec<usize>> {
+    let length = |span: usize| {
+        let a = if span == 0 { 0.0 } else { inner[span - 1] };
+        inner.get(span).copied().unwrap_or(total) - a
+    };
+    let can_halve =
+        |span: usize| span >= fixed && span <= inner.len() && length(span) >= 2.0 * min_span_mm;
+    let mut halved = Vec::with_capacity(over.len());
+    for &span in over {
+        if span < fixed {
+            return None;
+        }
+        if can_halve(span) {
+            halved.push(span);
+            continue;
+        }
+        let before = halved.len();
+        halved.extend(
+            [span.checked_sub(1), Some(span + 1)]
+                .into_iter()
+                .flatten()
+                .filter(|&k| can_halve(k)),
+        );
+        if halved.len() == before {
+            return None;
+        }
+    }
+    halved.sort_unstable();
+    halved.dedup();
+    Some(halved)
 }
 
 /// One fit on given knots: its control points, its deviation bound, the same bound on the

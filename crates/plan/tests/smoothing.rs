@@ -507,10 +507,9 @@ fn the_smoothed_path_has_no_rounding_ripple() {
 }
 
 /// The cases that break the no-ripple rule today: family, seed, inch. In inch (4 decimals,
-/// ±1.3 µm of rounding against a 10 µm band) a lobe's spline must bring a curvature of
-/// 0.3/mm to zero at the straight end before a real corner; on the rounded twin the fit of
-/// the run's end fails the band and the run is fitted in parts (0.18-0.26 × the peak, within
-/// 2 mm of the corner).
+/// ±1.3 µm of rounding against a 10 µm band) a lobe's spline must bring its curvature to zero
+/// at the straight end by a real corner; where the rounded twin's fit of that end fails the
+/// band the run is fitted in parts (0.17 and 0.18 × the peak).
 const RIPPLED: &[(Family, u64, bool)] = &[(Family::Cornered, 1, true), (Family::Cornered, 2, true)];
 
 /// Whether `spec` is one of [`RIPPLED`].
@@ -522,7 +521,7 @@ fn rippled(spec: &CamSpec) -> bool {
 
 /// [`the_smoothed_path_has_no_rounding_ripple`] on [`RIPPLED`].
 #[test]
-#[ignore = "fails: inch lobe ends before a real corner fitted in parts (0.18-0.26 × the peak κ)"]
+#[ignore = "fails: inch lobe ends by a real corner fitted in parts (0.17-0.18 × the peak κ)"]
 fn the_smoothed_path_has_no_rounding_ripple_where_it_fails() {
     let cases: Vec<CamSpec> = specs(&Family::ALL).into_iter().filter(rippled).collect();
     assert_no_ripple(&cases);
