@@ -3,6 +3,7 @@
 //! A [`Block`] is reused from line to line (its vectors keep their capacity), so reading a
 //! long program allocates nothing per line in the common case.
 
+pub use crate::statement::Statement;
 use alloc::string::String;
 use alloc::vec::Vec;
 
@@ -83,6 +84,19 @@ pub enum Address {
     Named(NamedAddress),
 }
 
+/// How an axis word's value is meant: as the modal G90/G91 says, or Siemens `AC()`/`IC()`
+/// for this word only.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coord {
+    /// As G90/G91 say.
+    #[default]
+    Modal,
+    /// `X=AC(...)`: absolute.
+    Absolute,
+    /// `X=IC(...)`: incremental.
+    Incremental,
+}
+
 /// One word: address and value, with its column range on the line.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Word {
@@ -90,6 +104,8 @@ pub struct Word {
     pub addr: Address,
     /// The value.
     pub value: Value,
+    /// Absolute or incremental for this word only (Siemens `AC()`/`IC()`).
+    pub coord: Coord,
     /// 0-based byte offset of the word's first byte in the line.
     pub offset: u32,
     /// Length of the word in bytes.
@@ -201,8 +217,10 @@ pub struct Call {
 pub enum ParamRef {
     /// `#n`, the index possibly an expression.
     Numbered(Value),
-    /// `#<name>` (stored lower case, blanks removed).
+    /// `#<name>` (stored lower case, blanks removed); in Siemens programs a `DEF` variable.
     Named(String),
+    /// A Siemens R parameter `R<n>`.
+    R(u16),
 }
 
 /// A parameter setting `#n=value`; it takes effect after the whole line is read.
@@ -243,6 +261,10 @@ pub enum Func {
     Sqrt,
     /// Tangent of degrees.
     Tan,
+    /// Siemens `TRUNC`: the integer part (toward zero).
+    Trunc,
+    /// Siemens `POT`: the square.
+    Pot,
 }
 
 /// Binary operators, in RS274/NGC and LinuxCNC precedence classes.
@@ -312,6 +334,12 @@ pub enum Expr {
     Atan2(ExprId, ExprId),
     /// `a op b`.
     Binary(BinOp, ExprId, ExprId),
+    /// A Siemens R parameter `R<n>`.
+    R(u16),
+    /// A Siemens `DEF` variable (stored lower case).
+    Var(String),
+    /// Siemens `NOT`: 1 for zero, else 0.
+    Not(ExprId),
 }
 
 /// The keyword of an O word: what the line does to the program's control flow.
@@ -453,6 +481,13 @@ pub struct Block {
     /// Arguments of the O word: the condition of `if`/`elseif`/`while`, the count of `repeat`,
     /// the value of `return`/`endsub`, the arguments of `call`.
     pub oargs: Vec<Value>,
+    /// A Siemens label (`LOOP1:`, upper case) at the start of the line.
+    pub label: Option<String>,
+    /// A Siemens control-flow statement; nothing but a block number, a label and comments
+    /// may share its line.
+    pub statement: Option<Statement>,
+    /// The assignments come from Siemens `DEF`: they create variables.
+    pub defines: bool,
 }
 
 impl Block {
@@ -469,6 +504,9 @@ impl Block {
         self.percent = false;
         self.oword = None;
         self.oargs.clear();
+        self.label = None;
+        self.statement = None;
+        self.defines = false;
     }
 
     /// True when the line holds nothing to execute (blank or comment only).
@@ -478,6 +516,7 @@ impl Block {
             && self.calls.is_empty()
             && self.assigns.is_empty()
             && self.oword.is_none()
+            && self.statement.is_none()
     }
 
     /// Adds an expression node and returns its id.

@@ -36,6 +36,7 @@ pub mod program;
 #[cfg(feature = "std")]
 pub mod reader;
 pub mod runner;
+pub mod statement;
 
 pub use diag::{Code, Diagnostic, Severity, Span};
 pub use dialect::Dialect;

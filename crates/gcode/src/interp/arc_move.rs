@@ -27,7 +27,8 @@ impl Interpreter {
                 format!("{} word given for arc in {plane} plane", wrong[0] as char),
             ));
         }
-        let has_r = w.has(b'R');
+        // Siemens writes the radius CR= (negative: more than half a circle, as R).
+        let has_r = w.has(b'R') || w.peek(Address::Named(NamedAddress::Cr)).is_some();
         let has_offsets = w.has(off_letter(a)) || w.has(off_letter(b));
         if has_r && has_offsets {
             return Err(ctx.err(Code::ArcGeometry, at, "Mixed radius ijk format for arc"));
@@ -83,7 +84,10 @@ impl Interpreter {
                     ),
                 ));
             }
-            let r = w.take(b'R').unwrap_or(0.0);
+            let r = w
+                .take(b'R')
+                .or_else(|| w.take_named(NamedAddress::Cr))
+                .unwrap_or(0.0);
             arc::radius_format(s2, e2, r, clockwise, tol)
         } else {
             let (ia, ib) = (w.take(off_letter(a)), w.take(off_letter(b)));

@@ -4,7 +4,7 @@
 
 use super::Interpreter;
 use super::state::{FeedMode, Motion};
-use crate::block::{Address, Block, Value};
+use crate::block::{Address, Block, Coord, Value};
 use crate::command::{Command, Feed, Geometry, Move};
 
 impl Interpreter {
@@ -28,7 +28,8 @@ impl Interpreter {
         let mut end = st.pos;
         let mut seen = 0u8;
         for w in &block.words {
-            let (Address::Letter(letter), Value::Number(v)) = (w.addr, w.value) else {
+            let (Address::Letter(letter), Value::Number(v), Coord::Modal) = (w.addr, w.value, w.coord)
+            else {
                 return false;
             };
             let bit = match letter {

@@ -18,12 +18,13 @@ mod offsets;
 pub mod oword;
 mod params;
 mod rules;
+mod settings;
 mod state;
 mod words;
 
 pub use codes::{GCode, Group, g_key};
 pub use nurbs::{MAX_DEGREE, uniform_knots, validate as validate_nurbs};
-pub use params::{CALL_PARAMS, CallScope, Params};
+pub use params::{CALL_PARAMS, CallScope, Params, R_PARAMS};
 
 use crate::block::{Address, Arg, Block, Keyword, NamedAddress, ParamRef, Procedure};
 use crate::command::{
@@ -76,6 +77,10 @@ pub struct Interpreter {
     request: Option<oword::FlowRequest>,
     /// The canned cycle of the last block, expanded while its commands are taken.
     cycle: Option<Box<cycles::Expansion>>,
+    /// Siemens settings the block has made, undone when it fails.
+    undo: Vec<settings::Undo>,
+    /// A Siemens subprogram is running (M17 returns instead of ending the program).
+    in_subprogram: bool,
 }
 
 impl Interpreter {
@@ -97,6 +102,8 @@ impl Interpreter {
             fast_path: true,
             request: None,
             cycle: None,
+            undo: Vec::new(),
+            in_subprogram: false,
         }
     }
 
@@ -162,11 +169,9 @@ impl Interpreter {
         match result {
             Ok(assigns) => {
                 for (target, value) in assigns {
-                    match target {
-                        ParamTarget::Numbered(n) => self.params.set(n, value),
-                        ParamTarget::Named(name) => self.params.set_named(&name, value),
-                    }
+                    self.set_param(&target, value);
                 }
+                self.undo.clear();
                 st.exact_stop_here = false;
                 self.state = st;
                 self.curve = curve;
@@ -174,6 +179,7 @@ impl Interpreter {
                 Ok(())
             }
             Err(e) => {
+                self.undo_settings();
                 self.out.truncate(mark);
                 self.comp = comp;
                 self.request = None;
@@ -470,6 +476,7 @@ impl Interpreter {
             match w.m[i].0 {
                 0 | 60 => self.event(ctx, Event::Stop),
                 1 => self.event(ctx, Event::OptionalStop),
+                17 if self.in_subprogram => self.request_mut(ctx).ret = true,
                 2 | 30 | 17 => {
                     if let Some(c) = curve.take() {
                         self.close_curve(ctx, st, *c)?;
@@ -735,6 +742,7 @@ impl Interpreter {
 enum ParamTarget {
     Numbered(usize),
     Named(String),
+    R(usize),
 }
 
 /// Per-block context for building diagnostics.

@@ -112,10 +112,11 @@ impl Interpreter {
             return Err(ctx.err(Code::MissingWord, ctx.whole(), "Cannot use G53 incremental"));
         }
         for (i, &letter) in AXIS_LETTERS.iter().enumerate() {
+            let absolute = w.absolute(letter, st.absolute);
             if let Some(v) = w.take(letter) {
                 t[i] = if g53 {
                     v * st.scale(i)
-                } else if st.absolute {
+                } else if absolute {
                     v * st.scale(i) + st.offset(i, &self.config)
                 } else {
                     st.pos[i] + v * st.scale(i)

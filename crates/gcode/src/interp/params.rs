@@ -10,6 +10,9 @@ use alloc::vec::Vec;
 /// Highest numbered parameter (RS274/NGC).
 pub const MAX_PARAM: usize = 5399;
 
+/// Number of Siemens R parameters (`R0`..`R99`).
+pub const R_PARAMS: usize = 100;
+
 /// Equality tolerance of `eq`/`ne` (LinuxCNC).
 const EQ_TOLERANCE: f64 = 1e-6;
 
@@ -32,9 +35,11 @@ pub const CALL_PARAMS: usize = 30;
 /// The parameter store. Numbered parameters start at 0; named ones are undefined until set.
 /// `#<_name>` (leading underscore) is global; `#<name>` is local to the call level that sets
 /// it: a subroutine starts without the caller's local names and they are back on return.
+/// Siemens R parameters are global and start at 0; Siemens `DEF` variables are local names.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Params {
     numbered: Vec<f64>,
+    r: Vec<f64>,
     globals: BTreeMap<String, f64>,
     locals: BTreeMap<String, f64>,
 }
@@ -51,6 +56,7 @@ impl Default for Params {
     fn default() -> Self {
         Params {
             numbered: vec![0.0; MAX_PARAM + 1],
+            r: vec![0.0; R_PARAMS],
             globals: BTreeMap::new(),
             locals: BTreeMap::new(),
         }
@@ -61,6 +67,18 @@ impl Params {
     /// Value of `#n`.
     pub fn get(&self, n: usize) -> Option<f64> {
         self.numbered.get(n).copied()
+    }
+
+    /// Value of Siemens `R<n>` (`None` beyond R99).
+    pub fn get_r(&self, n: usize) -> Option<f64> {
+        self.r.get(n).copied()
+    }
+
+    /// Sets Siemens `R<n>`; `n` must be below [`R_PARAMS`].
+    pub fn set_r(&mut self, n: usize, v: f64) {
+        if let Some(slot) = self.r.get_mut(n) {
+            *slot = v;
+        }
     }
 
     /// Value of `#<name>` at the current call level.
@@ -87,6 +105,15 @@ impl Params {
             None => {
                 map.insert(String::from(name), v);
             }
+        }
+    }
+
+    /// Forgets `#<name>` (a Siemens `DEF` undone).
+    pub fn remove_named(&mut self, name: &str) {
+        if name.starts_with('_') {
+            self.globals.remove(name);
+        } else {
+            self.locals.remove(name);
         }
     }
 
@@ -161,6 +188,14 @@ impl Params {
             Expr::Unary(f, i) => unary(*f, sub(*i)?)?,
             Expr::Atan2(y, x) => libm::atan2(sub(*y)?, sub(*x)?).to_degrees(),
             Expr::Binary(op, a, b) => binary(*op, sub(*a)?, sub(*b)?)?,
+            Expr::R(n) => self.get_r(usize::from(*n)).ok_or_else(|| r_range(*n))?,
+            Expr::Var(name) => self.get_named(name).ok_or_else(|| {
+                EvalError::Undefined(format!(
+                    "variable {} is not defined (DEF REAL {0} defines it)",
+                    name.to_ascii_uppercase()
+                ))
+            })?,
+            Expr::Not(i) => f64::from(u8::from(sub(*i)? == 0.0)),
         };
         if v.is_finite() {
             Ok(v)
@@ -170,6 +205,14 @@ impl Params {
             )))
         }
     }
+}
+
+/// The error of an R parameter beyond R99.
+pub(crate) fn r_range(n: u16) -> EvalError {
+    EvalError::Range(format!(
+        "R{n} is out of range: contour has R0..R{}",
+        R_PARAMS - 1
+    ))
 }
 
 /// The error of reading `#<name>` that was never set: `unsupported` for LinuxCNC's HAL pin and
@@ -207,6 +250,8 @@ fn unary(f: Func, x: f64) -> Result<f64, EvalError> {
         Func::Sqrt if x < 0.0 => return domain("Negative argument to sqrt"),
         Func::Sqrt => libm::sqrt(x),
         Func::Tan => libm::tan(x.to_radians()),
+        Func::Trunc => libm::trunc(x),
+        Func::Pot => x * x,
     })
 }
 

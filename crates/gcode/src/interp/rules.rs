@@ -11,6 +11,10 @@ impl Interpreter {
         w: &mut Words,
     ) -> Result<Vec<(ParamTarget, f64)>, Diagnostic> {
         w.clear();
+        if self.dialect == Dialect::Siemens && !block.assigns.is_empty() {
+            // Siemens settings are made in order, before the words read them.
+            self.siemens_settings(block, ctx)?;
+        }
         for word in &block.words {
             let at = At {
                 offset: word.offset,
@@ -63,6 +67,7 @@ impl Interpreter {
                 addr => {
                     let slot = Slot {
                         value,
+                        coord: word.coord,
                         offset: word.offset,
                         len: word.len,
                     };
@@ -81,28 +86,40 @@ impl Interpreter {
             }
         }
         let mut assigns = Vec::with_capacity(block.assigns.len());
-        for a in &block.assigns {
-            let at = At {
-                offset: a.offset,
-                len: 1,
-            };
-            let value = self
-                .params
-                .eval(block, a.value)
-                .map_err(|e| ctx.eval_error(at, e))?;
-            let target = match &a.target {
-                ParamRef::Numbered(v) => {
-                    let n = self
-                        .params
-                        .eval(block, *v)
-                        .map_err(|e| ctx.eval_error(at, e))?;
-                    ParamTarget::Numbered(Params::index(n).map_err(|e| ctx.eval_error(at, e))?)
-                }
-                ParamRef::Named(name) => ParamTarget::Named(name.clone()),
-            };
+        for a in block.assigns.iter().filter(|_| self.dialect != Dialect::Siemens) {
+            let (target, value) = self.assignment(block, ctx, a)?;
             assigns.push((target, value));
         }
         Ok(assigns)
+    }
+
+    /// Evaluates one parameter setting: where it goes and the value.
+    pub(super) fn assignment(
+        &self,
+        block: &Block,
+        ctx: &Ctx<'_>,
+        a: &crate::block::Assign,
+    ) -> Result<(ParamTarget, f64), Diagnostic> {
+        let at = At {
+            offset: a.offset,
+            len: 1,
+        };
+        let value = self
+            .params
+            .eval(block, a.value)
+            .map_err(|e| ctx.eval_error(at, e))?;
+        let target = match &a.target {
+            ParamRef::Numbered(v) => {
+                let n = self
+                    .params
+                    .eval(block, *v)
+                    .map_err(|e| ctx.eval_error(at, e))?;
+                ParamTarget::Numbered(Params::index(n).map_err(|e| ctx.eval_error(at, e))?)
+            }
+            ParamRef::Named(name) => ParamTarget::Named(name.clone()),
+            ParamRef::R(n) => ParamTarget::R(usize::from(*n)),
+        };
+        Ok((target, value))
     }
 
     /// RS274 block rules: one G per modal group, at most four M words, one M per group,

@@ -1,13 +1,15 @@
 //! The words of one block after evaluation, with use tracking for the unused-word rule.
 
 use super::codes::GCode;
-use crate::block::{Address, NamedAddress};
+use crate::block::{Address, Coord, NamedAddress};
 
 /// One evaluated letter or named address.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Slot {
     /// Value.
     pub value: f64,
+    /// Absolute or incremental for this word only (Siemens `AC()`/`IC()`).
+    pub coord: Coord,
     /// 0-based byte offset in the line.
     pub offset: u32,
     /// Length in bytes.
@@ -85,6 +87,15 @@ impl Words {
         match addr {
             Address::Letter(l) => self.letters[usize::from(l - b'A')],
             Address::Named(n) => self.named[named_index(n)],
+        }
+    }
+
+    /// Whether the letter's value is absolute (Siemens `AC()`/`IC()`, else `modal`).
+    pub fn absolute(&self, letter: u8, modal: bool) -> bool {
+        match self.letters[usize::from(letter - b'A')].map(|s| s.coord) {
+            Some(Coord::Absolute) => true,
+            Some(Coord::Incremental) => false,
+            _ => modal,
         }
     }
 

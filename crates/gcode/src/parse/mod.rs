@@ -6,21 +6,21 @@
 
 mod expr;
 mod oword;
+mod sexpr;
+mod siemens;
+mod statement;
 
 pub use oword::MAX_CALL_ARGS;
+pub use siemens::{LineHead, line_head};
 
-use crate::block::{
-    Address, Arg, Assign, Block, Call, Keyword, NamedAddress, OKeyword, OLabel, OWord, ParamRef,
-    Procedure, Value, Word,
-};
+use crate::block::{Address, Assign, Block, Coord, OKeyword, OLabel, OWord, ParamRef, Value, Word};
 use crate::diag::Code;
 use crate::dialect::Dialect;
 use crate::number::{NumberError, scan_number};
 use alloc::format;
 use alloc::string::{String, ToString};
-use alloc::vec::Vec;
 use nom::IResult;
-use nom::bytes::complete::{take_till, take_while, take_while1};
+use nom::bytes::complete::{take_till, take_while1};
 use nom::character::complete::digit1;
 
 /// A syntax error: what and where in the line.
@@ -134,10 +134,6 @@ fn alpha(i: &[u8]) -> IResult<&[u8], &[u8]> {
     take_while1(|b: u8| b.is_ascii_alphabetic() || b == b'_')(i)
 }
 
-fn symbol(i: &[u8]) -> IResult<&[u8], &[u8]> {
-    take_while1(|b: u8| b.is_ascii_alphanumeric() || b == b'_' || b == b'+')(i)
-}
-
 impl LineParser {
     /// A parser for `dialect`.
     pub fn new(dialect: Dialect) -> Self {
@@ -178,6 +174,10 @@ impl LineParser {
             c.skip_blanks();
         }
         self.line_number(&mut c, block)?;
+        if self.dialect == Dialect::Siemens {
+            c.skip_blanks();
+            siemens::label(&mut c, block);
+        }
         loop {
             c.skip_blanks();
             let Some(b) = c.peek() else { break };
@@ -392,6 +392,7 @@ impl LineParser {
         block.words.push(Word {
             addr: Address::Letter(letter),
             value,
+            coord: Coord::Modal,
             offset: start as u32,
             len: (c.pos - start) as u32,
         });
@@ -437,187 +438,16 @@ impl LineParser {
             .find(|&&b| !(self.blanks && (b == b' ' || b == b'\t')));
         !matches!(after, Some(b'0'..=b'9' | b'.'))
     }
-
-    /// A Siemens item: letter word, `NAME=value`, keyword or call.
-    fn siemens_item(&self, c: &mut Cursor<'_>, block: &mut Block) -> Result<(), ParseError> {
-        let start = c.pos;
-        let mut name = c.run(alpha).unwrap_or_default();
-        if name.len() > 1 {
-            // A multi-letter name may go on with digits (`CYCLE832`); one letter is an address.
-            let tail = c
-                .run(take_while(|b: u8| b.is_ascii_alphanumeric() || b == b'_'))
-                .unwrap_or_default();
-            name = &c.s[start..start + name.len() + tail.len()];
-        }
-        let upper: Vec<u8> = name.iter().map(u8::to_ascii_uppercase).collect();
-        c.skip_blanks();
-        if upper.len() == 1 {
-            let letter = upper[0];
-            if !is_word_letter(self.dialect, letter) {
-                let what = if letter == b'R' {
-                    "Siemens R parameters are not supported"
-                } else {
-                    "unknown address"
-                };
-                return Err(ParseError::new(
-                    if letter == b'R' {
-                        Code::Unsupported
-                    } else {
-                        Code::UnknownWord
-                    },
-                    start,
-                    format!("{what} '{}'", letter as char),
-                ));
-            }
-            if c.peek() == Some(b'=') {
-                c.pos += 1;
-                c.skip_blanks();
-            }
-            let value = self.siemens_value(c)?;
-            block.words.push(Word {
-                addr: Address::Letter(letter),
-                value: Value::Number(value),
-                offset: start as u32,
-                len: (c.pos - start) as u32,
-            });
-            return Ok(());
-        }
-        match c.peek() {
-            Some(b'=') => {
-                let Some(addr) = NamedAddress::from_upper(&upper) else {
-                    return Err(ParseError::new(
-                        Code::Unsupported,
-                        start,
-                        format!(
-                            "address '{}' is not supported",
-                            String::from_utf8_lossy(name)
-                        ),
-                    ));
-                };
-                c.pos += 1;
-                c.skip_blanks();
-                let value = self.siemens_value(c)?;
-                block.words.push(Word {
-                    addr: Address::Named(addr),
-                    value: Value::Number(value),
-                    offset: start as u32,
-                    len: (c.pos - start) as u32,
-                });
-                Ok(())
-            }
-            Some(b'(') => {
-                let procedure = match upper.as_slice() {
-                    b"CYCLE832" => Procedure::Cycle832,
-                    b"MSG" => Procedure::Msg,
-                    b"CYCLE81" => Procedure::Cycle81,
-                    b"CYCLE82" => Procedure::Cycle82,
-                    b"CYCLE83" => Procedure::Cycle83,
-                    _ => {
-                        return Err(ParseError::new(
-                            Code::Unsupported,
-                            start,
-                            format!(
-                                "procedure '{}' is not supported",
-                                String::from_utf8_lossy(name)
-                            ),
-                        ));
-                    }
-                };
-                let args = self.call_args(c)?;
-                block.calls.push(Call {
-                    procedure,
-                    args,
-                    offset: start as u32,
-                });
-                Ok(())
-            }
-            _ => match Keyword::from_upper(&upper) {
-                Some(kw) => {
-                    block.keywords.push((kw, start as u32));
-                    Ok(())
-                }
-                None => Err(ParseError::new(
-                    Code::Unsupported,
-                    start,
-                    format!(
-                        "Siemens keyword '{}' is not supported",
-                        String::from_utf8_lossy(name)
-                    ),
-                )),
-            },
-        }
-    }
-
-    fn siemens_value(&self, c: &mut Cursor<'_>) -> Result<f64, ParseError> {
-        if c.peek().is_some_and(|b| b.is_ascii_alphabetic()) {
-            return Err(ParseError::new(
-                Code::Unsupported,
-                c.pos,
-                "Siemens functions and variables in address values (AC(), IC(), R parameters) are not supported",
-            ));
-        }
-        c.number()
-    }
-
-    /// `( arg, arg, ... )` with numbers, strings and symbols.
-    fn call_args(&self, c: &mut Cursor<'_>) -> Result<Vec<Arg>, ParseError> {
-        let open = c.pos;
-        c.pos += 1;
-        let mut args = Vec::new();
-        loop {
-            c.skip_blanks();
-            let arg = match c.peek() {
-                Some(b'"') => {
-                    c.pos += 1;
-                    let text = c.run(take_till(|b| b == b'"')).unwrap_or_default();
-                    if c.peek() != Some(b'"') {
-                        return Err(ParseError::new(
-                            Code::UnterminatedComment,
-                            open,
-                            "unterminated string",
-                        ));
-                    }
-                    c.pos += 1;
-                    Arg::Str(String::from_utf8_lossy(text).into_owned())
-                }
-                Some(b',' | b')') => Arg::Empty,
-                Some(b) if b.is_ascii_alphabetic() || b == b'_' => {
-                    let s = c.run(symbol).unwrap_or_default();
-                    Arg::Symbol(String::from_utf8_lossy(s).to_ascii_uppercase())
-                }
-                _ => Arg::Number(c.number()?),
-            };
-            c.skip_blanks();
-            match c.peek() {
-                Some(b',') => {
-                    c.pos += 1;
-                    args.push(arg);
-                }
-                Some(b')') => {
-                    c.pos += 1;
-                    if !(arg == Arg::Empty && args.is_empty()) {
-                        args.push(arg);
-                    }
-                    return Ok(args);
-                }
-                other => {
-                    return Err(ParseError::new(
-                        Code::ExprSyntax,
-                        c.pos,
-                        format!("expected ',' or ')' in call, found {}", describe(other)),
-                    ));
-                }
-            }
-        }
-    }
 }
 
-/// Letters that start a word. R is a Siemens R parameter (unsupported) and U V W are not
-/// Siemens addresses; in the other dialects U V W parse and are rejected as axes later, and E
-/// (of G76 and M66-M68) is rejected with its code.
+/// Letters that start a word. R (Siemens R parameters) and L (Siemens subprogram calls) are
+/// read apart in Siemens programs, and U V W are not Siemens addresses; in the other dialects
+/// U V W parse and are rejected as axes later, and E (of G76 and M66-M68) is rejected with
+/// its code.
 fn is_word_letter(dialect: Dialect, l: u8) -> bool {
     match l {
-        b'A'..=b'D' | b'F'..=b'M' | b'P' | b'Q' | b'S' | b'T' | b'X'..=b'Z' => true,
+        b'A'..=b'D' | b'F'..=b'K' | b'M' | b'P' | b'Q' | b'S' | b'T' | b'X'..=b'Z' => true,
+        b'L' => dialect != Dialect::Siemens,
         b'E' | b'R' | b'U'..=b'W' => dialect != Dialect::Siemens,
         _ => false,
     }
