@@ -69,28 +69,62 @@ impl<R: BufRead> LineSource for Input<R> {
         }
         for dir in &self.path {
             let path = dir.join(format!("{name}.ngc"));
-            let file = match std::fs::File::open(&path) {
-                Ok(f) => f,
+            match read_sub(&path) {
+                Ok(file) => return Ok(Some(file)),
                 Err(e) if e.kind() == io::ErrorKind::NotFound => continue,
                 Err(e) => return Err(format!("{}: {e}", path.display())),
-            };
-            let mut text = Vec::new();
-            file.take(MAX_SUBROUTINE_FILE + 1)
-                .read_to_end(&mut text)
-                .map_err(|e| format!("{}: {e}", path.display()))?;
-            if text.len() as u64 > MAX_SUBROUTINE_FILE {
-                return Err(format!(
-                    "{}: longer than {MAX_SUBROUTINE_FILE} bytes",
-                    path.display()
-                ));
             }
-            return Ok(Some(SubFile {
-                path: path.display().to_string(),
-                text,
-            }));
         }
         Ok(None)
     }
+
+    /// `NAME.SPF`, else `NAME.MPF`, the file name in any case, in the first directory of the
+    /// path that has one; a name with anything but letters, digits and `_` has no file.
+    fn subprogram_file(&mut self, name: &str) -> Result<Option<SubFile>, String> {
+        let valid =
+            !name.is_empty() && name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_');
+        if !valid {
+            return Ok(None);
+        }
+        for dir in &self.path {
+            let Ok(entries) = std::fs::read_dir(dir) else {
+                continue;
+            };
+            let mut names: Vec<PathBuf> =
+                entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
+            names.sort();
+            for ext in ["SPF", "MPF"] {
+                let wanted = format!("{name}.{ext}");
+                let hit = names.iter().find(|p| {
+                    p.file_name()
+                        .and_then(|n| n.to_str())
+                        .is_some_and(|n| n.eq_ignore_ascii_case(&wanted))
+                });
+                if let Some(path) = hit {
+                    return read_sub(path)
+                        .map(Some)
+                        .map_err(|e| format!("{}: {e}", path.display()));
+                }
+            }
+        }
+        Ok(None)
+    }
+}
+
+/// Reads a subroutine file of at most [`MAX_SUBROUTINE_FILE`] bytes.
+fn read_sub(path: &std::path::Path) -> io::Result<SubFile> {
+    let file = std::fs::File::open(path)?;
+    let mut text = Vec::new();
+    file.take(MAX_SUBROUTINE_FILE + 1).read_to_end(&mut text)?;
+    if text.len() as u64 > MAX_SUBROUTINE_FILE {
+        return Err(io::Error::other(format!(
+            "longer than {MAX_SUBROUTINE_FILE} bytes"
+        )));
+    }
+    Ok(SubFile {
+        path: path.display().to_string(),
+        text,
+    })
 }
 
 impl<R: BufRead> Program<R> {

@@ -16,7 +16,7 @@ use crate::config::InterpConfig;
 use crate::diag::{Code, Diagnostic, Span};
 use crate::dialect::Dialect;
 use crate::interp::Interpreter;
-use crate::interp::oword::{Fetch, Flow, Kept, LineInfo, MAIN_FILE, Route};
+use crate::interp::oword::{Fetch, Flow, Kept, LineInfo, MAIN_FILE, Route, Wanted};
 use crate::parse::{LineParser, ParseError};
 use alloc::collections::{BTreeSet, VecDeque};
 use alloc::format;
@@ -55,6 +55,13 @@ pub trait LineSource {
     /// The file `name.ngc` for a call of a subroutine the program does not define (`name` is
     /// lower case): `Ok(None)` when there is none, `Err` when it could not be read.
     fn subroutine_file(&mut self, name: &str) -> Result<Option<SubFile>, String>;
+
+    /// The Siemens subprogram file `NAME.SPF` (or `NAME.MPF`, the name in any case) for a call
+    /// of a subprogram the program does not define (`NAME` is upper case); none by default.
+    fn subprogram_file(&mut self, name: &str) -> Result<Option<SubFile>, String> {
+        let _ = name;
+        Ok(None)
+    }
 }
 
 /// Reads, parses and interprets a program block by block.
@@ -115,7 +122,7 @@ impl<S: LineSource> Runner<S> {
             source,
             core: Core {
                 parser: LineParser::new(dialect),
-                flow: Flow::new(dialect, &config),
+                flow: Flow::new(&config),
                 interp: Interpreter::new(dialect, config),
                 block: Block::default(),
                 scratch: Block::default(),
@@ -191,8 +198,11 @@ impl<S: LineSource> Runner<S> {
             Fetch::End => self.core.end_of_input(),
             Fetch::Halt => self.core.done = true,
         }
-        if let Some(name) = self.core.flow.wants_file() {
-            let found = self.source.subroutine_file(name);
+        if let Some(wanted) = self.core.flow.wants_file() {
+            let found = match wanted {
+                Wanted::Ngc(name) => self.source.subroutine_file(name),
+                Wanted::Siemens(name) => self.source.subprogram_file(name),
+            };
             let core = &mut self.core;
             core.flow.provide(
                 found,
@@ -247,7 +257,11 @@ impl Core {
             start: line.start,
             file: MAIN_FILE,
         };
-        if parsed.is_ok() && self.block.oword.is_none() && self.flow.is_plain() {
+        if parsed.is_ok()
+            && self.block.oword.is_none()
+            && self.block.statement.is_none()
+            && self.flow.is_plain()
+        {
             self.flow
                 .plain_line(&info, line.text, self.block.is_empty(), &mut self.diags);
             self.run_plain(&info);
@@ -320,8 +334,9 @@ impl Core {
             self.flow.origin()
         };
         let mut error = None;
-        if self.flow.skipping() {
-            self.flow.skip_line(
+        // A skip passes over the line, or ends at it and lets it run.
+        let passed = self.flow.skipping()
+            && !self.flow.skip_line(
                 &self.block,
                 parsed.is_ok(),
                 info,
@@ -330,6 +345,7 @@ impl Core {
                 &mut self.interp,
                 &mut self.diags,
             );
+        if passed {
         } else if let Err(e) = parsed {
             let at = info.start + e.offset as u64;
             let span = Span {
@@ -340,6 +356,14 @@ impl Core {
             };
             self.diags.push(Diagnostic::error(e.code, span, e.message));
         } else if self.skip_deleted && self.block.delete_level.is_some() {
+        } else if self.block.statement.is_some() {
+            self.flow.statement(
+                &self.block,
+                info,
+                live_text,
+                &mut self.interp,
+                &mut self.diags,
+            );
         } else if self.block.oword.is_some() {
             self.flow.oword(
                 &self.block,

@@ -28,7 +28,8 @@ impl Interpreter {
         let mut end = st.pos;
         let mut seen = 0u8;
         for w in &block.words {
-            let (Address::Letter(letter), Value::Number(v), Coord::Modal) = (w.addr, w.value, w.coord)
+            let (Address::Letter(letter), Value::Number(v), Coord::Modal) =
+                (w.addr, w.value, w.coord)
             else {
                 return false;
             };

@@ -86,7 +86,11 @@ impl Interpreter {
             }
         }
         let mut assigns = Vec::with_capacity(block.assigns.len());
-        for a in block.assigns.iter().filter(|_| self.dialect != Dialect::Siemens) {
+        for a in block
+            .assigns
+            .iter()
+            .filter(|_| self.dialect != Dialect::Siemens)
+        {
             let (target, value) = self.assignment(block, ctx, a)?;
             assigns.push((target, value));
         }

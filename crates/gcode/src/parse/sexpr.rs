@@ -280,9 +280,7 @@ fn function(
         "TRUNC" => Func::Trunc,
         "ATAN2" => {
             let args = arguments(c, block, depth, 2, name)?;
-            return Ok(Value::Expr(
-                block.push_expr(Expr::Atan2(args[0], args[1])),
-            ));
+            return Ok(Value::Expr(block.push_expr(Expr::Atan2(args[0], args[1]))));
         }
         _ => {
             return Err(ParseError::new(

@@ -18,13 +18,13 @@ use nom::bytes::complete::take_till;
 /// Siemens words that are built-in instructions contour does not carry out: alone on a line
 /// they are reported as unsupported, not looked up as subprograms.
 const BUILTINS: &[&str] = &[
-    "TRAORI", "TRAFOOF", "TRANSMIT", "TRACYL", "TRAANG", "ORIWKS", "ORIMKS", "ORIAXES",
-    "ORIVECT", "ORIEULER", "ORIRPY", "ORICONO", "ORIPLANE", "STOPRE", "WAITM", "WAITS", "UPATH",
-    "SPATH", "CFC", "CFTCP", "CFIN", "CDON", "CDOF", "CDOF2", "CUT2D", "CUT2DF", "CUT3DC",
-    "CUT3DF", "ASPLINE", "CSPLINE", "POLY", "FNORM", "FLIN", "FCUB", "PTP", "CP", "TOFFON",
-    "TOFFOF", "TRANS", "ATRANS", "ROT", "AROT", "SCALE", "ASCALE", "MIRROR", "AMIRROR", "SUPA",
-    "DIAMON", "DIAMOF", "SPOS", "SETMS", "ENDPROC", "SAVE", "TCARR", "TCOABS", "TCOFR", "CALL",
-    "PCALL", "EXTCALL", "ORISON", "ORISOF", "FGROUP", "GOTOS",
+    "TRAORI", "TRAFOOF", "TRANSMIT", "TRACYL", "TRAANG", "ORIWKS", "ORIMKS", "ORIAXES", "ORIVECT",
+    "ORIEULER", "ORIRPY", "ORICONO", "ORIPLANE", "STOPRE", "WAITM", "WAITS", "UPATH", "SPATH",
+    "CFC", "CFTCP", "CFIN", "CDON", "CDOF", "CDOF2", "CUT2D", "CUT2DF", "CUT3DC", "CUT3DF",
+    "ASPLINE", "CSPLINE", "POLY", "FNORM", "FLIN", "FCUB", "PTP", "CP", "TOFFON", "TOFFOF",
+    "TRANS", "ATRANS", "ROT", "AROT", "SCALE", "ASCALE", "MIRROR", "AMIRROR", "SUPA", "DIAMON",
+    "DIAMOF", "SPOS", "SETMS", "ENDPROC", "SAVE", "TCARR", "TCOABS", "TCOFR", "CALL", "PCALL",
+    "EXTCALL", "ORISON", "ORISOF", "FGROUP", "GOTOS",
 ];
 
 /// The place of a line's block number and label, read without parsing the rest.
@@ -128,6 +128,9 @@ impl LineParser {
                 start,
                 format!("{what} '{}'", letter as char),
             ));
+        }
+        if super::statement::is_flow_keyword(&name) {
+            return self.statement(c, block, &name, start);
         }
         match c.peek() {
             Some(b'=') => match NamedAddress::from_upper(name.as_bytes()) {

@@ -25,26 +25,7 @@ impl LineParser {
         name: &str,
         start: usize,
     ) -> Result<(), ParseError> {
-        let flow_keyword = matches!(
-            name,
-            "IF" | "ELSE"
-                | "ENDIF"
-                | "WHILE"
-                | "ENDWHILE"
-                | "FOR"
-                | "ENDFOR"
-                | "REPEAT"
-                | "UNTIL"
-                | "LOOP"
-                | "ENDLOOP"
-                | "GOTOF"
-                | "GOTOB"
-                | "GOTO"
-                | "GOTOC"
-                | "PROC"
-                | "RET"
-                | "DEF"
-        );
+        let flow_keyword = is_flow_keyword(name);
         if !first_item(block) {
             return Err(if flow_keyword {
                 ParseError::new(
@@ -143,7 +124,10 @@ impl LineParser {
             return Err(ParseError::new(
                 Code::ControlFlow,
                 c.pos,
-                format!("expected '=' after the FOR counter, found {}", describe(c.peek())),
+                format!(
+                    "expected '=' after the FOR counter, found {}",
+                    describe(c.peek())
+                ),
             ));
         }
         c.pos += 1;
@@ -179,7 +163,10 @@ impl LineParser {
                 return Err(ParseError::new(
                     Code::ExprSyntax,
                     start,
-                    format!("expected a variable name after DEF {ty}, found {}", describe(c.peek())),
+                    format!(
+                        "expected a variable name after DEF {ty}, found {}",
+                        describe(c.peek())
+                    ),
                 ));
             };
             if r_number(&name, start)?.is_some() {
@@ -218,6 +205,30 @@ impl LineParser {
         block.defines = true;
         rest(c, block, "DEF")
     }
+}
+
+/// True for the keywords of statements and `DEF`.
+pub(super) fn is_flow_keyword(name: &str) -> bool {
+    matches!(
+        name,
+        "IF" | "ELSE"
+            | "ENDIF"
+            | "WHILE"
+            | "ENDWHILE"
+            | "FOR"
+            | "ENDFOR"
+            | "REPEAT"
+            | "UNTIL"
+            | "LOOP"
+            | "ENDLOOP"
+            | "GOTOF"
+            | "GOTOB"
+            | "GOTO"
+            | "GOTOC"
+            | "PROC"
+            | "RET"
+            | "DEF"
+    )
 }
 
 /// A jump's target after its keyword.
@@ -291,6 +302,11 @@ fn rest(c: &mut Cursor<'_>, block: &mut Block, what: &str) -> Result<(), ParseEr
     c.skip_blanks();
     match c.peek() {
         None => Ok(()),
+        Some(b'=') => Err(ParseError::new(
+            Code::ExprSyntax,
+            c.pos,
+            format!("'=' after {what}: compare with =="),
+        )),
         Some(b';') => {
             let text = &c.rest()[1..];
             block.comment = Some(String::from_utf8_lossy(text).trim().into());

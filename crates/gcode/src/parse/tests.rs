@@ -1,5 +1,5 @@
 use super::*;
-use crate::block::{BinOp, Expr, Keyword, NamedAddress, OKeyword, OLabel, Procedure};
+use crate::block::{Arg, BinOp, Expr, Keyword, NamedAddress, OKeyword, OLabel, Procedure};
 use alloc::format;
 use alloc::vec;
 use alloc::vec::Vec;
@@ -197,13 +197,64 @@ fn siemens_addresses_keywords_and_calls() {
         Code::Unsupported
     );
     assert_eq!(
-        parse(Dialect::Siemens, "R1=5").unwrap_err().code,
+        parse(Dialect::Siemens, "R100=5").unwrap_err().code,
         Code::Unsupported
     );
+}
+
+#[test]
+fn siemens_settings_values_labels_and_statements() {
+    use crate::block::{Coord, ParamRef};
+    use crate::statement::{Flow, Jump, Search, Target};
+    let b = parse(
+        Dialect::Siemens,
+        "N20 LOOP1: R1=5 R2 = R1*2 X=AC(R1+1) Y=-R2 Z10",
+    )
+    .unwrap();
+    assert_eq!((b.number, b.label.as_deref()), (Some(20), Some("LOOP1")));
+    let targets: Vec<&ParamRef> = b.assigns.iter().map(|a| &a.target).collect();
+    assert_eq!(targets, [&ParamRef::R(1), &ParamRef::R(2)]);
+    let coords: Vec<Coord> = b.words.iter().map(|w| w.coord).collect();
+    assert_eq!(coords, [Coord::Absolute, Coord::Modal, Coord::Modal]);
+    assert!(matches!(b.words[0].value, Value::Expr(_)));
+    assert_eq!(b.words[2].value, Value::Number(10.0));
+    let b = parse(Dialect::Siemens, "IF (R1 > 2) AND NOT R3 GOTOB N100 ; back").unwrap();
+    let Some(Flow::IfGoto(_, jump)) = b.statement.map(|s| s.flow) else {
+        panic!("IF GOTOB expected");
+    };
     assert_eq!(
-        parse(Dialect::Siemens, "X=AC(5)").unwrap_err().code,
-        Code::Unsupported
+        jump,
+        Jump {
+            search: Search::Backward,
+            target: Target::Number(100)
+        }
     );
+    let b = parse(Dialect::Siemens, "  for r1 = 1 to r2*2").unwrap();
+    let s = b.statement.expect("FOR");
+    assert_eq!((s.offset, s.len), (2, 3));
+    assert!(matches!(
+        s.flow,
+        Flow::For {
+            var: ParamRef::R(1),
+            ..
+        }
+    ));
+    let b = parse(Dialect::Siemens, "N5 MYSUB P=R1").unwrap();
+    assert!(matches!(
+        b.statement.map(|s| s.flow),
+        Some(Flow::Call { name, repeats: Some(_) }) if name == "MYSUB"
+    ));
+    let b = parse(Dialect::Siemens, "L100 P2").unwrap();
+    assert!(matches!(
+        b.statement.map(|s| s.flow),
+        Some(Flow::Call { name, repeats: Some(Value::Number(2.0)) }) if name == "L100"
+    ));
+    let b = parse(Dialect::Siemens, "DEF REAL A, B=2").unwrap();
+    assert!(b.defines);
+    assert_eq!(b.assigns.len(), 2);
+    // A line's number and label are read without parsing it.
+    let head = crate::parse::line_head(b"/ N30 Back_2: G1 X(");
+    assert_eq!((head.number, head.label), (Some(30), Some(&b"Back_2"[..])));
 }
 
 fn oword(b: &Block) -> (OLabel, OKeyword, usize) {

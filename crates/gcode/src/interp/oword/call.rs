@@ -46,8 +46,10 @@ impl Flow {
             )),
             None => {
                 self.pending = Some(Pending {
+                    style: Style::OSub,
                     name: label,
                     args,
+                    runs: 1,
                     site,
                     origin,
                 });
@@ -85,7 +87,8 @@ impl Flow {
                 Code::FlowLimit,
                 site,
                 format!(
-                    "calling o{name} would nest subroutine calls deeper than {MAX_CALL_DEPTH} levels"
+                    "calling {} would nest subroutine calls deeper than {MAX_CALL_DEPTH} levels",
+                    style.shown(&name)
                 ),
             ));
         }
@@ -99,6 +102,8 @@ impl Flow {
                 Some(interp.params.enter_call(args))
             }
             Style::Numbered => None,
+            // DEF variables are the subprogram's own.
+            Style::Proc => Some(interp.params.enter_call(&[])),
         };
         self.frames.push(Frame {
             body: Some(Body {
@@ -113,6 +118,7 @@ impl Flow {
             }),
             ..Frame::default()
         });
+        interp.set_in_subprogram(style == Style::Proc);
         Ok(())
     }
 
@@ -128,6 +134,10 @@ impl Flow {
         out: &mut Vec<Diagnostic>,
     ) {
         let Some(p) = self.pending.take() else { return };
+        if p.style == Style::Proc {
+            self.provide_proc(p, found, parser, scratch, interp, out);
+            return;
+        }
         let undefined = |msg: String| Diagnostic::error(Code::UndefinedSub, p.site, msg);
         let defined = match found {
             Ok(Some(file)) => {
@@ -205,6 +215,8 @@ impl Flow {
         let Some(body) = self.frames.pop().and_then(|f| f.body) else {
             return;
         };
+        let in_proc = self.top().body.as_ref().map(|b| b.style) == Some(Style::Proc);
+        interp.set_in_subprogram(in_proc);
         if let Some(scope) = body.scope {
             interp.params.leave_call(scope);
         }

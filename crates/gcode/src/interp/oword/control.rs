@@ -223,6 +223,7 @@ impl Flow {
             left,
             opened: here,
             span: site,
+            counter: None,
         });
         // A main-program `while` is come back to: keep its line.
         if self.frames.len() == 1

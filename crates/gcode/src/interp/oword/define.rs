@@ -28,6 +28,10 @@ impl Flow {
     /// True when the block starts a definition: `o<n> sub`, or `O<n>` other than the main
     /// program's number (the first block of the program).
     pub(super) fn starts_def(&self, block: &Block) -> bool {
+        if let Some(s) = &block.statement {
+            return matches!(s.flow, crate::statement::Flow::Proc(_))
+                && (self.started || self.scan.is_some());
+        }
         match block.oword.as_ref().map(|o| o.keyword) {
             Some(OKeyword::Sub) => true,
             Some(OKeyword::Program) => self.started || self.scan.is_some(),
@@ -43,6 +47,10 @@ impl Flow {
         interp: &Interpreter,
         out: &mut Vec<Diagnostic>,
     ) {
+        if block.statement.is_some() {
+            self.begin_proc(info, block, out);
+            return;
+        }
         let Some(o) = &block.oword else { return };
         let span = line_span(info, o.offset, o.len);
         let style = if o.keyword == OKeyword::Sub {
@@ -89,6 +97,10 @@ impl Flow {
         out: &mut Vec<Diagnostic>,
     ) {
         let Some(def) = &self.def else { return };
+        if def.style == Style::Proc {
+            self.proc_line(info, text, block, parsed, interp, out);
+            return;
+        }
         let deleted = block.delete_level.is_some();
         let word = block
             .oword
@@ -169,7 +181,7 @@ impl Flow {
     }
 
     /// Completes the definition being read; an `M98` searching for it calls it now.
-    fn finish_def(&mut self, interp: &mut Interpreter, out: &mut Vec<Diagnostic>) {
+    pub(super) fn finish_def(&mut self, interp: &mut Interpreter, out: &mut Vec<Diagnostic>) {
         let Some(def) = self.def.take() else { return };
         if def.drop {
             self.store.truncate(def.first as usize);
@@ -186,16 +198,11 @@ impl Flow {
         );
         if self.scan.as_ref().is_some_and(|s| s.program == def.name) {
             let Some(scan) = self.scan.take() else { return };
-            let r = match def.style {
-                Style::Numbered => self.enter(
-                    def.name,
-                    Style::Numbered,
-                    &[],
-                    scan.runs,
-                    scan.origin,
-                    interp,
-                ),
-                Style::OSub => Err(mixed_m98(&scan.program, scan.site)),
+            let r = match (def.style, scan.style) {
+                (Style::Numbered, Style::Numbered) | (Style::Proc, Style::Proc) => {
+                    self.enter(def.name, def.style, &[], scan.runs, scan.origin, interp)
+                }
+                _ => Err(mixed_m98(&scan.program, scan.site)),
             };
             if let Err(mut e) = r {
                 e.span = scan.site;
@@ -207,6 +214,11 @@ impl Flow {
     /// The input ended inside a definition.
     pub(super) fn end_def(&mut self, interp: &mut Interpreter, out: &mut Vec<Diagnostic>) {
         let Some(def) = &self.def else { return };
+        if def.style == Style::Proc {
+            // A subprogram in the file ends at the next PROC or the end of the file.
+            self.finish_def(interp, out);
+            return;
+        }
         let (msg, keep) = match def.style {
             Style::OSub => (
                 format!(
@@ -215,7 +227,7 @@ impl Flow {
                 ),
                 false,
             ),
-            Style::Numbered => (
+            Style::Numbered | Style::Proc => (
                 format!("O{} has no M99 before the end of the file", def.name),
                 true,
             ),

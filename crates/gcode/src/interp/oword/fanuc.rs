@@ -95,7 +95,7 @@ impl Flow {
         let name = format!("{}", call.program);
         let origin = self.origin_for(info, site);
         let r = match self.subs.get(&name).map(|s| s.style) {
-            Some(Style::OSub) => Err(mixed_m98(&name, site)),
+            Some(Style::OSub | Style::Proc) => Err(mixed_m98(&name, site)),
             Some(Style::Numbered) => {
                 self.enter(name, Style::Numbered, &[], call.runs, origin, interp)
             }
@@ -106,6 +106,7 @@ impl Flow {
             )),
             None => {
                 self.scan = Some(Scan {
+                    style: Style::Numbered,
                     program: name,
                     runs: call.runs,
                     site,

@@ -20,6 +20,9 @@ mod call;
 mod control;
 mod define;
 mod fanuc;
+mod jumps;
+mod procs;
+mod siemens;
 mod skip;
 mod store;
 #[cfg(test)]
@@ -27,6 +30,7 @@ mod tests;
 
 pub use define::SubFile;
 pub use fanuc::{FanucCall, FlowRequest};
+pub use procs::Wanted;
 pub use store::{FileId, MAIN_FILE};
 
 use super::params::CallScope;
@@ -115,6 +119,20 @@ enum Style {
     OSub,
     /// `O<n>` ... `M99`, called with `M98 P<n>`: it shares every parameter with its caller.
     Numbered,
+    /// A Siemens subprogram (`PROC NAME` in the file, or `NAME.SPF`), called by name and
+    /// ended by `M17` or `RET`: R parameters are shared, `DEF` variables are its own.
+    Proc,
+}
+
+impl Style {
+    /// How a subroutine of this style is named in messages.
+    fn shown(self, name: &str) -> String {
+        match self {
+            Style::OSub => format!("o{name}"),
+            Style::Numbered => format!("O{name}"),
+            Style::Proc => String::from(name),
+        }
+    }
 }
 
 /// A defined subroutine.
@@ -156,13 +174,18 @@ struct Frame {
     labels: BTreeMap<String, LabelUse>,
 }
 
-/// The kinds of control constructs.
+/// The kinds of control constructs: O-word ones and Siemens ones.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Construct {
     If,
     While,
     Do,
     Repeat,
+    SiemensIf,
+    SiemensWhile,
+    SiemensFor,
+    SiemensRepeat,
+    SiemensLoop,
 }
 
 impl Construct {
@@ -172,6 +195,11 @@ impl Construct {
             Construct::While => "while",
             Construct::Do => "do",
             Construct::Repeat => "repeat",
+            Construct::SiemensIf => "IF",
+            Construct::SiemensWhile => "WHILE",
+            Construct::SiemensFor => "FOR",
+            Construct::SiemensRepeat => "REPEAT",
+            Construct::SiemensLoop => "LOOP",
         }
     }
 
@@ -182,6 +210,11 @@ impl Construct {
             Construct::While => "endwhile",
             Construct::Do => "while",
             Construct::Repeat => "endrepeat",
+            Construct::SiemensIf => "ENDIF",
+            Construct::SiemensWhile => "ENDWHILE",
+            Construct::SiemensFor => "ENDFOR",
+            Construct::SiemensRepeat => "UNTIL",
+            Construct::SiemensLoop => "ENDLOOP",
         }
     }
 }
@@ -198,6 +231,8 @@ struct Open {
     opened: u64,
     /// The opening line's O word.
     span: Span,
+    /// A Siemens `FOR` loop's counter and last value.
+    counter: Option<siemens::Counter>,
 }
 
 impl Open {
@@ -205,13 +240,13 @@ impl Open {
     /// `do` or `repeat`.
     fn restart(&self) -> u64 {
         match self.construct {
-            Construct::While => self.opened,
+            Construct::While | Construct::SiemensWhile => self.opened,
             _ => self.opened + 1,
         }
     }
 
     fn is_loop(&self) -> bool {
-        self.construct != Construct::If
+        !matches!(self.construct, Construct::If | Construct::SiemensIf)
     }
 }
 
@@ -238,9 +273,10 @@ struct Def {
     drop: bool,
 }
 
-/// An `M98` whose program is searched for further on in the file.
+/// An `M98` (or a Siemens call) whose program is searched for further on in the file.
 #[derive(Debug)]
 struct Scan {
+    style: Style,
     program: String,
     runs: u32,
     site: Span,
@@ -250,8 +286,10 @@ struct Scan {
 /// A call waiting for its subroutine file.
 #[derive(Debug)]
 struct Pending {
+    style: Style,
     name: String,
     args: Vec<f64>,
+    runs: u32,
     site: Span,
     origin: Option<Origin>,
 }
@@ -283,6 +321,8 @@ pub struct Flow {
     started: bool,
     frames: Vec<Frame>,
     skip: Option<skip::Skip>,
+    /// A Siemens skip: to the end of a branch or loop, or to a jump's target.
+    jump_skip: Option<jumps::JumpSkip>,
     def: Option<Def>,
     scan: Option<Scan>,
     pending: Option<Pending>,
@@ -296,8 +336,8 @@ pub struct Flow {
 }
 
 impl Flow {
-    /// The flow of a program in `dialect` with the limits of `config`.
-    pub fn new(dialect: Dialect, config: &InterpConfig) -> Flow {
+    /// The flow of a program with the limits of `config`.
+    pub fn new(config: &InterpConfig) -> Flow {
         Flow {
             max_replayed: config.max_replayed_blocks,
             // Kept text is addressed with 32-bit offsets.
@@ -309,12 +349,13 @@ impl Flow {
             window: Window::default(),
             next_live: 0,
             main_pc: 0,
-            tape: dialect != Dialect::Siemens,
+            tape: true,
             restarted: None,
             main_number: None,
             started: false,
             frames: alloc::vec![Frame::default()],
             skip: None,
+            jump_skip: None,
             def: None,
             scan: None,
             pending: None,
@@ -410,19 +451,22 @@ impl Flow {
         self.def.is_none()
             && self.scan.is_none()
             && self.skip.is_none()
+            && self.jump_skip.is_none()
             && self.frames.len() == 1
             && self.frames[0].open.is_empty()
     }
 
     /// True while lines are skipped to the end of a branch or loop.
     pub fn skipping(&self) -> bool {
-        self.skip.is_some()
+        self.skip.is_some() || self.jump_skip.is_some()
     }
 
-    /// The name of the subroutine file a call waits for (`name` for `name.ngc`), if any;
-    /// answer with [`Flow::provide`].
-    pub fn wants_file(&self) -> Option<&str> {
-        self.pending.as_ref().map(|p| file_stem(&p.name))
+    /// The subroutine file a call waits for, if any; answer with [`Flow::provide`].
+    pub fn wants_file(&self) -> Option<Wanted<'_>> {
+        self.pending.as_ref().map(|p| match p.style {
+            Style::Proc => Wanted::Siemens(&p.name),
+            _ => Wanted::Ngc(file_stem(&p.name)),
+        })
     }
 
     /// Routes a line read from the input: into a subroutine definition, ahead into the
@@ -656,13 +700,17 @@ impl Flow {
         self.eof = true;
         self.end_def(interp, out);
         if let Some(scan) = self.scan.take() {
-            out.push(Diagnostic::error(
-                Code::UndefinedSub,
-                scan.site,
-                format!(
+            let msg = match scan.style {
+                Style::Proc => procs::undefined(&scan.program),
+                _ => format!(
                     "M98 P{0}: the file has no program O{0} after this call",
                     scan.program
                 ),
+            };
+            out.push(Diagnostic::error(
+                procs::undefined_code(&scan),
+                scan.site,
+                msg,
             ));
         }
         self.skip_ended("the end of the file", out);
@@ -706,6 +754,17 @@ fn line_span(info: &LineInfo, offset: u32, len: u32) -> Span {
 
 /// The error for a construct that is still open at `when`.
 fn unclosed(o: &Open, when: &str) -> Diagnostic {
+    if o.label.is_empty() {
+        return Diagnostic::error(
+            Code::ControlFlow,
+            o.span,
+            format!(
+                "{} has no {} before {when}",
+                o.construct.name(),
+                o.construct.closer()
+            ),
+        );
+    }
     Diagnostic::error(
         Code::ControlFlow,
         o.span,

@@ -47,26 +47,30 @@ impl Flow {
         skip_deleted: bool,
         interp: &mut Interpreter,
         out: &mut Vec<Diagnostic>,
-    ) {
+    ) -> bool {
         if !parsed || (skip_deleted && block.delete_level.is_some()) {
-            return;
+            return false;
+        }
+        if self.jump_skip.is_some() {
+            return self.jump_skip_line(block, info, out);
         }
         let (Some(o), Some(skip)) = (&block.oword, &self.skip) else {
-            return;
+            return false;
         };
         if o.keyword == OKeyword::EndSub && self.frames.len() > 1 {
             self.skip_ended("the end of the subroutine", out);
             self.oword(block, info, live_text, interp, out);
-            return;
+            return false;
         }
         if self.label(o, block, interp).ok().as_deref() != Some(skip.label.as_str()) {
-            return;
+            return false;
         }
         let closer = match skip.construct {
             Construct::If => OKeyword::EndIf,
             Construct::While => OKeyword::EndWhile,
             Construct::Do => OKeyword::While,
             Construct::Repeat => OKeyword::EndRepeat,
+            _ => return false,
         };
         let stops = match skip.until {
             Until::Branch => matches!(
@@ -76,7 +80,7 @@ impl Flow {
             _ => o.keyword == closer,
         };
         if !stops {
-            return;
+            return false;
         }
         let until = skip.until;
         let label = core::mem::take(&mut self.skip)
@@ -89,25 +93,44 @@ impl Flow {
         } else {
             self.oword(block, info, live_text, interp, out);
         }
+        false
     }
 
     /// Ends a skip that cannot reach its end (end of a body or of the file, named by `when`):
-    /// the construct is reported as open and closed.
-    pub(super) fn skip_ended(&mut self, when: &str, out: &mut Vec<Diagnostic>) {
-        let Some(skip) = self.skip.take() else { return };
+    /// the construct is reported as open and closed. True when a Siemens `GOTO` found its
+    /// target backward instead (the program goes on there).
+    pub(super) fn skip_ended(&mut self, when: &str, out: &mut Vec<Diagnostic>) -> bool {
+        if self.jump_skip.is_some() {
+            return self.jump_skip_ended(when, out);
+        }
+        let Some(skip) = self.skip.take() else {
+            return false;
+        };
         if let Some(i) = self.position(&skip.label) {
             let frame = self.top_mut();
             for o in frame.open.split_off(i).iter().rev() {
                 out.push(unclosed(o, when));
             }
         }
+        false
     }
 
     /// The running subroutine's body ended without `endsub`, `return` or `M99`: it returns
     /// (or runs again while an `L` count is left).
     pub fn body_end(&mut self, interp: &mut Interpreter, out: &mut Vec<Diagnostic>) {
-        self.skip_ended("the end of the subroutine", out);
+        if self.skip_ended("the end of the subroutine", out) {
+            return;
+        }
         let n = self.frames.len() - 1;
+        let Some(body) = self.frames[n].body.as_mut() else {
+            return;
+        };
+        if body.style == Style::Proc {
+            let name = body.name.clone();
+            for o in core::mem::take(&mut self.frames[n].open) {
+                out.push(unclosed(&o, &format!("the end of {name}")));
+            }
+        }
         let Some(body) = self.frames[n].body.as_mut() else {
             return;
         };

@@ -3,6 +3,8 @@
 mod control;
 mod errors;
 mod fanuc;
+mod siemens;
+mod siemens_errors;
 mod sub;
 
 use crate::command::{Command, Move};
@@ -69,6 +71,24 @@ pub(super) fn run_with(d: Dialect, src: &str, config: InterpConfig) -> Run {
 /// Runs a LinuxCNC program.
 pub(super) fn run(src: &str) -> Run {
     run_with(Dialect::LinuxCnc, src, InterpConfig::default())
+}
+
+/// Runs a Siemens program that must give no diagnostics.
+pub(super) fn siemens_ok(src: &str) -> Run {
+    let r = run_with(Dialect::Siemens, src, InterpConfig::default());
+    let text: Vec<String> = r.diags.iter().map(ToString::to_string).collect();
+    assert!(r.diags.is_empty(), "{text:#?}");
+    r
+}
+
+/// The errors of a Siemens program as `(line, column, code)`.
+pub(super) fn siemens_errors(src: &str) -> Vec<(u32, u32, Code)> {
+    run_with(Dialect::Siemens, src, InterpConfig::default())
+        .diags
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| (d.span.line, d.span.col, d.code))
+        .collect()
 }
 
 /// Runs a LinuxCNC program that must give no diagnostics.
