@@ -96,7 +96,8 @@ impl Flow {
             return false;
         };
         let nesting = s.flow.nesting();
-        if nesting > 0 || (nesting < 0 && skip.depth > 0) {
+        if nesting > 0 || skip.depth > 0 {
+            // Inside a skipped structure only its nesting counts.
             skip.depth = skip.depth.saturating_add_signed(nesting);
             return false;
         }

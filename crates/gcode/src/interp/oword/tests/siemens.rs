@@ -64,6 +64,12 @@ fn if_else_endif_takes_one_branch() {
 }
 
 #[test]
+fn a_skipped_branch_skips_the_structures_inside_it() {
+    let src = "G1 F600\nIF 0\nIF 1\nX1\nELSE\nX2\nENDIF\nELSE\nX3\nENDIF\nM30\n";
+    assert_eq!(siemens_ok(src).xs(), [3.0]);
+}
+
+#[test]
 fn loops_run_as_written() {
     let src = "G1 F600\nR1=0\nWHILE R1<3\nR1=R1+1\nX=R1\nENDWHILE\n\
                FOR R2=1 TO 2\nY=R2\nENDFOR\n\
