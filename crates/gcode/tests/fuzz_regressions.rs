@@ -108,7 +108,11 @@ fn own_seeds_replay_with_their_checks() {
         if name == "seed-m98-fanuc" {
             assert!(codes.is_empty(), "{name}: {codes:?}");
         }
+        if name == "seed-siemens-flow.mpf" {
+            // The stray ENDIF that GOTO jumps back to.
+            assert_eq!(codes, [Code::ControlFlow], "{name}");
+        }
         seeds += 1;
     }
-    assert!(seeds >= 17, "only {seeds} seeds");
+    assert!(seeds >= 18, "only {seeds} seeds");
 }

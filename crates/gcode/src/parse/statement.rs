@@ -176,6 +176,18 @@ impl LineParser {
                     format!("{name} is an R parameter: DEF defines new names"),
                 ));
             }
+            if !name.bytes().take(2).all(|b| b.is_ascii_alphabetic() || b == b'_')
+                || name.len() < 2
+            {
+                return Err(ParseError::new(
+                    Code::ExprSyntax,
+                    start,
+                    format!(
+                        "DEF {name}: a name starts with two letters or underscores (X, X1 are \
+                         addresses)"
+                    ),
+                ));
+            }
             c.skip_blanks();
             if c.peek() == Some(b'[') {
                 return Err(ParseError::new(

@@ -249,7 +249,7 @@ fn siemens_settings_values_labels_and_statements() {
         b.statement.map(|s| s.flow),
         Some(Flow::Call { name, repeats: Some(Value::Number(2.0)) }) if name == "L100"
     ));
-    let b = parse(Dialect::Siemens, "DEF REAL A, B=2").unwrap();
+    let b = parse(Dialect::Siemens, "DEF REAL AA, _B=2").unwrap();
     assert!(b.defines);
     assert_eq!(b.assigns.len(), 2);
     // A line's number and label are read without parsing it.

@@ -9,7 +9,8 @@
 //! `GOTOB` (and `GOTO`, `GOTOC` when the forward search reaches the end) look backward from
 //! the jump's line through the kept lines: the whole of a subprogram; in the main program its
 //! first [`RESTART_BYTES`] and the lines of open loops. Structures opened at or after the
-//! target are closed. A target not found is a `control-flow` error (not for `GOTOC`).
+//! target are closed. A target not found is a `control-flow` error (not for `GOTOC`), and the
+//! program goes on after the jump (after a forward search, where the kept lines allow).
 
 use super::*;
 use crate::parse::line_head;
@@ -159,10 +160,17 @@ impl Flow {
                 {
                     return true;
                 }
+                let where_ = if jump.search == Search::Forward {
+                    "after it"
+                } else {
+                    "before or after it"
+                };
                 if jump.search != Search::Quiet {
-                    out.push(not_found(&jump, site, "before or after it"));
+                    out.push(not_found(&jump, site, where_));
                 }
-                false
+                // The program goes on after the jump.
+                self.jump(from + 1);
+                true
             }
             _ => {
                 if let Some(o) = self.top_mut().open.pop() {

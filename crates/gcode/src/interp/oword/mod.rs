@@ -392,6 +392,8 @@ impl Flow {
                     index: self.main_pc - 1,
                 }
             }
+            // A jump's search that reached the end of the main program ends like a body's.
+            None if self.eof && self.jump_skip.is_some() => return Fetch::BodyEnd,
             None if self.eof => return Fetch::End,
             None => {
                 self.replaying = false;

@@ -118,7 +118,12 @@ impl Flow {
     /// The running subroutine's body ended without `endsub`, `return` or `M99`: it returns
     /// (or runs again while an `L` count is left).
     pub fn body_end(&mut self, interp: &mut Interpreter, out: &mut Vec<Diagnostic>) {
-        if self.skip_ended("the end of the subroutine", out) {
+        let when = if self.frames.len() > 1 {
+            "the end of the subroutine"
+        } else {
+            "the end of the file"
+        };
+        if self.skip_ended(when, out) {
             return;
         }
         let n = self.frames.len() - 1;

@@ -136,8 +136,8 @@ fn a_body_ends_at_the_next_proc_or_the_end_of_the_file() {
 
 #[test]
 fn def_variables_are_local_to_their_subprogram() {
-    let src = "DEF REAL D=2, E\nG1 F600\nFOR E=1 TO 2\nX=D*E\nENDFOR\nINNER\nX=D\nM30\n\
-               PROC INNER\nDEF INT D=7\nY=D\n";
+    let src = "DEF REAL DD=2, EE\nG1 F600\nFOR EE=1 TO 2\nX=DD*EE\nENDFOR\nINNER\nX=DD\nM30\n\
+               PROC INNER\nDEF INT DD=7\nY=DD\n";
     let r = siemens_ok(src);
     assert_eq!(r.xs(), [2.0, 4.0, 4.0, 2.0]);
     assert_eq!(r.moves()[2].end[1], 7.0);

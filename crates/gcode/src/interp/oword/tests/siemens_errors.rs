@@ -96,6 +96,7 @@ fn unknown_names_and_unsupported_forms_are_named() {
         ("IF R1=1 GOTOF A\n", 6, Code::ExprSyntax),
         ("WHILE R1<1 X1\n", 12, Code::ControlFlow),
         ("DEPTH=3\n", 1, Code::Unsupported),
+        ("DEF REAL B\n", 10, Code::ExprSyntax),
         ("RET\n", 1, Code::ControlFlow),
         ("X=R1 +\n", 7, Code::MissingValue),
         ("R1=SIN(1,2)\n", 9, Code::ExprSyntax),
