@@ -42,6 +42,7 @@ use alloc::vec::Vec;
 use codes::{MGroup, fmt_code, g_group, g_unsupported, m_group, m_key};
 use curve::Curve;
 use params::EvalError;
+use settings::ParamTarget;
 use state::{FeedMode, Motion, PathMode, State};
 use words::{At, Slot, Words, whole_number};
 
@@ -735,14 +736,6 @@ impl Interpreter {
             event,
         });
     }
-}
-
-/// Where an assignment goes.
-#[derive(Debug, Clone)]
-enum ParamTarget {
-    Numbered(usize),
-    Named(String),
-    R(usize),
 }
 
 /// Per-block context for building diagnostics.

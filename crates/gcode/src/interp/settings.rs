@@ -5,6 +5,17 @@
 
 use super::*;
 
+/// Where an assignment goes.
+#[derive(Debug, Clone)]
+pub(super) enum ParamTarget {
+    /// `#n`.
+    Numbered(usize),
+    /// `#<name>` or a Siemens `DEF` variable.
+    Named(String),
+    /// Siemens `R<n>`.
+    R(usize),
+}
+
 /// What a setting overwrote.
 #[derive(Debug, Clone)]
 pub(super) struct Undo {

@@ -176,7 +176,10 @@ impl LineParser {
                     format!("{name} is an R parameter: DEF defines new names"),
                 ));
             }
-            if !name.bytes().take(2).all(|b| b.is_ascii_alphabetic() || b == b'_')
+            if !name
+                .bytes()
+                .take(2)
+                .all(|b| b.is_ascii_alphabetic() || b == b'_')
                 || name.len() < 2
             {
                 return Err(ParseError::new(
