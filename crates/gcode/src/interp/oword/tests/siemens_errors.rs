@@ -46,6 +46,14 @@ fn missing_targets_are_errors_except_for_gotoc() {
         [(2, 3, Code::ControlFlow)]
     );
     assert_eq!(siemens_errors("G1 F600\nGOTOC N5\nX1\nM30\n"), []);
+    // The program goes on after a jump whose target is not found.
+    let r = run_with(
+        Dialect::Siemens,
+        "G1 F600\nGOTOC N5\nX1\nGOTOF NONE\nX2\nSUB\nM30\nPROC SUB\nGOTO NONE\nY1\n",
+        InterpConfig::default(),
+    );
+    assert_eq!(r.errors(), [(4, Code::ControlFlow), (9, Code::ControlFlow)]);
+    assert_eq!(r.xs(), [1.0, 2.0, 2.0]);
 }
 
 #[test]
