@@ -4,7 +4,8 @@
 //! last move's end, and stay within the machine's limits (the project's verifier: velocity
 //! to 1e-5 and acceleration to 1e-6, jerk to 1 %, the path within the largest blend
 //! tolerance).
-//! The cases come from a fixed seed; one planner failure found this way is kept, ignored.
+//! The cases come from a fixed seed; the planner failures found this way are kept as tests
+//! (one of them still failing, ignored).
 
 use contour_gcode::Span;
 use contour_gcode::command::Event;
@@ -261,12 +262,12 @@ fn known_failure_a_rapid_after_arcs_over_the_velocity_limit() {
     run(&router(), &steps, 1e-6);
 }
 
-/// Found by this test (seed-dependent): a clockwise arc under exact stop, then rapids along
-/// Y and Z on the small router: X jerk thousands of times the limit (the planner's doing:
-/// the kernel's samples equal `plan_all`'s).
+/// Found by this test: a clockwise arc under exact path (G61), then rapids along Y and Z on
+/// the small router. A recovery braking on the arc, landing on the highest speed whose
+/// arrival was safe, passed the 17° corner to the rapid at 42.7 mm/s to land beyond it: X
+/// jerk 5415 × the limit. A braking no longer passes a ceiling below its end speed.
 #[test]
-#[ignore = "known planner failure: X jerk over 8000 x after an arc and two rapids"]
-fn known_failure_rapids_after_an_arc_over_the_jerk_limit() {
+fn rapids_after_an_arc_stop_at_the_corner() {
     let steps = vec![
         (
             Step::Arc(

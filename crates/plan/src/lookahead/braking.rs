@@ -19,8 +19,10 @@ impl Planner {
     /// The braking to commit to for `target` (mm/s) within `budget` and those of all it
     /// crosses, where `clear` accepts it (given where it ends, mm): the one to `target` when
     /// its arrival, with zero acceleration, is safe, else the one to the highest speed below
-    /// `target` (bisection) that ends there, is accepted and arrives safe. `None` when the
-    /// braking to `target` does not end there or is not accepted, or no speed arrives safe.
+    /// `target` (bisection) that ends there, is accepted and arrives safe. A braking never
+    /// passes a ceiling below the speed it ends at (a junction's stop on the way is not
+    /// braked through to land beyond it). `None` when the braking to `target` does not end
+    /// there or is not accepted, or no speed arrives safe.
     pub(super) fn safe_braking(
         &self,
         target: f64,
@@ -31,12 +33,14 @@ impl Planner {
         let braking = |speed: f64| {
             let brake = self.braking_within(speed, budget);
             let at = self.s + brake.distance(self.v, self.a);
-            (brake.ends_at(self.v, self.a, speed) && clear(&brake, at)).then_some(Landing {
-                brake,
-                at,
-                speed,
-                stop: false,
-            })
+            let passes_no_lower = self.lowest_ceiling_until(self.cur_iv + 1, at) >= speed;
+            (brake.ends_at(self.v, self.a, speed) && passes_no_lower && clear(&brake, at))
+                .then_some(Landing {
+                    brake,
+                    at,
+                    speed,
+                    stop: false,
+                })
         };
         let first = braking(target)?;
         if self.arrival_at_is_safe(first.at, target, h) {
