@@ -407,10 +407,9 @@ fn a_resume_during_a_holds_braking_ends() {
     );
 }
 
-/// Seed 18950: a G06.2 P4 into a G1 that turns by 110°; one recovery step at 0.147 s, and the
-/// corner is passed at 11.8 mm/s: jerk X 5320 x at t = 0.166 s.
+/// Seed 18950: a G06.2 P4 into a G1 that turns by 110°; one recovery step at 0.147 s, whose
+/// braking landed beyond the corner, passing it at 11.8 mm/s: jerk X 5320 x at t = 0.166 s.
 #[test]
-#[ignore = "fails: a Fanuc NURBS into a G1 at a 110° corner passes the corner at 11.8 mm/s"]
 fn a_nurbs_into_a_line_stops_at_the_corner() {
     assert_regression_passes("nurbs_into_a_line_misses_the_corner", &[]);
 }

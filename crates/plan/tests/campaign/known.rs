@@ -79,7 +79,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         "jerk Y 392 x: override change or hold on short lines (with controls)",
     ),
     (17561, "jerk X 1.043 x: jerk over the limit on a NURBS"),
-    (18950, "jerk X 4612 x: corner after a curve passed at speed"),
     (
         21058,
         "acceleration Z 3.142 x: BRISK: recovery braking overruns a stop",
