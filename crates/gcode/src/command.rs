@@ -64,7 +64,7 @@ pub enum BlendKind {
 }
 
 /// Technology group of the dynamic response (Siemens DYN*), indexing the machine's table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Dynamics {
     /// DYNNORM (default).
     Norm,
@@ -72,10 +72,44 @@ pub enum Dynamics {
     Pos,
     /// DYNROUGH: roughing.
     Rough,
-    /// DYNSEMIFIN: finishing.
+    /// DYNSEMIFIN: semi-finishing.
     SemiFinish,
     /// DYNFINISH: smooth finishing.
     Finish,
+}
+
+impl Dynamics {
+    /// All modes, in the order of the machine file's `[dynamics]` table and the planner's
+    /// factors ([`Dynamics::index`]).
+    pub const ALL: [Dynamics; 5] = [
+        Dynamics::Norm,
+        Dynamics::Pos,
+        Dynamics::Rough,
+        Dynamics::SemiFinish,
+        Dynamics::Finish,
+    ];
+
+    /// The mode's place in [`Dynamics::ALL`].
+    pub fn index(self) -> usize {
+        match self {
+            Dynamics::Norm => 0,
+            Dynamics::Pos => 1,
+            Dynamics::Rough => 2,
+            Dynamics::SemiFinish => 3,
+            Dynamics::Finish => 4,
+        }
+    }
+
+    /// The mode's name as a G-code command and machine-file key, e.g. `"DYNNORM"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Dynamics::Norm => "DYNNORM",
+            Dynamics::Pos => "DYNPOS",
+            Dynamics::Rough => "DYNROUGH",
+            Dynamics::SemiFinish => "DYNSEMIFIN",
+            Dynamics::Finish => "DYNFINISH",
+        }
+    }
 }
 
 /// Siemens compressor / Fanuc smoothing selection.

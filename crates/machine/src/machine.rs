@@ -113,42 +113,9 @@ pub struct DynamicsFactors {
     pub jerk: f64,
 }
 
-/// A dynamics mode as selected by the Siemens-style `DYN*` commands.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum DynamicsMode {
-    /// `DYNNORM`: normal dynamics.
-    Norm,
-    /// `DYNPOS`: positioning / tapping.
-    Pos,
-    /// `DYNROUGH`: roughing.
-    Rough,
-    /// `DYNSEMIFIN`: semi-finishing.
-    SemiFinish,
-    /// `DYNFINISH`: finishing.
-    Finish,
-}
-
-impl DynamicsMode {
-    /// All modes, in the order they are written to a machine file.
-    pub const ALL: [DynamicsMode; 5] = [
-        DynamicsMode::Norm,
-        DynamicsMode::Pos,
-        DynamicsMode::Rough,
-        DynamicsMode::SemiFinish,
-        DynamicsMode::Finish,
-    ];
-
-    /// The mode's name as a G-code command and TOML key, e.g. `"DYNNORM"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            DynamicsMode::Norm => "DYNNORM",
-            DynamicsMode::Pos => "DYNPOS",
-            DynamicsMode::Rough => "DYNROUGH",
-            DynamicsMode::SemiFinish => "DYNSEMIFIN",
-            DynamicsMode::Finish => "DYNFINISH",
-        }
-    }
-}
+/// A dynamics mode as selected by the Siemens-style `DYN*` commands: the G-code front end's
+/// [`contour_gcode::command::Dynamics`], whose `ALL` order is the `[dynamics]` table's.
+pub use contour_gcode::command::Dynamics as DynamicsMode;
 
 /// The `[dynamics]` section: one set of factors per [`DynamicsMode`].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,7 +1,7 @@
 //! The limits one segment runs under: its feed, and the machine's per-axis limits with the
 //! segment's dynamics mode (DYNNORM ... DYNFINISH) applied, as the planner applies them.
 
-use contour_gcode::command::{Dynamics, Feed};
+use contour_gcode::command::Feed;
 use contour_geom::AXES;
 use contour_plan::Segment;
 use contour_plan::ceiling::MachineLimits;
@@ -24,17 +24,6 @@ pub struct SegmentLimits {
     pub soft: bool,
 }
 
-/// Index of `mode` in [`contour_plan::ceiling::DynamicsTable::factors`].
-fn dynamics_index(mode: Dynamics) -> usize {
-    match mode {
-        Dynamics::Norm => 0,
-        Dynamics::Pos => 1,
-        Dynamics::Rough => 2,
-        Dynamics::SemiFinish => 3,
-        Dynamics::Finish => 4,
-    }
-}
-
 /// The limits `seg` runs under on machine `m`. A velocity feed that is not positive is an
 /// error ([`OptimumError::NoMotion`]).
 pub fn segment_limits(seg: &Segment, m: &MachineLimits) -> Result<SegmentLimits, OptimumError> {
@@ -47,7 +36,7 @@ pub fn segment_limits(seg: &Segment, m: &MachineLimits) -> Result<SegmentLimits,
         Feed::Duration(t) if t > 0.0 => (len / t, l.velocity),
         Feed::Duration(_) => (f64::INFINITY, l.velocity),
     };
-    let (fa, fj) = m.dynamics.factors[dynamics_index(seg.modes.dynamics)];
+    let (fa, fj) = m.dynamics.of(seg.modes.dynamics);
     Ok(SegmentLimits {
         feed_mm_s,
         velocity_mm_s,

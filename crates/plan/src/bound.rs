@@ -21,7 +21,7 @@
 //! (`s̈ = 0`), which is what keeps the passes free of forced stops.
 
 use alloc::vec::Vec;
-use contour_gcode::command::{Dynamics, Feed, PathControl};
+use contour_gcode::command::{Feed, PathControl};
 use contour_geom::AXES;
 
 use crate::ceiling::{DynamicsTable, MachineLimits};
@@ -131,19 +131,6 @@ fn b_cap(
     b.min(v * v)
 }
 
-/// Acceleration factor of dynamics mode `mode` in `table` (the order of
-/// [`DynamicsTable::factors`]).
-fn acceleration_factor(table: &DynamicsTable, mode: Dynamics) -> f64 {
-    let k = match mode {
-        Dynamics::Norm => 0,
-        Dynamics::Pos => 1,
-        Dynamics::Rough => 2,
-        Dynamics::SemiFinish => 3,
-        Dynamics::Finish => 4,
-    };
-    table.factors[k].0
-}
-
 /// True when a segment with these modes ends in an exact stop (G9, G61.1, G60), as the
 /// planner treats it.
 fn stops_at_end(seg: &Segment) -> bool {
@@ -204,7 +191,7 @@ impl<'a> Grid<'a> {
             Feed::Duration(t) if t > 0.0 => (len / t, &limits.velocity),
             Feed::Duration(_) => (f64::INFINITY, &limits.velocity),
         };
-        let factor = acceleration_factor(&self.m.dynamics, seg.modes.dynamics);
+        let factor = self.m.dynamics.of(seg.modes.dynamics).0;
         let acc = limits.acceleration.map(|a| a * factor);
         let n = if self.grid_mm > 0.0 && self.grid_mm.is_finite() {
             (libm::ceil(len / self.grid_mm) as usize).max(MIN_INTERVALS)

@@ -78,14 +78,9 @@ impl Default for DynamicsTable {
 }
 
 impl DynamicsTable {
-    fn of(&self, mode: Dynamics) -> (f64, f64) {
-        self.factors[match mode {
-            Dynamics::Norm => 0,
-            Dynamics::Pos => 1,
-            Dynamics::Rough => 2,
-            Dynamics::SemiFinish => 3,
-            Dynamics::Finish => 4,
-        }]
+    /// The (acceleration, jerk) factors of `mode`.
+    pub fn of(&self, mode: Dynamics) -> (f64, f64) {
+        self.factors[mode.index()]
     }
 }
 

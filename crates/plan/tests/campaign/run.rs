@@ -27,14 +27,6 @@ use std::fmt;
 pub const MAX_MOTION_S: f64 = 60.0;
 /// Axis names for the reports.
 const AXIS_NAMES: [&str; 6] = ["X", "Y", "Z", "A", "B", "C"];
-/// The DYN modes in the order of [`contour_plan::ceiling::DynamicsTable::factors`].
-const MODES: [Dynamics; 5] = [
-    Dynamics::Norm,
-    Dynamics::Pos,
-    Dynamics::Rough,
-    Dynamics::SemiFinish,
-    Dynamics::Finish,
-];
 
 /// Which limits a violation broke.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -309,7 +301,7 @@ fn check_dynamics(
         while k1 < tr.positions.len() && mode_at(k1) == mode {
             k1 += 1;
         }
-        let index = MODES.iter().position(|m| *m == mode).expect("a mode");
+        let index = mode.index();
         if mode != Dynamics::Norm && k1 - k0 >= 4 {
             let limits = scaled(&ml.limits, ml.dynamics.factors[index]);
             let report = verify_executed(
