@@ -139,6 +139,24 @@ pub struct Arc {
     pub start_radius_mm: f64,
     /// Distance from centre to end in the plane, mm.
     pub end_radius_mm: f64,
+    /// The coordinate-system rotation about Z in force (LinuxCNC `G10 L2 R`), degrees: the
+    /// arc lies in `plane` turned by it (an XY arc's plane stays XY). 0 without rotation.
+    pub xy_rotation_deg: f64,
+}
+
+impl Arc {
+    /// The unit axis the arc turns about positively (right-hand rule): the plane's normal
+    /// turned by `xy_rotation_deg`, reversed for G2.
+    pub fn axis(&self) -> [f64; 3] {
+        let (_, _, normal) = self.plane.axes();
+        let mut axis = [0.0; 3];
+        axis[normal] = if self.clockwise { -1.0 } else { 1.0 };
+        if self.xy_rotation_deg != 0.0 {
+            let (s, c) = libm::sincos(self.xy_rotation_deg.to_radians());
+            axis = [axis[0] * c - axis[1] * s, axis[0] * s + axis[1] * c, axis[2]];
+        }
+        axis
+    }
 }
 
 /// A validated rational B-spline: clamped knots, positive weights.

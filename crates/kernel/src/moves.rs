@@ -166,6 +166,7 @@ impl Kernel {
             extra_turns: arc.extra_turns,
             start_radius_mm: r1,
             end_radius_mm: r2,
+            xy_rotation_deg: 0.0,
         });
         self.push_move(arc.end, geometry, feed, line)
     }

@@ -93,6 +93,7 @@ fn to_move(step: &Step, start: Axes, path: PathControl, line: u32) -> Option<Mov
                 extra_turns: 0,
                 start_radius_mm: radius(&start),
                 end_radius_mm: radius(&end),
+                xy_rotation_deg: 0.0,
             };
             (Geometry::Arc(arc), Feed::Velocity(f))
         }

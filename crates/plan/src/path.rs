@@ -87,9 +87,7 @@ impl Path {
                 Err(e) => return Err(err(e)),
             },
             Geometry::Arc(a) => {
-                let (_, _, normal) = a.plane.axes();
-                let mut axis = [0.0; 3];
-                axis[normal] = if a.clockwise { -1.0 } else { 1.0 };
+                let axis = a.axis();
                 let center = [a.center[0], a.center[1], a.center[2]];
                 let tol = arc_radius_tolerance_mm.max((a.start_radius_mm - a.end_radius_mm).abs());
                 Curve::from(

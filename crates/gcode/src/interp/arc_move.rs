@@ -57,7 +57,9 @@ impl Interpreter {
             }
         };
         let start = st.pos;
-        let in_plane_given = w.has(AXIS_LETTERS[a]) || w.has(AXIS_LETTERS[b]);
+        let in_plane_given = w.has(AXIS_LETTERS[a])
+            || w.has(AXIS_LETTERS[b])
+            || (st.plane == Plane::Xy && w.has_polar());
         let end = self.target(ctx, w, st, false)?;
         let feed = self.feed(
             ctx,
@@ -66,11 +68,12 @@ impl Interpreter {
             "Cannot make arc with zero feed rate",
             "F word missing with inverse time arc move",
         )?;
-        // Geometry in program units of the plane.
+        // Geometry in program units of the plane (before a G10 L2 R rotation).
         let scale = st.lin_scale();
-        let to_prog = |p: &Axes, i: usize| (p[i] - st.offset(i, &self.config)) / scale;
-        let s2 = [to_prog(&start, a), to_prog(&start, b)];
-        let e2 = [to_prog(&end, a), to_prog(&end, b)];
+        let start_mm = st.to_program_mm(&self.config, &start);
+        let end_mm = st.to_program_mm(&self.config, &end);
+        let s2 = [start_mm[a] / scale, start_mm[b] / scale];
+        let e2 = [end_mm[a] / scale, end_mm[b] / scale];
         let tol = arc::ArcTolerances::new(st.inch, self.config.arc_radius_tolerance_mm);
         let geometry = if has_r {
             if !in_plane_given {
@@ -117,9 +120,18 @@ impl Interpreter {
             arc::center_format(s2, e2, center, tol, letters)
         }
         .map_err(|(code, msg)| ctx.err(code, at, msg))?;
+        let rotation = st.rotation_deg();
         let mut center = start;
-        center[a] = geometry.center[0] * scale + st.offset(a, &self.config);
-        center[b] = geometry.center[1] * scale + st.offset(b, &self.config);
+        if rotation == 0.0 {
+            center[a] = geometry.center[0] * scale + st.offset(a, &self.config);
+            center[b] = geometry.center[1] * scale + st.offset(b, &self.config);
+        } else {
+            // The centre turns with the system; so does the plane of a G18/G19 arc.
+            let mut c = start_mm;
+            c[a] = geometry.center[0] * scale;
+            c[b] = geometry.center[1] * scale;
+            center = st.to_machine(&self.config, &c);
+        }
         let mv = Move {
             line: ctx.block.line,
             start,
@@ -131,6 +143,7 @@ impl Interpreter {
                 extra_turns: turns - 1,
                 start_radius_mm: geometry.r1 * scale,
                 end_radius_mm: geometry.r2 * scale,
+                xy_rotation_deg: if st.plane == Plane::Xy { 0.0 } else { rotation },
             }),
             feed,
             modes: st.move_modes(&self.config, false),

@@ -15,6 +15,7 @@ impl Interpreter {
             || self.state.comp.is_some()
             || !self.comp.is_idle()
             || self.state.cycle.modal_call.is_some()
+            || self.state.rotation_deg() != 0.0
             || !block.assigns.is_empty()
             || !block.keywords.is_empty()
             || !block.calls.is_empty()

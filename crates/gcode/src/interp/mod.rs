@@ -12,13 +12,16 @@ mod comp;
 mod curve;
 mod cycles;
 mod fast;
+mod frame;
 mod modal;
 mod nurbs;
 mod offsets;
 pub mod oword;
 mod params;
+mod polar;
 mod rules;
 mod state;
+mod tools;
 mod words;
 
 pub use codes::{GCode, Group, g_key};
@@ -602,6 +605,9 @@ impl Interpreter {
         }
         if bspline_kw {
             st.motion = Motion::Bspline;
+        }
+        if explicit.is_some() || w.has_axes() {
+            frame::check_supported(ctx, w, st, explicit.map_or(ctx.whole(), |e| e.1))?;
         }
         if let Motion::Cycle(code) = st.motion {
             return self.cycle_block(ctx, w, st, code, explicit.is_some(), before);

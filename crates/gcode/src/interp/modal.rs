@@ -30,7 +30,7 @@ impl Interpreter {
                         })?,
                         None => st.tool_loaded,
                     };
-                    let tool = self.config.tools.iter().find(|t| t.number == h);
+                    let tool = st.tools.iter().find(|t| t.number == h);
                     st.tool_length_mm = match tool {
                         _ if h == 0 => 0.0,
                         Some(t) => t.length_mm,

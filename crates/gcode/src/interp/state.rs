@@ -5,11 +5,12 @@ use crate::block::Arg;
 use crate::command::{
     Axes, BlendKind, Compressor, Dynamics, Modes, PathControl, Plane, SpindleDir,
 };
-use crate::config::InterpConfig;
+use crate::config::{InterpConfig, Tool};
 use crate::dialect::Dialect;
 use alloc::format;
 use alloc::rc::Rc;
 use alloc::string::String;
+use alloc::vec::Vec;
 
 /// Active motion mode (group 1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -109,6 +110,12 @@ pub struct State {
     pub coord: usize,
     /// Work offsets G54..G59 (set from the machine, changed by G10 L2/L20), mm.
     pub work_offsets: Rc<[Axes; 6]>,
+    /// Rotation of each work system about Z (G10 L2 R), degrees counter-clockwise.
+    pub rotations: [f64; 6],
+    /// The running tool table: the machine's, changed by G10 L1/L10.
+    pub tools: Rc<Vec<Tool>>,
+    /// G7 lathe diameter mode: X words are diameters (LinuxCNC).
+    pub diameter_mode: bool,
     /// G92 offset, mm.
     pub g92: Axes,
     /// G43 tool length along Z, mm.
@@ -167,6 +174,9 @@ impl State {
             tool_loaded: 0,
             coord: 0,
             work_offsets: Rc::new(config.work_offsets),
+            rotations: [0.0; 6],
+            tools: Rc::new(config.tools.clone()),
+            diameter_mode: false,
             g92: [0.0; 6],
             tool_length_mm: 0.0,
             comp: None,
@@ -200,12 +210,16 @@ impl State {
     }
 
     /// M2/M30 reset (RS274 §3.6.1): G54, G92 cleared, G17, G90, G94, M5, M9, motion G1;
-    /// position and parameters stay.
+    /// position, parameters, work offsets with their rotations, the tool table and G7/G8 stay.
     pub fn program_end_reset(&mut self, config: &InterpConfig) {
-        let (pos, work) = (self.pos, self.work_offsets.clone());
+        let (pos, work, tools) = (self.pos, self.work_offsets.clone(), self.tools.clone());
+        let (rotations, diameter_mode) = (self.rotations, self.diameter_mode);
         *self = State::initial(config, self.dialect);
         self.pos = pos;
         self.work_offsets = work;
+        self.rotations = rotations;
+        self.tools = tools;
+        self.diameter_mode = diameter_mode;
         self.motion = Motion::Linear;
     }
 

@@ -39,6 +39,28 @@ fn named_index(n: NamedAddress) -> usize {
     NAMED.iter().position(|&x| x == n).unwrap_or(0)
 }
 
+/// The words that place a move's end: the axes and the polar words.
+const AXIS_WORDS: &[u8; 8] = b"XYZABC@^";
+
+/// Letters A-Z, then LinuxCNC's polar words `@` (radius) and `^` (angle).
+const LETTERS: usize = 28;
+
+fn letter_index(l: u8) -> usize {
+    match l {
+        b'@' => 26,
+        b'^' => 27,
+        _ => usize::from(l - b'A'),
+    }
+}
+
+fn letter_at(index: usize) -> u8 {
+    match index {
+        26 => b'@',
+        27 => b'^',
+        _ => b'A' + index as u8,
+    }
+}
+
 /// The evaluated words of a block; reused between blocks.
 #[derive(Debug, Clone, Default)]
 pub struct Words {
@@ -46,7 +68,7 @@ pub struct Words {
     pub g: alloc::vec::Vec<(GCode, At)>,
     /// M codes with their places.
     pub m: alloc::vec::Vec<(u16, At)>,
-    letters: [Option<Slot>; 26],
+    letters: [Option<Slot>; LETTERS],
     named: [Option<Slot>; 9],
     present: u64,
     used: u64,
@@ -57,7 +79,7 @@ impl Words {
     pub fn clear(&mut self) {
         self.g.clear();
         self.m.clear();
-        self.letters = [None; 26];
+        self.letters = [None; LETTERS];
         self.named = [None; 9];
         self.present = 0;
         self.used = 0;
@@ -65,8 +87,8 @@ impl Words {
 
     fn bit(addr: Address) -> u64 {
         match addr {
-            Address::Letter(l) => 1 << (l - b'A'),
-            Address::Named(n) => 1 << (26 + named_index(n)),
+            Address::Letter(l) => 1 << letter_index(l),
+            Address::Named(n) => 1 << (LETTERS + named_index(n)),
         }
     }
 
@@ -74,7 +96,7 @@ impl Words {
     pub fn insert(&mut self, addr: Address, slot: Slot) -> Option<Slot> {
         self.present |= Self::bit(addr);
         let place = match addr {
-            Address::Letter(l) => &mut self.letters[usize::from(l - b'A')],
+            Address::Letter(l) => &mut self.letters[letter_index(l)],
             Address::Named(n) => &mut self.named[named_index(n)],
         };
         place.replace(slot)
@@ -83,14 +105,14 @@ impl Words {
     /// The slot of an address without marking it used.
     pub fn peek(&self, addr: Address) -> Option<Slot> {
         match addr {
-            Address::Letter(l) => self.letters[usize::from(l - b'A')],
+            Address::Letter(l) => self.letters[letter_index(l)],
             Address::Named(n) => self.named[named_index(n)],
         }
     }
 
     /// True when the letter was given.
     pub fn has(&self, letter: u8) -> bool {
-        self.letters[usize::from(letter - b'A')].is_some()
+        self.letters[letter_index(letter)].is_some()
     }
 
     /// The value of a letter, marking it used.
@@ -127,23 +149,28 @@ impl Words {
             }
             let bit = left.trailing_zeros() as usize;
             left &= left - 1;
-            let addr = if bit < 26 {
-                Address::Letter(b'A' + bit as u8)
+            let addr = if bit < LETTERS {
+                Address::Letter(letter_at(bit))
             } else {
-                Address::Named(NAMED[bit - 26])
+                Address::Named(NAMED[bit - LETTERS])
             };
             self.peek(addr).map(|s| (addr, s))
         })
     }
 
-    /// True when any axis word X Y Z A B C is present.
+    /// True when any axis word X Y Z A B C or polar word `@` `^` is present.
     pub fn has_axes(&self) -> bool {
-        b"XYZABC".iter().any(|&l| self.has(l))
+        AXIS_WORDS.iter().any(|&l| self.has(l))
+    }
+
+    /// True when a polar word `@` or `^` is present.
+    pub fn has_polar(&self) -> bool {
+        self.has(b'@') || self.has(b'^')
     }
 
     /// True when an axis word is present that no code has used yet.
     pub fn has_unused_axes(&self) -> bool {
-        b"XYZABC"
+        AXIS_WORDS
             .iter()
             .any(|&l| self.has(l) && self.used & Self::bit(Address::Letter(l)) == 0)
     }

@@ -189,13 +189,7 @@ impl LineParser {
                     break;
                 }
                 b'#' if self.dialect != Dialect::Siemens => self.assignment(&mut c, block)?,
-                b'@' | b'^' if self.dialect == Dialect::LinuxCnc => {
-                    return Err(ParseError::new(
-                        Code::Unsupported,
-                        c.pos,
-                        "polar coordinates (@ and ^ words) are not supported",
-                    ));
-                }
+                b'@' | b'^' if self.dialect == Dialect::LinuxCnc => self.word(&mut c, block)?,
                 b if b.is_ascii_alphabetic() => {
                     if self.dialect == Dialect::Siemens {
                         self.siemens_item(&mut c, block)?;
@@ -619,6 +613,8 @@ fn is_word_letter(dialect: Dialect, l: u8) -> bool {
     match l {
         b'A'..=b'D' | b'F'..=b'M' | b'P' | b'Q' | b'S' | b'T' | b'X'..=b'Z' => true,
         b'E' | b'R' | b'U'..=b'W' => dialect != Dialect::Siemens,
+        // LinuxCNC's polar words: radius and angle of the XY point.
+        b'@' | b'^' => dialect == Dialect::LinuxCnc,
         _ => false,
     }
 }

@@ -287,9 +287,13 @@ fn oword_misuse_is_a_syntax_error() {
 }
 
 #[test]
-fn polar_words_are_unsupported() {
+fn polar_words_are_linuxcnc_words() {
+    let b = parse(Dialect::LinuxCnc, "G1 @1.5 ^ 45").unwrap();
+    let words: Vec<_> = b.words.iter().map(|w| w.addr).collect();
     assert_eq!(
-        parse(Dialect::LinuxCnc, "G1 @1 ^45").unwrap_err().code,
-        Code::Unsupported
+        words,
+        [b'G', b'@', b'^'].map(Address::Letter).to_vec(),
+        "{b:?}"
     );
+    assert!(parse(Dialect::Fanuc, "G1 @1").is_err());
 }

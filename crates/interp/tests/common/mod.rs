@@ -59,6 +59,7 @@ pub fn arc(line: u32, start: Axes, end: Axes, center: Axes, clockwise: bool) -> 
             extra_turns: 0,
             start_radius_mm: r(&start),
             end_radius_mm: r(&end),
+            xy_rotation_deg: 0.0,
         }),
         feed: Feed::Velocity(40.0),
         modes: modes(),

@@ -353,6 +353,7 @@ fn round_corner(
             extra_turns: 0,
             start_radius_mm: dist(plane::of(plane, &tool), corner),
             end_radius_mm: dist(mid, corner),
+            xy_rotation_deg: 0.0,
         })
     };
     let mut modes = next.modes;

@@ -165,7 +165,7 @@ impl Interpreter {
                 None if self.dialect == Dialect::Siemens && st.tool_loaded == 0 => st.tool_selected,
                 None => st.tool_loaded,
             };
-            self.tool_radius_mm(tool).ok_or_else(|| {
+            tool_radius_mm(&st.tools, tool).ok_or_else(|| {
                 ctx.err(
                     Code::CutterComp,
                     d_at,
@@ -189,12 +189,13 @@ impl Interpreter {
         Ok(())
     }
 
-    /// Half the diameter of tool `n` from the tool table, mm; tool 0 (none) has radius 0.
-    fn tool_radius_mm(&self, n: u32) -> Option<f64> {
-        if n == 0 {
-            return Some(0.0);
-        }
-        let tool = self.config.tools.iter().find(|t| t.number == n)?;
-        Some(tool.diameter_mm / 2.0)
+}
+
+/// Half the diameter of tool `n` from the running tool table, mm; tool 0 (none) has radius 0.
+fn tool_radius_mm(tools: &[crate::config::Tool], n: u32) -> Option<f64> {
+    if n == 0 {
+        return Some(0.0);
     }
+    let tool = tools.iter().find(|t| t.number == n)?;
+    Some(tool.diameter_mm / 2.0)
 }
