@@ -2,6 +2,8 @@
 //! CAMotics) goes through the front end:
 //! - programs LinuxCNC accepts give no errors but `unsupported` ones (and what follows them);
 //! - the programs LinuxCNC rejects fail, with the code named in `LINUXCNC_REJECTS`;
+//! - exactly those and the `UNSUPPORTED` ones fail: `CHECK_CLEAN` programs outside `bad/`
+//!   check clean;
 //! - `interp/bad` files fail; the arc and cutter compensation ones with exactly the message
 //!   on their first line;
 //! - `interp/good` files pass, with the arc centre of LinuxCNC's expected canon output;
@@ -51,6 +53,50 @@ const LINUXCNC_REJECTS: &[(&str, Code)] = &[
         Code::ArcRadius,
     ),
 ];
+
+/// Programs outside `bad/` that use what contour does not implement, with the start of their
+/// first error (an `unsupported` one).
+const UNSUPPORTED: &[(&str, &str)] = &[
+    // Spindle-synchronised motion: contour does not model the spindle's position.
+    (
+        "linuxcnc/trajectory-planner/spindle/g33_blend.ngc",
+        "G33: spindle-synchronised",
+    ),
+    (
+        "linuxcnc/trajectory-planner/spindle/g33_simple.ngc",
+        "G33: spindle-synchronised",
+    ),
+    (
+        "linuxcnc/trajectory-planner/spindle/rigidtap_test.ngc",
+        "G33.1: spindle-synchronised",
+    ),
+    (
+        "linuxcnc/trajectory-planner/spindle/tapping.ngc",
+        "G33.1: spindle-synchronised",
+    ),
+    (
+        "linuxcnc/trajectory-planner/violation_checks/tap-discrimant-error-orig.ngc",
+        "G33.1: spindle-synchronised",
+    ),
+    // A user M code (M100-M199).
+    (
+        "linuxcnc/trajectory-planner/wz-tests/130207L.ngc",
+        "M111 is not supported",
+    ),
+    // The W axis.
+    (
+        "linuxcnc/trajectory-planner/wz-tests/130207LZW.ngc",
+        "axis W is not supported",
+    ),
+    (
+        "linuxcnc/trajectory-planner/wz-tests/xw.ngc",
+        "axis W is not supported",
+    ),
+];
+
+/// How many corpus programs outside `bad/` check without errors (all but `LINUXCNC_REJECTS`
+/// and `UNSUPPORTED`); issue 16's target is 95 % of them.
+const CHECK_CLEAN: usize = 240;
 
 /// Programs with O-word subroutines, loops and conditionals that check clean, with their
 /// number of moves.
@@ -125,13 +171,13 @@ fn accepted_programs_have_only_unsupported_errors() {
             .unwrap()
             .to_string_lossy()
             .into_owned();
-        if rel.starts_with("linuxcnc/interp/") {
+        if rel.contains("/bad/") {
             continue;
         }
         let r = run(&path, false);
         let errors: Vec<&Diagnostic> = r.diags.iter().filter(|d| d.is_error()).collect();
         if let Some(first) = errors.first() {
-            failing.push(format!("{rel}: {first}"));
+            failing.push((rel.clone(), (*first).clone()));
         }
         if let Some((_, code)) = LINUXCNC_REJECTS.iter().find(|(f, _)| *f == rel) {
             assert!(
@@ -164,14 +210,32 @@ fn accepted_programs_have_only_unsupported_errors() {
             .count();
         checked += 1;
     }
-    // `cargo test --test corpus -- --nocapture` shows the count and the first error of each.
+    // `cargo test --test corpus -- --nocapture` shows the share and the first error of each.
+    let clean = checked - failing.len();
     println!(
-        "{} of {checked} corpus programs check clean; the others, with their first error:",
-        checked - failing.len()
+        "{clean} of {checked} corpus programs outside bad/ check clean ({:.1} %); the others, \
+         with their first error:",
+        100.0 * clean as f64 / checked as f64
     );
-    for f in &failing {
-        println!("  {f}");
+    for (rel, first) in &failing {
+        println!("  {rel}: {first}");
     }
+    // Exactly the listed programs fail: a program that starts failing, or one that now passes
+    // (take it off its list and raise `CHECK_CLEAN`), fails this test.
+    for (rel, first) in &failing {
+        let listed = LINUXCNC_REJECTS.iter().any(|(f, _)| f == rel)
+            || UNSUPPORTED.iter().any(|(f, why)| {
+                f == rel && first.code == Code::Unsupported && first.message.starts_with(why)
+            });
+        assert!(listed, "{rel} fails and is not listed: {first}");
+    }
+    for (f, _) in LINUXCNC_REJECTS.iter().chain(UNSUPPORTED) {
+        assert!(
+            failing.iter().any(|(rel, _)| rel == f),
+            "{f} is listed as failing but checks clean"
+        );
+    }
+    assert_eq!(clean, CHECK_CLEAN, "programs that check clean");
     assert!(checked >= 150, "only {checked} programs found");
     assert!(moves > 300_000, "only {moves} moves");
 }

@@ -153,7 +153,11 @@ impl Arc {
         axis[normal] = if self.clockwise { -1.0 } else { 1.0 };
         if self.xy_rotation_deg != 0.0 {
             let (s, c) = libm::sincos(self.xy_rotation_deg.to_radians());
-            axis = [axis[0] * c - axis[1] * s, axis[0] * s + axis[1] * c, axis[2]];
+            axis = [
+                axis[0] * c - axis[1] * s,
+                axis[0] * s + axis[1] * c,
+                axis[2],
+            ];
         }
         axis
     }

@@ -109,7 +109,10 @@ fn g10_l20_in_a_rotated_system_gives_the_current_point_the_coordinates() {
     let m = moves("G10 L2 P1 R30\nG0 X3 Y4\nG10 L20 P1 X1\nG0 X1\nG0 X0 Y0");
     let here = m[0].end;
     // The point stays where it is when programmed with its new coordinates.
-    assert!(close(m[1].end[0], here[0]) && close(m[1].end[1], here[1]), "{m:?}");
+    assert!(
+        close(m[1].end[0], here[0]) && close(m[1].end[1], here[1]),
+        "{m:?}"
+    );
     // The new origin lies at (-1, -4) from the point in the turned axes.
     let (s, c) = 30f64.to_radians().sin_cos();
     assert_xy(&m[2], here[0] - (c - 4.0 * s), here[1] - (s + 4.0 * c));
@@ -139,7 +142,10 @@ fn an_xz_arc_in_a_rotated_system_lies_in_the_turned_plane() {
     // Program X is machine Y: the arc runs in the machine's YZ plane about -X... (G2 about -Y
     // turned by 90 degrees is about +X).
     let axis = a.axis();
-    assert!(close(axis[0], 1.0) && close(axis[1], 0.0) && close(axis[2], 0.0), "{axis:?}");
+    assert!(
+        close(axis[0], 1.0) && close(axis[1], 0.0) && close(axis[2], 0.0),
+        "{axis:?}"
+    );
     assert_xy(&m[1], 0.0, -1.0);
     assert!(close(a.center[0], 0.0) && close(a.center[1], 0.0) && close(a.center[2], 0.0));
 }
@@ -228,8 +234,16 @@ fn tool_config() -> InterpConfig {
 fn g10_l1_sets_the_running_tool_table() {
     let src = "G10 L1 P1 Z5 R3\nT1 M6 G43\nG0 X0 Y0 Z0\nG41 D1\nG1 X10 F100\nX20\nG40\nM2";
     let r = run_with(src, tool_config());
-    assert!(r.errors.is_empty() && r.warnings.is_empty(), "{:?}", r.errors);
-    assert!(close(r.moves[0].end[2], 5.0), "the new length: {:?}", r.moves[0]);
+    assert!(
+        r.errors.is_empty() && r.warnings.is_empty(),
+        "{:?}",
+        r.errors
+    );
+    assert!(
+        close(r.moves[0].end[2], 5.0),
+        "the new length: {:?}",
+        r.moves[0]
+    );
     // The entry move ends 3 mm to the left of the programmed line (the new radius).
     assert!(close(r.moves[1].end[1], 3.0), "{:?}", r.moves[1]);
 }
@@ -256,7 +270,10 @@ fn g10_l1_errors_leave_the_table_as_it_was() {
         r.errors[0].message.clone()
     };
     assert_eq!(e("G10 L1 P1"), "G10 L1 without offsets has no effect");
-    assert_eq!(e("G10 L1 P2 R1"), "tool 2 is not in the machine's tool table");
+    assert_eq!(
+        e("G10 L1 P2 R1"),
+        "tool 2 is not in the machine's tool table"
+    );
     assert_eq!(e("G10 L1 P1 R1 Q1.5"), "Q number in G10 is not an integer");
     assert_eq!(e("G10 L1 P1 R1 Q10"), "Invalid tool orientation");
     assert!(e("G10 L1 P1 X1").contains("only a length"));
@@ -278,15 +295,28 @@ fn g10_l1_without_a_machine_tool_table_adds_the_tool() {
 /// A random step of a G17 program: a line to a point or a centre-format arc, in G90 or G91.
 #[derive(Debug, Clone)]
 enum Step {
-    Line { to: [i32; 3], incremental: bool },
-    Arc { centre: [i32; 2], sweep_deg: i32, ccw: bool, incremental: bool },
+    Line {
+        to: [i32; 3],
+        incremental: bool,
+    },
+    Arc {
+        centre: [i32; 2],
+        sweep_deg: i32,
+        ccw: bool,
+        incremental: bool,
+    },
 }
 
 fn step() -> impl Strategy<Value = Step> {
     let point = prop::array::uniform3(-400i32..400);
     prop_oneof![
         (point, any::<bool>()).prop_map(|(to, incremental)| Step::Line { to, incremental }),
-        (prop::array::uniform2(-200i32..200), 10i32..350, any::<bool>(), any::<bool>())
+        (
+            prop::array::uniform2(-200i32..200),
+            10i32..350,
+            any::<bool>(),
+            any::<bool>()
+        )
             .prop_map(|(centre, sweep_deg, ccw, incremental)| Step::Arc {
                 centre,
                 sweep_deg,
@@ -330,7 +360,10 @@ fn program(steps: &[Step]) -> String {
                 let turn = f64::from(*sweep_deg).to_radians() * if *ccw { 1.0 } else { -1.0 };
                 let (sn, cs) = turn.sin_cos();
                 let (rx, ry) = (at[0] - c[0], at[1] - c[1]);
-                let end = [round(c[0] + rx * cs - ry * sn), round(c[1] + rx * sn + ry * cs)];
+                let end = [
+                    round(c[0] + rx * cs - ry * sn),
+                    round(c[1] + rx * sn + ry * cs),
+                ];
                 let g = if *ccw { 3 } else { 2 };
                 if *incremental {
                     let (dx, dy) = (round(end[0] - at[0]), round(end[1] - at[1]));
@@ -338,8 +371,12 @@ fn program(steps: &[Step]) -> String {
                     at[0] += dx;
                     at[1] += dy;
                 } else {
-                    writeln!(s, "G90 G{g} X{} Y{} I{} J{}", end[0], end[1], off[0], off[1])
-                        .unwrap();
+                    writeln!(
+                        s,
+                        "G90 G{g} X{} Y{} I{} J{}",
+                        end[0], end[1], off[0], off[1]
+                    )
+                    .unwrap();
                     at[0] = end[0];
                     at[1] = end[1];
                 }
@@ -393,4 +430,17 @@ proptest! {
             }
         }
     }
+}
+
+#[test]
+fn g7_reads_x_words_as_diameters_from_its_block() {
+    let m = moves(
+        "G7 G0 X10 Z1\nG0 X4\nG91 G0 X2\nG8 G90 G0 X10\nG7 G18 G0 X0 Z0\nG2 X4 Z0 I1 K0 F100",
+    );
+    let x: Vec<f64> = m.iter().map(|m| m.end[0]).collect();
+    assert_eq!(x, [5.0, 2.0, 3.0, 10.0, 0.0, 2.0]);
+    // I stays a radius: the centre sits at X 1, on the circle through both ends.
+    let a = arc(&m[5]);
+    assert_eq!(a.center[0], 1.0);
+    assert_eq!((a.start_radius_mm, a.end_radius_mm), (1.0, 1.0));
 }

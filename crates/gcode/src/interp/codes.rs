@@ -37,6 +37,8 @@ pub enum Group {
     ExactStopCriterion,
     /// Fanuc high-precision contour control (G05, G05.1).
     HighPrecision,
+    /// LinuxCNC lathe diameter (G7) or radius (G8) mode.
+    LatheDiameter,
 }
 
 /// A G code as `round(10 * value)`: `G1` = 10, `G6.2` = 62, `G641` = 6410.
@@ -98,6 +100,7 @@ pub fn g_group(dialect: Dialect, g: GCode) -> Option<Group> {
         // Known codes contour does not implement: reported as unsupported by the interpreter.
         330 | 331 | 382..=385 | 760 => Motion,
         700 | 710 | 711 | 712 | 720 | 721 | 722 if !siemens => NonModal,
+        70 | 80 if dialect == Dialect::LinuxCnc => LatheDiameter,
         171 | 181 | 191 | 591 | 592 | 593 | 150 | 160 | 680 | 690 | 70 | 80 => NonModal,
         431 | 432 => ToolLength,
         _ => return None,
@@ -130,7 +133,7 @@ pub fn g_unsupported(dialect: Dialect, g: GCode) -> Option<&'static str> {
         171 | 181 | 191 => "planes G17.1, G18.1, G19.1 (UVW) are not supported",
         591..=593 => "coordinate systems G59.1-G59.3 are not supported",
         680 => "coordinate rotation (G68) is not supported",
-        70 => "lathe diameter mode (G7) is not supported",
+        70 if dialect != Dialect::LinuxCnc => "lathe diameter mode (G7) is LinuxCNC's",
         431 | 432 => "dynamic tool length offsets (G43.1/G43.2) are not supported",
         923 => "G92.3 (restore offsets from parameters) is not supported",
         _ => return None,

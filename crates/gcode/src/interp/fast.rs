@@ -16,6 +16,7 @@ impl Interpreter {
             || !self.comp.is_idle()
             || self.state.cycle.modal_call.is_some()
             || self.state.rotation_deg() != 0.0
+            || self.state.diameter_mode
             || !block.assigns.is_empty()
             || !block.keywords.is_empty()
             || !block.calls.is_empty()

@@ -13,6 +13,8 @@ impl Interpreter {
         for i in 0..w.g.len() {
             let (g, at) = w.g[i];
             match g {
+                70 => st.diameter_mode = true,
+                80 => st.diameter_mode = false,
                 170 => st.plane = Plane::Xy,
                 180 => st.plane = Plane::Zx,
                 190 => st.plane = Plane::Yz,

@@ -39,7 +39,10 @@ pub fn apply(ctx: &Ctx<'_>, w: &mut Words, st: &State, p: &mut Axes) -> Result<(
             (Some(r), Some(theta)) => place(p, r, theta),
             (Some(r), None) => {
                 if at_origin(p) {
-                    return err(at, "Must specify angle in polar coordinate if at the origin");
+                    return err(
+                        at,
+                        "Must specify angle in polar coordinate if at the origin",
+                    );
                 }
                 place(p, r, libm::atan2(p[1], p[0]));
             }

@@ -80,6 +80,10 @@ impl Interpreter {
                 }
             }
         }
+        // G7: every X word is a diameter, from the block that selects it (LinuxCNC).
+        if w.has_g(70) || (self.state.diameter_mode && !w.has_g(80)) {
+            w.scale_value(b'X', 0.5);
+        }
         let mut assigns = Vec::with_capacity(block.assigns.len());
         for a in &block.assigns {
             let at = At {

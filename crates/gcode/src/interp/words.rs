@@ -132,6 +132,13 @@ impl Words {
         self.take_addr(Address::Named(n))
     }
 
+    /// Multiplies the value of a letter, if given (G7: X words are diameters).
+    pub fn scale_value(&mut self, letter: u8, factor: f64) {
+        if let Some(slot) = &mut self.letters[letter_index(letter)] {
+            slot.value *= factor;
+        }
+    }
+
     /// Place of an address, if given.
     pub fn at(&self, addr: Address) -> Option<At> {
         self.peek(addr).map(|s| At {

@@ -188,7 +188,6 @@ impl Interpreter {
         self.comp.on();
         Ok(())
     }
-
 }
 
 /// Half the diameter of tool `n` from the running tool table, mm; tool 0 (none) has radius 0.
