@@ -229,7 +229,8 @@ fn accepted_programs_have_only_unsupported_errors() {
             });
         assert!(listed, "{rel} fails and is not listed: {first}");
     }
-    for (f, _) in LINUXCNC_REJECTS.iter().chain(UNSUPPORTED) {
+    let listed = LINUXCNC_REJECTS.iter().map(|r| r.0);
+    for f in listed.chain(UNSUPPORTED.iter().map(|u| u.0)) {
         assert!(
             failing.iter().any(|(rel, _)| rel == f),
             "{f} is listed as failing but checks clean"
