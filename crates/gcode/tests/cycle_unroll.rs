@@ -275,7 +275,7 @@ fn programs(plane: usize, absolute: bool, blocks: &[Block]) -> (String, String) 
 /// A command without its source line.
 #[derive(Debug, PartialEq)]
 enum Item {
-    Move(Axes, Axes, Geometry, Feed, Modes),
+    Move(Box<(Axes, Axes, Geometry, Feed, Modes)>),
     Event(Event),
 }
 
@@ -283,7 +283,7 @@ fn items(src: &str) -> Vec<Item> {
     Program::new(src.as_bytes(), Dialect::LinuxCnc, InterpConfig::default())
         .map(|o| match o {
             Output::Command(Command::Move(m)) => {
-                Item::Move(m.start, m.end, m.geometry, m.feed, m.modes)
+                Item::Move(Box::new((m.start, m.end, m.geometry, m.feed, m.modes)))
             }
             Output::Command(Command::Event { event, .. }) => Item::Event(event),
             Output::Diagnostic(d) => panic!("{src}\n{d}"),
