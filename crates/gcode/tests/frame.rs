@@ -292,7 +292,8 @@ fn g10_l1_without_a_machine_tool_table_adds_the_tool() {
     assert!(close(r.moves[1].end[1], 0.5), "{:?}", r.moves[1]);
 }
 
-/// A random step of a G17 program: a line to a point or a centre-format arc, in G90 or G91.
+/// A random step: a line to a point, or a centre-format arc in plane G17, G18 or G19, in G90
+/// or G91.
 #[derive(Debug, Clone)]
 enum Step {
     Line {
@@ -300,6 +301,7 @@ enum Step {
         incremental: bool,
     },
     Arc {
+        plane: usize,
         centre: [i32; 2],
         sweep_deg: i32,
         ccw: bool,
@@ -307,22 +309,27 @@ enum Step {
     },
 }
 
+/// The planes' (first, second) axes and their G codes: G3 turns from first towards second.
+const PLANES: [(usize, usize, u8); 3] = [(0, 1, 17), (2, 0, 18), (1, 2, 19)];
+
 fn step() -> impl Strategy<Value = Step> {
     let point = prop::array::uniform3(-400i32..400);
+    let arc = (
+        0usize..3,
+        prop::array::uniform2(-200i32..200),
+        10i32..350,
+        any::<bool>(),
+        any::<bool>(),
+    );
     prop_oneof![
         (point, any::<bool>()).prop_map(|(to, incremental)| Step::Line { to, incremental }),
-        (
-            prop::array::uniform2(-200i32..200),
-            10i32..350,
-            any::<bool>(),
-            any::<bool>()
-        )
-            .prop_map(|(centre, sweep_deg, ccw, incremental)| Step::Arc {
-                centre,
-                sweep_deg,
-                ccw,
-                incremental
-            }),
+        arc.prop_map(|(plane, centre, sweep_deg, ccw, incremental)| Step::Arc {
+            plane,
+            centre,
+            sweep_deg,
+            ccw,
+            incremental
+        }),
     ]
 }
 
@@ -347,38 +354,43 @@ fn program(steps: &[Step]) -> String {
                 }
             }
             Step::Arc {
+                plane,
                 centre,
                 sweep_deg,
                 ccw,
                 incremental,
             } => {
+                let (p, q, code) = PLANES[*plane];
                 let off = centre.map(|v| f64::from(v) / 4.0);
                 if off[0].hypot(off[1]) < 1.0 {
                     continue;
                 }
-                let c = [at[0] + off[0], at[1] + off[1]];
+                let c = [at[p] + off[0], at[q] + off[1]];
                 let turn = f64::from(*sweep_deg).to_radians() * if *ccw { 1.0 } else { -1.0 };
                 let (sn, cs) = turn.sin_cos();
-                let (rx, ry) = (at[0] - c[0], at[1] - c[1]);
-                let end = [
-                    round(c[0] + rx * cs - ry * sn),
-                    round(c[1] + rx * sn + ry * cs),
-                ];
+                let (rp, rq) = (at[p] - c[0], at[q] - c[1]);
+                let mut end = at;
+                end[p] = round(c[0] + rp * cs - rq * sn);
+                end[q] = round(c[1] + rp * sn + rq * cs);
                 let g = if *ccw { 3 } else { 2 };
-                if *incremental {
-                    let (dx, dy) = (round(end[0] - at[0]), round(end[1] - at[1]));
-                    writeln!(s, "G91 G{g} X{dx} Y{dy} I{} J{}", off[0], off[1]).unwrap();
-                    at[0] += dx;
-                    at[1] += dy;
+                let (lp, lq) = (b"XYZ"[p] as char, b"XYZ"[q] as char);
+                let (op, oq) = (b"IJK"[p] as char, b"IJK"[q] as char);
+                let (mode, wp, wq) = if *incremental {
+                    (91, round(end[p] - at[p]), round(end[q] - at[q]))
                 } else {
-                    writeln!(
-                        s,
-                        "G90 G{g} X{} Y{} I{} J{}",
-                        end[0], end[1], off[0], off[1]
-                    )
-                    .unwrap();
-                    at[0] = end[0];
-                    at[1] = end[1];
+                    (90, end[p], end[q])
+                };
+                let (ip, iq) = (off[0], off[1]);
+                writeln!(
+                    s,
+                    "G{code} G{mode} G{g} {lp}{wp} {lq}{wq} {op}{ip} {oq}{iq}"
+                )
+                .unwrap();
+                if *incremental {
+                    at[p] += wp;
+                    at[q] += wq;
+                } else {
+                    at = end;
                 }
             }
         }
@@ -399,7 +411,8 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
 
     /// A program in a rotated system makes the moves of the same program unrotated, turned
-    /// about the work origin: ends, starts and arc centres within 1e-9 mm, radii equal.
+    /// about the work origin: ends, starts, arc centres and axes (G18, G19 arcs turn out of
+    /// their plane) within 1e-9 mm, radii equal.
     #[test]
     fn a_rotated_program_makes_the_turned_moves(
         steps in prop::collection::vec(step(), 1..12),
@@ -424,6 +437,9 @@ proptest! {
                     prop_assert!((pa.start_radius_mm - ra.start_radius_mm).abs() < 1e-9);
                     prop_assert!((pa.end_radius_mm - ra.end_radius_mm).abs() < 1e-9);
                     prop_assert_eq!(pa.clockwise, ra.clockwise);
+                    let (pn, rn) = (pa.axis(), ra.axis());
+                    let axis = |v: [f64; 3]| [v[0], v[1], v[2], 0.0, 0.0, 0.0];
+                    prop_assert!(near(turned(axis(pn), [0.0; 2], deg), &axis(rn)));
                     prop_assert_eq!(pa.extra_turns, ra.extra_turns);
                 }
                 (a, b) => prop_assert!(false, "{:?} became {:?}", a, b),
