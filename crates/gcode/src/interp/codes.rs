@@ -127,7 +127,9 @@ pub fn g_unsupported(dialect: Dialect, g: GCode) -> Option<&'static str> {
             "lathe cycles (G70, G71, G72) are not supported"
         }
         150 | 160 => "polar coordinates (G15/G16) are not supported",
-        330 | 331 => "spindle-synchronised motion (G33, G33.1) is not supported",
+        330 | 331 if dialect != Dialect::LinuxCnc => {
+            "G33 and G33.1 are implemented as LinuxCNC's threading and rigid tapping only"
+        }
         382..=385 => "probing (G38.x) is not supported",
         520 => "G52 local offsets are not supported",
         171 | 181 | 191 => "planes G17.1, G18.1, G19.1 (UVW) are not supported",

@@ -17,6 +17,7 @@ impl Interpreter {
             || self.state.cycle.modal_call.is_some()
             || self.state.rotation_deg() != 0.0
             || self.state.diameter_mode
+            || self.state.synced
             || !block.assigns.is_empty()
             || !block.keywords.is_empty()
             || !block.calls.is_empty()

@@ -21,6 +21,7 @@ mod params;
 mod polar;
 mod rules;
 mod state;
+mod sync;
 mod tools;
 mod words;
 
@@ -609,8 +610,8 @@ impl Interpreter {
         if explicit.is_some() || w.has_axes() {
             frame::check_supported(ctx, w, st, explicit.map_or(ctx.whole(), |e| e.1))?;
         }
-        if let Motion::Cycle(code) = st.motion {
-            return self.cycle_block(ctx, w, st, code, explicit.is_some(), before);
+        if let Motion::Cycle(_) | Motion::Sync(_) = st.motion {
+            return self.own_moves_block(ctx, w, st, explicit.is_some(), before, g53);
         }
         let has_axes = w.has_unused_axes();
         let starts_curve = matches!(st.motion, Motion::Nurbs52 | Motion::Nurbs62)
@@ -658,7 +659,7 @@ impl Interpreter {
                 self.push_move(ctx, st, Move { feed, ..mv })?;
                 Ok(())
             }
-            Motion::Cycle(_) => Ok(()), // run above
+            Motion::Cycle(_) | Motion::Sync(_) => Ok(()), // run above
             Motion::Nurbs52 | Motion::Nurbs62 | Motion::Bspline => {
                 if st.feed_mode != FeedMode::PerMinute
                     && (self.dialect == Dialect::Fanuc || st.motion == Motion::Nurbs62)
@@ -715,6 +716,7 @@ impl Interpreter {
 
     /// A move made by the block: out, or through cutter radius compensation.
     fn push_move(&mut self, ctx: &Ctx<'_>, st: &mut State, mv: Move) -> BlockResult {
+        self.leave_sync(ctx, st);
         let end = mv.end;
         if st.comp.is_none() && self.comp.is_idle() {
             self.out.push_back(Command::Move(mv));

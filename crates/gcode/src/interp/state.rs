@@ -1,6 +1,7 @@
 //! The modal state of the interpreter and its unit and offset arithmetic.
 
 use super::cycles::{CycleCode, CycleModes};
+use super::sync::SyncKind;
 use crate::block::Arg;
 use crate::command::{
     Axes, BlendKind, Compressor, Dynamics, Modes, PathControl, Plane, SpindleDir,
@@ -38,6 +39,8 @@ pub enum Motion {
     Bspline,
     /// A canned cycle (G73, G74, G81-G89): axis words drill at the point.
     Cycle(CycleCode),
+    /// LinuxCNC G33 or G33.1: a feed move at the pitch K times the spindle speed.
+    Sync(SyncKind),
 }
 
 impl Motion {
@@ -52,6 +55,8 @@ impl Motion {
             51 if dialect != Dialect::Fanuc => Motion::Quadratic,
             52 => Motion::Nurbs52,
             62 => Motion::Nurbs62,
+            330 if dialect == Dialect::LinuxCnc => Motion::Sync(SyncKind::Thread),
+            331 if dialect == Dialect::LinuxCnc => Motion::Sync(SyncKind::RigidTap),
             _ => CycleCode::from_g(g).map_or(Motion::None, Motion::Cycle),
         }
     }
@@ -150,6 +155,8 @@ pub struct State {
     pub modes: Modes,
     /// G9 on the block being executed (never set in the committed state).
     pub exact_stop_here: bool,
+    /// The last move was a G33 move: the planner stops before the next move of another kind.
+    pub synced: bool,
     /// P, Q of the last G5 (for tangent continuation when I, J are omitted), program units.
     pub last_g5_pq: Option<[f64; 2]>,
     /// Canned cycles: G98/G99, the sticky words, the Siemens modal call.
@@ -205,6 +212,7 @@ impl State {
             },
             last_g5_pq: None,
             exact_stop_here: false,
+            synced: false,
             cycle: CycleModes::default(),
         }
     }

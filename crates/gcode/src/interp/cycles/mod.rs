@@ -46,6 +46,7 @@ impl Interpreter {
         if !named && !w.has_unused_axes() {
             return Ok(());
         }
+        self.leave_sync(ctx, st);
         let continues = before == st.motion && !w.has_g(800);
         self.canned_cycle(ctx, w, st, code, continues)
     }
