@@ -57,27 +57,6 @@ const LINUXCNC_REJECTS: &[(&str, Code)] = &[
 /// Programs outside `bad/` that use what contour does not implement, with the start of their
 /// first error (an `unsupported` one).
 const UNSUPPORTED: &[(&str, &str)] = &[
-    // Spindle-synchronised motion: contour does not model the spindle's position.
-    (
-        "linuxcnc/trajectory-planner/spindle/g33_blend.ngc",
-        "G33: spindle-synchronised",
-    ),
-    (
-        "linuxcnc/trajectory-planner/spindle/g33_simple.ngc",
-        "G33: spindle-synchronised",
-    ),
-    (
-        "linuxcnc/trajectory-planner/spindle/rigidtap_test.ngc",
-        "G33.1: spindle-synchronised",
-    ),
-    (
-        "linuxcnc/trajectory-planner/spindle/tapping.ngc",
-        "G33.1: spindle-synchronised",
-    ),
-    (
-        "linuxcnc/trajectory-planner/violation_checks/tap-discrimant-error-orig.ngc",
-        "G33.1: spindle-synchronised",
-    ),
     // A user M code (M100-M199).
     (
         "linuxcnc/trajectory-planner/wz-tests/130207L.ngc",
@@ -96,7 +75,7 @@ const UNSUPPORTED: &[(&str, &str)] = &[
 
 /// How many corpus programs outside `bad/` check without errors (all but `LINUXCNC_REJECTS`
 /// and `UNSUPPORTED`); issue 16's target is 95 % of them.
-const CHECK_CLEAN: usize = 240;
+const CHECK_CLEAN: usize = 245;
 
 /// Programs with O-word subroutines, loops and conditionals that check clean, with their
 /// number of moves.
