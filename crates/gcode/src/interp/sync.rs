@@ -90,21 +90,18 @@ impl Interpreter {
         }
         if pitch <= 0.0 {
             let msg = format!("{name} needs a positive pitch K (distance per revolution)");
-            return Err(err(Code::MissingWord, Some(b'K'), &msg));
+            return Err(err(Code::NumberRange, Some(b'K'), &msg));
         }
         if st.spindle == SpindleDir::Off {
-            return Err(err(
-                Code::MissingWord,
-                None,
-                &format!("Spindle not turning in {name}"),
-            ));
+            let msg = format!("Spindle not turning in {name}");
+            return Err(err(Code::NoFeed, None, &msg));
         }
         if st.spindle_rpm <= 0.0 {
             let msg = format!("{name} needs a spindle speed: S is 0");
             return Err(err(Code::NoFeed, None, &msg));
         }
         if g53 {
-            return Err(err(Code::MissingWord, None, "Must use g0 or g1 with g53"));
+            return Err(err(Code::ModalConflict, None, "Must use g0 or g1 with g53"));
         }
         if st.comp.is_some() {
             let msg = format!("{name} cannot be used with cutter radius compensation");
@@ -143,7 +140,7 @@ impl Interpreter {
         let multiplier = w.take(b'I').unwrap_or(1.0);
         if multiplier <= 0.0 {
             let msg = "G33.1 needs a positive I (spindle speed multiplier of the way out)";
-            return Err(ctx.err(Code::MissingWord, at_i, msg));
+            return Err(ctx.err(Code::NumberRange, at_i, msg));
         }
         let (start, end) = (st.pos, self.target(ctx, w, st, false)?);
         let (forward, rpm) = (st.spindle, st.spindle_rpm);

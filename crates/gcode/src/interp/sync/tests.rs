@@ -106,7 +106,10 @@ fn g33_1_taps_in_reverses_and_comes_back() {
     assert_eq!(m.len(), 2);
     assert_eq!((m[0].start[2], m[0].end[2]), (10.0, -5.0));
     assert_eq!((m[1].start[2], m[1].end[2]), (-5.0, 10.0));
-    assert!(m.iter().all(|m| speed(m) == 10.0 && m.modes.exact_stop_here));
+    assert!(
+        m.iter()
+            .all(|m| speed(m) == 10.0 && m.modes.exact_stop_here)
+    );
     assert_eq!(
         sequence(&c, 3),
         [
@@ -144,26 +147,70 @@ fn g33_1_with_i_retracts_faster_and_m4_reverses_to_clockwise() {
 
 #[test]
 fn errors_are_at_their_line_and_word_and_move_nothing() {
+    use Code::*;
     let cases = [
-        ("G33 Z0", 1, "K word missing with g33/g33.1"),
-        ("G33 Z0 K1 F100", 11, "F word used with a g33/g33.1"),
-        ("G33 Z0 K0", 8, "G33 needs a positive pitch K"),
-        ("G33.1 Z0 K-1", 10, "G33.1 needs a positive pitch K"),
-        ("M5 G33 Z0 K1", 1, "Spindle not turning in G33"),
-        ("M5 G33.1 Z0 K1", 1, "Spindle not turning in G33.1"),
-        ("S0 G33 Z0 K1", 1, "G33 needs a spindle speed: S is 0"),
-        ("G33 K1", 1, "All axes missing with motion code"),
-        ("G53 G33 Z0 K1", 1, "Must use g0 or g1 with g53"),
-        ("G33.1 Z0 K1 A5", 13, "G33.1 moves X, Y and Z only"),
-        ("G33.1 Z0 K1 I0", 13, "G33.1 needs a positive I"),
+        ("G33 Z0", 1, MissingWord, "K word missing with g33/g33.1"),
+        (
+            "G33 Z0 K1 F100",
+            11,
+            MissingWord,
+            "F word used with a g33/g33.1",
+        ),
+        ("G33 Z0 K0", 8, NumberRange, "G33 needs a positive pitch K"),
+        (
+            "G33.1 Z0 K-1",
+            10,
+            NumberRange,
+            "G33.1 needs a positive pitch K",
+        ),
+        ("M5 G33 Z0 K1", 1, NoFeed, "Spindle not turning in G33"),
+        ("M5 G33.1 Z0 K1", 1, NoFeed, "Spindle not turning in G33.1"),
+        (
+            "S0 G33 Z0 K1",
+            1,
+            NoFeed,
+            "G33 needs a spindle speed: S is 0",
+        ),
+        (
+            "G33 K1",
+            1,
+            MissingWord,
+            "All axes missing with motion code",
+        ),
+        (
+            "G53 G33 Z0 K1",
+            1,
+            ModalConflict,
+            "Must use g0 or g1 with g53",
+        ),
+        (
+            "G33.1 Z0 K1 A5",
+            13,
+            Unsupported,
+            "G33.1 moves X, Y and Z only",
+        ),
+        (
+            "G33.1 Z0 K1 I0",
+            13,
+            NumberRange,
+            "G33.1 needs a positive I",
+        ),
     ];
-    for (block, col, msg) in cases {
+    for (block, col, code, msg) in cases {
         let src = format!("{START}{block}\nG1 X7 F100\nM2\n");
         let (c, diags) = run(&src);
         let e = diags.iter().find(|d| d.is_error()).expect("an error");
-        assert_eq!((e.span.line, e.span.col), (3, col), "{block}: {}", e.message);
+        assert_eq!(
+            (e.span.line, e.span.col, e.code),
+            (3, col, code),
+            "{block}: {}",
+            e.message
+        );
         assert!(e.message.starts_with(msg), "{block}: {}", e.message);
-        assert!(moves_at(&c, 3).is_empty() && sequence(&c, 3).is_empty(), "{block}");
+        assert!(
+            moves_at(&c, 3).is_empty() && sequence(&c, 3).is_empty(),
+            "{block}"
+        );
         assert_eq!(moves_at(&c, 4).len(), 1, "{block}: the program goes on");
     }
 }
@@ -182,5 +229,10 @@ fn g33_with_cutter_compensation_is_an_error() {
     let src = format!("{START}G41.1 D1 G1 X5 F100\nG33 X10 K1\nG40 G1 X0\nM2\n");
     let (_, diags) = run(&src);
     let e = diags.iter().find(|d| d.is_error()).expect("an error");
-    assert_eq!((e.span.line, e.code), (4, Code::CutterComp), "{}", e.message);
+    assert_eq!(
+        (e.span.line, e.code),
+        (4, Code::CutterComp),
+        "{}",
+        e.message
+    );
 }
