@@ -13,6 +13,8 @@ impl Interpreter {
         for i in 0..w.g.len() {
             let (g, at) = w.g[i];
             match g {
+                70 => st.diameter_mode = true,
+                80 => st.diameter_mode = false,
                 170 => st.plane = Plane::Xy,
                 180 => st.plane = Plane::Zx,
                 190 => st.plane = Plane::Yz,
@@ -30,7 +32,7 @@ impl Interpreter {
                         })?,
                         None => st.tool_loaded,
                     };
-                    let tool = self.config.tools.iter().find(|t| t.number == h);
+                    let tool = st.tools.iter().find(|t| t.number == h);
                     st.tool_length_mm = match tool {
                         _ if h == 0 => 0.0,
                         Some(t) => t.length_mm,
