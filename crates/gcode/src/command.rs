@@ -235,6 +235,68 @@ pub enum Event {
     End,
     /// `(MSG, ...)` or `MSG("...")`.
     Message(String),
+    /// M62/M63 (`sync`, at the first setpoint of the next move) or M64/M65 (where the
+    /// motion has reached the block): digital output `channel` on or off.
+    DigitalOut {
+        /// Output number (P).
+        channel: u32,
+        /// On (M62, M64) or off (M63, M65).
+        on: bool,
+        /// True for M62/M63.
+        sync: bool,
+    },
+    /// M67 (`sync`) or M68: analog output `channel` set to `value`.
+    AnalogOut {
+        /// Output number (E).
+        channel: u32,
+        /// The value (Q).
+        value: f64,
+        /// True for M67.
+        sync: bool,
+    },
+    /// M66: wait, at rest after an exact stop, until an input meets `mode` or `timeout_s`
+    /// passes.
+    WaitInput {
+        /// The input (P digital, E analog).
+        input: Input,
+        /// What to wait for (L).
+        mode: WaitMode,
+        /// Longest wait, s (Q; 0 with [`WaitMode::Immediate`]).
+        timeout_s: f64,
+    },
+    /// M100-M199: a user M code with its P and Q words (no program is run).
+    UserM {
+        /// The M number, 100..=199.
+        code: u16,
+        /// The P word.
+        p: Option<f64>,
+        /// The Q word.
+        q: Option<f64>,
+    },
+}
+
+/// An input M66 waits on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Input {
+    /// Digital input (P).
+    Digital(u32),
+    /// Analog input (E).
+    Analog(u32),
+}
+
+/// M66 `L`: what the wait waits for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WaitMode {
+    /// L0: no wait; the input is read.
+    Immediate,
+    /// L1: a rising edge.
+    Rise,
+    /// L2: a falling edge.
+    Fall,
+    /// L3: the input high.
+    High,
+    /// L4: the input low.
+    Low,
 }
 
 /// One item of interpreter output.

@@ -52,6 +52,7 @@ fn main() {
         a0_mm_s2: 0.0,
         jerk_mm_s3: 0.0,
         stops_at_end: true,
+        io: None,
     };
     let (mut feeder, mut sampler) = channel(4, period_s, [0.0; 6]);
     feeder.push(piece).expect("ring");

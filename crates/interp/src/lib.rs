@@ -54,6 +54,7 @@ pub use rt::{ContextSwitches, RtConfig, RtStatus};
 #[cfg(all(feature = "std", target_os = "linux"))]
 pub use runner::{DelayHook, Hook, NoHook, Runner, Stats, StopReason, spawn};
 pub use sampler::{
-    FLAG_END, FLAG_LATE, FLAG_STARVED, Feeder, Full, Item, Output, Sampler, Source, channel,
+    FLAG_END, FLAG_IO, FLAG_LATE, FLAG_STARVED, Feeder, Full, IO_PER_CYCLE, Item, Output, Sampler,
+    Source, channel,
 };
 pub use sink::{LastSink, Published, Sink, VecSink};

@@ -31,7 +31,7 @@ use crate::rt::{
     thread_cpu_ns,
 };
 use crate::rt_alloc::{self, LoopAlloc};
-use crate::sampler::{FLAG_END, FLAG_LATE, Sampler, Source};
+use crate::sampler::{FLAG_END, FLAG_IO, FLAG_LATE, Sampler, Source};
 use crate::sink::Sink;
 use core::sync::atomic::{AtomicBool, Ordering};
 use core::time::Duration;
@@ -267,6 +267,9 @@ impl Runner {
                 let out = sampler.step(k);
                 flags |= out.flags;
                 sink.publish(k, &out.sample, flags);
+                if out.flags & FLAG_IO != 0 {
+                    sink.publish_io(k, sampler.io_events());
+                }
                 hook.after_cycle(k);
                 let done = monotonic_ns();
                 self.compute.record(done.saturating_sub(now));

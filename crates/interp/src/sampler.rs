@@ -49,6 +49,7 @@
 use alloc::sync::Arc;
 use contour_geom::prefetch::prefetch;
 use contour_geom::{Cursor, Point};
+use contour_plan::io::{IoEvent, IoKind};
 use contour_plan::{Piece, Sample};
 use core::fmt;
 use rtrb::{Consumer, Producer, PushError, RingBuffer};
@@ -60,6 +61,20 @@ pub const FLAG_STARVED: u32 = 1 << 1;
 /// Flag (set by the runner): the cycle started more than one period after its deadline (after
 /// the next cycle's deadline), in a catch-up burst.
 pub const FLAG_LATE: u32 = 1 << 2;
+/// Flag: I/O events take effect at this setpoint ([`Sampler::io_events`]).
+pub const FLAG_IO: u32 = 1 << 3;
+/// Most I/O events one cycle reports; more are counted in [`Sampler::lost_io`].
+pub const IO_PER_CYCLE: usize = 32;
+
+/// Fills the event buffer before the first event.
+const NO_EVENT: IoEvent = IoEvent {
+    kind: IoKind::DigitalOut,
+    code: 0,
+    channel: 0,
+    value: 0.0,
+    q: 0.0,
+    line: 0,
+};
 
 /// What travels from the planner to the real-time side.
 #[derive(Debug, Clone)]
@@ -77,7 +92,7 @@ pub struct Output {
     pub k: u64,
     /// The setpoint.
     pub sample: Sample,
-    /// [`FLAG_END`], [`FLAG_STARVED`] (the sampler sets no other flag).
+    /// [`FLAG_END`], [`FLAG_STARVED`], [`FLAG_IO`] (the sampler sets no other flag).
     pub flags: u32,
 }
 
@@ -141,6 +156,9 @@ pub fn channel(capacity: usize, period_s: f64, start: Point) -> (Feeder, Sampler
         cursor: Cursor::default(),
         starved: 0,
         lost_returns: 0,
+        io: [NO_EVENT; IO_PER_CYCLE],
+        io_len: 0,
+        lost_io: 0,
     };
     (feeder, sampler)
 }
@@ -238,6 +256,10 @@ pub struct Sampler {
     cursor: Cursor,
     starved: u64,
     lost_returns: u64,
+    /// The I/O events of this cycle: those of the pieces it switched to.
+    io: [IoEvent; IO_PER_CYCLE],
+    io_len: usize,
+    lost_io: u64,
 }
 
 impl fmt::Debug for Sampler {
@@ -272,6 +294,7 @@ impl Sampler {
     #[inline]
     pub fn step(&mut self, k: u64) -> Output {
         let t = k as f64 * self.period_s;
+        self.io_len = 0;
         if self.ended {
             return Output {
                 k,
@@ -279,6 +302,16 @@ impl Sampler {
                 flags: FLAG_END,
             };
         }
+        let mut out = self.step_pieces(k, t);
+        if self.io_len > 0 {
+            out.flags |= FLAG_IO;
+        }
+        out
+    }
+
+    /// [`Sampler::step`] once the cycle is known not to follow the end.
+    #[inline]
+    fn step_pieces(&mut self, k: u64, t: f64) -> Output {
         // A cycle that switches pieces prepares nothing more (it is the slow one already).
         let mut switched = false;
         loop {
@@ -305,6 +338,7 @@ impl Sampler {
                     {
                         self.cursor = Cursor::default();
                     }
+                    self.take_io(&next);
                     if let Some(done) = self.current.replace(next) {
                         self.retire(done);
                     }
@@ -390,6 +424,31 @@ impl Sampler {
         }
     }
 
+    /// Copies the I/O events of a piece this cycle switches to.
+    #[inline]
+    fn take_io(&mut self, piece: &Piece) {
+        for e in piece.io_events() {
+            match self.io.get_mut(self.io_len) {
+                Some(slot) => {
+                    *slot = *e;
+                    self.io_len += 1;
+                }
+                None => self.lost_io += 1,
+            }
+        }
+    }
+
+    /// The I/O events that take effect at the setpoint of the last [`Sampler::step`], in
+    /// program order.
+    pub fn io_events(&self) -> &[IoEvent] {
+        &self.io[..self.io_len]
+    }
+
+    /// I/O events not reported because a cycle had more than [`IO_PER_CYCLE`].
+    pub fn lost_io(&self) -> u64 {
+        self.lost_io
+    }
+
     /// Sends a used piece back to the feeder, never dropping it here.
     #[inline]
     fn retire(&mut self, piece: Piece) {
@@ -440,6 +499,10 @@ pub trait Source {
     fn starved_cycles(&self) -> u64;
     /// Pieces leaked instead of being dropped on the real-time thread so far.
     fn lost_returns(&self) -> u64;
+    /// The I/O events of the last step's setpoint (see [`Sampler::io_events`]).
+    fn io_events(&self) -> &[IoEvent] {
+        &[]
+    }
 }
 
 impl Source for Sampler {
@@ -459,5 +522,9 @@ impl Source for Sampler {
 
     fn lost_returns(&self) -> u64 {
         Sampler::lost_returns(self)
+    }
+
+    fn io_events(&self) -> &[IoEvent] {
+        Sampler::io_events(self)
     }
 }

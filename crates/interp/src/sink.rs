@@ -2,6 +2,7 @@
 
 use alloc::vec::Vec;
 use contour_plan::Sample;
+use contour_plan::io::IoEvent;
 
 /// Receives one setpoint per cycle, on the real-time thread.
 ///
@@ -11,12 +12,23 @@ pub trait Sink {
     /// Publishes the setpoint of cycle `k` with its flags ([`FLAG_END`](crate::FLAG_END),
     /// [`FLAG_STARVED`](crate::FLAG_STARVED), [`FLAG_LATE`](crate::FLAG_LATE)).
     fn publish(&mut self, k: u64, sample: &Sample, flags: u32);
+
+    /// The I/O events that take effect at the setpoint of cycle `k` (called right after its
+    /// [`Sink::publish`], only when there are some). The default drops them.
+    fn publish_io(&mut self, k: u64, events: &[IoEvent]) {
+        let _ = (k, events);
+    }
 }
 
 impl<S: Sink + ?Sized> Sink for &mut S {
     #[inline]
     fn publish(&mut self, k: u64, sample: &Sample, flags: u32) {
         (**self).publish(k, sample, flags);
+    }
+
+    #[inline]
+    fn publish_io(&mut self, k: u64, events: &[IoEvent]) {
+        (**self).publish_io(k, events);
     }
 }
 

@@ -194,8 +194,7 @@ impl Kernel {
                     }
                     self.planned_end = end;
                 }
-                Some(Input::Stop) => self.planner.push_stop(),
-                Some(Input::Dwell(seconds)) => self.planner.push_dwell(seconds),
+                Some(other) => self.planner.push_input(other)?,
                 None => {
                     if self.input.is_finished() {
                         self.planner.finish();

@@ -25,6 +25,7 @@
 #![forbid(unsafe_code)]
 
 mod error;
+mod io;
 mod load;
 mod locate;
 mod machine;
@@ -43,4 +44,5 @@ pub use machine::{
     Axes, AxisLimits, Dynamics, DynamicsFactors, DynamicsMode, GcodeSettings, Interpolator,
     Machine, Tolerance,
 };
+pub use io::SimulatedInput;
 pub use servo::ServoParams;

@@ -5,6 +5,7 @@ use contour_gcode::config::{
 };
 use std::path::PathBuf;
 
+use crate::io::SimulatedInput;
 use crate::servo::ServoParams;
 
 /// A complete, validated machine description.
@@ -35,6 +36,9 @@ pub struct Machine {
     /// Simulated servo parameters per axis slot X, Y, Z, A, B, C (the `[servo]` section;
     /// [`ServoParams`] lists the keys and defaults).
     pub servo: [ServoParams; AXES],
+    /// The simulated inputs M66 waits on (the `[io]` section; none by default: every
+    /// input reads 0).
+    pub inputs: Vec<SimulatedInput>,
 }
 
 /// The `[interpolator]` section.
@@ -262,6 +266,7 @@ impl Machine {
                 max_replayed_blocks: DEFAULT_MAX_REPLAYED_BLOCKS,
             },
             servo: [ServoParams::default(); AXES],
+            inputs: Vec::new(),
         }
     }
 

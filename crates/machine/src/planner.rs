@@ -45,6 +45,21 @@ impl Machine {
         }
     }
 
+    /// The simulated inputs of `[io]` as the planner resolves M66 waits against them.
+    pub fn sim_inputs(&self) -> contour_plan::io::Inputs {
+        contour_plan::io::Inputs {
+            list: self
+                .inputs
+                .iter()
+                .map(|s| contour_plan::io::SimInput {
+                    input: s.input,
+                    value: s.value,
+                    changes: s.change.into_iter().collect(),
+                })
+                .collect(),
+        }
+    }
+
     /// True when the machine has a rotary axis (traces then carry six positions).
     pub fn has_rotary_axes(&self) -> bool {
         self.axes.a.is_some() || self.axes.b.is_some() || self.axes.c.is_some()

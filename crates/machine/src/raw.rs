@@ -18,6 +18,7 @@ pub(crate) struct RawMachine {
     pub tools: Option<Vec<RawTool>>,
     pub gcode: Option<RawGcode>,
     pub servo: Option<RawServo>,
+    pub io: Option<crate::io::RawIo>,
 }
 
 /// `[interpolator]`; integers are read as `i64` so that range errors can show the value.

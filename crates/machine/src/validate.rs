@@ -69,6 +69,7 @@ pub(crate) fn machine(raw: RawMachine) -> Result<Machine> {
         tools: tools(&root.key("tools"), raw.tools.unwrap_or_default())?,
         gcode: gcode(&root.key("gcode"), raw.gcode.unwrap_or_default())?,
         servo: crate::servo::servo(&root.key("servo"), raw.servo.unwrap_or_default())?,
+        inputs: crate::io::inputs(&root.key("io"), raw.io.unwrap_or_default())?,
     })
 }
 

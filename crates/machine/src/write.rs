@@ -104,7 +104,7 @@ impl Machine {
                 write_servo(out, params)?;
             }
         }
-        Ok(())
+        crate::io::write(out, &self.inputs)
     }
 }
 

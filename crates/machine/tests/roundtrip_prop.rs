@@ -148,6 +148,18 @@ fn machine() -> impl Strategy<Value = Machine> {
                         max_replayed_blocks,
                     },
                     servo,
+                    inputs: vec![
+                        contour_machine::SimulatedInput {
+                            input: contour_gcode::command::Input::Digital(3),
+                            value: 0.0,
+                            change: Some((0.5, 1.0)),
+                        },
+                        contour_machine::SimulatedInput {
+                            input: contour_gcode::command::Input::Analog(0),
+                            value: 2.5,
+                            change: None,
+                        },
+                    ],
                 }
             },
         )

@@ -68,7 +68,9 @@ pub fn split(inputs: &[Input]) -> Split<'_> {
                     close(&mut current, &mut out);
                 }
             }
-            Input::Stop => close(&mut current, &mut out),
+            // A wait lasts at least nothing.
+            Input::Stop | Input::Wait(_) => close(&mut current, &mut out),
+            Input::Io(_) => {}
             Input::Dwell(seconds) => {
                 close(&mut current, &mut out);
                 if *seconds > 0.0 && seconds.is_finite() {

@@ -342,8 +342,10 @@ pub fn program_lower_bound(inputs: &[Input], m: &MachineLimits, grid_mm: f64) ->
     for input in inputs {
         match input {
             Input::Segment(seg) => grid.segment(seg),
-            Input::Stop => grid.stop(),
+            // A wait lasts at least nothing.
+            Input::Stop | Input::Wait(_) => grid.stop(),
             Input::Dwell(seconds) => grid.dwell(*seconds),
+            Input::Io(_) => {}
         }
     }
     grid.finish()

@@ -24,6 +24,8 @@ pub mod ceiling;
 pub mod compress;
 pub mod corner;
 mod fit;
+pub mod io;
+mod io_order;
 pub mod limits;
 pub mod lookahead;
 mod messages;

@@ -6,6 +6,7 @@
 //! simulation and the real-time loop both call [`Piece::sample`] with `t = k·T` computed from
 //! the integer cycle `k`, so both produce the same setpoints bit for bit.
 
+use crate::io::IoEvent;
 use crate::path::Segment;
 use alloc::sync::Arc;
 use contour_geom::{Cursor, Point};
@@ -30,6 +31,8 @@ pub struct Piece {
     /// True when the motion comes to rest at the segment's programmed end when the piece ends
     /// (an exact stop, the program end, or the end of what the planner has received).
     pub stops_at_end: bool,
+    /// I/O events that take effect at the piece's first setpoint (`None` for most pieces).
+    pub io: Option<Arc<[IoEvent]>>,
 }
 
 /// One interpolated setpoint.

@@ -14,6 +14,8 @@
 use crate::blend;
 use crate::ceiling::MachineLimits;
 use crate::compress::{Compressor, SmoothingStats};
+use crate::io::{IoCommand, IoEvent, io_command};
+use crate::io_order::IoOrder;
 use crate::offline::Input;
 use crate::path::{Path, PathError, Segment};
 use alloc::collections::VecDeque;
@@ -36,6 +38,9 @@ pub struct StreamBuilder {
     moves: usize,
     /// The machine, when corners are only blended where that is faster than stopping.
     machine: Option<MachineLimits>,
+    /// I/O events whose place is after the output of `current`: event, sync.
+    after_current: Vec<(IoEvent, bool)>,
+    io: IoOrder,
 }
 
 impl StreamBuilder {
@@ -68,7 +73,7 @@ impl StreamBuilder {
                     }
                 }
             }
-            Command::Event { event, .. } => match event {
+            Command::Event { event, line, .. } => match event {
                 Event::Stop | Event::OptionalStop | Event::End | Event::ToolChange(_) => {
                     self.end_run();
                     self.ready.push_back(Input::Stop);
@@ -77,11 +82,24 @@ impl StreamBuilder {
                     self.end_run();
                     self.ready.push_back(Input::Dwell(*s));
                 }
-                _ => {
+                e => {
                     // Smoothing never reaches across an event.
                     self.compressor.flush();
                     while let Some(s) = self.compressor.pop() {
                         self.next_move(s);
+                    }
+                    match io_command(e, *line) {
+                        Some(IoCommand::Event { event, sync }) if self.current.is_some() => {
+                            self.after_current.push((event, sync));
+                        }
+                        Some(IoCommand::Event { event, sync }) => {
+                            self.io.place(event, sync, &mut self.ready);
+                        }
+                        Some(IoCommand::Wait(w)) => {
+                            self.end_run();
+                            self.ready.push_back(Input::Wait(w));
+                        }
+                        None => {}
                     }
                 }
             },
@@ -92,6 +110,7 @@ impl StreamBuilder {
     /// No more commands: the last move is final.
     pub fn finish(&mut self) {
         self.end_run();
+        self.io.flush(&mut self.ready);
     }
 
     /// The next final input, in order.
@@ -120,6 +139,7 @@ impl StreamBuilder {
             self.emit(&current, Some(&next));
             self.previous = is_line(&current).then_some(current);
         }
+        self.place_after_current();
         self.current = Some(next);
     }
 
@@ -131,7 +151,15 @@ impl StreamBuilder {
         if let Some(current) = self.current.take() {
             self.emit(&current, None);
         }
+        self.place_after_current();
         self.previous = None;
+    }
+
+    /// The events held behind `current` take their place (its output has gone out).
+    fn place_after_current(&mut self) {
+        for (e, sync) in self.after_current.drain(..) {
+            self.io.place(e, sync, &mut self.ready);
+        }
     }
 
     /// Queues what `current` becomes between `self.previous` and `next`.
@@ -150,8 +178,9 @@ impl StreamBuilder {
             }
         };
         let split = blend::split_curves(&executed);
-        self.ready
-            .extend(split.segments.into_iter().map(Input::Segment));
+        for seg in split.segments {
+            self.io.segment(seg, &mut self.ready);
+        }
     }
 }
 
@@ -214,6 +243,11 @@ mod tests {
         match input {
             Input::Stop => alloc::vec![1],
             Input::Dwell(s) => alloc::vec![2, s.to_bits()],
+            Input::Io(e) => {
+                let (kind, code, channel, value, q, line) = e.key();
+                alloc::vec![4, kind.into(), code.into(), channel.into(), value, q, line.into()]
+            }
+            Input::Wait(w) => alloc::vec![5, w.timeout_s.to_bits(), w.line.into()],
             Input::Segment(s) => {
                 let len = s.curve.length();
                 let mut k = alloc::vec![3, u64::from(s.line), len.to_bits()];

@@ -80,11 +80,7 @@ fn run(text: &str, controls: &[(f64, Control)]) -> Result<(Path, Vec<Piece>), St
     let (path, inputs) = build(text);
     let mut p = Planner::new(machine(), 1000);
     for i in inputs {
-        match i {
-            Input::Segment(s) => p.push_segment(s).unwrap(),
-            Input::Stop => p.push_stop(),
-            Input::Dwell(d) => p.push_dwell(d),
-        }
+        p.push_input(i).unwrap();
     }
     p.finish();
     let mut pieces: Vec<Piece> = Vec::new();

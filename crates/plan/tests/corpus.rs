@@ -194,8 +194,7 @@ fn check_built(text: &[u8], mut b: Builder, m: &MachineLimits) -> Outcome {
                         return Outcome::Failed(format!("cannot plan: {e:?}"));
                     }
                 }
-                Some(Input::Stop) => planner.push_stop(),
-                Some(Input::Dwell(d)) => planner.push_dwell(d),
+                Some(other) => planner.push_input(other).unwrap(),
                 None => planner.finish(),
             }
         }

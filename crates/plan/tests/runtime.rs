@@ -129,8 +129,7 @@ fn a_clone_taken_mid_program_plans_the_same_rest() {
         while p.wants_input() {
             match inputs.get(*next) {
                 Some(Input::Segment(s)) => p.push_segment(s.clone()).unwrap(),
-                Some(Input::Stop) => p.push_stop(),
-                Some(Input::Dwell(d)) => p.push_dwell(*d),
+                Some(other) => p.push_input(other.clone()).unwrap(),
                 None => p.finish(),
             }
             *next += 1;

@@ -85,6 +85,8 @@ pub enum Logged {
     Stop,
     /// An exact stop and a dwell, s.
     Dwell(f64),
+    /// An I/O event or an M66 wait.
+    Io(Input),
     /// The input is over.
     Finish,
 }
@@ -95,6 +97,7 @@ impl From<Input> for Logged {
             Input::Segment(s) => Logged::Segment(Arc::new(s)),
             Input::Stop => Logged::Stop,
             Input::Dwell(s) => Logged::Dwell(s),
+            io @ (Input::Io(_) | Input::Wait(_)) => Logged::Io(io),
         }
     }
 }
@@ -105,6 +108,7 @@ pub(super) fn apply(p: &mut Planner, item: &Logged) -> Result<(), PlanError> {
         Logged::Segment(s) => return p.push_shared_segment(s.clone()),
         Logged::Stop => p.push_stop(),
         Logged::Dwell(s) => p.push_dwell(*s),
+        Logged::Io(i) => p.push_input(i.clone())?,
         Logged::Finish => p.finish(),
     }
     Ok(())

@@ -175,6 +175,10 @@ impl Source for TailSource {
     fn lost_returns(&self) -> u64 {
         self.lost_before + self.current.lost_returns() + self.leaked
     }
+
+    fn io_events(&self) -> &[contour_plan::io::IoEvent] {
+        self.current.io_events()
+    }
 }
 
 /// What became of an offer.
@@ -280,6 +284,7 @@ mod tests {
             a0_mm_s2: 0.0,
             jerk_mm_s3: 0.0,
             stops_at_end: false,
+            io: None,
         }
     }
 

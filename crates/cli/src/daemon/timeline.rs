@@ -74,6 +74,7 @@ impl Ring {
             a0_mm_s2: 0.0,
             jerk_mm_s3: 0.0,
             stops_at_end: last.stops_at_end,
+            io: None,
         })
     }
 

@@ -154,6 +154,10 @@ pub enum MGroup {
     Subprogram,
     /// M73: save the modal state, restored on return from the subroutine (LinuxCNC).
     ModalState,
+    /// M62-M68: motion-synchronised and immediate I/O (LinuxCNC group 5).
+    Io,
+    /// M100-M199: user M codes (LinuxCNC group 10).
+    User,
 }
 
 /// The group of an M code, or `None` when contour does not know it.
@@ -167,6 +171,8 @@ pub fn m_group(dialect: Dialect, m: u16) -> Option<MGroup> {
         48..=53 => MGroup::Override,
         98 | 99 if dialect != Dialect::Siemens => MGroup::Subprogram,
         73 if dialect == Dialect::LinuxCnc => MGroup::ModalState,
+        62..=68 if dialect == Dialect::LinuxCnc => MGroup::Io,
+        100..=199 if dialect == Dialect::LinuxCnc => MGroup::User,
         _ => return None,
     })
 }

@@ -19,6 +19,7 @@ pub mod oword;
 mod params;
 mod rules;
 mod state;
+mod sync_io;
 mod words;
 
 pub use codes::{GCode, Group, g_key};
@@ -387,6 +388,7 @@ impl Interpreter {
             st.tool_selected = n;
             self.event(ctx, Event::ToolSelect(n));
         }
+        self.io_codes(ctx, w)?;
         // M6, spindle, coolant.
         if w.has_m(6) {
             st.tool_loaded = st.tool_selected;
@@ -420,6 +422,7 @@ impl Interpreter {
                 _ => {}
             }
         }
+        self.user_codes(ctx, w);
         if w.has_m(73) {
             // M73 saves the state as it is here in the order of execution (LinuxCNC).
             self.request_mut(ctx).save = Some(Box::new(st.clone()));

@@ -133,6 +133,7 @@ impl Interpreter {
         // E belongs to G76 and M66-M68: with an unsupported code on the line, that code's
         // error is given (M codes fail while reading).
         if let Some(at) = w.at(Address::Letter(b'E'))
+            && !w.m.iter().any(|&(m, _)| (66..=68).contains(&m))
             && !w
                 .g
                 .iter()

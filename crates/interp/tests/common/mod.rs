@@ -115,6 +115,7 @@ pub fn cruise(seg: &Arc<Segment>, duration: f64) -> Piece {
         a0_mm_s2: 0.0,
         jerk_mm_s3: 0.0,
         stops_at_end: true,
+        io: None,
     }
 }
 
@@ -130,6 +131,7 @@ fn next(prev: &Piece, duration: f64, jerk: f64) -> Piece {
         a0_mm_s2: a,
         jerk_mm_s3: jerk,
         stops_at_end: false,
+        io: None,
     }
 }
 
@@ -153,6 +155,7 @@ pub fn rest_to_rest(seg: &Arc<Segment>, t0: f64) -> Vec<Piece> {
         a0_mm_s2: 0.0,
         jerk_mm_s3: JERK,
         stops_at_end: false,
+        io: None,
     };
     let mut pieces = vec![first];
     for (duration, jerk) in [(RAMP, -JERK), (cruise, 0.0), (RAMP, -JERK), (RAMP, JERK)] {
@@ -174,6 +177,7 @@ pub fn dwell(seg: &Arc<Segment>, t0: f64, duration: f64) -> Piece {
         a0_mm_s2: 0.0,
         jerk_mm_s3: 0.0,
         stops_at_end: false,
+        io: None,
     }
 }
 

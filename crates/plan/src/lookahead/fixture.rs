@@ -42,11 +42,7 @@ pub(super) fn planner(text: &str, finished: bool) -> Planner {
     let (_, inputs) = b.finish();
     let mut p = Planner::new(machine(), 10_000);
     for input in inputs {
-        match input {
-            Input::Segment(s) => p.push_segment(s).unwrap(),
-            Input::Stop => p.push_stop(),
-            Input::Dwell(d) => p.push_dwell(d),
-        }
+        p.push_input(input).unwrap();
     }
     if finished {
         p.finish();

@@ -30,6 +30,7 @@ mod braking;
 #[cfg(test)]
 mod fixture;
 mod hold;
+mod io;
 mod landing;
 mod output;
 mod recovery;
@@ -42,6 +43,8 @@ mod step;
 
 pub use stats::{Binding, MAX_WINDOW_LIMITED_LINES, PlanStats};
 
+use crate::io::Inputs;
+use crate::offline::Input;
 use crate::ceiling::{LimitError, MachineLimits, curvature_step_cap, point_cap, segment_intervals};
 use crate::path::{Segment, TANGENT_ANGLE_RAD};
 use crate::piece::Piece;
@@ -111,6 +114,13 @@ pub struct Planner {
     last_jerk: f64,
     /// The feed hold's braking being followed (see [`Planner::hold`]).
     hold_brake: Option<HoldBrake>,
+    /// I/O events waiting for their piece, in order.
+    marks: VecDeque<io::Mark>,
+    /// Dwells and waits received; those the motion has passed.
+    dwells_pushed: usize,
+    dwells_done: usize,
+    /// The simulated inputs M66 waits on.
+    inputs: Arc<Inputs>,
 }
 
 impl Planner {
@@ -142,6 +152,10 @@ impl Planner {
             landing: None,
             last_jerk: 0.0,
             hold_brake: None,
+            marks: VecDeque::new(),
+            dwells_pushed: 0,
+            dwells_done: 0,
+            inputs: Arc::default(),
         }
     }
 
@@ -201,8 +215,22 @@ impl Planner {
             self.dwells.push_back(Dwell {
                 at: self.path_end,
                 seconds,
+                wait: None,
             });
+            self.dwells_pushed += 1;
         }
+    }
+
+    /// Takes one input of the builders.
+    pub fn push_input(&mut self, input: Input) -> Result<(), PlanError> {
+        match input {
+            Input::Segment(s) => self.push_segment(s)?,
+            Input::Stop => self.push_stop(),
+            Input::Dwell(d) => self.push_dwell(d),
+            Input::Io(e) => self.push_io(e),
+            Input::Wait(w) => self.push_wait(w),
+        }
+        Ok(())
     }
 
     /// No more input: the program ends at the end of the received path.
@@ -241,6 +269,7 @@ impl Planner {
         self.landing = None;
         self.finished = true;
         self.dwells.clear();
+        self.marks.clear();
     }
 
     /// Pieces after a standstill start no earlier than `t_s` (the real-time clock).
@@ -283,6 +312,9 @@ impl Planner {
                 }
                 break;
             }
+        }
+        if self.out.is_empty() {
+            self.trailing_io();
         }
         self.out.pop_front()
     }

@@ -46,12 +46,13 @@ impl Planner {
     /// takes the state from the piece's end.
     fn extend_piece(&mut self, k: usize, j: f64, span: f64) {
         let (seg, seg_s0) = (self.segs[k].seg.clone(), self.segs[k].s0);
+        let reached = self.seg_base + k;
         let can_extend = self.open.as_ref().is_some_and(|p| {
             p.jerk_mm_s3 == j
                 && Arc::ptr_eq(&p.segment, &seg)
                 && p.t1_s == self.t
                 && p.t1_s + span - p.t0_s <= MAX_PIECE_S
-        });
+        }) && !self.io_due(reached);
         if can_extend {
             let p = self.open.as_mut().expect("checked");
             p.t1_s = self.t + span;
@@ -66,6 +67,7 @@ impl Planner {
                 a0_mm_s2: self.a,
                 jerk_mm_s3: j,
                 stops_at_end: false,
+                io: self.take_io(reached),
             });
         }
         let p = self.open.as_ref().expect("open");
@@ -101,15 +103,19 @@ impl Planner {
         let k = self.cur_seg_at_rest();
         let held = &self.segs[k - self.seg_base];
         let local = (self.s - held.s0).clamp(0.0, held.seg.curve.length());
+        let segment = held.seg.clone();
+        let stops_at_end = (local - held.seg.curve.length()).abs() <= 1e-9;
+        let io = self.take_io(k + usize::from(stops_at_end));
         self.out.push_back(Piece {
-            segment: held.seg.clone(),
+            segment,
             t0_s: self.t,
             t1_s: self.t + dur,
             s0_mm: local,
             v0_mm_s: 0.0,
             a0_mm_s2: 0.0,
             jerk_mm_s3: 0.0,
-            stops_at_end: (local - held.seg.curve.length()).abs() <= 1e-9,
+            stops_at_end,
+            io,
         });
         self.t += dur;
     }

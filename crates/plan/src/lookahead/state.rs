@@ -112,6 +112,8 @@ pub(super) struct HoldBrake {
 pub(super) struct Dwell {
     /// Path position, mm.
     pub(super) at: f64,
-    /// Duration, s.
+    /// Duration, s (0 for a wait).
     pub(super) seconds: f64,
+    /// An M66 wait, resolved when the motion reaches it.
+    pub(super) wait: Option<crate::io::Wait>,
 }

@@ -53,7 +53,7 @@ impl Planner {
         }
         if self.v == 0.0 && self.a == 0.0 {
             let dwell = self.dwells.front().filter(|d| d.at <= self.s + 1e-9);
-            let dwell = dwell.map(|d| d.seconds);
+            let dwell = dwell.copied();
             if dwell.is_none() && self.s >= self.path_end {
                 return false;
             }
@@ -62,9 +62,13 @@ impl Planner {
                 self.flush_open();
                 self.t = self.earliest_start;
             }
-            if let Some(dur) = dwell {
+            if let Some(d) = dwell {
                 self.dwells.pop_front();
-                self.rest_for(dur);
+                let dur = self.dwell_seconds(&d);
+                if dur > 0.0 {
+                    self.rest_for(dur);
+                }
+                self.dwells_done += 1;
                 return true;
             }
         }

@@ -210,8 +210,9 @@ pub fn plan(
                 Some(Input::Segment(s)) => planner
                     .push_segment(s)
                     .map_err(|e| Failure::CannotPlan(format!("line {}: {:?}", e.line, e.error)))?,
-                Some(Input::Stop) => planner.push_stop(),
-                Some(Input::Dwell(d)) => planner.push_dwell(d),
+                Some(other) => planner
+                    .push_input(other)
+                    .map_err(|e| Failure::CannotPlan(format!("line {}: {:?}", e.line, e.error)))?,
                 None => planner.finish(),
             }
         }
