@@ -9,10 +9,12 @@
 //! the setpoint's velocity vector (the setpoint carries no path speed), so it can differ from
 //! the simulator's path speed in the last bits; every other shared column is identical.
 
+use crate::axis_io::IoLog;
 use crate::{EXIT_FAILED, EXIT_USAGE};
 use contour_axis_sim::{AxisSim, Report, SimConfig};
 use contour_ipc::{
-    AXES, FLAG_END_OF_PROGRAM, FLAG_FAULT, IpcConfig, PeerState, Setpoint, SetpointSubscriber,
+    AXES, FLAG_END_OF_PROGRAM, FLAG_FAULT, IpcConfig, IpcError, PeerState, Setpoint,
+    SetpointSubscriber,
 };
 use contour_machine::Machine;
 use serde_json::{Value, json};
@@ -77,8 +79,14 @@ fn sim_config(m: &Machine, late_after_us: f64) -> SimConfig {
     }
 }
 
-/// The JSON summary of a report.
-fn summary(report: &Report, config: &SimConfig, service: &str, fault: Option<&str>) -> Value {
+/// The JSON summary of a report and the program's I/O events.
+fn summary(
+    report: &Report,
+    io: &IoLog,
+    config: &SimConfig,
+    service: &str,
+    fault: Option<&str>,
+) -> Value {
     let axes: serde_json::Map<String, Value> = report
         .axes
         .iter()
@@ -105,6 +113,7 @@ fn summary(report: &Report, config: &SimConfig, service: &str, fault: Option<&st
             )
         })
         .collect();
+    let (io_events, outputs) = io.to_json();
     let ok = !report.discontinuous()
         && !report.limit_violation()
         && report.end_of_program
@@ -125,6 +134,8 @@ fn summary(report: &Report, config: &SimConfig, service: &str, fault: Option<&st
         "fault": fault,
         "ok": ok,
         "axes": axes,
+        "io_events": io_events,
+        "outputs": outputs,
     })
 }
 
@@ -202,6 +213,7 @@ pub fn run(args: &AxisSimArgs) -> u8 {
         return EXIT_USAGE;
     }
     let mut sim = AxisSim::new(config);
+    let mut io = IoLog::default();
     let start = Instant::now();
     let mut last_setpoint = Instant::now();
     let mut fault: Option<&str> = None;
@@ -237,13 +249,24 @@ pub fn run(args: &AxisSimArgs) -> u8 {
                 break 'stream;
             }
             if sp.flags & FLAG_END_OF_PROGRAM != 0 {
+                // The program's events were published before its last setpoint.
+                if let Err(e) = drain_io(&mut subscriber, &mut io) {
+                    eprintln!("contour: axis-sim: {e}");
+                    return EXIT_USAGE;
+                }
                 programs_left -= 1;
                 if programs_left == 0 {
                     break 'stream;
                 }
-                all_ok &= print_summary(&sim.report(), &config, &service, None, args.json);
+                let report = sim.report();
+                all_ok &= print_summary(&report, &io, &config, &service, None, args.json);
                 sim = AxisSim::new(config);
+                io = IoLog::default();
             }
+        }
+        if let Err(e) = drain_io(&mut subscriber, &mut io) {
+            eprintln!("contour: axis-sim: {e}");
+            return EXIT_USAGE;
         }
         if wakeup.publisher_left
             || (wakeup.is_timeout() && subscriber.check_publisher() == PeerState::Lost)
@@ -271,29 +294,38 @@ pub fn run(args: &AxisSimArgs) -> u8 {
         eprintln!("contour: trace: {e}");
         return EXIT_USAGE;
     }
-    all_ok &= print_summary(&sim.report(), &config, &service, fault, args.json);
+    all_ok &= print_summary(&sim.report(), &io, &config, &service, fault, args.json);
     if all_ok { 0 } else { EXIT_FAILED }
+}
+
+/// Takes every I/O event waiting.
+fn drain_io(subscriber: &mut SetpointSubscriber, io: &mut IoLog) -> Result<(), IpcError> {
+    while let Some(e) = subscriber.try_receive_io()? {
+        io.receive(e);
+    }
+    Ok(())
 }
 
 /// Prints the summary of one program (JSON or table); returns whether it is ok.
 fn print_summary(
     report: &Report,
+    io: &IoLog,
     config: &SimConfig,
     service: &str,
     fault: Option<&str>,
     json: bool,
 ) -> bool {
-    let value = summary(report, config, service, fault);
+    let value = summary(report, io, config, service, fault);
     if json {
         println!("{value}");
     } else {
-        print_table(report, &value);
+        print_table(report, io, &value);
     }
     value["ok"] == true
 }
 
 /// The human-readable summary.
-fn print_table(report: &Report, value: &Value) {
+fn print_table(report: &Report, io: &IoLog, value: &Value) {
     println!(
         "axis-sim {}: {} setpoints (seq {}..{}), {} gaps ({} missing), {} duplicates, {} late (max {:.0} us){}",
         value["service"].as_str().unwrap_or(""),
@@ -319,6 +351,9 @@ fn print_table(report: &Report, value: &Value) {
             a.velocity_ratio,
             a.acceleration_ratio
         );
+    }
+    if io.len() > 0 {
+        println!("{} I/O events; outputs at the end: {}", io.len(), value["outputs"]);
     }
     println!("{}", if value["ok"] == true { "ok" } else { "FAILED" });
 }

@@ -1,9 +1,11 @@
 //! The `contour` command line: wires the kernel's crates to subcommands.
 
+mod axis_io;
 mod axis_sim;
 mod bench;
 mod check;
 mod daemon;
+mod events;
 mod plot;
 mod progress;
 mod report;
@@ -90,6 +92,10 @@ enum Command {
         /// Write the trace (t,x,y,z[,a,b,c],v,line, full-precision floats) to this file.
         #[arg(long)]
         trace: Option<PathBuf>,
+        /// Write the I/O events (M62-M68, M100-M199) to this file:
+        /// k,t_s,line,code,kind,channel,value,q.
+        #[arg(long)]
+        events: Option<PathBuf>,
         /// Check the trace against the machine limits, the path and the end point; exit 1 on
         /// a violation.
         #[arg(long)]
@@ -282,10 +288,20 @@ pub fn main() -> ExitCode {
             file,
             program,
             trace,
+            events,
             verify,
             json,
             quiet: _,
-        } => simulate::run_simulate(&file, &program, trace.as_ref(), json, verify),
+        } => simulate::run_simulate(
+            &file,
+            &program,
+            simulate::Outputs {
+                trace: trace.as_ref(),
+                events: events.as_ref(),
+            },
+            json,
+            verify,
+        ),
         Command::Plot(args) => plot::run(&args),
         Command::Bench {
             file,

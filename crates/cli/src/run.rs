@@ -25,9 +25,9 @@ use contour_interp::{
     DelayHook, FLAG_END, RtConfig, Runner, Sample, Sink, Stats, Summary, channel,
 };
 use contour_ipc::{
-    FLAG_END_OF_PROGRAM, IpcConfig, MAX_MACHINE_NAME_LEN, Setpoint, SetpointPublisher,
+    FLAG_END_OF_PROGRAM, IoEvent, IpcConfig, MAX_MACHINE_NAME_LEN, Setpoint, SetpointPublisher,
 };
-use contour_plan::offline::plan_all;
+use contour_plan::offline::plan_all_with_inputs;
 use serde_json::{Value, json};
 use std::path::{Path as FsPath, PathBuf};
 use std::process::Stdio;
@@ -88,6 +88,22 @@ pub(crate) fn to_setpoint(k: u64, period_ns: u64, sample: &Sample, flags: u32) -
     }
 }
 
+/// The I/O event `e` at the setpoint of cycle `k`, as the transport carries it.
+#[inline]
+pub(crate) fn to_io_event(k: u64, period_ns: u64, e: &contour_plan::io::IoEvent) -> IoEvent {
+    IoEvent {
+        seq: k,
+        t_ns: k.saturating_mul(period_ns),
+        value: e.value,
+        q: e.q,
+        channel: e.channel,
+        line: e.line,
+        code: e.code,
+        kind: e.kind as u8,
+        reserved: [0; 5],
+    }
+}
+
 impl Sink for IpcSink {
     #[inline]
     fn publish(&mut self, k: u64, sample: &Sample, flags: u32) {
@@ -96,6 +112,15 @@ impl Sink for IpcSink {
             Ok(0) => self.unreached += 1,
             Ok(_) => {}
             Err(_) => self.errors += 1,
+        }
+    }
+
+    #[inline]
+    fn publish_io(&mut self, k: u64, events: &[contour_plan::io::IoEvent]) {
+        for e in events {
+            if self.publisher.publish_io(&to_io_event(k, self.period_ns, e)).is_err() {
+                self.errors += 1;
+            }
         }
     }
 }
@@ -128,7 +153,9 @@ fn plan(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
         ..
     } = crate::simulate::read_program(file, args)?;
     let ml = m.planner_limits();
-    let offline = plan_all(inputs, ml, m.interpolator.lookahead_blocks as usize).map_err(|e| {
+    let window = m.interpolator.lookahead_blocks as usize;
+    let sim = std::sync::Arc::new(m.sim_inputs());
+    let offline = plan_all_with_inputs(inputs, ml, window, sim).map_err(|e| {
         eprintln!(
             "{}:{}: error: cannot plan: {}",
             file.display(),

@@ -14,7 +14,9 @@ use contour_gcode::command::Command;
 use contour_gcode::program::Output;
 use contour_machine::Machine;
 use contour_plan::compress::SmoothingStats;
-use contour_plan::offline::{Builder, Input, Offline, plan_all, sample, sample_count};
+use contour_plan::offline::{
+    Builder, Input, Offline, io_events, plan_all_with_inputs, sample, sample_count,
+};
 use contour_plan::verify::verify_executed;
 use contour_plan::{Limits, Path, blend, program_lower_bound};
 use serde_json::json;
@@ -143,7 +145,7 @@ fn plan_read(file: &FsPath, read: Read) -> Result<Planned, u8> {
     let window = m.interpolator.lookahead_blocks as usize;
     let planned = {
         let _planning = crate::progress::busy("planning");
-        plan_all(inputs, ml, window)
+        plan_all_with_inputs(inputs, ml, window, std::sync::Arc::new(m.sim_inputs()))
     };
     let plan = planned.map_err(|e| {
         eprintln!(
@@ -278,11 +280,20 @@ pub fn run_plan(file: &FsPath, args: &ProgramArgs, as_json: bool, optimum: bool)
     0
 }
 
-/// `contour simulate`: sample at the period, optionally write the trace, optionally verify.
+/// The files `contour simulate` writes.
+pub struct Outputs<'a> {
+    /// The trace CSV.
+    pub trace: Option<&'a PathBuf>,
+    /// The I/O events CSV.
+    pub events: Option<&'a PathBuf>,
+}
+
+/// `contour simulate`: sample at the period, optionally write the trace and the I/O events,
+/// optionally verify.
 pub fn run_simulate(
     file: &FsPath,
     args: &ProgramArgs,
-    trace: Option<&PathBuf>,
+    outputs: Outputs<'_>,
     as_json: bool,
     check: bool,
 ) -> u8 {
@@ -290,6 +301,16 @@ pub fn run_simulate(
         Ok(p) => p,
         Err(code) => return code,
     };
+    let trace = outputs.trace;
+    let io = io_events(&p.plan.pieces, p.period_s);
+    if let Some(path) = outputs.events {
+        let written = File::create(path)
+            .and_then(|f| crate::events::write_all(&mut BufWriter::new(f), &io, p.period_s));
+        if let Err(e) = written {
+            eprintln!("contour: {}: {e}", path.display());
+            return EXIT_USAGE;
+        }
+    }
     let steps = sample_count(p.plan.duration_s, p.period_s);
     let mut writer = match trace.map(File::create).transpose() {
         Ok(f) => f.map(BufWriter::new),
@@ -383,6 +404,7 @@ pub fn run_simulate(
         "duration_s": p.plan.duration_s,
         "samples": steps,
         "period_us": p.period_s * 1e6,
+        "io_events": io.len(),
         "verify": verdict,
     });
     if as_json {

@@ -11,6 +11,10 @@
 //!   [`IpcConfig::buffer_size`] setpoints (32 768 by default, 4 s at 125 µs) and, when it falls further
 //!   behind, loses the oldest, so the real-time publisher never blocks; the consumer sees the
 //!   loss as a gap in `seq` ([`SetpointSubscriber::missed`]).
+//! * `contour/<machine>/io`, publish-subscribe, payload [`IoEvent`] (48 bytes, type name
+//!   `contour::IoEvent/v1`), with the setpoint service's settings: the I/O events (M62-M68,
+//!   M100-M199), each published right after the setpoint it takes effect at and carrying
+//!   its `seq`.
 //! * `contour/<machine>/wake`, event: the publisher's notifier wakes the consumer after
 //!   every [`IpcConfig::notify_every`]-th setpoint (and whenever the flags change); iceoryx2
 //!   also emits events there when the publisher's notifier is created, dropped, or found
@@ -77,6 +81,7 @@
 
 mod config;
 mod error;
+mod io_event;
 mod monitor;
 mod names;
 mod publisher;
@@ -86,6 +91,9 @@ mod subscriber;
 
 pub use config::{DEFAULT_BUFFER_SIZE, DEFAULT_MAX_SUBSCRIBERS, IpcConfig};
 pub use error::{IpcError, PortKind};
+pub use io_event::{
+    IO_ANALOG_OUT, IO_ANALOG_READ, IO_DIGITAL_OUT, IO_DIGITAL_WAIT, IO_USER_M, IoEvent,
+};
 pub use monitor::{PeerCounts, PeerMonitor, PeerState};
 pub use names::{MAX_MACHINE_NAME_LEN, SERVICE_PREFIX, ServiceNames};
 pub use publisher::SetpointPublisher;

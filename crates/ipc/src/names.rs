@@ -29,9 +29,11 @@ pub struct ServiceNames {
     machine: String,
     setpoints: ServiceName,
     wake: ServiceName,
+    io: ServiceName,
     // Shared copies for error values, so that building an error does not allocate.
     setpoints_label: Arc<str>,
     wake_label: Arc<str>,
+    io_label: Arc<str>,
 }
 
 impl ServiceNames {
@@ -49,12 +51,15 @@ impl ServiceNames {
         validate_machine(machine)?;
         let setpoints = service_name(machine, "setpoints")?;
         let wake = service_name(machine, "wake")?;
+        let io = service_name(machine, "io")?;
         Ok(Self {
             machine: machine.to_owned(),
             setpoints_label: Arc::from(setpoints.as_str()),
             wake_label: Arc::from(wake.as_str()),
+            io_label: Arc::from(io.as_str()),
             setpoints,
             wake,
+            io,
         })
     }
 
@@ -74,6 +79,17 @@ impl ServiceNames {
     #[must_use]
     pub fn wake(&self) -> &ServiceName {
         &self.wake
+    }
+
+    /// `contour/<machine>/io`, the publish-subscribe service of I/O events.
+    #[must_use]
+    pub fn io(&self) -> &ServiceName {
+        &self.io
+    }
+
+    /// The I/O service's name for an error value (no allocation).
+    pub(crate) fn io_label(&self) -> Arc<str> {
+        Arc::clone(&self.io_label)
     }
 
     /// The setpoint service's name for an error value (no allocation).
@@ -156,6 +172,7 @@ mod tests {
         assert_eq!(n.machine(), "mill-3");
         assert_eq!(n.setpoints().as_str(), "contour/mill-3/setpoints");
         assert_eq!(n.wake().as_str(), "contour/mill-3/wake");
+        assert_eq!(n.io().as_str(), "contour/mill-3/io");
         assert_eq!(n.node_name("publisher"), "contour/mill-3/publisher");
         assert!(ServiceNames::new("Haas VF-2 (bay 4)").is_ok());
     }

@@ -8,8 +8,8 @@ use iceoryx2::port::publisher::{Publisher, PublisherCreateError};
 use iceoryx2::port::update_connections::UpdateConnections;
 use iceoryx2::prelude::*;
 
-use crate::services::{self, EVENT_SETPOINTS, Events, PubSub};
-use crate::{IpcConfig, IpcError, PeerState, PortKind, ServiceNames, Setpoint};
+use crate::services::{self, EVENT_SETPOINTS, Events, IoPubSub, PubSub};
+use crate::{IoEvent, IpcConfig, IpcError, PeerState, PortKind, ServiceNames, Setpoint};
 
 /// Publishes [`Setpoint`]s for one machine (the real-time interpolator's end).
 ///
@@ -29,8 +29,10 @@ use crate::{IpcConfig, IpcError, PeerState, PortKind, ServiceNames, Setpoint};
 pub struct SetpointPublisher {
     // Ports first: fields drop in order, and the ports must go before their services and node.
     publisher: Publisher<ipc::Service, Setpoint, ()>,
+    io_publisher: Publisher<ipc::Service, IoEvent, ()>,
     notifier: Notifier<ipc::Service>,
     setpoints: PubSub,
+    _io: IoPubSub,
     _wake: Events,
     node: Node<ipc::Service>,
     names: ServiceNames,
@@ -57,6 +59,17 @@ impl SetpointPublisher {
         let node = services::create_node(&names, config, "publisher")?;
         let setpoints = services::open_setpoints(&node, &names, config)?;
         let wake = services::open_wake(&node, &names, config)?;
+        let io = services::open_io(&node, &names, config)?;
+        let io_publisher = io
+            .publisher_builder()
+            .max_loaned_samples(1)
+            .create()
+            .map_err(|e| IpcError::Port {
+                service: names.io_label(),
+                port: PortKind::Publisher,
+                cause: e.to_string(),
+                hint: "",
+            })?;
         let publisher = setpoints
             .publisher_builder()
             .max_loaned_samples(1)
@@ -84,8 +97,10 @@ impl SetpointPublisher {
             })?;
         Ok(Self {
             publisher,
+            io_publisher,
             notifier,
             setpoints,
+            _io: io,
             _wake: wake,
             node,
             names,
@@ -145,6 +160,30 @@ impl SetpointPublisher {
             self.notify()?;
         }
         Ok(reached)
+    }
+
+    /// Publishes one I/O event on `contour/<machine>/io`; call it right after publishing the
+    /// setpoint whose `seq` it carries (the consumer is woken with that setpoint's wake-up).
+    /// Real-time safe as [`publish`](Self::publish) is.
+    ///
+    /// # Errors
+    ///
+    /// [`IpcError::Loan`] or [`IpcError::Send`].
+    pub fn publish_io(&mut self, event: &IoEvent) -> Result<usize, IpcError> {
+        let sample = self
+            .io_publisher
+            .loan_uninit()
+            .map_err(|cause| IpcError::Loan {
+                service: self.names.io_label(),
+                cause,
+            })?;
+        sample
+            .write_payload(*event)
+            .send()
+            .map_err(|cause| IpcError::Send {
+                service: self.names.io_label(),
+                cause,
+            })
     }
 
     /// Wakes the consumer now, whatever [`IpcConfig::notify_every`] says (for instance after
@@ -234,6 +273,7 @@ impl SetpointPublisher {
     /// [`wait_for_subscribers`]: Self::wait_for_subscribers
     pub fn connect(&mut self) {
         let _ = self.publisher.update_connections();
+        let _ = self.io_publisher.update_connections();
         let _ = self.notifier.update_connections();
     }
 

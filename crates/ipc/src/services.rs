@@ -11,7 +11,7 @@ use iceoryx2::service::builder::publish_subscribe::{
 };
 use iceoryx2::service::port_factory::{event, publish_subscribe};
 
-use crate::{IpcConfig, IpcError, ServiceNames, Setpoint};
+use crate::{IoEvent, IpcConfig, IpcError, ServiceNames, Setpoint};
 
 /// Wake-up id: new setpoints were published.
 pub(crate) const EVENT_SETPOINTS: EventId = EventId::new(1);
@@ -34,6 +34,7 @@ const OPEN_RETRY_DELAY: Duration = Duration::from_millis(10);
 
 pub(crate) type PubSub = publish_subscribe::PortFactory<ipc::Service, Setpoint, ()>;
 pub(crate) type Events = event::PortFactory<ipc::Service>;
+pub(crate) type IoPubSub = publish_subscribe::PortFactory<ipc::Service, IoEvent, ()>;
 
 pub(crate) fn create_node(
     names: &ServiceNames,
@@ -60,11 +61,29 @@ pub(crate) fn open_setpoints(
     names: &ServiceNames,
     config: &IpcConfig,
 ) -> Result<PubSub, IpcError> {
+    open_pubsub(node, names.setpoints(), names.setpoints_label(), config)
+}
+
+/// The I/O event service `contour/<machine>/io`, with the setpoint service's settings.
+pub(crate) fn open_io(
+    node: &Node<ipc::Service>,
+    names: &ServiceNames,
+    config: &IpcConfig,
+) -> Result<IoPubSub, IpcError> {
+    open_pubsub(node, names.io(), names.io_label(), config)
+}
+
+fn open_pubsub<T: ZeroCopySend + core::fmt::Debug + 'static>(
+    node: &Node<ipc::Service>,
+    name: &ServiceName,
+    label: std::sync::Arc<str>,
+    config: &IpcConfig,
+) -> Result<publish_subscribe::PortFactory<ipc::Service, T, ()>, IpcError> {
     let mut attempt = 0;
     loop {
         let result = node
-            .service_builder(names.setpoints())
-            .publish_subscribe::<Setpoint>()
+            .service_builder(name)
+            .publish_subscribe::<T>()
             .subscriber_max_buffer_size(config.buffer_size.max(1))
             .history_size(config.history_size)
             .enable_safe_overflow(true)
@@ -79,7 +98,7 @@ pub(crate) fn open_setpoints(
             }
             Err(e) => {
                 return Err(IpcError::Service {
-                    service: names.setpoints_label(),
+                    service: label,
                     cause: e.to_string(),
                     hint: pubsub_hint(e),
                 });

@@ -9,9 +9,9 @@ use iceoryx2::prelude::*;
 
 use crate::services::{
     self, EVENT_PUBLISHER_DIED, EVENT_PUBLISHER_JOINED, EVENT_PUBLISHER_LEFT, EVENT_SETPOINTS,
-    Events, PubSub,
+    Events, IoPubSub, PubSub,
 };
-use crate::{IpcConfig, IpcError, PeerState, PortKind, ServiceNames, Setpoint};
+use crate::{IoEvent, IpcConfig, IpcError, PeerState, PortKind, ServiceNames, Setpoint};
 
 /// What woke a [`SetpointSubscriber::wait`]. All fields false means the wait timed out (or
 /// was interrupted by a signal). Whatever the outcome, drain
@@ -47,8 +47,10 @@ impl Wakeup {
 #[derive(Debug)]
 pub struct SetpointSubscriber {
     subscriber: Subscriber<ipc::Service, Setpoint, ()>,
+    io_subscriber: Subscriber<ipc::Service, IoEvent, ()>,
     listener: Listener<ipc::Service>,
     setpoints: PubSub,
+    _io: IoPubSub,
     _wake: Events,
     node: Node<ipc::Service>,
     names: ServiceNames,
@@ -71,6 +73,17 @@ impl SetpointSubscriber {
         let node = services::create_node(&names, config, "subscriber")?;
         let setpoints = services::open_setpoints(&node, &names, config)?;
         let wake = services::open_wake(&node, &names, config)?;
+        let io = services::open_io(&node, &names, config)?;
+        let io_subscriber = io
+            .subscriber_builder()
+            .buffer_size(config.buffer_size.max(1))
+            .create()
+            .map_err(|e| IpcError::Port {
+                service: names.io_label(),
+                port: PortKind::Subscriber,
+                cause: format!("{e:?}"),
+                hint: "",
+            })?;
         // The listener first: a publisher that sees the subscriber (and connects to it before
         // its real-time loop, `SetpointPublisher::connect`) then finds the listener too, so
         // connecting to it never falls to a wake-up inside the loop.
@@ -95,8 +108,10 @@ impl SetpointSubscriber {
             })?;
         Ok(Self {
             subscriber,
+            io_subscriber,
             listener,
             setpoints,
+            _io: io,
             _wake: wake,
             node,
             names,
@@ -104,6 +119,24 @@ impl SetpointSubscriber {
             missed: 0,
             seen_publisher: false,
         })
+    }
+
+    /// Takes the oldest buffered I/O event, if any (see [`IoEvent`]). Never blocks. An event
+    /// is published after its setpoint: drain the setpoints first, then the events up to
+    /// the last `seq` received.
+    ///
+    /// # Errors
+    ///
+    /// [`IpcError::Receive`].
+    pub fn try_receive_io(&mut self) -> Result<Option<IoEvent>, IpcError> {
+        let sample = self
+            .io_subscriber
+            .receive()
+            .map_err(|cause| IpcError::Receive {
+                service: self.names.io_label(),
+                cause,
+            })?;
+        Ok(sample.map(|s| *s.payload()))
     }
 
     /// Takes the oldest buffered setpoint, if any, copying it out of shared memory and

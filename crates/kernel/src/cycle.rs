@@ -2,6 +2,7 @@
 
 use crate::shared::Shared;
 use contour_interp::{Output, Sampler};
+use contour_plan::io::IoEvent;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
 
@@ -37,6 +38,12 @@ impl Cycle {
     /// The interpolation period T, s.
     pub fn period_s(&self) -> f64 {
         self.sampler.period_s()
+    }
+
+    /// The I/O events that take effect at the setpoint of the last [`Cycle::step`] (its
+    /// output carries [`contour_interp::FLAG_IO`] when there are some), in program order.
+    pub fn io_events(&self) -> &[IoEvent] {
+        self.sampler.io_events()
     }
 
     /// Cycles starved so far.

@@ -12,6 +12,7 @@ use contour_machine::Machine;
 use contour_plan::Piece;
 use contour_plan::ceiling::MachineLimits;
 use contour_plan::lookahead::Planner;
+use contour_plan::io::Inputs;
 use contour_plan::offline::Input;
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
@@ -31,6 +32,8 @@ pub struct Kernel {
     /// The modes of direct moves.
     pub(crate) modes: Modes,
     limits: MachineLimits,
+    /// The simulated inputs M66 waits on (the machine's `[io]`).
+    inputs: Arc<Inputs>,
     window_blocks: usize,
     rotary: bool,
     planner: Planner,
@@ -80,6 +83,9 @@ impl Kernel {
         }
         let window_blocks = machine.interpolator.lookahead_blocks as usize;
         let (feeder, sampler) = channel(capacity, limits.period_s, start);
+        let inputs = Arc::new(machine.sim_inputs());
+        let mut planner = Planner::new(limits, window_blocks);
+        planner.set_inputs(inputs.clone());
         let shared = Shared::new();
         let kernel = Kernel {
             input: InputStage::new(
@@ -90,9 +96,10 @@ impl Kernel {
             ),
             modes: default_modes(machine.tolerance.path_mm),
             limits,
+            inputs,
             window_blocks,
             rotary: machine.has_rotary_axes(),
-            planner: Planner::new(limits, window_blocks),
+            planner,
             feeder,
             pending: None,
             last_piece: None,
@@ -219,6 +226,7 @@ impl Kernel {
             self.floor_s = self.planner.time_s();
             let mut planner = Planner::new(self.limits, self.window_blocks);
             planner.set_earliest_start(self.floor_s);
+            planner.set_inputs(self.inputs.clone());
             self.planner = planner;
             self.aborting = false;
             // The override and a hold still requested apply to the new planner.

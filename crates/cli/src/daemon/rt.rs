@@ -221,6 +221,16 @@ impl Sink for DaemonSink<'_> {
             .speed_bits
             .store(sample.speed_mm_s.to_bits(), Ordering::Relaxed);
     }
+
+    #[inline]
+    fn publish_io(&mut self, k: u64, events: &[contour_plan::io::IoEvent]) {
+        for e in events {
+            let event = crate::run::to_io_event(k, self.period_ns, e);
+            if self.publisher.publish_io(&event).is_err() {
+                self.errors += 1;
+            }
+        }
+    }
 }
 
 /// Counts the published cycles for the planner's lead, and keeps the live statistics.

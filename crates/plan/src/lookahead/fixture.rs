@@ -5,7 +5,7 @@ use super::safety::Verdict;
 use super::state::Budget;
 use crate::Limits;
 use crate::ceiling::{DynamicsTable, MachineLimits};
-use crate::offline::{Builder, Input};
+use crate::offline::Builder;
 use contour_gcode::Dialect;
 use contour_gcode::config::InterpConfig;
 use contour_gcode::program::{Output, Program};
