@@ -100,6 +100,12 @@ impl Planner {
     /// A piece at rest for `dur` seconds.
     pub(super) fn rest_for(&mut self, dur: f64) {
         self.flush_open();
+        if self.segs.is_empty() {
+            // Nothing has moved yet and nothing will (no segment ahead): no setpoint to
+            // rest on, only time passes.
+            self.t += dur;
+            return;
+        }
         let k = self.cur_seg_at_rest();
         let held = &self.segs[k - self.seg_base];
         let local = (self.s - held.s0).clamp(0.0, held.seg.curve.length());
