@@ -18,8 +18,8 @@ pub use contour_geom as geom;
 pub use contour_interp as interp;
 pub use contour_interp::{Feeder, Sampler, channel};
 pub use contour_kernel::{
-    ArcMove, Controls, Cycle, FLAG_END, FLAG_STARVED, Kernel, KernelError, NurbsMove, Output,
-    trace_header, write_trace_row,
+    ArcMove, Controls, Cycle, FLAG_END, FLAG_IO, FLAG_STARVED, IoEvent, IoKind, Kernel,
+    KernelError, NurbsMove, Output, trace_header, write_trace_row,
 };
 pub use contour_machine as machine;
 pub use contour_plan as plan;

@@ -50,6 +50,7 @@ const GOOD: &[Good] = &[
     ("cutter-comp.ngc", Dialect::LinuxCnc, &[]),
     ("canned-cycles.ngc", Dialect::LinuxCnc, &[]),
     ("siemens-drilling.mpf", Dialect::Siemens, &[]),
+    ("sync-io.ngc", Dialect::LinuxCnc, &[]),
 ];
 
 /// Diagnostics in good samples that are contour bugs or gaps, as `(file, line, code)`.

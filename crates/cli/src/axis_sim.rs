@@ -353,7 +353,11 @@ fn print_table(report: &Report, io: &IoLog, value: &Value) {
         );
     }
     if io.len() > 0 {
-        println!("{} I/O events; outputs at the end: {}", io.len(), value["outputs"]);
+        println!(
+            "{} I/O events; outputs at the end: {}",
+            io.len(),
+            value["outputs"]
+        );
     }
     println!("{}", if value["ok"] == true { "ok" } else { "FAILED" });
 }

@@ -118,7 +118,11 @@ impl Sink for IpcSink {
     #[inline]
     fn publish_io(&mut self, k: u64, events: &[contour_plan::io::IoEvent]) {
         for e in events {
-            if self.publisher.publish_io(&to_io_event(k, self.period_ns, e)).is_err() {
+            if self
+                .publisher
+                .publish_io(&to_io_event(k, self.period_ns, e))
+                .is_err()
+            {
                 self.errors += 1;
             }
         }

@@ -23,8 +23,9 @@ mod moves;
 mod shared;
 mod trace;
 
-pub use contour_interp::{FLAG_END, FLAG_STARVED, Output};
+pub use contour_interp::{FLAG_END, FLAG_IO, FLAG_STARVED, Output};
 pub use contour_plan::Sample;
+pub use contour_plan::io::{IoEvent, IoKind};
 pub use cycle::Cycle;
 pub use error::KernelError;
 pub use kernel::Kernel;

@@ -58,20 +58,31 @@ pub(crate) fn inputs(path: &KeyPath, raw: RawIo) -> Result<Vec<SimulatedInput>, 
             if (0..=MAX_INPUT).contains(&n) {
                 Ok(n as u32)
             } else {
-                Err(problem(&at.key(key), format!("must be an input number from 0 to {MAX_INPUT}, got {n}")))
+                Err(problem(
+                    &at.key(key),
+                    format!("must be an input number from 0 to {MAX_INPUT}, got {n}"),
+                ))
             }
         };
         let input = match (r.digital, r.analog) {
             (Some(n), None) => Input::Digital(number(n, "digital")?),
             (None, Some(n)) => Input::Analog(number(n, "analog")?),
-            _ => return Err(problem(&at, "needs exactly one of `digital` and `analog` (the input number)")),
+            _ => {
+                return Err(problem(
+                    &at,
+                    "needs exactly one of `digital` and `analog` (the input number)",
+                ));
+            }
         };
         let check = |v: f64, key: &str| {
             let digital_ok = !matches!(input, Input::Digital(_)) || v == 0.0 || v == 1.0;
             if v.is_finite() && digital_ok {
                 Ok(v)
             } else {
-                Err(problem(&at.key(key), format!("must be a finite number (0 or 1 for a digital input), got {v}")))
+                Err(problem(
+                    &at.key(key),
+                    format!("must be a finite number (0 or 1 for a digital input), got {v}"),
+                ))
             }
         };
         let value = check(r.value.unwrap_or(0.0), "value")?;
@@ -79,15 +90,32 @@ pub(crate) fn inputs(path: &KeyPath, raw: RawIo) -> Result<Vec<SimulatedInput>, 
             (None, None) => None,
             (Some(t), Some(v)) if t.is_finite() && t >= 0.0 => Some((t, check(v, "then")?)),
             (Some(t), Some(_)) => {
-                return Err(problem(&at.key("at_s"), format!("must be a time of at least 0 s, got {t}")));
+                return Err(problem(
+                    &at.key("at_s"),
+                    format!("must be a time of at least 0 s, got {t}"),
+                ));
             }
-            (Some(_), None) => return Err(problem(&at.key("then"), "is required with `at_s`: the value from then on")),
-            (None, Some(_)) => return Err(problem(&at.key("at_s"), "is required with `then`: the time of the change")),
+            (Some(_), None) => {
+                return Err(problem(
+                    &at.key("then"),
+                    "is required with `at_s`: the value from then on",
+                ));
+            }
+            (None, Some(_)) => {
+                return Err(problem(
+                    &at.key("at_s"),
+                    "is required with `then`: the time of the change",
+                ));
+            }
         };
         if let Some(j) = out.iter().position(|s| s.input == input) {
             return Err(problem(&at, format!("the same input as io.input[{j}]")));
         }
-        out.push(SimulatedInput { input, value, change });
+        out.push(SimulatedInput {
+            input,
+            value,
+            change,
+        });
     }
     Ok(out)
 }

@@ -40,9 +40,9 @@ mod write;
 
 pub use contour_gcode::config::Tool;
 pub use error::{ErrorKind, MachineError};
+pub use io::SimulatedInput;
 pub use machine::{
     Axes, AxisLimits, Dynamics, DynamicsFactors, DynamicsMode, GcodeSettings, Interpolator,
     Machine, Tolerance,
 };
-pub use io::SimulatedInput;
 pub use servo::ServoParams;

@@ -63,7 +63,14 @@ impl IoEvent {
     pub fn key(&self) -> (u8, u16, u32, u64, u64, u32) {
         let e = self;
         let kind = e.kind as u8;
-        (kind, e.code, e.channel, e.value.to_bits(), e.q.to_bits(), e.line)
+        (
+            kind,
+            e.code,
+            e.channel,
+            e.value.to_bits(),
+            e.q.to_bits(),
+            e.line,
+        )
     }
 }
 
@@ -133,13 +140,25 @@ pub fn io_command(event: &Event, line: u32) -> Option<IoCommand> {
                 (true, false) => 64,
                 (false, false) => 65,
             };
-            out(IoKind::DigitalOut, code, channel, f64::from(u8::from(on)), sync)
+            out(
+                IoKind::DigitalOut,
+                code,
+                channel,
+                f64::from(u8::from(on)),
+                sync,
+            )
         }
         Event::AnalogOut {
             channel,
             value,
             sync,
-        } => out(IoKind::AnalogOut, if sync { 67 } else { 68 }, channel, value, sync),
+        } => out(
+            IoKind::AnalogOut,
+            if sync { 67 } else { 68 },
+            channel,
+            value,
+            sync,
+        ),
         Event::UserM { code, p, q } => IoCommand::Event {
             event: IoEvent {
                 kind: IoKind::UserM,
@@ -179,7 +198,9 @@ pub struct SimInput {
 impl SimInput {
     fn value_at(&self, t_s: f64) -> f64 {
         let later = self.changes.partition_point(|c| c.0 <= t_s);
-        later.checked_sub(1).map_or(self.value, |i| self.changes[i].1)
+        later
+            .checked_sub(1)
+            .map_or(self.value, |i| self.changes[i].1)
     }
 
     /// The first time at or after `t_s` where the level becomes `high`, when it changes.

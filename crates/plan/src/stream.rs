@@ -245,7 +245,15 @@ mod tests {
             Input::Dwell(s) => alloc::vec![2, s.to_bits()],
             Input::Io(e) => {
                 let (kind, code, channel, value, q, line) = e.key();
-                alloc::vec![4, kind.into(), code.into(), channel.into(), value, q, line.into()]
+                alloc::vec![
+                    4,
+                    kind.into(),
+                    code.into(),
+                    channel.into(),
+                    value,
+                    q,
+                    line.into()
+                ]
             }
             Input::Wait(w) => alloc::vec![5, w.timeout_s.to_bits(), w.line.into()],
             Input::Segment(s) => {

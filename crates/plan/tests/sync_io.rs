@@ -53,7 +53,11 @@ fn lines(plan: &Offline) -> Vec<u32> {
 fn xs(plan: &Offline) -> Vec<f64> {
     let mut cursor = 0;
     (0..sample_count(plan.duration_s, PERIOD))
-        .map(|k| sample(&plan.pieces, k, PERIOD, &mut cursor).unwrap().position[0])
+        .map(|k| {
+            sample(&plan.pieces, k, PERIOD, &mut cursor)
+                .unwrap()
+                .position[0]
+        })
         .collect()
 }
 
@@ -68,7 +72,11 @@ fn events(text: &str, sim: &Inputs) -> (Vec<(u64, IoEvent)>, Offline) {
     let a = plan(offline, sim);
     let b = plan(streamed, sim);
     let (ea, eb) = (io_events(&a.pieces, PERIOD), io_events(&b.pieces, PERIOD));
-    assert_eq!(keyed(&ea), keyed(&eb), "offline and streamed differ\n{text}");
+    assert_eq!(
+        keyed(&ea),
+        keyed(&eb),
+        "offline and streamed differ\n{text}"
+    );
     (ea, a)
 }
 
@@ -80,7 +88,10 @@ fn a_synchronised_output_lands_at_the_first_setpoint_of_the_next_move() {
     let (ev, plan) = events(&text, &Inputs::default());
     assert_eq!(ev.len(), 1, "{ev:?}");
     let (k, e) = ev[0];
-    assert_eq!((e.kind, e.code, e.channel, e.value, e.line), (IoKind::DigitalOut, 62, 1, 1.0, 3));
+    assert_eq!(
+        (e.kind, e.code, e.channel, e.value, e.line),
+        (IoKind::DigitalOut, 62, 1, 1.0, 3)
+    );
     let lines = lines(&plan);
     // The corner is blended: the setpoint before belongs to the first move's blend.
     assert_eq!(lines[k as usize], 4, "k {k}");
@@ -96,7 +107,10 @@ fn an_immediate_output_keeps_its_place_before_a_dwell_a_synchronised_one_passes_
     assert_eq!(got, [(64, 2), (65, 4), (62, 3)], "{ev:?}");
     let xs = xs(&plan);
     let arrive = xs.iter().position(|&x| x == 10.0).unwrap() as u64;
-    assert_eq!(ev[0].0, arrive, "M64 at the first setpoint at rest after X10");
+    assert_eq!(
+        ev[0].0, arrive,
+        "M64 at the first setpoint at rest after X10"
+    );
     // M65 after the dwell, M62 with the next move: both where the motion starts again,
     // half a second later.
     let leave = xs.iter().rposition(|&x| x == 10.0).unwrap() as u64 + 1;
@@ -107,7 +121,10 @@ fn an_immediate_output_keeps_its_place_before_a_dwell_a_synchronised_one_passes_
         ev[1].0
     );
     let dwell_cycles = (ev[1].0 - ev[0].0) as f64;
-    assert!((dwell_cycles * PERIOD - 0.5).abs() < 2.0 * PERIOD, "{dwell_cycles}");
+    assert!(
+        (dwell_cycles * PERIOD - 0.5).abs() < 2.0 * PERIOD,
+        "{dwell_cycles}"
+    );
 }
 
 #[test]
@@ -139,8 +156,15 @@ fn a_wait_holds_the_motion_until_the_input_rises() {
     let (ev, plan) = events(&text, &rising(0.5));
     assert_eq!(ev.len(), 1, "{ev:?}");
     let (k, e) = ev[0];
-    assert_eq!((e.kind, e.code, e.value, e.line), (IoKind::DigitalWait, 66, 1.0, 3));
-    assert_eq!(k, (0.5 / PERIOD).round() as u64, "the result comes with the rise");
+    assert_eq!(
+        (e.kind, e.code, e.value, e.line),
+        (IoKind::DigitalWait, 66, 1.0, 3)
+    );
+    assert_eq!(
+        k,
+        (0.5 / PERIOD).round() as u64,
+        "the result comes with the rise"
+    );
     let xs = xs(&plan);
     let moving_again = xs.iter().rposition(|&x| x == 2.0).unwrap() + 1;
     let t = moving_again as f64 * PERIOD;

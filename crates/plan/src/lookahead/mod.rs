@@ -43,9 +43,9 @@ mod step;
 
 pub use stats::{Binding, MAX_WINDOW_LIMITED_LINES, PlanStats};
 
+use crate::ceiling::{LimitError, MachineLimits, curvature_step_cap, point_cap, segment_intervals};
 use crate::io::Inputs;
 use crate::offline::Input;
-use crate::ceiling::{LimitError, MachineLimits, curvature_step_cap, point_cap, segment_intervals};
 use crate::path::{Segment, TANGENT_ANGLE_RAD};
 use crate::piece::Piece;
 use crate::window::Window;
