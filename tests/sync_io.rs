@@ -71,16 +71,15 @@ fn the_sample_switches_its_outputs_where_the_cuts_start_and_end() {
     assert_eq!((rows[2][2].as_str(), rows[2][6].as_str()), ("12", "1"));
     assert_eq!((rows[3][2].as_str(), rows[3][6].as_str()), ("17", "0"));
     assert_eq!((rows[4][6].as_str(), rows[4][7].as_str()), ("1", "2.5"));
-    // On the built-in machine every input reads 0: no wait, the same events 0.5 s earlier.
+    // On the built-in machine every input reads 0: no wait, the same events 0.5 s earlier
+    // (to a cycle: the times after the wait are shifted by 0.5 s in floating point).
     let plain = simulated("gcode-samples/machines/default.toml");
     assert_eq!(plain.len(), rows.len());
     assert_eq!(plain[0][0], "0");
     for (a, b) in rows.iter().zip(&plain).skip(1) {
         assert_eq!(a[2..], b[2..]);
-        assert_eq!(
-            a[0].parse::<u64>().unwrap(),
-            b[0].parse::<u64>().unwrap() + 4000
-        );
+        let (ka, kb): (i64, i64) = (a[0].parse().unwrap(), b[0].parse().unwrap());
+        assert!((ka - kb - 4000).abs() <= 1, "{a:?} {b:?}");
     }
 }
 
