@@ -900,3 +900,50 @@ fn a_resume_during_a_holds_braking_acts_within_12_ms_and_the_motion_goes_on() {
     assert!((held..rise).all(|k| speed(k) > 1.0), "never stopped");
     assert_verified(FAST, &trace, true);
 }
+
+#[test]
+fn io_events_reach_the_axis_sim_at_the_cycles_simulate_gives() {
+    let d = Daemon::start("io");
+    let program = "gcode-samples/sync-io.ngc";
+    let sim = d.axis_sim(&[]);
+    let (code, out, err) = finish(d.send(program));
+    assert_eq!(code, 0, "{out}\n{err}");
+    let (code, out, err) = finish(sim);
+    assert_eq!(code, 0, "{out}\n{err}");
+    let a = &summaries(&out)[0];
+    assert_gap_free(a);
+    let events = d.path("events.csv");
+    let (code, _, err) = text(
+        Command::new(BIN)
+            .args(["simulate", program, "--events", &events])
+            .output()
+            .unwrap(),
+    );
+    assert_eq!(code, 0, "{err}");
+    let want: Vec<String> = std::fs::read_to_string(&events)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            format!("{} {} {} {}", c[0], c[3], c[5], c[2])
+        })
+        .collect();
+    let got: Vec<String> = a["io_events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            format!(
+                "{} {} {} {}",
+                e["seq"],
+                e["code"].as_str().unwrap(),
+                e["channel"],
+                e["line"]
+            )
+        })
+        .collect();
+    assert_eq!(got.len(), 10);
+    assert_eq!(got, want);
+    assert_eq!(a["outputs"]["digital"]["0"], 0.0, "{a}");
+}

@@ -2,7 +2,7 @@
 
 use crate::handle::{ContourKernel, copy_text, planning, realtime, shared};
 use crate::raw::bytes_mut;
-use crate::types::{ContourSetpoint, ContourStatus};
+use crate::types::{ContourIoEvent, ContourSetpoint, ContourStatus};
 use contour_kernel::Sample;
 use contour_kernel::{KernelError, trace_header, write_trace_row};
 use std::ffi::c_char;
@@ -68,6 +68,45 @@ pub unsafe extern "C" fn contour_cycle(
         // SAFETY: `out` is not NULL and points to a writable setpoint (the caller's
         // contract).
         unsafe { out.write(setpoint) };
+    })
+}
+
+/// The I/O events of the setpoint the last `contour_cycle` gave (in program order): writes
+/// the first `cap` of them to `out` (NULL when `cap` is 0) and their number to `*count`
+/// (may be NULL), which may exceed `cap`. Never allocates, locks or blocks. Real-time
+/// thread, after `contour_cycle`.
+///
+/// # Safety
+/// `h` is a live handle; `out` is NULL or points to `cap` writable `ContourIoEvent`s;
+/// `count` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn contour_cycle_io(
+    h: *mut ContourKernel,
+    out: *mut ContourIoEvent,
+    cap: usize,
+    count: *mut usize,
+) -> ContourStatus {
+    if out.is_null() && cap > 0 {
+        return ContourStatus::NullPointer;
+    }
+    realtime(h, |cycle, _| {
+        let events = cycle.io_events();
+        for (i, e) in events.iter().take(cap).enumerate() {
+            let event = ContourIoEvent {
+                value: e.value,
+                q: e.q,
+                channel: e.channel,
+                line: e.line,
+                code: e.code,
+                kind: e.kind as u8,
+                reserved: [0; 5],
+            };
+            // SAFETY: `i < cap` and `out` points to `cap` writable events (the caller's
+            // contract).
+            unsafe { out.add(i).write(event) };
+        }
+        // SAFETY: `count` is NULL or writable (the caller's contract).
+        unsafe { put(count, events.len()) };
     })
 }
 

@@ -54,6 +54,31 @@ pub const CONTOUR_PATH_BLEND: u32 = 2;
 pub const CONTOUR_FLAG_END: u32 = 1;
 /// Setpoint flag: nothing was queued for this cycle; the position is held at rest.
 pub const CONTOUR_FLAG_STARVED: u32 = 2;
+/// Setpoint flag: I/O events (M62-M68, M100-M199) take effect at this setpoint; read them
+/// with `contour_cycle_io`.
+pub const CONTOUR_FLAG_IO: u32 = 8;
+
+/// One I/O event of a cycle.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContourIoEvent {
+    /// Output level (0, 1) or value, an M66 result (-1 on timeout), or a user M code's P
+    /// (NaN when absent).
+    pub value: f64,
+    /// A user M code's Q (NaN when absent or for other codes).
+    pub q: f64,
+    /// Output or input number.
+    pub channel: u32,
+    /// Source line.
+    pub line: u32,
+    /// The M code, 62..=199.
+    pub code: u16,
+    /// 0 digital output, 1 analog output, 2 M66 result on a digital input, 3 analog input
+    /// read, 4 user M code.
+    pub kind: u8,
+    /// Zero.
+    pub reserved: [u8; 5],
+}
 
 /// The setpoint of one cycle.
 #[repr(C)]
@@ -73,7 +98,7 @@ pub struct ContourSetpoint {
     pub speed_mm_s: f64,
     /// Source line of the block executing (the `line` of a direct move).
     pub line: u32,
-    /// `CONTOUR_FLAG_END`, `CONTOUR_FLAG_STARVED`.
+    /// `CONTOUR_FLAG_END`, `CONTOUR_FLAG_STARVED`, `CONTOUR_FLAG_IO`.
     pub flags: u32,
 }
 

@@ -59,17 +59,6 @@ impl SetpointPublisher {
         let node = services::create_node(&names, config, "publisher")?;
         let setpoints = services::open_setpoints(&node, &names, config)?;
         let wake = services::open_wake(&node, &names, config)?;
-        let io = services::open_io(&node, &names, config)?;
-        let io_publisher = io
-            .publisher_builder()
-            .max_loaned_samples(1)
-            .create()
-            .map_err(|e| IpcError::Port {
-                service: names.io_label(),
-                port: PortKind::Publisher,
-                cause: e.to_string(),
-                hint: "",
-            })?;
         let publisher = setpoints
             .publisher_builder()
             .max_loaned_samples(1)
@@ -84,6 +73,18 @@ impl SetpointPublisher {
                     }
                     _ => "",
                 },
+            })?;
+        // After the setpoint publisher: a second interpolator is refused there, by name.
+        let io = services::open_io(&node, &names, config)?;
+        let io_publisher = io
+            .publisher_builder()
+            .max_loaned_samples(1)
+            .create()
+            .map_err(|e| IpcError::Port {
+                service: names.io_label(),
+                port: PortKind::Publisher,
+                cause: e.to_string(),
+                hint: "",
             })?;
         let notifier = wake
             .notifier_builder()

@@ -88,6 +88,7 @@ fn start(args: &DaemonArgs) -> Result<(), String> {
         period_us: m.interpolator.period_us,
         service: service.clone(),
         socket: path.clone(),
+        inputs: std::sync::Arc::new(m.sim_inputs()),
     };
     let requests = motion::spawn(setup, rt, live).inspect_err(|_| {
         let _ = std::fs::remove_file(&path);

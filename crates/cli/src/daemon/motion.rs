@@ -149,6 +149,8 @@ pub struct Setup {
     pub service: String,
     /// The daemon's socket, removed when it shuts down.
     pub socket: std::path::PathBuf,
+    /// The simulated inputs M66 waits on (the machine's `[[io.input]]`).
+    pub inputs: Arc<contour_plan::io::Inputs>,
 }
 
 /// The running program.
@@ -374,6 +376,7 @@ impl Motion {
         }
         self.live.reset_cycles();
         let mut planner = Planner::new(self.setup.limits, self.setup.window_blocks);
+        planner.set_inputs(self.setup.inputs.clone());
         if self.override_factor != 1.0 {
             planner.set_override(self.override_factor);
         }
