@@ -47,6 +47,10 @@
 // Setpoint flag: nothing was queued for this cycle; the position is held at rest.
 #define CONTOUR_FLAG_STARVED 2
 
+// Setpoint flag: I/O events (M62-M68, M100-M199) take effect at this setpoint; read them
+// with `contour_cycle_io`.
+#define CONTOUR_FLAG_IO 8
+
 // What a call returned. `CONTOUR_STATUS_OK` is 0; `contour_last_error` gives the
 // message of the calling thread's last failure.
 typedef enum ContourStatus {
@@ -92,9 +96,29 @@ typedef struct ContourSetpoint {
   double speed_mm_s;
   // Source line of the block executing (the `line` of a direct move).
   uint32_t line;
-  // `CONTOUR_FLAG_END`, `CONTOUR_FLAG_STARVED`.
+  // `CONTOUR_FLAG_END`, `CONTOUR_FLAG_STARVED`, `CONTOUR_FLAG_IO`.
   uint32_t flags;
 } ContourSetpoint;
+
+// One I/O event of a cycle.
+typedef struct ContourIoEvent {
+  // Output level (0, 1) or value, an M66 result (-1 on timeout), or a user M code's P
+  // (NaN when absent).
+  double value;
+  // A user M code's Q (NaN when absent or for other codes).
+  double q;
+  // Output or input number.
+  uint32_t channel;
+  // Source line.
+  uint32_t line;
+  // The M code, 62..=199.
+  uint16_t code;
+  // 0 digital output, 1 analog output, 2 M66 result on a digital input, 3 analog input
+  // read, 4 user M code.
+  uint8_t kind;
+  // Zero.
+  uint8_t reserved[5];
+} ContourIoEvent;
 
 // Kinematic limits of one axis (degrees instead of mm for A, B, C).
 typedef struct ContourAxisLimits {
@@ -242,6 +266,19 @@ enum ContourStatus contour_plan_ahead(struct ContourKernel *h, size_t *queued);
 // # Safety
 // `h` is a live handle; `out` points to a writable `ContourSetpoint`.
 enum ContourStatus contour_cycle(struct ContourKernel *h, uint64_t k, struct ContourSetpoint *out);
+
+// The I/O events of the setpoint the last `contour_cycle` gave (in program order): writes
+// the first `cap` of them to `out` (NULL when `cap` is 0) and their number to `*count`
+// (may be NULL), which may exceed `cap`. Never allocates, locks or blocks. Real-time
+// thread, after `contour_cycle`.
+//
+// # Safety
+// `h` is a live handle; `out` is NULL or points to `cap` writable `ContourIoEvent`s;
+// `count` is NULL or writable.
+enum ContourStatus contour_cycle_io(struct ContourKernel *h,
+                                    struct ContourIoEvent *out,
+                                    size_t cap,
+                                    size_t *count);
 
 // Feed override, 0 to 2 (1 = 100 %), applied by the next `contour_plan_ahead` to the
 // motion not yet queued. Any thread.

@@ -29,6 +29,14 @@ pub enum CtlAction {
     Abort,
     /// Print the daemon's state as JSON.
     Status,
+    /// Set a simulated input M66 waits on, from now on: `D<n>` (value 0 or 1) or `A<n>`.
+    Input {
+        /// `D<n>` or `A<n>`.
+        input: String,
+        /// The value.
+        #[arg(allow_hyphen_values = true)]
+        value: String,
+    },
 }
 
 fn connect(socket: Option<&Path>) -> Result<UnixStream, String> {
@@ -58,6 +66,7 @@ pub fn ctl(action: &CtlAction, socket: Option<&Path>) -> u8 {
         CtlAction::Resume => "RESUME".into(),
         CtlAction::Abort => "ABORT".into(),
         CtlAction::Status => "STATUS".into(),
+        CtlAction::Input { input, value } => format!("INPUT {input} {value}"),
     };
     if request.contains('\n') {
         eprintln!("contour ctl: the value must be on one line");

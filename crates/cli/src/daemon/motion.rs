@@ -78,6 +78,14 @@ pub enum Control {
     Abort,
     /// The state as JSON.
     Status,
+    /// A simulated input takes `value` from now on (for the running program at its
+    /// present, for later programs from their start).
+    Input {
+        /// Which input.
+        input: contour_gcode::command::Input,
+        /// Its value.
+        value: f64,
+    },
 }
 
 /// A program as the motion thread sees it.
@@ -314,6 +322,20 @@ impl Motion {
                 }
             }
             Control::Status => Ok(self.status(active.as_deref()).to_string()),
+            Control::Input { input, value } => {
+                Arc::make_mut(&mut self.setup.inputs).set(input, value, 0.0);
+                match active.filter(|a| !a.aborted) {
+                    Some(a) => {
+                        let e = a.lead.control(|p| p.set_input(input, value));
+                        Ok(format!(
+                            "input {} {value} {}",
+                            input_name(input),
+                            effect_text(&e)
+                        ))
+                    }
+                    None => Ok(format!("input {} {value}", input_name(input))),
+                }
+            }
             Control::Hold => {
                 let a = active.filter(|a| !a.aborted).ok_or_else(idle)?;
                 if a.held {
@@ -705,5 +727,13 @@ impl Motion {
             "timing_us": if running { self.live.timing() } else { self.last_timing.clone() },
             "last_program": self.last_report,
         })
+    }
+}
+
+/// `D3`, `A0`.
+fn input_name(input: contour_gcode::command::Input) -> String {
+    match input {
+        contour_gcode::command::Input::Digital(n) => format!("D{n}"),
+        contour_gcode::command::Input::Analog(n) => format!("A{n}"),
     }
 }

@@ -7,6 +7,7 @@
 //! queued <position>` at once, and the completion report when the program has run.
 
 use contour_gcode::Dialect;
+use contour_gcode::command::Input;
 
 /// Longest request or program line, bytes (without the newline).
 pub const MAX_LINE_BYTES: usize = 64 * 1024;
@@ -37,6 +38,13 @@ pub enum Request {
     Abort,
     /// The daemon's state as JSON.
     Status,
+    /// A simulated input M66 waits on takes a value from now on.
+    Input {
+        /// `D<n>` digital, `A<n>` analog.
+        input: Input,
+        /// The value (digital: 0 or 1).
+        value: f64,
+    },
 }
 
 /// A refused request: an error code and a message, sent as `ERR <code> <message>`.
@@ -88,14 +96,44 @@ pub fn parse(line: &str) -> Result<Request, Refusal> {
         "RESUME" => no_args(Request::Resume),
         "ABORT" => no_args(Request::Abort),
         "STATUS" => no_args(Request::Status),
+        "INPUT" => input(&args),
         _ => Err(Refusal::new(
             "unknown-command",
             format!(
-                "unknown request '{}' (PROGRAM, OVERRIDE, HOLD, RESUME, ABORT, STATUS)",
+                "unknown request '{}' (PROGRAM, OVERRIDE, HOLD, RESUME, ABORT, STATUS, INPUT)",
                 shown(verb)
             ),
         )),
     }
+}
+
+/// `INPUT D<n>|A<n> <value>`.
+fn input(args: &[&str]) -> Result<Request, Refusal> {
+    let usage = || {
+        Refusal::new(
+            "malformed",
+            "usage: INPUT D<n>|A<n> <value> (digital 0 or 1)",
+        )
+    };
+    let [which, value] = args else {
+        return Err(usage());
+    };
+    let number = |s: &str| s.parse::<u32>().ok().filter(|&n| n <= 65_535);
+    let input = match which.split_at_checked(1) {
+        Some(("D" | "d", n)) => number(n).map(Input::Digital),
+        Some(("A" | "a", n)) => number(n).map(Input::Analog),
+        _ => None,
+    }
+    .ok_or_else(usage)?;
+    let value: f64 = value.parse().map_err(|_| usage())?;
+    let digital_ok = !matches!(input, Input::Digital(_)) || value == 0.0 || value == 1.0;
+    if !value.is_finite() || !digital_ok {
+        return Err(Refusal::new(
+            "bad-value",
+            "an input value is finite, and 0 or 1 for a digital input",
+        ));
+    }
+    Ok(Request::Input { input, value })
 }
 
 fn program(args: &[&str]) -> Result<Request, Refusal> {
@@ -198,6 +236,29 @@ mod tests {
         assert_eq!(parse("status"), Ok(Request::Status));
         assert_eq!(parse("  HOLD "), Ok(Request::Hold));
         assert_eq!(parse("override 50"), Ok(Request::Override(50.0)));
+        assert_eq!(
+            parse("INPUT D3 1"),
+            Ok(Request::Input {
+                input: Input::Digital(3),
+                value: 1.0
+            })
+        );
+        assert_eq!(
+            parse("input a0 -2.5"),
+            Ok(Request::Input {
+                input: Input::Analog(0),
+                value: -2.5
+            })
+        );
+        for bad in [
+            "INPUT D3 2",
+            "INPUT X1 0",
+            "INPUT D70000 1",
+            "INPUT D1",
+            "INPUT A1 nan",
+        ] {
+            assert!(parse(bad).is_err(), "{bad}");
+        }
         assert_eq!(parse("OVERRIDE 200"), Ok(Request::Override(200.0)));
         assert_eq!(parse("OVERRIDE 0.5"), Ok(Request::Override(0.5)));
         assert_eq!(

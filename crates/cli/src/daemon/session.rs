@@ -61,6 +61,9 @@ pub fn serve<S: Read + Write>(stream: S, mut out: impl Write, ctx: &Context) {
                 Ok(protocol::Request::Resume) => control(ctx, Control::Resume),
                 Ok(protocol::Request::Abort) => control(ctx, Control::Abort),
                 Ok(protocol::Request::Status) => control(ctx, Control::Status),
+                Ok(protocol::Request::Input { input, value }) => {
+                    control(ctx, Control::Input { input, value })
+                }
             },
         };
         if out.write_all(reply.as_bytes()).is_err() {

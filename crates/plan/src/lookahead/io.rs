@@ -5,6 +5,20 @@
 use super::Planner;
 use super::state::Dwell;
 use crate::io::{Inputs, IoEvent, Wait};
+use contour_gcode::command::Input;
+
+/// Longest piece at rest of a wait, s.
+const WAIT_PIECE_S: f64 = 0.01;
+/// A wait this close to its end (s) has ended.
+const END_SLACK_S: f64 = 1e-9;
+
+/// The wait in progress.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Waiting {
+    wait: Wait,
+    /// When the motion reached it, s.
+    start_s: f64,
+}
 use crate::piece::Piece;
 use alloc::sync::Arc;
 use alloc::vec::Vec;
@@ -54,17 +68,39 @@ impl Planner {
         });
     }
 
-    /// The time at rest of a dwell reached now; a wait is resolved and its result set.
-    pub(super) fn dwell_seconds(&mut self, d: &Dwell) -> f64 {
-        let Some(wait) = d.wait else {
-            return d.seconds;
+    /// From now on, `input` has `value` (the daemon's `INPUT`): a wait in progress or
+    /// reached later sees it.
+    pub fn set_input(&mut self, input: Input, value: f64) {
+        Arc::make_mut(&mut self.inputs).set(input, value, self.t);
+    }
+
+    /// The motion has reached a wait, at rest.
+    pub(super) fn begin_wait(&mut self, wait: Wait) {
+        self.waiting = Some(Waiting {
+            wait,
+            start_s: self.t,
+        });
+        self.wait_step();
+    }
+
+    /// One step of the wait in progress: at most [`WAIT_PIECE_S`] at rest, so that an
+    /// input set while waiting ends it within that, or its end (its result set).
+    pub(super) fn wait_step(&mut self) {
+        let Some(w) = self.waiting else {
+            return;
         };
-        let r = self.inputs.resolve(&wait, self.t);
+        let r = self.inputs.resolve(&w.wait, w.start_s);
+        let left = w.start_s + r.seconds - self.t;
+        if left > END_SLACK_S {
+            self.rest_for(left.min(WAIT_PIECE_S));
+            return;
+        }
         if let Some(m) = self.marks.iter_mut().find(|m| m.unresolved) {
             m.event.value = r.value;
             m.unresolved = false;
         }
-        r.seconds
+        self.waiting = None;
+        self.dwells_done += 1;
     }
 
     /// True when an event is due at a piece that starts having reached `reached` segments.
@@ -93,7 +129,7 @@ impl Planner {
         if self.marks.is_empty() || !self.finished || self.aborted || !at_rest {
             return;
         }
-        if self.segs.is_empty() || !self.dwells.is_empty() {
+        if self.segs.is_empty() || !self.dwells.is_empty() || self.waiting.is_some() {
             return;
         }
         self.dwells_done = self.dwells_pushed;

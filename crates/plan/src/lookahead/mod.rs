@@ -121,6 +121,8 @@ pub struct Planner {
     dwells_done: usize,
     /// The simulated inputs M66 waits on.
     inputs: Arc<Inputs>,
+    /// The M66 wait the motion rests at.
+    waiting: Option<io::Waiting>,
 }
 
 impl Planner {
@@ -156,6 +158,7 @@ impl Planner {
             dwells_pushed: 0,
             dwells_done: 0,
             inputs: Arc::default(),
+            waiting: None,
         }
     }
 
@@ -270,6 +273,7 @@ impl Planner {
         self.finished = true;
         self.dwells.clear();
         self.marks.clear();
+        self.waiting = None;
     }
 
     /// Pieces after a standstill start no earlier than `t_s` (the real-time clock).

@@ -54,7 +54,8 @@ impl Planner {
         if self.v == 0.0 && self.a == 0.0 {
             let dwell = self.dwells.front().filter(|d| d.at <= self.s + 1e-9);
             let dwell = dwell.copied();
-            if dwell.is_none() && self.s >= self.path_end {
+            let waiting = self.waiting.is_some();
+            if !waiting && dwell.is_none() && self.s >= self.path_end {
                 return false;
             }
             // A dwell after a standstill starts no earlier than the motion would.
@@ -62,13 +63,19 @@ impl Planner {
                 self.flush_open();
                 self.t = self.earliest_start;
             }
+            if waiting {
+                self.wait_step();
+                return true;
+            }
             if let Some(d) = dwell {
                 self.dwells.pop_front();
-                let dur = self.dwell_seconds(&d);
-                if dur > 0.0 {
-                    self.rest_for(dur);
+                match d.wait {
+                    Some(wait) => self.begin_wait(wait),
+                    None => {
+                        self.rest_for(d.seconds);
+                        self.dwells_done += 1;
+                    }
                 }
-                self.dwells_done += 1;
                 return true;
             }
         }
