@@ -58,9 +58,12 @@ pub struct IoEvent {
     pub line: u32,
 }
 
+/// An [`IoEvent`] as bits: kind, code, channel, value, q, line.
+pub type IoKey = (u8, u16, u32, u64, u64, u32);
+
 impl IoEvent {
     /// The event's bits, for exact comparisons (NaN included).
-    pub fn key(&self) -> (u8, u16, u32, u64, u64, u32) {
+    pub fn key(&self) -> IoKey {
         let e = self;
         let kind = e.kind as u8;
         (

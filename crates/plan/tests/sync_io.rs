@@ -8,7 +8,7 @@ use common::{PERIOD, machine};
 use contour_gcode::command::Input as Channel;
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Dialect, Output, Program};
-use contour_plan::io::{Inputs, IoEvent, IoKind, SimInput};
+use contour_plan::io::{Inputs, IoEvent, IoKey, IoKind, SimInput};
 use contour_plan::offline::{
     Builder, Input, Offline, io_events, plan_all_with_inputs, sample, sample_count,
 };
@@ -61,7 +61,7 @@ fn xs(plan: &Offline) -> Vec<f64> {
         .collect()
 }
 
-fn keyed(events: &[(u64, IoEvent)]) -> Vec<(u64, (u8, u16, u32, u64, u64, u32))> {
+fn keyed(events: &[(u64, IoEvent)]) -> Vec<(u64, IoKey)> {
     events.iter().map(|(k, e)| (*k, e.key())).collect()
 }
 

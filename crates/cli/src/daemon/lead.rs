@@ -85,8 +85,10 @@ pub enum Logged {
     Stop,
     /// An exact stop and a dwell, s.
     Dwell(f64),
-    /// An I/O event or an M66 wait.
-    Io(Input),
+    /// An I/O event.
+    Io(contour_plan::io::IoEvent),
+    /// An exact stop and an M66 wait.
+    Wait(contour_plan::io::Wait),
     /// The input is over.
     Finish,
 }
@@ -97,7 +99,8 @@ impl From<Input> for Logged {
             Input::Segment(s) => Logged::Segment(Arc::new(s)),
             Input::Stop => Logged::Stop,
             Input::Dwell(s) => Logged::Dwell(s),
-            io @ (Input::Io(_) | Input::Wait(_)) => Logged::Io(io),
+            Input::Io(e) => Logged::Io(e),
+            Input::Wait(w) => Logged::Wait(w),
         }
     }
 }
@@ -108,7 +111,8 @@ pub(super) fn apply(p: &mut Planner, item: &Logged) -> Result<(), PlanError> {
         Logged::Segment(s) => return p.push_shared_segment(s.clone()),
         Logged::Stop => p.push_stop(),
         Logged::Dwell(s) => p.push_dwell(*s),
-        Logged::Io(i) => p.push_input(i.clone())?,
+        Logged::Io(e) => p.push_io(*e),
+        Logged::Wait(w) => p.push_wait(*w),
         Logged::Finish => p.finish(),
     }
     Ok(())
