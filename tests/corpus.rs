@@ -57,11 +57,6 @@ const LINUXCNC_REJECTS: &[(&str, Code)] = &[
 /// Programs outside `bad/` that use what contour does not implement, with the start of their
 /// first error (an `unsupported` one).
 const UNSUPPORTED: &[(&str, &str)] = &[
-    // A user M code (M100-M199).
-    (
-        "linuxcnc/trajectory-planner/wz-tests/130207L.ngc",
-        "M111 is not supported",
-    ),
     // The W axis.
     (
         "linuxcnc/trajectory-planner/wz-tests/130207LZW.ngc",
@@ -74,8 +69,8 @@ const UNSUPPORTED: &[(&str, &str)] = &[
 ];
 
 /// How many corpus programs outside `bad/` check without errors (all but `LINUXCNC_REJECTS`
-/// and `UNSUPPORTED`); issue 16's target is 95 % of them.
-const CHECK_CLEAN: usize = 245;
+/// and `UNSUPPORTED`): at least 95 % of them is the target.
+const CHECK_CLEAN: usize = 246;
 
 /// Programs with O-word subroutines, loops and conditionals that check clean, with their
 /// number of moves.

@@ -51,6 +51,7 @@ const GOOD: &[Good] = &[
     ("canned-cycles.ngc", Dialect::LinuxCnc, &[]),
     ("siemens-drilling.mpf", Dialect::Siemens, &[]),
     ("siemens-subprograms.mpf", Dialect::Siemens, &[]),
+    ("sync-io.ngc", Dialect::LinuxCnc, &[]),
 ];
 
 /// Diagnostics in good samples that are contour bugs or gaps, as `(file, line, code)`.

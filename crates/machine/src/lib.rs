@@ -25,6 +25,7 @@
 #![forbid(unsafe_code)]
 
 mod error;
+mod io;
 mod load;
 mod locate;
 mod machine;
@@ -39,6 +40,7 @@ mod write;
 
 pub use contour_gcode::config::Tool;
 pub use error::{ErrorKind, MachineError};
+pub use io::SimulatedInput;
 pub use machine::{
     Axes, AxisLimits, Dynamics, DynamicsFactors, DynamicsMode, GcodeSettings, Interpolator,
     Machine, Tolerance,

@@ -85,6 +85,10 @@ pub enum Logged {
     Stop,
     /// An exact stop and a dwell, s.
     Dwell(f64),
+    /// An I/O event.
+    Io(contour_plan::io::IoEvent),
+    /// An exact stop and an M66 wait.
+    Wait(contour_plan::io::Wait),
     /// The input is over.
     Finish,
 }
@@ -95,6 +99,8 @@ impl From<Input> for Logged {
             Input::Segment(s) => Logged::Segment(Arc::new(s)),
             Input::Stop => Logged::Stop,
             Input::Dwell(s) => Logged::Dwell(s),
+            Input::Io(e) => Logged::Io(e),
+            Input::Wait(w) => Logged::Wait(w),
         }
     }
 }
@@ -105,6 +111,8 @@ pub(super) fn apply(p: &mut Planner, item: &Logged) -> Result<(), PlanError> {
         Logged::Segment(s) => return p.push_shared_segment(s.clone()),
         Logged::Stop => p.push_stop(),
         Logged::Dwell(s) => p.push_dwell(*s),
+        Logged::Io(e) => p.push_io(*e),
+        Logged::Wait(w) => p.push_wait(*w),
         Logged::Finish => p.finish(),
     }
     Ok(())

@@ -23,6 +23,7 @@ mod rules;
 mod settings;
 mod state;
 mod sync;
+mod sync_io;
 mod tools;
 mod words;
 
@@ -48,7 +49,7 @@ use curve::Curve;
 use params::EvalError;
 use settings::ParamTarget;
 use state::{FeedMode, Motion, PathMode, State};
-use words::{At, Slot, Words, whole_number};
+use words::{At, Slot, Words, message_of, whole_number};
 
 const AXIS_LETTERS: [u8; 6] = *b"XYZABC";
 
@@ -398,6 +399,7 @@ impl Interpreter {
             st.tool_selected = n;
             self.event(ctx, Event::ToolSelect(n));
         }
+        self.io_codes(ctx, w)?;
         // M6, spindle, coolant.
         if w.has_m(6) {
             st.tool_loaded = st.tool_selected;
@@ -431,6 +433,7 @@ impl Interpreter {
                 _ => {}
             }
         }
+        self.user_codes(ctx, w);
         if w.has_m(73) {
             // M73 saves the state as it is here in the order of execution (LinuxCNC).
             self.request_mut(ctx).save = Some(Box::new(st.clone()));
@@ -782,19 +785,6 @@ impl Ctx<'_> {
             EvalError::Unsupported(m) => self.err(Code::Unsupported, at, m),
         }
     }
-}
-
-/// `MSG,text` comments (case-insensitive, blanks allowed before the comma).
-fn message_of(comment: &str) -> Option<String> {
-    let t = comment.trim_start();
-    let head: String = t.chars().take(3).collect();
-    if head.eq_ignore_ascii_case("msg") {
-        let rest = t[3..].trim_start();
-        if let Some(text) = rest.strip_prefix(',') {
-            return Some(String::from(text.trim()));
-        }
-    }
-    None
 }
 
 #[cfg(test)]

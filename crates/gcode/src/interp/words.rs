@@ -2,6 +2,7 @@
 
 use super::codes::GCode;
 use crate::block::{Address, Coord, NamedAddress};
+use alloc::string::String;
 
 /// One evaluated letter or named address.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -208,4 +209,17 @@ impl Words {
 pub(crate) fn whole_number(v: f64) -> Option<u32> {
     let r = libm::round(v);
     ((v - r).abs() <= 1e-4 && (0.0..=u32::MAX as f64).contains(&r)).then_some(r as u32)
+}
+
+/// `MSG,text` comments (case-insensitive, blanks allowed before the comma).
+pub(crate) fn message_of(comment: &str) -> Option<String> {
+    let t = comment.trim_start();
+    let head: String = t.chars().take(3).collect();
+    if head.eq_ignore_ascii_case("msg") {
+        let rest = t[3..].trim_start();
+        if let Some(text) = rest.strip_prefix(',') {
+            return Some(String::from(text.trim()));
+        }
+    }
+    None
 }

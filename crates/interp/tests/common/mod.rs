@@ -116,6 +116,7 @@ pub fn cruise(seg: &Arc<Segment>, duration: f64) -> Piece {
         a0_mm_s2: 0.0,
         jerk_mm_s3: 0.0,
         stops_at_end: true,
+        io: None,
     }
 }
 
@@ -131,6 +132,7 @@ fn next(prev: &Piece, duration: f64, jerk: f64) -> Piece {
         a0_mm_s2: a,
         jerk_mm_s3: jerk,
         stops_at_end: false,
+        io: None,
     }
 }
 
@@ -154,6 +156,7 @@ pub fn rest_to_rest(seg: &Arc<Segment>, t0: f64) -> Vec<Piece> {
         a0_mm_s2: 0.0,
         jerk_mm_s3: JERK,
         stops_at_end: false,
+        io: None,
     };
     let mut pieces = vec![first];
     for (duration, jerk) in [(RAMP, -JERK), (cruise, 0.0), (RAMP, -JERK), (RAMP, JERK)] {
@@ -175,6 +178,7 @@ pub fn dwell(seg: &Arc<Segment>, t0: f64, duration: f64) -> Piece {
         a0_mm_s2: 0.0,
         jerk_mm_s3: 0.0,
         stops_at_end: false,
+        io: None,
     }
 }
 

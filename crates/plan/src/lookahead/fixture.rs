@@ -5,7 +5,7 @@ use super::safety::Verdict;
 use super::state::Budget;
 use crate::Limits;
 use crate::ceiling::{DynamicsTable, MachineLimits};
-use crate::offline::{Builder, Input};
+use crate::offline::Builder;
 use contour_gcode::Dialect;
 use contour_gcode::config::InterpConfig;
 use contour_gcode::program::{Output, Program};
@@ -42,11 +42,7 @@ pub(super) fn planner(text: &str, finished: bool) -> Planner {
     let (_, inputs) = b.finish();
     let mut p = Planner::new(machine(), 10_000);
     for input in inputs {
-        match input {
-            Input::Segment(s) => p.push_segment(s).unwrap(),
-            Input::Stop => p.push_stop(),
-            Input::Dwell(d) => p.push_dwell(d),
-        }
+        p.push_input(input).unwrap();
     }
     if finished {
         p.finish();
