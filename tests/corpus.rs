@@ -57,7 +57,11 @@ const LINUXCNC_REJECTS: &[(&str, Code)] = &[
 /// Programs outside `bad/` that use what contour does not implement, with the start of their
 /// first error (an `unsupported` one).
 const UNSUPPORTED: &[(&str, &str)] = &[
-    // The W axis.
+    // The W axis (130207L.ngc after its M111, a user M code).
+    (
+        "linuxcnc/trajectory-planner/wz-tests/130207L.ngc",
+        "axis W is not supported",
+    ),
     (
         "linuxcnc/trajectory-planner/wz-tests/130207LZW.ngc",
         "axis W is not supported",
@@ -70,7 +74,7 @@ const UNSUPPORTED: &[(&str, &str)] = &[
 
 /// How many corpus programs outside `bad/` check without errors (all but `LINUXCNC_REJECTS`
 /// and `UNSUPPORTED`): at least 95 % of them is the target.
-const CHECK_CLEAN: usize = 246;
+const CHECK_CLEAN: usize = 245;
 
 /// Programs with O-word subroutines, loops and conditionals that check clean, with their
 /// number of moves.

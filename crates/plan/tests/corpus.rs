@@ -137,9 +137,35 @@ enum Outcome {
     Rejected(String),
 }
 
-/// Reads, plans, samples and verifies one program on `m`.
+/// Reads, plans, samples and verifies one program on `m`, or, when it turns a rotary axis `m`
+/// lacks, on `m` with rotary axes ([`with_rotary`]).
 fn run(file: &Path, m: &MachineLimits) -> Outcome {
-    check_on(&std::fs::read(file).unwrap(), m)
+    let text = std::fs::read(file).unwrap();
+    match check_on(&text, m) {
+        Outcome::Rejected(why) if why.starts_with(LACKS_AN_AXIS) => {
+            check_on(&text, &with_rotary(m))
+        }
+        other => other,
+    }
+}
+
+/// The start of the rejection of a program that moves an axis the machine lacks.
+const LACKS_AN_AXIS: &str = "the machine lacks an axis";
+
+/// Limits of the rotary axes [`with_rotary`] adds: velocity deg/s, acceleration deg/s², jerk
+/// deg/s³ (a small rotary table's).
+const ROTARY: [f64; 3] = [180.0, 1800.0, 36_000.0];
+
+/// `m` with rotary axes A, B and C of [`ROTARY`]'s limits.
+fn with_rotary(m: &MachineLimits) -> MachineLimits {
+    let mut r = *m;
+    for k in 3..6 {
+        r.limits.velocity[k] = ROTARY[0];
+        r.limits.rapid[k] = ROTARY[0];
+        r.limits.acceleration[k] = ROTARY[1];
+        r.limits.jerk[k] = ROTARY[2];
+    }
+    r
 }
 
 /// Plans, samples and verifies the program `text` twice: built for the machine (corners
@@ -187,9 +213,9 @@ fn check_built(text: &[u8], mut b: Builder, m: &MachineLimits) -> Outcome {
             match inputs.next() {
                 Some(Input::Segment(s)) => {
                     if let Err(e) = planner.push_segment(s) {
-                        // Rotary moves on the built-in XYZ machine are not this test's subject.
+                        // Rotary moves on an XYZ machine: [`run`] plans them again with rotary axes.
                         if matches!(e.error, contour_plan::ceiling::LimitError::MissingAxis) {
-                            return Outcome::Rejected(format!("the machine lacks an axis: {e:?}"));
+                            return Outcome::Rejected(format!("{LACKS_AN_AXIS}: {e:?}"));
                         }
                         return Outcome::Failed(format!("cannot plan: {e:?}"));
                     }
