@@ -240,7 +240,7 @@ fn expected(c: &Cursor<'_>, at: usize) -> ParseError {
 }
 
 /// The `)` that closes the `(` at `open`.
-fn close(c: &mut Cursor<'_>, open: usize) -> Result<(), ParseError> {
+pub(super) fn close(c: &mut Cursor<'_>, open: usize) -> Result<(), ParseError> {
     c.skip_blanks();
     if c.peek() != Some(b')') {
         return Err(ParseError::new(

@@ -192,19 +192,7 @@ impl LineParser {
                     let open = c.pos;
                     c.pos += 1;
                     let v = sexpr::expression(c, block)?;
-                    c.skip_blanks();
-                    if c.peek() != Some(b')') {
-                        return Err(ParseError::new(
-                            Code::ExprSyntax,
-                            c.pos,
-                            format!(
-                                "expected ')' to close the '(' at column {}, found {}",
-                                open + 1,
-                                describe(c.peek())
-                            ),
-                        ));
-                    }
-                    c.pos += 1;
+                    sexpr::close(c, open)?;
                     v
                 }
                 Some(_) => {
