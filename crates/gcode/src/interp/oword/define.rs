@@ -240,6 +240,26 @@ impl Flow {
         }
     }
 
+    /// The id of subroutine file `file`, now counted among the files read; `None`, with a
+    /// `flow-limit` error at `site`, when there are more files than ids.
+    pub(super) fn register_file(
+        &mut self,
+        file: &SubFile,
+        site: Span,
+        out: &mut Vec<Diagnostic>,
+    ) -> Option<FileId> {
+        let Ok(id) = FileId::try_from(self.files.len() + 1) else {
+            out.push(Diagnostic::error(
+                Code::FlowLimit,
+                site,
+                format!("{}: more subroutine files than contour reads", file.path),
+            ));
+            return None;
+        };
+        self.files.push(file.path.clone());
+        Some(id)
+    }
+
     /// Reads the definition of `name` from a subroutine file; true when it is now defined.
     /// Problems are reported at `site` (the call), naming the file's line.
     #[allow(clippy::too_many_arguments)]
@@ -253,15 +273,9 @@ impl Flow {
         interp: &mut Interpreter,
         out: &mut Vec<Diagnostic>,
     ) -> bool {
-        let Ok(id) = FileId::try_from(self.files.len() + 1) else {
-            out.push(Diagnostic::error(
-                Code::FlowLimit,
-                site,
-                format!("{}: more subroutine files than contour reads", file.path),
-            ));
+        let Some(id) = self.register_file(file, site, out) else {
             return false;
         };
-        self.files.push(file.path.clone());
         let mut found = Vec::new();
         let mut start = 0usize;
         for (i, text) in file.text.split(|&b| b == b'\n').enumerate() {

@@ -168,15 +168,9 @@ impl Flow {
         scratch: &mut Block,
         out: &mut Vec<Diagnostic>,
     ) -> bool {
-        let Ok(id) = FileId::try_from(self.files.len() + 1) else {
-            out.push(Diagnostic::error(
-                Code::FlowLimit,
-                site,
-                format!("{}: more subroutine files than contour reads", file.path),
-            ));
+        let Some(id) = self.register_file(file, site, out) else {
             return false;
         };
-        self.files.push(file.path.clone());
         let first = self.store.len() as u32;
         let mut started = false;
         let mut start = 0usize;
