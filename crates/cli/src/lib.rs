@@ -12,6 +12,7 @@ mod report;
 mod run;
 mod simulate;
 mod style;
+mod timing;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;

@@ -19,15 +19,12 @@
 //! never from the system allocator; the summary's `alloc` reports the pool allocations and
 //! any fallback to the system allocator (a nonzero `fallbacks` is printed as a warning).
 
+use crate::timing::{timing_json, warn_alloc};
 use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
-use contour_interp::rt_alloc::LoopAlloc;
-use contour_interp::{
-    DelayHook, FLAG_END, RtConfig, Runner, Sample, Sink, Stats, Summary, channel,
-};
-use contour_ipc::{
-    FLAG_END_OF_PROGRAM, IoEvent, IpcConfig, MAX_MACHINE_NAME_LEN, Setpoint, SetpointPublisher,
-};
-use contour_plan::offline::plan_all_with_inputs;
+use contour_engine::Timing;
+use contour_engine::publish::spawn_rt_thread;
+use contour_interp::{DelayHook, RtConfig, Runner, Stats, channel};
+use contour_ipc::MAX_MACHINE_NAME_LEN;
 use serde_json::{Value, json};
 use std::path::{Path as FsPath, PathBuf};
 use std::process::Stdio;
@@ -61,74 +58,6 @@ pub struct RunArgs {
 /// How long to wait for the spawned axis-sim to connect, and for it to finish afterwards.
 const CHILD_TIMEOUT: Duration = Duration::from_secs(30);
 
-/// The sink publishing each cycle over iceoryx2. Failures are counted, never waited on.
-struct IpcSink {
-    publisher: SetpointPublisher,
-    period_ns: u64,
-    errors: u64,
-    unreached: u64,
-}
-
-/// The setpoint of cycle `k` (`seq = k`, `t_ns = k·T`), with [`FLAG_END_OF_PROGRAM`] when
-/// the loop's `flags` mark the end of the program.
-#[inline]
-pub(crate) fn to_setpoint(k: u64, period_ns: u64, sample: &Sample, flags: u32) -> Setpoint {
-    Setpoint {
-        seq: k,
-        t_ns: k.saturating_mul(period_ns),
-        pos: sample.position,
-        vel: sample.velocity,
-        acc: sample.acceleration,
-        line: sample.line,
-        flags: if flags & FLAG_END != 0 {
-            FLAG_END_OF_PROGRAM
-        } else {
-            0
-        },
-    }
-}
-
-/// The I/O event `e` at the setpoint of cycle `k`, as the transport carries it.
-#[inline]
-pub(crate) fn to_io_event(k: u64, period_ns: u64, e: &contour_plan::io::IoEvent) -> IoEvent {
-    IoEvent {
-        seq: k,
-        t_ns: k.saturating_mul(period_ns),
-        value: e.value,
-        q: e.q,
-        channel: e.channel,
-        line: e.line,
-        code: e.code,
-        kind: e.kind as u8,
-        reserved: [0; 5],
-    }
-}
-
-impl Sink for IpcSink {
-    #[inline]
-    fn publish(&mut self, k: u64, sample: &Sample, flags: u32) {
-        let setpoint = to_setpoint(k, self.period_ns, sample, flags);
-        match self.publisher.publish(&setpoint) {
-            Ok(0) => self.unreached += 1,
-            Ok(_) => {}
-            Err(_) => self.errors += 1,
-        }
-    }
-
-    #[inline]
-    fn publish_io(&mut self, k: u64, events: &[contour_plan::io::IoEvent]) {
-        for e in events {
-            if self
-                .publisher
-                .publish_io(&to_io_event(k, self.period_ns, e))
-                .is_err()
-            {
-                self.errors += 1;
-            }
-        }
-    }
-}
-
 /// What the real-time thread reports.
 struct RtResult {
     stats: Stats,
@@ -157,17 +86,7 @@ fn plan(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
         ..
     } = crate::simulate::read_program(file, args)?;
     let ml = m.planner_limits();
-    let window = m.interpolator.lookahead_blocks as usize;
-    let sim = std::sync::Arc::new(m.sim_inputs());
-    let offline = plan_all_with_inputs(inputs, ml, window, sim).map_err(|e| {
-        eprintln!(
-            "{}:{}: error: cannot plan: {}",
-            file.display(),
-            e.line,
-            e.error
-        );
-        EXIT_FAILED
-    })?;
+    let offline = crate::simulate::plan_on_machine(file, inputs, &m)?;
     Ok(Planned {
         blocks,
         path_length_mm: programmed.length(),
@@ -185,21 +104,6 @@ fn unique_service(machine: &str) -> String {
     let keep = MAX_MACHINE_NAME_LEN.saturating_sub(suffix.len());
     let base: String = machine.chars().take(keep).collect();
     format!("{}{suffix}", base.trim_end())
-}
-
-/// A histogram summary in microseconds.
-pub(crate) fn micros(s: &Summary) -> Value {
-    let us = |ns: u64| ns as f64 * 1e-3;
-    json!({
-        "count": s.count,
-        "min": us(s.min_ns),
-        "mean": s.mean_ns * 1e-3,
-        "p50": us(s.p50_ns),
-        "p99": us(s.p99_ns),
-        "p99_9": us(s.p99_9_ns),
-        "p99_99": us(s.p99_99_ns),
-        "max": us(s.max_ns),
-    })
 }
 
 /// `contour run`: returns the exit code.
@@ -272,67 +176,44 @@ pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
     };
     let period_ns = u64::from(p.period_us) * 1000;
     let rt = {
-        let (abort, release, service) = (abort.clone(), release.clone(), service.clone());
-        std::thread::Builder::new()
-            .name("contour-rt".into())
-            .spawn(move || {
-                contour_interp::rt_alloc::mark_current_thread();
-                let publisher = match SetpointPublisher::new(&service, &IpcConfig::default()) {
-                    Ok(p) => p,
-                    Err(e) => {
-                        let _ = tx.send(Err(e.to_string()));
-                        return sampler;
-                    }
-                };
-                let mut sink = IpcSink {
-                    publisher,
-                    period_ns,
-                    errors: 0,
-                    unreached: 0,
-                };
-                let waited = Instant::now();
-                let mut connected = false;
-                while !abort.load(Ordering::Relaxed) {
-                    let slice = Duration::from_millis(50).min(wait_for);
-                    if sink.publisher.wait_for_subscribers(1, slice) {
-                        connected = true;
-                        break;
-                    }
-                    if waited.elapsed() >= wait_for {
-                        break;
-                    }
-                }
-                if need_consumer && !connected {
-                    let _ = tx.send(Err("the axis-sim did not connect".into()));
-                    return sampler;
-                }
-                let mut runner = Runner::new(RtConfig::default());
-                let stop = AtomicBool::new(false);
-                let stats = if delay.every == 0 {
-                    runner.run(&mut sampler, &mut sink, &stop)
-                } else {
-                    let mut delay = delay;
-                    runner.run_with_hook(&mut sampler, &mut sink, &stop, &mut delay)
-                };
-                let _ = sink.publisher.notify();
-                let _ = tx.send(Ok(RtResult {
-                    stats,
-                    publish_errors: sink.errors,
-                    unreached: sink.unreached,
-                }));
-                // Keep the publisher (and its shared memory) until the consumer is done.
-                let kept = Instant::now();
-                while !release.load(Ordering::Relaxed) && kept.elapsed() < CHILD_TIMEOUT {
-                    std::thread::sleep(Duration::from_millis(2));
-                }
-                drop(sink);
-                sampler
-            })
+        let (abort, release) = (abort.clone(), release.clone());
+        spawn_rt_thread(service.clone(), period_ns, move |mut sink| {
+            let connected = sink.wait_for_consumer(&abort, Some(wait_for));
+            if need_consumer && !connected {
+                let _ = tx.send(Err("the axis-sim did not connect".into()));
+                return sampler;
+            }
+            let mut runner = Runner::new(RtConfig::default());
+            let stop = AtomicBool::new(false);
+            let stats = if delay.every == 0 {
+                runner.run(&mut sampler, &mut sink, &stop)
+            } else {
+                let mut delay = delay;
+                runner.run_with_hook(&mut sampler, &mut sink, &stop, &mut delay)
+            };
+            sink.notify();
+            let _ = tx.send(Ok(RtResult {
+                stats,
+                publish_errors: sink.errors,
+                unreached: sink.unreached,
+            }));
+            // Keep the publisher (and its shared memory) until the consumer is done.
+            let kept = Instant::now();
+            while !release.load(Ordering::Relaxed) && kept.elapsed() < CHILD_TIMEOUT {
+                std::thread::sleep(Duration::from_millis(2));
+            }
+            drop(sink);
+            sampler
+        })
     };
     let rt = match rt {
         Ok(h) => h,
         Err(e) => {
-            eprintln!("contour: cannot start the real-time thread: {e}");
+            if let Some(mut c) = child {
+                let _ = c.kill();
+                let _ = c.wait();
+            }
+            eprintln!("contour: run: {e}");
             return EXIT_USAGE;
         }
     };
@@ -395,31 +276,27 @@ pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
         }
     };
     let st = &r.stats;
-    let summary = json!({
+    let mut summary = timing_json(&Timing::from(st));
+    let extra = json!({
         "blocks": p.blocks,
         "path_length_mm": p.path_length_mm,
         "duration_s": p.duration_s,
         "period_us": p.period_us,
         "service": service,
-        "cycles": st.cycles,
         "wakeups": st.wakeups,
-        "overruns": st.overruns,
-        "late_cycles": st.late_cycles,
-        "max_burst": st.max_burst,
-        "starved_cycles": st.starved_cycles,
-        "compute_us": micros(&st.compute_ns),
-        "latency_us": micros(&st.latency_ns),
         "rt": {
             "fifo_priority": st.rt.fifo_priority,
             "memory_locked": st.rt.memory_locked,
             "timer_slack_1ns": st.rt.timer_slack_1ns,
             "degraded": st.rt.degraded,
         },
-        "alloc": alloc_json(&st.alloc),
         "publish_errors": r.publish_errors,
         "unreached": r.unreached,
         "axis_sim": axis_sim,
     });
+    if let (Some(to), Value::Object(from)) = (summary.as_object_mut(), extra) {
+        to.extend(from);
+    }
     let failed = !opts.no_axis_sim
         && (child_code != Some(0)
             || summary["axis_sim"]["ok"] != true
@@ -458,32 +335,6 @@ pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
         }
     }
     if failed { EXIT_FAILED } else { 0 }
-}
-
-/// The real-time allocator's counts of a loop, as JSON.
-pub(crate) fn alloc_json(a: &LoopAlloc) -> Value {
-    json!({
-        "rt_alloc": a.rt_alloc,
-        "pool_allocations": a.pool_allocations,
-        "fallbacks": a.fallbacks,
-    })
-}
-
-/// Warns on stderr when the loop reached the system allocator, or ran without the real-time
-/// allocator.
-pub(crate) fn warn_alloc(a: &LoopAlloc) {
-    if !a.rt_alloc {
-        eprintln!(
-            "contour: warning: the real-time allocator is not installed: allocations in the \
-             real-time loop went to the system allocator"
-        );
-    } else if a.fallbacks > 0 {
-        eprintln!(
-            "contour: warning: {} allocator calls in the real-time loop reached the system \
-             allocator (pool too small, or a consumer connected mid-run)",
-            a.fallbacks
-        );
-    }
 }
 
 /// Waits for the axis-sim child (at most [`CHILD_TIMEOUT`]) and parses its JSON summary.

@@ -143,19 +143,10 @@ fn plan_read(file: &FsPath, read: Read) -> Result<Planned, u8> {
     };
     let ml = m.planner_limits();
     let window = m.interpolator.lookahead_blocks as usize;
-    let planned = {
+    let plan = {
         let _planning = crate::progress::busy("planning");
-        plan_all_with_inputs(inputs, ml, window, std::sync::Arc::new(m.sim_inputs()))
+        plan_on_machine(file, inputs, &m)?
     };
-    let plan = planned.map_err(|e| {
-        eprintln!(
-            "{}:{}: error: cannot plan: {}",
-            file.display(),
-            e.line,
-            e.error
-        );
-        EXIT_FAILED
-    })?;
     let rotary = m.has_rotary_axes();
     Ok(Planned {
         programmed,
@@ -168,6 +159,32 @@ fn plan_read(file: &FsPath, read: Read) -> Result<Planned, u8> {
         window,
         smoothing,
         contour,
+    })
+}
+
+/// Plans `inputs` on machine `m` (its limits, lookahead window and simulated inputs) as
+/// `contour simulate` plans them; a planning error is reported at its line of `file` and
+/// becomes the exit code.
+pub(crate) fn plan_on_machine(
+    file: &FsPath,
+    inputs: Vec<Input>,
+    m: &Machine,
+) -> Result<Offline, u8> {
+    let window = m.interpolator.lookahead_blocks as usize;
+    plan_all_with_inputs(
+        inputs,
+        m.planner_limits(),
+        window,
+        std::sync::Arc::new(m.sim_inputs()),
+    )
+    .map_err(|e| {
+        eprintln!(
+            "{}:{}: error: cannot plan: {}",
+            file.display(),
+            e.line,
+            e.error
+        );
+        EXIT_FAILED
     })
 }
 

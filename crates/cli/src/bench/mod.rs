@@ -460,7 +460,7 @@ pub fn run(
         file,
         last_k: sink.last.k,
     };
-    crate::run::warn_alloc(&report.stats.alloc);
+    crate::timing::warn_alloc(&report.stats.alloc);
     if as_json {
         println!("{}", report.json());
     } else {
@@ -528,7 +528,7 @@ impl Report<'_> {
                 "voluntary": s.context_switches.voluntary,
                 "involuntary": s.context_switches.involuntary,
             },
-            "alloc": crate::run::alloc_json(&s.alloc),
+            "alloc": crate::timing::alloc_json(&s.alloc),
             "period_share": {
                 "compute_p99_99": self.share(s.compute_ns.p99_99_ns),
                 "compute_max": self.share(s.compute_ns.max_ns),

@@ -10,21 +10,15 @@
 //! - [`protocol`]: requests, limits and reply lines; [`wire`]: reading lines and program
 //!   bodies off the socket in constant memory;
 //! - [`server`]: the socket (default path, 0600, stale and live sockets); [`session`]: one
-//!   connection; [`motion`]: the planner thread; [`rt`]: the real-time thread;
-//! - [`lead`]: the motion queued ahead of the loop, and how a control request cuts it a few
-//!   milliseconds after the loop's present; [`switch`]: handing the loop a replacement tail
-//!   at a cycle;
+//!   connection; [`render`]: the engine's answers as reply lines and JSON;
+//! - the motion and real-time threads, the queued motion and its cuts: [`contour_engine`];
 //! - [`client`]: `contour send` and `contour ctl`.
 
 mod client;
-mod lead;
-mod motion;
 mod protocol;
-mod rt;
+mod render;
 mod server;
 mod session;
-mod switch;
-mod timeline;
 mod wire;
 
 pub use client::{CtlAction, ctl, send};
@@ -32,6 +26,7 @@ pub use server::default_socket_path;
 
 use crate::EXIT_USAGE;
 use crate::axis_sim::load_machine;
+use contour_engine::Engine;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -77,20 +72,21 @@ fn start(args: &DaemonArgs) -> Result<(), String> {
     let path = args.socket.clone().unwrap_or_else(default_socket_path);
     let listener = server::bind(&path)?;
     let service = args.service_name.clone().unwrap_or_else(|| m.name.clone());
-    let live = Arc::new(rt::Live::default());
-    let period_ns = u64::from(m.interpolator.period_us) * 1000;
-    let rt = rt::spawn(service.clone(), period_ns, live.clone()).inspect_err(|_| {
-        let _ = std::fs::remove_file(&path);
-    })?;
-    let setup = motion::Setup {
+    let setup = contour_engine::Setup {
         limits: m.planner_limits(),
         window_blocks: m.interpolator.lookahead_blocks as usize,
         period_us: m.interpolator.period_us,
         service: service.clone(),
-        socket: path.clone(),
-        inputs: std::sync::Arc::new(m.sim_inputs()),
+        inputs: Arc::new(m.sim_inputs()),
+        log: |line| eprintln!("contour daemon: {line}"),
     };
-    let requests = motion::spawn(setup, rt, live).inspect_err(|_| {
+    let socket = path.clone();
+    let on_terminate = Box::new(move || {
+        let _ = std::fs::remove_file(&socket);
+        eprintln!("contour daemon: terminated");
+        std::process::exit(0);
+    });
+    let engine = Engine::start(setup, on_terminate).inspect_err(|_| {
         let _ = std::fs::remove_file(&path);
     })?;
     eprintln!(
@@ -102,7 +98,7 @@ fn start(args: &DaemonArgs) -> Result<(), String> {
     server::accept(
         listener,
         session::Context {
-            requests,
+            engine,
             interp: m.interp_config(),
             arc_radius_tolerance_mm: m.gcode.arc_radius_tolerance_mm,
             limits: m.planner_limits(),

@@ -7,18 +7,20 @@
 //! first error (the blocks before it run), and the rest of its lines up to `END` are read
 //! and dropped, so the connection stays usable.
 
-use super::motion::{Control, Job, JobEvent, Msg, Received, Request, StreamEnd};
 use super::protocol::{self, MAX_LINE_BYTES, Refusal, err, ok};
+use super::render::{refusal, reply_text, report_line};
 use super::wire::{BodyEnd, Line, Wire};
+use contour_engine::{
+    Control, ControlError, Engine, Job, JobEvent, Msg, ProgramDiagnostic, Received, StreamEnd,
+};
 use contour_gcode::command::{Axes, Command};
 use contour_gcode::config::InterpConfig;
 use contour_gcode::program::{Output, Program};
 use contour_gcode::{Diagnostic, Dialect, Severity};
 use contour_plan::ceiling::MachineLimits;
 use contour_plan::stream::StreamBuilder;
-use serde_json::{Value, json};
 use std::io::{self, Read, Write};
-use std::sync::mpsc::{self, Sender, SyncSender};
+use std::sync::mpsc::{self, SyncSender};
 
 /// Planner inputs buffered between a session and the motion thread.
 const INPUT_QUEUE: usize = 64;
@@ -28,8 +30,8 @@ const MAX_WARNINGS: usize = 20;
 /// What every session needs.
 #[derive(Debug, Clone)]
 pub struct Context {
-    /// The motion thread.
-    pub requests: Sender<Request>,
+    /// The motion engine.
+    pub engine: Engine,
     /// The machine's interpreter settings.
     pub interp: InterpConfig,
     /// Arc radius tolerance for path building, mm.
@@ -73,18 +75,13 @@ pub fn serve<S: Read + Write>(stream: S, mut out: impl Write, ctx: &Context) {
 }
 
 fn gone() -> String {
-    err(&Refusal::new("internal", "the motion thread is gone"))
+    err(&refusal(ControlError::Gone))
 }
 
 fn control(ctx: &Context, c: Control) -> String {
-    let (tx, rx) = mpsc::channel();
-    if ctx.requests.send(Request::Control(c, tx)).is_err() {
-        return gone();
-    }
-    match rx.recv() {
-        Ok(Ok(text)) => ok(&text),
-        Ok(Err(r)) => err(&r),
-        Err(_) => gone(),
+    match ctx.engine.control(c) {
+        Ok(reply) => ok(&reply_text(&reply)),
+        Err(e) => err(&refusal(e)),
     }
 }
 
@@ -105,7 +102,7 @@ fn program<R: Read>(
         inputs,
         done: done_tx,
     };
-    if ctx.requests.send(Request::Program(job)).is_err() {
+    if ctx.engine.submit(job).is_err() {
         io::copy(&mut wire.body(), &mut io::sink())?;
         return out.write_all(gone().as_bytes());
     }
@@ -120,7 +117,7 @@ fn program<R: Read>(
     // The motion thread may have stopped listening (abort): nothing more to say then.
     let _ = inputs_tx.send(Msg::End(received));
     drop(inputs_tx);
-    let reply = done.recv().unwrap_or_else(|_| gone());
+    let reply = done.recv().map_or_else(|_| gone(), |r| report_line(&r));
     out.write_all(reply.as_bytes())
 }
 
@@ -152,11 +149,11 @@ fn stream<R: Read>(
                 Output::Command(c) => {
                     blocks += usize::from(matches!(c, Command::Move(_)));
                     if let Err(e) = builder.command(&c, ctx.arc_radius_tolerance_mm) {
-                        error = Some(json!({
-                            "line": e.line, "col": 1, "start": 0, "end": 0,
-                            "severity": "error", "code": "path",
-                            "message": format!("cannot build the path: {}", e.error),
-                        }));
+                        error = Some(ProgramDiagnostic::error_at_line(
+                            e.line,
+                            "path",
+                            format!("cannot build the path: {}", e.error),
+                        ));
                         break;
                     }
                     while let Some(input) = builder.pop() {
@@ -203,15 +200,15 @@ fn stream<R: Read>(
     })
 }
 
-/// A diagnostic as JSON (the client prints it as `PATH:LINE:COL: error[CODE]: message`).
-pub fn diagnostic(d: &Diagnostic) -> Value {
-    json!({
-        "line": d.span.line,
-        "col": d.span.col,
-        "start": d.span.start,
-        "end": d.span.end,
-        "severity": d.severity.to_string(),
-        "code": d.code.as_str(),
-        "message": d.message,
-    })
+/// An interpreter diagnostic as the engine carries it to the report.
+fn diagnostic(d: &Diagnostic) -> ProgramDiagnostic {
+    ProgramDiagnostic {
+        line: d.span.line,
+        col: d.span.col,
+        start: d.span.start,
+        end: d.span.end,
+        severity: d.severity,
+        code: d.code.as_str().to_owned(),
+        message: d.message.clone(),
+    }
 }

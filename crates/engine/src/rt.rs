@@ -7,17 +7,16 @@
 //! hook share what status needs through [`Live`] (cycle, line, speed, position, and the
 //! running timing statistics), with atomic stores only: the loop takes no lock.
 
-use super::switch::TailSource;
-use crate::run::{micros, to_setpoint};
+use crate::publish::{PublisherSink, spawn_rt_thread};
+use crate::report::Timing;
+use crate::switch::TailSource;
 use contour_interp::{
     FLAG_END, FLAG_LATE, FLAG_STARVED, RtConfig, Runner, Sample, SharedHistogram, Sink, Stats,
 };
-use contour_ipc::{FLAG_HOLD, IpcConfig, SetpointPublisher};
-use serde_json::{Value, json};
+use contour_ipc::FLAG_HOLD;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU8, AtomicU32, AtomicU64, Ordering, fence};
 use std::sync::mpsc::{self, Receiver, Sender};
-use std::time::Duration;
 
 /// What the real-time thread is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -97,19 +96,20 @@ impl Live {
         }
     }
 
-    /// The running loop's timing statistics (the report's `timing` object).
-    pub fn timing(&self) -> Value {
+    /// The running loop's timing statistics so far.
+    pub fn timing(&self) -> Timing {
         let t = &self.timing;
         let n = |a: &AtomicU64| a.load(Ordering::Relaxed);
-        json!({
-            "cycles": self.cycles(),
-            "overruns": n(&t.overruns),
-            "late_cycles": n(&t.late_cycles),
-            "max_burst": n(&t.max_burst),
-            "starved_cycles": n(&t.starved_cycles),
-            "compute_us": micros(&t.compute_ns.snapshot().summary()),
-            "latency_us": micros(&t.latency_ns.snapshot().summary()),
-        })
+        Timing {
+            cycles: self.cycles(),
+            overruns: n(&t.overruns),
+            late_cycles: n(&t.late_cycles),
+            max_burst: n(&t.max_burst),
+            starved_cycles: n(&t.starved_cycles),
+            compute_ns: t.compute_ns.snapshot().summary(),
+            latency_ns: t.latency_ns.snapshot().summary(),
+            alloc: None,
+        }
     }
 
     /// Writer's side of [`Live::position`] (the real-time thread).
@@ -185,7 +185,7 @@ pub struct RtDone {
 }
 
 /// The handle of the real-time thread.
-pub struct RtThread {
+pub struct LoopThread {
     /// Programs to run, in order.
     pub jobs: Sender<RtJob>,
     /// Their results, in the same order.
@@ -193,24 +193,21 @@ pub struct RtThread {
 }
 
 /// Publishes each cycle and records what status shows.
-struct DaemonSink<'a> {
-    publisher: SetpointPublisher,
-    period_ns: u64,
+struct LoopSink<'a> {
+    out: PublisherSink,
     live: &'a Live,
     last: Option<Sample>,
-    errors: u64,
 }
 
-impl Sink for DaemonSink<'_> {
+impl Sink for LoopSink<'_> {
     #[inline]
     fn publish(&mut self, k: u64, sample: &Sample, flags: u32) {
-        let mut setpoint = to_setpoint(k, self.period_ns, sample, flags);
-        if self.live.hold.load(Ordering::Relaxed) {
-            setpoint.flags |= FLAG_HOLD;
-        }
-        if self.publisher.publish(&setpoint).is_err() {
-            self.errors += 1;
-        }
+        let hold = if self.live.hold.load(Ordering::Relaxed) {
+            FLAG_HOLD
+        } else {
+            0
+        };
+        self.out.publish_with(k, sample, flags, hold);
         self.last = Some(*sample);
         if flags & FLAG_END != 0 {
             self.live.ended.store(true, Ordering::Relaxed);
@@ -224,12 +221,7 @@ impl Sink for DaemonSink<'_> {
 
     #[inline]
     fn publish_io(&mut self, k: u64, events: &[contour_plan::io::IoEvent]) {
-        for e in events {
-            let event = crate::run::to_io_event(k, self.period_ns, e);
-            if self.publisher.publish_io(&event).is_err() {
-                self.errors += 1;
-            }
-        }
+        self.out.publish_io(k, events);
     }
 }
 
@@ -286,63 +278,35 @@ fn bump(a: &AtomicU64) {
 
 /// Starts the real-time thread publishing on `service`; fails when the publisher cannot be
 /// created (for instance when another process publishes for this machine).
-pub fn spawn(service: String, period_ns: u64, live: Arc<Live>) -> Result<RtThread, String> {
+pub fn spawn(service: String, period_ns: u64, live: Arc<Live>) -> Result<LoopThread, String> {
     let (jobs_tx, jobs) = mpsc::channel::<RtJob>();
     let (done, done_rx) = mpsc::channel::<RtDone>();
-    let (ready_tx, ready) = mpsc::channel::<Result<(), String>>();
-    std::thread::Builder::new()
-        .name("contour-rt".into())
-        .spawn(move || {
-            contour_interp::rt_alloc::mark_current_thread();
-            let publisher = match SetpointPublisher::new(&service, &IpcConfig::default()) {
-                Ok(p) => p,
-                Err(e) => {
-                    let _ = ready_tx.send(Err(e.to_string()));
-                    return;
-                }
-            };
-            let _ = ready_tx.send(Ok(()));
-            let mut sink = DaemonSink {
-                publisher,
-                period_ns,
-                live: &live,
-                last: None,
-                errors: 0,
-            };
-            let mut runner = Runner::new(RtConfig::default());
-            while let Ok(job) = jobs.recv() {
-                let result = run_job(job, &mut runner, &mut sink);
-                if done.send(result).is_err() {
-                    break;
-                }
+    spawn_rt_thread(service, period_ns, move |out| {
+        let mut sink = LoopSink {
+            out,
+            live: &live,
+            last: None,
+        };
+        let mut runner = Runner::new(RtConfig::default());
+        while let Ok(job) = jobs.recv() {
+            let result = run_job(job, &mut runner, &mut sink);
+            if done.send(result).is_err() {
+                break;
             }
-        })
-        .map_err(|e| format!("cannot start the real-time thread: {e}"))?;
-    ready
-        .recv()
-        .map_err(|_| "the real-time thread ended at start-up".to_owned())??;
-    Ok(RtThread {
+        }
+    })
+    .map_err(|e| e.to_string())?;
+    Ok(LoopThread {
         jobs: jobs_tx,
         done: done_rx,
     })
 }
 
-fn run_job(job: RtJob, runner: &mut Runner, sink: &mut DaemonSink<'_>) -> RtDone {
+fn run_job(job: RtJob, runner: &mut Runner, sink: &mut LoopSink<'_>) -> RtDone {
     let RtJob { mut source, cancel } = job;
     let live = sink.live;
     live.set_phase(Phase::WaitingForConsumer);
-    let connected = loop {
-        if cancel.load(Ordering::Relaxed) {
-            break false;
-        }
-        if sink
-            .publisher
-            .wait_for_subscribers(1, Duration::from_millis(50))
-        {
-            break true;
-        }
-    };
-    if !connected {
+    if !sink.out.wait_for_consumer(&cancel, None) {
         live.set_phase(Phase::Idle);
         return RtDone {
             source,
@@ -353,7 +317,7 @@ fn run_job(job: RtJob, runner: &mut Runner, sink: &mut DaemonSink<'_>) -> RtDone
     }
     live.reset_timing();
     live.ended.store(false, Ordering::Relaxed);
-    sink.errors = 0;
+    sink.out.errors = 0;
     sink.last = None;
     live.set_phase(Phase::Running);
     let mut hook = CycleHook {
@@ -362,12 +326,12 @@ fn run_job(job: RtJob, runner: &mut Runner, sink: &mut DaemonSink<'_>) -> RtDone
         burst: 0,
     };
     let stats = runner.run_with_hook(&mut source, sink, &AtomicBool::new(false), &mut hook);
-    let _ = sink.publisher.notify();
+    sink.out.notify();
     live.set_phase(Phase::Idle);
     RtDone {
         source,
         stats: Some(stats),
         last: sink.last,
-        publish_errors: sink.errors,
+        publish_errors: sink.out.errors,
     }
 }

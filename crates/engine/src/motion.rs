@@ -24,21 +24,21 @@
 //!    loop starts, an input that stalls for [`START_STALL`] (an upload paused before the
 //!    window filled) is planned with what has arrived, so the machine starts;
 //! 4. hold, resume, override and abort cut the queued motion [`CUT_MARGIN_S`] after the
-//!    loop's present and replace what follows (see [`super::lead`]); the reply tells the
+//!    loop's present and replace what follows (see [`crate::lead`]); the reply tells the
 //!    cycle from which the control acts. A consumer that disappears (killed) is a fault that
-//!    holds the program until a consumer is back and `RESUME` is sent.
+//!    holds the program until a consumer is back and the program is resumed.
 
-use super::lead::{CUT_MARGIN_S, Effect, Lead, Logged, first_cycle_at};
-use super::protocol::{Refusal, err, ok};
-use super::rt::{Live, Phase, RtDone, RtJob, RtThread};
-use super::switch::TailSource;
-use crate::run::{alloc_json, micros};
+use crate::lead::{CUT_MARGIN_S, Effect, Lead, Logged, first_cycle_at};
+use crate::report::{
+    Outcome, ProgramDiagnostic, ProgramReport, Received, State, Status, StreamEnd, Timing,
+};
+use crate::rt::{Live, LoopThread, Phase, RtDone, RtJob};
+use crate::switch::TailSource;
 use contour_gcode::command::Axes;
 use contour_ipc::{IpcConfig, PeerMonitor};
 use contour_plan::ceiling::MachineLimits;
 use contour_plan::lookahead::Planner;
 use contour_plan::offline::Input;
-use serde_json::{Value, json};
 use std::collections::VecDeque;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -58,11 +58,11 @@ pub const PLANNER_PRIORITY: i32 = 40;
 const CONSUMER_CHECK: Duration = Duration::from_millis(20);
 
 /// A request to the motion thread.
-pub enum Request {
+pub(crate) enum Request {
     /// A program to run after those before it.
     Program(Job),
     /// A control request and where its reply goes.
-    Control(Control, Sender<Result<String, Refusal>>),
+    Control(Control, Sender<Result<Reply, ControlError>>),
 }
 
 /// A control request.
@@ -76,7 +76,7 @@ pub enum Control {
     Resume,
     /// Controlled stop, dropping the rest of the program.
     Abort,
-    /// The state as JSON.
+    /// The engine's state.
     Status,
     /// A simulated input takes `value` from now on (for the running program at its
     /// present, for later programs from their start).
@@ -88,6 +88,49 @@ pub enum Control {
     },
 }
 
+/// The answer to a control request.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Reply {
+    /// The control is in force; `effect` tells when it acts on the running program (`None`
+    /// when no program runs: it holds for the programs that follow).
+    Applied {
+        /// The control.
+        control: Control,
+        /// When it acts.
+        effect: Option<Effect>,
+    },
+    /// A hold while held already: nothing changed.
+    AlreadyHeld,
+    /// The engine's state.
+    Status(Box<Status>),
+}
+
+/// A control request refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ControlError {
+    /// No program is running.
+    Idle,
+    /// A resume, and the program is not held.
+    NotHeld,
+    /// A resume, and no consumer is subscribed.
+    NoConsumer,
+    /// The motion thread is gone.
+    Gone,
+}
+
+impl std::fmt::Display for ControlError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            ControlError::Idle => "no program is running",
+            ControlError::NotHeld => "the program is not held",
+            ControlError::NoConsumer => {
+                "no consumer is subscribed: start the axis process, then resume"
+            }
+            ControlError::Gone => "the motion thread is gone",
+        })
+    }
+}
+
 /// A program as the motion thread sees it.
 pub struct Job {
     /// Its name.
@@ -96,8 +139,8 @@ pub struct Job {
     pub events: Sender<JobEvent>,
     /// The planner inputs, then [`Msg::End`].
     pub inputs: Receiver<Msg>,
-    /// The completion report (one reply line).
-    pub done: Sender<String>,
+    /// The completion report.
+    pub done: Sender<ProgramReport>,
 }
 
 /// What the motion thread tells a program's session.
@@ -118,32 +161,6 @@ pub enum Msg {
     End(Received),
 }
 
-/// How a program's stream went.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Received {
-    /// Move blocks read.
-    pub blocks: usize,
-    /// Length of the path as programmed, mm.
-    pub path_length_mm: f64,
-    /// How it ended.
-    pub end: StreamEnd,
-    /// The first warnings (diagnostics as JSON).
-    pub warnings: Vec<Value>,
-    /// Warnings in all.
-    pub warnings_total: usize,
-}
-
-/// How a program's stream ended.
-#[derive(Debug, Clone, PartialEq)]
-pub enum StreamEnd {
-    /// Its `END` line arrived.
-    Complete,
-    /// A program error (diagnostic as JSON): the program stops after the last valid block.
-    Error(Value),
-    /// The client went away before `END`: the program stops after the last block received.
-    Disconnected,
-}
-
 /// The daemon's machine as the motion thread plans for it.
 #[derive(Debug, Clone)]
 pub struct Setup {
@@ -155,10 +172,10 @@ pub struct Setup {
     pub period_us: u32,
     /// iceoryx2 service (machine) name.
     pub service: String,
-    /// The daemon's socket, removed when it shuts down.
-    pub socket: std::path::PathBuf,
     /// The simulated inputs M66 waits on (the machine's `[[io.input]]`).
     pub inputs: Arc<contour_plan::io::Inputs>,
+    /// Where the engine's log lines go (programs started and ended, faults).
+    pub log: fn(&str),
 }
 
 /// The running program.
@@ -166,7 +183,7 @@ struct Active {
     name: String,
     /// `None` once the input is closed (ended, failed or dropped by an abort).
     inputs: Option<Receiver<Msg>>,
-    done: Sender<String>,
+    done: Sender<ProgramReport>,
     lead: Lead,
     /// Until the real-time loop takes it.
     source: Option<TailSource>,
@@ -178,7 +195,7 @@ struct Active {
     fault: Option<String>,
     faults: Vec<String>,
     received: Option<Received>,
-    plan_error: Option<Value>,
+    plan_error: Option<ProgramDiagnostic>,
     last_check: Instant,
     /// The planner stalled short of the end (reported once).
     stall_reported: bool,
@@ -191,20 +208,27 @@ struct Motion {
     period_s: f64,
     requests: Receiver<Request>,
     pending: VecDeque<Job>,
-    rt: RtThread,
+    rt: LoopThread,
     live: Arc<Live>,
     monitor: PeerMonitor,
     override_factor: f64,
     position: Axes,
-    last_report: Value,
-    last_timing: Value,
-    /// SIGTERM or SIGINT arrived: abort the running program, then exit.
+    last_report: Option<ProgramReport>,
+    last_timing: Option<Timing>,
+    /// SIGTERM or SIGINT arrived: abort the running program, then terminate.
     terminating: bool,
     last_signal_check: Instant,
+    on_terminate: Option<Box<dyn FnOnce() + Send>>,
 }
 
-/// Starts the motion thread; requests go to the returned sender.
-pub fn spawn(setup: Setup, rt: RtThread, live: Arc<Live>) -> Result<Sender<Request>, String> {
+/// Starts the motion thread; requests go to the returned sender. `on_terminate` runs on it
+/// once a termination request (SIGTERM, SIGINT) has aborted the running program.
+pub(crate) fn spawn(
+    setup: Setup,
+    rt: LoopThread,
+    live: Arc<Live>,
+    on_terminate: Box<dyn FnOnce() + Send>,
+) -> Result<Sender<Request>, String> {
     let (tx, requests) = mpsc::channel();
     let (ready_tx, ready) = mpsc::channel::<Result<(), String>>();
     std::thread::Builder::new()
@@ -235,10 +259,11 @@ pub fn spawn(setup: Setup, rt: RtThread, live: Arc<Live>) -> Result<Sender<Reque
                 monitor,
                 override_factor: 1.0,
                 position: [0.0; 6],
-                last_report: Value::Null,
-                last_timing: Value::Null,
+                last_report: None,
+                last_timing: None,
                 terminating: false,
                 last_signal_check: Instant::now(),
+                on_terminate: Some(on_terminate),
             }
             .run();
         })
@@ -249,22 +274,15 @@ pub fn spawn(setup: Setup, rt: RtThread, live: Arc<Live>) -> Result<Sender<Reque
     Ok(tx)
 }
 
-/// When a control acts, for its reply.
-fn effect_text(e: &Effect) -> String {
-    format!(
-        "at cycle {} (t = {:.6} s), requested at cycle {}",
-        e.cycle, e.t_s, e.request_cycle
-    )
-}
-
 impl Motion {
     fn run(mut self) {
         loop {
             self.poll(None, Duration::from_millis(20));
-            if self.terminating {
-                let _ = std::fs::remove_file(&self.setup.socket);
-                eprintln!("contour daemon: terminated");
-                std::process::exit(0);
+            if self.terminating
+                && let Some(f) = self.on_terminate.take()
+            {
+                f();
+                return;
             }
             if let Some(job) = self.pending.pop_front() {
                 self.run_job(job);
@@ -277,7 +295,7 @@ impl Motion {
         if !self.terminating && self.last_signal_check.elapsed() >= CONSUMER_CHECK {
             self.last_signal_check = Instant::now();
             if self.monitor.termination_requested() {
-                eprintln!("contour daemon: termination requested: aborting, then exiting");
+                (self.setup.log)("termination requested: aborting, then exiting");
                 self.terminating = true;
                 let _ = self.control(Control::Abort, active.as_deref_mut());
             }
@@ -307,55 +325,42 @@ impl Motion {
         }
     }
 
-    fn control(&mut self, c: Control, active: Option<&mut Active>) -> Result<String, Refusal> {
-        let idle = || Refusal::new("idle", "no program is running");
+    fn control(&mut self, c: Control, active: Option<&mut Active>) -> Result<Reply, ControlError> {
+        let applied = |effect| Ok(Reply::Applied { control: c, effect });
         match c {
             Control::Override(percent) => {
                 let factor = percent / 100.0;
                 self.override_factor = factor;
-                match active.filter(|a| !a.aborted) {
-                    Some(a) => {
-                        let e = a.lead.control(|p| p.set_override(factor));
-                        Ok(format!("override {percent}% {}", effect_text(&e)))
-                    }
-                    None => Ok(format!("override {percent}%")),
-                }
+                let effect = active
+                    .filter(|a| !a.aborted)
+                    .map(|a| a.lead.control(|p| p.set_override(factor)));
+                applied(effect)
             }
-            Control::Status => Ok(self.status(active.as_deref()).to_string()),
+            Control::Status => Ok(Reply::Status(Box::new(self.status(active.as_deref())))),
             Control::Input { input, value } => {
                 Arc::make_mut(&mut self.setup.inputs).set(input, value, 0.0);
-                match active.filter(|a| !a.aborted) {
-                    Some(a) => {
-                        let e = a.lead.control(|p| p.set_input(input, value));
-                        Ok(format!(
-                            "input {} {value} {}",
-                            input_name(input),
-                            effect_text(&e)
-                        ))
-                    }
-                    None => Ok(format!("input {} {value}", input_name(input))),
-                }
+                let effect = active
+                    .filter(|a| !a.aborted)
+                    .map(|a| a.lead.control(|p| p.set_input(input, value)));
+                applied(effect)
             }
             Control::Hold => {
-                let a = active.filter(|a| !a.aborted).ok_or_else(idle)?;
+                let a = active.filter(|a| !a.aborted).ok_or(ControlError::Idle)?;
                 if a.held {
-                    return Ok("hold: already held".into());
+                    return Ok(Reply::AlreadyHeld);
                 }
                 let e = a.lead.control(Planner::hold);
                 a.held = true;
                 self.live.hold.store(true, Ordering::Relaxed);
-                Ok(format!("hold {}", effect_text(&e)))
+                applied(Some(e))
             }
             Control::Resume => {
-                let a = active.filter(|a| !a.aborted).ok_or_else(idle)?;
+                let a = active.filter(|a| !a.aborted).ok_or(ControlError::Idle)?;
                 if !a.held {
-                    return Err(Refusal::new("not-held", "the program is not held"));
+                    return Err(ControlError::NotHeld);
                 }
                 if a.rt_started && self.monitor.check().subscribers == 0 {
-                    return Err(Refusal::new(
-                        "no-consumer",
-                        "no consumer is subscribed: start the axis process, then resume",
-                    ));
+                    return Err(ControlError::NoConsumer);
                 }
                 let mut e = a.lead.control(Planner::resume);
                 a.held = false;
@@ -366,17 +371,17 @@ impl Motion {
                     e.cycle = first_cycle_at(t_s, self.period_s);
                     e.t_s = t_s;
                 }
-                Ok(format!("resume {}", effect_text(&e)))
+                applied(Some(e))
             }
             Control::Abort => {
-                let a = active.filter(|a| !a.aborted).ok_or_else(idle)?;
+                let a = active.filter(|a| !a.aborted).ok_or(ControlError::Idle)?;
                 let e = a.lead.control(Planner::abort);
                 a.aborted = true;
                 a.held = false;
                 a.inputs = None;
                 a.cancel_start.store(true, Ordering::Relaxed);
                 self.live.hold.store(false, Ordering::Relaxed);
-                Ok(format!("abort {}", effect_text(&e)))
+                applied(Some(e))
             }
         }
     }
@@ -428,7 +433,7 @@ impl Motion {
             stall_reported: false,
             input_stalled_since: None,
         };
-        eprintln!("contour daemon: program {}: started", a.name);
+        (self.setup.log)(&format!("program {}: started", a.name));
         let ran = self.drive(&mut a);
         self.report(a, ran);
     }
@@ -453,11 +458,11 @@ impl Motion {
             }
             if a.lead.stalled() && !a.stall_reported {
                 a.stall_reported = true;
-                eprintln!(
-                    "contour daemon: program {}: the planner came to rest short of the end of \
-                     the path with nothing left to plan: the program ends there",
+                (self.setup.log)(&format!(
+                    "program {}: the planner came to rest short of the end of the path with \
+                     nothing left to plan: the program ends there",
                     a.name
-                );
+                ));
             }
             if !a.rt_started {
                 if a.aborted || a.lead.queued_s() == 0.0 {
@@ -520,11 +525,11 @@ impl Motion {
     fn top_up(&mut self, a: &mut Active, urgent: bool) -> bool {
         loop {
             if let Some(e) = a.lead.feed() {
-                a.plan_error = Some(json!({
-                    "line": e.line, "col": 1, "start": 0, "end": 0,
-                    "severity": "error", "code": "plan",
-                    "message": format!("cannot plan: {}", e.error),
-                }));
+                a.plan_error = Some(ProgramDiagnostic::error_at_line(
+                    e.line,
+                    "plan",
+                    format!("cannot plan: {}", e.error),
+                ));
                 a.inputs = None;
                 a.lead.receive(Logged::Finish);
                 continue;
@@ -596,7 +601,7 @@ impl Motion {
             self.live.line(),
             self.live.cycles()
         );
-        eprintln!("contour daemon: program {}: {fault}", a.name);
+        (self.setup.log)(&format!("program {}: {fault}", a.name));
         a.faults.push(fault.clone());
         a.fault = Some(fault);
         if !a.aborted && !a.held {
@@ -622,9 +627,9 @@ impl Motion {
             _ => None,
         });
         let outcome = if a.aborted {
-            "aborted"
+            Outcome::Aborted
         } else if diagnostic.is_some() {
-            "error"
+            Outcome::Error
         } else if matches!(
             a.received,
             Some(Received {
@@ -632,108 +637,78 @@ impl Motion {
                 ..
             })
         ) {
-            "completed"
+            Outcome::Completed
         } else {
-            "disconnected"
+            Outcome::Disconnected
         };
-        let timing = stats.map_or(Value::Null, |st| {
-            json!({
-                "cycles": st.cycles,
-                "overruns": st.overruns,
-                "late_cycles": st.late_cycles,
-                "max_burst": st.max_burst,
-                "starved_cycles": st.starved_cycles,
-                "compute_us": micros(&st.compute_ns),
-                "latency_us": micros(&st.latency_ns),
-                "alloc": alloc_json(&st.alloc),
-            })
-        });
-        let r = a.received.as_ref();
-        let report = json!({
-            "program": a.name,
-            "outcome": outcome,
-            "blocks": r.map(|r| r.blocks),
-            "path_length_mm": r.map(|r| r.path_length_mm),
-            "duration_s": a.lead.motion_s(),
-            "cycles": stats.map_or(0, |s| s.cycles),
-            "timing": timing,
-            "publish_errors": ran.as_ref().map_or(0, |d| d.publish_errors),
-            "faults": a.faults,
-            "diagnostic": diagnostic,
-            "warnings": r.map_or(Vec::new(), |r| r.warnings.clone()),
-            "warnings_total": r.map_or(0, |r| r.warnings_total),
-            "end_position_mm": self.position,
-        });
-        eprintln!(
-            "contour daemon: program {}: {outcome} ({} cycles)",
-            a.name, report["cycles"]
-        );
-        let text = report.to_string();
-        let line = match outcome {
-            "completed" => ok(&format!("done {text}")),
-            "error" => err(&Refusal::new("program", text)),
-            "aborted" => err(&Refusal::new("aborted", text)),
-            _ => err(&Refusal::new("disconnected", text)),
+        let timing = stats.as_ref().map(Timing::from);
+        let report = ProgramReport {
+            program: a.name,
+            outcome,
+            received: a.received,
+            diagnostic,
+            duration_s: a.lead.motion_s(),
+            timing,
+            publish_errors: ran.as_ref().map_or(0, |d| d.publish_errors),
+            faults: a.faults,
+            end_position_mm: self.position,
         };
-        let _ = a.done.send(line);
-        if !timing.is_null() {
+        (self.setup.log)(&format!(
+            "program {}: {} ({} cycles)",
+            report.program,
+            outcome.as_str(),
+            timing.map_or(0, |t| t.cycles)
+        ));
+        let _ = a.done.send(report.clone());
+        if timing.is_some() {
             self.last_timing = timing;
         }
-        self.last_report = report;
+        self.last_report = Some(report);
         // The pieces still held are dropped here, off the real-time thread.
         if let Some(d) = ran {
             drop(d.source);
         }
     }
 
-    fn status(&self, active: Option<&Active>) -> Value {
+    fn status(&self, active: Option<&Active>) -> Status {
         let phase = self.live.phase();
         let state = match active {
-            None => "idle",
-            Some(a) if a.aborted => "aborting",
-            Some(a) if !a.rt_started => "planning",
-            Some(_) if phase == Phase::WaitingForConsumer => "waiting_for_consumer",
-            Some(a) if a.held && self.live.speed_mm_s() > 0.0 => "holding",
-            Some(a) if a.held => "held",
-            Some(_) => "running",
+            None => State::Idle,
+            Some(a) if a.aborted => State::Aborting,
+            Some(a) if !a.rt_started => State::Planning,
+            Some(_) if phase == Phase::WaitingForConsumer => State::WaitingForConsumer,
+            Some(a) if a.held && self.live.speed_mm_s() > 0.0 => State::Holding,
+            Some(a) if a.held => State::Held,
+            Some(_) => State::Running,
         };
         let running = active.is_some() && phase == Phase::Running;
-        json!({
-            "state": state,
-            "program": active.map(|a| a.name.clone()),
-            "line": self.live.line(),
-            "feed_mm_s": self.live.speed_mm_s(),
-            "override_percent": self.override_factor * 100.0,
-            "queue_depth": self.pending.len(),
-            "fault": active.and_then(|a| a.fault.clone()),
-            "faults": active.map_or(Vec::new(), |a| a.faults.clone()),
-            "consumers": self.monitor.counts().subscribers,
-            "cycles": self.live.cycles(),
-            "planned_ahead_s": active.map(|a| a.lead.queued_s() - self.rt_time_s()),
-            "planner_clones": active.map(|a| a.lead.snapshots()),
-            "last_cut": active.map(|a| {
-                let c = a.lead.cut_stats();
-                json!({
-                    "cuts": c.cuts,
-                    "replayed_calls": c.replayed_calls,
-                    "control_us": c.control_us,
-                    "handover_ahead_s": c.handover_ahead_s,
-                    "refilled_ahead_s": c.refilled_ahead_s,
-                })
-            }),
-            "position_mm": if running { self.live.position() } else { self.position },
-            "service": self.setup.service,
-            "period_us": self.setup.period_us,
-            "timing_us": if running { self.live.timing() } else { self.last_timing.clone() },
-            "last_program": self.last_report,
-        })
-    }
-}
-
-/// `D3`, `A0`.
-fn input_name(input: contour_gcode::command::Input) -> String {
-    match input {
-        contour_gcode::command::Input::Digital(n) => format!("D{n}"),
-        contour_gcode::command::Input::Analog(n) => format!("A{n}"),
+        Status {
+            state,
+            program: active.map(|a| a.name.clone()),
+            line: self.live.line(),
+            feed_mm_s: self.live.speed_mm_s(),
+            override_percent: self.override_factor * 100.0,
+            queue_depth: self.pending.len(),
+            fault: active.and_then(|a| a.fault.clone()),
+            faults: active.map_or(Vec::new(), |a| a.faults.clone()),
+            consumers: self.monitor.counts().subscribers,
+            cycles: self.live.cycles(),
+            planned_ahead_s: active.map(|a| a.lead.queued_s() - self.rt_time_s()),
+            planner_clones: active.map(|a| a.lead.snapshots()),
+            last_cut: active.map(|a| a.lead.cut_stats()),
+            position_mm: if running {
+                self.live.position()
+            } else {
+                self.position
+            },
+            service: self.setup.service.clone(),
+            period_us: self.setup.period_us,
+            timing: if running {
+                Some(self.live.timing())
+            } else {
+                self.last_timing
+            },
+            last_program: self.last_report.clone(),
+        }
     }
 }

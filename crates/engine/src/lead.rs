@@ -21,7 +21,7 @@
 //!    is deterministic, so the replayed planner is the queued motion's, bit for bit;
 //! 3. applies the control and plans a replacement tail into a fresh ring, [`PREFILL_S`] past
 //!    the boundary;
-//! 4. offers the tail to the loop at the boundary's cycle ([`super::switch`]); when the loop
+//! 4. offers the tail to the loop at the boundary's cycle ([`crate::switch`]); when the loop
 //!    has already passed it, the tail is dropped and the next boundary is tried (the replay
 //!    goes on from where it stopped). Once accepted, the tail's timeline becomes the live
 //!    one;
@@ -45,9 +45,9 @@
 //! of dense CAM code), a journal entry per queued piece, and the inputs pushed since the
 //! oldest snapshot.
 
-use super::rt::{Live, Phase};
-use super::switch::{TailPort, TailSource, Verdict, tail_switch};
-use super::timeline::{Call, Ring, Snapshot, Timeline};
+use crate::rt::{Live, Phase};
+use crate::switch::{TailPort, TailSource, Verdict, tail_switch};
+use crate::timeline::{Call, Ring, Snapshot, Timeline};
 use contour_gcode::command::Axes;
 use contour_interp::{Feeder, Piece, channel};
 use contour_plan::lookahead::{PlanError, Planner};
@@ -62,17 +62,17 @@ use std::time::{Duration, Instant};
 /// wake-up of the motion thread.
 pub const CUT_MARGIN_S: f64 = 0.008;
 /// A replacement tail is planned at least this far past its cut before it is offered, s.
-pub(super) const PREFILL_S: f64 = 0.01;
+pub(crate) const PREFILL_S: f64 = 0.01;
 /// Least motion between two snapshots of the planner, s.
-pub(super) const SNAPSHOT_MIN_S: f64 = 0.025;
+pub(crate) const SNAPSHOT_MIN_S: f64 = 0.025;
 /// Most motion between two snapshots of the planner, s: a replay covers at most this much.
-pub(super) const SNAPSHOT_MAX_S: f64 = 0.1;
+pub(crate) const SNAPSHOT_MAX_S: f64 = 0.1;
 /// Planning time after which the next snapshot is due (once [`SNAPSHOT_MIN_S`] of motion
 /// has passed): about what a replay from the last one costs, a small part of
 /// [`CUT_MARGIN_S`].
-pub(super) const REPLAY_BUDGET: Duration = Duration::from_micros(1500);
+pub(crate) const REPLAY_BUDGET: Duration = Duration::from_micros(1500);
 /// Length of the pieces at rest queued while the planner has nothing to plan, s.
-pub(super) const REST_PIECE_S: f64 = 0.01;
+pub(crate) const REST_PIECE_S: f64 = 0.01;
 /// Boundaries tried for one control request before it goes to the live planner.
 const CUT_ATTEMPTS: usize = 4;
 
@@ -106,7 +106,7 @@ impl From<Input> for Logged {
 }
 
 /// Gives one input to a planner.
-pub(super) fn apply(p: &mut Planner, item: &Logged) -> Result<(), PlanError> {
+pub(crate) fn apply(p: &mut Planner, item: &Logged) -> Result<(), PlanError> {
     match item {
         Logged::Segment(s) => return p.push_shared_segment(s.clone()),
         Logged::Stop => p.push_stop(),

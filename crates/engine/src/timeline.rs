@@ -1,7 +1,7 @@
 //! The lead's timeline: a planner, the ring of pieces it fills for the loop, the journal of
-//! its calls and the snapshots a cut replays from (see [`super::lead`]).
+//! its calls and the snapshots a cut replays from (see [`crate::lead`]).
 
-use super::lead::{Logged, REPLAY_BUDGET, REST_PIECE_S, SNAPSHOT_MAX_S, SNAPSHOT_MIN_S, apply};
+use crate::lead::{Logged, REPLAY_BUDGET, REST_PIECE_S, SNAPSHOT_MAX_S, SNAPSHOT_MIN_S, apply};
 use contour_gcode::command::Axes;
 use contour_interp::{Feeder, Piece};
 use contour_plan::lookahead::{PlanError, Planner};
@@ -10,45 +10,45 @@ use std::time::{Duration, Instant};
 
 /// One `next_piece` call of the planner.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Call {
+pub(crate) struct Call {
     /// Log position given to the planner before the call.
-    pub(super) inputs: u64,
+    pub(crate) inputs: u64,
     /// The earliest start set before the call, s.
-    pub(super) earliest_s: Option<f64>,
+    pub(crate) earliest_s: Option<f64>,
     /// End of the piece returned, s (`None`: none was).
-    pub(super) piece_end_s: Option<f64>,
+    pub(crate) piece_end_s: Option<f64>,
 }
 
 /// The planner as it was before a call.
 #[derive(Clone)]
-pub(super) struct Snapshot {
-    pub(super) planner: Planner,
+pub(crate) struct Snapshot {
+    pub(crate) planner: Planner,
     /// Index of the call it was taken before.
-    pub(super) call: u64,
+    pub(crate) call: u64,
     /// Log position given to it.
-    pub(super) consumed: u64,
+    pub(crate) consumed: u64,
     /// End of the last piece it had handed out, s.
-    pub(super) at_s: f64,
+    pub(crate) at_s: f64,
 }
 
 /// A ring of pieces and what was pushed into it.
-pub(super) struct Ring {
+pub(crate) struct Ring {
     /// The epoch of the tail offer that brought it (0: the program's first ring).
-    pub(super) epoch: u64,
-    pub(super) feeder: Feeder,
+    pub(crate) epoch: u64,
+    pub(crate) feeder: Feeder,
     /// End of the last piece queued (at rest or not), s.
-    pub(super) queued_s: f64,
+    pub(crate) queued_s: f64,
     /// End of the last piece the planner made, s.
-    pub(super) motion_s: f64,
+    pub(crate) motion_s: f64,
     /// That piece, for the position pieces at rest hold.
-    pub(super) last: Option<Piece>,
+    pub(crate) last: Option<Piece>,
     /// The end of the program is queued.
-    pub(super) ended: bool,
+    pub(crate) ended: bool,
 }
 
 impl Ring {
     /// Queues a piece; waits should the ring be full (the caller checks for a free slot).
-    pub(super) fn push(&mut self, piece: Piece, at_rest: bool) {
+    pub(crate) fn push(&mut self, piece: Piece, at_rest: bool) {
         self.queued_s = piece.t1_s;
         if !at_rest {
             self.motion_s = piece.t1_s;
@@ -62,7 +62,7 @@ impl Ring {
     }
 
     /// A piece at rest where the last piece ended, from the end of the queue for `dur_s`.
-    pub(super) fn rest_piece(&self, dur_s: f64) -> Option<Piece> {
+    pub(crate) fn rest_piece(&self, dur_s: f64) -> Option<Piece> {
         let last = self.last.as_ref()?;
         let (s, _, _) = last.state_at(last.t1_s);
         Some(Piece {
@@ -79,7 +79,7 @@ impl Ring {
     }
 
     /// Queues pieces at rest up to `until_s` (as many as there are free slots).
-    pub(super) fn pad_rest(&mut self, until_s: f64) {
+    pub(crate) fn pad_rest(&mut self, until_s: f64) {
         while self.queued_s < until_s && self.feeder.free_slots() > 0 {
             let Some(p) = self.rest_piece(REST_PIECE_S) else {
                 return;
@@ -89,7 +89,7 @@ impl Ring {
     }
 
     /// Queues the end of the program; false when the ring is full.
-    pub(super) fn end(&mut self) -> bool {
+    pub(crate) fn end(&mut self) -> bool {
         if !self.ended {
             self.ended = self.feeder.end().is_ok();
         }
@@ -97,33 +97,33 @@ impl Ring {
     }
 
     /// Where the motion stands at the end of the queue.
-    pub(super) fn end_position(&self) -> Option<Axes> {
+    pub(crate) fn end_position(&self) -> Option<Axes> {
         self.last.as_ref().map(|p| p.sample(p.t1_s).position)
     }
 }
 
 /// A planner, the ring it fills, and its journal (see the module docs).
-pub(super) struct Timeline {
-    pub(super) planner: Planner,
+pub(crate) struct Timeline {
+    pub(crate) planner: Planner,
     /// Log position given to the planner.
-    pub(super) consumed: u64,
-    pub(super) calls: VecDeque<Call>,
+    pub(crate) consumed: u64,
+    pub(crate) calls: VecDeque<Call>,
     /// Index of `calls[0]`.
-    pub(super) calls_base: u64,
+    pub(crate) calls_base: u64,
     /// Never empty: the oldest is where a replay can start.
-    pub(super) snapshots: VecDeque<Snapshot>,
-    pub(super) ring: Ring,
+    pub(crate) snapshots: VecDeque<Snapshot>,
+    pub(crate) ring: Ring,
     /// The planner's last call returned no piece.
-    pub(super) drained: bool,
+    pub(crate) drained: bool,
     /// It did, and the planner is not done: the ring is padded at rest.
-    pub(super) resting: bool,
+    pub(crate) resting: bool,
     /// Planning time (inputs and calls) since the last snapshot.
-    pub(super) work: Duration,
+    pub(crate) work: Duration,
 }
 
 impl Timeline {
     /// A timeline whose planner starts here (`call` is the index of its next call).
-    pub(super) fn new(planner: Planner, consumed: u64, call: u64, ring: Ring) -> Timeline {
+    pub(crate) fn new(planner: Planner, consumed: u64, call: u64, ring: Ring) -> Timeline {
         let at_s = ring.queued_s;
         Timeline {
             snapshots: VecDeque::from([Snapshot {
@@ -143,12 +143,12 @@ impl Timeline {
         }
     }
 
-    pub(super) fn next_call(&self) -> u64 {
+    pub(crate) fn next_call(&self) -> u64 {
         self.calls_base + self.calls.len() as u64
     }
 
     /// The planner's next piece, journaled; a snapshot follows when one is due.
-    pub(super) fn call(&mut self, earliest_s: Option<f64>) -> Option<Piece> {
+    pub(crate) fn call(&mut self, earliest_s: Option<f64>) -> Option<Piece> {
         if let Some(e) = earliest_s {
             self.planner.set_earliest_start(e);
         }
@@ -179,7 +179,7 @@ impl Timeline {
 
     /// Gives the planner the logged inputs it wants and `log` (whose first entry is input
     /// `log_base`) has; the error of the first one it refuses.
-    pub(super) fn take_from(&mut self, log: &VecDeque<Logged>, log_base: u64) -> Option<PlanError> {
+    pub(crate) fn take_from(&mut self, log: &VecDeque<Logged>, log_base: u64) -> Option<PlanError> {
         let started = Instant::now();
         let mut error = None;
         while self.planner.wants_input() && self.consumed < log_base + log.len() as u64 {
@@ -194,7 +194,7 @@ impl Timeline {
     }
 
     /// Plans and queues the next piece; when there is none, the timeline rests.
-    pub(super) fn step(&mut self, earliest_s: Option<f64>) {
+    pub(crate) fn step(&mut self, earliest_s: Option<f64>) {
         match self.call(earliest_s) {
             Some(p) => self.ring.push(p, false),
             None => self.resting = !self.planner.done(),
@@ -203,7 +203,7 @@ impl Timeline {
 
     /// Starts the journal afresh from the planner as it is (after a change the journal does
     /// not record).
-    pub(super) fn restart_journal(&mut self) {
+    pub(crate) fn restart_journal(&mut self) {
         let call = self.next_call();
         self.calls.clear();
         self.calls_base = call;
@@ -218,7 +218,7 @@ impl Timeline {
     }
 
     /// Drops the snapshots (and calls) no cut after `present_s` can start from.
-    pub(super) fn prune(&mut self, present_s: f64) {
+    pub(crate) fn prune(&mut self, present_s: f64) {
         while self.snapshots.len() >= 2 && self.snapshots[1].at_s <= present_s {
             self.snapshots.pop_front();
         }
