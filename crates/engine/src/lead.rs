@@ -132,14 +132,54 @@ pub fn first_cycle_at(t_s: f64, period_s: f64) -> u64 {
 }
 
 /// A planner replayed from a snapshot along the journal.
-struct Replay {
-    planner: Planner,
+pub(crate) struct Replay {
+    pub(crate) planner: Planner,
     /// Log position given to it.
-    consumed: u64,
+    pub(crate) consumed: u64,
     /// Index of the next call to replay.
-    call: u64,
+    pub(crate) call: u64,
     /// The piece the last replayed call returned.
-    last: Option<Piece>,
+    pub(crate) last: Option<Piece>,
+}
+
+impl Replay {
+    /// A replay starting where `snap` was taken.
+    pub(crate) fn from_snapshot(snap: &Snapshot) -> Replay {
+        Replay {
+            planner: snap.planner.clone(),
+            consumed: snap.consumed,
+            call: snap.call,
+            last: None,
+        }
+    }
+
+    /// Replays the journaled calls of `line` up to call `through` (included), giving the
+    /// planner the inputs of `log` (whose first entry is input `log_base`) each call had
+    /// been given; returns the calls replayed.
+    pub(crate) fn run_through(
+        &mut self,
+        line: &Timeline,
+        log: &VecDeque<Logged>,
+        log_base: u64,
+        through: u64,
+    ) -> u64 {
+        let from = self.call;
+        while self.call <= through {
+            let call = line.calls[(self.call - line.calls_base) as usize];
+            while self.consumed < call.inputs {
+                let item = &log[(self.consumed - log_base) as usize];
+                // The live planner met (and reported) the same errors.
+                let _ = apply(&mut self.planner, item);
+                self.consumed += 1;
+            }
+            if let Some(e) = call.earliest_s {
+                self.planner.set_earliest_start(e);
+            }
+            self.last = self.planner.next_piece();
+            self.call += 1;
+        }
+        self.call - from
+    }
 }
 
 /// When a control acts.
@@ -151,6 +191,18 @@ pub struct Effect {
     pub cycle: u64,
     /// Its time, s.
     pub t_s: f64,
+    /// The piece boundary the queued motion was cut at, s: the setpoints of the cycles
+    /// before the first at or after it are the queued ones. `None` when the live planner
+    /// took the control (less than the cut margin was queued).
+    pub cut_s: Option<f64>,
+}
+
+/// A cut whose tail took over.
+struct Cut {
+    /// The boundary, s.
+    cut_s: f64,
+    /// Where the control takes effect, s.
+    effect_s: f64,
 }
 
 /// What the last cut did, for status: how deep the queue was once it was handed over.
@@ -171,10 +223,10 @@ pub struct CutStats {
 
 /// The running program's planning: the live timeline, the input log, the tail switch.
 pub struct Lead {
-    line: Timeline,
-    log: VecDeque<Logged>,
+    pub(crate) line: Timeline,
+    pub(crate) log: VecDeque<Logged>,
     /// Log position of `log[0]`.
-    log_base: u64,
+    pub(crate) log_base: u64,
     port: TailPort,
     /// Rings replaced by a tail, kept (their used pieces reclaimed) until the loop hands
     /// their samplers back.
@@ -460,12 +512,13 @@ impl Lead {
             let Some(effect) = self.try_cut(t_min, &control, &mut replay) else {
                 break;
             };
-            if let Some(t_s) = effect {
+            if let Some(cut) = effect {
                 self.cut_stats.control_us = started.elapsed().as_micros() as u64;
                 return Effect {
                     request_cycle,
-                    cycle: first_cycle_at(t_s, self.period_s),
-                    t_s,
+                    cycle: first_cycle_at(cut.effect_s, self.period_s),
+                    t_s: cut.effect_s,
+                    cut_s: Some(cut.cut_s),
                 };
             }
         }
@@ -480,19 +533,20 @@ impl Lead {
             request_cycle,
             cycle: first_cycle_at(t_s, self.period_s),
             t_s,
+            cut_s: None,
         }
     }
 
     /// One cut at the first boundary at or after `t_min_s`: `None` when there is no such
-    /// boundary, `Some(None)` when the loop passed it, `Some(Some(t))` when the control acts
-    /// from time `t`. `replay` carries the replayed planner from one attempt to the next, so
+    /// boundary, `Some(None)` when the loop passed it, `Some(Some(cut))` when the tail took
+    /// over. `replay` carries the replayed planner from one attempt to the next, so
     /// that a retry replays only the calls since the boundary the loop passed.
     fn try_cut(
         &mut self,
         t_min_s: f64,
         control: &impl Fn(&mut Planner),
         replay: &mut Option<Replay>,
-    ) -> Option<Option<f64>> {
+    ) -> Option<Option<Cut>> {
         let line = &self.line;
         let b = line
             .calls
@@ -501,30 +555,9 @@ impl Lead {
             + line.calls_base;
         let mut r = match replay.take() {
             Some(r) if r.call <= b + 1 && r.call >= line.calls_base => r,
-            _ => {
-                let snap = line.snapshots.iter().rev().find(|s| s.call <= b)?;
-                Replay {
-                    planner: snap.planner.clone(),
-                    consumed: snap.consumed,
-                    call: snap.call,
-                    last: None,
-                }
-            }
+            _ => Replay::from_snapshot(line.snapshots.iter().rev().find(|s| s.call <= b)?),
         };
-        while r.call <= b {
-            self.cut_stats.replayed_calls += 1;
-            let call = line.calls[(r.call - line.calls_base) as usize];
-            while r.consumed < call.inputs {
-                let item = &self.log[(r.consumed - self.log_base) as usize];
-                let _ = apply(&mut r.planner, item);
-                r.consumed += 1;
-            }
-            if let Some(e) = call.earliest_s {
-                r.planner.set_earliest_start(e);
-            }
-            r.last = r.planner.next_piece();
-            r.call += 1;
-        }
+        self.cut_stats.replayed_calls += r.run_through(line, &self.log, self.log_base, b);
         let boundary = r.last.clone()?;
         debug_assert_eq!(
             Some(boundary.t1_s),
@@ -540,7 +573,10 @@ impl Lead {
         self.prefill(&mut tail, t_cut);
         let k_cut = first_cycle_at(t_cut, self.period_s);
         if self.offer(tail, sampler, k_cut) {
-            return Some(Some(t_effect));
+            return Some(Some(Cut {
+                cut_s: t_cut,
+                effect_s: t_effect,
+            }));
         }
         *replay = Some(r);
         Some(None)

@@ -25,6 +25,8 @@ pub mod publish;
 pub mod report;
 mod rt;
 mod switch;
+#[cfg(test)]
+mod tests;
 mod timeline;
 
 pub use lead::{CUT_MARGIN_S, CutStats, Effect};

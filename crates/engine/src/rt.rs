@@ -50,6 +50,15 @@ pub struct Live {
     timing: LiveTiming,
 }
 
+#[cfg(test)]
+impl Live {
+    /// Publishes the loop's cycle count as the real-time thread's hook does (tests drive the
+    /// loop by hand).
+    pub(crate) fn set_cycles(&self, cycles: u64) {
+        self.cycles.store(cycles, Ordering::Relaxed);
+    }
+}
+
 /// The running loop's statistics, kept as the runner keeps its [`Stats`].
 #[derive(Debug, Default)]
 struct LiveTiming {
