@@ -217,7 +217,7 @@ pub struct CutStats {
     pub control_us: u64,
     /// Motion queued ahead of the loop's present when the last cut's tail was accepted, s.
     pub handover_ahead_s: f64,
-    /// Motion queued ahead once the tail was planned on after it ([`Lead::refill`]), s.
+    /// Motion queued ahead once the tail was planned on after it (to the usual depth), s.
     pub refilled_ahead_s: f64,
 }
 

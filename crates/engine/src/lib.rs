@@ -9,7 +9,7 @@
 //! ```
 //!
 //! - [`Engine`]: the handle: programs ([`Job`]) and control requests ([`Control`]);
-//! - `motion`: the planner thread; `rt`: the real-time thread and `Live`, what the two
+//! - `api`: requests and answers; `motion`: the planner thread; `rt`: the real-time thread and `Live`, what the two
 //!   share; [`publish`]: the real-time thread owning a publisher and its sink (also used by
 //!   `contour run`);
 //! - `lead`: the motion queued ahead of the loop, and how a control request cuts it
@@ -19,6 +19,7 @@
 
 #![forbid(unsafe_code)]
 
+mod api;
 mod lead;
 mod motion;
 pub mod publish;
@@ -29,17 +30,15 @@ mod switch;
 mod tests;
 mod timeline;
 
+pub use api::{Control, ControlError, Job, JobEvent, Msg, Reply, Setup, StartError};
 pub use lead::{CUT_MARGIN_S, CutStats, Effect};
-pub use motion::{
-    Control, ControlError, Job, JobEvent, LEAD_MIN_S, LEAD_TARGET_S, Msg, PLANNER_PRIORITY, Reply,
-    START_STALL, Setup,
-};
+pub use motion::{LEAD_MIN_S, LEAD_TARGET_S, PLANNER_PRIORITY, START_STALL};
 pub use report::{
     Outcome, ProgramDiagnostic, ProgramReport, Received, State, Status, StreamEnd, Timing,
 };
 use rt::Live;
 
-use motion::Request;
+use api::Request;
 use std::sync::Arc;
 use std::sync::mpsc::{self, Sender};
 
@@ -68,10 +67,14 @@ impl Engine {
     /// machine) or a thread cannot start. `on_terminate` runs on the motion thread once a
     /// termination request (SIGTERM, SIGINT) has aborted the running program; the thread
     /// ends after it.
-    pub fn start(setup: Setup, on_terminate: Box<dyn FnOnce() + Send>) -> Result<Engine, String> {
+    pub fn start(
+        setup: Setup,
+        on_terminate: Box<dyn FnOnce() + Send>,
+    ) -> Result<Engine, StartError> {
         let live = Arc::new(Live::default());
         let period_ns = u64::from(setup.period_us) * 1000;
-        let rt = rt::spawn(setup.service.clone(), period_ns, live.clone())?;
+        let rt = rt::spawn(setup.service.clone(), period_ns, live.clone())
+            .map_err(StartError::RealTime)?;
         let requests = motion::spawn(setup, rt, live, on_terminate)?;
         Ok(Engine { requests })
     }

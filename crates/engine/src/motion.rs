@@ -28,7 +28,8 @@
 //!    cycle from which the control acts. A consumer that disappears (killed) is a fault that
 //!    holds the program until a consumer is back and the program is resumed.
 
-use crate::lead::{CUT_MARGIN_S, Effect, Lead, Logged, first_cycle_at};
+use crate::api::{Control, ControlError, Job, JobEvent, Msg, Reply, Request, Setup, StartError};
+use crate::lead::{CUT_MARGIN_S, Lead, Logged, first_cycle_at};
 use crate::report::{
     Outcome, ProgramDiagnostic, ProgramReport, Received, State, Status, StreamEnd, Timing,
 };
@@ -36,9 +37,7 @@ use crate::rt::{Live, LoopThread, Phase, RtDone, RtJob};
 use crate::switch::TailSource;
 use contour_gcode::command::Axes;
 use contour_ipc::{IpcConfig, PeerMonitor};
-use contour_plan::ceiling::MachineLimits;
 use contour_plan::lookahead::Planner;
-use contour_plan::offline::Input;
 use std::collections::VecDeque;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -56,127 +55,6 @@ pub const START_STALL: Duration = Duration::from_millis(100);
 pub const PLANNER_PRIORITY: i32 = 40;
 /// How often the consumer is checked for (dead-node cleanup included).
 const CONSUMER_CHECK: Duration = Duration::from_millis(20);
-
-/// A request to the motion thread.
-pub(crate) enum Request {
-    /// A program to run after those before it.
-    Program(Job),
-    /// A control request and where its reply goes.
-    Control(Control, Sender<Result<Reply, ControlError>>),
-}
-
-/// A control request.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Control {
-    /// Feed override, percent.
-    Override(f64),
-    /// Feed hold.
-    Hold,
-    /// Continue after a hold.
-    Resume,
-    /// Controlled stop, dropping the rest of the program.
-    Abort,
-    /// The engine's state.
-    Status,
-    /// A simulated input takes `value` from now on (for the running program at its
-    /// present, for later programs from their start).
-    Input {
-        /// Which input.
-        input: contour_gcode::command::Input,
-        /// Its value.
-        value: f64,
-    },
-}
-
-/// The answer to a control request.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Reply {
-    /// The control is in force; `effect` tells when it acts on the running program (`None`
-    /// when no program runs: it holds for the programs that follow).
-    Applied {
-        /// The control.
-        control: Control,
-        /// When it acts.
-        effect: Option<Effect>,
-    },
-    /// A hold while held already: nothing changed.
-    AlreadyHeld,
-    /// The engine's state.
-    Status(Box<Status>),
-}
-
-/// A control request refused.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ControlError {
-    /// No program is running.
-    Idle,
-    /// A resume, and the program is not held.
-    NotHeld,
-    /// A resume, and no consumer is subscribed.
-    NoConsumer,
-    /// The motion thread is gone.
-    Gone,
-}
-
-impl std::fmt::Display for ControlError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            ControlError::Idle => "no program is running",
-            ControlError::NotHeld => "the program is not held",
-            ControlError::NoConsumer => {
-                "no consumer is subscribed: start the axis process, then resume"
-            }
-            ControlError::Gone => "the motion thread is gone",
-        })
-    }
-}
-
-/// A program as the motion thread sees it.
-pub struct Job {
-    /// Its name.
-    pub name: String,
-    /// Where the session learns its queue position and when to start.
-    pub events: Sender<JobEvent>,
-    /// The planner inputs, then [`Msg::End`].
-    pub inputs: Receiver<Msg>,
-    /// The completion report.
-    pub done: Sender<ProgramReport>,
-}
-
-/// What the motion thread tells a program's session.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum JobEvent {
-    /// Accepted; this many programs run or wait before it.
-    Queued(usize),
-    /// Its turn: the machine stands at this position (machine coordinates, mm/degrees).
-    Go(Axes),
-}
-
-/// What a session sends for its program.
-#[allow(clippy::large_enum_variant)] // inputs are the stream; boxing them would cost more
-pub enum Msg {
-    /// The next planner input.
-    Input(Input),
-    /// The stream is over.
-    End(Received),
-}
-
-/// The daemon's machine as the motion thread plans for it.
-#[derive(Debug, Clone)]
-pub struct Setup {
-    /// Limits, dynamics, period and chord tolerance.
-    pub limits: MachineLimits,
-    /// Lookahead depth, segments.
-    pub window_blocks: usize,
-    /// Interpolation period, µs.
-    pub period_us: u32,
-    /// iceoryx2 service (machine) name.
-    pub service: String,
-    /// The simulated inputs M66 waits on (the machine's `[[io.input]]`).
-    pub inputs: Arc<contour_plan::io::Inputs>,
-    /// Where the engine's log lines go (programs started and ended, faults).
-    pub log: fn(&str),
-}
 
 /// The running program.
 struct Active {
@@ -228,7 +106,7 @@ pub(crate) fn spawn(
     rt: LoopThread,
     live: Arc<Live>,
     on_terminate: Box<dyn FnOnce() + Send>,
-) -> Result<Sender<Request>, String> {
+) -> Result<Sender<Request>, StartError> {
     let (tx, requests) = mpsc::channel();
     let (ready_tx, ready) = mpsc::channel::<Result<(), String>>();
     std::thread::Builder::new()
@@ -267,10 +145,11 @@ pub(crate) fn spawn(
             }
             .run();
         })
-        .map_err(|e| format!("cannot start the motion thread: {e}"))?;
+        .map_err(StartError::MotionThread)?;
     ready
         .recv()
-        .map_err(|_| "the motion thread ended at start-up".to_owned())??;
+        .map_err(|_| StartError::MotionEnded)?
+        .map_err(StartError::Monitor)?;
     Ok(tx)
 }
 

@@ -7,7 +7,7 @@
 //! hook share what status needs through [`Live`] (cycle, line, speed, position, and the
 //! running timing statistics), with atomic stores only: the loop takes no lock.
 
-use crate::publish::{PublisherSink, spawn_rt_thread};
+use crate::publish::{PublisherSink, RtSpawnError, spawn_rt_thread};
 use crate::report::Timing;
 use crate::switch::TailSource;
 use contour_interp::{
@@ -287,7 +287,7 @@ fn bump(a: &AtomicU64) {
 
 /// Starts the real-time thread publishing on `service`; fails when the publisher cannot be
 /// created (for instance when another process publishes for this machine).
-pub fn spawn(service: String, period_ns: u64, live: Arc<Live>) -> Result<LoopThread, String> {
+pub fn spawn(service: String, period_ns: u64, live: Arc<Live>) -> Result<LoopThread, RtSpawnError> {
     let (jobs_tx, jobs) = mpsc::channel::<RtJob>();
     let (done, done_rx) = mpsc::channel::<RtDone>();
     spawn_rt_thread(service, period_ns, move |out| {
@@ -303,8 +303,7 @@ pub fn spawn(service: String, period_ns: u64, live: Arc<Live>) -> Result<LoopThr
                 break;
             }
         }
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     Ok(LoopThread {
         jobs: jobs_tx,
         done: done_rx,

@@ -86,8 +86,9 @@ fn start(args: &DaemonArgs) -> Result<(), String> {
         eprintln!("contour daemon: terminated");
         std::process::exit(0);
     });
-    let engine = Engine::start(setup, on_terminate).inspect_err(|_| {
+    let engine = Engine::start(setup, on_terminate).map_err(|e| {
         let _ = std::fs::remove_file(&path);
+        e.to_string()
     })?;
     eprintln!(
         "contour daemon: listening on {} (machine {}, service {service}, {} us)",

@@ -305,19 +305,24 @@ pub(super) fn assert_verified(p: &Program, positions: &[[f64; 6]], ends: bool, w
 /// repeated or skipped setpoint while moving breaks it).
 pub(super) fn assert_continuous(p: &Program, positions: &[[f64; 6]], what: &str) {
     let (l, t) = (p.limits(), p.period_s());
-    for k in 1..positions.len() {
-        for i in 0..6 {
-            let step = positions[k][i] - positions[k - 1][i];
+    let steps: Vec<[f64; 6]> = positions
+        .windows(2)
+        .map(|w| std::array::from_fn(|i| w[1][i] - w[0][i]))
+        .collect();
+    for (k, step) in steps.iter().enumerate() {
+        let before = k.checked_sub(1).map(|b| steps[b]);
+        for (i, &d) in step.iter().enumerate() {
             assert!(
-                step.abs() <= l.velocity[i] * t * (1.0 + 1e-6) + 1e-12,
-                "{what}: axis {i} jumps {step} mm at cycle {k}"
+                d.abs() <= l.velocity[i] * t * (1.0 + 1e-6) + 1e-12,
+                "{what}: axis {i} jumps {d} mm at cycle {}",
+                k + 1
             );
-            if k >= 2 {
-                let before = positions[k - 1][i] - positions[k - 2][i];
-                let change = step - before;
+            if let Some(b) = before {
+                let change = d - b[i];
                 assert!(
                     change.abs() <= l.acceleration[i] * t * t * (1.0 + 1e-6) + 1e-12,
-                    "{what}: axis {i} step changes by {change} mm at cycle {k}"
+                    "{what}: axis {i} step changes by {change} mm at cycle {}",
+                    k + 1
                 );
             }
         }
