@@ -6,6 +6,7 @@
 //! request gets a reply line `OK ...` or `ERR <code> <message>`; `PROGRAM` gets two: `OK
 //! queued <position>` at once, and the completion report when the program has run.
 
+use contour_engine::Control;
 use contour_gcode::Dialect;
 use contour_gcode::command::Input;
 
@@ -28,23 +29,9 @@ pub enum Request {
         /// Dialect; detected from the first 64 KiB when `None`.
         dialect: Option<Dialect>,
     },
-    /// Feed override, percent (0 to 200).
-    Override(f64),
-    /// Feed hold.
-    Hold,
-    /// Continue after a hold.
-    Resume,
-    /// Controlled stop; the rest of the running program is dropped.
-    Abort,
-    /// The daemon's state as JSON.
-    Status,
-    /// A simulated input M66 waits on takes a value from now on.
-    Input {
-        /// `D<n>` digital, `A<n>` analog.
-        input: Input,
-        /// The value (digital: 0 or 1).
-        value: f64,
-    },
+    /// A control request for the engine (an override in percent, 0 to 200; an input's value:
+    /// 0 or 1 for a digital input).
+    Control(Control),
 }
 
 /// A refused request: an error code and a message, sent as `ERR <code> <message>`.
@@ -86,16 +73,16 @@ pub fn parse(line: &str) -> Result<Request, Refusal> {
     match verb.to_ascii_uppercase().as_str() {
         "PROGRAM" => program(&args),
         "OVERRIDE" => match args.as_slice() {
-            [value] => override_percent(value).map(Request::Override),
+            [value] => override_percent(value).map(|p| Request::Control(Control::Override(p))),
             _ => Err(Refusal::new(
                 "malformed",
                 "usage: OVERRIDE <percent 0..200>",
             )),
         },
-        "HOLD" => no_args(Request::Hold),
-        "RESUME" => no_args(Request::Resume),
-        "ABORT" => no_args(Request::Abort),
-        "STATUS" => no_args(Request::Status),
+        "HOLD" => no_args(Request::Control(Control::Hold)),
+        "RESUME" => no_args(Request::Control(Control::Resume)),
+        "ABORT" => no_args(Request::Control(Control::Abort)),
+        "STATUS" => no_args(Request::Control(Control::Status)),
         "INPUT" => input(&args),
         _ => Err(Refusal::new(
             "unknown-command",
@@ -133,7 +120,7 @@ fn input(args: &[&str]) -> Result<Request, Refusal> {
             "an input value is finite, and 0 or 1 for a digital input",
         ));
     }
-    Ok(Request::Input { input, value })
+    Ok(Request::Control(Control::Input { input, value }))
 }
 
 fn program(args: &[&str]) -> Result<Request, Refusal> {
@@ -233,22 +220,25 @@ mod tests {
 
     #[test]
     fn requests_parse_case_insensitively() {
-        assert_eq!(parse("status"), Ok(Request::Status));
-        assert_eq!(parse("  HOLD "), Ok(Request::Hold));
-        assert_eq!(parse("override 50"), Ok(Request::Override(50.0)));
+        assert_eq!(parse("status"), Ok(Request::Control(Control::Status)));
+        assert_eq!(parse("  HOLD "), Ok(Request::Control(Control::Hold)));
+        assert_eq!(
+            parse("override 50"),
+            Ok(Request::Control(Control::Override(50.0)))
+        );
         assert_eq!(
             parse("INPUT D3 1"),
-            Ok(Request::Input {
+            Ok(Request::Control(Control::Input {
                 input: Input::Digital(3),
                 value: 1.0
-            })
+            }))
         );
         assert_eq!(
             parse("input a0 -2.5"),
-            Ok(Request::Input {
+            Ok(Request::Control(Control::Input {
                 input: Input::Analog(0),
                 value: -2.5
-            })
+            }))
         );
         for bad in [
             "INPUT D3 2",
@@ -259,8 +249,14 @@ mod tests {
         ] {
             assert!(parse(bad).is_err(), "{bad}");
         }
-        assert_eq!(parse("OVERRIDE 200"), Ok(Request::Override(200.0)));
-        assert_eq!(parse("OVERRIDE 0.5"), Ok(Request::Override(0.5)));
+        assert_eq!(
+            parse("OVERRIDE 200"),
+            Ok(Request::Control(Control::Override(200.0)))
+        );
+        assert_eq!(
+            parse("OVERRIDE 0.5"),
+            Ok(Request::Control(Control::Override(0.5)))
+        );
         assert_eq!(
             parse("PROGRAM part-1 fanuc"),
             Ok(Request::Program {

@@ -58,14 +58,7 @@ pub fn serve<S: Read + Write>(stream: S, mut out: impl Write, ctx: &Context) {
                         Err(_) => return,
                     }
                 }
-                Ok(protocol::Request::Override(p)) => control(ctx, Control::Override(p)),
-                Ok(protocol::Request::Hold) => control(ctx, Control::Hold),
-                Ok(protocol::Request::Resume) => control(ctx, Control::Resume),
-                Ok(protocol::Request::Abort) => control(ctx, Control::Abort),
-                Ok(protocol::Request::Status) => control(ctx, Control::Status),
-                Ok(protocol::Request::Input { input, value }) => {
-                    control(ctx, Control::Input { input, value })
-                }
+                Ok(protocol::Request::Control(c)) => control(ctx, c),
             },
         };
         if out.write_all(reply.as_bytes()).is_err() {
