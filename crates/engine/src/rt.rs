@@ -168,7 +168,7 @@ impl Live {
         }
     }
 
-    fn set_phase(&self, p: Phase) {
+    pub(crate) fn set_phase(&self, p: Phase) {
         self.phase.store(p as u8, Ordering::Relaxed);
     }
 }
@@ -235,12 +235,23 @@ impl Sink for LoopSink<'_> {
 }
 
 /// Counts the published cycles for the planner's lead, and keeps the live statistics.
-struct CycleHook<'a> {
+pub(crate) struct CycleHook<'a> {
     live: &'a Live,
     /// The cycle before was late, in the same wake-up.
     behind: bool,
     /// Cycles of the current wake-up.
     burst: u64,
+}
+
+impl<'a> CycleHook<'a> {
+    /// A hook publishing into `live`.
+    pub(crate) fn new(live: &'a Live) -> CycleHook<'a> {
+        CycleHook {
+            live,
+            behind: false,
+            burst: 0,
+        }
+    }
 }
 
 impl contour_interp::Hook for CycleHook<'_> {
@@ -328,11 +339,7 @@ fn run_job(job: RtJob, runner: &mut Runner, sink: &mut LoopSink<'_>) -> RtDone {
     sink.out.errors = 0;
     sink.last = None;
     live.set_phase(Phase::Running);
-    let mut hook = CycleHook {
-        live,
-        behind: false,
-        burst: 0,
-    };
+    let mut hook = CycleHook::new(live);
     let stats = runner.run_with_hook(&mut source, sink, &AtomicBool::new(false), &mut hook);
     sink.out.notify();
     live.set_phase(Phase::Idle);

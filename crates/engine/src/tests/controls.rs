@@ -34,7 +34,7 @@ fn a_hold_brakes_to_rest_within_the_limits_stays_there_and_a_resume_runs_to_the_
         sim.run_to(k);
         let v = sim.out.last().unwrap().sample.speed_mm_s;
         assert!(v > 1.0, "{what}: moving ({v} mm/s)");
-        sim.hold();
+        sim.m.hold();
         sim.run(CYCLES_PER_S);
         let speed = speeds(&sim);
         let rest = (k as usize..speed.len())
@@ -56,14 +56,14 @@ fn a_hold_brakes_to_rest_within_the_limits_stays_there_and_a_resume_runs_to_the_
         );
         let positions = sim.positions();
         assert_verified(&p, &positions, false, &what);
-        let resumed = sim.resume();
+        let resumed = sim.m.resume();
         assert!(
             resumed.cycle >= sim.out.len() as u64,
             "{what}: the resume acts ahead"
         );
         sim.finish(6 * CYCLES_PER_S);
         sim.assert_fed();
-        assert_one_per_cycle(&sim.out);
+        assert_one_per_cycle(sim.out.iter().map(|o| o.k));
         let positions = sim.positions();
         assert_continuous(&p, &positions, &what);
         assert_verified(&p, &positions, true, &what);
@@ -77,10 +77,10 @@ fn an_abort_stops_the_motion_within_the_limits_and_ends_the_program_there() {
     let mut sim = Sim::start(&p);
     sim.run_to(k);
     let v = sim.out.last().unwrap().sample.speed_mm_s;
-    let e = sim.abort();
+    let e = sim.m.abort();
     sim.finish(2 * CYCLES_PER_S);
     sim.assert_fed();
-    assert_one_per_cycle(&sim.out);
+    assert_one_per_cycle(sim.out.iter().map(|o| o.k));
     let speed = speeds(&sim);
     let rest = (k as usize..speed.len())
         .find(|&i| speed[i] == 0.0)
@@ -117,7 +117,7 @@ fn an_override_scales_the_feed_from_its_cycle_and_the_tail_takes_over_seamlessly
         (sim.out.last().unwrap().sample.speed_mm_s - 50.0).abs() < 1e-6,
         "cruising"
     );
-    let e = sim.control(half);
+    let e = sim.m.control(half);
     let cut = first_cycle_at(e.cut_s.expect("a cut"), p.period_s()) as usize;
     sim.run(CYCLES_PER_S / 2);
     let speed = speeds(&sim);

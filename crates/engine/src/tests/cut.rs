@@ -3,8 +3,8 @@
 //! and the tail is what a planner taking the control right after that piece plans.
 
 use super::{
-    ControlFn, LINES_AND_ARCS, Sim, assert_continuous, assert_one_per_cycle, program, reference,
-    sampled,
+    ControlFn, LINES_AND_ARCS, Sim, assert_continuous, assert_one_per_cycle, assert_same, program,
+    reference, sampled,
 };
 use crate::CUT_MARGIN_S;
 use crate::lead::first_cycle_at;
@@ -74,7 +74,7 @@ fn a_control_cuts_at_the_first_boundary_past_the_margin_and_keeps_what_was_queue
         let mut sim = Sim::start(&p);
         sim.run_to(k);
         assert_eq!(sim.out.len() as u64, k, "{what}");
-        let e = sim.control(control);
+        let e = sim.m.control(control);
         assert_eq!(e.request_cycle, k, "{what}");
         let cut = e.cut_s.expect("enough is queued to cut");
         let t_min = k as f64 * t + CUT_MARGIN_S;
@@ -89,7 +89,7 @@ fn a_control_cuts_at_the_first_boundary_past_the_margin_and_keeps_what_was_queue
         } else {
             sim.finish(2 * (plain_end / t) as u64);
         }
-        assert_one_per_cycle(&sim.out);
+        assert_one_per_cycle(sim.out.iter().map(|o| o.k));
         sim.assert_fed();
         let got = sim.positions();
         let queued = sampled(&plain, t, got.len());
@@ -111,9 +111,12 @@ fn a_control_cuts_at_the_first_boundary_past_the_margin_and_keeps_what_was_queue
         } else {
             got.len()
         };
-        for i in k_cut..compared {
-            assert_eq!(got[i], expected[i], "{what}: the tail at cycle {i}");
-        }
+        assert_same(
+            &got,
+            &expected,
+            k_cut..compared,
+            &format!("{what}: the tail"),
+        );
         let first_change = (0..got.len()).find(|&i| got[i] != queued[i]);
         if let Some(first) = first_change {
             assert!(

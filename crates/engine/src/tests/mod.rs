@@ -1,16 +1,17 @@
 //! Unit tests of the engine's motion: the lead, its cuts and replays, and the hand-over to
 //! the loop, driven in one thread cycle by cycle (no processes, no sockets, no clock).
 //!
-//! [`Sim`] plays both threads: it plans as the motion thread does (the whole program in the
-//! log from the start, [`LEAD_TARGET_S`] queued ahead of the loop's present) and steps the
-//! loop's [`TailSource`] one cycle at a time, publishing the cycle count as the real-time
-//! hook does. A reference planner ([`reference`]) plans the same inputs with no lead at all,
+//! [`Planning`] plans as the motion thread does (the whole program in the log from the
+//! start, [`LEAD_TARGET_S`] queued ahead of the loop's present); [`Sim`] adds the loop,
+//! stepping its [`TailSource`] one cycle at a time and publishing the cycle count as the
+//! real-time hook does (`threads` runs the real loop beside it instead). A reference planner ([`reference`]) plans the same inputs with no lead at all,
 //! taking a control right after a given piece: what the daemon's setpoints must equal.
 
 mod controls;
 mod cut;
 mod props;
 mod replay;
+mod threads;
 
 use crate::CUT_MARGIN_S;
 use crate::lead::{Effect, Lead, Logged, apply};
@@ -131,20 +132,18 @@ pub(super) fn sampled(pieces: &[Piece], period_s: f64, cycles: usize) -> Vec<[f6
         .collect()
 }
 
-/// The lead and the loop in one thread.
-pub(super) struct Sim {
+/// The motion thread's side: the lead, planned as the motion thread plans it.
+pub(super) struct Planning {
     pub(super) lead: Lead,
-    source: TailSource,
     live: Arc<Live>,
-    /// Every cycle's output, in order.
-    pub(super) out: Vec<Output>,
     held: bool,
     period_s: f64,
 }
 
-impl Sim {
-    /// The program's lead, planned [`LEAD_TARGET_S`] ahead before the loop starts.
-    pub(super) fn start(p: &Program) -> Sim {
+impl Planning {
+    /// The program's lead, planned [`LEAD_TARGET_S`] ahead before the loop starts, and what
+    /// the loop samples.
+    pub(super) fn start(p: &Program) -> (Planning, TailSource) {
         let live = Arc::new(Live::default());
         let capacity = (2.0 * LEAD_TARGET_S / p.period_s()).ceil() as usize + 64;
         let (mut lead, source) =
@@ -152,26 +151,24 @@ impl Sim {
         for item in &p.log {
             lead.receive(item.clone());
         }
-        let mut sim = Sim {
+        let mut planning = Planning {
             lead,
-            source,
             live,
-            out: Vec::new(),
             held: false,
             period_s: p.period_s(),
         };
-        sim.plan(false);
-        sim
+        planning.plan(false);
+        (planning, source)
     }
 
     /// The loop's present, s.
     fn present_s(&self) -> f64 {
-        self.out.len() as f64 * self.period_s
+        self.live.cycles() as f64 * self.period_s
     }
 
     /// One planning round of the motion thread: tops the queue up to [`LEAD_TARGET_S`]
     /// ahead, restarts from rest when not held, queues the end once the motion is over.
-    fn plan(&mut self, rt_started: bool) {
+    pub(super) fn plan(&mut self, rt_started: bool) {
         self.lead.reclaim();
         loop {
             let ahead = self.lead.queued_s() - self.present_s();
@@ -203,44 +200,6 @@ impl Sim {
         }
     }
 
-    /// Runs the loop for `cycles` cycles, planning between rounds.
-    pub(super) fn run(&mut self, cycles: u64) {
-        for _ in 0..cycles.div_ceil(CYCLES_PER_ROUND) {
-            if self.ended() {
-                return;
-            }
-            for _ in 0..CYCLES_PER_ROUND {
-                let k = self.out.len() as u64;
-                self.out.push(self.source.step(k));
-                self.live.set_cycles(k + 1);
-            }
-            self.plan(true);
-        }
-    }
-
-    /// Runs the loop until cycle `k` is next (or the program has ended).
-    pub(super) fn run_to(&mut self, k: u64) {
-        let now = self.out.len() as u64;
-        let rounds = k.saturating_sub(now) / CYCLES_PER_ROUND;
-        self.run(rounds * CYCLES_PER_ROUND);
-        while (self.out.len() as u64) < k && !self.ended() {
-            let k = self.out.len() as u64;
-            self.out.push(self.source.step(k));
-            self.live.set_cycles(k + 1);
-        }
-    }
-
-    /// Runs the loop to the end of the program (at most `max_cycles` cycles).
-    pub(super) fn finish(&mut self, max_cycles: u64) {
-        self.run(max_cycles);
-        assert!(self.ended(), "the program ended within {max_cycles} cycles");
-    }
-
-    /// The loop has published the end of the program.
-    pub(super) fn ended(&self) -> bool {
-        self.out.last().is_some_and(|o| o.flags & FLAG_END != 0)
-    }
-
     /// A control request now, answered as the motion thread answers it (the tail planned on
     /// to the usual depth at once).
     pub(super) fn control(&mut self, control: impl Fn(&mut Planner)) -> Effect {
@@ -269,6 +228,67 @@ impl Sim {
         self.held = false;
         self.control(Planner::abort)
     }
+}
+
+/// The lead and the loop in one thread: the loop steps by hand, with no clock.
+pub(super) struct Sim {
+    pub(super) m: Planning,
+    source: TailSource,
+    /// Every cycle's output, in order.
+    pub(super) out: Vec<Output>,
+}
+
+impl Sim {
+    /// The program's lead, planned [`LEAD_TARGET_S`] ahead before the loop starts.
+    pub(super) fn start(p: &Program) -> Sim {
+        let (m, source) = Planning::start(p);
+        Sim {
+            m,
+            source,
+            out: Vec::new(),
+        }
+    }
+
+    /// The loop's next cycle, stepped and published as the real-time hook publishes it.
+    fn step(&mut self) {
+        let k = self.out.len() as u64;
+        self.out.push(self.source.step(k));
+        self.m.live.set_cycles(k + 1);
+    }
+
+    /// Runs the loop for `cycles` cycles, planning between rounds.
+    pub(super) fn run(&mut self, cycles: u64) {
+        for _ in 0..cycles.div_ceil(CYCLES_PER_ROUND) {
+            if self.ended() {
+                return;
+            }
+            for _ in 0..CYCLES_PER_ROUND {
+                self.step();
+            }
+            self.m.plan(true);
+        }
+    }
+
+    /// Runs the loop until cycle `k` is next (or the program has ended).
+    pub(super) fn run_to(&mut self, k: u64) {
+        let now = self.out.len() as u64;
+        let rounds = k.saturating_sub(now) / CYCLES_PER_ROUND;
+        self.run(rounds * CYCLES_PER_ROUND);
+        while (self.out.len() as u64) < k && !self.ended() {
+            self.step();
+        }
+    }
+
+    /// Runs the loop to the end of the program (at most `max_cycles` cycles).
+    pub(super) fn finish(&mut self, max_cycles: u64) {
+        self.run(max_cycles);
+        assert!(self.ended(), "the program ended within {max_cycles} cycles");
+    }
+
+    /// The loop has published the end of the program.
+    pub(super) fn ended(&self) -> bool {
+        self.out.last().is_some_and(|o| o.flags & FLAG_END != 0)
+    }
 
     /// The positions published, one per cycle.
     pub(super) fn positions(&self) -> Vec<[f64; 6]> {
@@ -282,10 +302,26 @@ impl Sim {
     }
 }
 
+/// The published positions of the cycles in `cycles` are `expected`'s, bit for bit (the
+/// first difference is reported).
+pub(super) fn assert_same(
+    got: &[[f64; 6]],
+    expected: &[[f64; 6]],
+    cycles: std::ops::Range<usize>,
+    what: &str,
+) {
+    if let Some(k) = cycles.clone().find(|&k| got[k] != expected[k]) {
+        panic!(
+            "{what}: cycle {k} of {cycles:?} is at {:?}, not {:?}",
+            got[k], expected[k]
+        );
+    }
+}
+
 /// Every cycle `k` was published once, in order.
-pub(super) fn assert_one_per_cycle(out: &[Output]) {
-    for (i, o) in out.iter().enumerate() {
-        assert_eq!(o.k, i as u64, "cycle {i} published as {}", o.k);
+pub(super) fn assert_one_per_cycle(cycles: impl Iterator<Item = u64>) {
+    for (i, k) in cycles.enumerate() {
+        assert_eq!(k, i as u64, "cycle {i} published as {k}");
     }
 }
 

@@ -59,19 +59,19 @@ proptest! {
             }
             match r.kind {
                 Kind::Hold if !held => {
-                    sim.hold();
+                    sim.m.hold();
                     held = true;
                 }
                 Kind::Resume if held => {
-                    sim.resume();
+                    sim.m.resume();
                     held = false;
                 }
                 Kind::Override(percent) => {
                     let factor = f64::from(percent) / 100.0;
-                    sim.control(|p| p.set_override(factor));
+                    sim.m.control(|p| p.set_override(factor));
                 }
                 Kind::Abort => {
-                    sim.abort();
+                    sim.m.abort();
                     aborted = true;
                 }
                 Kind::Hold | Kind::Resume => {}
@@ -79,11 +79,11 @@ proptest! {
         }
         if held {
             sim.run(4_000);
-            sim.resume();
+            sim.m.resume();
         }
         sim.finish(400_000);
         sim.assert_fed();
-        assert_one_per_cycle(&sim.out);
+        assert_one_per_cycle(sim.out.iter().map(|o| o.k));
         let positions = sim.positions();
         let what = format!("{rs:?}");
         assert_continuous(&p, &positions, &what);

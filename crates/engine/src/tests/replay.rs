@@ -29,13 +29,13 @@ fn assert_same_piece(a: &Piece, b: &Piece, what: &str) {
 /// Replays `sim`'s live timeline from each of its snapshots to its last call and compares
 /// every piece with `expected` (indexed by call).
 fn assert_replays(sim: &Sim, expected: &[Piece], what: &str) -> usize {
-    let line = &sim.lead.line;
+    let line = &sim.m.lead.line;
     let mut replayed = 0;
     for snap in &line.snapshots {
         let mut r = Replay::from_snapshot(snap);
         for call in snap.call..line.next_call() {
             assert_eq!(
-                r.run_through(line, &sim.lead.log, sim.lead.log_base, call),
+                r.run_through(line, &sim.m.lead.log, sim.m.lead.log_base, call),
                 1
             );
             let journal = line.calls[(call - line.calls_base) as usize];
@@ -63,7 +63,7 @@ fn a_replay_from_any_snapshot_reproduces_the_journalled_pieces_bit_for_bit() {
     let mut sim = Sim::start(&p);
     sim.run(6_000);
     assert!(
-        sim.lead.line.snapshots.len() >= 3,
+        sim.m.lead.line.snapshots.len() >= 3,
         "snapshots to replay from"
     );
     let replayed = assert_replays(&sim, &plain, "first timeline");
@@ -78,9 +78,9 @@ fn a_tails_replays_reproduce_the_controlled_plan() {
     let p = program(LINES_AND_ARCS);
     let mut sim = Sim::start(&p);
     sim.run(5_000);
-    let cut = sim.control(slower).cut_s.expect("a cut");
+    let cut = sim.m.control(slower).cut_s.expect("a cut");
     sim.run(3_000);
-    assert_eq!(sim.lead.cut_stats().cuts, 1);
+    assert_eq!(sim.m.lead.cut_stats().cuts, 1);
     let controlled = reference(&p, Some((cut, slower)));
     let replayed = assert_replays(&sim, &controlled, "tail");
     assert!(replayed > 100, "{replayed} calls replayed");
