@@ -49,7 +49,7 @@ use crate::rt::{Live, Phase};
 use crate::switch::{TailPort, TailSource, Verdict, tail_switch};
 use crate::timeline::{Call, Ring, Snapshot, Timeline};
 use contour_gcode::command::Axes;
-use contour_interp::{Feeder, Piece, channel};
+use contour_interp::{Piece, channel};
 use contour_plan::lookahead::{PlanError, Planner};
 use contour_plan::offline::Input;
 use contour_plan::path::Segment;
@@ -221,6 +221,13 @@ pub struct CutStats {
     pub refilled_ahead_s: f64,
 }
 
+/// What a timeline replaced by a tail leaves to free: kept only to be dropped later.
+struct Leftover {
+    _planner: Planner,
+    _snapshots: VecDeque<Snapshot>,
+    _calls: VecDeque<Call>,
+}
+
 /// The running program's planning: the live timeline, the input log, the tail switch.
 pub struct Lead {
     pub(crate) line: Timeline,
@@ -230,7 +237,7 @@ pub struct Lead {
     port: TailPort,
     /// Rings replaced by a tail, kept (their used pieces reclaimed) until the loop hands
     /// their samplers back.
-    old: Vec<(u64, Feeder)>,
+    old: Vec<Ring>,
     period_s: f64,
     capacity: usize,
     live: Arc<Live>,
@@ -242,7 +249,7 @@ pub struct Lead {
     /// A tail took over and has not been refilled yet.
     refill_due: bool,
     /// What the timelines replaced by tails left to free (see [`Lead::reclaim`]).
-    dropped: Vec<(Planner, VecDeque<Snapshot>, VecDeque<Call>)>,
+    dropped: Vec<Leftover>,
 }
 
 impl Lead {
@@ -364,12 +371,12 @@ impl Lead {
     pub fn reclaim(&mut self) {
         self.dropped.clear();
         self.line.ring.feeder.reclaim();
-        for (_, f) in &mut self.old {
-            f.reclaim();
+        for ring in &mut self.old {
+            ring.feeder.reclaim();
         }
         while let Some(r) = self.port.retired() {
             drop(r.sampler);
-            self.old.retain(|(e, _)| *e != r.epoch);
+            self.old.retain(|ring| ring.epoch != r.epoch);
         }
         let present = self.present_s();
         self.line.prune(present);
@@ -489,10 +496,14 @@ impl Lead {
             ring,
             ..
         } = std::mem::replace(&mut self.line, tail);
-        self.old.push((ring.epoch, ring.feeder));
+        self.old.push(ring);
         // Dropped by the next reclaim, after the refill: freeing a timeline's planner clones
         // takes a while.
-        self.dropped.push((planner, snapshots, calls));
+        self.dropped.push(Leftover {
+            _planner: planner,
+            _snapshots: snapshots,
+            _calls: calls,
+        });
         self.tried_restart = None;
         self.refill_due = true;
         self.cut_stats.cuts += 1;

@@ -3,8 +3,8 @@
 //! and the tail is what a planner taking the control right after that piece plans.
 
 use super::{
-    ControlFn, LINES_AND_ARCS, Sim, assert_continuous, assert_one_per_cycle, assert_same, program,
-    reference, sampled,
+    ControlAfter, ControlFn, LINES_AND_ARCS, Sim, assert_continuous, assert_one_per_cycle,
+    assert_same, program, reference, sampled,
 };
 use crate::CUT_MARGIN_S;
 use crate::lead::first_cycle_at;
@@ -103,7 +103,13 @@ fn a_control_cuts_at_the_first_boundary_past_the_margin_and_keeps_what_was_queue
             queued[..k_cut],
             "{what}: setpoints before the cut"
         );
-        let expected_pieces = reference(&p, Some((cut, control)));
+        let expected_pieces = reference(
+            &p,
+            Some(ControlAfter {
+                after_s: cut,
+                control,
+            }),
+        );
         let expected = sampled(&expected_pieces, t, got.len());
         let compared = if holds {
             // The reference ends at rest; the lead holds there with pieces at rest.

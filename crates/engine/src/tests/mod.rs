@@ -92,10 +92,19 @@ pub(super) const LINES_AND_ARCS: &str =
 /// A control taken by a planner.
 pub(super) type ControlFn = fn(&mut Planner);
 
+/// A control taken right after the piece that ends at a given time.
+#[derive(Clone, Copy)]
+pub(super) struct ControlAfter {
+    /// End of that piece, s.
+    pub(super) after_s: f64,
+    /// The control.
+    pub(super) control: ControlFn,
+}
+
 /// The pieces of `p` planned with no lead: the planner topped up before each piece as the
-/// lead tops it up, taking `control` right after the piece that ends at `after_s`. Ends
-/// when the planner is done or has nothing to plan (held).
-pub(super) fn reference(p: &Program, control: Option<(f64, ControlFn)>) -> Vec<Piece> {
+/// lead tops it up, taking the `control` when given. Ends when the planner is done or has
+/// nothing to plan (held).
+pub(super) fn reference(p: &Program, control: Option<ControlAfter>) -> Vec<Piece> {
     let mut planner = p.planner();
     let mut given = 0;
     let mut pieces = Vec::new();
@@ -109,10 +118,10 @@ pub(super) fn reference(p: &Program, control: Option<(f64, ControlFn)>) -> Vec<P
         };
         let end = piece.t1_s;
         pieces.push(piece);
-        if let Some((after_s, c)) = control
-            && end == after_s
+        if let Some(c) = control
+            && end == c.after_s
         {
-            c(&mut planner);
+            (c.control)(&mut planner);
         }
     }
 }

@@ -2,7 +2,7 @@
 //! for bit (the planner is deterministic: what a cut relies on), for the program's first
 //! timeline and for a tail's.
 
-use super::{LINES_AND_ARCS, Sim, program, reference};
+use super::{ControlAfter, LINES_AND_ARCS, Sim, program, reference};
 use crate::lead::Replay;
 use contour_interp::Piece;
 use contour_plan::lookahead::Planner;
@@ -81,7 +81,13 @@ fn a_tails_replays_reproduce_the_controlled_plan() {
     let cut = sim.m.control(slower).cut_s.expect("a cut");
     sim.run(3_000);
     assert_eq!(sim.m.lead.cut_stats().cuts, 1);
-    let controlled = reference(&p, Some((cut, slower)));
+    let controlled = reference(
+        &p,
+        Some(ControlAfter {
+            after_s: cut,
+            control: slower,
+        }),
+    );
     let replayed = assert_replays(&sim, &controlled, "tail");
     assert!(replayed > 100, "{replayed} calls replayed");
 }

@@ -6,7 +6,7 @@
 //! published once, and the motion stays continuous and within the limits.
 
 use super::{
-    LINES_AND_ARCS, Planning, assert_continuous, assert_one_per_cycle, assert_same,
+    ControlAfter, LINES_AND_ARCS, Planning, assert_continuous, assert_one_per_cycle, assert_same,
     assert_verified, program, reference, sampled,
 };
 use crate::lead::first_cycle_at;
@@ -83,7 +83,17 @@ fn with_the_loop_running_beside_it_a_cut_hands_over_at_its_cycle_bit_for_bit() {
     assert_same(&got, &queued, 0..k_cut, "before the cut");
     if let Some(cut) = effect.cut_s {
         // The hold follows 0.75 s later: compare the tail up to half way there.
-        let expected = sampled(&reference(&p, Some((cut, slower))), t, got.len());
+        let expected = sampled(
+            &reference(
+                &p,
+                Some(ControlAfter {
+                    after_s: cut,
+                    control: slower,
+                }),
+            ),
+            t,
+            got.len(),
+        );
         let until = k_cut + 3_000;
         assert_same(&got, &expected, k_cut..until, "the tail");
     }
