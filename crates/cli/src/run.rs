@@ -4,9 +4,9 @@
 //! The program is planned completely first (as `contour simulate` plans it) and all pieces
 //! are queued in the interpolator's ring before the loop starts, so the loop never starves.
 //! The loop runs on its own thread (`contour-rt`, SCHED_FIFO and mlockall when permitted),
-//! which also creates the iceoryx2 publisher (its ports are `!Send`). Each cycle `k` is
-//! published as a [`Setpoint`] with `seq = k`, `t_ns = k·T`; the last one carries
-//! [`FLAG_END_OF_PROGRAM`].
+//! which also creates the iceoryx2 publisher (its ports are `!Send`): the daemon's thread,
+//! [`spawn_rt_thread`]. Each cycle `k` is published as a [`contour_ipc::Setpoint`] with
+//! `seq = k`, `t_ns = k·T`; the last one carries [`contour_ipc::FLAG_END_OF_PROGRAM`].
 //!
 //! Test hook: the hidden options `--inject-delay-us N --inject-every K` make the loop sleep
 //! N µs after every K-th cycle (interp's `DelayHook`), forcing overruns and catch-up bursts;
