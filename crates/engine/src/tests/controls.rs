@@ -25,6 +25,25 @@ fn speeds(sim: &Sim) -> Vec<f64> {
     sim.out.iter().map(|o| o.sample.speed_mm_s).collect()
 }
 
+/// The motion, at `v_mm_s` when a control came at cycle `from`, reaches rest within
+/// [`braking_bound_s`] and stays there; returns the first cycle at rest.
+fn assert_brakes_to_rest(p: &Program, sim: &Sim, from: usize, v_mm_s: f64, what: &str) -> usize {
+    let speed = speeds(sim);
+    let rest = (from..speed.len())
+        .find(|&i| speed[i] == 0.0)
+        .unwrap_or_else(|| panic!("{what}: reaches rest"));
+    let took_s = (rest - from) as f64 * p.period_s();
+    assert!(
+        took_s <= braking_bound_s(p, v_mm_s),
+        "{what}: rest after {took_s} s from {v_mm_s} mm/s"
+    );
+    assert!(
+        speed[rest..].iter().all(|&s| s == 0.0),
+        "{what}: stays at rest"
+    );
+    rest
+}
+
 #[test]
 fn a_hold_brakes_to_rest_within_the_limits_stays_there_and_a_resume_runs_to_the_end() {
     let p = program(LINES_AND_ARCS);
@@ -36,19 +55,7 @@ fn a_hold_brakes_to_rest_within_the_limits_stays_there_and_a_resume_runs_to_the_
         assert!(v > 1.0, "{what}: moving ({v} mm/s)");
         sim.m.hold();
         sim.run(CYCLES_PER_S);
-        let speed = speeds(&sim);
-        let rest = (k as usize..speed.len())
-            .find(|&i| speed[i] == 0.0)
-            .expect("the hold reaches rest");
-        let took_s = (rest - k as usize) as f64 * p.period_s();
-        assert!(
-            took_s <= braking_bound_s(&p, v),
-            "{what}: rest after {took_s} s from {v} mm/s"
-        );
-        assert!(
-            speed[rest..].iter().all(|&s| s == 0.0),
-            "{what}: stays at rest"
-        );
+        let rest = assert_brakes_to_rest(&p, &sim, k as usize, v, &what);
         let at_rest = sim.out[rest].sample.position;
         assert!(
             sim.out[rest..].iter().all(|o| o.sample.position == at_rest),
@@ -81,19 +88,7 @@ fn an_abort_stops_the_motion_within_the_limits_and_ends_the_program_there() {
     sim.finish(2 * CYCLES_PER_S);
     sim.assert_fed();
     assert_one_per_cycle(sim.out.iter().map(|o| o.k));
-    let speed = speeds(&sim);
-    let rest = (k as usize..speed.len())
-        .find(|&i| speed[i] == 0.0)
-        .expect("the abort stops the motion");
-    let took_s = (rest - e.request_cycle as usize) as f64 * p.period_s();
-    assert!(
-        took_s <= braking_bound_s(&p, v),
-        "rest after {took_s} s from {v} mm/s"
-    );
-    assert!(
-        speed[rest..].iter().all(|&s| s == 0.0),
-        "no motion after the stop"
-    );
+    assert_brakes_to_rest(&p, &sim, e.request_cycle as usize, v, "abort");
     let end = sim.out.last().unwrap().sample.position;
     let programmed_end = [0.0, 20.0];
     let off = (end[0] - programmed_end[0]).hypot(end[1] - programmed_end[1]);
