@@ -9,9 +9,9 @@
 //! ```
 //!
 //! - [`Engine`]: the handle: programs ([`Job`]) and control requests ([`Control`]);
-//! - `api`: requests and answers; `motion`: the planner thread; `rt`: the real-time thread and `Live`, what the two
-//!   share; [`publish`]: the real-time thread owning a publisher and its sink (also used by
-//!   `contour run`);
+//! - `api`: requests and answers; `motion`: the planner thread; `rt`: the real-time thread
+//!   and `Live`, what the two share; [`publish`]: the real-time thread owning a publisher
+//!   and its sink (also used by `contour run`);
 //! - `lead`: the motion queued ahead of the loop, and how a control request cuts it
 //!   ([`CUT_MARGIN_S`] after the loop's present); `timeline`: a planner with its ring,
 //!   journal and snapshots; `switch`: handing the loop a replacement tail at a cycle;
