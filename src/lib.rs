@@ -17,6 +17,7 @@ pub use contour_gcode as gcode;
 pub use contour_geom as geom;
 pub use contour_interp as interp;
 pub use contour_interp::{Feeder, Sampler, channel};
+pub use contour_kernel::trace;
 pub use contour_kernel::{
     ArcMove, Controls, Cycle, FLAG_END, FLAG_IO, FLAG_STARVED, IoEvent, IoKind, Kernel,
     KernelError, NurbsMove, Output, trace_header, write_trace_row,

@@ -21,7 +21,7 @@ mod input;
 mod kernel;
 mod moves;
 mod shared;
-mod trace;
+pub mod trace;
 
 pub use contour_interp::{FLAG_END, FLAG_IO, FLAG_STARVED, Output};
 pub use contour_plan::Sample;
