@@ -10,12 +10,14 @@
 //! the simulator's path speed in the last bits; every other shared column is identical.
 
 use crate::axis_io::IoLog;
+use crate::program::load_machine;
 use crate::{EXIT_FAILED, EXIT_USAGE};
 use contour_axis_sim::{AxisSim, Report, SimConfig};
 use contour_ipc::{
     AXES, FLAG_END_OF_PROGRAM, FLAG_FAULT, IpcConfig, IpcError, PeerState, Setpoint,
     SetpointSubscriber,
 };
+use contour_kernel::trace::{TraceLayout, TraceRow};
 use contour_machine::Machine;
 use serde_json::{Value, json};
 use std::fs::File;
@@ -24,40 +26,36 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// Options of `contour axis-sim`.
-#[derive(Debug, Clone)]
+#[derive(clap::Args, Debug, Clone)]
 pub struct AxisSimArgs {
-    /// Machine file; the built-in machine when `None`.
+    /// Machine description (TOML); the built-in default machine when left out.
+    #[arg(long)]
     pub machine: Option<PathBuf>,
-    /// Trace CSV to write.
+    /// Write what was received (t,x,y,z[,a,b,c],v,line as `simulate --trace`, then the
+    /// following errors ex,ey,ez[,ea,eb,ec]).
+    #[arg(long)]
     pub trace: Option<PathBuf>,
-    /// Print the summary as one JSON object.
+    /// Print one JSON object on stdout.
+    #[arg(long)]
     pub json: bool,
-    /// Service (machine) name to subscribe to instead of the machine's `name`.
+    /// Service (machine) name to subscribe to instead of the machine's name (tests).
+    #[arg(long, hide = true)]
     pub service_name: Option<String>,
-    /// How long to wait for a publisher, and for the next setpoint once streaming, s.
+    /// How long to wait for the publisher and between setpoints, s.
+    #[arg(long, hide = true, default_value_t = 30.0)]
     pub timeout_s: f64,
-    /// Lateness above which a setpoint counts as late, µs.
+    /// A setpoint arriving this much later than the earliest one (relative to its
+    /// commanded time) counts as late, us.
+    #[arg(long, hide = true, default_value_t = 2000.0)]
     pub late_after_us: f64,
-    /// Programs to receive before exiting (a daemon runs them one after another); one
-    /// summary is printed per program.
+    /// Programs to receive before exiting (from `contour daemon`, which runs them one
+    /// after another); one summary per program.
+    #[arg(long, default_value_t = 1)]
     pub programs: u32,
 }
 
 /// Axis names in setpoint order.
 const NAMES: [&str; AXES] = ["x", "y", "z", "a", "b", "c"];
-
-/// Loads the machine file, or the built-in machine.
-pub(crate) fn load_machine(path: Option<&PathBuf>) -> Result<Machine, String> {
-    match path {
-        Some(p) => Machine::load(p).map_err(|e| e.to_string()),
-        None => Ok(Machine::builtin()),
-    }
-}
-
-/// Whether the machine has rotary axes (the trace then has six position columns).
-pub(crate) fn has_rotary(m: &Machine) -> bool {
-    m.axes.a.is_some() || m.axes.b.is_some() || m.axes.c.is_some()
-}
 
 /// The servo parameters and limits the simulation runs with.
 fn sim_config(m: &Machine, late_after_us: f64) -> SimConfig {
@@ -71,7 +69,7 @@ fn sim_config(m: &Machine, late_after_us: f64) -> SimConfig {
     }
     SimConfig {
         period_s: f64::from(m.interpolator.period_us) * 1e-6,
-        axes: if has_rotary(m) { 6 } else { 3 },
+        axes: if m.has_rotary_axes() { 6 } else { 3 },
         servo: m.servo,
         max_velocity,
         max_acceleration: limits.acceleration,
@@ -139,25 +137,28 @@ fn summary(
     })
 }
 
-/// Writes one trace row.
+/// Writes the trace row of setpoint `sp`, whose following errors are `errors`, into `row`
+/// and then `w`.
 fn trace_row(
     w: &mut impl Write,
+    row: &mut String,
     sp: &Setpoint,
     period_s: f64,
-    axes: usize,
+    layout: TraceLayout,
     errors: &[f64; AXES],
 ) -> std::io::Result<()> {
-    let t = sp.seq as f64 * period_s;
-    let mut row = format!("{t}");
-    for x in &sp.pos[..axes] {
-        row.push_str(&format!(",{x}"));
-    }
-    let v = sp.vel[..axes].iter().map(|v| v * v).sum::<f64>().sqrt();
-    row.push_str(&format!(",{v},{}", sp.line));
-    for e in &errors[..axes] {
-        row.push_str(&format!(",{e}"));
-    }
-    row.push('\n');
+    let axes = layout.axes();
+    let trace_row = TraceRow {
+        t_s: sp.seq as f64 * period_s,
+        position: sp.pos,
+        speed_mm_s: sp.vel[..axes].iter().map(|v| v * v).sum::<f64>().sqrt(),
+        line: sp.line,
+        following_error: *errors,
+    };
+    row.clear();
+    trace_row
+        .write(row, layout)
+        .map_err(std::io::Error::other)?;
     w.write_all(row.as_bytes())
 }
 
@@ -187,22 +188,14 @@ pub fn run(args: &AxisSimArgs) -> u8 {
             return EXIT_USAGE;
         }
     };
-    let axes = config.axes;
-    if let Some(w) = writer.as_mut() {
-        let mut header = String::from("t");
-        for n in &NAMES[..axes] {
-            header.push_str(&format!(",{n}"));
-        }
-        header.push_str(",v,line");
-        for n in &NAMES[..axes] {
-            header.push_str(&format!(",e{n}"));
-        }
-        header.push('\n');
-        if let Err(e) = w.write_all(header.as_bytes()) {
-            eprintln!("contour: trace: {e}");
-            return EXIT_USAGE;
-        }
+    let layout = TraceLayout::new(config.axes == 6, true);
+    if let Some(w) = writer.as_mut()
+        && let Err(e) = w.write_all(layout.header().as_bytes())
+    {
+        eprintln!("contour: trace: {e}");
+        return EXIT_USAGE;
     }
+    let mut row = String::new();
     let timeout = Duration::from_secs_f64(args.timeout_s.max(0.001));
     if !subscriber.wait_for_publisher(timeout) {
         eprintln!(
@@ -239,7 +232,7 @@ pub fn run(args: &AxisSimArgs) -> u8 {
             last_setpoint = Instant::now();
             let errors = sim.receive(&sp, arrival);
             if let Some(w) = writer.as_mut()
-                && let Err(e) = trace_row(w, &sp, config.period_s, axes, &errors)
+                && let Err(e) = trace_row(w, &mut row, &sp, config.period_s, layout, &errors)
             {
                 eprintln!("contour: trace: {e}");
                 return EXIT_USAGE;

@@ -1,56 +1,34 @@
 //! `contour check FILE...`: parse and validate, report every diagnostic.
 
-use crate::progress::{Bar, Tracked, Unit};
+use crate::program::ProgramArgs;
 use crate::report::render;
-use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
+use crate::{EXIT_FAILED, EXIT_USAGE};
+use contour_gcode::Severity;
 use contour_gcode::command::Command;
-use contour_gcode::program::{Output, Program, detect};
-use contour_gcode::{Dialect, Severity};
-use contour_machine::Machine;
+use contour_gcode::program::Output;
 use serde_json::json;
-use std::fs::File;
-use std::io::BufReader;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-/// Loads the machine given on the command line, or the built-in one.
-pub fn machine(args: &ProgramArgs) -> Result<Machine, String> {
-    match &args.machine {
-        Some(p) => Machine::load(p).map_err(|e| e.to_string()),
-        None => Ok(Machine::builtin()),
-    }
-}
-
-/// A program read from a file.
-pub type Source = Program<BufReader<Tracked<File>>>;
-
-/// Opens a program with the dialect asked for or detected; reading it moves a progress bar
-/// (see [`crate::progress`]).
-pub fn open(
-    path: &Path,
-    args: &ProgramArgs,
-    machine: &Machine,
-) -> Result<(Source, Dialect), String> {
-    let file = File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let len = file.metadata().map_or(0, |m| m.len());
-    let file = Tracked::new(
-        file,
-        Bar::new(len, &path.display().to_string(), Unit::Bytes),
-    );
-    let mut reader = BufReader::with_capacity(contour_gcode::program::DETECT_BYTES, file);
-    let dialect = match args.dialect.as_str() {
-        "auto" => detect(&mut reader).map_err(|e| format!("{}: {e}", path.display()))?,
-        name => Dialect::from_name(name)
-            .ok_or_else(|| format!("unknown dialect '{name}' (auto, linuxcnc, fanuc, siemens)"))?,
-    };
-    let program = Program::new(reader, dialect, machine.interp_config())
-        .strict(args.strict)
-        .block_delete(args.block_delete);
-    Ok((program, dialect))
+/// Options of `contour check`.
+#[derive(clap::Args)]
+pub struct CheckArgs {
+    /// Programs to check.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    #[command(flatten)]
+    pub program: ProgramArgs,
+    /// Print one JSON object with the counts and the diagnostics on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Print nothing but the diagnostics.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Runs the check and returns the exit code.
-pub fn run(files: &[PathBuf], args: &ProgramArgs, json: bool, quiet: bool) -> u8 {
-    let machine = match machine(args) {
+pub fn run(a: &CheckArgs) -> u8 {
+    let (args, json, quiet) = (&a.program, a.json, a.quiet);
+    let machine = match args.machine() {
         Ok(m) => m,
         Err(e) => {
             eprintln!("contour: {e}");
@@ -60,8 +38,8 @@ pub fn run(files: &[PathBuf], args: &ProgramArgs, json: bool, quiet: bool) -> u8
     let (mut errors, mut warnings) = (0usize, 0usize);
     let mut reports = Vec::new();
     let mut io_failed = false;
-    for path in files {
-        let (program, dialect) = match open(path, args, &machine) {
+    for path in &a.files {
+        let (program, dialect) = match args.open(path, &machine) {
             Ok(p) => p,
             Err(e) => {
                 eprintln!("contour: {e}");

@@ -6,15 +6,20 @@ mod bench;
 mod check;
 mod daemon;
 mod events;
+mod plan;
+mod planned;
 mod plot;
+mod program;
 mod progress;
+mod remote;
 mod report;
+mod rt_stats;
 mod run;
 mod simulate;
 mod style;
+mod transport;
 
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Exit code: the program has errors or a run failed a check.
@@ -33,80 +38,14 @@ struct Cli {
     command: Command,
 }
 
-/// Options shared by commands that read programs.
-#[derive(clap::Args, Clone)]
-pub struct ProgramArgs {
-    /// Dialect: auto, linuxcnc, fanuc or siemens.
-    #[arg(long, default_value = "auto")]
-    pub dialect: String,
-    /// Machine description (TOML); the built-in default machine when left out.
-    #[arg(long)]
-    pub machine: Option<PathBuf>,
-    /// Treat words that no code uses as errors.
-    #[arg(long)]
-    pub strict: bool,
-    /// Skip lines that start with `/` (block-delete switch on).
-    #[arg(long)]
-    pub block_delete: bool,
-}
-
 #[derive(Subcommand)]
 enum Command {
     /// Parse and validate programs; print diagnostics as PATH:LINE:COL: error[CODE]: message.
-    Check {
-        /// Programs to check.
-        #[arg(required = true)]
-        files: Vec<PathBuf>,
-        #[command(flatten)]
-        program: ProgramArgs,
-        /// Print one JSON object with the counts and the diagnostics on stdout.
-        #[arg(long)]
-        json: bool,
-        /// Print nothing but the diagnostics.
-        #[arg(long, short)]
-        quiet: bool,
-    },
+    Check(check::CheckArgs),
     /// Plan programs offline and print the summary (duration, length, blocks, stops).
-    Plan {
-        /// The program.
-        file: PathBuf,
-        #[command(flatten)]
-        program: ProgramArgs,
-        /// Print one JSON object on stdout.
-        #[arg(long)]
-        json: bool,
-        /// Also compute the jerk-limited time-optimal traversal (much slower than planning)
-        /// and the ratio of the planned duration to it.
-        #[arg(long)]
-        optimum: bool,
-        /// Print nothing but the diagnostics (no summary, no progress).
-        #[arg(long, short)]
-        quiet: bool,
-    },
+    Plan(plan::PlanArgs),
     /// Plan and interpolate offline at the machine period; write the trace CSV, verify it.
-    Simulate {
-        /// The program.
-        file: PathBuf,
-        #[command(flatten)]
-        program: ProgramArgs,
-        /// Write the trace (t,x,y,z[,a,b,c],v,line, full-precision floats) to this file.
-        #[arg(long)]
-        trace: Option<PathBuf>,
-        /// Write the I/O events (M62-M68, M100-M199) to this file:
-        /// k,t_s,line,code,kind,channel,value,q.
-        #[arg(long)]
-        events: Option<PathBuf>,
-        /// Check the trace against the machine limits, the path and the end point; exit 1 on
-        /// a violation.
-        #[arg(long)]
-        verify: bool,
-        /// Print one JSON object on stdout.
-        #[arg(long)]
-        json: bool,
-        /// Print nothing but the diagnostics (no summary, no progress).
-        #[arg(long, short)]
-        quiet: bool,
-    },
+    Simulate(simulate::SimulateArgs),
     /// Draw a program's plan, or a recorded trace, as SVG or PNG.
     ///
     /// The toolpath in XY and isometric views coloured by path speed; the path speed and the
@@ -123,126 +62,24 @@ enum Command {
     /// --seconds. The loop asks for SCHED_FIFO 80 and mlockall and reports what it got.
     /// Afterwards its thread spins for 0.25 s to measure the machine's own interruptions
     /// (noise), which tells how many cycles over the target the machine alone explains.
-    Bench {
-        /// The program (the built-in dense NURBS program when left out).
-        file: Option<PathBuf>,
-        #[command(flatten)]
-        program: ProgramArgs,
-        /// How long to run the loop, s.
-        #[arg(long, default_value_t = 5.0)]
-        seconds: f64,
-        /// Print one JSON object on stdout (timings in microseconds).
-        #[arg(long)]
-        json: bool,
-        /// Also measure each cycle's compute in thread CPU time, to tell work from time the
-        /// thread was not running (adds a system call per cycle, which itself raises the
-        /// wall-clock tail a little).
-        #[arg(long)]
-        cpu_time: bool,
-        /// Also show the compute times by kind of cycle (plain, plain while prefetching a new
-        /// segment, piece switch on the same segment or onto a new one, catch-up), to see
-        /// what the tail is made of.
-        #[arg(long)]
-        breakdown: bool,
-    },
+    Bench(bench::BenchArgs),
     /// Plan the program, run it through the real-time loop at the machine period and
     /// publish the setpoints over iceoryx2 to a spawned `contour axis-sim`; print the timing
     /// statistics and the axis-sim's findings. Exit 1 on a gap or a limit violation.
-    Run {
-        /// The program.
-        file: PathBuf,
-        #[command(flatten)]
-        program: ProgramArgs,
-        /// Print one JSON object on stdout (timings in microseconds).
-        #[arg(long)]
-        json: bool,
-        /// Do not spawn the axis simulator; publish on the machine's service to whoever
-        /// subscribes.
-        #[arg(long)]
-        no_axis_sim: bool,
-        /// Service (machine) name to publish on (tests).
-        #[arg(long, hide = true)]
-        service_name: Option<String>,
-        /// Trace file for the spawned axis-sim (`axis-sim --trace`).
-        #[arg(long, hide = true)]
-        axis_sim_trace: Option<PathBuf>,
-        /// With --no-axis-sim: wait this long for a subscriber before streaming, s.
-        #[arg(long, hide = true, default_value_t = 0.0)]
-        wait_for_consumer_s: f64,
-        /// Test hook: sleep this many µs inside the real-time loop every --inject-every
-        /// cycles, to force overruns.
-        #[arg(long, hide = true, default_value_t = 0)]
-        inject_delay_us: u64,
-        /// Test hook: cycles between two --inject-delay-us sleeps (0: never).
-        #[arg(long, hide = true, default_value_t = 0)]
-        inject_every: u64,
-    },
+    Run(run::RunArgs),
     /// The motion service: plans programs while they stream in over a Unix socket and runs
     /// them one after another through the real-time loop, publishing over iceoryx2 (start
     /// `contour axis-sim` beside it). Protocol: README, "Daemon protocol".
-    Daemon {
-        /// Machine description (TOML); the built-in default machine when left out.
-        #[arg(long)]
-        machine: Option<PathBuf>,
-        /// Socket path (default $XDG_RUNTIME_DIR/contour.sock, else /tmp/contour-UID.sock).
-        #[arg(long)]
-        socket: Option<PathBuf>,
-        /// Service (machine) name to publish on (tests).
-        #[arg(long, hide = true)]
-        service_name: Option<String>,
-    },
+    Daemon(daemon::DaemonArgs),
     /// Stream a program (FILE, or - for stdin) into the daemon and wait until it has run.
     /// Exit 0 when it ran, 1 on a program error or an abort, 2 on a connection error.
-    Send {
-        /// The program, or - for stdin.
-        file: PathBuf,
-        /// The daemon's socket.
-        #[arg(long)]
-        socket: Option<PathBuf>,
-        /// Dialect: auto, linuxcnc, fanuc or siemens.
-        #[arg(long, default_value = "auto")]
-        dialect: String,
-        /// Print the completion report as one JSON object.
-        #[arg(long)]
-        json: bool,
-    },
+    Send(remote::SendArgs),
     /// Control the running program: override F (percent), hold, resume, abort, status.
-    Ctl {
-        #[command(subcommand)]
-        action: daemon::CtlAction,
-        /// The daemon's socket.
-        #[arg(long, global = true)]
-        socket: Option<PathBuf>,
-    },
+    Ctl(remote::CtlArgs),
     /// The simulated axis process: subscribe to the machine's setpoints, run a servo model
     /// per axis, check the stream (gaps, duplicates, limits, late setpoints) and print the
     /// summary at the end of the program. Exit 1 on a gap or a limit violation.
-    AxisSim {
-        /// Machine description (TOML); the built-in default machine when left out.
-        #[arg(long)]
-        machine: Option<PathBuf>,
-        /// Write what was received (t,x,y,z[,a,b,c],v,line as `simulate --trace`, then the
-        /// following errors ex,ey,ez[,ea,eb,ec]).
-        #[arg(long)]
-        trace: Option<PathBuf>,
-        /// Print one JSON object on stdout.
-        #[arg(long)]
-        json: bool,
-        /// Service (machine) name to subscribe to instead of the machine's name (tests).
-        #[arg(long, hide = true)]
-        service_name: Option<String>,
-        /// How long to wait for the publisher and between setpoints, s.
-        #[arg(long, hide = true, default_value_t = 30.0)]
-        timeout_s: f64,
-        /// A setpoint arriving this much later than the earliest one (relative to its
-        /// commanded time) counts as late, us.
-        #[arg(long, hide = true, default_value_t = 2000.0)]
-        late_after_us: f64,
-        /// Programs to receive before exiting (from `contour daemon`, which runs them one
-        /// after another); one summary per program.
-        #[arg(long, default_value_t = 1)]
-        programs: u32,
-    },
+    AxisSim(axis_sim::AxisSimArgs),
 }
 
 impl Command {
@@ -250,10 +87,10 @@ impl Command {
     /// summary under `--quiet`.
     fn quiet(&self) -> bool {
         match self {
-            Command::Check { quiet, json, .. }
-            | Command::Plan { quiet, json, .. }
-            | Command::Simulate { quiet, json, .. } => *quiet || *json,
-            Command::Plot(args) => args.quiet || args.json,
+            Command::Check(a) => a.quiet || a.json,
+            Command::Plan(a) => a.quiet || a.json,
+            Command::Simulate(a) => a.quiet || a.json,
+            Command::Plot(a) => a.quiet || a.json,
             _ => false,
         }
     }
@@ -270,110 +107,17 @@ pub fn main() -> ExitCode {
         }
     };
     progress::init(cli.command.quiet());
-    let code = match cli.command {
-        Command::Check {
-            files,
-            program,
-            json,
-            quiet,
-        } => check::run(&files, &program, json, quiet),
-        Command::Plan {
-            file,
-            program,
-            json,
-            optimum,
-            quiet: _,
-        } => simulate::run_plan(&file, &program, json, optimum),
-        Command::Simulate {
-            file,
-            program,
-            trace,
-            events,
-            verify,
-            json,
-            quiet: _,
-        } => simulate::run_simulate(
-            &file,
-            &program,
-            simulate::Outputs {
-                trace: trace.as_ref(),
-                events: events.as_ref(),
-            },
-            json,
-            verify,
-        ),
-        Command::Plot(args) => plot::run(&args),
-        Command::Bench {
-            file,
-            program,
-            seconds,
-            json,
-            cpu_time,
-            breakdown,
-        } => bench::run(
-            file.as_deref(),
-            &program,
-            seconds,
-            json,
-            cpu_time,
-            breakdown,
-        ),
-        Command::Run {
-            file,
-            program,
-            json,
-            no_axis_sim,
-            service_name,
-            axis_sim_trace,
-            wait_for_consumer_s,
-            inject_delay_us,
-            inject_every,
-        } => run::run(
-            &file,
-            &program,
-            &run::RunArgs {
-                json,
-                no_axis_sim,
-                service_name,
-                axis_sim_trace,
-                wait_for_consumer_s,
-                inject_delay_us,
-                inject_every,
-            },
-        ),
-        Command::Daemon {
-            machine,
-            socket,
-            service_name,
-        } => daemon::run(&daemon::DaemonArgs {
-            machine,
-            socket,
-            service_name,
-        }),
-        Command::Send {
-            file,
-            socket,
-            dialect,
-            json,
-        } => daemon::send(&file, socket.as_deref(), &dialect, json),
-        Command::Ctl { action, socket } => daemon::ctl(&action, socket.as_deref()),
-        Command::AxisSim {
-            machine,
-            trace,
-            json,
-            service_name,
-            timeout_s,
-            late_after_us,
-            programs,
-        } => axis_sim::run(&axis_sim::AxisSimArgs {
-            machine,
-            trace,
-            json,
-            service_name,
-            timeout_s,
-            late_after_us,
-            programs,
-        }),
+    let code = match &cli.command {
+        Command::Check(a) => check::run(a),
+        Command::Plan(a) => plan::run(a),
+        Command::Simulate(a) => simulate::run(a),
+        Command::Plot(a) => plot::run(a),
+        Command::Bench(a) => bench::run(a),
+        Command::Run(a) => run::run(a),
+        Command::Daemon(a) => daemon::run(a),
+        Command::Send(a) => remote::send(a),
+        Command::Ctl(a) => remote::ctl(a),
+        Command::AxisSim(a) => axis_sim::run(a),
     };
     ExitCode::from(code)
 }

@@ -5,8 +5,8 @@
 //! are queued in the interpolator's ring before the loop starts, so the loop never starves.
 //! The loop runs on its own thread (`contour-rt`, SCHED_FIFO and mlockall when permitted),
 //! which also creates the iceoryx2 publisher (its ports are `!Send`). Each cycle `k` is
-//! published as a [`Setpoint`] with `seq = k`, `t_ns = k·T`; the last one carries
-//! [`FLAG_END_OF_PROGRAM`].
+//! published as a [`Setpoint`](contour_ipc::Setpoint) with `seq = k`, `t_ns = k·T`; the last one carries
+//! [`FLAG_END_OF_PROGRAM`](contour_ipc::FLAG_END_OF_PROGRAM).
 //!
 //! Test hook: the hidden options `--inject-delay-us N --inject-every K` make the loop sleep
 //! N µs after every K-th cycle (interp's `DelayHook`), forcing overruns and catch-up bursts;
@@ -19,15 +19,13 @@
 //! never from the system allocator; the summary's `alloc` reports the pool allocations and
 //! any fallback to the system allocator (a nonzero `fallbacks` is printed as a warning).
 
-use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
-use contour_interp::rt_alloc::LoopAlloc;
-use contour_interp::{
-    DelayHook, FLAG_END, RtConfig, Runner, Sample, Sink, Stats, Summary, channel,
-};
-use contour_ipc::{
-    FLAG_END_OF_PROGRAM, IoEvent, IpcConfig, MAX_MACHINE_NAME_LEN, Setpoint, SetpointPublisher,
-};
-use contour_plan::offline::plan_all_with_inputs;
+use crate::planned::plan_file;
+use crate::program::ProgramArgs;
+use crate::rt_stats::{alloc_json, micros, warn_alloc};
+use crate::transport::{to_io_event, to_setpoint};
+use crate::{EXIT_FAILED, EXIT_USAGE};
+use contour_interp::{DelayHook, RtConfig, Runner, Sample, Sink, Stats, channel};
+use contour_ipc::{IpcConfig, MAX_MACHINE_NAME_LEN, SetpointPublisher};
 use serde_json::{Value, json};
 use std::path::{Path as FsPath, PathBuf};
 use std::process::Stdio;
@@ -36,25 +34,38 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-/// Options of `contour run` beyond the program arguments.
-#[derive(Debug, Clone, Default)]
+/// Options of `contour run`.
+#[derive(clap::Args)]
 pub struct RunArgs {
-    /// Print one JSON object.
+    /// The program.
+    pub file: PathBuf,
+    #[command(flatten)]
+    pub program: ProgramArgs,
+    /// Print one JSON object on stdout (timings in microseconds).
+    #[arg(long)]
     pub json: bool,
-    /// Do not spawn `contour axis-sim`; publish to whoever subscribes.
+    /// Do not spawn the axis simulator; publish on the machine's service to whoever
+    /// subscribes.
+    #[arg(long)]
     pub no_axis_sim: bool,
-    /// Service (machine) name to publish on; default: `<machine>-run-<pid>` with the spawned
-    /// axis-sim, the machine's name without it.
+    /// Service (machine) name to publish on (tests).
+    ///
+    /// Default: `<machine>-run-<pid>` with the spawned axis-sim, the machine's name without
+    /// it.
+    #[arg(long, hide = true)]
     pub service_name: Option<String>,
-    /// Trace file handed to the spawned axis-sim (`--trace`).
+    /// Trace file for the spawned axis-sim (`axis-sim --trace`).
+    #[arg(long, hide = true)]
     pub axis_sim_trace: Option<PathBuf>,
-    /// With `no_axis_sim`: wait this long for an external subscriber before streaming, s.
+    /// With --no-axis-sim: wait this long for a subscriber before streaming, s.
+    #[arg(long, hide = true, default_value_t = 0.0)]
     pub wait_for_consumer_s: f64,
-    /// Test hook (hidden `--inject-delay-us`): sleep this long, µs, inside the real-time loop
-    /// after every [`inject_every`](Self::inject_every)-th cycle, to force overruns.
+    /// Test hook: sleep this many µs inside the real-time loop every --inject-every
+    /// cycles, to force overruns.
+    #[arg(long, hide = true, default_value_t = 0)]
     pub inject_delay_us: u64,
-    /// Test hook (hidden `--inject-every`): cycles between two injected delays; 0 disables
-    /// them.
+    /// Test hook: cycles between two --inject-delay-us sleeps (0: never).
+    #[arg(long, hide = true, default_value_t = 0)]
     pub inject_every: u64,
 }
 
@@ -67,41 +78,6 @@ struct IpcSink {
     period_ns: u64,
     errors: u64,
     unreached: u64,
-}
-
-/// The setpoint of cycle `k` (`seq = k`, `t_ns = k·T`), with [`FLAG_END_OF_PROGRAM`] when
-/// the loop's `flags` mark the end of the program.
-#[inline]
-pub(crate) fn to_setpoint(k: u64, period_ns: u64, sample: &Sample, flags: u32) -> Setpoint {
-    Setpoint {
-        seq: k,
-        t_ns: k.saturating_mul(period_ns),
-        pos: sample.position,
-        vel: sample.velocity,
-        acc: sample.acceleration,
-        line: sample.line,
-        flags: if flags & FLAG_END != 0 {
-            FLAG_END_OF_PROGRAM
-        } else {
-            0
-        },
-    }
-}
-
-/// The I/O event `e` at the setpoint of cycle `k`, as the transport carries it.
-#[inline]
-pub(crate) fn to_io_event(k: u64, period_ns: u64, e: &contour_plan::io::IoEvent) -> IoEvent {
-    IoEvent {
-        seq: k,
-        t_ns: k.saturating_mul(period_ns),
-        value: e.value,
-        q: e.q,
-        channel: e.channel,
-        line: e.line,
-        code: e.code,
-        kind: e.kind as u8,
-        reserved: [0; 5],
-    }
 }
 
 impl Sink for IpcSink {
@@ -136,7 +112,7 @@ struct RtResult {
     unreached: u64,
 }
 
-/// A planned program.
+/// What `contour run` needs of a planned program.
 struct Planned {
     blocks: usize,
     path_length_mm: f64,
@@ -147,35 +123,17 @@ struct Planned {
     machine_name: String,
 }
 
-/// Reads and plans `file` (the same steps as `contour simulate`); `Err` is the exit code.
+/// Reads and plans `file` as `contour simulate` does; `Err` is the exit code.
 fn plan(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
-    let crate::simulate::Read {
-        machine: m,
-        blocks,
-        programmed,
-        inputs,
-        ..
-    } = crate::simulate::read_program(file, args)?;
-    let ml = m.planner_limits();
-    let window = m.interpolator.lookahead_blocks as usize;
-    let sim = std::sync::Arc::new(m.sim_inputs());
-    let offline = plan_all_with_inputs(inputs, ml, window, sim).map_err(|e| {
-        eprintln!(
-            "{}:{}: error: cannot plan: {}",
-            file.display(),
-            e.line,
-            e.error
-        );
-        EXIT_FAILED
-    })?;
+    let p = plan_file(file, args)?;
     Ok(Planned {
-        blocks,
-        path_length_mm: programmed.length(),
-        duration_s: offline.duration_s,
-        pieces: offline.pieces,
-        period_s: ml.period_s,
-        period_us: m.interpolator.period_us,
-        machine_name: m.name.clone(),
+        blocks: p.moves,
+        path_length_mm: p.programmed.length(),
+        duration_s: p.plan.duration_s,
+        pieces: p.plan.pieces,
+        period_s: p.period_s,
+        period_us: p.machine.interpolator.period_us,
+        machine_name: p.machine.name,
     })
 }
 
@@ -187,23 +145,9 @@ fn unique_service(machine: &str) -> String {
     format!("{}{suffix}", base.trim_end())
 }
 
-/// A histogram summary in microseconds.
-pub(crate) fn micros(s: &Summary) -> Value {
-    let us = |ns: u64| ns as f64 * 1e-3;
-    json!({
-        "count": s.count,
-        "min": us(s.min_ns),
-        "mean": s.mean_ns * 1e-3,
-        "p50": us(s.p50_ns),
-        "p99": us(s.p99_ns),
-        "p99_9": us(s.p99_9_ns),
-        "p99_99": us(s.p99_99_ns),
-        "max": us(s.max_ns),
-    })
-}
-
 /// `contour run`: returns the exit code.
-pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
+pub fn run(opts: &RunArgs) -> u8 {
+    let (file, args) = (opts.file.as_path(), &opts.program);
     let p = match plan(file, args) {
         Ok(p) => p,
         Err(code) => return code,
@@ -458,32 +402,6 @@ pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
         }
     }
     if failed { EXIT_FAILED } else { 0 }
-}
-
-/// The real-time allocator's counts of a loop, as JSON.
-pub(crate) fn alloc_json(a: &LoopAlloc) -> Value {
-    json!({
-        "rt_alloc": a.rt_alloc,
-        "pool_allocations": a.pool_allocations,
-        "fallbacks": a.fallbacks,
-    })
-}
-
-/// Warns on stderr when the loop reached the system allocator, or ran without the real-time
-/// allocator.
-pub(crate) fn warn_alloc(a: &LoopAlloc) {
-    if !a.rt_alloc {
-        eprintln!(
-            "contour: warning: the real-time allocator is not installed: allocations in the \
-             real-time loop went to the system allocator"
-        );
-    } else if a.fallbacks > 0 {
-        eprintln!(
-            "contour: warning: {} allocator calls in the real-time loop reached the system \
-             allocator (pool too small, or a consumer connected mid-run)",
-            a.fallbacks
-        );
-    }
 }
 
 /// Waits for the axis-sim child (at most [`CHILD_TIMEOUT`]) and parses its JSON summary.

@@ -10,7 +10,8 @@
 //! cycles after a switch to a piece whose successor lies on another segment are the ones in
 //! which the sampler prefetches that segment.
 
-use super::{TARGET_NS, summary_json, us};
+use super::{TARGET_NS, us};
+use crate::rt_stats::micros;
 use contour_interp::{Histogram, Hook, Piece, Summary};
 use serde_json::json;
 use std::sync::Arc;
@@ -156,7 +157,7 @@ impl Breakdown {
     pub(super) fn json(&self) -> serde_json::Value {
         let mut m = serde_json::Map::new();
         for (kind, s, over) in self.rows() {
-            let mut v = summary_json(&s);
+            let mut v = micros(&s);
             v["over_target"] = json!(over);
             m.insert(kind.key().to_owned(), v);
         }

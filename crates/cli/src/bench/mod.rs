@@ -1,7 +1,7 @@
 //! `contour bench`: run the real-time loop on a planned program and report its timing.
 //!
 //! The program (a file, or the built-in dense NURBS program of [`default_program`]) is planned
-//! offline with [`plan_all`] exactly as `contour simulate` plans it. A feeding thread keeps
+//! offline by [`crate::planned`], exactly as `contour simulate` plans it. A feeding thread keeps
 //! the interpolator's piece ring topped up; the real-time loop ([`contour_interp::Runner`],
 //! thread `contour-rt`, asking for `SCHED_FIFO` and `mlockall`) samples one setpoint per
 //! machine period into a sink that only keeps the last setpoint. After `--seconds` the loop
@@ -37,26 +37,49 @@
 
 mod breakdown;
 
-use crate::check::{machine, open};
-use crate::report::render;
-use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
+use crate::planned::{Origin, Planned, read, read_file};
+use crate::program::ProgramArgs;
+use crate::rt_stats::{alloc_json, micros, warn_alloc};
+use crate::{EXIT_FAILED, EXIT_USAGE};
 use breakdown::{Breakdown, CycleLog};
-use contour_gcode::program::{Output, Program};
-use contour_gcode::{Dialect, Severity};
+use contour_gcode::Dialect;
 use contour_interp::rt::monotonic_ns;
 use contour_interp::{
     Feeder, Histogram, LastSink, Piece, RtConfig, Runner, Stats, Summary, channel,
 };
-use contour_machine::Machine;
-use contour_plan::offline::{Builder, plan_all};
 use serde_json::json;
 use std::fmt::Write as _;
-use std::io::{BufRead, Cursor};
-use std::path::Path as FsPath;
+use std::io::Cursor;
+use std::path::{Path as FsPath, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread;
 use std::time::Duration;
+
+/// Options of `contour bench`.
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    /// The program (the built-in dense NURBS program when left out).
+    pub file: Option<PathBuf>,
+    #[command(flatten)]
+    pub program: ProgramArgs,
+    /// How long to run the loop, s.
+    #[arg(long, default_value_t = 5.0)]
+    pub seconds: f64,
+    /// Print one JSON object on stdout (timings in microseconds).
+    #[arg(long)]
+    pub json: bool,
+    /// Also measure each cycle's compute in thread CPU time, to tell work from time the
+    /// thread was not running (adds a system call per cycle, which itself raises the
+    /// wall-clock tail a little).
+    #[arg(long)]
+    pub cpu_time: bool,
+    /// Also show the compute times by kind of cycle (plain, plain while prefetching a new
+    /// segment, piece switch on the same segment or onto a new one, catch-up), to see
+    /// what the tail is made of.
+    #[arg(long)]
+    pub breakdown: bool,
+}
 
 /// Items the piece ring holds (the feeder tops it up every [`FEED_PAUSE`]).
 const RING_ITEMS: usize = 8192;
@@ -109,64 +132,26 @@ pub fn default_program() -> String {
     g
 }
 
-/// The program turned into pieces.
-struct Planned {
-    pieces: Vec<Piece>,
-    duration_s: f64,
-    moves: usize,
-    length_mm: f64,
-}
-
-/// Builds the planner inputs of `program` and plans them; `Err` carries the exit code.
-fn plan<R: BufRead>(
-    program: Program<R>,
-    file: Option<&FsPath>,
-    m: &Machine,
-) -> Result<Planned, u8> {
-    let name = file.map_or_else(|| "<built-in>".to_owned(), |f| f.display().to_string());
-    let mut builder = Builder::for_machine(m.planner_limits());
-    let mut moves = 0;
-    let mut failed = false;
-    for item in program {
-        match item {
-            Output::Command(c) => {
-                moves += usize::from(matches!(c, contour_gcode::command::Command::Move(_)));
-                if let Err(e) = builder.command(&c, m.gcode.arc_radius_tolerance_mm) {
-                    eprintln!(
-                        "{name}:{}: error: cannot build the path: {}",
-                        e.line, e.error
-                    );
-                    failed = true;
-                }
-            }
-            Output::Diagnostic(d) => {
-                match file {
-                    Some(f) => eprintln!("{}", render(f, &d)),
-                    None => eprintln!("{name}:{d}"),
-                }
-                failed |= d.severity == Severity::Error;
-            }
+/// Reads and plans the program, `file` or the built-in one; `Err` carries the exit code.
+fn plan(file: Option<&FsPath>, args: &ProgramArgs) -> Result<Planned, u8> {
+    let (read, origin) = match file {
+        Some(f) => (read_file(f, args)?, Origin::File(f)),
+        None => {
+            let m = args.machine().map_err(|e| {
+                eprintln!("contour: {e}");
+                EXIT_USAGE
+            })?;
+            let text = Cursor::new(default_program().into_bytes());
+            let program = args.program(text, Dialect::LinuxCnc, &m);
+            (read(program, Origin::BuiltIn, m)?, Origin::BuiltIn)
         }
-    }
-    if failed {
+    };
+    let p = read.plan(origin)?;
+    if p.plan.pieces.is_empty() || p.plan.duration_s <= 0.0 {
+        eprintln!("{}: error: the program has no motion to run", origin.name());
         return Err(EXIT_FAILED);
     }
-    let (programmed, inputs) = builder.finish();
-    let window = m.interpolator.lookahead_blocks as usize;
-    let plan = plan_all(inputs, m.planner_limits(), window).map_err(|e| {
-        eprintln!("{name}:{}: error: cannot plan: {}", e.line, e.error);
-        EXIT_FAILED
-    })?;
-    if plan.pieces.is_empty() || plan.duration_s <= 0.0 {
-        eprintln!("{name}: error: the program has no motion to run");
-        return Err(EXIT_FAILED);
-    }
-    Ok(Planned {
-        pieces: plan.pieces,
-        duration_s: plan.duration_s,
-        moves,
-        length_mm: programmed.length(),
-    })
+    Ok(p)
 }
 
 /// Hands out the program's pieces forever, lap after lap, times shifted by whole laps.
@@ -283,19 +268,6 @@ fn us(ns: u64) -> f64 {
     ns as f64 / 1000.0
 }
 
-fn summary_json(s: &Summary) -> serde_json::Value {
-    json!({
-        "p50": us(s.p50_ns),
-        "p99": us(s.p99_ns),
-        "p99_9": us(s.p99_9_ns),
-        "p99_99": us(s.p99_99_ns),
-        "max": us(s.max_ns),
-        "mean": s.mean_ns / 1000.0,
-        "min": us(s.min_ns),
-        "count": s.count,
-    })
-}
-
 fn row(name: &str, s: &Summary) -> String {
     format!(
         "{name:<18} {:>10.3} {:>10.3} {:>10.3} {:>10.3} {:>10.3}",
@@ -313,66 +285,41 @@ fn breakdown_capacity(seconds: f64, period_s: f64) -> usize {
     ((seconds + 1.0) / period_s).ceil() as usize
 }
 
-/// `contour bench`: returns the exit code. With `cpu_time`, each cycle is also measured in
-/// thread CPU time; with `breakdown`, the compute times are also reported by kind of cycle.
-pub fn run(
-    file: Option<&FsPath>,
-    args: &ProgramArgs,
-    seconds: f64,
-    as_json: bool,
-    cpu_time: bool,
-    breakdown: bool,
-) -> u8 {
+/// `contour bench`: returns the exit code. With `--cpu-time`, each cycle is also measured
+/// in thread CPU time; with `--breakdown`, the compute times are also reported by kind of
+/// cycle.
+pub fn run(a: &BenchArgs) -> u8 {
+    let (file, seconds, breakdown) = (a.file.as_deref(), a.seconds, a.breakdown);
+    let cpu_time = a.cpu_time;
     if !(seconds.is_finite() && seconds > 0.0) {
         eprintln!("contour: --seconds must be a positive number of seconds, got {seconds}");
         return EXIT_USAGE;
     }
-    let m = match machine(args) {
-        Ok(m) => m,
-        Err(e) => {
-            eprintln!("contour: {e}");
-            return EXIT_USAGE;
-        }
-    };
-    let planned = match file {
-        Some(f) => match open(f, args, &m) {
-            Ok((program, _)) => plan(program, Some(f), &m),
-            Err(e) => {
-                eprintln!("contour: {e}");
-                return EXIT_USAGE;
-            }
-        },
-        None => {
-            let text = Cursor::new(default_program().into_bytes());
-            let program = Program::new(text, Dialect::LinuxCnc, m.interp_config())
-                .strict(args.strict)
-                .block_delete(args.block_delete);
-            plan(program, None, &m)
-        }
-    };
-    let p = match planned {
+    let p = match plan(file, &a.program) {
         Ok(p) => p,
         Err(code) => return code,
     };
-    let period_s = m.planner_limits().period_s;
+    let period_s = p.period_s;
+    let m = &p.machine;
     let axes = 3 + [m.axes.a, m.axes.b, m.axes.c]
         .iter()
         .filter(|a| a.is_some())
         .count();
-    let (moves, length_mm, program_s, pieces) =
-        (p.moves, p.length_mm, p.duration_s, p.pieces.len());
+    let (moves, length_mm, program_s) = (p.moves, p.programmed.length(), p.plan.duration_s);
+    let pieces = p.plan.pieces;
+    let piece_count = pieces.len();
 
-    let start = p.pieces[0].sample(p.pieces[0].t0_s).position;
+    let start = pieces[0].sample(pieces[0].t0_s).position;
     let (mut feeder, sampler) = channel(RING_ITEMS, period_s, start);
-    let kept_pieces = breakdown.then(|| p.pieces.clone());
+    let kept_pieces = breakdown.then(|| pieces.clone());
     let log_cycles = if breakdown {
         breakdown_capacity(seconds, period_s)
     } else {
         0
     };
     let mut looper = Looper {
-        pieces: p.pieces,
-        duration_s: p.duration_s,
+        pieces,
+        duration_s: program_s,
         next: 0,
         lap: 0,
         pending: None,
@@ -456,12 +403,12 @@ pub fn run(
         moves,
         length_mm,
         program_s,
-        pieces,
+        pieces: piece_count,
         file,
         last_k: sink.last.k,
     };
-    crate::run::warn_alloc(&report.stats.alloc);
-    if as_json {
+    warn_alloc(&report.stats.alloc);
+    if a.json {
         println!("{}", report.json());
     } else {
         print!("{}", report.table());
@@ -520,15 +467,15 @@ impl Report<'_> {
             "starved_cycles": s.starved_cycles,
             "max_burst": s.max_burst,
             "lost_returns": s.lost_returns,
-            "compute_us": summary_json(&s.compute_ns),
-            "compute_cpu_us": s.compute_cpu_ns.as_ref().map(summary_json),
-            "latency_us": summary_json(&s.latency_ns),
+            "compute_us": micros(&s.compute_ns),
+            "compute_cpu_us": s.compute_cpu_ns.as_ref().map(micros),
+            "latency_us": micros(&s.latency_ns),
             "breakdown": self.breakdown.as_ref().map(Breakdown::json),
             "context_switches": {
                 "voluntary": s.context_switches.voluntary,
                 "involuntary": s.context_switches.involuntary,
             },
-            "alloc": crate::run::alloc_json(&s.alloc),
+            "alloc": alloc_json(&s.alloc),
             "period_share": {
                 "compute_p99_99": self.share(s.compute_ns.p99_99_ns),
                 "compute_max": self.share(s.compute_ns.max_ns),
@@ -541,7 +488,7 @@ impl Report<'_> {
             "noise": {
                 "spin_s": self.noise.spin_s(),
                 "gap_threshold_us": us(NOISE_GAP_NS),
-                "interruption_us": summary_json(&self.noise.gaps.summary()),
+                "interruption_us": micros(&self.noise.gaps.summary()),
                 "over_target": self.noise.over_target(),
                 "over_target_per_s": self.noise.over_target_per_s(),
                 "lost_share": self.noise.lost_share(),

@@ -31,18 +31,21 @@ pub use client::{CtlAction, ctl, send};
 pub use server::default_socket_path;
 
 use crate::EXIT_USAGE;
-use crate::axis_sim::load_machine;
+use crate::program::load_machine;
 use std::path::PathBuf;
 use std::sync::Arc;
 
 /// Options of `contour daemon`.
-#[derive(Debug, Clone, Default)]
+#[derive(clap::Args, Debug, Clone, Default)]
 pub struct DaemonArgs {
-    /// Machine file; the built-in machine when `None`.
+    /// Machine description (TOML); the built-in default machine when left out.
+    #[arg(long)]
     pub machine: Option<PathBuf>,
-    /// Socket path; [`default_socket_path`] when `None`.
+    /// Socket path (default $XDG_RUNTIME_DIR/contour.sock, else /tmp/contour-UID.sock).
+    #[arg(long)]
     pub socket: Option<PathBuf>,
-    /// Service (machine) name to publish on instead of the machine's name (tests).
+    /// Service (machine) name to publish on (tests).
+    #[arg(long, hide = true)]
     pub service_name: Option<String>,
 }
 

@@ -32,7 +32,7 @@ use super::lead::{CUT_MARGIN_S, Effect, Lead, Logged, first_cycle_at};
 use super::protocol::{Refusal, err, ok};
 use super::rt::{Live, Phase, RtDone, RtJob, RtThread};
 use super::switch::TailSource;
-use crate::run::{alloc_json, micros};
+use crate::rt_stats::{alloc_json, micros};
 use contour_gcode::command::Axes;
 use contour_ipc::{IpcConfig, PeerMonitor};
 use contour_plan::ceiling::MachineLimits;

@@ -8,7 +8,8 @@
 //! running timing statistics), with atomic stores only: the loop takes no lock.
 
 use super::switch::TailSource;
-use crate::run::{micros, to_setpoint};
+use crate::rt_stats::micros;
+use crate::transport::{to_io_event, to_setpoint};
 use contour_interp::{
     FLAG_END, FLAG_LATE, FLAG_STARVED, RtConfig, Runner, Sample, SharedHistogram, Sink, Stats,
 };
@@ -225,7 +226,7 @@ impl Sink for DaemonSink<'_> {
     #[inline]
     fn publish_io(&mut self, k: u64, events: &[contour_plan::io::IoEvent]) {
         for e in events {
-            let event = crate::run::to_io_event(k, self.period_ns, e);
+            let event = to_io_event(k, self.period_ns, e);
             if self.publisher.publish_io(&event).is_err() {
                 self.errors += 1;
             }

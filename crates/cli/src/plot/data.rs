@@ -1,12 +1,12 @@
 //! What a plot shows: a sampled trace, taken from a planned program or read from a trace CSV
 //! (`t,x,y,z[,a,b,c],v,line[,ex,ey,ez[,ea,eb,ec]]`), and what the plan adds to it.
 
-use crate::simulate::Planned;
+use crate::planned::Planned;
 use contour_gcode::command::Feed;
-use contour_plan::offline::{sample, sample_count};
+use contour_kernel::trace::{TraceError, TraceReader};
 use std::collections::HashMap;
 use std::fs::File;
-use std::io::{BufRead, BufReader};
+use std::io::BufReader;
 use std::path::Path;
 
 /// Axis names in trace column order.
@@ -55,56 +55,52 @@ const MAX_CHORDS: usize = 64;
 impl Trace {
     /// Samples a planned program at its period, as `contour simulate --trace` does.
     pub fn from_planned(p: &Planned) -> Trace {
-        let steps = sample_count(p.plan.duration_s, p.period_s);
-        let mut bar = crate::progress::Bar::new(steps, "sampling", crate::progress::Unit::Samples);
+        let steps = p.steps() as usize;
+        let mut bar =
+            crate::progress::Bar::new(p.steps(), "sampling", crate::progress::Unit::Samples);
         let mut trace = Trace {
             axes: if p.rotary { 6 } else { 3 },
-            t_s: Vec::with_capacity(steps as usize),
-            position: Vec::with_capacity(steps as usize),
-            speed_mm_s: Vec::with_capacity(steps as usize),
-            line: Vec::with_capacity(steps as usize),
+            t_s: Vec::with_capacity(steps),
+            position: Vec::with_capacity(steps),
+            speed_mm_s: Vec::with_capacity(steps),
+            line: Vec::with_capacity(steps),
             following_error: None,
         };
-        let mut cursor = 0;
-        for k in 0..steps {
-            let Some(sp) = sample(&p.plan.pieces, k, p.period_s, &mut cursor) else {
-                break;
-            };
+        for s in p.samples() {
             bar.inc(1);
-            trace.t_s.push(k as f64 * p.period_s);
-            trace.position.push(sp.position);
-            trace.speed_mm_s.push(sp.speed_mm_s);
-            trace.line.push(sp.line);
+            trace.t_s.push(s.t_s);
+            trace.position.push(s.sample.position);
+            trace.speed_mm_s.push(s.sample.speed_mm_s);
+            trace.line.push(s.sample.line);
         }
         trace
     }
 
-    /// Reads a trace CSV; the error names the file and the line.
+    /// Reads a trace CSV (`contour_kernel::trace`); the error names the file and the line.
     pub fn from_csv(path: &Path) -> Result<Trace, String> {
         let name = path.display();
         let file = File::open(path).map_err(|e| format!("{name}: {e}"))?;
-        let mut lines = BufReader::new(file).lines();
-        let header = match lines.next() {
-            Some(h) => h.map_err(|e| format!("{name}: {e}"))?,
-            None => return Err(format!("{name}: empty trace")),
-        };
-        let columns = Columns::of(&header).map_err(|e| format!("{name}:1: {e}"))?;
+        let read = TraceReader::new(BufReader::new(file));
+        let at = |e: TraceError| format!("{name}:{}: {}", e.line, e.message);
+        let reader = read.map_err(at)?;
+        let layout = reader.layout();
         let mut trace = Trace {
-            axes: columns.axes,
+            axes: layout.axes(),
             t_s: Vec::new(),
             position: Vec::new(),
             speed_mm_s: Vec::new(),
             line: Vec::new(),
-            following_error: columns.error.as_ref().map(|_| Vec::new()),
+            following_error: layout.following_error.then(Vec::new),
         };
-        for (i, row) in lines.enumerate() {
-            let row = row.map_err(|e| format!("{name}: {e}"))?;
-            if row.is_empty() {
-                continue;
+        for row in reader {
+            let row = row.map_err(at)?;
+            trace.t_s.push(row.t_s);
+            trace.position.push(row.position);
+            trace.speed_mm_s.push(row.speed_mm_s);
+            trace.line.push(row.line);
+            if let Some(errors) = trace.following_error.as_mut() {
+                errors.push(row.following_error);
             }
-            columns
-                .push(&row, &mut trace)
-                .map_err(|e| format!("{name}:{}: {e}", i + 2))?;
         }
         if trace.t_s.len() < 2 {
             return Err(format!("{name}: a trace needs at least two samples"));
@@ -128,89 +124,6 @@ impl Trace {
                     .sqrt()
             })
             .sum()
-    }
-}
-
-/// Where the columns of a trace CSV are.
-struct Columns {
-    t: usize,
-    axes: usize,
-    position: [usize; 6],
-    v: usize,
-    line: usize,
-    /// Following-error columns `ex ey ez [ea eb ec]`.
-    error: Option<[usize; 6]>,
-    width: usize,
-}
-
-impl Columns {
-    /// Finds the columns by name in the header.
-    fn of(header: &str) -> Result<Columns, String> {
-        let names: Vec<&str> = header.trim().split(',').map(str::trim).collect();
-        let find = |n: &str| names.iter().position(|c| *c == n);
-        let need = |n: &str| find(n).ok_or_else(|| format!("trace header has no '{n}' column"));
-        let axes = if find("a").is_some() { 6 } else { 3 };
-        let mut position = [0; 6];
-        for (i, n) in AXIS_NAMES.iter().enumerate().take(axes) {
-            position[i] = need(n)?;
-        }
-        let error = match find("ex") {
-            Some(_) => {
-                let mut e = [0; 6];
-                for (i, n) in AXIS_NAMES.iter().enumerate().take(axes) {
-                    e[i] = need(&format!("e{n}"))?;
-                }
-                Some(e)
-            }
-            None => None,
-        };
-        Ok(Columns {
-            t: need("t")?,
-            axes,
-            position,
-            v: need("v")?,
-            line: need("line")?,
-            error,
-            width: names.len(),
-        })
-    }
-
-    /// Parses one row into `trace`.
-    fn push(&self, row: &str, trace: &mut Trace) -> Result<(), String> {
-        let cells: Vec<&str> = row.split(',').collect();
-        if cells.len() != self.width {
-            return Err(format!(
-                "{} columns where the header has {}",
-                cells.len(),
-                self.width
-            ));
-        }
-        let num = |c: usize| {
-            cells[c]
-                .trim()
-                .parse::<f64>()
-                .map_err(|_| format!("'{}' is not a number", cells[c]))
-        };
-        let mut position = [0.0; 6];
-        for (p, &c) in position.iter_mut().zip(&self.position).take(self.axes) {
-            *p = num(c)?;
-        }
-        let line = cells[self.line]
-            .trim()
-            .parse::<u32>()
-            .map_err(|_| format!("'{}' is not a line number", cells[self.line]))?;
-        if let (Some(cols), Some(errors)) = (&self.error, trace.following_error.as_mut()) {
-            let mut e = [0.0; 6];
-            for (e, &c) in e.iter_mut().zip(cols).take(self.axes) {
-                *e = num(c)?;
-            }
-            errors.push(e);
-        }
-        trace.t_s.push(num(self.t)?);
-        trace.position.push(position);
-        trace.speed_mm_s.push(num(self.v)?);
-        trace.line.push(line);
-        Ok(())
     }
 }
 

@@ -12,7 +12,6 @@
 //! are refused with `--trace`.
 
 mod colour;
-pub(crate) mod contour;
 mod data;
 mod decimate;
 mod kinematics;
@@ -21,7 +20,9 @@ mod timeline;
 mod toolpath;
 mod zoom;
 
-use crate::{EXIT_USAGE, ProgramArgs};
+use crate::EXIT_USAGE;
+use crate::planned::plan_file;
+use crate::program::ProgramArgs;
 use colour::Scale;
 use contour_plan::Limits;
 use data::{PlanInfo, Trace};
@@ -252,7 +253,7 @@ fn points_summary(p: &Points, zoomed: bool) -> String {
 fn gather(args: &PlotArgs) -> Result<Plot, u8> {
     let (title, trace, info, limits, points, zoom) = match (&args.trace, &args.file) {
         (Some(path), _) => {
-            let machine = crate::check::machine(&args.program).map_err(|e| {
+            let machine = args.program.machine().map_err(|e| {
                 eprintln!("contour: {e}");
                 EXIT_USAGE
             })?;
@@ -275,7 +276,7 @@ fn gather(args: &PlotArgs) -> Result<Plot, u8> {
             )
         }
         (None, Some(file)) => {
-            let planned = crate::simulate::plan_file(file, &args.program)?;
+            let planned = plan_file(file, &args.program)?;
             let trace = Trace::from_planned(&planned);
             let info = PlanInfo::of(&planned, &trace);
             let title = format!(

@@ -14,7 +14,7 @@
 //! around it ring by ring, samples finely only the chunks that might hold a nearer point
 //! than the nearest found, and stops at the first ring that cannot.
 
-use crate::simulate::Planned;
+use crate::planned::Planned;
 use contour_geom::{Cursor, Curve};
 use std::collections::HashMap;
 

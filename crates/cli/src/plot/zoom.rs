@@ -9,7 +9,7 @@
 //! smaller side apart (at most 1000 samples per period, 2 million in all).
 
 use super::data::Trace;
-use crate::simulate::Planned;
+use crate::planned::Planned;
 use contour_gcode::command::Feed;
 use contour_plan::offline::sample;
 use std::collections::HashSet;
