@@ -2,19 +2,9 @@
 //! and the percentiles are ordered. Latency values are never asserted (they depend on the
 //! machine).
 
-use std::process::Command;
+mod common;
 
-fn contour(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_contour"))
-        .args(args)
-        .output()
-        .expect("run contour");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::{Ran, contour};
 
 /// The percentiles of `v[key]` exist, are numbers and are ordered.
 fn ordered(v: &serde_json::Value, key: &str) {
@@ -35,7 +25,11 @@ fn ordered(v: &serde_json::Value, key: &str) {
 
 #[test]
 fn bench_json_reports_ordered_percentiles() {
-    let (code, out, err) = contour(&["bench", "--seconds", "1", "--json"]);
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&["bench", "--seconds", "1", "--json"]);
     assert_eq!(code, 0, "stderr: {err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"));
     assert!(v["blocks"].as_u64().unwrap() > 0, "{v}");
@@ -96,7 +90,11 @@ fn bench_json_reports_ordered_percentiles() {
 
 #[test]
 fn bench_measures_cpu_time_when_asked() {
-    let (code, out, err) = contour(&["bench", "--seconds", "0.5", "--json", "--cpu-time"]);
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&["bench", "--seconds", "0.5", "--json", "--cpu-time"]);
     assert_eq!(code, 0, "stderr: {err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"));
     ordered(&v, "compute_cpu_us");
@@ -106,7 +104,11 @@ fn bench_measures_cpu_time_when_asked() {
 
 #[test]
 fn bench_breaks_the_compute_down_by_kind_of_cycle() {
-    let (code, out, err) = contour(&["bench", "--seconds", "0.5", "--json", "--breakdown"]);
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&["bench", "--seconds", "0.5", "--json", "--breakdown"]);
     assert_eq!(code, 0, "stderr: {err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"));
     let b = &v["breakdown"];
@@ -137,14 +139,22 @@ fn bench_breaks_the_compute_down_by_kind_of_cycle() {
         .map(|k| b[k]["over_target"].as_u64().unwrap())
         .sum();
     assert_eq!(Some(over), v["target"]["cycles_over"].as_u64(), "{v}");
-    let (code, out, err) = contour(&["bench", "--seconds", "0.2", "--breakdown"]);
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&["bench", "--seconds", "0.2", "--breakdown"]);
     assert_eq!(code, 0, "stderr: {err}");
     assert!(out.contains("\nswitch, new segment "), "{out}");
 }
 
 #[test]
 fn bench_table_has_its_rows() {
-    let (code, out, err) = contour(&["bench", "--seconds", "0.5", "--cpu-time"]);
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&["bench", "--seconds", "0.5", "--cpu-time"]);
     assert_eq!(code, 0, "stderr: {err}");
     let starts = |prefix: &str| out.lines().any(|l| l.starts_with(prefix));
     for prefix in [
@@ -170,6 +180,8 @@ fn bench_table_has_its_rows() {
 
 #[test]
 fn bench_rejects_a_bad_duration() {
-    let (code, _, err) = contour(&["bench", "--seconds", "0"]);
+    let Ran {
+        code, stderr: err, ..
+    } = contour(&["bench", "--seconds", "0"]);
     assert_eq!(code, 2, "{err}");
 }

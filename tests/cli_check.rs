@@ -1,27 +1,10 @@
 //! `contour check` end to end: diagnostics format with source line and caret, all errors
 //! reported, exit codes, `--json`.
 
+mod common;
+
+use common::{Ran, contour, write};
 use std::process::Command;
-
-fn contour(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_contour"))
-        .args(args)
-        .output()
-        .expect("run contour");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn write(name: &str, text: &[u8]) -> String {
-    let dir = std::env::temp_dir().join(format!("contour-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
-}
 
 #[test]
 fn reports_every_error_with_line_and_caret() {
@@ -29,7 +12,9 @@ fn reports_every_error_with_line_and_caret() {
         "bad.ngc",
         b"G21 G90\nG1 X1 F100\nG1 X1.2.3\nG2 X5 Y0\nG1 X[1+\nM2\n",
     );
-    let (code, _, err) = contour(&["check", &p]);
+    let Ran {
+        code, stderr: err, ..
+    } = contour(&["check", &p]);
     assert_eq!(code, 1);
     assert!(
         err.contains(&format!(
@@ -49,7 +34,9 @@ fn reports_every_error_with_line_and_caret() {
 #[test]
 fn clean_program_exits_zero_and_json_counts() {
     let p = write("ok.ngc", b"G21 G90 G1 X1 F100\nG2 X3 Y0 I1 J0\nM2\n");
-    let (code, out, _) = contour(&["check", "--json", &p]);
+    let Ran {
+        code, stdout: out, ..
+    } = contour(&["check", "--json", &p]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["errors"], 0);
@@ -59,12 +46,14 @@ fn clean_program_exits_zero_and_json_counts() {
 
 #[test]
 fn usage_and_io_errors_exit_two() {
-    assert_eq!(contour(&["check", "/nonexistent/file.ngc"]).0, 2);
-    assert_eq!(contour(&["check"]).0, 2);
+    assert_eq!(contour(&["check", "/nonexistent/file.ngc"]).code, 2);
+    assert_eq!(contour(&["check"]).code, 2);
     let p = write("d.ngc", b"G1 X1 F1\nM2\n");
-    assert_eq!(contour(&["check", "--dialect", "heidenhain", &p]).0, 2);
+    assert_eq!(contour(&["check", "--dialect", "heidenhain", &p]).code, 2);
     let m = write("m.toml", b"[axes.x]\nmax_acel = 5\n");
-    let (code, _, err) = contour(&["check", "--machine", &m, &p]);
+    let Ran {
+        code, stderr: err, ..
+    } = contour(&["check", "--machine", &m, &p]);
     assert_eq!(code, 2);
     assert!(err.contains("max_acel"), "{err}");
 }
@@ -72,8 +61,8 @@ fn usage_and_io_errors_exit_two() {
 #[test]
 fn strict_turns_unused_words_into_errors() {
     let p = write("u.ngc", b"G1 X1 F100 I3\nM2\n");
-    assert_eq!(contour(&["check", &p]).0, 0);
-    assert_eq!(contour(&["check", "--strict", &p]).0, 1);
+    assert_eq!(contour(&["check", &p]).code, 0);
+    assert_eq!(contour(&["check", "--strict", &p]).code, 1);
 }
 
 #[test]
@@ -83,36 +72,40 @@ fn simulate_writes_the_trace_contract_and_verifies() {
         b"G21 G90 G1 X10 F1200\nG2 X20 Y0 I5 J0\nG0 Z5\nM2\n",
     );
     let trace = write("sim.csv", b"");
-    let (code, out, err) = contour(&["simulate", "--verify", "--json", "--trace", &trace, &p]);
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&["simulate", "--verify", "--json", "--trace", &trace, &p]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["blocks"], 3);
     assert_eq!(v["verify"]["ok"], true);
-    let text = std::fs::read_to_string(&trace).unwrap();
-    let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("t,x,y,z,v,line"));
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
+    let header = std::fs::read_to_string(&trace).unwrap();
+    assert_eq!(header.lines().next(), Some("t,x,y,z,v,line"));
+    let rows = common::trace(&trace).rows;
     assert_eq!(rows.len() as u64, v["samples"].as_u64().unwrap());
     for (k, r) in rows.iter().enumerate() {
-        assert_eq!(r.len(), 6);
         assert_eq!(
-            r[0].to_bits(),
+            r.t_s.to_bits(),
             (k as f64 * 125e-6).to_bits(),
             "t = k*T from the integer k"
         );
     }
     let last = rows.last().unwrap();
-    assert_eq!((last[1], last[2], last[3], last[4]), (20.0, 0.0, 5.0, 0.0));
-    assert_eq!(rows[0][5], 1.0);
-    assert_eq!(last[5], 3.0);
+    assert_eq!(
+        (last.position[..3].to_vec(), last.speed_mm_s),
+        (vec![20.0, 0.0, 5.0], 0.0)
+    );
+    assert_eq!((rows[0].line, last.line), (1, 3));
 }
 
 #[test]
 fn plan_prints_the_summary() {
     let p = write("plan.ngc", b"G1 X100 F6000\nY100\nM2\n");
-    let (code, out, _) = contour(&["plan", "--json", &p]);
+    let Ran {
+        code, stdout: out, ..
+    } = contour(&["plan", "--json", &p]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["blocks"], 2);
@@ -130,7 +123,7 @@ fn plan_prints_the_summary() {
 fn a_closed_pipe_ends_the_output_quietly() {
     use std::io::Read;
     use std::os::unix::process::ExitStatusExt;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_contour"))
+    let mut child = Command::new(common::BIN)
         .args([
             "simulate",
             "gcode-samples/pocket-arcs.ngc",
@@ -162,7 +155,9 @@ fn an_endless_loop_stops_at_the_machines_block_limit() {
         b"G21 G91 F600\no1 while [1]\nG1 X1\no1 endwhile\nM2\n",
     );
     let start = std::time::Instant::now();
-    let (code, _, err) = contour(&["check", "--machine", &machine, &p]);
+    let Ran {
+        code, stderr: err, ..
+    } = contour(&["check", "--machine", &machine, &p]);
     assert_eq!(code, 1, "{err}");
     assert!(
         err.contains(&format!(
@@ -190,7 +185,9 @@ fn file_subroutines_come_from_the_machines_subroutine_path() {
         "holes.ngc",
         b"G21 G90\no<hole> call [1] [2]\no<hole> call [3] [4]\nM2\n",
     );
-    let (code, _, err) = contour(&["check", "--machine", &machine, &p]);
+    let Ran {
+        code, stderr: err, ..
+    } = contour(&["check", "--machine", &machine, &p]);
     assert_eq!(code, 1);
     // The error inside the file is reported at each call, with the file's place.
     let sub = dir.join("hole.ngc");
@@ -202,7 +199,9 @@ fn file_subroutines_come_from_the_machines_subroutine_path() {
         "{err}"
     );
     assert!(err.contains("o<hole> call [1] [2]"), "{err}");
-    let (code, out, _) = contour(&["check", "--json", &p]);
+    let Ran {
+        code, stdout: out, ..
+    } = contour(&["check", "--json", &p]);
     assert_eq!(code, 1);
     assert!(out.contains("undefined-sub"), "{out}");
 }

@@ -1,33 +1,19 @@
 //! `contour plan --optimum` end to end: the jerk-limited optimum in the summary line and in
 //! the JSON, on a straight move whose optimum is the closed-form rest-to-rest S-curve.
 
+mod common;
+
+use common::{Ran, contour, write};
 use contour_plan::scurve::{Kinematics, rest_to_rest};
-use std::process::Command;
-
-fn contour(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_contour"))
-        .args(args)
-        .output()
-        .expect("run contour");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn write(name: &str, text: &[u8]) -> String {
-    let dir = std::env::temp_dir().join(format!("contour-cli-plan-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
-}
 
 #[test]
 fn plan_reports_the_jerk_limited_optimum_and_the_ratio_to_it() {
     let p = write("line.ngc", b"G21 G90 G1 X20 F6000\nM2\n");
-    let (code, out, err) = contour(&["plan", "--json", "--optimum", &p]);
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&["plan", "--json", "--optimum", &p]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let planned = v["duration_s"].as_f64().unwrap();
@@ -47,7 +33,9 @@ fn plan_reports_the_jerk_limited_optimum_and_the_ratio_to_it() {
     assert!((ratio - planned / optimum).abs() < 1e-12);
     assert!(ratio >= 0.999, "{ratio}");
     // The human summary has the line; without the option there is neither it nor the keys.
-    let (code, out, _) = contour(&["plan", "--optimum", &p]);
+    let Ran {
+        code, stdout: out, ..
+    } = contour(&["plan", "--optimum", &p]);
     assert_eq!(code, 0);
     assert!(
         out.contains(&format!(
@@ -55,7 +43,7 @@ fn plan_reports_the_jerk_limited_optimum_and_the_ratio_to_it() {
         )),
         "{out}"
     );
-    let (_, out, _) = contour(&["plan", "--json", &p]);
+    let Ran { stdout: out, .. } = contour(&["plan", "--json", &p]);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(v.get("optimum_s").is_none() && v.get("ratio_to_optimum").is_none());
 }

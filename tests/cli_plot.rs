@@ -2,33 +2,13 @@
 //! valid PNG of the asked size, the JSON summary agrees with the data, and bad input gives
 //! the documented exit codes. Diagnostics piped to a file stay free of colour codes.
 
-use std::process::Command;
+mod common;
+
+use common::{Ran, contour, json, temp};
+use contour::trace::TraceLayout;
 
 /// A program with NURBS, blends and a closing rapid that plans in well under a second.
 const SAMPLE: &str = "gcode-samples/linuxcnc-nurbs.ngc";
-
-fn contour(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_contour"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run contour");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn temp(name: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("contour-cli-plot-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name).to_string_lossy().into_owned()
-}
-
-fn json(stdout: &str) -> serde_json::Value {
-    serde_json::from_str(stdout.trim()).unwrap_or_else(|e| panic!("{e}: {stdout}"))
-}
 
 /// Checks that `path` is a well-formed SVG picture of `w` × `h` px with drawn paths inside
 /// it; returns its text.
@@ -109,7 +89,11 @@ fn assert_png(path: &str, (w, h): (u32, u32)) {
 #[test]
 fn a_program_becomes_an_svg_with_the_toolpath_coloured_by_speed() {
     let out = temp("program.svg");
-    let (code, stdout, stderr) = contour(&["plot", SAMPLE, "-o", &out, "--json"]);
+    let Ran {
+        code,
+        stdout,
+        stderr,
+    } = contour(&["plot", SAMPLE, "-o", &out, "--json"]);
     assert_eq!(code, 0, "{stderr}");
     let j = json(&stdout);
     assert_eq!(j["output"], out.as_str());
@@ -145,13 +129,13 @@ fn a_program_becomes_an_svg_with_the_toolpath_coloured_by_speed() {
 fn cutter_compensation_draws_the_contour_beside_the_offset_path() {
     let contour_line = |svg: &str| svg.contains("before cutter comp") && svg.contains("#283CAA");
     let out = temp("comp.svg");
-    let (code, _, stderr) = contour(&["plot", "gcode-samples/cutter-comp.ngc", "-o", &out]);
+    let Ran { code, stderr, .. } = contour(&["plot", "gcode-samples/cutter-comp.ngc", "-o", &out]);
     assert_eq!(code, 0, "{stderr}");
     let svg = assert_svg(&out, (1600, 1400));
     assert!(contour_line(&svg), "no contour before cutter compensation");
     // Without compensation there is none.
     let out = temp("no-comp.svg");
-    let (code, _, stderr) = contour(&["plot", SAMPLE, "-o", &out]);
+    let Ran { code, stderr, .. } = contour(&["plot", SAMPLE, "-o", &out]);
     assert_eq!(code, 0, "{stderr}");
     assert!(!contour_line(&assert_svg(&out, (1600, 1400))));
 }
@@ -159,7 +143,11 @@ fn cutter_compensation_draws_the_contour_beside_the_offset_path() {
 #[test]
 fn a_program_becomes_a_png_of_the_asked_size() {
     let out = temp("program.png");
-    let (code, stdout, stderr) = contour(&[
+    let Ran {
+        code,
+        stdout,
+        stderr,
+    } = contour(&[
         "plot", SAMPLE, "-o", &out, "--width", "900", "--height", "700",
     ]);
     assert_eq!(code, 0, "{stderr}");
@@ -171,18 +159,22 @@ fn a_program_becomes_a_png_of_the_asked_size() {
 #[test]
 fn a_simulated_trace_becomes_an_svg_and_a_png() {
     let trace = temp("simulated.csv");
-    let (code, _, stderr) = contour(&["simulate", SAMPLE, "--trace", &trace, "--quiet"]);
+    let Ran { code, stderr, .. } = contour(&["simulate", SAMPLE, "--trace", &trace, "--quiet"]);
     assert_eq!(code, 0, "{stderr}");
-    let rows = std::fs::read_to_string(&trace).unwrap().lines().count() - 1;
+    let rows = common::trace(&trace).rows.len();
     let svg = temp("trace.svg");
-    let (code, stdout, stderr) = contour(&["plot", "--trace", &trace, "-o", &svg, "--json"]);
+    let Ran {
+        code,
+        stdout,
+        stderr,
+    } = contour(&["plot", "--trace", &trace, "-o", &svg, "--json"]);
     assert_eq!(code, 0, "{stderr}");
     let j = json(&stdout);
     assert_eq!(j["samples"].as_u64(), Some(rows as u64));
     assert_eq!(j["blocks"], serde_json::Value::Null);
     assert_svg(&svg, (1600, 1400));
     let png = temp("trace.png");
-    let (code, _, stderr) = contour(&["plot", "--trace", &trace, "-o", &png, "--quiet"]);
+    let Ran { code, stderr, .. } = contour(&["plot", "--trace", &trace, "-o", &png, "--quiet"]);
     assert_eq!(code, 0, "{stderr}");
     assert_png(&png, (1600, 1400));
 }
@@ -191,22 +183,23 @@ fn a_simulated_trace_becomes_an_svg_and_a_png() {
 #[test]
 fn an_axis_sim_trace_adds_the_following_error_chart() {
     let trace = temp("for-axis-sim.csv");
-    let (code, _, stderr) = contour(&["simulate", SAMPLE, "--trace", &trace, "-q"]);
+    let Ran { code, stderr, .. } = contour(&["simulate", SAMPLE, "--trace", &trace, "-q"]);
     assert_eq!(code, 0, "{stderr}");
-    let text = std::fs::read_to_string(&trace).unwrap();
-    let mut with_errors = String::new();
-    for (k, line) in text.lines().enumerate() {
-        if k == 0 {
-            with_errors.push_str(&format!("{line},ex,ey,ez\n"));
-        } else {
-            let e = 1e-3 * ((k as f64) * 1e-3).sin();
-            with_errors.push_str(&format!("{line},{e},{},0\n", -e));
-        }
+    let layout = TraceLayout::new(false, true);
+    let mut with_errors = String::from(layout.header());
+    for (k, mut row) in common::trace(&trace).rows.into_iter().enumerate() {
+        let e = 1e-3 * ((k as f64 + 1.0) * 1e-3).sin();
+        row.following_error = [e, -e, 0.0, 0.0, 0.0, 0.0];
+        row.write(&mut with_errors, layout).unwrap();
     }
     let axis_sim = temp("axis-sim.csv");
     std::fs::write(&axis_sim, with_errors).unwrap();
     let svg = temp("axis-sim.svg");
-    let (code, stdout, stderr) = contour(&["plot", "--trace", &axis_sim, "-o", &svg, "--json"]);
+    let Ran {
+        code,
+        stdout,
+        stderr,
+    } = contour(&["plot", "--trace", &axis_sim, "-o", &svg, "--json"]);
     assert_eq!(code, 0, "{stderr}");
     assert_eq!(json(&stdout)["following_error"], true);
     assert!(assert_svg(&svg, (1600, 1400)).contains("following error"));
@@ -215,19 +208,27 @@ fn an_axis_sim_trace_adds_the_following_error_chart() {
 #[test]
 fn quiet_prints_nothing() {
     let out = temp("quiet.svg");
-    let (code, stdout, stderr) = contour(&["plot", SAMPLE, "-o", &out, "--quiet"]);
+    let Ran {
+        code,
+        stdout,
+        stderr,
+    } = contour(&["plot", SAMPLE, "-o", &out, "--quiet"]);
     assert_eq!((code, stdout.as_str(), stderr.as_str()), (0, "", ""));
-    let (code, stdout, stderr) = contour(&["plan", SAMPLE, "--quiet"]);
+    let Ran {
+        code,
+        stdout,
+        stderr,
+    } = contour(&["plan", SAMPLE, "--quiet"]);
     assert_eq!((code, stdout.as_str(), stderr.as_str()), (0, "", ""));
 }
 
 #[test]
 fn bad_input_gives_the_documented_exit_codes() {
-    let (code, _, stderr) = contour(&["plot", SAMPLE, "-o", &temp("x.jpg")]);
+    let Ran { code, stderr, .. } = contour(&["plot", SAMPLE, "-o", &temp("x.jpg")]);
     assert_eq!(code, 2, "unknown format: {stderr}");
-    let (code, _, stderr) = contour(&["plot", "-o", &temp("x.svg")]);
+    let Ran { code, stderr, .. } = contour(&["plot", "-o", &temp("x.svg")]);
     assert_eq!(code, 2, "no program: {stderr}");
-    let (code, _, _) = contour(&[
+    let Ran { code, .. } = contour(&[
         "plot",
         "--trace",
         &temp("missing.csv"),
@@ -237,13 +238,13 @@ fn bad_input_gives_the_documented_exit_codes() {
     assert_eq!(code, 2, "missing trace");
     let broken = temp("broken.csv");
     std::fs::write(&broken, "t,x,y,z,v,line\n0,0,0,0,0,1\n0.001,1,zero,0,1,1\n").unwrap();
-    let (code, _, stderr) = contour(&["plot", "--trace", &broken, "-o", &temp("x.svg")]);
+    let Ran { code, stderr, .. } = contour(&["plot", "--trace", &broken, "-o", &temp("x.svg")]);
     assert_eq!(code, 2);
     assert!(
         stderr.contains("broken.csv:3: 'zero' is not a number"),
         "{stderr}"
     );
-    let (code, _, stderr) = contour(&[
+    let Ran { code, stderr, .. } = contour(&[
         "plot",
         "gcode-samples/bad/arc-geometry.ngc",
         "-o",
@@ -256,7 +257,7 @@ fn bad_input_gives_the_documented_exit_codes() {
 /// Colour is for terminals only: diagnostics read by tools carry no escape codes.
 #[test]
 fn diagnostics_piped_to_a_file_stay_plain() {
-    let (code, _, stderr) = contour(&["check", "gcode-samples/bad/arc-geometry.ngc"]);
+    let Ran { code, stderr, .. } = contour(&["check", "gcode-samples/bad/arc-geometry.ngc"]);
     assert_eq!(code, 1);
     assert!(stderr.contains("4:1: error[arc-geometry]"), "{stderr}");
     assert!(!stderr.contains('\x1b'), "escape codes in {stderr:?}");
@@ -333,7 +334,11 @@ fn points_in_a_zoom_window_are_drawn_with_a_scale_bar() {
     assert_eq!(inside, 21, "the window holds X 3.00 to 4.00");
     let out = temp("zoomed.svg");
     let zoom = format!("{x0},{y0},{x1},{y1}");
-    let (code, stdout, stderr) = contour(&[
+    let Ran {
+        code,
+        stdout,
+        stderr,
+    } = contour(&[
         "plot", &program, "-o", &out, "--points", "--zoom", &zoom, "--json",
     ]);
     assert_eq!(code, 0, "{stderr}");
@@ -373,8 +378,11 @@ fn points_in_a_zoom_window_are_drawn_with_a_scale_bar() {
         svg.contains(r##"stroke="#000000" stroke-width="3""##),
         "no scale bar"
     );
-    let (code, stdout, stderr) =
-        contour(&["plot", &program, "-o", &out, "--points", "--zoom", &zoom]);
+    let Ran {
+        code,
+        stdout,
+        stderr,
+    } = contour(&["plot", &program, "-o", &out, "--points", "--zoom", &zoom]);
     assert_eq!(code, 0, "{stderr}");
     assert!(
         stdout.contains(&format!(
@@ -402,11 +410,11 @@ fn points_and_zoom_need_a_program() {
     ] {
         let mut all = vec!["plot", "--trace", "any.csv", "-o", &svg];
         all.extend_from_slice(args);
-        let (code, _, stderr) = contour(&all);
+        let Ran { code, stderr, .. } = contour(&all);
         assert_eq!(code, 2, "{args:?}: {stderr}");
         assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
-    let (code, _, stderr) = contour(&["plot", SAMPLE, "-o", &svg, "--zoom", "1,2,3"]);
+    let Ran { code, stderr, .. } = contour(&["plot", SAMPLE, "-o", &svg, "--zoom", "1,2,3"]);
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("four numbers"), "{stderr}");
 }

@@ -2,78 +2,45 @@
 //! setpoint over iceoryx2, the axis simulator receives them all without gaps, and what it
 //! received is bit for bit what `contour simulate` computes offline.
 
+mod common;
+
+use common::{BIN, Ran, contour, json, temp, write};
+use contour::trace::TraceLayout;
 use std::process::{Command, Stdio};
 
-fn contour(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_contour"))
-        .args(args)
-        .output()
-        .expect("run contour");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn temp(name: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("contour-cli-run-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name).to_string_lossy().into_owned()
-}
-
-fn write(name: &str, text: &[u8]) -> String {
-    let p = temp(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
-/// The rows of a trace CSV, each split into its columns (as strings).
-fn rows(path: &str) -> Vec<Vec<String>> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .map(|l| l.split(',').map(str::to_owned).collect())
-        .collect()
-}
-
-/// Checks that the axis-sim trace carries the simulator's trace: header, t, positions and
-/// line identical as strings, `v` (the norm of the velocity vector there, the path speed
-/// here) equal to rounding, and the following-error columns appended.
+/// Checks that the axis-sim trace carries the simulator's trace: t, positions and line
+/// identical bit for bit, `v` (the norm of the velocity vector there, the path speed here)
+/// equal to rounding, and the following errors small.
 fn assert_same_trace(axis_sim: &str, simulate: &str) {
-    let (a, s) = (rows(axis_sim), rows(simulate));
-    assert_eq!(a[0].join(","), "t,x,y,z,v,line,ex,ey,ez");
-    assert_eq!(s[0].join(","), "t,x,y,z,v,line");
-    assert_eq!(a.len(), s.len(), "same number of rows");
-    let v = 4; // the speed column
-    for (k, (ra, rs)) in a.iter().zip(&s).enumerate().skip(1) {
-        assert_eq!(ra.len(), 9, "row {k}");
-        for c in 0..6 {
-            if c != v {
-                assert_eq!(ra[c], rs[c], "row {k}, column {}", s[0][c]);
-            }
-        }
-        let (va, vs): (f64, f64) = (ra[v].parse().unwrap(), rs[v].parse().unwrap());
+    let (a, s) = (common::trace(axis_sim), common::trace(simulate));
+    assert_eq!(a.layout, TraceLayout::new(false, true));
+    assert_eq!(s.layout, TraceLayout::new(false, false));
+    assert_eq!(a.rows.len(), s.rows.len(), "same number of rows");
+    let bits = |xs: &[f64]| xs.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    for (k, (ra, rs)) in a.rows.iter().zip(&s.rows).enumerate() {
+        assert_eq!(ra.t_s.to_bits(), rs.t_s.to_bits(), "row {k}: t");
+        assert_eq!(bits(&ra.position), bits(&rs.position), "row {k}: position");
+        assert_eq!(ra.line, rs.line, "row {k}: line");
+        let (va, vs) = (ra.speed_mm_s, rs.speed_mm_s);
         assert!(
             (va - vs).abs() <= 1e-12 * vs.abs().max(1.0),
             "row {k}: speed {va} vs {vs}"
         );
-        for e in &ra[6..] {
-            let e: f64 = e.parse().unwrap();
+        for e in &ra.following_error[..3] {
             assert!(e.abs() < 0.1, "row {k}: following error {e} mm");
         }
     }
-}
-
-fn json(text: &str) -> serde_json::Value {
-    serde_json::from_str(text.trim()).unwrap_or_else(|e| panic!("{e}: {text}"))
 }
 
 #[test]
 fn run_streams_every_setpoint_to_the_axis_sim_bit_for_bit() {
     let program = "gcode-samples/params-expressions.ngc";
     let trace = temp("run-axis-sim.csv");
-    let (code, out, err) = contour(&["run", program, "--json", "--axis-sim-trace", &trace]);
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&["run", program, "--json", "--axis-sim-trace", &trace]);
     assert_eq!(code, 0, "{out}\n{err}");
     let v = json(&out);
     let cycles = v["cycles"].as_u64().unwrap();
@@ -103,7 +70,11 @@ fn run_streams_every_setpoint_to_the_axis_sim_bit_for_bit() {
     assert_eq!(alloc["fallbacks"], 0, "{alloc}");
 
     let sim_trace = temp("run-simulate.csv");
-    let (code, out, err) = contour(&["simulate", program, "--json", "--trace", &sim_trace]);
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&["simulate", program, "--json", "--trace", &sim_trace]);
     assert_eq!(code, 0, "{err}");
     let s = json(&out);
     assert_eq!(s["samples"].as_u64(), Some(cycles));
@@ -126,7 +97,7 @@ fn axis_sim_alone_receives_from_run_without_axis_sim() {
     );
     let service = format!("cli-run-test-{}", std::process::id());
     let trace = temp("alone.csv");
-    let sim = Command::new(env!("CARGO_BIN_EXE_contour"))
+    let sim = Command::new(BIN)
         .args([
             "axis-sim",
             "--json",
@@ -139,7 +110,11 @@ fn axis_sim_alone_receives_from_run_without_axis_sim() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let (code, out, err) = contour(&[
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&[
         "run",
         &program,
         "--no-axis-sim",
@@ -159,12 +134,14 @@ fn axis_sim_alone_receives_from_run_without_axis_sim() {
     assert!(a["axes"]["x"]["following_error_max_mm"].as_f64().unwrap() > 0.0);
 
     let sim_trace = temp("alone-simulate.csv");
-    let (code, _, err) = contour(&["simulate", &program, "--trace", &sim_trace]);
+    let Ran {
+        code, stderr: err, ..
+    } = contour(&["simulate", &program, "--trace", &sim_trace]);
     assert_eq!(code, 0, "{err}");
     assert_same_trace(&trace, &sim_trace);
     assert_eq!(
         a["received"].as_u64().unwrap() as usize,
-        rows(&sim_trace).len() - 1
+        common::trace(&sim_trace).rows.len()
     );
 }
 
@@ -175,7 +152,11 @@ fn axis_sim_alone_receives_from_run_without_axis_sim() {
 fn forced_overruns_keep_the_stream_bit_identical() {
     let program = "gcode-samples/params-expressions.ngc";
     let trace = temp("overrun-axis-sim.csv");
-    let (code, out, err) = contour(&[
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&[
         "run",
         program,
         "--json",
@@ -209,7 +190,9 @@ fn forced_overruns_keep_the_stream_bit_identical() {
     );
 
     let sim_trace = temp("overrun-simulate.csv");
-    let (code, _, err) = contour(&["simulate", program, "--trace", &sim_trace]);
+    let Ran {
+        code, stderr: err, ..
+    } = contour(&["simulate", program, "--trace", &sim_trace]);
     assert_eq!(code, 0, "{err}");
     assert_same_trace(&trace, &sim_trace);
 }
@@ -223,7 +206,11 @@ fn servo_gains_from_the_machine_file_change_the_following_error() {
     let following_error = |extra: &[&str]| {
         let mut args = vec!["run", program, "--json"];
         args.extend_from_slice(extra);
-        let (code, out, err) = contour(&args);
+        let Ran {
+            code,
+            stdout: out,
+            stderr: err,
+        } = contour(&args);
         assert_eq!(code, 0, "{out}\n{err}");
         let v = json(&out);
         let x = &v["axis_sim"]["axes"]["x"];
@@ -246,7 +233,9 @@ fn servo_gains_from_the_machine_file_change_the_following_error() {
 #[test]
 fn bad_servo_value_is_a_located_error() {
     let bad = write("bad-servo.toml", b"[servo]\nkp_per_s = 60\nkv_rad_s = 0\n");
-    let (code, _, err) = contour(&["axis-sim", "--machine", &bad, "--timeout-s", "0.2"]);
+    let Ran {
+        code, stderr: err, ..
+    } = contour(&["axis-sim", "--machine", &bad, "--timeout-s", "0.2"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("bad-servo.toml:3:1:"), "{err}");
     assert!(err.contains("'servo.kv_rad_s'"), "{err}");
@@ -255,7 +244,9 @@ fn bad_servo_value_is_a_located_error() {
 
 #[test]
 fn axis_sim_without_publisher_is_an_error() {
-    let (code, _, err) = contour(&[
+    let Ran {
+        code, stderr: err, ..
+    } = contour(&[
         "axis-sim",
         "--service-name",
         &format!("cli-run-nobody-{}", std::process::id()),
@@ -274,7 +265,11 @@ fn dense_finishing_pass_streams_without_a_gap() {
     let mut text = Vec::new();
     contour_samples::dense_finishing(&mut text, 2000).unwrap();
     let program = write("run-dense.ngc", &text);
-    let (code, out, err) = contour(&["run", &program, "--json"]);
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&["run", &program, "--json"]);
     assert_eq!(code, 0, "{out}\n{err}");
     let v = json(&out);
     let cycles = v["cycles"].as_u64().unwrap();

@@ -2,35 +2,23 @@
 //! (streamed planning and the real-time sampler) and `contour run` with `contour axis-sim`
 //! over iceoryx2 give the same events at the same cycles.
 
+mod common;
+
+use common::{Ran, contour, temp};
 use contour::machine::Machine;
 use contour::{FLAG_IO, Kernel};
-use std::process::Command;
 
 const PROGRAM: &str = "gcode-samples/sync-io.ngc";
 const MACHINE: &str = "gcode-samples/machines/laser-io.toml";
 
-fn contour(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_contour"))
-        .args(args)
-        .output()
-        .expect("run contour");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn temp(name: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("contour-sync-io-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name).to_string_lossy().into_owned()
-}
-
 /// `simulate --events` of the sample on `machine`: the rows, without the header.
 fn simulated(machine: &str) -> Vec<Vec<String>> {
     let events = temp(&format!("{}.csv", machine.replace('/', "_")));
-    let (code, out, err) = contour(&[
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&[
         "simulate",
         PROGRAM,
         "--machine",
@@ -114,7 +102,11 @@ fn the_kernel_reports_the_events_at_the_cycles_simulate_gives() {
 
 #[test]
 fn axis_sim_receives_the_events_over_iceoryx2_with_their_setpoints() {
-    let (code, out, err) = contour(&["run", PROGRAM, "--machine", MACHINE, "--json"]);
+    let Ran {
+        code,
+        stdout: out,
+        stderr: err,
+    } = contour(&["run", PROGRAM, "--machine", MACHINE, "--json"]);
     assert_eq!(code, 0, "{out}\n{err}");
     let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
     let a = &v["axis_sim"];
