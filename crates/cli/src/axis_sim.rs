@@ -17,7 +17,7 @@ use contour_ipc::{
     AXES, FLAG_END_OF_PROGRAM, FLAG_FAULT, IpcConfig, IpcError, PeerState, Setpoint,
     SetpointSubscriber,
 };
-use contour_kernel::trace::{TraceLayout, TraceRow};
+use contour_kernel::trace::{AXIS_NAMES, TraceLayout, TraceRow};
 use contour_machine::Machine;
 use serde_json::{Value, json};
 use std::fs::File;
@@ -54,9 +54,6 @@ pub struct AxisSimArgs {
     pub programs: u32,
 }
 
-/// Axis names in setpoint order.
-const NAMES: [&str; AXES] = ["x", "y", "z", "a", "b", "c"];
-
 /// The servo parameters and limits the simulation runs with.
 fn sim_config(m: &Machine, late_after_us: f64) -> SimConfig {
     let limits = m.axis_limits();
@@ -88,7 +85,7 @@ fn summary(
     let axes: serde_json::Map<String, Value> = report
         .axes
         .iter()
-        .zip(NAMES)
+        .zip(AXIS_NAMES)
         .zip(&config.servo)
         .map(|((a, name), s)| {
             (
@@ -336,7 +333,7 @@ fn print_table(report: &Report, io: &IoLog, value: &Value) {
         }
     );
     println!("axis  fe_max_um  fe_rms_um  v_ratio  a_ratio");
-    for (a, name) in report.axes.iter().zip(NAMES) {
+    for (a, name) in report.axes.iter().zip(AXIS_NAMES) {
         println!(
             "{name:>4}  {:>9.3}  {:>9.3}  {:>7.4}  {:>7.4}",
             a.following_error_max_mm * 1e3,

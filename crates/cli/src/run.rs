@@ -5,8 +5,8 @@
 //! are queued in the interpolator's ring before the loop starts, so the loop never starves.
 //! The loop runs on its own thread (`contour-rt`, SCHED_FIFO and mlockall when permitted),
 //! which also creates the iceoryx2 publisher (its ports are `!Send`). Each cycle `k` is
-//! published as a [`Setpoint`](contour_ipc::Setpoint) with `seq = k`, `t_ns = k·T`; the last one carries
-//! [`FLAG_END_OF_PROGRAM`](contour_ipc::FLAG_END_OF_PROGRAM).
+//! published as a [`Setpoint`](contour_ipc::Setpoint) with `seq = k`, `t_ns = k·T`; the
+//! last one carries [`FLAG_END_OF_PROGRAM`](contour_ipc::FLAG_END_OF_PROGRAM).
 //!
 //! Test hook: the hidden options `--inject-delay-us N --inject-every K` make the loop sleep
 //! N µs after every K-th cycle (interp's `DelayHook`), forcing overruns and catch-up bursts;

@@ -9,9 +9,6 @@ use std::fs::File;
 use std::io::BufReader;
 use std::path::Path;
 
-/// Axis names in trace column order.
-pub const AXIS_NAMES: [&str; 6] = ["x", "y", "z", "a", "b", "c"];
-
 /// A sampled trace.
 pub struct Trace {
     /// Axes in the trace: 3 (X Y Z) or 6 (with A B C).

@@ -3,10 +3,10 @@
 //! limit lines and a marker wherever an axis reaches its limit or the lookahead window limited
 //! the feed.
 
-use super::data::AXIS_NAMES;
 use super::decimate::{envelope, flatten};
 use super::kinematics::{Marker, Quantity, Series};
 use super::{DrawResult, Plot, font};
+use contour_kernel::trace::AXIS_NAMES;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;

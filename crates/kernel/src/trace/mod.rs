@@ -15,6 +15,9 @@ pub use read::{Trace, TraceError, TraceReader, read_trace};
 use contour_plan::Sample;
 use std::fmt;
 
+/// Axis names in column order (the following errors are `e` and the name).
+pub const AXIS_NAMES: [&str; 6] = ["x", "y", "z", "a", "b", "c"];
+
 /// Which columns a trace has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TraceLayout {
