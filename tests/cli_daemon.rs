@@ -9,6 +9,7 @@
 //! at the request and the cycle the control acts from, and the received setpoints are compared
 //! with `contour simulate`'s and run through the verifier (`contour_plan::verify`).
 
+mod common;
 mod daemon_support;
 
 use daemon_support::*;

@@ -2,6 +2,7 @@
 //! at the cycle their reply states and leave the motion before it alone; a streamed program
 //! of 200 000 blocks runs in constant memory. Same set-up as `cli_daemon.rs`.
 
+mod common;
 mod daemon_support;
 
 use contour::gcode::Dialect;
@@ -47,16 +48,6 @@ fn control_acts_soon(d: &Daemon, args: &[&str]) -> u64 {
     acts
 }
 
-/// A trace's columns as numbers, per row.
-fn columns(path: &str) -> Vec<Vec<f64>> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
-        .collect()
-}
-
 /// `contour simulate`'s trace of `program`, without any control request.
 fn simulated(d: &Daemon, program: &str) -> String {
     let sim_trace = d.path("simulate.csv");
@@ -94,9 +85,10 @@ fn assert_verified(program: &str, trace: &str, ends: bool) {
             path.push(&mv, m.gcode.arc_radius_tolerance_mm).unwrap();
         }
     }
-    let samples: Vec<[f64; 6]> = columns(trace)
+    let samples: Vec<[f64; 6]> = common::trace(trace)
+        .rows
         .iter()
-        .map(|c| [c[1], c[2], c[3], 0.0, 0.0, 0.0])
+        .map(|r| r.position)
         .collect();
     let report = contour::plan::verify::verify(&samples, PERIOD_S, &path, &m.axis_limits());
     let end_mm = if ends { 1e-9 } else { f64::INFINITY };
@@ -129,7 +121,11 @@ fn an_override_acts_at_the_cycle_its_reply_states_and_leaves_the_motion_before_i
     assert_gap_free(&summaries(&out)[0]);
 
     departs_at(&trace, &simulated(&d, &file), slower);
-    let speed: Vec<f64> = columns(&trace).iter().map(|c| c[4]).collect();
+    let speed: Vec<f64> = common::trace(&trace)
+        .rows
+        .iter()
+        .map(|r| r.speed_mm_s)
+        .collect();
     // The first override has settled (20 mm/s) when the second acts, which brings the feed
     // back to 40 mm/s.
     let before = speed[faster as usize - 1];
@@ -188,8 +184,9 @@ fn a_hold_acts_at_the_cycle_its_reply_states_resume_continues_on_the_path_abort_
     assert_gap_free(&summaries(&out)[0]);
 
     departs_at(&trace, &simulated(&d, &file), held);
-    let rows = columns(&trace);
-    let (x, speed) = (|k: u64| rows[k as usize][1], |k: u64| rows[k as usize][4]);
+    let rows = common::trace(&trace).rows;
+    let x = |k: u64| rows[k as usize].position[0];
+    let speed = |k: u64| rows[k as usize].speed_mm_s;
     // The hold brakes to a standstill, which lasts until the resume acts; the abort brakes
     // to a standstill too, where the program ends.
     let stopped = (held..resumed)
@@ -361,8 +358,8 @@ fn a_resume_during_a_holds_braking_acts_within_12_ms_and_the_motion_goes_on() {
     assert_eq!(code, 0, "{out}\n{err}");
     assert_gap_free(&summaries(&out)[0]);
 
-    let rows = columns(&trace);
-    let speed = |k: u64| rows[k as usize][4];
+    let rows = common::trace(&trace).rows;
+    let speed = |k: u64| rows[k as usize].speed_mm_s;
     assert!(
         (speed(held - 1) - 100.0).abs() < 1e-9,
         "cruising at the hold"

@@ -4,6 +4,7 @@
 //! Real processes, a real Unix socket; each test has its own socket and service name.
 //! Same set-up as `cli_daemon.rs` (`daemon_support`).
 
+mod common;
 mod daemon_support;
 
 use daemon_support::*;

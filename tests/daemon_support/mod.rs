@@ -1,5 +1,5 @@
-//! Shared by the daemon's end-to-end tests: a daemon on its own socket and service, the
-//! client processes, replies and summaries. (Not every test file uses every helper.)
+//! Shared by the daemon's end-to-end tests (beside `tests/common`): a daemon on its own
+//! socket and service, the client processes, replies and summaries. (Not every test file uses every helper.)
 #![allow(dead_code)]
 
 use serde_json::Value;
@@ -9,7 +9,7 @@ use std::process::{Child, Command, Output, Stdio};
 use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
-pub const BIN: &str = env!("CARGO_BIN_EXE_contour");
+pub use crate::common::BIN;
 /// Generous: the VM is shared and noisy.
 pub const TIMEOUT: Duration = Duration::from_secs(60);
 /// One daemon test at a time (see the module docs).
@@ -169,13 +169,12 @@ pub fn assert_gap_free(a: &Value) {
 
 /// The columns both traces share, except the speed (`t,x,y,z` and `line`), per row.
 pub fn shared_columns(path: &str) -> Vec<String> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| {
-            let c: Vec<&str> = l.split(',').collect();
-            format!("{},{},{},{},{}", c[0], c[1], c[2], c[3], c[5])
+    crate::common::trace(path)
+        .rows
+        .iter()
+        .map(|r| {
+            let [x, y, z, ..] = r.position;
+            format!("{},{x},{y},{z},{}", r.t_s, r.line)
         })
         .collect()
 }
