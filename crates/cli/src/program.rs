@@ -42,18 +42,26 @@ impl DialectChoice {
     }
 }
 
-/// Options shared by commands that read programs.
-#[derive(clap::Args, Clone)]
-pub struct ProgramArgs {
+/// `--dialect`, as every command that takes G-code has it.
+#[derive(clap::Args, Clone, Copy)]
+pub struct DialectArg {
     /// Dialect: auto, linuxcnc, fanuc or siemens.
     #[arg(
-        long,
+        long = "dialect",
+        value_name = "DIALECT",
         value_enum,
         default_value_t,
         ignore_case = true,
         hide_possible_values = true
     )]
-    pub dialect: DialectChoice,
+    pub choice: DialectChoice,
+}
+
+/// Options shared by commands that read programs.
+#[derive(clap::Args, Clone)]
+pub struct ProgramArgs {
+    #[command(flatten)]
+    pub dialect: DialectArg,
     /// Machine description (TOML); the built-in default machine when left out.
     #[arg(long)]
     pub machine: Option<PathBuf>,
@@ -104,10 +112,47 @@ impl ProgramArgs {
             Bar::new(len, &path.display().to_string(), Unit::Bytes),
         );
         let mut reader = BufReader::with_capacity(DETECT_BYTES, file);
-        let dialect = match self.dialect.dialect() {
+        let dialect = match self.dialect.choice.dialect() {
             Some(d) => d,
             None => detect(&mut reader).map_err(|e| format!("{}: {e}", path.display()))?,
         };
         Ok((self.program(reader, dialect, machine), dialect))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::ValueEnum;
+
+    /// The command line takes every name and alias the dialect has (as the daemon protocol
+    /// does), in any case, and nothing else.
+    #[test]
+    fn the_dialect_names_and_aliases_are_those_of_the_gcode_crate() {
+        for name in [
+            "linuxcnc",
+            "LinuxCNC",
+            "rs274",
+            "ngc",
+            "fanuc",
+            "FANUC",
+            "siemens",
+            "Sinumerik",
+        ] {
+            let choice = DialectChoice::from_str(name, true).unwrap();
+            assert_eq!(choice.dialect(), Dialect::from_name(name), "{name}");
+            assert_eq!(
+                Some(choice.name()),
+                Dialect::from_name(name).map(Dialect::name)
+            );
+        }
+        assert_eq!(
+            DialectChoice::from_str("AUTO", true),
+            Ok(DialectChoice::Auto)
+        );
+        assert_eq!(DialectChoice::Auto.name(), "auto");
+        for bad in ["heidenhain", "", "linux cnc"] {
+            assert!(DialectChoice::from_str(bad, true).is_err(), "{bad}");
+        }
     }
 }

@@ -2,7 +2,7 @@
 //! themselves are `daemon::client`).
 
 use crate::daemon::{CtlAction, ctl as control, send as stream};
-use crate::program::DialectChoice;
+use crate::program::DialectArg;
 use std::path::PathBuf;
 
 /// Options of `contour send`.
@@ -13,15 +13,8 @@ pub struct SendArgs {
     /// The daemon's socket.
     #[arg(long)]
     pub socket: Option<PathBuf>,
-    /// Dialect: auto, linuxcnc, fanuc or siemens.
-    #[arg(
-        long,
-        value_enum,
-        default_value_t,
-        ignore_case = true,
-        hide_possible_values = true
-    )]
-    pub dialect: DialectChoice,
+    #[command(flatten)]
+    pub dialect: DialectArg,
     /// Print the completion report as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -39,7 +32,12 @@ pub struct CtlArgs {
 
 /// `contour send`: returns the exit code.
 pub fn send(a: &SendArgs) -> u8 {
-    stream(&a.file, a.socket.as_deref(), a.dialect.name(), a.json)
+    stream(
+        &a.file,
+        a.socket.as_deref(),
+        a.dialect.choice.name(),
+        a.json,
+    )
 }
 
 /// `contour ctl`: returns the exit code.

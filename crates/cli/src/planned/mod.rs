@@ -191,16 +191,9 @@ impl Read {
     /// Plans the inputs with the machine's window and simulated inputs, reporting an error
     /// as coming from `origin`; `Err` carries the exit code.
     pub fn plan(self, origin: Origin<'_>) -> Result<Planned, u8> {
-        let Read {
-            machine,
-            blocks,
-            programmed,
-            inputs,
-            smoothing,
-            contour,
-        } = self;
         let path = Path {
-            segments: inputs
+            segments: self
+                .inputs
                 .iter()
                 .filter_map(|i| match i {
                     Input::Segment(s) => Some(s.clone()),
@@ -208,11 +201,12 @@ impl Read {
                 })
                 .collect(),
         };
+        let machine = self.machine;
         let limits = machine.planner_limits();
         let window = machine.interpolator.lookahead_blocks as usize;
         let planned = {
             let _planning = crate::progress::busy("planning");
-            plan_all_with_inputs(inputs, limits, window, Arc::new(machine.sim_inputs()))
+            plan_all_with_inputs(self.inputs, limits, window, Arc::new(machine.sim_inputs()))
         };
         let plan = planned.map_err(|e| {
             eprintln!(
@@ -226,15 +220,15 @@ impl Read {
         Ok(Planned {
             rotary: machine.has_rotary_axes(),
             machine,
-            programmed,
+            programmed: self.programmed,
             path,
             plan,
-            moves: blocks,
+            moves: self.blocks,
             limits: limits.limits,
             period_s: limits.period_s,
             window,
-            smoothing,
-            contour,
+            smoothing: self.smoothing,
+            contour: self.contour,
         })
     }
 }
