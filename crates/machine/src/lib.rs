@@ -21,7 +21,8 @@
 //! );
 //! ```
 //!
-//! Every key, with its unit, default and range, is listed in the crate's `README.md`.
+//! Every key, with its unit, default and range, is listed in the machine-file reference of
+//! the repository's `README.md`.
 #![forbid(unsafe_code)]
 
 mod error;

@@ -16,8 +16,9 @@ impl Machine {
     /// Parses and validates a machine description.
     ///
     /// `source_name` labels the text in error messages (usually the file name).
-    /// Keys left out take the documented defaults (see the crate README); unknown keys,
-    /// wrong types and out-of-range values are errors naming the key path.
+    /// Keys left out take the documented defaults (the machine-file reference in the
+    /// repository's README); unknown keys, wrong types and out-of-range values are errors
+    /// naming the key path.
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<Machine, MachineError> {
         let document = DeTable::parse(text).map_err(|e| syntax_error(text, source_name, &e))?;
         let locator = Locator::new(document.get_ref());
