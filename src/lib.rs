@@ -12,6 +12,7 @@
 //! evaluation), [`machine`] (the machine description), [`plan`] (path building, corner
 //! blending, the lookahead planner and its pieces) and [`interp`] (the real-time channel:
 //! [`channel`], [`Feeder`], [`Sampler`]). `examples/embed.rs` runs a program with them.
+#![forbid(unsafe_code)]
 
 pub use contour_gcode as gcode;
 pub use contour_geom as geom;

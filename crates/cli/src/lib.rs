@@ -1,4 +1,5 @@
 //! The `contour` command line: wires the kernel's crates to subcommands.
+#![deny(clippy::undocumented_unsafe_blocks)]
 
 mod axis_io;
 mod axis_sim;

@@ -7,6 +7,7 @@
 //! Units: mm for lengths, radians for angles; A, B, C carry whatever unit the caller uses
 //! and enter the arc length as Euclidean coordinates.
 #![no_std]
+#![deny(clippy::undocumented_unsafe_blocks)]
 
 extern crate alloc;
 

@@ -30,6 +30,7 @@
 //! The loop allocates nothing, takes no lock and makes no system call other than its sleep
 //! (and whatever the sink's publish does); `tests/no_alloc.rs` checks the allocation part.
 #![no_std]
+#![deny(clippy::undocumented_unsafe_blocks)]
 
 extern crate alloc;
 #[cfg(feature = "std")]

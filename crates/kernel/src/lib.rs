@@ -14,6 +14,7 @@
 //! real-time thread calls [`Cycle::step`] with `k = 0, 1, 2, …` once per period, which never
 //! allocates, locks or blocks. Setpoints are `Piece::sample(k·T)`, as `contour simulate`
 //! samples them, bit for bit.
+#![forbid(unsafe_code)]
 
 mod cycle;
 mod error;
