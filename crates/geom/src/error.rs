@@ -3,27 +3,13 @@
 
 use core::fmt;
 
+use crate::nurbs::NurbsError;
+
 /// Why a curve could not be built.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GeomError {
-    /// NURBS degree outside `1..=7`.
-    Degree,
-    /// Fewer than `degree + 1` control points.
-    TooFewPoints,
-    /// Knot count differs from `points + degree + 1`.
-    KnotCount,
-    /// Knots not finite or not non-decreasing.
-    KnotOrder,
-    /// First or last `degree + 1` knots are not equal (not clamped).
-    NotClamped,
-    /// An interior knot has multiplicity greater than the degree.
-    KnotMultiplicity,
-    /// The parameter domain `[u_p, u_{n+1}]` is empty.
-    EmptyDomain,
-    /// The number of weights differs from the number of control points.
-    WeightCount,
-    /// A weight is not finite or not strictly positive.
-    Weight,
+    /// A NURBS rule is broken (see [`crate::nurbs_rules`]).
+    Nurbs(NurbsError),
     /// A coordinate is NaN or infinite.
     NonFinite,
     /// The curve has (near) zero length.
@@ -37,18 +23,16 @@ pub enum GeomError {
     SplitParameter,
 }
 
+impl From<NurbsError> for GeomError {
+    fn from(e: NurbsError) -> Self {
+        GeomError::Nurbs(e)
+    }
+}
+
 impl fmt::Display for GeomError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let msg = match self {
-            GeomError::Degree => "degree must be in 1..=7",
-            GeomError::TooFewPoints => "need at least degree + 1 control points",
-            GeomError::KnotCount => "knot count must equal points + degree + 1",
-            GeomError::KnotOrder => "knots must be finite and non-decreasing",
-            GeomError::NotClamped => "knot vector must be clamped",
-            GeomError::KnotMultiplicity => "interior knot multiplicity exceeds degree",
-            GeomError::EmptyDomain => "parameter domain is empty",
-            GeomError::WeightCount => "weight count must equal point count",
-            GeomError::Weight => "weights must be finite and > 0",
+            GeomError::Nurbs(e) => return write!(f, "NURBS: {e}"),
             GeomError::NonFinite => "coordinates must be finite",
             GeomError::ZeroLength => "curve has zero length",
             GeomError::Radius => "arc radius is zero or start/end radii differ beyond tolerance",

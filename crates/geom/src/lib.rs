@@ -34,6 +34,7 @@ pub use curve::{Curve, Geometry};
 pub use diffgeom::{Frame, frame, s_derivs};
 pub use error::GeomError;
 pub use line::Line;
-pub use nurbs::{MAX_DEGREE, Nurbs};
+pub use nurbs::rules as nurbs_rules;
+pub use nurbs::{MAX_DEGREE, Nurbs, NurbsError};
 pub use param::{Derivs, Parametric};
 pub use vector::{AXES, Point, distance};

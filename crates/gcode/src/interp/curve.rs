@@ -14,6 +14,7 @@ use alloc::format;
 use alloc::string::String;
 use alloc::vec;
 use alloc::vec::Vec;
+use contour_geom::nurbs_rules::{check_knot, check_weight};
 
 /// Largest NURBS weight accepted (Fanuc's 9-digit range).
 const MAX_WEIGHT: f64 = 1e9;
@@ -132,7 +133,7 @@ impl Curve {
                 } else {
                     w.take(b'P').unwrap_or(1.0)
                 };
-                if w0.is_nan() || w0 <= 0.0 {
+                if check_weight(0, w0).is_err() {
                     return Err(err(
                         ctx,
                         Code::NurbsWeight,
@@ -286,7 +287,7 @@ impl Curve {
                     ));
                 }
                 let weight = w.take(b'P').unwrap_or(0.0);
-                if weight.is_nan() || weight <= 0.0 {
+                if check_weight(self.points.len(), weight).is_err() {
                     return Err(err(
                         ctx,
                         Code::NurbsWeight,
@@ -329,8 +330,9 @@ impl Curve {
                     return Ok(Step::Consumed);
                 };
                 // A knot is checked against the one before it where it is written.
-                let prev = self.knots.last().copied().unwrap_or(f64::NEG_INFINITY);
-                if !(k.is_finite() && k >= prev) {
+                let previous = self.knots.last().copied();
+                if check_knot(self.knots.len(), k, previous).is_err() {
+                    let prev = previous.unwrap_or(f64::NEG_INFINITY);
                     return Err(err(
                         ctx,
                         Code::NurbsKnotDecreasing,
@@ -392,7 +394,7 @@ impl Curve {
                 }
                 w.take_named(NamedAddress::Sd);
                 let weight = w.take_named(NamedAddress::Pw).unwrap_or(1.0);
-                if !(weight > 0.0 && weight <= MAX_PW) {
+                if check_weight(self.points.len(), weight).is_err() || weight > MAX_PW {
                     return Err(err(
                         ctx,
                         Code::NurbsWeight,

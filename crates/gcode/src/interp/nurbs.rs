@@ -1,22 +1,23 @@
 //! NURBS assembly: multi-block curve constructs of every dialect become one validated
-//! [`Nurbs`], or a diagnostic with its own code.
+//! [`Nurbs`], or a diagnostic with its own code. The rules themselves are the geometry
+//! kernel's ([`contour_geom::nurbs_rules`]); this module words their errors.
 
 use crate::command::{Axes, Nurbs};
 use crate::diag::Code;
 use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
+use contour_geom::NurbsError;
+use contour_geom::nurbs_rules::{check, check_weight};
 
 /// Highest degree contour accepts.
-pub const MAX_DEGREE: usize = 7;
+pub use contour_geom::MAX_DEGREE;
 
 /// An assembly error: code and message.
 pub type CurveError = (Code, String);
 
-/// Checks a curve and builds it. Knots must number `points + degree + 1`, be finite and
-/// non-decreasing, equal `degree + 1` times at both ends (clamped), with no interior knot
-/// repeated more than `degree` times; weights must be finite and positive (and at most
-/// `max_weight`); there must be at least `degree + 1` points.
+/// Checks a curve against the rules of [`contour_geom::nurbs_rules`], and its weights
+/// against `max_weight`, and builds it.
 pub fn validate(
     degree: usize,
     knots: Vec<f64>,
@@ -24,96 +25,16 @@ pub fn validate(
     weights: Vec<f64>,
     max_weight: f64,
 ) -> Result<Nurbs, CurveError> {
-    if degree == 0 || degree > MAX_DEGREE {
-        return Err((
-            Code::NurbsOrder,
-            format!(
-                "NURBS degree {degree} is outside 1..={MAX_DEGREE} (order 2..={})",
-                MAX_DEGREE + 1
-            ),
-        ));
-    }
-    let order = degree + 1;
-    if points.len() < order {
-        return Err((
-            Code::NurbsTooFewPoints,
-            format!(
-                "You must specify a number of control points at least equal to the order L = {order} (got {})",
-                points.len()
-            ),
-        ));
-    }
-    if knots.len() != points.len() + order {
-        return Err((
-            Code::NurbsKnotCount,
-            format!(
-                "NURBS has {} knots but {} control points of order {order} need {}",
-                knots.len(),
-                points.len(),
-                points.len() + order
-            ),
-        ));
-    }
-    if let Some(i) = knots.iter().position(|k| !k.is_finite()) {
-        return Err((
-            Code::NurbsKnotDecreasing,
-            format!("knot {} is not a finite number", i + 1),
-        ));
-    }
-    if let Some(i) = knots.windows(2).position(|w| w[1] < w[0]) {
-        return Err((
-            Code::NurbsKnotDecreasing,
-            format!(
-                "knot {} ({}) is smaller than knot {} ({})",
-                i + 2,
-                knots[i + 1],
-                i + 1,
-                knots[i]
-            ),
-        ));
-    }
-    let n = knots.len();
-    if knots[..order].iter().any(|&k| k != knots[0])
-        || knots[n - order..].iter().any(|&k| k != knots[n - 1])
-    {
-        return Err((
-            Code::NurbsUnclamped,
-            format!(
-                "the first and the last {order} knots must be equal (clamped ends) for order {order}"
-            ),
-        ));
-    }
-    if knots[0] == knots[n - 1] {
-        return Err((
-            Code::NurbsUnclamped,
-            String::from("all knots are equal: the curve has no span"),
-        ));
-    }
-    let mut run = 1;
-    for i in order..n - order {
-        run = if knots[i] == knots[i - 1] && i > order {
-            run + 1
-        } else {
-            1
-        };
-        if run > degree {
-            return Err((
-                Code::NurbsMultiplicity,
-                format!(
-                    "interior knot {} is repeated {run} times, more than the degree {degree}",
-                    knots[i]
-                ),
-            ));
-        }
-    }
-    if let Some(i) = weights.iter().position(|&w| !weight_ok(w, max_weight)) {
-        return Err((
-            Code::NurbsWeight,
-            format!(
-                "weight {} of control point {} must be positive and at most {max_weight}",
-                weights[i],
-                i + 1
-            ),
+    check(degree, &knots, &points, &weights)
+        .map_err(|e| diagnose(e, degree, &knots, points.len(), &weights, max_weight))?;
+    if let Some(index) = weights.iter().position(|&w| w > max_weight) {
+        return Err(diagnose(
+            NurbsError::Weight { index },
+            degree,
+            &knots,
+            points.len(),
+            &weights,
+            max_weight,
         ));
     }
     Ok(Nurbs {
@@ -124,9 +45,99 @@ pub fn validate(
     })
 }
 
+/// The diagnostic code and message of a broken rule (indices in messages count from 1).
+fn diagnose(
+    error: NurbsError,
+    degree: usize,
+    knots: &[f64],
+    points: usize,
+    weights: &[f64],
+    max_weight: f64,
+) -> CurveError {
+    let order = degree + 1;
+    match error {
+        NurbsError::Degree { degree } => (
+            Code::NurbsOrder,
+            format!(
+                "NURBS degree {degree} is outside 1..={MAX_DEGREE} (order 2..={})",
+                MAX_DEGREE + 1
+            ),
+        ),
+        NurbsError::TooFewPoints { points, needed } => (
+            Code::NurbsTooFewPoints,
+            format!(
+                "You must specify a number of control points at least equal to the order L = {needed} (got {points})"
+            ),
+        ),
+        NurbsError::KnotCount { knots, needed } => (
+            Code::NurbsKnotCount,
+            format!(
+                "NURBS has {knots} knots but {points} control points of order {order} need {needed}"
+            ),
+        ),
+        NurbsError::KnotNotFinite { index } => (
+            Code::NurbsKnotDecreasing,
+            format!("knot {} is not a finite number", index + 1),
+        ),
+        NurbsError::KnotDecreasing { index } => (
+            Code::NurbsKnotDecreasing,
+            format!(
+                "knot {} ({}) is smaller than knot {index} ({})",
+                index + 1,
+                knots[index],
+                knots[index - 1]
+            ),
+        ),
+        NurbsError::NotClamped { index } if index < order || index >= knots.len() - order => (
+            Code::NurbsUnclamped,
+            format!(
+                "the first and the last {order} knots must be equal (clamped ends) for order {order}"
+            ),
+        ),
+        NurbsError::NotClamped { index } => (
+            Code::NurbsUnclamped,
+            format!(
+                "knot {} repeats the end knot {}: an end knot must appear exactly {order} times (clamped ends) for order {order}",
+                index + 1,
+                knots[index]
+            ),
+        ),
+        NurbsError::EmptyDomain => (
+            Code::NurbsUnclamped,
+            String::from("all knots are equal: the curve has no span"),
+        ),
+        NurbsError::KnotMultiplicity { index, count } => (
+            Code::NurbsMultiplicity,
+            format!(
+                "interior knot {} is repeated {count} times, more than the degree {degree}",
+                knots[index]
+            ),
+        ),
+        NurbsError::WeightCount { weights, points } => (
+            Code::NurbsWeight,
+            format!("{weights} weights for {points} control points"),
+        ),
+        NurbsError::Weight { index } => (
+            Code::NurbsWeight,
+            format!(
+                "weight {} of control point {} must be positive and at most {max_weight}",
+                weights[index],
+                index + 1
+            ),
+        ),
+        NurbsError::PointNotFinite { index } => (
+            Code::MathDomain,
+            format!(
+                "control point {} has a coordinate that is not a finite number",
+                index + 1
+            ),
+        ),
+    }
+}
+
 /// A control point's weight is finite, positive and at most `max_weight`.
 pub fn weight_ok(weight: f64, max_weight: f64) -> bool {
-    weight.is_finite() && weight > 0.0 && weight <= max_weight
+    check_weight(0, weight).is_ok() && weight <= max_weight
 }
 
 /// LinuxCNC's G5.2 knot vector: clamped uniform integers for `count` points of `order`.
@@ -198,74 +209,88 @@ mod tests {
         assert_eq!(uniform_knots(3, 3), vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
     }
 
+    /// Degree, knots, control points (all weights 1 unless given) and the code expected.
+    struct Case {
+        degree: usize,
+        knots: Vec<f64>,
+        points: usize,
+        weights: Option<Vec<f64>>,
+        code: Code,
+    }
+
+    fn case(degree: usize, knots: &[f64], points: usize, code: Code) -> Case {
+        Case {
+            degree,
+            knots: knots.to_vec(),
+            points,
+            weights: None,
+            code,
+        }
+    }
+
     #[test]
     fn each_error_has_its_code() {
-        let ok = validate(
-            3,
-            vec![0., 0., 0., 0., 1., 1., 1., 1.],
-            pts(4),
-            vec![1.0; 4],
-            1e9,
-        );
-        assert!(ok.is_ok());
-        let code = |r: Result<Nurbs, CurveError>| r.unwrap_err().0;
-        assert_eq!(
-            code(validate(3, vec![0.0; 7], pts(4), vec![1.0; 4], 1e9)),
-            Code::NurbsKnotCount
-        );
-        assert_eq!(
-            code(validate(
+        let cubic = [0., 0., 0., 0., 1., 1., 1., 1.];
+        assert!(validate(3, cubic.to_vec(), pts(4), vec![1.0; 4], 1e9).is_ok());
+        let weighted = |weights: &[f64], code| Case {
+            weights: Some(weights.to_vec()),
+            ..case(3, &cubic, 4, code)
+        };
+        let cases = [
+            case(3, &[0.0; 7], 4, Code::NurbsKnotCount),
+            case(
                 3,
-                vec![0., 0., 0., 0., 2., 1., 1., 1., 1.],
-                pts(5),
-                vec![1.0; 5],
-                1e9
-            )),
-            Code::NurbsKnotDecreasing
-        );
-        assert_eq!(
-            code(validate(
+                &[0., 0., 0., 0., 2., 1., 1., 1., 1.],
+                5,
+                Code::NurbsKnotDecreasing,
+            ),
+            case(
                 3,
-                vec![0., 0., 0., 0.5, 1., 1., 1., 1.],
-                pts(4),
-                vec![1.0; 4],
-                1e9
-            )),
-            Code::NurbsUnclamped
-        );
-        assert_eq!(
-            code(validate(
+                &[0., 0., 0., 0.5, 1., 1., 1., 1.],
+                4,
+                Code::NurbsUnclamped,
+            ),
+            case(
                 2,
-                vec![0., 0., 0., 0.5, 0.5, 0.5, 1., 1., 1.],
-                pts(6),
-                vec![1.0; 6],
-                1e9
-            )),
-            Code::NurbsMultiplicity
+                &[0., 0., 0., 0.5, 0.5, 0.5, 1., 1., 1.],
+                6,
+                Code::NurbsMultiplicity,
+            ),
+            weighted(&[1.0, 0.0, 1.0, 1.0], Code::NurbsWeight),
+            weighted(&[1.0, 1.0, 2e9, 1.0], Code::NurbsWeight),
+            case(3, &[0., 0., 0., 1., 1., 1.], 2, Code::NurbsTooFewPoints),
+            case(9, &[], 2, Code::NurbsOrder),
+        ];
+        for c in cases {
+            let weights = c.weights.unwrap_or_else(|| vec![1.0; c.points]);
+            let r = validate(c.degree, c.knots, pts(c.points), weights, 1e9);
+            assert_eq!(r.unwrap_err().0, c.code);
+        }
+    }
+
+    #[test]
+    fn messages_name_the_offending_knot_and_weight() {
+        let msg = |degree, knots: &[f64], weights: Vec<f64>| {
+            let n = weights.len();
+            validate(degree, knots.to_vec(), pts(n), weights, 1e9)
+                .unwrap_err()
+                .1
+        };
+        assert_eq!(
+            msg(2, &[0., 0., 0., 0.7, 0.5, 1., 1.], vec![1.0; 4]),
+            "knot 5 (0.5) is smaller than knot 4 (0.7)"
         );
         assert_eq!(
-            code(validate(
-                3,
-                vec![0., 0., 0., 0., 1., 1., 1., 1.],
-                pts(4),
-                vec![1.0, 0.0, 1.0, 1.0],
-                1e9
-            )),
-            Code::NurbsWeight
+            msg(2, &[0., 0., 0., 0.5, 1., 1., 1.], vec![1.0, 1.0, -1.0, 1.0]),
+            "weight -1 of control point 3 must be positive and at most 1000000000"
         );
         assert_eq!(
-            code(validate(
-                3,
-                vec![0., 0., 0., 1., 1., 1.],
-                pts(2),
-                vec![1.0; 2],
-                1e9
-            )),
-            Code::NurbsTooFewPoints
+            msg(2, &[0., 0., 0., 0., 1., 1., 1.], vec![1.0; 4]),
+            "knot 4 repeats the end knot 0: an end knot must appear exactly 3 times (clamped ends) for order 3"
         );
         assert_eq!(
-            code(validate(9, vec![], pts(2), vec![], 1e9)),
-            Code::NurbsOrder
+            msg(2, &[0.0; 7], vec![1.0; 4]),
+            "all knots are equal: the curve has no span"
         );
     }
 

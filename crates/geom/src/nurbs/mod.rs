@@ -3,6 +3,7 @@
 mod basis;
 mod eval;
 mod power;
+pub mod rules;
 mod search;
 mod split;
 
@@ -12,7 +13,8 @@ pub use basis::MAX_DEGREE;
 
 use crate::error::GeomError;
 use crate::param::{Derivs, Parametric};
-use crate::vector::{Point, is_finite};
+use crate::vector::Point;
+pub use rules::NurbsError;
 
 /// Homogeneous control point, eight lanes so that the weighted sums
 /// vectorise: `[wx, wy, wz, wa, wb, wc, w, 0]` for six-axis curves, or the
@@ -95,25 +97,15 @@ impl Nurbs {
     /// Builds a NURBS curve from its degree (1..=7), clamped knot vector
     /// (`points.len() + degree + 1` knots), control points and weights.
     ///
-    /// Rejects: degree out of range, fewer than `degree + 1` points, wrong
-    /// knot or weight count, non-finite or decreasing knots, unclamped ends,
-    /// interior multiplicity above the degree, empty domain, weights not
-    /// finite and positive, non-finite coordinates.
+    /// Rejects a curve that breaks one of the rules of [`rules`] (the first one broken,
+    /// in their order).
     pub fn new(
         degree: usize,
         knots: Vec<f64>,
         points: Vec<Point>,
         weights: Vec<f64>,
     ) -> Result<Nurbs, GeomError> {
-        if weights.len() != points.len() {
-            return Err(GeomError::WeightCount);
-        }
-        if weights.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
-            return Err(GeomError::Weight);
-        }
-        if !points.iter().all(is_finite) {
-            return Err(GeomError::NonFinite);
-        }
+        rules::check(degree, &knots, &points, &weights)?;
         let lanes = if points.iter().all(|p| p[3..].iter().all(|&c| c == 0.0)) {
             4
         } else {
@@ -132,7 +124,7 @@ impl Nurbs {
                 h
             })
             .collect();
-        Nurbs::from_homogeneous(degree, knots, pw, lanes)
+        Ok(Nurbs::build(degree, knots, pw, lanes))
     }
 
     /// Builds a non-rational B-spline (all weights 1); see [`Nurbs::new`].
@@ -150,7 +142,11 @@ impl Nurbs {
     /// points here with unit weights).
     pub fn bezier(points: Vec<Point>, weights: Vec<f64>) -> Result<Nurbs, GeomError> {
         if points.len() < 2 {
-            return Err(GeomError::TooFewPoints);
+            return Err(NurbsError::TooFewPoints {
+                points: points.len(),
+                needed: 2,
+            }
+            .into());
         }
         let p = points.len() - 1;
         let mut knots = alloc::vec![0.0; p + 1];
@@ -158,38 +154,20 @@ impl Nurbs {
         Nurbs::new(p, knots, points, weights)
     }
 
+    /// A curve from homogeneous control points whose knots are still to be checked.
     pub(crate) fn from_homogeneous(
         degree: usize,
         knots: Vec<f64>,
         pw: Vec<Hpoint>,
         lanes: usize,
     ) -> Result<Nurbs, GeomError> {
-        if !(1..=MAX_DEGREE).contains(&degree) {
-            return Err(GeomError::Degree);
-        }
-        if pw.len() < degree + 1 {
-            return Err(GeomError::TooFewPoints);
-        }
-        if knots.len() != pw.len() + degree + 1 {
-            return Err(GeomError::KnotCount);
-        }
-        if knots.iter().any(|k| !k.is_finite()) || knots.windows(2).any(|w| w[1] < w[0]) {
-            return Err(GeomError::KnotOrder);
-        }
+        rules::check_knots(degree, &knots, pw.len())?;
+        Ok(Nurbs::build(degree, knots, pw, lanes))
+    }
+
+    /// The curve and its evaluation tables; the knots keep the rules of [`rules`].
+    fn build(degree: usize, knots: Vec<f64>, pw: Vec<Hpoint>, lanes: usize) -> Nurbs {
         let n = pw.len() - 1;
-        if knots[degree] >= knots[n + 1] {
-            return Err(GeomError::EmptyDomain);
-        }
-        // Runs of equal knots: the end runs are exactly degree + 1 long,
-        // interior runs at most degree.
-        let runs = knot_runs(&knots);
-        let (first, last) = (runs[0], runs[runs.len() - 1]);
-        if first != degree + 1 || last != degree + 1 {
-            return Err(GeomError::NotClamped);
-        }
-        if runs[1..runs.len() - 1].iter().any(|&r| r > degree) {
-            return Err(GeomError::KnotMultiplicity);
-        }
         let spans: Vec<usize> = (degree..=n).filter(|&k| knots[k] < knots[k + 1]).collect();
         let inv: Vec<basis::SpanInv> = spans
             .iter()
@@ -203,7 +181,7 @@ impl Nurbs {
             .zip(&inv)
             .map(|(&k, inv)| power::span_taylor(degree, lanes, &knots, &pw, inv, k, &mut coef))
             .collect();
-        Ok(Nurbs {
+        Nurbs {
             degree,
             knots,
             pw,
@@ -216,7 +194,7 @@ impl Nurbs {
             point_fn: fn_for_degree!(power, degree, lanes, point),
             derivs_fn: fn_for_degree!(eval, degree, lanes, derivs),
             speed_fn: fn_for_degree!(power, degree, lanes, speed),
-        })
+        }
     }
 
     /// Degree `p`.
@@ -354,18 +332,6 @@ impl Parametric for Nurbs {
         let u = clamp_domain(self, u);
         self.derivs_in(self.piece_of(u), u)
     }
-}
-
-/// Lengths of the runs of equal values in a sorted knot vector.
-fn knot_runs(knots: &[f64]) -> Vec<usize> {
-    let mut runs = Vec::new();
-    let mut i = 0;
-    while i < knots.len() {
-        let j = i + knots[i..].iter().take_while(|&&k| k == knots[i]).count();
-        runs.push(j - i);
-        i = j;
-    }
-    runs
 }
 
 #[inline(always)]
