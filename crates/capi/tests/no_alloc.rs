@@ -1,53 +1,13 @@
-//! `contour_cycle` allocates and frees nothing: a counting global allocator (this test
-//! binary only) counts every allocator call of the thread, around each cycle call, over
-//! whole programs (piece switches, segment changes, the end) planned a little ahead.
+//! `contour_cycle` allocates and frees nothing: this test binary's global allocator
+//! (`contour_interp::counting_alloc`) counts every allocator call of the thread, around each
+//! cycle call, over whole programs (piece switches, segment changes, the end) planned a little
+//! ahead.
 
 mod common;
 
 use common::*;
 use contour_ffi::CONTOUR_FLAG_END;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-struct Counting;
-
-thread_local! {
-    /// Allocator calls of this thread (const-initialised, no destructor: reading it never
-    /// allocates).
-    static CALLS: Cell<u64> = const { Cell::new(0) };
-}
-
-fn count() {
-    let _ = CALLS.try_with(|c| c.set(c.get() + 1));
-}
-
-fn calls() -> u64 {
-    CALLS.with(Cell::get)
-}
-
-// SAFETY: every call is forwarded unchanged to the system allocator.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        // SAFETY: forwarded unchanged.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        count();
-        // SAFETY: forwarded unchanged.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        count();
-        // SAFETY: forwarded unchanged.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        // SAFETY: forwarded unchanged.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use contour_interp::counting_alloc::{Counting, calls};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;

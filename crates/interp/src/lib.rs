@@ -26,6 +26,8 @@
 //!   fixed-size blocks for threads marked real-time (the loop's thread is), so that what a
 //!   transport allocates per cycle (iceoryx2 0.10's per-sample `Rc`) never reaches the system
 //!   allocator.
+//! - `counting_alloc` (feature `test-support`): a global allocator counting each thread's
+//!   calls, for the tests that check that code allocates nothing.
 //!
 //! The loop allocates nothing, takes no lock and makes no system call other than its sleep
 //! (and whatever the sink's publish does); `tests/no_alloc.rs` checks the allocation part.
@@ -36,6 +38,8 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
+#[cfg(feature = "test-support")]
+pub mod counting_alloc;
 pub mod hist;
 #[cfg(all(feature = "std", target_os = "linux"))]
 pub mod rt;

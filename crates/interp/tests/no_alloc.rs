@@ -1,53 +1,13 @@
-//! The per-cycle work allocates and frees nothing: a counting global allocator (this test
-//! binary only) counts, per thread, every allocation, reallocation and deallocation.
+//! The per-cycle work allocates and frees nothing: this test binary's global allocator
+//! (`contour_interp::counting_alloc`) counts, per thread, every allocation, reallocation and
+//! deallocation.
 
 mod common;
 
 use common::*;
+use contour_interp::counting_alloc::{Counting, calls};
 use contour_interp::{Hook, RtConfig, Runner, Sink, StopReason, VecSink, channel};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::sync::atomic::AtomicBool;
-
-struct Counting;
-
-thread_local! {
-    /// Allocator calls made by this thread (const-initialised, no destructor: reading it
-    /// never allocates).
-    static CALLS: Cell<u64> = const { Cell::new(0) };
-}
-
-fn count() {
-    let _ = CALLS.try_with(|c| c.set(c.get() + 1));
-}
-
-fn calls() -> u64 {
-    CALLS.with(Cell::get)
-}
-
-// SAFETY: every call forwards to the system allocator unchanged; the count is an atomic.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        count();
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        count();
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
