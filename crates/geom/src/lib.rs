@@ -7,6 +7,7 @@
 //! Units: mm for lengths, radians for angles; A, B, C carry whatever unit the caller uses
 //! and enter the arc length as Euclidean coordinates.
 #![no_std]
+#![deny(clippy::undocumented_unsafe_blocks)]
 
 extern crate alloc;
 
@@ -33,6 +34,7 @@ pub use curve::{Curve, Geometry};
 pub use diffgeom::{Frame, frame, s_derivs};
 pub use error::GeomError;
 pub use line::Line;
-pub use nurbs::{MAX_DEGREE, Nurbs};
+pub use nurbs::rules as nurbs_rules;
+pub use nurbs::{MAX_DEGREE, Nurbs, NurbsError};
 pub use param::{Derivs, Parametric};
 pub use vector::{AXES, Point, distance};
