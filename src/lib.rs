@@ -12,11 +12,13 @@
 //! evaluation), [`machine`] (the machine description), [`plan`] (path building, corner
 //! blending, the lookahead planner and its pieces) and [`interp`] (the real-time channel:
 //! [`channel`], [`Feeder`], [`Sampler`]). `examples/embed.rs` runs a program with them.
+#![forbid(unsafe_code)]
 
 pub use contour_gcode as gcode;
 pub use contour_geom as geom;
 pub use contour_interp as interp;
 pub use contour_interp::{Feeder, Sampler, channel};
+pub use contour_kernel::trace;
 pub use contour_kernel::{
     ArcMove, Controls, Cycle, FLAG_END, FLAG_IO, FLAG_STARVED, IoEvent, IoKind, Kernel,
     KernelError, NurbsMove, Output, trace_header, write_trace_row,

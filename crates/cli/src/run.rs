@@ -19,8 +19,10 @@
 //! never from the system allocator; the summary's `alloc` reports the pool allocations and
 //! any fallback to the system allocator (a nonzero `fallbacks` is printed as a warning).
 
-use crate::timing::{timing_json, warn_alloc};
-use crate::{EXIT_FAILED, EXIT_USAGE, ProgramArgs};
+use crate::planned::plan_file;
+use crate::program::ProgramArgs;
+use crate::rt_stats::{timing_json, warn_alloc};
+use crate::{EXIT_FAILED, EXIT_USAGE};
 use contour_engine::Timing;
 use contour_engine::publish::spawn_rt_thread;
 use contour_interp::{DelayHook, RtConfig, Runner, Stats, channel};
@@ -33,25 +35,38 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-/// Options of `contour run` beyond the program arguments.
-#[derive(Debug, Clone, Default)]
+/// Options of `contour run`.
+#[derive(clap::Args)]
 pub struct RunArgs {
-    /// Print one JSON object.
+    /// The program.
+    pub file: PathBuf,
+    #[command(flatten)]
+    pub program: ProgramArgs,
+    /// Print one JSON object on stdout (timings in microseconds).
+    #[arg(long)]
     pub json: bool,
-    /// Do not spawn `contour axis-sim`; publish to whoever subscribes.
+    /// Do not spawn the axis simulator; publish on the machine's service to whoever
+    /// subscribes.
+    #[arg(long)]
     pub no_axis_sim: bool,
-    /// Service (machine) name to publish on; default: `<machine>-run-<pid>` with the spawned
-    /// axis-sim, the machine's name without it.
+    /// Service (machine) name to publish on (tests).
+    ///
+    /// Default: `<machine>-run-<pid>` with the spawned axis-sim, the machine's name without
+    /// it.
+    #[arg(long, hide = true)]
     pub service_name: Option<String>,
-    /// Trace file handed to the spawned axis-sim (`--trace`).
+    /// Trace file for the spawned axis-sim (`axis-sim --trace`).
+    #[arg(long, hide = true)]
     pub axis_sim_trace: Option<PathBuf>,
-    /// With `no_axis_sim`: wait this long for an external subscriber before streaming, s.
+    /// With --no-axis-sim: wait this long for a subscriber before streaming, s.
+    #[arg(long, hide = true, default_value_t = 0.0)]
     pub wait_for_consumer_s: f64,
-    /// Test hook (hidden `--inject-delay-us`): sleep this long, µs, inside the real-time loop
-    /// after every [`inject_every`](Self::inject_every)-th cycle, to force overruns.
+    /// Test hook: sleep this many µs inside the real-time loop every --inject-every
+    /// cycles, to force overruns.
+    #[arg(long, hide = true, default_value_t = 0)]
     pub inject_delay_us: u64,
-    /// Test hook (hidden `--inject-every`): cycles between two injected delays; 0 disables
-    /// them.
+    /// Test hook: cycles between two --inject-delay-us sleeps (0: never).
+    #[arg(long, hide = true, default_value_t = 0)]
     pub inject_every: u64,
 }
 
@@ -65,7 +80,7 @@ struct RtResult {
     unreached: u64,
 }
 
-/// A planned program.
+/// What `contour run` needs of a planned program.
 struct Planned {
     blocks: usize,
     path_length_mm: f64,
@@ -76,25 +91,17 @@ struct Planned {
     machine_name: String,
 }
 
-/// Reads and plans `file` (the same steps as `contour simulate`); `Err` is the exit code.
+/// Reads and plans `file` as `contour simulate` does; `Err` is the exit code.
 fn plan(file: &FsPath, args: &ProgramArgs) -> Result<Planned, u8> {
-    let crate::simulate::Read {
-        machine: m,
-        blocks,
-        programmed,
-        inputs,
-        ..
-    } = crate::simulate::read_program(file, args)?;
-    let ml = m.planner_limits();
-    let offline = crate::simulate::plan_on_machine(file, inputs, &m)?;
+    let p = plan_file(file, args)?;
     Ok(Planned {
-        blocks,
-        path_length_mm: programmed.length(),
-        duration_s: offline.duration_s,
-        pieces: offline.pieces,
-        period_s: ml.period_s,
-        period_us: m.interpolator.period_us,
-        machine_name: m.name.clone(),
+        blocks: p.moves,
+        path_length_mm: p.programmed.length(),
+        duration_s: p.plan.duration_s,
+        pieces: p.plan.pieces,
+        period_s: p.period_s,
+        period_us: p.machine.interpolator.period_us,
+        machine_name: p.machine.name,
     })
 }
 
@@ -107,7 +114,8 @@ fn unique_service(machine: &str) -> String {
 }
 
 /// `contour run`: returns the exit code.
-pub fn run(file: &FsPath, args: &ProgramArgs, opts: &RunArgs) -> u8 {
+pub fn run(opts: &RunArgs) -> u8 {
+    let (file, args) = (opts.file.as_path(), &opts.program);
     let p = match plan(file, args) {
         Ok(p) => p,
         Err(code) => return code,

@@ -14,6 +14,7 @@
 //! real-time thread calls [`Cycle::step`] with `k = 0, 1, 2, …` once per period, which never
 //! allocates, locks or blocks. Setpoints are `Piece::sample(k·T)`, as `contour simulate`
 //! samples them, bit for bit.
+#![forbid(unsafe_code)]
 
 mod cycle;
 mod error;
@@ -21,7 +22,7 @@ mod input;
 mod kernel;
 mod moves;
 mod shared;
-mod trace;
+pub mod trace;
 
 pub use contour_interp::{FLAG_END, FLAG_IO, FLAG_STARVED, Output};
 pub use contour_plan::Sample;

@@ -2,7 +2,7 @@
 //! completion report and the status as JSON.
 
 use super::protocol::{Refusal, err, ok};
-use crate::timing::timing_json;
+use crate::rt_stats::timing_json;
 use contour_engine::{
     Control, ControlError, CutStats, Effect, Outcome, ProgramDiagnostic, ProgramReport, Reply,
     State, Status,

@@ -1,5 +1,7 @@
-//! The real-time loop's timing and allocations as JSON: the one form `contour run`, `contour
-//! bench` and the daemon's reports and status share.
+//! The real-time loop's statistics in the summaries of `contour run`, `contour bench` and
+//! `contour daemon` (its reports and status): the loop's timing as JSON, histograms in
+//! microseconds, the real-time allocator's counts, and the warning when the loop reached the
+//! system allocator.
 
 use contour_engine::Timing;
 use contour_interp::Summary;
@@ -7,7 +9,7 @@ use contour_interp::rt_alloc::LoopAlloc;
 use serde_json::{Value, json};
 
 /// A histogram summary in microseconds.
-pub(crate) fn micros(s: &Summary) -> Value {
+pub fn micros(s: &Summary) -> Value {
     let us = |ns: u64| ns as f64 * 1e-3;
     json!({
         "count": s.count,
@@ -23,7 +25,7 @@ pub(crate) fn micros(s: &Summary) -> Value {
 
 /// The loop's timing: cycles, overruns, late and starved cycles, the longest burst, compute
 /// and latency in µs, and the allocations when known.
-pub(crate) fn timing_json(t: &Timing) -> Value {
+pub fn timing_json(t: &Timing) -> Value {
     let mut v = json!({
         "cycles": t.cycles,
         "overruns": t.overruns,
@@ -40,7 +42,7 @@ pub(crate) fn timing_json(t: &Timing) -> Value {
 }
 
 /// The real-time allocator's counts of a loop, as JSON.
-pub(crate) fn alloc_json(a: &LoopAlloc) -> Value {
+pub fn alloc_json(a: &LoopAlloc) -> Value {
     json!({
         "rt_alloc": a.rt_alloc,
         "pool_allocations": a.pool_allocations,
@@ -50,7 +52,7 @@ pub(crate) fn alloc_json(a: &LoopAlloc) -> Value {
 
 /// Warns on stderr when the loop reached the system allocator, or ran without the real-time
 /// allocator.
-pub(crate) fn warn_alloc(a: &LoopAlloc) {
+pub fn warn_alloc(a: &LoopAlloc) {
     if !a.rt_alloc {
         eprintln!(
             "contour: warning: the real-time allocator is not installed: allocations in the \
