@@ -346,12 +346,26 @@ impl Planner {
         self.safe_after_arrival(arrival, i, h, self.win.min_budget().into())
     }
 
-    /// Whether from `arrival` (in interval `i`) holding the speed or braking at the interval's
-    /// jerk limit is safe.
+    /// Whether from `arrival` (in interval `i`) holding the speed or braking at the jerk limit
+    /// is safe. An arrival on the start of `i` may end a rounding error short of it, in the
+    /// last interval of some length before it, whose limits the next step then keeps: it must
+    /// be safe from there too.
     fn safe_after_arrival(&self, arrival: State, i: usize, h: f64, floor: Budget) -> bool {
-        [0.0, -self.win.get(i).jerk_mm_s3]
+        let mut from = i;
+        if arrival.s == self.win.get(i).s0 {
+            while from > self.win.base() && self.win.get(from - 1).s1 == arrival.s {
+                from -= 1;
+                if self.win.get(from).length() > 0.0 {
+                    break;
+                }
+            }
+        }
+        let jerk = (from..=i)
+            .map(|k| self.win.get(k).jerk_mm_s3)
+            .fold(f64::INFINITY, f64::min);
+        [0.0, -jerk]
             .into_iter()
-            .any(|j| self.check_from(arrival, i, j, h, floor) == Verdict::Safe)
+            .any(|j| self.check_from(arrival, from, j, h, floor) == Verdict::Safe)
     }
 }
 
@@ -486,5 +500,63 @@ mod tests {
             let last = flags.iter().rposition(|&f| f).expect("the lowest is safe");
             assert!(flags[first..=last].iter().all(|&f| f), "{text}: holes");
         }
+    }
+
+    /// Rule: an arrival judged safe leaves a safe step from where the rounding may leave the
+    /// position, a hair short of it in the interval before, whose limits that step keeps.
+    #[test]
+    fn an_arrival_judged_safe_leaves_a_safe_step_from_a_hair_short_of_it() {
+        // Curves (an arc, corner blends) whose intervals keep less jerk than the short line
+        // after them, which ends in a stop or a sharp corner.
+        let (mut judged_safe, mut failed) = (0, alloc::vec::Vec::new());
+        for text in [
+            "G21 G90 G17 G1 X0 Y0 F6000\nG3 X10 Y10 I0 J10\nG1 Y10.6\nM2\n",
+            "G21 G90 G64 P0.02 G1 X1 F6000\nG1 X1.03 Y0.05\nG1 X1.05\nM2\n",
+            "G21 G90 G64 P0.01 G1 X0.5 F6000\nG1 Y0.5\nG1 Y0.53\nG1 X0\nM2\n",
+            "G21 G90 G64 P0.005 G1 X0.2 F3000\nG1 X0.3 Y0.1\nG1 X0.32 Y0.12\nG1 X0.2 Y0.3\nM2\n",
+        ] {
+            let mut p = planner(text, true);
+            for q in p.win.base() + 1..p.win.end() {
+                let iv = *p.win.get(q);
+                let Some(before) = (p.win.base()..q)
+                    .rev()
+                    .map(|k| *p.win.get(k))
+                    .find(|b| b.length() > 0.0)
+                else {
+                    continue;
+                };
+                if before.s1 != iv.s0 {
+                    continue;
+                }
+                // Arrival speeds every interval from `before` on admits (junction caps too).
+                let top = (p.locate(before.s0, p.win.base())..=q)
+                    .map(|k| p.win.ceiling(k))
+                    .fold(100.0, f64::min);
+                for k in 1..=200 {
+                    let v = top * k as f64 / 200.0;
+                    let arrival = State {
+                        s: iv.s0,
+                        v,
+                        a: 0.0,
+                    };
+                    let (_, _, floor) = range(&p);
+                    if !p.safe_after_arrival(arrival, q, PERIOD, floor) {
+                        continue;
+                    }
+                    judged_safe += 1;
+                    place(&mut p, iv.s0.next_down(), v, 0.0);
+                    let (lo, hi, _) = range(&p);
+                    if !(safe(&p, lo) || safe(&p, 0.0f64.clamp(lo, hi))) {
+                        failed.push((q, v));
+                    }
+                }
+            }
+        }
+        assert!(judged_safe > 0);
+        assert!(
+            failed.is_empty(),
+            "{} of {judged_safe}: {failed:?}",
+            failed.len()
+        );
     }
 }
