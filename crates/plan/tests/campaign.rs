@@ -433,7 +433,6 @@ fn a_g5_2_of_degree_2_keeps_the_jerk_limit() {
 /// Seed 13508: a rational BSPLINE SD=2 under DYNSEMIFIN after a G9 stop; two recovery steps
 /// at 0.114 s: jerk X 2.67 x at t = 0.123 s.
 #[test]
-#[ignore = "fails: jerk X 2.67 x on a BSPLINE SD=2 after an exact stop"]
 fn a_bspline_after_an_exact_stop_keeps_the_jerk_limit() {
     assert_regression_passes("bspline_after_exact_stop_jerk", &[]);
 }

@@ -75,11 +75,12 @@ impl Planner {
                     .then(|| self.safe_braking(target, budget, h, |_, _| true))
                     .flatten();
                 let committed = safe.unwrap_or_else(|| {
-                    let brake = shortest(self.v, self.a, target, budget.accel, budget.jerk);
+                    // No speed arrives safe: come to rest as soon as the budgets allow.
+                    let brake = shortest(self.v, self.a, 0.0, budget.accel, budget.jerk);
                     Landing {
                         brake,
                         at: self.s + brake.distance(self.v, self.a),
-                        speed: target,
+                        speed: 0.0,
                         stop: false,
                     }
                 });

@@ -65,7 +65,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         13287,
         "jerk Y 4207 x: override change braking for a corner, passed at speed (with controls)",
     ),
-    (13508, "jerk X 2.130 x: jerk over the limit on a NURBS"),
     (
         15719,
         "jerk Z 2754 x: recovery braking overruns a stop (with controls)",
@@ -83,7 +82,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         21058,
         "acceleration Z 3.142 x: BRISK: recovery braking overruns a stop",
     ),
-    (21627, "jerk Y 1913 x: recovery braking overruns a stop"),
     (
         21994,
         "jerk X 2484 x: recovery braking overruns a stop (with controls)",
