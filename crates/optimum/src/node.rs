@@ -5,6 +5,7 @@
 
 use contour_geom::{AXES, Cursor, Parametric, s_derivs};
 use contour_plan::ceiling::MachineLimits;
+use contour_plan::path::segment_starts;
 
 use crate::OptimumError;
 use crate::limits::SegmentLimits;
@@ -95,18 +96,11 @@ impl<'a> Evaluator<'a> {
         limits: &'a [SegmentLimits],
         machine: &'a MachineLimits,
     ) -> Evaluator<'a> {
-        let mut starts = Vec::with_capacity(section.segments.len() + 1);
-        let mut s = 0.0;
-        starts.push(s);
-        for seg in &section.segments {
-            s += seg.curve.length();
-            starts.push(s);
-        }
         Evaluator {
             section,
             limits,
             machine,
-            starts,
+            starts: segment_starts(section.segments.iter().copied()),
             cursors: vec![Cursor::default(); section.segments.len()],
         }
     }

@@ -66,6 +66,20 @@ impl Junction {
     }
 }
 
+/// Where each of `segments` starts along them, mm from the first one's start, and their total
+/// length last (one more entry than segments).
+pub fn segment_starts<'a>(segments: impl IntoIterator<Item = &'a Segment>) -> Vec<f64> {
+    let segments = segments.into_iter();
+    let mut starts = Vec::with_capacity(segments.size_hint().0 + 1);
+    let mut s = 0.0;
+    starts.push(s);
+    for seg in segments {
+        s += seg.curve.length();
+        starts.push(s);
+    }
+    starts
+}
+
 /// The whole path, in order.
 #[derive(Debug, Clone, Default)]
 pub struct Path {

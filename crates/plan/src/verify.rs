@@ -12,7 +12,7 @@ use contour_geom::{AXES, Closest, Cursor, Curve, Geometry, Parametric, Point, di
 
 use crate::blend;
 use crate::limits::Limits;
-use crate::path::Path;
+use crate::path::{Path, segment_starts};
 
 /// Slack (mm) of the tracked search: the smallest distance it reports exactly, and the
 /// margin of the bounding boxes.
@@ -134,17 +134,10 @@ struct Finder<'a> {
 impl<'a> Finder<'a> {
     fn new(path: &'a Path) -> Finder<'a> {
         let boxes = path.segments.iter().map(|s| Aabb::of(&s.curve)).collect();
-        let mut starts = Vec::with_capacity(path.segments.len() + 1);
-        let mut s = 0.0;
-        starts.push(s);
-        for seg in &path.segments {
-            s += seg.curve.length();
-            starts.push(s);
-        }
         Finder {
             path,
             boxes,
-            starts,
+            starts: segment_starts(&path.segments),
         }
     }
 
