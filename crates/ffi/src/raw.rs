@@ -1,5 +1,5 @@
-//! Reading the caller's arrays: every raw pointer the ABI takes is turned into a slice or a
-//! value here, NULL checked.
+//! Reading the caller's arrays: every array pointer the ABI takes is turned into a slice
+//! here, NULL checked (pointers to single values are checked and read where they are used).
 
 /// `len` bytes at `p`, `None` for NULL (an empty slice for `len == 0`).
 ///
