@@ -13,6 +13,7 @@
 //! with `1/σ`, acceleration `1/σ²`, jerk `1/σ³`) and checked again.
 
 use contour_geom::{AXES, Cursor, Point};
+use contour_plan::path::segment_starts;
 
 use crate::limits::SegmentLimits;
 use crate::section::Section;
@@ -76,12 +77,8 @@ struct Samples {
 fn sample(section: &Section, motion: &Motion, scale: f64, period_s: f64) -> Samples {
     let duration = motion.duration_s() * scale;
     let steps = (duration / period_s).ceil() as usize;
-    let mut ends = Vec::with_capacity(section.segments.len());
-    let mut s = 0.0;
-    for seg in &section.segments {
-        s += seg.curve.length();
-        ends.push(s);
-    }
+    let starts = segment_starts(section.segments.iter().copied());
+    let length = starts[starts.len() - 1];
     let mut out = Samples {
         pos: Vec::with_capacity(steps + 2 * PAD + 1),
         seg: Vec::with_capacity(steps + 2 * PAD + 1),
@@ -90,12 +87,12 @@ fn sample(section: &Section, motion: &Motion, scale: f64, period_s: f64) -> Samp
     let last = section.segments.len() - 1;
     for k in 0..steps + 2 * PAD + 1 {
         let t = (k as f64 - PAD as f64) * period_s / scale;
-        let s = motion.position(t, &mut cell).clamp(0.0, s);
-        while k_seg < last && s > ends[k_seg] {
+        let s = motion.position(t, &mut cell).clamp(0.0, length);
+        while k_seg < last && s > starts[k_seg + 1] {
             k_seg += 1;
             cursor = Cursor::default();
         }
-        let start = if k_seg == 0 { 0.0 } else { ends[k_seg - 1] };
+        let start = starts[k_seg];
         let curve = &section.segments[k_seg].curve;
         let local = (s - start).clamp(0.0, curve.length());
         out.pos.push(curve.point_at_s_cursor(local, &mut cursor));

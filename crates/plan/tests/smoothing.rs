@@ -21,6 +21,7 @@ use contour_geom::{Curve, Point};
 use contour_plan::ceiling::{DynamicsTable, MachineLimits};
 use contour_plan::compress::SmoothingStats;
 use contour_plan::offline::{Builder, Input, Offline, plan_all, sample, sample_count};
+use contour_plan::path::segment_starts;
 use contour_plan::verify::verify_executed;
 use contour_plan::{Junction, Limits, Path, Peak, blend};
 use contour_samples::cam::{CamDialect, CamSpec, Family, cam_points_mm, cam_program};
@@ -190,11 +191,10 @@ struct Along<'a> {
 
 impl<'a> Along<'a> {
     fn new(path: &'a Path) -> Along<'a> {
-        let mut starts = vec![0.0];
-        for s in &path.segments {
-            starts.push(starts.last().unwrap() + s.curve.length());
+        Along {
+            path,
+            starts: segment_starts(&path.segments),
         }
-        Along { path, starts }
     }
 
     fn length(&self) -> f64 {

@@ -539,8 +539,7 @@ mod tests {
                         v,
                         a: 0.0,
                     };
-                    let (_, _, floor) = range(&p);
-                    if !p.safe_after_arrival(arrival, q, PERIOD, floor) {
+                    if !p.safe_after_arrival(arrival, q, PERIOD, p.win.min_budget().into()) {
                         continue;
                     }
                     judged_safe += 1;
