@@ -425,7 +425,6 @@ fn a_rapid_into_an_arc_stops_at_the_corner() {
 /// Seed 15615: a LinuxCNC G5.2 L3 (degree 2, weights 1) after a G1: jerk X 1.077 x at
 /// t = 0.2323 s.
 #[test]
-#[ignore = "fails: jerk X 1.077 x on a G5.2 L3"]
 fn a_g5_2_of_degree_2_keeps_the_jerk_limit() {
     assert_regression_passes("linuxcnc_g5_2_jerk", &[]);
 }

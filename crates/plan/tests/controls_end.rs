@@ -379,3 +379,30 @@ fn an_override_cut_just_before_a_corner_blend_keeps_the_limits() {
     ];
     ends_within_the_limits(0, gaps).unwrap();
 }
+
+/// Found by [`controls_end_at_rest_at_the_end_point`] once junction step zones changed the
+/// window's budgets: an override cut to 87 % while braking for a corner blend, 0.66 mm before
+/// it at 40 mm/s, whose ceilings fall from 2.28 to 0.80 mm/s. No braking to the new ceiling
+/// arrives safe there; the shortest one at the budgets where the cut came was committed to,
+/// reached the ceiling with zero acceleration 0.3 mm before the blend and entered it at
+/// 26 mm/s (jerk Y 1172 times the limit). The cut now waits, under the factor before it,
+/// until a braking can follow it.
+#[test]
+fn an_override_cut_no_braking_can_follow_waits_for_one() {
+    let gaps = vec![
+        (0.04514213498938371, Control::Resume),
+        (0.08989558179657374, Control::Override(0.8664619483456044)),
+    ];
+    ends_within_the_limits(0, gaps).unwrap();
+}
+
+/// As [`an_override_cut_no_braking_can_follow_waits_for_one`], with a raise to 150 % 10 ms
+/// after the cut to 70 % (jerk Y 638 times the limit before the cut waited).
+#[test]
+fn an_override_raise_after_a_cut_no_braking_can_follow_keeps_the_limits() {
+    let gaps = vec![
+        (0.14, Control::Override(0.7)),
+        (0.01, Control::Override(1.5)),
+    ];
+    ends_within_the_limits(0, gaps).unwrap();
+}

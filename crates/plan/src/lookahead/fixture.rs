@@ -5,7 +5,8 @@ use super::safety::Verdict;
 use super::state::Budget;
 use crate::Limits;
 use crate::ceiling::{DynamicsTable, MachineLimits};
-use crate::offline::Builder;
+use crate::offline::{Builder, Input};
+use alloc::vec::Vec;
 use contour_gcode::Dialect;
 use contour_gcode::config::InterpConfig;
 use contour_gcode::program::{Output, Program};
@@ -29,9 +30,8 @@ pub(super) fn machine() -> MachineLimits {
     }
 }
 
-/// A planner holding all of `text` (LinuxCNC), finished when `finished` (else the end of
-/// the window is the end of the program so far).
-pub(super) fn planner(text: &str, finished: bool) -> Planner {
+/// The planner inputs of `text` (LinuxCNC).
+pub(super) fn inputs(text: &str) -> Vec<Input> {
     let mut b = Builder::default();
     for o in Program::new(text.as_bytes(), Dialect::LinuxCnc, InterpConfig::default()) {
         match o {
@@ -39,9 +39,14 @@ pub(super) fn planner(text: &str, finished: bool) -> Planner {
             Output::Diagnostic(d) => assert!(d.severity < contour_gcode::Severity::Error, "{d}"),
         }
     }
-    let (_, inputs) = b.finish();
+    b.finish().1
+}
+
+/// A planner holding all of `text` (LinuxCNC), finished when `finished` (else the end of
+/// the window is the end of the program so far).
+pub(super) fn planner(text: &str, finished: bool) -> Planner {
     let mut p = Planner::new(machine(), 10_000);
-    for input in inputs {
+    for input in inputs(text) {
         p.push_input(input).unwrap();
     }
     if finished {

@@ -31,6 +31,7 @@ mod braking;
 mod fixture;
 mod hold;
 mod io;
+mod junction;
 mod landing;
 mod output;
 mod recovery;
@@ -43,10 +44,12 @@ mod step;
 
 pub use stats::{Binding, MAX_WINDOW_LIMITED_LINES, PlanStats};
 
-use crate::ceiling::{LimitError, MachineLimits, curvature_step_cap, point_cap, segment_intervals};
+use crate::ceiling::{
+    JunctionStep, LimitError, MachineLimits, Part, SegmentEnds, point_cap, segment_intervals,
+};
 use crate::io::Inputs;
 use crate::offline::Input;
-use crate::path::{Segment, TANGENT_ANGLE_RAD};
+use crate::path::Segment;
 use crate::piece::Piece;
 use crate::window::Window;
 use alloc::collections::VecDeque;
@@ -76,6 +79,10 @@ struct Held {
     seg: Arc<Segment>,
     /// Path position of the segment start, mm.
     s0: f64,
+    /// The curvature step at its junction with the segment before, if any.
+    entry: Option<JunctionStep>,
+    /// Global window index of the first interval of its tail ([`crate::ceiling::Tail`]).
+    tail_iv: usize,
 }
 
 /// The jerk-limited lookahead planner (see the module docs).
@@ -121,6 +128,11 @@ pub struct Planner {
     dwells_done: usize,
     /// The simulated inputs M66 waits on.
     inputs: Arc<Inputs>,
+    /// The override factor in effect before the last change.
+    factor_before: f64,
+    /// An override cut deferred because no braking could follow it safely when it came
+    /// ([`Planner::retry_deferred_cut`]): its factor.
+    deferred_cut: Option<f64>,
     /// The M66 wait the motion rests at.
     waiting: Option<io::Waiting>,
 }
@@ -159,6 +171,8 @@ impl Planner {
             dwells_done: 0,
             inputs: Arc::default(),
             waiting: None,
+            factor_before: 1.0,
+            deferred_cut: None,
         }
     }
 
@@ -181,28 +195,40 @@ impl Planner {
         };
         let s0 = self.path_end;
         let mut ivs = Vec::new();
+        let mut ends = SegmentEnds::default();
         if let Some(prev) = self.segs.back() {
-            let cap = if self.stop_at_end {
-                0.0
-            } else {
-                self.junction_cap(&prev.seg, &seg)
-            };
-            if cap.is_finite() {
-                ivs.push(point_cap(s0, cap));
+            let junction = self.junction(&prev.seg, &seg);
+            if junction.cap_mm_s.is_finite() {
+                ivs.push(point_cap(s0, junction.cap_mm_s));
             }
+            ends.entry = junction.step;
         } else if self.stop_at_end {
             ivs.push(point_cap(s0, 0.0));
         }
+        let tail =
+            segment_intervals(&seg, s0, &self.m, &ends, Part::Whole, &mut ivs).map_err(err)?;
         self.stop_at_end = false;
-        segment_intervals(&seg, s0, &self.m, &mut ivs).map_err(err)?;
-        for iv in ivs {
+        if let Some(step) = ends.entry {
+            self.rewrite_tail(step);
+        }
+        self.win.clear_checkpoint();
+        let tail_iv = self.win.end() + tail.index;
+        for (k, iv) in ivs.into_iter().enumerate() {
+            if k == tail.index {
+                self.win.checkpoint();
+            }
             self.win.push(iv);
         }
         self.path_end = s0 + seg.curve.length();
         if seg.modes.exact_stop_here || matches!(seg.modes.path, PathControl::ExactStop) {
             self.stop_at_end = true;
         }
-        self.segs.push_back(Held { seg, s0 });
+        self.segs.push_back(Held {
+            seg,
+            s0,
+            entry: ends.entry,
+            tail_iv,
+        });
         Ok(())
     }
 
@@ -248,6 +274,8 @@ impl Planner {
         } else {
             1.0
         };
+        self.factor_before = self.win.factor();
+        self.deferred_cut = None;
         self.win.set_factor(f);
         self.landing = None;
     }
@@ -321,27 +349,6 @@ impl Planner {
             self.trailing_io();
         }
         self.out.pop_front()
-    }
-
-    /// The speed cap (mm/s) at the junction from the end of `a` to the start of `b`: zero at a
-    /// corner, else what the step of curvature leaves.
-    fn junction_cap(&self, a: &Segment, b: &Segment) -> f64 {
-        let da = a.curve.derivs_at_s(a.curve.length());
-        let db = b.curve.derivs_at_s(0.0);
-        let dot: f64 = da.d1.iter().zip(&db.d1).map(|(x, y)| x * y).sum();
-        if libm::acos(dot.clamp(-1.0, 1.0)) >= TANGENT_ANGLE_RAD {
-            return 0.0;
-        }
-        let jerk = self.m.limits.jerk;
-        let acc = self.m.limits.acceleration;
-        curvature_step_cap(
-            &da,
-            &db,
-            &jerk,
-            &acc,
-            a.modes.soft && b.modes.soft,
-            self.m.period_s,
-        )
     }
 
     /// Drops segments and intervals behind the executing position.

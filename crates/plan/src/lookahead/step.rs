@@ -101,6 +101,7 @@ impl Planner {
             self.release();
             return true;
         }
+        self.retry_deferred_cut(self.m.period_s);
         self.greedy_step();
         self.release();
         true
@@ -110,7 +111,7 @@ impl Planner {
     /// takes the highest safe jerk (following the braking or approach it rides, or cruising
     /// several periods where holding the ceiling is safe), else lands on a stop, else
     /// recovers.
-    fn greedy_step(&mut self) {
+    pub(super) fn greedy_step(&mut self) {
         let h = self.m.period_s;
         if let Some(active) = self.landing.take() {
             self.stats.steps += 1;

@@ -8,10 +8,6 @@
 /// test in `campaign.rs`.
 pub const KNOWN_FAILURES: &[(u64, &str)] = &[
     (
-        1209,
-        "jerk Z 6.3 x: override change or hold (with controls)",
-    ),
-    (
         1275,
         "jerk Z 4162 x: override change or hold, passed at speed (with controls)",
     ),
@@ -24,18 +20,8 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         "jerk Y 127 x: override change or hold (with controls)",
     ),
     (
-        3685,
-        "jerk Y 1.573 x: override change or hold on short lines (with controls)",
-    ),
-    (4045, "jerk X 1.115 x: jerk over the limit on a NURBS"),
-    (4508, "jerk Y 1.051 x: jerk over the limit on a NURBS"),
-    (
         5250,
         "jerk Y 4927 x: override change or hold, passed at speed (with controls)",
-    ),
-    (
-        5297,
-        "jerk X 28.9 x: override change or hold (with controls)",
     ),
     (
         5615,
@@ -58,10 +44,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         "jerk X 12876 x: recovery braking overruns a stop (with controls)",
     ),
     (
-        12453,
-        "jerk X under Finish 1.018 x: jerk over the limit on a NURBS",
-    ),
-    (
         13287,
         "jerk Y 4207 x: override change braking for a corner, passed at speed (with controls)",
     ),
@@ -77,7 +59,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         16919,
         "jerk Y 392 x: override change or hold on short lines (with controls)",
     ),
-    (17561, "jerk X 1.043 x: jerk over the limit on a NURBS"),
     (
         21058,
         "acceleration Z 3.142 x: BRISK: recovery braking overruns a stop",
@@ -90,7 +71,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         24608,
         "acceleration Y 1.179 x: BRISK: recovery braking overruns a stop",
     ),
-    (25107, "jerk X 1.012 x: jerk over the limit on a NURBS"),
     (
         26931,
         "jerk Z 1395 x: recovery braking overruns a stop (with controls)",

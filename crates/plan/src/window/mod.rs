@@ -22,6 +22,9 @@ use crate::brake::brake_distance;
 use crate::ceiling::Interval;
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
+use undo::{Change, Checkpoint};
+
+mod undo;
 
 /// Marks "no lower interval in the window: the end of the window is next".
 pub const END: usize = usize::MAX;
@@ -70,6 +73,8 @@ pub struct Window {
     min_jerk: VecDeque<(usize, f64)>,
     factor: f64,
     period_s: f64,
+    /// The appends since the checkpoint, if one is set ([`Window::rollback`]).
+    undo: Option<Checkpoint>,
 }
 
 impl Clone for Window {
@@ -85,6 +90,7 @@ impl Clone for Window {
             min_jerk: self.min_jerk.clone(),
             factor: self.factor,
             period_s: self.period_s,
+            undo: self.undo.clone(),
         }
     }
 }
@@ -101,6 +107,7 @@ impl Window {
             min_jerk: VecDeque::new(),
             factor,
             period_s,
+            undo: None,
         }
     }
 
@@ -197,9 +204,10 @@ impl Window {
             a_eff: iv.accel_mm_s2,
             dominated: false,
         });
+        self.log(Change::Appended);
         let x = self.end() - 1;
-        push_min(&mut self.min_accel, x, iv.accel_mm_s2);
-        push_min(&mut self.min_jerk, x, iv.jerk_mm_s3);
+        self.push_minimum(false, x, iv.accel_mm_s2);
+        self.push_minimum(true, x, iv.jerk_mm_s3);
         self.link(x);
         self.smooth_back(x);
     }
@@ -230,10 +238,13 @@ impl Window {
             k.between = above;
             above = k.ceil;
             self.stack.pop();
+            self.log(Change::Popped(top));
         }
         if let Some(top) = self.stack.last_mut() {
+            let old = *top;
             top.a = top.a.min(ra);
             top.j = top.j.min(rj);
+            self.log(Change::TopBudgets(old));
         }
         let iv = self.node(x).iv;
         self.stack.push(Entry {
@@ -241,6 +252,7 @@ impl Window {
             a: iv.accel_mm_s2,
             j: iv.jerk_mm_s3,
         });
+        self.log(Change::Stacked);
     }
 
     fn smooth_back(&mut self, x: usize) {
@@ -259,7 +271,9 @@ impl Window {
             if val >= node.a_eff {
                 break;
             }
+            let old = node.a_eff;
             node.a_eff = val;
+            self.log(Change::AccelEntry { idx: i, old });
         }
     }
 
@@ -292,6 +306,9 @@ impl Window {
     /// Changes the feed override and rebuilds the ceilings and chain.
     pub fn set_factor(&mut self, factor: f64) {
         self.factor = factor;
+        if let Some(c) = &mut self.undo {
+            c.replayable = false;
+        }
         self.stack.clear();
         for x in self.base..self.end() {
             let node = self.node_mut(x);
@@ -304,18 +321,29 @@ impl Window {
         }
     }
 
+    /// The sliding-window minima of the jerk (`jerk`) or acceleration budgets.
+    fn minima(&mut self, jerk: bool) -> &mut VecDeque<(usize, f64)> {
+        if jerk {
+            &mut self.min_jerk
+        } else {
+            &mut self.min_accel
+        }
+    }
+
+    /// Appends `(idx, value)` to the monotone deque of the jerk or acceleration minima.
+    fn push_minimum(&mut self, jerk: bool, idx: usize, value: f64) {
+        while let Some(&entry) = self.minima(jerk).back().filter(|e| e.1 >= value) {
+            self.minima(jerk).pop_back();
+            self.log(Change::MinPopped { jerk, entry });
+        }
+        self.minima(jerk).push_back((idx, value));
+        self.log(Change::MinPushed { jerk });
+    }
+
     /// Smallest budgets (acceleration mm/s², jerk mm/s³) over the whole window; infinite
     /// when it is empty.
     pub fn min_budget(&self) -> (f64, f64) {
         let front = |m: &VecDeque<(usize, f64)>| m.front().map_or(f64::INFINITY, |e| e.1);
         (front(&self.min_accel), front(&self.min_jerk))
     }
-}
-
-/// Appends `(idx, value)` to a monotone deque of sliding-window minima.
-fn push_min(mins: &mut VecDeque<(usize, f64)>, idx: usize, value: f64) {
-    while mins.back().is_some_and(|e| e.1 >= value) {
-        mins.pop_back();
-    }
-    mins.push_back((idx, value));
 }

@@ -14,10 +14,11 @@
 //!   `3 |K_i| c s̈ + |K'_i| c³ ≤ (1 − ρ) J_i` at the interval's budget speed `c`;
 //! - the tangential jerk limit is what is left: `|T_i| s⃛ ≤ J_i − |K'_i| c³ − 3 |K_i| c s̈`.
 //!
-//! Near a curvature step inside a curve (a knot), the acceleration step takes up to
-//! [`CURVATURE_STEP_SHARE`] of the sampled jerk, so the intervals within three periods' travel
-//! of it have their budgets and ceiling computed with what the step, at the fastest speed it
-//! can be crossed with, leaves of each axis's jerk limit.
+//! Near a curvature step (a knot inside a curve, or a junction with the segment before or
+//! after it), the acceleration step takes up to [`CURVATURE_STEP_SHARE`] of the sampled jerk,
+//! so the intervals within three periods' travel of it have their budgets and ceiling
+//! computed with what the step, at the fastest speed it can be crossed with, leaves of each
+//! axis's jerk limit ([`steps`]).
 //!
 //! The budget speed is the ceiling with the feed at the highest override (200 %), so feed
 //! override never invalidates a budget. Under BRISK the jerk limit is the acceleration limit
@@ -28,6 +29,10 @@ use crate::path::Segment;
 use alloc::vec::Vec;
 use contour_gcode::command::{Dynamics, Feed};
 use contour_geom::Derivs;
+pub use steps::{CURVATURE_STEP_SHARE, JunctionStep, curvature_step_cap};
+use steps::{StepZone, step_zone, zone_half_width_mm};
+
+mod steps;
 
 /// Share of the acceleration and jerk kept free for speed changes on curves.
 pub const RESERVE: f64 = 0.1;
@@ -44,23 +49,6 @@ pub const MAX_OVERRIDE: f64 = 2.0;
 /// Smallest share of the straight-line tangential acceleration and jerk an interval keeps for
 /// speed changes; tighter curves get a lower ceiling instead.
 pub const MIN_SHARE: f64 = 0.25;
-/// Share of an axis's jerk limit that the acceleration step at a curvature step (a knot or a
-/// junction where the curvature jumps) may take in the sampled jerk under SOFT; near a step
-/// inside a curve, the intervals the samples of its jerk stencils reach keep what it takes
-/// for the path's own jerk.
-pub const CURVATURE_STEP_SHARE: f64 = 0.25;
-/// Largest weight of an acceleration step `Δa` in the sampled jerk, in units of `Δa / T`: the
-/// third difference of the samples is the mean of the jerk under a quadratic B-spline three
-/// periods wide, whose peak is 3/4.
-const STEP_JERK_WEIGHT: f64 = 0.75;
-/// A curvature step whose share of every axis's sampled jerk stays below this fraction of the
-/// limit (the rounding-sized steps at the knots of a fitted spline, curvature-continuous in
-/// exact arithmetic) gets no zone: splitting the intervals around every such knot would cost
-/// planning time for nothing measurable.
-const NEGLIGIBLE_STEP_SHARE: f64 = 1e-3;
-/// Periods on either side of a curvature step whose samples share a jerk stencil with it.
-const STEP_ZONE_STENCIL_PERIODS: f64 = 3.0;
-
 /// Acceleration and jerk factors per dynamics mode (DYNNORM, DYNPOS, DYNROUGH, DYNSEMIFIN,
 /// DYNFINISH), applied to the axis limits of the blocks that run under that mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -181,13 +169,46 @@ impl Maxima {
     }
 }
 
-/// The intervals of `seg`, which starts at path position `s_start` (mm), appended to `out`.
+/// The curvature steps at a segment's two junctions (under SOFT), if any.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SegmentEnds {
+    /// The step at the junction with the segment before.
+    pub entry: Option<JunctionStep>,
+    /// The step at the junction with the segment after.
+    pub exit: Option<JunctionStep>,
+}
+
+/// Which of a segment's intervals [`segment_intervals`] appends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    /// All of them, with the point caps of its knots.
+    Whole,
+    /// Those of its [`Tail`] only.
+    Tail,
+}
+
+/// The end of a segment that a step at its exit can change: the intervals from the one that
+/// holds the end's widest possible zone on. Those before it are the same whatever the exit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Tail {
+    /// Index in the output of the tail's first interval.
+    pub index: usize,
+    /// The exit step given takes a measurable share of some axis's jerk: the tail's intervals
+    /// differ from those computed without it.
+    pub exit_zone: bool,
+}
+
+/// The intervals of `seg`, which starts at path position `s_start` (mm), appended to `out`:
+/// all of them or its tail only (`part`), with the zones of the curvature steps at its
+/// junctions (`ends`).
 pub fn segment_intervals(
     seg: &Segment,
     s_start: f64,
     m: &MachineLimits,
+    ends: &SegmentEnds,
+    part: Part,
     out: &mut Vec<Interval>,
-) -> Result<(), LimitError> {
+) -> Result<Tail, LimitError> {
     let len = seg.curve.length();
     let (fa, fj) = m.dynamics.of(seg.modes.dynamics);
     let mut acc = m.limits.acceleration;
@@ -242,11 +263,24 @@ pub fn segment_intervals(
             knots.push((s, cap));
             let speed = cap.min(top_mm_s);
             let zone = step_zone(s, (&l, &r), speed, len, (&acc, &jerk), m.period_s);
-            if seg.modes.soft && zone.keep.iter().any(|&k| k < 1.0 - NEGLIGIBLE_STEP_SHARE) {
+            if seg.modes.soft && zone.matters() {
                 zones.push(zone);
             }
         }
     }
+    // The junction steps' zones; no path speed exceeds the norm of the axis speed limits, so
+    // no exit zone reaches before `tail_from`.
+    let fastest_mm_s = top_mm_s.min(libm::sqrt(vel.iter().map(|v| v * v).sum::<f64>()));
+    let tail_from = (len - zone_half_width_mm(fastest_mm_s, &acc, m.period_s)).max(0.0);
+    let junction_zone = |step: &JunctionStep, s: f64| {
+        let speed = step.cap_mm_s.min(fastest_mm_s);
+        let sides = (&step.before, &step.after);
+        let zone = step_zone(s, sides, speed, len, (&acc, &jerk), m.period_s);
+        (seg.modes.soft && zone.matters()).then_some(zone)
+    };
+    zones.extend(ends.entry.and_then(|step| junction_zone(&step, 0.0)));
+    let exit = ends.exit.and_then(|step| junction_zone(&step, len));
+    zones.extend(exit);
     let mut breaks: Vec<f64> = (0..=n).map(|k| len * k as f64 / n as f64).collect();
     breaks[n] = len;
     for &(s, _) in &knots {
@@ -265,16 +299,31 @@ pub fn segment_intervals(
     breaks.dedup();
     let mut knot = knots.iter().peekable();
     let mut prev = seg.curve.derivs_at_s(0.0);
+    let mut tail_index = None;
     // Stretches still to emit, last first: (start, end, halvings so far).
     let mut pending: Vec<(f64, f64, u32)> = Vec::new();
     for w in breaks.windows(2) {
         let (a, b) = (w[0], w[1]);
+        let in_tail = b > tail_from;
+        if part == Part::Tail && !in_tail {
+            continue;
+        }
+        let first_of_tail = in_tail && tail_index.is_none();
         while let Some(&&(s, cap)) = knot.peek() {
             if s > a {
                 break;
             }
-            out.push(point_cap(s_start + s, cap));
+            // The caps before the tail are not part of it.
+            if !(part == Part::Tail && first_of_tail) {
+                out.push(point_cap(s_start + s, cap));
+            }
             knot.next();
+        }
+        if first_of_tail {
+            tail_index = Some(out.len());
+            if part == Part::Tail {
+                prev = seg.curve.derivs_at_s(a);
+            }
         }
         pending.push((a, b, 0));
         while let Some((a, b, depth)) = pending.pop() {
@@ -306,7 +355,7 @@ pub fn segment_intervals(
             prev = next;
             let mid = 0.5 * (a + b);
             let mut kept = jerk;
-            for z in zones.iter().filter(|z| z.lo_mm < mid && mid < z.hi_mm) {
+            for z in zones.iter().filter(|z| z.covers(mid)) {
                 for i in 0..6 {
                     kept[i] = kept[i].min(jerk[i] * z.keep[i]);
                 }
@@ -325,7 +374,10 @@ pub fn segment_intervals(
             )?);
         }
     }
-    Ok(())
+    Ok(Tail {
+        index: tail_index.unwrap_or(out.len()),
+        exit_zone: exit.is_some(),
+    })
 }
 
 /// Angle between unit vectors `a` and `b`, radians.
@@ -346,74 +398,6 @@ pub fn point_cap(s: f64, cap: f64) -> Interval {
         jerk_mm_s3: f64::INFINITY,
         budget_mm_s: cap,
     }
-}
-
-/// Near a curvature step, the stretch of path whose samples share a jerk stencil with the
-/// step, and the share of each axis's jerk limit the path keeps there.
-struct StepZone {
-    /// Start, mm from the segment start.
-    lo_mm: f64,
-    /// End, mm from the segment start.
-    hi_mm: f64,
-    /// Factor on each axis's jerk limit.
-    keep: [f64; 6],
-}
-
-/// The zone of the curvature step at `s` (mm from the segment start, within `[0, len_mm]`)
-/// between the second derivatives of `l` and `r`, crossed at most at `speed` (mm/s): the
-/// travel of [`STEP_ZONE_STENCIL_PERIODS`] periods at that speed plus what the highest
-/// tangential acceleration the axis limits `acc` (mm/s²) allow adds in that time; there each
-/// axis keeps what the step's share of its sampled jerk at that speed leaves of `jerk`.
-fn step_zone(
-    s: f64,
-    (l, r): (&Derivs, &Derivs),
-    speed: f64,
-    len_mm: f64,
-    (acc, jerk): (&[f64; 6], &[f64; 6]),
-    period_s: f64,
-) -> StepZone {
-    let mut keep = [1.0; 6];
-    for i in 0..6 {
-        let dk = (l.d2[i] - r.d2[i]).abs();
-        if dk > 1e-9 && jerk[i] > 0.0 {
-            let share = STEP_JERK_WEIGHT * dk * speed * speed / (period_s * jerk[i]);
-            keep[i] = 1.0 - share.min(CURVATURE_STEP_SHARE);
-        }
-    }
-    let a_mm_s2 = libm::sqrt(acc.iter().map(|a| a * a).sum::<f64>());
-    let t_s = STEP_ZONE_STENCIL_PERIODS * period_s;
-    let w_mm = t_s * (speed + 0.5 * t_s * a_mm_s2);
-    StepZone {
-        lo_mm: (s - w_mm).max(0.0),
-        hi_mm: (s + w_mm).min(len_mm),
-        keep,
-    }
-}
-
-/// Highest speed at which a jump of the curvature vector from `l` to `r` keeps the axis
-/// acceleration step's share of the sampled jerk within [`CURVATURE_STEP_SHARE`] of the jerk
-/// limit (SOFT), or the step within the acceleration limit (BRISK).
-pub fn curvature_step_cap(
-    l: &Derivs,
-    r: &Derivs,
-    jerk: &[f64; 6],
-    acc: &[f64; 6],
-    soft: bool,
-    period_s: f64,
-) -> f64 {
-    let mut cap = f64::INFINITY;
-    for i in 0..6 {
-        let dk = (l.d2[i] - r.d2[i]).abs();
-        if dk > 1e-9 {
-            let allowed = if soft {
-                CURVATURE_STEP_SHARE * jerk[i] * period_s / STEP_JERK_WEIGHT
-            } else {
-                acc[i]
-            };
-            cap = cap.min(libm::sqrt(allowed / dk));
-        }
-    }
-    cap
 }
 
 /// Tangential acceleration and jerk left at path speed `v` by the curvature terms.
