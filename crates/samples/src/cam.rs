@@ -28,6 +28,9 @@ mod families;
 mod path;
 #[cfg(test)]
 mod tests;
+mod truth;
+
+pub use truth::CurvePoint;
 
 use std::fmt::Write as _;
 use std::io::{self, Write};
@@ -309,6 +312,20 @@ pub fn cam_points_mm(spec: &CamSpec) -> Vec<[f64; 3]> {
         panic!("cam_points_mm: {e}");
     }
     families::build(spec).points.iter().map(|p| p.p).collect()
+}
+
+/// The true (unsampled) curve of the feed path of `spec` in machine mm, with its curvature:
+/// the plunge target, then `per_block` points along each path block's stretch of the curve,
+/// ending on the block's end point ([`cam_points_mm`]). What the rounded program and its twin
+/// were sampled from.
+///
+/// # Panics
+/// When `spec` is invalid ([`CamSpec::validate`]).
+pub fn cam_curve_mm(spec: &CamSpec, per_block: usize) -> Vec<CurvePoint> {
+    if let Err(e) = spec.validate() {
+        panic!("cam_curve_mm: {e}");
+    }
+    truth::sample(&families::build(spec), per_block)
 }
 
 /// Writes `v` with `decimals` decimals; never `-0.000`.

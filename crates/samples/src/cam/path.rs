@@ -18,10 +18,6 @@ pub(super) struct Piece {
 }
 
 /// An emitted point: where it is and on which piece, at which parameter, it was sampled.
-#[cfg_attr(
-    not(test),
-    allow(dead_code, reason = "piece and t are for the tests' chord check")
-)]
 pub(super) struct PathPoint {
     /// The exact position, mm.
     pub(super) p: [f64; 3],

@@ -417,3 +417,56 @@ fn invalid_specs_are_refused() {
         assert_eq!(e.kind(), io::ErrorKind::InvalidInput);
     }
 }
+
+/// The curvature of the circle through three points, 1/mm.
+fn circle_curvature(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
+    let (ab, bc, ca) = (dist(a, b), dist(b, c), dist(c, a));
+    let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+    let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+    let cross = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
+    2.0 * dist(cross, [0.0; 3]) / (ab * bc * ca)
+}
+
+/// The true curve of every family passes through the programmed points, keeps within the
+/// chord tolerance of each block's chord, and carries its own curvature: the curvature of the
+/// circle through a point and its neighbours agrees within 1 % (+ 0.0001 /mm).
+#[test]
+fn the_true_curve_runs_through_the_points_within_the_chords_with_its_curvature() {
+    let per_block = 16;
+    for family in Family::ALL {
+        for seed in 1..=2 {
+            let spec = small(family, seed);
+            let points = cam_points_mm(&spec);
+            let curve = cam_curve_mm(&spec, per_block);
+            assert_eq!(curve.len(), 1 + per_block * (points.len() - 1));
+            let mut worst_curvature = 0.0f64;
+            for (i, c) in curve.iter().enumerate() {
+                let block = i.div_ceil(per_block);
+                assert_eq!(c.block, block, "{family:?} seed {seed}");
+                if i % per_block == 0 {
+                    assert!(dist(c.p, points[block]) < 1e-9, "{family:?} seed {seed}");
+                    continue;
+                }
+                let chord = segment_distance(c.p, points[block - 1], points[block]);
+                assert!(
+                    chord <= spec.chord_tolerance_mm,
+                    "{family:?} seed {seed}: {chord}"
+                );
+                let neighbours_on_one_piece = !c.piece_start && !curve[i + 1].piece_start;
+                if neighbours_on_one_piece {
+                    let three = circle_curvature(curve[i - 1].p, c.p, curve[i + 1].p);
+                    let error = (three - c.curvature_per_mm).abs();
+                    worst_curvature = worst_curvature.max(error / (c.curvature_per_mm + 0.01));
+                }
+            }
+            assert!(
+                worst_curvature < 0.01,
+                "{family:?} seed {seed}: {worst_curvature}"
+            );
+        }
+    }
+}
