@@ -21,7 +21,12 @@
 //! Knots: uniform spans first, shortened all along the polyline while the fit uses more than
 //! [`UNIFORM_SHARE`] of the band (similar neighbouring raster passes thus get similar
 //! spans, where halving only the spans over the band would halve one pass and not the next
-//! and leave a stripe); then every span still over the band is halved and the fit repeated.
+//! and leave a stripe), down to [`POINTS_PER_SPAN_MIN`] fitted points a span; then every span
+//! still over the band is halved and the fit repeated. Halved spans hold two or three points
+//! and let the fit follow the polyline's facets and noise (a kink in the curvature of 10-20 %
+//! of the peak, which one twin of a rounded program gets and the other does not), so the
+//! uniform spans go as short as their points allow before any is halved; no length in mm
+//! limits them.
 //! The uniform spans are judged by the vertex errors averaged over a few neighbours: the
 //! rounding noise of single vertices would otherwise choose them, and a rounded program would
 //! get other spans, and another curvature, than its exact twin.
@@ -41,8 +46,6 @@ const UNIFORM_SHARE: f64 = 0.5;
 const UNIFORM_ROUNDS: usize = 4;
 /// Fewest points per uniform span.
 const POINTS_PER_SPAN_MIN: f64 = 4.0;
-/// Shortest uniform span, mm.
-const MIN_UNIFORM_SPAN_MM: f64 = 1.0;
 /// Smoothing length of the curvature-rate penalty, in lengths of its span.
 const PENALTY_SHARE: f64 = 0.5;
 
@@ -86,15 +89,42 @@ pub(crate) struct Problem<'a> {
     pub end_direction: Point,
     /// Largest allowed deviation, mm.
     pub band_mm: f64,
+    /// The first and the last lines of the polyline that run off the programmed lines, and by
+    /// how much: their band is lowered by it.
+    pub ends: [OffLines; 2],
     /// Length of the spans to start from, mm (in the chord-length parameter).
     pub span_mm: f64,
     /// Shortest span the knot insertion may make, mm.
     pub min_span_mm: f64,
 }
 
-/// The spline within `band_mm` of the polyline, `None` when the band cannot be kept (too
-/// short a polyline, or spans would get shorter than `min_span_mm`, or a fixed start span
-/// leaves the band).
+/// Lines at one end of the polyline that run up to `deviation_mm` off the programmed lines
+/// (from the midpoint of a straight end to the vertex where the lines it replaces end).
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct OffLines {
+    pub lines: usize,
+    pub deviation_mm: f64,
+}
+
+impl Problem<'_> {
+    /// The band of line `i` of the polyline (from vertex `i` to `i + 1`), mm.
+    fn band_of(&self, i: usize) -> f64 {
+        let lines = self.vertices.len() - 1;
+        let [first, last] = self.ends;
+        let mut band_mm = self.band_mm;
+        if i < first.lines {
+            band_mm -= first.deviation_mm;
+        }
+        if i + last.lines >= lines {
+            band_mm -= last.deviation_mm;
+        }
+        band_mm
+    }
+}
+
+/// The spline within the band of the polyline ([`Problem::band_of`] on each line), `None`
+/// when the band cannot be kept (too short a polyline, or spans would get shorter than
+/// `min_span_mm`, or a fixed start span leaves the band).
 pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
     let params = p.params;
     let total = *params.last()?;
@@ -106,7 +136,9 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
     let free_mm = total - fixed_mm;
     // At least four spans: three fixed control points at each end and one free.
     let needed = 4 - fixed.len();
-    if free_mm.is_nan() || free_mm <= 0.0 || p.band_mm.is_nan() || p.band_mm <= 0.0 {
+    let lines = p.vertices.len().saturating_sub(1);
+    let narrowest_mm = (0..lines).map(|i| p.band_of(i)).fold(p.band_mm, f64::min);
+    if free_mm.is_nan() || free_mm <= 0.0 || narrowest_mm.is_nan() || narrowest_mm <= 0.0 {
         return None;
     }
     let density = (p.vertices.len() - 1) as f64 / total;
@@ -134,7 +166,7 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
             break;
         }
         let more = libm::ceil(count as f64 * 1.1 * libm::pow(deviation_mm / target_mm, 0.25));
-        if free_mm / more < (POINTS_PER_SPAN_MIN * p.min_span_mm).max(MIN_UNIFORM_SPAN_MM) {
+        if free_mm / more < POINTS_PER_SPAN_MIN * p.min_span_mm {
             break;
         }
         before_mm = deviation_mm;
@@ -353,7 +385,7 @@ const SHAPE_WINDOW: usize = 3;
 
 /// How far the fit `points` on `knots` strays from the polyline of `p`.
 fn deviation(p: &Problem<'_>, knots: &[f64], points: &[Point]) -> Deviation {
-    let (vertices, params, band_mm) = (p.vertices, p.params, p.band_mm);
+    let (vertices, params) = (p.vertices, p.params);
     let spans = knots.len() - 2 * DEGREE - 1;
     // |C''| at every knot of the domain.
     let curvature: Vec<f64> = (0..=spans)
@@ -396,7 +428,7 @@ fn deviation(p: &Problem<'_>, knots: &[f64], points: &[Point]) -> Deviation {
         let shape = norm(&averaged[i]).max(norm(&averaged[i + 1])) + line.chord_mm;
         d.bound_mm = d.bound_mm.max(bound);
         d.shape_mm = d.shape_mm.max(shape);
-        if bound > band_mm {
+        if bound > p.band_of(i) {
             for s in line.first..=line.last {
                 if d.over.last().is_none_or(|&l| l < s) {
                     d.over.push(s);
@@ -593,6 +625,7 @@ mod tests {
             band_mm: 0.005,
             span_mm: 2.0,
             min_span_mm: 0.05,
+            ends: [OffLines::default(); 2],
         };
         let fitted = fit(&problem).expect("fits");
         assert!(fitted.deviation_mm <= 0.005);
@@ -615,12 +648,22 @@ mod tests {
         }
     }
 
-    /// A band used up by the straight ends (zero or less) fits nothing, and says so.
+    /// A band used up by the straight ends (zero or less, on every line or on the lines of
+    /// both ends together) fits nothing, and says so.
     #[test]
     fn no_band_no_fit() {
         let vertices: Vec<Point> = (0..=40).map(|i| p(0.05 * i as f64, 0.0)).collect();
         let params = chord_params(&vertices);
-        for band_mm in [0.0, -0.001, f64::NAN] {
+        let off = |deviation_mm| OffLines {
+            lines: 40,
+            deviation_mm,
+        };
+        for (band_mm, ends) in [
+            (0.0, [OffLines::default(); 2]),
+            (-0.001, [OffLines::default(); 2]),
+            (f64::NAN, [OffLines::default(); 2]),
+            (0.01, [off(0.006), off(0.004)]),
+        ] {
             let problem = Problem {
                 vertices: &vertices,
                 params: &params,
@@ -629,8 +672,45 @@ mod tests {
                 band_mm,
                 span_mm: 2.0,
                 min_span_mm: 0.05,
+                ends,
             };
             assert!(fit(&problem).is_none(), "band {band_mm}");
         }
+    }
+
+    /// A straight end's deviation lowers the band of the lines at its own end only.
+    #[test]
+    fn an_end_lowers_the_band_of_its_own_lines() {
+        let vertices: Vec<Point> = (0..=40).map(|i| p(0.05 * i as f64, 0.0)).collect();
+        let params = chord_params(&vertices);
+        let problem = Problem {
+            vertices: &vertices,
+            params: &params,
+            start: &Start::Tangent(p(1.0, 0.0)),
+            end_direction: p(1.0, 0.0),
+            band_mm: 0.01,
+            span_mm: 2.0,
+            min_span_mm: 0.05,
+            ends: [
+                OffLines {
+                    lines: 3,
+                    deviation_mm: 0.002,
+                },
+                OffLines {
+                    lines: 2,
+                    deviation_mm: 0.001,
+                },
+            ],
+        };
+        let bands: Vec<f64> = (0..40).map(|i| problem.band_of(i)).collect();
+        assert!(
+            bands[..3].iter().all(|&b| (b - 0.008).abs() < 1e-15),
+            "{bands:?}"
+        );
+        assert!(bands[3..38].iter().all(|&b| b == 0.01), "{bands:?}");
+        assert!(
+            bands[38..].iter().all(|&b| (b - 0.009).abs() < 1e-15),
+            "{bands:?}"
+        );
     }
 }

@@ -1,14 +1,18 @@
 //! The straight ends of a run of dense lines, where its spline joins the path.
 //!
 //! A straight end leaves the run's end vertex along the path's tangent there, as the
-//! programmed points give it: a quadratic fitted by least squares to the vertices of the
-//! first few millimetres (through the end vertex), its tangent taken half way along the
-//! straight end. One rounded line, or a chord over a few of them, points up to a degree off;
-//! the spline would leave along that error and bend back over millimetres, and the bend would
-//! change with every rounding. The fitted tangent averages the rounding away.
+//! programmed points give it: a cubic fitted by least squares to the vertices of the first
+//! few millimetres (through the end vertex), its tangent taken half way along the straight
+//! end. One rounded line, or a chord over a few of them, points up to a degree off; the
+//! spline would leave along that error and bend back over millimetres, and the bend would
+//! change with every rounding. The fitted tangent averages the rounding away. The cubic
+//! follows a curvature that changes along the window, as at the end of a lobe whose curvature
+//! falls to zero at a corner: a quadratic there fits the mean curvature of the window and
+//! tilts its tangent by up to 1.5°, which the spline then has to bend back from inside the
+//! band.
 
 use crate::point::{distance_to_segment, dot, norm, sub, unit};
-use contour_geom::Point;
+use contour_geom::{AXES, Point};
 
 /// Longest straight end, mm.
 pub(crate) const CHORD_MM: f64 = 2.0;
@@ -16,7 +20,7 @@ pub(crate) const CHORD_MM: f64 = 2.0;
 const FIRST_WINDOW_MM: f64 = 2.0;
 /// Shortest and longest stretch of vertices the tangent is fitted to, mm.
 const WINDOW_MM: [f64; 2] = [0.5, 4.0];
-/// How far a circle of the estimated curvature may stray from the fitted quadratic over the
+/// How far a circle of the estimated curvature may stray from the fitted polynomial over the
 /// window, mm: the window is as long as that allows.
 const MODEL_ERROR_MM: f64 = 0.0005;
 
@@ -39,21 +43,15 @@ impl StraightEnd {
 }
 
 /// The straight end over the first of `vertices` (a run's vertices, in the direction the end
-/// is taken): as long as the fitted quadratic stays within `allowed_mm` of it, at most
+/// is taken): as long as the fitted cubic stays within `allowed_mm` of it, at most
 /// `max_lines` lines and [`CHORD_MM`], shorter while a vertex strays further; the first line
 /// along itself when none does. The tangent is fitted to up to `2 · max_lines` lines, over a
-/// window as long as the curvature allows ([`MODEL_ERROR_MM`]).
+/// window as long as the curvature (first estimated by a quadratic) allows
+/// ([`MODEL_ERROR_MM`]).
 pub(crate) fn straight_end(vertices: &[Point], max_lines: usize, allowed_mm: f64) -> StraightEnd {
     let max_lines = max_lines.max(1).min(vertices.len() - 1);
     let window = &vertices[..=(2 * max_lines).min(vertices.len() - 1)];
-    let tangent = Quadratic::fit(window, FIRST_WINDOW_MM).and_then(|first| {
-        let curvature = first.curvature_per_mm();
-        let window_mm = libm::pow(
-            8.0 * MODEL_ERROR_MM / (curvature * curvature * curvature),
-            0.25,
-        );
-        Quadratic::fit(window, window_mm.clamp(WINDOW_MM[0], WINDOW_MM[1]))
-    });
+    let tangent = fitted(window, 3);
     let along_itself = StraightEnd {
         lines: 1,
         direction: unit(&sub(&vertices[1], &vertices[0])),
@@ -63,9 +61,9 @@ pub(crate) fn straight_end(vertices: &[Point], max_lines: usize, allowed_mm: f64
     let Some(tangent) = tangent else {
         return along_itself;
     };
-    // The longest straight end the fitted quadratic allows, rounded down to a vertex; shorter
+    // The longest straight end the fitted cubic allows, rounded down to a vertex; shorter
     // while the vertices stray further than allowed.
-    let longest_mm = CHORD_MM.min(tangent.chord_within_mm(allowed_mm));
+    let longest_mm = CHORD_MM.min(tangent.chord_within_mm(allowed_mm, CHORD_MM));
     let mut s = 0.0;
     let mut lines = 1;
     for k in 2..=max_lines {
@@ -82,69 +80,94 @@ pub(crate) fn straight_end(vertices: &[Point], max_lines: usize, allowed_mm: f64
         .unwrap_or(along_itself)
 }
 
-/// `p(s) = p_0 + a·s + b·s²` in the chord length `s` from the first vertex, through it.
-struct Quadratic {
-    a: Point,
-    b: Point,
+/// The polynomial of `degree` fitted to the first of `vertices` over a window as long as the
+/// curvature there (estimated by a quadratic over [`FIRST_WINDOW_MM`]) allows.
+fn fitted(vertices: &[Point], degree: usize) -> Option<Polynomial> {
+    let first = Polynomial::fit(vertices, FIRST_WINDOW_MM, 2)?;
+    let curvature = first.curvature_per_mm();
+    let window_mm = libm::pow(
+        8.0 * MODEL_ERROR_MM / (curvature * curvature * curvature),
+        0.25,
+    );
+    Polynomial::fit(
+        vertices,
+        window_mm.clamp(WINDOW_MM[0], WINDOW_MM[1]),
+        degree,
+    )
 }
 
-impl Quadratic {
-    /// The least-squares quadratic through the first of `vertices` fitted to those within
-    /// `window_mm` of chord length (at least three); `None` when there are too few.
-    fn fit(vertices: &[Point], window_mm: f64) -> Option<Quadratic> {
+/// Most coefficients of a [`Polynomial`] (a cubic).
+const MAX_DEGREE: usize = 3;
+
+/// `p(s) = p_0 + Σ_k c_k·s^k` (k = 1 ..= degree, degree 2 or 3) in the chord length `s` from
+/// the first vertex, through it.
+struct Polynomial {
+    /// `c_1 ..= c_3` (zero above the degree).
+    c: [Point; MAX_DEGREE],
+}
+
+impl Polynomial {
+    /// The least-squares polynomial of `degree` (2 or 3) through the first of `vertices`,
+    /// fitted to those within `window_mm` of chord length (at least `degree + 1`); `None`
+    /// when there are too few or they leave it undetermined.
+    fn fit(vertices: &[Point], window_mm: f64, degree: usize) -> Option<Polynomial> {
+        let degree = degree.clamp(1, MAX_DEGREE);
+        // Normal equations: a[j][k] = Σ s^(j+k+2), rhs[j] = Σ s^(j+1)·d, j, k < degree.
+        let mut a = [[0.0; MAX_DEGREE]; MAX_DEGREE];
+        let mut rhs = [[0.0; AXES]; MAX_DEGREE];
         let (mut s, mut taken) = (0.0, 0);
-        let (mut s2, mut s3, mut s4) = (0.0, 0.0, 0.0);
-        let (mut sd, mut s2d) = ([0.0; 6], [0.0; 6]);
         for w in vertices.windows(2) {
             s += norm(&sub(&w[1], &w[0]));
-            if s > window_mm && taken >= 3 {
+            if s > window_mm && taken > degree {
                 break;
             }
             let d = sub(&w[1], &vertices[0]);
             taken += 1;
-            s2 += s * s;
-            s3 += s * s * s;
-            s4 += s * s * s * s;
-            for i in 0..6 {
-                sd[i] += s * d[i];
-                s2d[i] += s * s * d[i];
+            let powers = [s, s * s, s * s * s];
+            for j in 0..degree {
+                for k in 0..degree {
+                    a[j][k] += powers[j] * powers[k];
+                }
+                for (r, x) in rhs[j].iter_mut().zip(&d) {
+                    *r += powers[j] * x;
+                }
             }
         }
-        if taken < 3 {
+        if taken <= degree {
             return None;
         }
-        let det = s2 * s4 - s3 * s3;
-        if det <= f64::EPSILON * s2 * s4 {
-            return None;
-        }
-        Some(Quadratic {
-            a: core::array::from_fn(|i| (s4 * sd[i] - s3 * s2d[i]) / det),
-            b: core::array::from_fn(|i| (s2 * s2d[i] - s3 * sd[i]) / det),
-        })
+        let c = solve_normal(a, rhs, degree)?;
+        Some(Polynomial { c })
     }
 
     /// The unit tangent at half of `length_mm`; `None` where it vanishes.
     fn direction_half_way(&self, length_mm: f64) -> Option<Point> {
-        let t: Point = core::array::from_fn(|i| self.a[i] + self.b[i] * length_mm);
+        let h = 0.5 * length_mm;
+        let t: Point = core::array::from_fn(|i| {
+            self.c[0][i] + 2.0 * self.c[1][i] * h + 3.0 * self.c[2][i] * h * h
+        });
         (norm(&t) > 0.0).then(|| unit(&t))
     }
 
-    /// The part of `b` across the start tangent, mm⁻¹.
-    fn bend(&self) -> f64 {
-        let a = unit(&self.a);
-        let along = dot(&self.b, &a);
-        norm(&core::array::from_fn(|i| self.b[i] - along * a[i]))
+    /// Half the second derivative at `s`, across the start tangent, mm⁻¹.
+    fn bend_at(&self, s: f64) -> f64 {
+        let a = unit(&self.c[0]);
+        let half: Point = core::array::from_fn(|i| self.c[1][i] + 3.0 * self.c[2][i] * s);
+        let along = dot(&half, &a);
+        norm(&core::array::from_fn(|i| half[i] - along * a[i]))
     }
 
     /// The curvature at the start, 1/mm.
     fn curvature_per_mm(&self) -> f64 {
-        2.0 * self.bend() / dot(&self.a, &self.a)
+        2.0 * self.bend_at(0.0) / dot(&self.c[0], &self.c[0])
     }
 
-    /// The longest chord that stays within `allowed_mm` of the quadratic, mm: a parabola
-    /// strays `|b⊥| L² / 4` from its chord of length `L`.
-    fn chord_within_mm(&self, allowed_mm: f64) -> f64 {
-        2.0 * libm::sqrt(allowed_mm / self.bend())
+    /// The longest chord from the start, up to `up_to_mm`, that stays within `allowed_mm` of
+    /// the polynomial, mm: a curve strays at most `max |p''⊥| L² / 8` from its chord of length
+    /// `L`, and `p''` is linear in `s`, so its largest norm over `[0, up_to_mm]` is at an end.
+    fn chord_within_mm(&self, allowed_mm: f64, up_to_mm: f64) -> f64 {
+        let bend = self.bend_at(0.0).max(self.bend_at(up_to_mm));
+        2.0 * libm::sqrt(allowed_mm / bend)
     }
 
     /// The straight end from the first of `vertices` to the last along the tangent half way,
@@ -168,6 +191,45 @@ impl Quadratic {
             deviation_mm,
         })
     }
+}
+
+/// The solution of the `n`×`n` normal equations `a · c = rhs` (one right-hand side per axis)
+/// by Gaussian elimination with partial pivoting; `None` when a pivot vanishes against the
+/// matrix's scale.
+fn solve_normal(
+    mut a: [[f64; MAX_DEGREE]; MAX_DEGREE],
+    mut rhs: [Point; MAX_DEGREE],
+    n: usize,
+) -> Option<[Point; MAX_DEGREE]> {
+    let scale = (0..n).map(|j| a[j][j]).fold(0.0, f64::max);
+    for col in 0..n {
+        let pivot = (col..n).max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))?;
+        let size = a[pivot][col].abs();
+        if size.is_nan() || size <= 1e-12 * scale {
+            return None;
+        }
+        a.swap(col, pivot);
+        rhs.swap(col, pivot);
+        for row in col + 1..n {
+            let f = a[row][col] / a[col][col];
+            let above = a[col];
+            for (x, y) in a[row][col..n].iter_mut().zip(&above[col..n]) {
+                *x -= f * y;
+            }
+            let pivot_rhs = rhs[col];
+            for (r, x) in rhs[row].iter_mut().zip(&pivot_rhs) {
+                *r -= f * x;
+            }
+        }
+    }
+    let mut c = [[0.0; AXES]; MAX_DEGREE];
+    for row in (0..n).rev() {
+        for i in 0..AXES {
+            let known: f64 = (row + 1..n).map(|k| a[row][k] * c[k][i]).sum();
+            c[row][i] = (rhs[row][i] - known) / a[row][row];
+        }
+    }
+    Some(c)
 }
 
 #[cfg(test)]
@@ -213,6 +275,49 @@ mod tests {
             );
             assert!(e.deviation_mm <= 0.0025, "radius {radius_mm}");
             assert!(e.length_mm <= CHORD_MM);
+        }
+    }
+
+    /// Points every 0.1 mm along a curve whose curvature grows as `rate · s` from the origin
+    /// (tangent +X, turning left): the end of a lobe whose curvature falls to zero at its
+    /// corner, seen from the corner.
+    fn lobe_end(rate_per_mm2: f64, count: usize) -> Vec<Point> {
+        let (step, substeps) = (0.1, 100);
+        let h = step / substeps as f64;
+        let mut q = [0.0; 6];
+        let mut out = alloc::vec![q];
+        for i in 0..count * substeps {
+            let s = (i as f64 + 0.5) * h;
+            let heading = 0.5 * rate_per_mm2 * s * s;
+            q[0] += h * libm::cos(heading);
+            q[1] += h * libm::sin(heading);
+            if (i + 1) % substeps == 0 {
+                out.push(q);
+            }
+        }
+        out
+    }
+
+    /// Where the curvature falls linearly to zero at the end vertex (0.02-0.08 /mm per mm),
+    /// the straight end leaves along the curve's tangent half way along it, within 0.01°; a
+    /// quadratic fitted to the same window follows the window's mean curvature and tilts by
+    /// over 0.3° (0.5-0.6°).
+    #[test]
+    fn the_fitted_tangent_follows_a_curvature_that_falls_to_zero() {
+        for rate in [0.02, 0.05, 0.08] {
+            let vertices = lobe_end(rate, 60);
+            let e = straight_end(&vertices, 30, 0.0025);
+            let half = 0.5 * e.length_mm;
+            let truth = 0.5 * rate * half * half;
+            let angle = |d: &Point| libm::atan2(d[1], d[0]);
+            let error = (angle(&e.direction) - truth).abs();
+            assert!(error < 0.01f64.to_radians(), "rate {rate}: {error} rad");
+            let quadratic = fitted(&vertices[..=60], 2).unwrap();
+            let tilt = (angle(&quadratic.direction_half_way(e.length_mm).unwrap()) - truth).abs();
+            assert!(
+                tilt > 0.3f64.to_radians(),
+                "rate {rate}: quadratic {tilt} rad"
+            );
         }
     }
 

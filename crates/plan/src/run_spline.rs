@@ -5,10 +5,13 @@
 //! quarter of the band of it, up to [`crate::run_end::CHORD_MM`] long, at least one line. The spline starts
 //! half way along it; its outer half stays straight (the head, or the tail at the end), so the
 //! corner beyond it is blended between straight lines as before, within the blend tolerance
-//! lowered by the straight end's deviation from the lines it replaces. The spline itself keeps
-//! the band lowered by the larger of the two deviations.
+//! lowered by the straight end's deviation from the lines it replaces. The spline keeps the
+//! band lowered by that deviation where it follows the straight end's half (from its midpoint
+//! to the vertex where the lines it replaces end), and the whole band elsewhere: a
+//! band lowered all along by a deviation at one end gave a rounded program and its exact twin
+//! (whose straight ends differ by a micrometre or two) other spans mid-run.
 
-use crate::fit::{Joint, Problem, Start, chord_params};
+use crate::fit::{Joint, OffLines, Problem, Start, chord_params};
 use crate::path::Segment;
 use crate::point::{lerp, norm, sub};
 use crate::run_end::{StraightEnd, straight_end};
@@ -133,12 +136,26 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
     };
     let params = chord_params(&vertices);
     let spacing = params[params.len() - 1] / (vertices.len() - 1) as f64;
+    // The polyline runs off the programmed lines only from the start point to the first
+    // vertex kept, and from the last vertex kept to the end point: only there does a straight
+    // end's deviation lower the band.
+    let ends = [
+        OffLines {
+            lines: corner_ends[0],
+            deviation_mm: entry.deviation_mm(),
+        },
+        OffLines {
+            lines: vertices.len() - 1 - corner_ends[corner_ends.len() - 2],
+            deviation_mm: exit.deviation_mm,
+        },
+    ];
     let fitted = crate::fit::fit(&Problem {
         vertices: &vertices,
         params: &params,
         start: &start,
         end_direction: exit.direction.map(|c| -c),
-        band_mm: band_mm - chord_deviation_mm,
+        band_mm,
+        ends,
         span_mm: SPAN_MM.max(POINTS_PER_SPAN * spacing),
         min_span_mm: spacing,
     })?;

@@ -10,7 +10,7 @@
 //! same bounds. (`contour plan` gives the same duration to the last bit, checked on a sample.)
 //!
 //! `cargo test -p contour-plan --test smoothing -- --nocapture` prints the figures;
-//! `-- --ignored` runs the rules that fail today.
+//! `CONTOUR_RIPPLE_SEEDS=10` runs the no-ripple rule on seeds 1 to 10 instead of 1 and 2.
 
 mod common;
 
@@ -476,11 +476,17 @@ fn assert_no_ripple(specs: &[CamSpec]) {
     );
 }
 
-/// `families` × seeds 1 and 2 × mm and inch.
-fn specs(families: &[Family]) -> Vec<CamSpec> {
+/// Seeds of the no-ripple rule: 1 to `CONTOUR_RIPPLE_SEEDS` (2 unless set).
+fn ripple_seeds() -> u64 {
+    let seeds = std::env::var("CONTOUR_RIPPLE_SEEDS").ok();
+    seeds.and_then(|s| s.parse().ok()).unwrap_or(2)
+}
+
+/// `families` × seeds 1 to `seeds` × mm and inch.
+fn specs(families: &[Family], seeds: u64) -> Vec<CamSpec> {
     let mut specs = Vec::new();
     for &family in families {
-        for seed in 1..=2 {
+        for seed in 1..=seeds {
             specs.extend([false, true].map(|inch| in_units(spec(family, seed), inch)));
         }
     }
@@ -495,36 +501,13 @@ fn specs(families: &[Family]) -> Vec<CamSpec> {
 /// exact program's junctions turning more than 20°: the plunge and the retract, the raster's
 /// step-overs, the corners of the cornered family), where blends are no ripple.
 ///
-/// Held on every family, seeds 1 and 2, mm and inch, but for [`RIPPLED`]
-/// ([`the_smoothed_path_has_no_rounding_ripple_where_it_fails`], ignored).
+/// Held on every family, seeds 1 and 2, mm and inch (at most 0.08 × the peak). Seeds 1 to 10
+/// (`CONTOUR_RIPPLE_SEEDS=10`): 95 of 100 cases hold; the 5 left are run ends whose true
+/// curvature is not zero (the retract mid-lobe, the start after the plunge, a constant-step
+/// program's ends), where both twins' curvature must fall to zero at the straight end.
 #[test]
 fn the_smoothed_path_has_no_rounding_ripple() {
-    let cases: Vec<CamSpec> = specs(&Family::ALL)
-        .into_iter()
-        .filter(|c| !rippled(c))
-        .collect();
-    assert_no_ripple(&cases);
-}
-
-/// The cases that break the no-ripple rule today: family, seed, inch. In inch (4 decimals,
-/// ±1.3 µm of rounding against a 10 µm band) a lobe's spline must bring its curvature to zero
-/// at the straight end by a real corner; where the rounded twin's fit of that end fails the
-/// band the run is fitted in parts (0.17 and 0.18 × the peak).
-const RIPPLED: &[(Family, u64, bool)] = &[(Family::Cornered, 1, true), (Family::Cornered, 2, true)];
-
-/// Whether `spec` is one of [`RIPPLED`].
-fn rippled(spec: &CamSpec) -> bool {
-    RIPPLED
-        .iter()
-        .any(|&(f, seed, inch)| spec.family == f && spec.seed == seed && spec.inch == inch)
-}
-
-/// [`the_smoothed_path_has_no_rounding_ripple`] on [`RIPPLED`].
-#[test]
-#[ignore = "fails: inch lobe ends by a real corner fitted in parts (0.17-0.18 × the peak κ)"]
-fn the_smoothed_path_has_no_rounding_ripple_where_it_fails() {
-    let cases: Vec<CamSpec> = specs(&Family::ALL).into_iter().filter(rippled).collect();
-    assert_no_ripple(&cases);
+    assert_no_ripple(&specs(&Family::ALL, ripple_seeds()));
 }
 
 /// Share of the path run at the cutting feed (the largest programmed feed, not the plunge's)
