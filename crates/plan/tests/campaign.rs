@@ -25,7 +25,8 @@
 //! fails is ignored with its reason. The kinds:
 //! - a corner passed at speed after an override change
 //!   ([`an_override_on_a_rapid_keeps_the_corner_stop`],
-//!   [`an_override_on_feed_lines_keeps_the_corner_stop`]), or without controls
+//!   [`an_override_on_feed_lines_keeps_the_corner_stop`],
+//!   [`an_override_to_zero_the_motion_cannot_brake_for_waits`]), or without controls
 //!   ([`a_nurbs_into_a_line_stops_at_the_corner`], [`a_rapid_into_an_arc_stops_at_the_corner`]);
 //! - a recovery braking (no safe jerk) that runs past a stop or the end
 //!   ([`a_rest_to_rest_arc_stops_at_its_end`],
@@ -330,6 +331,21 @@ fn an_override_on_feed_lines_keeps_the_corner_stop() {
         &[
             overridden(0.13545113610028214, 0.08123978919433168),
             overridden(0.14567677791640668, 1.3071048097280162),
+        ],
+    );
+}
+
+/// Seed 13287: an override to 0 (then 199 %) while a G0 accelerates towards a G2 arc of
+/// radius 0.05 mm that it joins at speed; the arc's ceiling 0 made the junction a stop the
+/// motion could no longer brake for, and the recovery braking passed it at 19.7 mm/s: jerk Y
+/// 3159 x at t = 0.030 s. The cut now waits until the motion can follow it.
+#[test]
+fn an_override_to_zero_the_motion_cannot_brake_for_waits() {
+    assert_regression_passes(
+        "override_to_zero_before_an_arc",
+        &[
+            overridden(0.013520736152130085, 0.0),
+            overridden(0.03749225369472941, 1.9939745762504455),
         ],
     );
 }

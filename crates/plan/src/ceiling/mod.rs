@@ -18,7 +18,7 @@
 //! after it), the acceleration step takes up to [`CURVATURE_STEP_SHARE`] of the sampled jerk,
 //! so the intervals within three periods' travel of it have their budgets and ceiling
 //! computed with what the step, at the fastest speed it can be crossed with, leaves of each
-//! axis's jerk limit ([`steps`]).
+//! axis's jerk limit (see [`JunctionStep`] and [`curvature_step_cap`]).
 //!
 //! The budget speed is the ceiling with the feed at the highest override (200 %), so feed
 //! override never invalidates a budget. Under BRISK the jerk limit is the acceleration limit

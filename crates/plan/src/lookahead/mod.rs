@@ -27,6 +27,7 @@
 
 mod bisect;
 mod braking;
+mod cut;
 #[cfg(test)]
 mod fixture;
 mod hold;
@@ -128,8 +129,8 @@ pub struct Planner {
     dwells_done: usize,
     /// The simulated inputs M66 waits on.
     inputs: Arc<Inputs>,
-    /// The override factor in effect before the last change.
-    factor_before: f64,
+    /// The override factor in effect before a cut no step has followed yet.
+    fresh_cut: Option<f64>,
     /// An override cut deferred because no braking could follow it safely when it came
     /// ([`Planner::retry_deferred_cut`]): its factor.
     deferred_cut: Option<f64>,
@@ -171,7 +172,7 @@ impl Planner {
             dwells_done: 0,
             inputs: Arc::default(),
             waiting: None,
-            factor_before: 1.0,
+            fresh_cut: None,
             deferred_cut: None,
         }
     }
@@ -274,7 +275,8 @@ impl Planner {
         } else {
             1.0
         };
-        self.factor_before = self.win.factor();
+        let before = self.win.factor();
+        self.fresh_cut = (f < before).then(|| self.fresh_cut.map_or(before, |b| b.max(before)));
         self.deferred_cut = None;
         self.win.set_factor(f);
         self.landing = None;
@@ -283,6 +285,7 @@ impl Planner {
     /// Feed hold: stop along the path as fast as the limits allow.
     pub fn hold(&mut self) {
         self.hold = true;
+        self.fresh_cut = None;
         self.landing = None;
     }
 

@@ -6,10 +6,8 @@
 use super::Planner;
 use super::bisect::{Until, bisect};
 use super::state::{Budget, Landing};
-use crate::brake::{Brake, brake_distance, shortest};
+use crate::brake::{brake_distance, shortest};
 
-/// Lower ceilings an override cut's braking retargets to at most, one after the other.
-const MAX_CUT_TARGETS: usize = 4;
 /// Halvings of the step that stops where the speed would reach zero.
 const NO_REVERSAL_STEPS: usize = 60;
 
@@ -45,25 +43,27 @@ impl Planner {
         }
         let overspeed = self.v > c * (1.0 + 1e-6);
         let braking = overspeed && brake_distance(self.v, self.a, c, amax, jmax) > 0.0;
-        if braking && self.v > c * (1.0 + 1e-3) {
+        let cut = braking && self.v > c * (1.0 + 1e-3);
+        let budget = Budget {
+            accel: amax,
+            jerk: jmax,
+        };
+        if cut {
             // Well above the ceiling (an override cut): commit to the shortest braking to it
-            // (or below it, see `cut_braking`), followed exactly.
-            let budget = Budget {
-                accel: amax,
-                jerk: jmax,
-            };
+            // (or below it, see `safe_cut_braking`), followed exactly.
             if let Some(committed) = self.safe_cut_braking(c, budget, h) {
+                self.fresh_cut = None;
                 self.continue_landing(committed, h);
                 return;
             }
-            if self.defer_cut() {
-                self.greedy_step();
-                return;
-            }
-            if let Some(committed) = self.cut_braking_within(c, budget) {
-                self.continue_landing(committed, h);
-                return;
-            }
+        }
+        if self.defer_cut() {
+            self.greedy_step();
+            return;
+        }
+        if let Some(committed) = cut.then(|| self.cut_braking_within(c, budget)).flatten() {
+            self.continue_landing(committed, h);
+            return;
         }
         if let (false, Some(ahead)) = (braking, ahead) {
             // Missed by a hair: the shortest braking to the constraint's speed overshoots its
@@ -132,89 +132,5 @@ impl Planner {
         if self.v <= 1e-9 && self.a <= 0.0 {
             self.close_at_rest();
         }
-    }
-
-    /// Defers the override cut that no braking can follow safely: the motion goes on under
-    /// the factor in effect before it (which its plan is safe for) until a braking can
-    /// ([`Planner::retry_deferred_cut`]). False when there is nothing to go back to (the cut
-    /// is deferred already, or the factor before it was not higher).
-    fn defer_cut(&mut self) -> bool {
-        let cut = self.win.factor();
-        if self.deferred_cut.is_some() || self.factor_before <= cut {
-            return false;
-        }
-        self.deferred_cut = Some(cut);
-        self.win.set_factor(self.factor_before);
-        true
-    }
-
-    /// Applies a deferred override cut when the motion, in interval `cur_iv`, can follow it
-    /// from where it is now: its speed is within the cut's ceiling, or a braking to that
-    /// ceiling arrives safe.
-    pub(super) fn retry_deferred_cut(&mut self, h: f64) {
-        let Some(cut) = self.deferred_cut else {
-            return;
-        };
-        let before = self.win.factor();
-        self.win.set_factor(cut);
-        let c = self.win.ceiling(self.cur_iv);
-        let followable = self.v <= c * (1.0 + 1e-3) || {
-            let reach = self.s + h * (self.v.max(0.0) + 0.5 * h * self.a.max(0.0)) + 1e-9;
-            let budget = self.budgets_until(reach);
-            self.safe_cut_braking(c, budget, h).is_some()
-        };
-        if followable {
-            self.deferred_cut = None;
-            self.landing = None;
-        } else {
-            self.win.set_factor(before);
-        }
-    }
-
-    /// After an override cut to ceiling `c` (mm/s): the braking to commit to within `budget`
-    /// and those of all it crosses. That is the shortest braking to `c`, or, where arriving
-    /// at `c` with zero acceleration would leave no safe step (a corner blend just after: its
-    /// lower ceilings could no longer be met), the one to the highest lower speed whose
-    /// arrival is safe. `None` when there is none, or it would pass a ceiling below `c` on
-    /// the way.
-    fn safe_cut_braking(&self, c: f64, budget: Budget, h: f64) -> Option<Landing> {
-        let clear = |_: &Brake, at: f64| self.lowest_ceiling_until(self.cur_iv + 1, at) >= c;
-        if let Some(safe) = self.safe_braking(c, budget, h, clear) {
-            return Some(safe);
-        }
-        // A lower ceiling comes first (a corner blend just after the cut, whose ceiling the
-        // cut left as it was): brake for the lowest one the braking would pass instead, as
-        // the plan before the cut could, within the budgets of all it crosses.
-        let mut target = c;
-        for _ in 0..MAX_CUT_TARGETS {
-            let b = self.braking_within(target, budget);
-            let lower =
-                self.lowest_ceiling_until(self.cur_iv + 1, self.s + b.distance(self.v, self.a));
-            if lower >= target {
-                break;
-            }
-            target = lower;
-            let clear =
-                |_: &Brake, at: f64| self.lowest_ceiling_until(self.cur_iv + 1, at) >= target;
-            if let Some(safe) = self.safe_braking(target, budget, h, clear) {
-                return Some(safe);
-            }
-        }
-        None
-    }
-
-    /// The last resort after an override cut to ceiling `c` (mm/s) that no braking follows
-    /// safely and that cannot be deferred: the shortest braking to `c` within `budget`,
-    /// unless it passes a lower ceiling on the way.
-    fn cut_braking_within(&self, c: f64, budget: Budget) -> Option<Landing> {
-        let clear = |_: &Brake, at: f64| self.lowest_ceiling_until(self.cur_iv + 1, at) >= c;
-        let brake = shortest(self.v, self.a, c, budget.accel, budget.jerk);
-        let at = self.s + brake.distance(self.v, self.a);
-        clear(&brake, at).then_some(Landing {
-            brake,
-            at,
-            speed: c,
-            stop: false,
-        })
     }
 }

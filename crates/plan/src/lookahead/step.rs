@@ -151,6 +151,7 @@ impl Planner {
             self.recover(h, ahead);
             return;
         };
+        self.fresh_cut = None;
         if j < j_hi && self.follow_boundary(i0, binding, h, floor) {
             self.account(binding, h);
             return;

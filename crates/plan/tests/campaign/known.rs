@@ -8,14 +8,6 @@
 /// test in `campaign.rs`.
 pub const KNOWN_FAILURES: &[(u64, &str)] = &[
     (
-        1275,
-        "jerk Z 4162 x: override change or hold, passed at speed (with controls)",
-    ),
-    (
-        2604,
-        "jerk X 1990 x: override change or hold, passed at speed (with controls)",
-    ),
-    (
         2627,
         "jerk Y 127 x: override change or hold (with controls)",
     ),
@@ -26,10 +18,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
     (
         5615,
         "acceleration Y 4.998 x: BRISK: recovery braking overruns a stop",
-    ),
-    (
-        8882,
-        "jerk X 920 x: recovery braking overruns a stop (with controls)",
     ),
     (
         9309,
@@ -44,43 +32,15 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         "jerk X 12876 x: recovery braking overruns a stop (with controls)",
     ),
     (
-        13287,
-        "jerk Y 4207 x: override change braking for a corner, passed at speed (with controls)",
-    ),
-    (
-        15719,
-        "jerk Z 2754 x: recovery braking overruns a stop (with controls)",
-    ),
-    (
-        16090,
-        "jerk Z 2716 x: override change braking for a corner, passed at speed (with controls)",
-    ),
-    (
-        16919,
-        "jerk Y 392 x: override change or hold on short lines (with controls)",
-    ),
-    (
         21058,
         "acceleration Z 3.142 x: BRISK: recovery braking overruns a stop",
-    ),
-    (
-        21994,
-        "jerk X 2484 x: recovery braking overruns a stop (with controls)",
     ),
     (
         24608,
         "acceleration Y 1.179 x: BRISK: recovery braking overruns a stop",
     ),
     (
-        26931,
-        "jerk Z 1395 x: recovery braking overruns a stop (with controls)",
-    ),
-    (
         27677,
         "jerk Z 218 x: override change braking for a corner, passed at speed (with controls)",
-    ),
-    (
-        28346,
-        "jerk X 4055 x: override change braking for a corner, passed at speed (with controls)",
     ),
 ];
