@@ -26,7 +26,8 @@
 //! - a corner passed at speed after an override change
 //!   ([`an_override_on_a_rapid_keeps_the_corner_stop`],
 //!   [`an_override_on_feed_lines_keeps_the_corner_stop`],
-//!   [`an_override_to_zero_the_motion_cannot_brake_for_waits`]), or without controls
+//!   [`an_override_to_zero_the_motion_cannot_brake_for_waits`],
+//!   [`an_override_raise_keeps_the_landing_on_a_stop`]), or without controls
 //!   ([`a_nurbs_into_a_line_stops_at_the_corner`], [`a_rapid_into_an_arc_stops_at_the_corner`]);
 //! - a recovery braking (no safe jerk) that runs past a stop or the end
 //!   ([`a_rest_to_rest_arc_stops_at_its_end`],
@@ -347,6 +348,18 @@ fn an_override_to_zero_the_motion_cannot_brake_for_waits() {
             overridden(0.013520736152130085, 0.0),
             overridden(0.03749225369472941, 1.9939745762504455),
         ],
+    );
+}
+
+/// Seed 5250: an override raise to 104 % while a G0 accelerates along a landing on the exact
+/// stop after the first G61 line; the raise dropped the landing, which the budgets at the
+/// stop could not rebuild, and the recovery braking passed the stops of four lines at
+/// 11 mm/s: jerk Y 4927 x at t = 0.040 s. A raise now keeps the braking being followed.
+#[test]
+fn an_override_raise_keeps_the_landing_on_a_stop() {
+    assert_regression_passes(
+        "override_raise_while_landing_on_a_stop",
+        &[overridden(0.012_1, 1.039)],
     );
 }
 

@@ -268,7 +268,9 @@ impl Planner {
         self.finished = true;
     }
 
-    /// Sets the feed override (0 to 2; 1 = 100 %). Rapids are not affected.
+    /// Sets the feed override (0 to 2; 1 = 100 %). Rapids are not affected. A raise keeps the
+    /// braking being followed, which stays safe under higher ceilings (dropped, a landing on
+    /// a stop could no longer be rebuilt within the budgets at the stop).
     pub fn set_override(&mut self, factor: f64) {
         let f = if factor.is_finite() {
             factor.clamp(0.0, crate::ceiling::MAX_OVERRIDE)
@@ -279,7 +281,9 @@ impl Planner {
         self.fresh_cut = (f < before).then(|| self.fresh_cut.map_or(before, |b| b.max(before)));
         self.deferred_cut = None;
         self.win.set_factor(f);
-        self.landing = None;
+        if f < before {
+            self.landing = None;
+        }
     }
 
     /// Feed hold: stop along the path as fast as the limits allow.

@@ -12,10 +12,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
         "jerk Y 127 x: override change or hold (with controls)",
     ),
     (
-        5250,
-        "jerk Y 4927 x: override change or hold, passed at speed (with controls)",
-    ),
-    (
         5615,
         "acceleration Y 4.998 x: BRISK: recovery braking overruns a stop",
     ),
@@ -26,10 +22,6 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
     (
         10671,
         "acceleration X 2.328 x: BRISK: recovery braking overruns a stop",
-    ),
-    (
-        11715,
-        "jerk X 12876 x: recovery braking overruns a stop (with controls)",
     ),
     (
         21058,

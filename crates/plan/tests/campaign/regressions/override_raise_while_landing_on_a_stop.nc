@@ -1,0 +1,23 @@
+%
+O1000
+(contour-samples campaign --seed 5250: fanuc program, machine campaign-5250)
+(controls the campaign test applies: override 1.039 at 0.0121 s)
+G21 G90 G17 G94 G40 G49 G80
+S12000 M3
+G0 X0.2439 Y-0.0997 Z0.1362
+G61
+G1 X0.2471 Y-0.0863 F840.36
+X0.2602 Y-0.0375
+X0.2631 Y-0.0221
+X0.2669 Y-0.0034
+X0.268 Y0.007
+X0.2698 Y0.019
+X0.271 Y0.032
+X0.2719 Y0.0467
+X0.2727 Y0.0615
+X0.2742 Y0.0737
+X0.2747 Y0.0944
+X0.2734 Y0.1077
+M5
+M30
+%
