@@ -269,9 +269,11 @@ pub fn segment_intervals(
         }
     }
     // The junction steps' zones; no path speed exceeds the norm of the axis speed limits, so
-    // no exit zone reaches before `tail_from`.
+    // every exit zone starts after `tail_from` (strictly: the break an exit zone adds then
+    // never ends the window that holds `tail_from`, which starts the tail either way).
     let fastest_mm_s = top_mm_s.min(libm::sqrt(vel.iter().map(|v| v * v).sum::<f64>()));
-    let tail_from = (len - zone_half_width_mm(fastest_mm_s, &acc, m.period_s)).max(0.0);
+    let widest_mm = zone_half_width_mm(fastest_mm_s, &acc, m.period_s);
+    let tail_from = (len - 1.01 * widest_mm - 1e-9).max(0.0);
     let junction_zone = |step: &JunctionStep, s: f64| {
         let speed = step.cap_mm_s.min(fastest_mm_s);
         let sides = (&step.before, &step.after);

@@ -69,7 +69,10 @@ impl Planner {
         if changes_at == f64::INFINITY || self.committed_reach() >= changes_at {
             return;
         }
-        debug_assert_eq!(ivs.first().map(|iv| iv.s0), Some(self.win.get(at).s0));
+        // The new tail must start where the old one does.
+        if ivs.first().map(|iv| iv.s0) != Some(self.win.get(at).s0) {
+            return;
+        }
         if self.win.rollback() {
             for iv in ivs {
                 self.win.push(iv);
@@ -206,6 +209,24 @@ mod tests {
             entry.jerk_mm_s3 < 0.99 * first.jerk_mm_s3,
             "{entry:?} {first:?}"
         );
+    }
+
+    #[test]
+    fn a_step_crossed_at_the_fastest_speed_rewrites_the_whole_tail() {
+        // At F600 the cap of the step into a 100 mm arc is above the fastest speed (twice
+        // the feed), so the exit zone is as wide as the tail allows.
+        let text = "G21 G90 G64 G1 X10 Y10 F600\nG3 X10 Y151.42 I-70.71 J70.71\nM2\n";
+        let mut p = Planner::new(machine(), 100);
+        for s in segments(text) {
+            p.push_input(s).unwrap();
+        }
+        let ivs = stretches(&p);
+        for pair in ivs.windows(2) {
+            assert_eq!(pair[0].s1, pair[1].s0, "{pair:?}");
+        }
+        let end = junction_mm(&p);
+        let tail = ivs.iter().find(|iv| iv.s1 == end).unwrap();
+        assert!(tail.jerk_mm_s3 < 0.999 * ivs[0].jerk_mm_s3, "{tail:?}");
     }
 
     #[test]
