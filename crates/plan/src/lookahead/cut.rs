@@ -57,11 +57,8 @@ impl Planner {
     /// Some jerk of the step's range is safe from the current state (the lowest is the
     /// safest).
     fn some_step_is_safe(&self, h: f64) -> bool {
-        let limits = self.step_limits(h);
-        let j_hi = limits.jerk.min((limits.accel - self.a) / h);
-        let j_lo = (-limits.jerk).max((-limits.accel - self.a) / h).min(j_hi);
         let floor = Budget::from(self.win.min_budget());
-        self.check(j_lo, h, floor) == Verdict::Safe
+        self.check(self.jerk_range(h).lo, h, floor) == Verdict::Safe
     }
 
     /// After an override cut to ceiling `c` (mm/s): the braking to commit to within `budget`

@@ -65,10 +65,8 @@ pub(super) fn place(p: &mut Planner, s: f64, v: f64, a: f64) {
 /// The jerk range of a step from the current state, as the step takes it, and the window's
 /// smallest budgets.
 pub(super) fn range(p: &Planner) -> (f64, f64, Budget) {
-    let limits = p.step_limits(PERIOD);
-    let hi = limits.jerk.min((limits.accel - p.a) / PERIOD);
-    let lo = (-limits.jerk).max((-limits.accel - p.a) / PERIOD).min(hi);
-    (lo, hi, p.win.min_budget().into())
+    let range = p.jerk_range(PERIOD);
+    (range.lo, range.hi, p.win.min_budget().into())
 }
 
 /// Whether a step of jerk `j` from the current state is safe.

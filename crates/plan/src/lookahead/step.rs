@@ -19,6 +19,15 @@ const HAIRLINE_MM_S: f64 = 1e-6;
 /// See [`HAIRLINE_MM_S`].
 const HAIRLINE_MM_S2: f64 = 1e-3;
 
+/// The jerks (mm/s³) a step may take, lowest first.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct JerkRange {
+    /// Lowest (the hardest braking), mm/s³.
+    pub(super) lo: f64,
+    /// Highest, mm/s³.
+    pub(super) hi: f64,
+}
+
 impl Planner {
     /// One step; false when nothing can be planned now.
     pub(super) fn step(&mut self) -> bool {
@@ -119,9 +128,7 @@ impl Planner {
             return;
         }
         let i0 = self.cur_iv;
-        let limits = self.step_limits(h);
-        let j_hi = limits.jerk.min((limits.accel - self.a) / h);
-        let j_lo = (-limits.jerk).max((-limits.accel - self.a) / h).min(j_hi);
+        let JerkRange { lo: j_lo, hi: j_hi } = self.jerk_range(h);
         self.stats.steps += 1;
         let floor = Budget::from(self.win.min_budget());
         let top = self.check(j_hi, h, floor);
@@ -205,6 +212,15 @@ impl Planner {
             n *= 2;
         }
         n
+    }
+
+    /// The jerks a step of `h` seconds from the current state may take: within the jerk
+    /// limits of the intervals it reaches, ending within their acceleration limits.
+    pub(super) fn jerk_range(&self, h: f64) -> JerkRange {
+        let limits = self.step_limits(h);
+        let hi = limits.jerk.min((limits.accel - self.a) / h);
+        let lo = (-limits.jerk).max((-limits.accel - self.a) / h).min(hi);
+        JerkRange { lo, hi }
     }
 
     /// Tangential acceleration and jerk limits for a step from the current state.

@@ -61,6 +61,19 @@ pub(super) fn segment_distance(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
     dist(p, [a[0] + u * ab[0], a[1] + u * ab[1], a[2] + u * ab[2]])
 }
 
+/// The curvature of `f` at `t` by central differences of step `h` (of the parameter), 1/mm.
+pub(super) fn curvature_by_differences(f: &dyn Fn(f64) -> [f64; 3], t: f64, h: f64) -> f64 {
+    let (a, p, b) = (f(t - h), f(t), f(t + h));
+    let d1: [f64; 3] = std::array::from_fn(|i| (b[i] - a[i]) / (2.0 * h));
+    let d2: [f64; 3] = std::array::from_fn(|i| (b[i] - 2.0 * p[i] + a[i]) / (h * h));
+    let cross = [
+        d1[1] * d2[2] - d1[2] * d2[1],
+        d1[2] * d2[0] - d1[0] * d2[2],
+        d1[0] * d2[1] - d1[1] * d2[0],
+    ];
+    dist(cross, [0.0; 3]) / dist(d1, [0.0; 3]).powi(3)
+}
+
 /// The smallest radius of curvature of `f` on `n` points of `[t0, t1]`, mm (central
 /// differences).
 pub(super) fn min_radius_mm(f: &dyn Fn(f64) -> [f64; 3], t0: f64, t1: f64, n: usize) -> f64 {
@@ -68,16 +81,7 @@ pub(super) fn min_radius_mm(f: &dyn Fn(f64) -> [f64; 3], t0: f64, t1: f64, n: us
     let mut rho = f64::INFINITY;
     for k in 0..=n {
         let t = t0 + (t1 - t0) * k as f64 / n as f64;
-        let (a, p, b) = (f(t - h), f(t), f(t + h));
-        let d1: [f64; 3] = std::array::from_fn(|i| (b[i] - a[i]) / (2.0 * h));
-        let d2: [f64; 3] = std::array::from_fn(|i| (b[i] - 2.0 * p[i] + a[i]) / (h * h));
-        let cross = [
-            d1[1] * d2[2] - d1[2] * d2[1],
-            d1[2] * d2[0] - d1[0] * d2[2],
-            d1[0] * d2[1] - d1[1] * d2[0],
-        ];
-        let speed = dist(d1, [0.0; 3]);
-        let curvature = dist(cross, [0.0; 3]) / speed.powi(3);
+        let curvature = curvature_by_differences(f, t, h);
         if curvature > 0.0 {
             rho = rho.min(1.0 / curvature);
         }

@@ -1,7 +1,7 @@
 //! The generator's true curve, sampled densely with its curvature: what a smoothed program
 //! should follow.
 
-use super::path::{Path, dist};
+use super::path::{Path, curvature_by_differences};
 
 /// A point of the true curve between the programmed points.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,14 +53,5 @@ pub(super) fn sample(path: &Path, per_block: usize) -> Vec<CurvePoint> {
 /// The curvature of `f` at `t` by central differences, with a step of 1e-3 of `scale`
 /// (the parameter range of a block), 1/mm.
 fn curvature_per_mm(f: &dyn Fn(f64) -> [f64; 3], t: f64, scale: f64) -> f64 {
-    let h = 1e-3 * scale.abs().max(1e-9);
-    let (a, p, b) = (f(t - h), f(t), f(t + h));
-    let d1: [f64; 3] = std::array::from_fn(|i| (b[i] - a[i]) / (2.0 * h));
-    let d2: [f64; 3] = std::array::from_fn(|i| (b[i] - 2.0 * p[i] + a[i]) / (h * h));
-    let cross = [
-        d1[1] * d2[2] - d1[2] * d2[1],
-        d1[2] * d2[0] - d1[0] * d2[2],
-        d1[0] * d2[1] - d1[1] * d2[0],
-    ];
-    dist(cross, [0.0; 3]) / dist(d1, [0.0; 3]).powi(3)
+    curvature_by_differences(f, t, 1e-3 * scale.abs().max(1e-9))
 }
