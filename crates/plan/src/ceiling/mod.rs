@@ -12,7 +12,9 @@
 //!   speed changes;
 //! - the tangential acceleration limit is the largest `s̈` with `|T_i| s̈ + |K_i| c² ≤ A_i` and
 //!   `3 |K_i| c s̈ + |K'_i| c³ ≤ (1 − ρ) J_i` at the interval's budget speed `c`;
-//! - the tangential jerk limit is what is left: `|T_i| s⃛ ≤ J_i − |K'_i| c³ − 3 |K_i| c s̈`.
+//! - the tangential jerk limit is what is left: `|T_i| s⃛ ≤ J_i − |K'_i| c³ − 3 |K_i| c s̈`;
+//! - where that leaves the jerk too little, the acceleration limit is held down for it, and
+//!   only where no split keeps both shares is the ceiling lowered ([`share`]).
 //!
 //! Near a curvature step (a knot inside a curve, or a junction with the segment before or
 //! after it), the acceleration step takes up to [`CURVATURE_STEP_SHARE`] of the sampled jerk,
@@ -29,9 +31,12 @@ use crate::path::Segment;
 use alloc::vec::Vec;
 use contour_gcode::command::{Dynamics, Feed};
 use contour_geom::Derivs;
+pub use share::MIN_SHARE;
+use share::Shares;
 pub use steps::{CURVATURE_STEP_SHARE, JunctionStep, curvature_step_cap};
 use steps::{StepZone, step_zone, zone_half_width_mm};
 
+mod share;
 mod steps;
 
 /// Share of the acceleration and jerk kept free for speed changes on curves.
@@ -46,9 +51,6 @@ pub const MAX_HALVINGS: u32 = 40;
 pub const MIN_INTERVAL_MM: f64 = 1e-9;
 /// Highest feed override, as a factor.
 pub const MAX_OVERRIDE: f64 = 2.0;
-/// Smallest share of the straight-line tangential acceleration and jerk an interval keeps for
-/// speed changes; tighter curves get a lower ceiling instead.
-pub const MIN_SHARE: f64 = 0.25;
 /// Acceleration and jerk factors per dynamics mode (DYNNORM, DYNPOS, DYNROUGH, DYNSEMIFIN,
 /// DYNFINISH), applied to the axis limits of the blocks that run under that mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -402,39 +404,6 @@ pub fn point_cap(s: f64, cap: f64) -> Interval {
     }
 }
 
-/// Tangential acceleration and jerk left at path speed `v` by the curvature terms.
-fn budgets(
-    mx: &Maxima,
-    acc: &[f64; 6],
-    jerk: &[f64; 6],
-    soft: bool,
-    v: f64,
-    period_s: f64,
-) -> (f64, f64) {
-    let mut a = f64::INFINITY;
-    for i in 0..6 {
-        if mx.t[i] > 1e-12 {
-            a = a.min((acc[i] - mx.k[i] * v * v) / mx.t[i]);
-        }
-        if soft && mx.k[i] > 0.0 && v > 0.0 {
-            let left = (1.0 - RESERVE) * jerk[i] - mx.k3[i] * v * v * v;
-            a = a.min(left / (3.0 * mx.k[i] * v));
-        }
-    }
-    let mut j = f64::INFINITY;
-    if soft {
-        for (i, &ji) in jerk.iter().enumerate() {
-            if mx.t[i] > 1e-12 {
-                let left = ji - mx.k3[i] * v * v * v - 3.0 * mx.k[i] * v * a;
-                j = j.min(left / mx.t[i]);
-            }
-        }
-    } else {
-        j = a / period_s;
-    }
-    (a, j)
-}
-
 #[allow(clippy::too_many_arguments)]
 fn interval(
     s0: f64,
@@ -472,26 +441,17 @@ fn interval(
         let half = libm::sqrt((2.0 * rho * m.chord_mm - m.chord_mm * m.chord_mm).max(0.0));
         c = c.min(2.0 * half / m.period_s);
     }
-    let mut budget = if rapid { c } else { c.min(feed * MAX_OVERRIDE) };
-    let (mut a, mut j) = budgets(mx, acc, jerk, soft, budget, m.period_s);
-    // Where the curvature leaves little for speed changes, give up some speed: a slightly
-    // lower ceiling frees much more tangential acceleration and jerk.
-    let (a_ref, j_ref) = budgets(mx, acc, jerk, soft, 0.0, m.period_s);
-    if a < MIN_SHARE * a_ref || j < MIN_SHARE * j_ref {
-        let (mut lo, mut hi) = (0.25 * budget, budget);
-        for _ in 0..12 {
-            let mid = 0.5 * (lo + hi);
-            let (am, jm) = budgets(mx, acc, jerk, soft, mid, m.period_s);
-            if am >= MIN_SHARE * a_ref && jm >= MIN_SHARE * j_ref {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        budget = lo;
-        c = c.min(lo);
-        (a, j) = budgets(mx, acc, jerk, soft, budget, m.period_s);
-    }
+    let top = if rapid { c } else { c.min(feed * MAX_OVERRIDE) };
+    let shares = Shares {
+        mx,
+        acc,
+        jerk,
+        soft,
+        period_s: m.period_s,
+    };
+    let (budget, b) = shares.at_most(top);
+    c = c.min(budget);
+    let (a, j) = (b.accel_mm_s2, b.jerk_mm_s3);
     let usable = |x: f64| x.is_finite() && x > 0.0;
     if !(usable(c) && usable(a) && usable(j) && feed > 0.0) {
         return Err(LimitError::NoMotion);

@@ -8,16 +8,8 @@
 /// test in `campaign.rs`.
 pub const KNOWN_FAILURES: &[(u64, &str)] = &[
     (
-        2627,
-        "jerk Y 127 x: override change or hold (with controls)",
-    ),
-    (
         5615,
         "acceleration Y 4.998 x: BRISK: recovery braking overruns a stop",
-    ),
-    (
-        9309,
-        "jerk Y 1.135 x: override change or hold on short lines (with controls)",
     ),
     (
         10671,
@@ -30,9 +22,5 @@ pub const KNOWN_FAILURES: &[(u64, &str)] = &[
     (
         24608,
         "acceleration Y 1.179 x: BRISK: recovery braking overruns a stop",
-    ),
-    (
-        27677,
-        "jerk Z 218 x: override change braking for a corner, passed at speed (with controls)",
     ),
 ];
