@@ -14,7 +14,7 @@
 //!   `3 |K_i| c s̈ + |K'_i| c³ ≤ (1 − ρ) J_i` at the interval's budget speed `c`;
 //! - the tangential jerk limit is what is left: `|T_i| s⃛ ≤ J_i − |K'_i| c³ − 3 |K_i| c s̈`;
 //! - where that leaves the jerk too little, the acceleration limit is held down for it, and
-//!   only where no split keeps both shares is the ceiling lowered ([`share`]).
+//!   only where no split keeps both shares is the ceiling lowered (the `share` module).
 //!
 //! Near a curvature step (a knot inside a curve, or a junction with the segment before or
 //! after it), the acceleration step takes up to [`CURVATURE_STEP_SHARE`] of the sampled jerk,
