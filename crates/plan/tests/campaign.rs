@@ -8,9 +8,8 @@
 //! [`ten_thousand_cases_keep_every_limit`] runs seeds `0..10_000` (about 85 s of CPU in the
 //! dev profile, 45 s on two idle cores); [`two_hundred_thousand_cases_keep_every_limit`]
 //! (ignored) seeds `0..200_000`, or the range in `CAMPAIGN_SEEDS=START..END`. Both skip exactly
-//! the seeds of [`KNOWN_FAILURES`], every failure of seeds `0..30_000` (beyond, about 0.35 % of
-//! the cases fail today); [`known_failures_still_fail`] (ignored) runs those and says which
-//! pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
+//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 50 fail, about
+//! 0.06 %); [`known_failures_still_fail`] (ignored) runs those and says which pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
 //!
 //! ```text
 //! contour-samples campaign /tmp/c.ngc --seed N      # writes /tmp/c.ngc and /tmp/c.toml
@@ -379,10 +378,11 @@ fn a_rapid_blended_into_a_short_last_line_stops_at_its_end() {
     assert_regression_passes("rapid_blend_into_a_short_line_overruns_the_end", &[]);
 }
 
-/// Seed 5615: four G1 lines under BRISK and G641 ADIS=0.4157; 180 recovery steps from
-/// 0.054 s, the end overrun by 3.5 µm at 2.4 mm/s: acceleration Y 3.09 x at t = 0.077 s.
+/// Seed 5615: four G1 lines under BRISK and G641 ADIS=0.4157. The motion falls off the
+/// braking for the end inside a blend whose budgets are a quarter of the line's after it; the
+/// shortest braking at the blend's budgets passed the end (acceleration Y 1.70 x at the end);
+/// braking as hard as each interval allows stops in time.
 #[test]
-#[ignore = "fails: BRISK lines under G641 overrun the end after 180 recovery steps (acceleration Y 3.09 x)"]
 fn brisk_corner_lines_stop_at_their_end() {
     assert_regression_passes("brisk_corner_lines_overrun_the_end", &[]);
 }
@@ -412,9 +412,9 @@ fn a_degree_4_nurbs_with_a_double_knot_keeps_the_jerk_limit() {
 }
 
 /// Seed 9309: override 0 at 0.039 s, then 116 % at 0.070 s, on four short G1 lines (one
-/// recovery step): jerk Y 1.17 x at t = 0.0505 s.
+/// recovery step): jerk Y 1.17 x at t = 0.0505 s, before the blends' budgets kept a share of
+/// the jerk free.
 #[test]
-#[ignore = "fails: jerk Y 1.17 x after override 0 then 116 % on short G1 lines"]
 fn an_override_on_short_lines_keeps_the_jerk_limit() {
     assert_regression_passes(
         "override_on_short_lines_jerk",

@@ -1,7 +1,9 @@
 //! The step when no jerk is safe (the override was cut, the window changed under a running
 //! plan, or the discrete steps fell off a braking boundary by a hair): brake towards the
 //! current ceiling at the limits, or follow the braking to the binding constraint's speed,
-//! never reversing.
+//! never reversing. Under BRISK, where even the shortest braking at the budgets up to a stop
+//! would pass it, brake as hard as each interval allows: the intervals beyond the tightest
+//! one may allow more.
 
 use super::Planner;
 use super::bisect::{Until, bisect};
@@ -18,6 +20,9 @@ pub(super) struct Ahead {
     pub(super) speed: f64,
     /// The braking budgets up to it.
     pub(super) budget: Budget,
+    /// Where it stops the motion (path position, mm), if it is a stop that stays (an exact
+    /// stop or the end of the program, not the end of the window).
+    pub(super) stop_at: Option<f64>,
 }
 
 impl Planner {
@@ -82,16 +87,22 @@ impl Planner {
                 let safe = (target > 0.0)
                     .then(|| self.safe_braking(target, budget, h, |_, _| true))
                     .flatten();
-                let committed = safe.unwrap_or_else(|| {
-                    // No speed arrives safe: come to rest as soon as the budgets allow.
-                    let brake = shortest(self.v, self.a, 0.0, budget.accel, budget.jerk);
-                    Landing {
-                        brake,
-                        at: self.s + brake.distance(self.v, self.a),
-                        speed: 0.0,
-                        stop: false,
-                    }
-                });
+                // No speed arrives safe: come to rest as soon as the budgets allow.
+                let brake = shortest(self.v, self.a, 0.0, budget.accel, budget.jerk);
+                let rest = Landing {
+                    brake,
+                    at: self.s + brake.distance(self.v, self.a),
+                    speed: 0.0,
+                    stop: false,
+                };
+                let passes_stop = ahead.stop_at.is_some_and(|at| rest.at > at + 1e-9);
+                if safe.is_none() && passes_stop && self.brisk() {
+                    // That passes the stop: under BRISK, brake as hard as each interval allows
+                    // instead.
+                    self.emergency_step(h);
+                    return;
+                }
+                let committed = safe.unwrap_or(rest);
                 let stop = committed.speed == 0.0;
                 self.continue_landing(Landing { stop, ..committed }, h);
                 return;
@@ -113,7 +124,12 @@ impl Planner {
         } else {
             (-jmax, h)
         };
-        // Never reverse: stop the step where the speed would reach zero.
+        self.run_without_reversal(j, dur);
+    }
+
+    /// Runs jerk `j` for `dur` seconds, stopping where the speed would reach zero (and
+    /// closing the motion at rest there).
+    fn run_without_reversal(&mut self, j: f64, dur: f64) {
         let (v, a) = (self.v, self.a);
         let speed = |t: f64| v + t * (a + t * j / 2.0);
         let dur = if speed(dur) < 0.0 {
@@ -132,5 +148,21 @@ impl Planner {
         if self.v <= 1e-9 && self.a <= 0.0 {
             self.close_at_rest();
         }
+    }
+
+    /// Whether the segment being run is under BRISK (its acceleration may change within one
+    /// period).
+    fn brisk(&self) -> bool {
+        self.segs
+            .get(self.cur_seg - self.seg_base)
+            .is_some_and(|held| !held.seg.modes.soft)
+    }
+
+    /// Brakes as hard as the limits of the intervals the step reaches allow, never
+    /// reversing: where no braking at the budgets up to a stop fits, the budgets beyond the
+    /// tightest interval may still stop the motion before it.
+    fn emergency_step(&mut self, h: f64) {
+        let j = self.jerk_range(h).lo;
+        self.run_without_reversal(j, h);
     }
 }

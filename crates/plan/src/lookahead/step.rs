@@ -151,8 +151,14 @@ impl Planner {
                 Verdict::Ceiling { q, budget } => Some(Ahead {
                     speed: self.win.ceiling(q),
                     budget,
+                    stop_at: None,
                 }),
-                Verdict::Stop { budget, .. } => Some(Ahead { speed: 0.0, budget }),
+                Verdict::Stop { budget, at, window } => Some(Ahead {
+                    speed: 0.0,
+                    budget,
+                    // Under an override of 0 every feed interval stops the motion.
+                    stop_at: (!window && self.win.factor() > 0.0).then_some(at),
+                }),
                 _ => None,
             };
             self.recover(h, ahead);
