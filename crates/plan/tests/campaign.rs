@@ -8,8 +8,8 @@
 //! [`ten_thousand_cases_keep_every_limit`] runs seeds `0..10_000` (about 85 s of CPU in the
 //! dev profile, 45 s on two idle cores); [`two_hundred_thousand_cases_keep_every_limit`]
 //! (ignored) seeds `0..200_000`, or the range in `CAMPAIGN_SEEDS=START..END`. Both skip exactly
-//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 50 fail, about
-//! 0.06 %); [`known_failures_still_fail`] (ignored) runs those and says which pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
+//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 39 fail, about
+//! 0.04 %); [`known_failures_still_fail`] (ignored) runs those and says which pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
 //!
 //! ```text
 //! contour-samples campaign /tmp/c.ngc --seed N      # writes /tmp/c.ngc and /tmp/c.toml
@@ -31,7 +31,8 @@
 //! - a recovery braking (no safe jerk) that runs past a stop or the end
 //!   ([`a_rest_to_rest_arc_stops_at_its_end`],
 //!   [`a_rapid_blended_into_a_short_last_line_stops_at_its_end`],
-//!   [`brisk_corner_lines_stop_at_their_end`], [`a_hold_on_an_arc_stops_at_its_end`]);
+//!   [`brisk_corner_lines_stop_at_their_end`], [`a_hold_on_an_arc_stops_at_its_end`],
+//!   [`a_tiny_helix_with_falling_ceilings_stops_at_its_end`]);
 //! - jerk over the limit on NURBS ([`a_degree_2_bspline_keeps_the_jerk_limit`],
 //!   [`a_degree_4_nurbs_with_a_double_knot_keeps_the_jerk_limit`],
 //!   [`a_g5_2_of_degree_2_keeps_the_jerk_limit`],
@@ -376,6 +377,16 @@ fn a_rest_to_rest_arc_stops_at_its_end() {
 #[test]
 fn a_rapid_blended_into_a_short_last_line_stops_at_its_end() {
     assert_regression_passes("rapid_blend_into_a_short_line_overruns_the_end", &[]);
+}
+
+/// Seed 84884: a G18 helix of radius 0.104 mm whose ceilings fall towards its end faster than
+/// a braking from zero acceleration follows them. Having missed one by a hair, the search for
+/// a speed to brake to found none that arrives safe (the bisection's low speeds end past the
+/// end of the program), and the braking to rest at the budgets of the interval it was in
+/// passed the end: jerk X 470 x, acceleration 8.5 x.
+#[test]
+fn a_tiny_helix_with_falling_ceilings_stops_at_its_end() {
+    assert_regression_passes("tiny_helix_falling_ceilings_overrun_the_end", &[]);
 }
 
 /// Seed 5615: four G1 lines under BRISK and G641 ADIS=0.4157. The motion falls off the

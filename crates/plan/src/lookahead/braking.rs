@@ -11,6 +11,10 @@ use crate::brake::{Brake, shortest};
 /// safe ([`Planner::safe_braking`]): to 1/1024 of the target, as more only costs planning
 /// time (recoveries are frequent on dense programs).
 const SAFE_TARGET_STEPS: usize = 10;
+/// Speeds tried, evenly below the target, where the bisection finds none that arrives safe.
+const SCAN_STEPS: usize = 16;
+/// Bisection steps between the highest speed of the scan that arrives safe and the one above.
+const SCAN_REFINE_STEPS: usize = 6;
 /// Rounds in which a braking's budgets are lowered to those of what it crosses before the
 /// window's smallest are taken ([`Planner::settled_braking`]).
 const SETTLE_ROUNDS: usize = 8;
@@ -19,7 +23,8 @@ impl Planner {
     /// The braking to commit to for `target` (mm/s) within `budget` and those of all it
     /// crosses, where `clear` accepts it (given where it ends, mm): the one to `target` when
     /// its arrival, with zero acceleration, is safe, else the one to the highest speed below
-    /// `target` (bisection) that ends there, is accepted and arrives safe. A braking never
+    /// `target` that ends there, is accepted and arrives safe (bisection; where it finds none,
+    /// as when its low speeds end only past the window, a scan down from `target`). A braking never
     /// passes a ceiling below the speed it ends at (a junction's stop on the way is not
     /// braked through to land beyond it). `None` when the braking to `target` does not end
     /// there or is not accepted, or no speed arrives safe.
@@ -46,19 +51,30 @@ impl Planner {
         if self.arrival_at_is_safe(first.at, target, h) {
             return Some(first);
         }
+        let arrival =
+            |speed: f64| braking(speed).filter(|found| self.arrival_at_is_safe(found.at, speed, h));
         let mut best = None;
-        bisect(
-            0.0,
-            target,
-            Until::Steps(SAFE_TARGET_STEPS),
-            |mid| match braking(mid) {
-                Some(found) if self.arrival_at_is_safe(found.at, mid, h) => {
-                    best = Some(found);
-                    true
+        let mut keep = |speed: f64| match arrival(speed) {
+            Some(found) => {
+                best = Some(found);
+                true
+            }
+            None => false,
+        };
+        let (highest_safe, _) = bisect(0.0, target, Until::Steps(SAFE_TARGET_STEPS), &mut keep);
+        if highest_safe == 0.0 {
+            // Too low a speed is reached only past the end of the window: the speeds that
+            // arrive safe may lie between, where the bisection did not look.
+            let mut above = target;
+            for k in 1..SCAN_STEPS {
+                let speed = target * (1.0 - k as f64 / SCAN_STEPS as f64);
+                if keep(speed) {
+                    bisect(speed, above, Until::Steps(SCAN_REFINE_STEPS), &mut keep);
+                    break;
                 }
-                _ => false,
-            },
-        );
+                above = speed;
+            }
+        }
         best
     }
 
