@@ -29,12 +29,12 @@
 //! the standard library's `sin`, `cos`, `powf`).
 
 mod controls;
-mod machine;
-mod moves;
-mod nurbs;
+pub(crate) mod machine;
+pub(crate) mod moves;
+pub(crate) mod nurbs;
 #[cfg(test)]
 mod tests;
-mod text;
+pub(crate) mod text;
 
 use crate::cam::CamDialect;
 use crate::rng::Rng;

@@ -26,6 +26,8 @@ pub mod cam;
 pub mod campaign;
 pub mod corpus;
 mod rng;
+pub mod smooth;
+mod words;
 
 /// Default number of raster blocks written by `contour-samples dense`.
 pub const DEFAULT_DENSE_BLOCKS: usize = 120_000;

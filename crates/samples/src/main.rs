@@ -6,9 +6,12 @@
 //!     [--seed N] [--exact] [--inch] [--dialect linuxcnc|fanuc|siemens] [--chord MM]
 //!     [--tolerance MM] [--max-segment MM] [--step MM] [--feed MM_PER_MIN] [--blocks N]
 //! contour-samples campaign OUT [--seed N] [--machine M.toml]
+//! contour-samples smooth OUT --family fanuc|siemens|linuxcnc|arc|arc-chain [--seed N]
+//!     [--machine M.toml]
 //! ```
 
 use contour_samples::cam::{self, CamDialect, CamSpec, Family};
+use contour_samples::smooth;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -19,13 +22,17 @@ const USAGE: &str = "usage: contour-samples dense OUT.ngc [--blocks N]\n\
   \x20          [--seed N] [--exact] [--inch] [--dialect linuxcnc|fanuc|siemens] [--chord MM]\n\
   \x20          [--tolerance MM] [--max-segment MM] [--step MM] [--feed MM_PER_MIN] [--blocks N]\n\
   \x20      contour-samples campaign OUT [--seed N] [--machine M.toml]\n\
+  \x20      contour-samples smooth OUT --family fanuc|siemens|linuxcnc|arc|arc-chain [--seed N]\n\
+  \x20          [--machine M.toml]\n\
   dense   a 3D finishing pass over z = 2*sin(x/7)*cos(y/5) - 5 (default 120000 blocks)\n\
   cam     a seeded CAM-style program, coordinates rounded as posts do (3 decimals mm, 4 inch)\n\
   \x20       or with --exact its exact twin (9/10 decimals); defaults: seed 1, mm, linuxcnc,\n\
   \x20       --chord 0.002 (chord tolerance, mm), --tolerance 0.01 (blend tolerance, mm),\n\
   \x20       --max-segment 2, --step 0.05 (constant-step), --feed 3000, --blocks 6000\n\
   campaign  the planner campaign's case of a seed (default 1): the program to OUT, its machine\n\
-  \x20         to --machine (default: OUT with the extension .toml)";
+  \x20         to --machine (default: OUT with the extension .toml)\n\
+  smooth    one smooth rest-to-rest path of a family and seed (default 1) on a random machine,\n\
+  \x20         written as campaign writes; measure it with contour plan --optimum";
 
 /// Options and the output path after the command word.
 struct Args<'a> {
@@ -160,11 +167,7 @@ fn campaign(mut args: Args<'_>) -> Result<(), String> {
             _ => return Err(format!("unknown option '--{name}'")),
         }
     }
-    let path = args.out.ok_or("missing output file OUT")?;
-    let machine = machine.unwrap_or_else(|| path.with_extension("toml"));
-    if machine == path {
-        return Err(String::from("the machine file would overwrite the program"));
-    }
+    let (path, machine) = outputs(args.out, machine)?;
     let c = contour_samples::campaign::case(seed);
     write_file(&path, |w| w.write_all(c.program.as_bytes()))?;
     write_file(&machine, |w| {
@@ -189,6 +192,53 @@ fn campaign(mut args: Args<'_>) -> Result<(), String> {
     Ok(())
 }
 
+/// The program path and the machine path (`--machine`, or OUT with the extension `.toml`).
+fn outputs(out: Option<PathBuf>, machine: Option<PathBuf>) -> Result<(PathBuf, PathBuf), String> {
+    let path = out.ok_or("missing output file OUT")?;
+    let machine = machine.unwrap_or_else(|| path.with_extension("toml"));
+    if machine == path {
+        return Err(String::from("the machine file would overwrite the program"));
+    }
+    Ok((path, machine))
+}
+
+fn smooth(mut args: Args<'_>) -> Result<(), String> {
+    let (mut seed, mut family, mut machine) = (1u64, None, None);
+    while let Some((name, inline)) = args.next_option()? {
+        match name {
+            "seed" => seed = args.parse(name, inline)?,
+            "family" => {
+                let v = args.value(name, inline)?;
+                family = Some(smooth::Family::from_name(v).ok_or_else(|| {
+                    format!("--family: '{v}' is not fanuc, siemens, linuxcnc, arc or arc-chain")
+                })?);
+            }
+            "machine" => machine = Some(PathBuf::from(args.value(name, inline)?)),
+            _ => return Err(format!("unknown option '--{name}'")),
+        }
+    }
+    let family = family.ok_or("missing --family")?;
+    let (path, machine) = outputs(args.out, machine)?;
+    let c = smooth::case(seed, family);
+    write_file(&path, |w| w.write_all(c.program.as_bytes()))?;
+    write_file(&machine, |w| {
+        w.write_all(c.machine.to_toml_string().as_bytes())
+    })?;
+    println!(
+        "wrote {} ({}: {}) and its machine {}",
+        path.display(),
+        c.dialect.name(),
+        c.description,
+        machine.display()
+    );
+    println!(
+        "measure: contour plan --optimum --machine {} {}",
+        machine.display(),
+        path.display()
+    );
+    Ok(())
+}
+
 fn run(args: &[String]) -> Result<(), String> {
     let mut rest = args.iter();
     let command = rest.next().map(String::as_str);
@@ -197,6 +247,7 @@ fn run(args: &[String]) -> Result<(), String> {
         Some("dense") => dense(args),
         Some("cam") => cam(args),
         Some("campaign") => campaign(args),
+        Some("smooth") => smooth(args),
         Some("-h" | "--help") => {
             println!("{USAGE}");
             Ok(())

@@ -52,7 +52,7 @@ fn factors(rng: &mut Rng, lo: f64) -> DynamicsFactors {
 /// 0.6-1 of the velocity, period 125 or 250 µs, path tolerance 0.002-0.05 mm, chord
 /// tolerance 0.0005-0.005 mm, a 200- or 1000-block window, DYNNORM at 1 and the other DYN
 /// factors in [0.3, 1] (DYNFINISH) to [0.7, 1] (DYNPOS).
-pub(super) fn machine(rng: &mut Rng, seed: u64) -> Machine {
+pub(crate) fn machine(rng: &mut Rng, seed: u64) -> Machine {
     let mut m = Machine::builtin();
     m.name = format!("campaign-{seed}");
     m.interpolator.period_us = PERIODS_US[rng.below(PERIODS_US.len())];

@@ -3,9 +3,10 @@
 
 use super::Feature;
 use super::nurbs;
-use super::text::{BOX_MM, Plane, SEGMENT_MM, Writer, dist, num};
+use super::text::{BOX_MM, SEGMENT_MM, Writer, dist};
 use crate::cam::CamDialect;
 use crate::rng::{Rng, Span};
+use crate::words::{Plane, num};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// Most code lines one feature writes (a Fanuc NURBS of order 6 with its knot blocks).
@@ -53,7 +54,7 @@ pub(super) fn turn_rad(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 /// A random unit direction; in the XY plane when `planar`.
-pub(super) fn random_dir(rng: &mut Rng, planar: bool) -> [f64; 3] {
+pub(crate) fn random_dir(rng: &mut Rng, planar: bool) -> [f64; 3] {
     let phi = rng.angle();
     let z = if planar { 0.0 } else { rng.range(-1.0, 1.0) };
     let r = (1.0 - z * z).sqrt();
@@ -62,7 +63,7 @@ pub(super) fn random_dir(rng: &mut Rng, planar: bool) -> [f64; 3] {
 
 /// `dir` turned by `angle_rad` toward a random perpendicular (in the XY plane when `planar`
 /// and `dir` lies in it).
-pub(super) fn turned(rng: &mut Rng, dir: [f64; 3], angle_rad: f64, planar: bool) -> [f64; 3] {
+pub(crate) fn turned(rng: &mut Rng, dir: [f64; 3], angle_rad: f64, planar: bool) -> [f64; 3] {
     if dot(dir, dir) == 0.0 {
         return random_dir(rng, planar);
     }

@@ -4,9 +4,10 @@
 
 use super::Feature;
 use super::moves::{LONGEST_FEATURE_LINES, random_dir, turn_rad, turned, unit};
-use super::text::{Plane, Writer, dist, num};
+use super::text::{Writer, dist};
 use crate::cam::CamDialect;
 use crate::rng::{Rng, Span};
+use crate::words::{self, ControlPoint, Plane};
 use std::ops::RangeInclusive;
 
 /// Degrees drawn: 2-5 (Siemens BSPLINE: SD 2 or 3).
@@ -114,6 +115,19 @@ fn after(w: &mut Writer, poly: &Polygon) {
     w.motion = None;
 }
 
+/// The control points of `poly` from index `first` on, as written (absolute words).
+fn control_points(w: &Writer, poly: &Polygon, first: usize) -> Vec<ControlPoint> {
+    poly.points
+        .iter()
+        .zip(&poly.weights)
+        .skip(first)
+        .map(|(p, wt)| ControlPoint {
+            words: w.absolute_words(*p).0,
+            weight: *wt,
+        })
+        .collect()
+}
+
 /// LinuxCNC G5.2 ... G5.3 of degree 2-5 (L3-L6), all three axes on every point.
 fn g5_2(w: &mut Writer, rng: &mut Rng) {
     let degree = rng.pick(&DEGREES);
@@ -122,12 +136,10 @@ fn g5_2(w: &mut Writer, rng: &mut Rng) {
     let poly = polygon(w, rng, order + extra);
     w.has(Feature::Nurbs(degree as u8));
     feed_line(w);
-    w.line(&format!("G5.2 P{} L{order}", num(poly.weights[0], 3)));
-    for (p, wt) in poly.points.iter().zip(&poly.weights).skip(1) {
-        let (words, _) = w.absolute_words(*p);
-        w.line(&format!("{words} P{}", num(*wt, 3)));
+    let rest = control_points(w, &poly, 1);
+    for line in words::g5_2_blocks(order, poly.weights[0], &rest) {
+        w.line(&line);
     }
-    w.line("G5.3");
     after(w, &poly);
 }
 
@@ -173,19 +185,35 @@ fn bezier(w: &mut Writer, rng: &mut Rng) {
     after(w, &poly);
 }
 
+/// How often a Fanuc curve's interior knots repeat.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Repeats {
+    /// Share of interior knots that repeat the one before.
+    pub(crate) repeated: f64,
+    /// Share of repeats allowed to reach the degree (a knot where the curve is only C0).
+    pub(crate) full: f64,
+}
+
+/// The campaign's repeats.
+const CAMPAIGN_REPEATS: Repeats = Repeats {
+    repeated: REPEATED_KNOT,
+    full: FULL_MULTIPLICITY,
+};
+
 /// The knots of a Fanuc curve of `count` points and `order`: clamped at 0 and at the end,
-/// interior spans of 0.3-3, some interior knots repeated (up to the degree at times).
-fn fanuc_knots(rng: &mut Rng, count: usize, order: usize) -> Vec<f64> {
+/// interior spans of 0.3-3, some interior knots repeated as `repeats` says (up to the degree
+/// at times).
+pub(crate) fn fanuc_knots(rng: &mut Rng, count: usize, order: usize, repeats: Repeats) -> Vec<f64> {
     let degree = order - 1;
     let mut knots = vec![0.0; order];
     let (mut t, mut run) = (0.0, 0);
     for _ in 0..count - order {
-        let most = if rng.chance(FULL_MULTIPLICITY) {
+        let most = if rng.chance(repeats.full) {
             degree
         } else {
             degree - 1
         };
-        if t > 0.0 && run < most && rng.chance(REPEATED_KNOT) {
+        if t > 0.0 && run < most && rng.chance(repeats.repeated) {
             run += 1;
         } else {
             t += (rng.range(SPAN.lo, SPAN.hi) * 1000.0).round() / 1000.0;
@@ -213,31 +241,14 @@ fn g06_2(w: &mut Writer, rng: &mut Rng) {
     }
     let poly = polygon(w, rng, order + extra);
     let count = poly.points.len();
-    let knots = fanuc_knots(rng, count, order);
+    let knots = fanuc_knots(rng, count, order, CAMPAIGN_REPEATS);
     if knots[order..count].windows(2).any(|k| k[0] == k[1]) {
         w.has(Feature::RepeatedKnot);
     }
     w.has(Feature::Nurbs(degree as u8));
     feed_line(w);
-    let weight_word = |wt: f64| {
-        if wt == 1.0 {
-            String::new()
-        } else {
-            format!(" R{}", num(wt, 3))
-        }
-    };
-    for (i, (p, wt)) in poly.points.iter().zip(&poly.weights).enumerate() {
-        let (words, _) = w.absolute_words(*p);
-        let k = num(knots[i], 3);
-        let text = if i == 0 {
-            format!("G06.2 P{order} K{k} {words}{}", weight_word(*wt))
-        } else {
-            format!("{words} K{k}{}", weight_word(*wt))
-        };
-        w.line(&text);
-    }
-    for k in &knots[count..] {
-        w.line(&format!("K{}", num(*k, 3)));
+    for line in words::g06_2_blocks(order, &control_points(w, &poly, 0), &knots) {
+        w.line(&line);
     }
     after(w, &poly);
 }
@@ -254,21 +265,16 @@ fn bspline(w: &mut Writer, rng: &mut Rng) {
         w.feed_pending = true;
     }
     feed_line(w);
-    for (i, (p, wt)) in poly.points.iter().zip(&poly.weights).enumerate().skip(1) {
-        let (words, _) = w.absolute_words(*p);
-        let mut text = if i == 1 {
-            format!("BSPLINE SD={degree} {words}")
-        } else {
-            words
-        };
-        if rng.chance(0.7) {
-            let pl = (rng.range(SPAN.lo, SPAN.hi) * 1000.0).round() / 1000.0;
-            text.push_str(&format!(" PL={}", num(pl, 3)));
-        }
-        if *wt != 1.0 {
-            text.push_str(&format!(" PW={}", num(*wt, 3)));
-        }
-        w.line(&text);
+    let rest = control_points(w, &poly, 1);
+    let pl: Vec<Option<f64>> = rest
+        .iter()
+        .map(|_| {
+            rng.chance(0.7)
+                .then(|| (rng.range(SPAN.lo, SPAN.hi) * 1000.0).round() / 1000.0)
+        })
+        .collect();
+    for line in words::bspline_blocks(degree, &rest, &pl) {
+        w.line(&line);
     }
     after(w, &poly);
     w.motion = Some(BSPLINE);

@@ -6,6 +6,7 @@ use super::controls::TimedControl;
 use super::{Feature, PROGRAM_LINES};
 use crate::cam::CamDialect;
 use crate::rng::Span;
+use crate::words::{Plane, num};
 use contour_machine::Machine;
 use std::fmt::Write as _;
 
@@ -23,37 +24,6 @@ const SHORTEST_MOVE_S: f64 = 0.002;
 /// Half-size of the box the moves stay in around the origin, mm.
 pub(super) const BOX_MM: f64 = 150.0;
 
-/// A plane: G17 (XY), G18 (ZX), G19 (YZ).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Plane {
-    Xy,
-    Zx,
-    Yz,
-}
-
-impl Plane {
-    /// Every plane, in G17, G18, G19 order.
-    pub(super) const ALL: [Plane; 3] = [Plane::Xy, Plane::Zx, Plane::Yz];
-
-    /// The G code.
-    pub(super) fn code(self) -> &'static str {
-        match self {
-            Plane::Xy => "G17",
-            Plane::Zx => "G18",
-            Plane::Yz => "G19",
-        }
-    }
-
-    /// The axes `(first, second, normal)` with `first × second = normal` (G18: Z, X, Y).
-    pub(super) fn axes(self) -> (usize, usize, usize) {
-        match self {
-            Plane::Xy => (0, 1, 2),
-            Plane::Zx => (2, 0, 1),
-            Plane::Yz => (1, 2, 0),
-        }
-    }
-}
-
 /// The slowest axis's limits: what the time estimate assumes along any direction.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Slowest {
@@ -67,18 +37,8 @@ pub(super) struct Slowest {
     pub(super) jerk_mm_s3: f64,
 }
 
-/// A number with at most `decimals` decimals, trailing zeros dropped, never `-0`.
-pub(super) fn num(v: f64, decimals: usize) -> String {
-    let mut s = format!("{v:.decimals$}");
-    if s.contains('.') {
-        let kept = s.trim_end_matches('0').trim_end_matches('.').len();
-        s.truncate(kept);
-    }
-    if s == "-0" { String::from("0") } else { s }
-}
-
 /// Euclidean distance, mm.
-pub(super) fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+pub(crate) fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
