@@ -17,7 +17,9 @@
 //! [`cam`] writes seeded CAM-style programs (raster, contour, 3D curve, cornered,
 //! constant-step) for LinuxCNC, Fanuc or Siemens, with coordinates rounded as CAM posts
 //! round them (3 decimals in mm, 4 in inch) or as their exact twin (9 or 10 decimals), from
-//! the same geometry.
+//! the same geometry. [`campaign`] draws the planner's random limit cases; [`smooth`] draws
+//! single smooth rest-to-rest paths (NURBS, arcs, tangent arc chains) on random machines, to
+//! measure planned time against the jerk-limited optimum.
 #![forbid(unsafe_code)]
 
 use std::io::{self, Write};
