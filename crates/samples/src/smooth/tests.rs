@@ -98,3 +98,69 @@ fn families_cover_degrees_units_planes_and_dialects() {
             .all(|f| Family::from_name(f.name()) == Some(*f))
     );
 }
+
+/// The arc moves of a case's program, as the interpreter reads them.
+fn arc_moves(c: &SmoothCase) -> Vec<contour_gcode::command::Move> {
+    let dialect = Dialect::from_name(c.dialect.name()).unwrap();
+    Program::new(c.program.as_bytes(), dialect, c.machine.interp_config())
+        .filter_map(|o| match o {
+            Output::Command(contour_gcode::command::Command::Move(m))
+                if matches!(m.geometry, contour_gcode::command::Geometry::Arc(_)) =>
+            {
+                Some(m)
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn chained_arcs_meet_tangent_and_end_on_their_circles() {
+    use contour_gcode::command::Geometry;
+    for seed in 0..SEEDS {
+        let c = case(seed, Family::ArcChain);
+        let moves = arc_moves(&c);
+        assert!(moves.len() >= 2, "seed {seed}");
+        let arc = |m: &contour_gcode::command::Move| match &m.geometry {
+            Geometry::Arc(a) => a.clone(),
+            _ => unreachable!(),
+        };
+        for m in &moves {
+            let a = arc(m);
+            let gap = (a.start_radius_mm - a.end_radius_mm).abs();
+            assert!(
+                gap < 1e-9 * a.start_radius_mm.max(1.0),
+                "seed {seed}: {gap}"
+            );
+        }
+        for pair in moves.windows(2) {
+            let (first, second) = (arc(&pair[0]), arc(&pair[1]));
+            let (i, j, _) = first.plane.axes();
+            // The tangents at the junction: the radius vectors turned by ±90° with the sense.
+            let tangent = |r: [f64; 2], cw: bool| {
+                let n = r[0].hypot(r[1]);
+                if cw {
+                    [r[1] / n, -r[0] / n]
+                } else {
+                    [-r[1] / n, r[0] / n]
+                }
+            };
+            let r1 = [
+                pair[0].end[i] - first.center[i],
+                pair[0].end[j] - first.center[j],
+            ];
+            let r2 = [
+                pair[1].start[i] - second.center[i],
+                pair[1].start[j] - second.center[j],
+            ];
+            let (t1, t2) = (tangent(r1, first.clockwise), tangent(r2, second.clockwise));
+            let sine = t1[0] * t2[1] - t1[1] * t2[0];
+            assert!(t1[0] * t2[0] + t1[1] * t2[1] > 0.0, "seed {seed}: reversal");
+            assert!(
+                sine.abs() < 1e-9,
+                "seed {seed}: sine {sine:e}\n{}",
+                c.program
+            );
+        }
+    }
+}
