@@ -122,7 +122,7 @@ fn chained_arcs_meet_tangent_and_end_on_their_circles() {
         let moves = arc_moves(&c);
         assert!(moves.len() >= 2, "seed {seed}");
         let arc = |m: &contour_gcode::command::Move| match &m.geometry {
-            Geometry::Arc(a) => a.clone(),
+            Geometry::Arc(a) => *a,
             _ => unreachable!(),
         };
         for m in &moves {
