@@ -18,8 +18,8 @@
 //! is 188 mm/s, X at 488 of 500 mm/s²), and the optimum then ends up to a few tenths of a
 //! percent below the "bound".
 //!
-//! `SMOOTH_SEEDS` sets the cases per family (seeds 0..N), `SMOOTH_THREADS` how many cases
-//! run at once (default 1: each case is one section, solved on one thread). The long
+//! `SMOOTH_SEEDS` sets the cases per family (seeds 0..N; the default test otherwise takes a
+//! short fixed list, the long variant 30), `SMOOTH_THREADS` how many cases run at once (default 1: each case is one section, solved on one thread). The long
 //! variant: `cargo test --release -p contour-optimum --test smooth_campaign -- --ignored
 //! --nocapture`.
 
@@ -33,9 +33,30 @@ use contour_samples::smooth::{Family, SmoothCase, case};
 use std::sync::Mutex;
 use std::time::Instant;
 
-/// Cases per family of the default test: a few in release, fewer in the dev profile (the
-/// optimum takes seconds to a minute per case).
-const DEFAULT_SEEDS: u64 = if cfg!(debug_assertions) { 1 } else { 2 };
+/// The default test's cases: two per family in release, one in the dev profile, among the
+/// first seeds those whose optimum solves in a few seconds (most take 10-100 s; the long
+/// variant takes every seed).
+const DEFAULT_CASES: &[(Family, u64)] = if cfg!(debug_assertions) {
+    &[
+        (Family::FanucNurbs, 1),
+        (Family::SiemensBspline, 1),
+        (Family::LinuxCncNurbs, 0),
+        (Family::Arc, 1),
+        (Family::ArcChain, 1),
+    ]
+} else {
+    &[
+        (Family::FanucNurbs, 1),
+        (Family::FanucNurbs, 4),
+        (Family::SiemensBspline, 0),
+        (Family::SiemensBspline, 1),
+        (Family::LinuxCncNurbs, 0),
+        (Family::LinuxCncNurbs, 1),
+        (Family::Arc, 0),
+        (Family::Arc, 1),
+        (Family::ArcChain, 1),
+    ]
+};
 /// Cases per family of the long variant.
 const LONG_SEEDS: u64 = 30;
 /// Grid of the velocity/acceleration bound, mm.
@@ -115,6 +136,21 @@ fn inputs(c: &SmoothCase) -> Result<Vec<Input>, String> {
     Ok(b.finish().1)
 }
 
+/// The smallest velocity, acceleration and jerk over the axes, and the period, as text.
+fn slowest_axis(m: &Machine) -> String {
+    let axes = [m.axes.x, m.axes.y, m.axes.z];
+    let least = |f: fn(&contour_machine::AxisLimits) -> f64| {
+        axes.iter().map(f).fold(f64::INFINITY, f64::min)
+    };
+    format!(
+        "slowest axis {} mm/s, {} mm/s², {} mm/s³; {} µs",
+        least(|a| a.max_velocity_mm_s),
+        least(|a| a.max_acceleration_mm_s2),
+        least(|a| a.max_jerk_mm_s3),
+        m.interpolator.period_us
+    )
+}
+
 /// `m` with every axis's acceleration a billion times larger.
 fn unlimited_acceleration(mut m: MachineLimits) -> MachineLimits {
     for a in &mut m.limits.acceleration {
@@ -141,7 +177,7 @@ fn measure(seed: u64, family: Family) -> Result<Measured, String> {
     Ok(Measured {
         seed,
         family,
-        description: c.description,
+        description: format!("{}; {}", c.description, slowest_axis(&c.machine)),
         bound_s: program_lower_bound(&inp, &m, BOUND_GRID_MM).duration_s,
         speed_bound_s: program_lower_bound(&inp, &unlimited_acceleration(m), BOUND_GRID_MM)
             .duration_s,
@@ -180,17 +216,21 @@ fn summary(name: &str, cases: &[&Measured]) {
     );
 }
 
-/// Measures seeds `0..seeds` of every family on `threads` threads, prints every case and the
-/// summaries, and fails on any case that breaks a property or could not be measured.
-fn campaign(seeds: u64) {
+/// Seeds `0..seeds` of every family.
+fn every_family(seeds: u64) -> Vec<(Family, u64)> {
+    Family::ALL
+        .iter()
+        .flat_map(|f| (0..seeds).map(move |s| (*f, s)))
+        .collect()
+}
+
+/// Measures `jobs` on `SMOOTH_THREADS` threads, prints every case and the summaries, and
+/// fails on any case that breaks a property or could not be measured.
+fn campaign(jobs: Vec<(Family, u64)>) {
     let threads: usize = std::env::var("SMOOTH_THREADS")
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(1);
-    let jobs: Vec<(u64, Family)> = Family::ALL
-        .iter()
-        .flat_map(|f| (0..seeds).map(move |s| (s, *f)))
-        .collect();
     let next = Mutex::new(jobs.into_iter());
     let results: Mutex<Vec<Result<Measured, String>>> = Mutex::new(Vec::new());
     std::thread::scope(|scope| {
@@ -198,7 +238,7 @@ fn campaign(seeds: u64) {
             scope.spawn(|| {
                 loop {
                     let job = next.lock().unwrap().next();
-                    let Some((seed, family)) = job else { break };
+                    let Some((family, seed)) = job else { break };
                     let r = measure(seed, family)
                         .map_err(|e| format!("{} seed {seed}: {e}", family.name()));
                     if let Ok(m) = &r {
@@ -257,21 +297,20 @@ fn campaign(seeds: u64) {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// Cases per family from `SMOOTH_SEEDS`, else `default`.
-fn seeds(default: u64) -> u64 {
+/// Cases per family from `SMOOTH_SEEDS`, if set.
+fn seeds() -> Option<u64> {
     std::env::var("SMOOTH_SEEDS")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
 }
 
 #[test]
 fn smooth_paths_lie_between_the_bound_and_the_plan() {
-    campaign(seeds(DEFAULT_SEEDS));
+    campaign(seeds().map_or_else(|| DEFAULT_CASES.to_vec(), every_family));
 }
 
 #[test]
-#[ignore = "slow: about half a minute per case; prints the distribution of planned/optimum"]
+#[ignore = "slow: 10-100 s per case; prints the distribution of planned/optimum"]
 fn smooth_campaign_distribution() {
-    campaign(seeds(LONG_SEEDS));
+    campaign(every_family(seeds().unwrap_or(LONG_SEEDS)));
 }
