@@ -19,7 +19,9 @@
 //! percent below the "bound".
 //!
 //! `SMOOTH_SEEDS` sets the cases per family (seeds 0..N; the default test otherwise takes a
-//! short fixed list, the long variant 30), `SMOOTH_THREADS` how many cases run at once (default 1: each case is one section, solved on one thread). The long
+//! short fixed list, the long variant 30), `SMOOTH_FAMILIES` which families (names as
+//! `contour-samples smooth --family` takes them, comma-separated; default all),
+//! `SMOOTH_THREADS` how many cases run at once (default 1: each case is one section, solved on one thread). The long
 //! variant: `cargo test --release -p contour-optimum --test smooth_campaign -- --ignored
 //! --nocapture`.
 
@@ -216,11 +218,20 @@ fn summary(name: &str, cases: &[&Measured]) {
     );
 }
 
-/// Seeds `0..seeds` of every family.
+/// Seeds `0..seeds` of every family (or of those `SMOOTH_FAMILIES` names, comma-separated),
+/// seed by seed: a run cut short has about as many cases of each.
 fn every_family(seeds: u64) -> Vec<(Family, u64)> {
-    Family::ALL
-        .iter()
-        .flat_map(|f| (0..seeds).map(move |s| (*f, s)))
+    let chosen = std::env::var("SMOOTH_FAMILIES").ok();
+    let families: Vec<Family> = Family::ALL
+        .into_iter()
+        .filter(|f| {
+            chosen
+                .as_deref()
+                .is_none_or(|list| list.split(',').any(|n| n.trim() == f.name()))
+        })
+        .collect();
+    (0..seeds)
+        .flat_map(|s| families.iter().map(move |f| (*f, s)))
         .collect()
 }
 
