@@ -44,8 +44,6 @@ const SAFE_CLEARANCE_MM: f64 = 5.0;
 const SPINDLE_RPM: u32 = 18_000;
 /// The plunge runs at this share of the feed.
 const PLUNGE_SHARE: f64 = 1.0 / 3.0;
-/// Millimetres per inch.
-const MM_PER_INCH: f64 = 25.4;
 
 /// A kind of CAM toolpath.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -230,7 +228,7 @@ impl CamSpec {
 
     /// Millimetres per program unit: 1 or 25.4.
     pub fn mm_per_unit(&self) -> f64 {
-        if self.inch { MM_PER_INCH } else { 1.0 }
+        crate::words::mm_per_unit(self.inch)
     }
 
     /// Checks the numbers: tolerances, lengths and feed finite and in range, at least one block.

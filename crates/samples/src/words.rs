@@ -2,6 +2,22 @@
 //! [`crate::smooth`]): number formatting, planes, and the block forms of LinuxCNC G5.2,
 //! Fanuc G06.2 and Siemens BSPLINE from control points whose axis words are already written.
 
+/// Decimals of the coordinates the generators write, in mm and in inch.
+const MM_DECIMALS: usize = 4;
+const INCH_DECIMALS: usize = 5;
+/// Millimetres per inch.
+pub(crate) const MM_PER_INCH: f64 = 25.4;
+
+/// Decimals of a coordinate in inch (`inch`) or in mm.
+pub(crate) fn coordinate_decimals(inch: bool) -> usize {
+    if inch { INCH_DECIMALS } else { MM_DECIMALS }
+}
+
+/// Millimetres per program unit, in inch (`inch`) or in mm.
+pub(crate) fn mm_per_unit(inch: bool) -> f64 {
+    if inch { MM_PER_INCH } else { 1.0 }
+}
+
 /// A number with at most `decimals` decimals, trailing zeros dropped, never `-0`.
 pub(crate) fn num(v: f64, decimals: usize) -> String {
     let mut s = format!("{v:.decimals$}");
@@ -49,6 +65,25 @@ pub(crate) struct ControlPoint {
     pub(crate) words: String,
     /// Weight (1 for a non-rational point).
     pub(crate) weight: f64,
+}
+
+/// The control points `points` (mm) with their `weights`, from index `first` on, their axis
+/// words written by `words_of`.
+pub(crate) fn control_points(
+    points: &[[f64; 3]],
+    weights: &[f64],
+    first: usize,
+    words_of: impl Fn([f64; 3]) -> String,
+) -> Vec<ControlPoint> {
+    points
+        .iter()
+        .zip(weights)
+        .skip(first)
+        .map(|(p, w)| ControlPoint {
+            words: words_of(*p),
+            weight: *w,
+        })
+        .collect()
 }
 
 /// LinuxCNC `G5.2 P<w0> L<order>`, one block per further point with its `P` weight, `G5.3`;

@@ -87,22 +87,26 @@ impl Planner {
                 let safe = (target > 0.0)
                     .then(|| self.safe_braking(target, budget, h, |_, _| true))
                     .flatten();
-                // No speed arrives safe: come to rest as soon as the budgets allow.
-                let brake = shortest(self.v, self.a, 0.0, budget.accel, budget.jerk);
-                let rest = Landing {
-                    brake,
-                    at: self.s + brake.distance(self.v, self.a),
-                    speed: 0.0,
-                    stop: false,
+                let committed = match safe {
+                    Some(found) => found,
+                    None => {
+                        // No speed arrives safe: come to rest as soon as the budgets allow.
+                        let brake = shortest(self.v, self.a, 0.0, budget.accel, budget.jerk);
+                        let at = self.s + brake.distance(self.v, self.a);
+                        if self.brisk() && ahead.stop_at.is_some_and(|stop| at > stop + 1e-9) {
+                            // That passes the stop: under BRISK, brake as hard as each
+                            // interval allows instead.
+                            self.emergency_step(h);
+                            return;
+                        }
+                        Landing {
+                            brake,
+                            at,
+                            speed: 0.0,
+                            stop: false,
+                        }
+                    }
                 };
-                let passes_stop = ahead.stop_at.is_some_and(|at| rest.at > at + 1e-9);
-                if safe.is_none() && passes_stop && self.brisk() {
-                    // That passes the stop: under BRISK, brake as hard as each interval allows
-                    // instead.
-                    self.emergency_step(h);
-                    return;
-                }
-                let committed = safe.unwrap_or(rest);
                 let stop = committed.speed == 0.0;
                 self.continue_landing(Landing { stop, ..committed }, h);
                 return;

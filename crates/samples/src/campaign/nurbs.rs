@@ -117,15 +117,9 @@ fn after(w: &mut Writer, poly: &Polygon) {
 
 /// The control points of `poly` from index `first` on, as written (absolute words).
 fn control_points(w: &Writer, poly: &Polygon, first: usize) -> Vec<ControlPoint> {
-    poly.points
-        .iter()
-        .zip(&poly.weights)
-        .skip(first)
-        .map(|(p, wt)| ControlPoint {
-            words: w.absolute_words(*p).0,
-            weight: *wt,
-        })
-        .collect()
+    words::control_points(&poly.points, &poly.weights, first, |p| {
+        w.absolute_words(p).0
+    })
 }
 
 /// LinuxCNC G5.2 ... G5.3 of degree 2-5 (L3-L6), all three axes on every point.

@@ -6,15 +6,10 @@ use super::controls::TimedControl;
 use super::{Feature, PROGRAM_LINES};
 use crate::cam::CamDialect;
 use crate::rng::Span;
-use crate::words::{Plane, num};
+use crate::words::{Plane, coordinate_decimals, mm_per_unit, num};
 use contour_machine::Machine;
 use std::fmt::Write as _;
 
-/// Decimals of coordinates in mm and in inch.
-const MM_DECIMALS: usize = 4;
-const INCH_DECIMALS: usize = 5;
-/// Millimetres per inch.
-pub(super) const MM_PER_INCH: f64 = 25.4;
 /// Shortest and longest segment, mm.
 pub(super) const SEGMENT_MM: Span = Span { lo: 0.01, hi: 50.0 };
 /// Longest estimated time of one move, s.
@@ -166,16 +161,12 @@ impl Writer {
 
     /// Decimals of a coordinate in the active units.
     pub(super) fn decimals(&self) -> usize {
-        if self.inch {
-            INCH_DECIMALS
-        } else {
-            MM_DECIMALS
-        }
+        coordinate_decimals(self.inch)
     }
 
     /// Millimetres per program unit.
     pub(super) fn unit_mm(&self) -> f64 {
-        if self.inch { MM_PER_INCH } else { 1.0 }
+        mm_per_unit(self.inch)
     }
 
     /// A length in program units, as written.

@@ -2,14 +2,8 @@
 //! rounded to the program's grid, and the feed.
 
 use crate::cam::CamDialect;
-use crate::words::{Plane, num};
+use crate::words::{Plane, coordinate_decimals, mm_per_unit, num};
 use std::fmt::Write as _;
-
-/// Decimals of coordinates in mm and in inch.
-const MM_DECIMALS: usize = 4;
-const INCH_DECIMALS: usize = 5;
-/// Millimetres per inch.
-const MM_PER_INCH: f64 = 25.4;
 
 /// The program being written.
 pub(super) struct Program {
@@ -33,16 +27,12 @@ impl Program {
 
     /// Decimals of a coordinate in the program's units.
     pub(super) fn decimals(&self) -> usize {
-        if self.inch {
-            INCH_DECIMALS
-        } else {
-            MM_DECIMALS
-        }
+        coordinate_decimals(self.inch)
     }
 
     /// Millimetres per program unit.
     pub(super) fn unit_mm(&self) -> f64 {
-        if self.inch { MM_PER_INCH } else { 1.0 }
+        mm_per_unit(self.inch)
     }
 
     /// The grid step of coordinates, mm.

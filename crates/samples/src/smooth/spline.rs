@@ -46,15 +46,7 @@ impl Polygon {
 
     /// The points from index `first` on, as written.
     fn written(&self, p: &Program, first: usize) -> Vec<ControlPoint> {
-        self.points
-            .iter()
-            .zip(&self.weights)
-            .skip(first)
-            .map(|(q, wt)| ControlPoint {
-                words: p.point_words(*q).0,
-                weight: *wt,
-            })
-            .collect()
+        words::control_points(&self.points, &self.weights, first, |q| p.point_words(q).0)
     }
 
     /// What the curve is, for the description.
