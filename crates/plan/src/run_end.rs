@@ -42,10 +42,24 @@ impl StraightEnd {
     }
 }
 
+/// A candidate straight end with the deviation of the fitted polynomial from it at the
+/// vertices' chord lengths, mm: what its length is judged by, so that the rounding of the
+/// vertices does not choose it.
+struct Judged {
+    end: StraightEnd,
+    smooth_deviation_mm: f64,
+}
+
+/// How far the vertices themselves may stray from a straight end, in shares of what the fitted
+/// polynomial may: the rounding of the coordinates on top of the polynomial's deviation.
+const VERTEX_SHARE: f64 = 2.0;
+
 /// The straight end over the first of `vertices` (a run's vertices, in the direction the end
-/// is taken): as long as the fitted cubic stays within `allowed_mm` of it, at most
-/// `max_lines` lines and [`CHORD_MM`], shorter while a vertex strays further; the first line
-/// along itself when none does. The tangent is fitted to up to `2 · max_lines` lines, over a
+/// is taken): as long as the fitted cubic stays within `allowed_mm` of it (at the vertices'
+/// chord lengths), at most `max_lines` lines and [`CHORD_MM`], shorter while a vertex strays
+/// further than [`VERTEX_SHARE`] times that; the first line along itself when none does.
+/// Judged by the cubic, not by the vertices, its length does not change with the rounding of
+/// the coordinates. The tangent is fitted to up to `2 · max_lines` lines, over a
 /// window as long as the curvature (first estimated by a quadratic) allows
 /// ([`MODEL_ERROR_MM`]).
 pub(crate) fn straight_end(vertices: &[Point], max_lines: usize, allowed_mm: f64) -> StraightEnd {
@@ -76,7 +90,10 @@ pub(crate) fn straight_end(vertices: &[Point], max_lines: usize, allowed_mm: f64
     (1..=lines)
         .rev()
         .filter_map(|k| tangent.straight_end(&vertices[..=k]))
-        .find(|e| e.deviation_mm <= allowed_mm)
+        .find(|e| {
+            e.smooth_deviation_mm <= allowed_mm && e.end.deviation_mm <= VERTEX_SHARE * allowed_mm
+        })
+        .map(|e| e.end)
         .unwrap_or(along_itself)
 }
 
@@ -149,6 +166,13 @@ impl Polynomial {
         (norm(&t) > 0.0).then(|| unit(&t))
     }
 
+    /// The point at chord length `s` from `start` (the first vertex).
+    fn point_at(&self, start: &Point, s: f64) -> Point {
+        core::array::from_fn(|i| {
+            start[i] + s * (self.c[0][i] + s * (self.c[1][i] + s * self.c[2][i]))
+        })
+    }
+
     /// Half the second derivative at `s`, across the start tangent, mm⁻¹.
     fn bend_at(&self, s: f64) -> f64 {
         let a = unit(&self.c[0]);
@@ -164,15 +188,18 @@ impl Polynomial {
 
     /// The longest chord from the start, up to `up_to_mm`, that stays within `allowed_mm` of
     /// the polynomial, mm: a curve strays at most `max |p''⊥| L² / 8` from its chord of length
-    /// `L`, and `p''` is linear in `s`, so its largest norm over `[0, up_to_mm]` is at an end.
+    /// `L`, and `p''` is linear in `s`, so its largest norm over `[0, L]` is at an end. `L` is
+    /// first taken from the bend at the start: the cubic term, extrapolated far past the
+    /// window the polynomial was fitted to, is mostly the rounding noise of the vertices.
     fn chord_within_mm(&self, allowed_mm: f64, up_to_mm: f64) -> f64 {
-        let bend = self.bend_at(0.0).max(self.bend_at(up_to_mm));
-        2.0 * libm::sqrt(allowed_mm / bend)
+        let within = |bend: f64| (2.0 * libm::sqrt(allowed_mm / bend)).min(up_to_mm);
+        let start = self.bend_at(0.0);
+        within(start.max(self.bend_at(within(start))))
     }
 
     /// The straight end from the first of `vertices` to the last along the tangent half way,
     /// with its deviation from the vertices; `None` where the tangent vanishes or turns back.
-    fn straight_end(&self, vertices: &[Point]) -> Option<StraightEnd> {
+    fn straight_end(&self, vertices: &[Point]) -> Option<Judged> {
         let (start, end) = (&vertices[0], &vertices[vertices.len() - 1]);
         let direction = self.direction_half_way(norm(&sub(end, start)))?;
         let length_mm = dot(&sub(end, start), &direction);
@@ -184,11 +211,21 @@ impl Polynomial {
             .iter()
             .map(|p| distance_to_segment(p, start, &to))
             .fold(0.0, f64::max);
-        Some(StraightEnd {
-            lines: vertices.len() - 1,
-            direction,
-            length_mm,
-            deviation_mm,
+        let mut s = 0.0;
+        let mut smooth_deviation_mm: f64 = 0.0;
+        for w in vertices.windows(2) {
+            s += norm(&sub(&w[1], &w[0]));
+            let on = self.point_at(start, s);
+            smooth_deviation_mm = smooth_deviation_mm.max(distance_to_segment(&on, start, &to));
+        }
+        Some(Judged {
+            end: StraightEnd {
+                lines: vertices.len() - 1,
+                direction,
+                length_mm,
+                deviation_mm,
+            },
+            smooth_deviation_mm,
         })
     }
 }
@@ -273,8 +310,28 @@ mod tests {
                 "radius {radius_mm}: {} rad",
                 tangent_error(&e, radius_mm)
             );
-            assert!(e.deviation_mm <= 0.0025, "radius {radius_mm}");
+            assert!(
+                e.deviation_mm <= VERTEX_SHARE * 0.0025,
+                "radius {radius_mm}"
+            );
             assert!(e.length_mm <= CHORD_MM);
+        }
+    }
+
+    /// The straight end of a circle rounded to 4 decimals of an inch is as long as that of
+    /// the exact circle, within one line: the fitted cubic judges it, not the rounded
+    /// vertices, whose noise alone nearly fills the allowance (radius 3 to 200 mm).
+    #[test]
+    fn the_rounding_does_not_choose_the_straight_ends_length() {
+        for radius_mm in [3.0, 10.0, 20.0, 50.0, 200.0] {
+            let rounded = straight_end(&rounded_arc(radius_mm, 0.00254, 200), 50, 0.0025);
+            let exact = straight_end(&rounded_arc(radius_mm, 1e-12, 200), 50, 0.0025);
+            assert!(
+                rounded.lines.abs_diff(exact.lines) <= 1,
+                "radius {radius_mm}: {} lines rounded, {} exact",
+                rounded.lines,
+                exact.lines
+            );
         }
     }
 

@@ -1,9 +1,10 @@
 //! The spline of one run of dense lines, with the straight ends it joins the path by.
 //!
 //! A run's spline starts and ends tangent to a straight end ([`crate::run_end`]), with zero
-//! curvature: the straight end covers the run's first (last) lines, as many as lie within a
-//! quarter of the band of it, up to [`crate::run_end::CHORD_MM`] long, at least one line. The spline starts
-//! half way along it; its outer half stays straight (the head, or the tail at the end), so the
+//! curvature: the straight end covers the run's first (last) lines, as many as the cubic
+//! fitted to them keeps within a quarter of the band of it (the vertices within half),
+//! up to [`crate::run_end::CHORD_MM`] long, at least one line. The spline starts half way
+//! along it; its outer half stays straight (the head, or the tail at the end), so the
 //! corner beyond it is blended between straight lines as before, within the blend tolerance
 //! lowered by the straight end's deviation from the lines it replaces. The spline keeps the
 //! band lowered by that deviation where it follows the straight end's half (from its midpoint
