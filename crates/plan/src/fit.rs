@@ -21,7 +21,7 @@
 //! Knots: uniform spans first, shortened all along the polyline while the fit uses more than
 //! [`UNIFORM_SHARE`] of the band (similar neighbouring raster passes thus get similar
 //! spans, where halving only the spans over the band would halve one pass and not the next
-//! and leave a stripe), down to [`POINTS_PER_SPAN_MIN`] fitted points a span; then every span
+//! and leave a stripe), down to [`POINTS_PER_SPAN_MIN`] fitted point a span; then every span
 //! still over the band is halved and the fit repeated. Halved spans hold two or three points
 //! and let the fit follow the polyline's facets and noise (a kink in the curvature of 10-20 %
 //! of the peak, which one twin of a rounded program gets and the other does not), so the
@@ -44,8 +44,11 @@ const MAX_ROUNDS: usize = 24;
 const UNIFORM_SHARE: f64 = 0.5;
 /// Most rounds of shortening the uniform spans.
 const UNIFORM_ROUNDS: usize = 4;
-/// Fewest points per uniform span.
-const POINTS_PER_SPAN_MIN: f64 = 4.0;
+/// Fewest fitted points per uniform span, on average over the polyline: the uniform spans may
+/// get as short as the points' mean spacing. A chord-sampled run holds many more points a span
+/// where its curvature is high, which is where the spans need to be short; a higher floor
+/// left those spans to the halving, whose choice the rounding noise changes.
+const POINTS_PER_SPAN_MIN: f64 = 1.0;
 /// Smoothing length of the curvature-rate penalty, in lengths of its span.
 const PENALTY_SHARE: f64 = 0.5;
 
