@@ -18,7 +18,8 @@
 //! both ways: every point of the spline is that close to the polyline and every point of
 //! the polyline that close to the spline.
 //!
-//! Knots: uniform spans first, shortened all along the polyline while the fit uses more than
+//! Knots: uniform spans first (the first and last of them halved, [`HALVED_ENDS_FROM`]),
+//! shortened all along the polyline while the fit uses more than
 //! [`UNIFORM_SHARE`] of the band (similar neighbouring raster passes thus get similar
 //! spans, where halving only the spans over the band would halve one pass and not the next
 //! and leave a stripe), down to [`POINTS_PER_SPAN_MIN`] fitted point a span; then every span
@@ -49,6 +50,11 @@ const UNIFORM_ROUNDS: usize = 4;
 /// where its curvature is high, which is where the spans need to be short; a higher floor
 /// left those spans to the halving, whose choice the rounding noise changes.
 const POINTS_PER_SPAN_MIN: f64 = 1.0;
+/// Fewest uniform spans whose end spans are halved from the start. At a straight end the
+/// curvature must rise from zero within the first span (fall to it within the last): halved,
+/// those spans follow it within the band at the count the rest of the run needs, where
+/// whole ones made their error choose the count, and the rounding noise with it.
+const HALVED_ENDS_FROM: usize = 3;
 /// Smoothing length of the curvature-rate penalty, in lengths of its span.
 const PENALTY_SHARE: f64 = 0.5;
 
@@ -145,6 +151,8 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
         return None;
     }
     let density = (p.vertices.len() - 1) as f64 / total;
+    // `count` uniform spans after the fixed ones, the first (at a straight end) and the last
+    // of them halved.
     let uniform = |count: usize| -> Vec<f64> {
         let mut inner: Vec<f64> = Vec::with_capacity(count + 8);
         let mut at = 0.0;
@@ -152,7 +160,15 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
             at += s;
             inner.push(at);
         }
-        inner.extend((1..count).map(|k| fixed_mm + free_mm * k as f64 / count as f64));
+        let knot = |k: f64| fixed_mm + free_mm * k / count as f64;
+        let halved_ends = count >= HALVED_ENDS_FROM;
+        if halved_ends && fixed.is_empty() {
+            inner.push(knot(0.5));
+        }
+        inner.extend((1..count).map(|k| knot(k as f64)));
+        if halved_ends {
+            inner.push(knot(count as f64 - 0.5));
+        }
         inner
     };
     // Uniform spans, shortened while the fit uses more than its share of the band (a cubic

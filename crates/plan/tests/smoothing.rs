@@ -10,7 +10,7 @@
 //! same bounds. (`contour plan` gives the same duration to the last bit, checked on a sample.)
 //!
 //! `cargo test -p contour-plan --test smoothing -- --nocapture` prints the figures;
-//! `CONTOUR_RIPPLE_SEEDS=10` runs the no-ripple rule on seeds 1 to 10 instead of 1 and 2.
+//! `CONTOUR_RIPPLE_SEEDS=N` runs the no-ripple rule on seeds 1 to N instead of 1 and 2.
 
 mod common;
 
@@ -501,10 +501,9 @@ fn specs(families: &[Family], seeds: u64) -> Vec<CamSpec> {
 /// exact program's junctions turning more than 20°: the plunge and the retract, the raster's
 /// step-overs, the corners of the cornered family), where blends are no ripple.
 ///
-/// Held on every family, seeds 1 and 2, mm and inch (at most 0.08 × the peak). Seeds 1 to 10
-/// (`CONTOUR_RIPPLE_SEEDS=10`): 95 of 100 cases hold; the 5 left are run ends whose true
-/// curvature is not zero (the retract mid-lobe, the start after the plunge, a constant-step
-/// program's ends), where both twins' curvature must fall to zero at the straight end.
+/// Held on every family, seeds 1 and 2, mm and inch (at most 0.074 × the peak). Seeds 1 to 30
+/// (`CONTOUR_RIPPLE_SEEDS=30`): 290 of 300 cases hold; in the 10 left, all in inch, the twins'
+/// fits get different knots.
 #[test]
 fn the_smoothed_path_has_no_rounding_ripple() {
     assert_no_ripple(&specs(&Family::ALL, ripple_seeds()));
