@@ -73,6 +73,7 @@ pub fn run(a: &PlanArgs) -> u8 {
             "junctions": b.junction_s,
             "exact_stops": b.stop_s,
             "lookahead_window": b.window_s,
+            "dwells": b.dwell_s,
         },
         "window_limited_lines": st.window_limited_lines,
         "recovery_steps": st.recovery_steps,
@@ -120,8 +121,8 @@ pub fn run(a: &PlanArgs) -> u8 {
             }
         }
         println!(
-            "  time bound by: feed {:.3} s, axis/curvature {:.3} s, junctions {:.3} s, exact stops {:.3} s, lookahead window {:.3} s, free acceleration {:.3} s",
-            b.feed_s, b.geometry_s, b.junction_s, b.stop_s, b.window_s, b.free_s
+            "  time bound by: feed {:.3} s, axis/curvature {:.3} s, junctions {:.3} s, exact stops {:.3} s, lookahead window {:.3} s, free acceleration {:.3} s, dwells {:.3} s",
+            b.feed_s, b.geometry_s, b.junction_s, b.stop_s, b.window_s, b.free_s, b.dwell_s
         );
         let sm = &p.smoothing;
         if sm.curves_out > 0 {

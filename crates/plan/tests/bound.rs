@@ -393,3 +393,25 @@ fn every_sample_under_brisk_is_near_its_bound() {
         assert!(plan / bound <= 1.02, "{name}: BRISK ratio {}", plan / bound);
     }
 }
+
+/// Rule: the "time bound by" breakdown (`PlanStats::binding`) accounts for the whole planned
+/// time of every sample, within 0.05 %: brakings followed over several periods, recoveries and
+/// dwells included (before, the periods of a braking after its first went uncounted: 135.9 s
+/// of the dense pass's 145.0 s).
+#[test]
+fn the_binding_breakdown_sums_to_the_planned_time() {
+    for file in common::sample_programs() {
+        let name = file.display();
+        let text = std::fs::read(&file).unwrap();
+        let plan = plan_all(common::machine_inputs(&text), machine(), 1000).unwrap();
+        let b = &plan.stats.binding;
+        let counted = b.free_s + b.feed_s + b.geometry_s + b.junction_s + b.stop_s + b.window_s;
+        let counted = counted + b.dwell_s;
+        let missing = (plan.duration_s - counted) / plan.duration_s;
+        assert!(
+            missing.abs() <= 5e-4,
+            "{name}: {counted} s counted of {} s",
+            plan.duration_s
+        );
+    }
+}

@@ -57,6 +57,7 @@ use alloc::collections::VecDeque;
 use alloc::sync::Arc;
 use alloc::vec::Vec;
 use contour_gcode::command::PathControl;
+use safety::Verdict;
 use state::{Dwell, HoldBrake, Landing};
 
 /// Relative slack on speed comparisons.
@@ -118,6 +119,8 @@ pub struct Planner {
     window_limited: bool,
     /// A braking being followed to its end.
     landing: Option<Landing>,
+    /// What bound the step that started it: its later periods are counted to the same.
+    landing_binding: Verdict,
     /// The jerk the last search chose, mm/s³: where the next search starts.
     last_jerk: f64,
     /// The feed hold's braking being followed (see [`Planner::hold`]).
@@ -165,6 +168,7 @@ impl Planner {
             stats: PlanStats::default(),
             window_limited: false,
             landing: None,
+            landing_binding: Verdict::Safe,
             last_jerk: 0.0,
             hold_brake: None,
             marks: VecDeque::new(),

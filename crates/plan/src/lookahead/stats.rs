@@ -26,6 +26,8 @@ pub struct Binding {
     pub stop_s: f64,
     /// The end of the lookahead window binds although the program goes on.
     pub window_s: f64,
+    /// At rest in a dwell (G4, a canned cycle's dwell).
+    pub dwell_s: f64,
 }
 
 /// Counters of the planner.

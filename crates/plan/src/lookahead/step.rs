@@ -82,6 +82,7 @@ impl Planner {
                     Some(wait) => self.begin_wait(wait),
                     None => {
                         self.rest_for(d.seconds);
+                        self.stats.binding.dwell_s += d.seconds;
                         self.dwells_done += 1;
                     }
                 }
@@ -124,7 +125,9 @@ impl Planner {
         let h = self.m.period_s;
         if let Some(active) = self.landing.take() {
             self.stats.steps += 1;
+            let t0 = self.t;
             self.continue_landing(active, h);
+            self.account(self.landing_binding, self.t - t0);
             return;
         }
         let i0 = self.cur_iv;
@@ -144,6 +147,7 @@ impl Planner {
             (found.jerk, found.binding)
         } else if self.land_on_stop(i0, h) {
             self.account(top, h);
+            self.landing_binding = top;
             return;
         } else {
             self.stats.record_recovery(self.t);
@@ -161,12 +165,16 @@ impl Planner {
                 }),
                 _ => None,
             };
+            let t0 = self.t;
             self.recover(h, ahead);
+            self.account(top, self.t - t0);
+            self.landing_binding = top;
             return;
         };
         self.fresh_cut = None;
         if j < j_hi && self.follow_boundary(i0, binding, h, floor) {
             self.account(binding, h);
+            self.landing_binding = binding;
             return;
         }
         let periods = if cruise {
