@@ -57,8 +57,8 @@ use alloc::collections::VecDeque;
 use alloc::sync::Arc;
 use alloc::vec::Vec;
 use contour_gcode::command::PathControl;
-use safety::Verdict;
 use state::{Dwell, HoldBrake, Landing};
+use stats::Bound;
 
 /// Relative slack on speed comparisons.
 const REL_EPS: f64 = 1e-9;
@@ -120,7 +120,7 @@ pub struct Planner {
     /// A braking being followed to its end.
     landing: Option<Landing>,
     /// What bound the step that started it: its later periods are counted to the same.
-    landing_binding: Verdict,
+    landing_binding: Bound,
     /// The jerk the last search chose, mm/s³: where the next search starts.
     last_jerk: f64,
     /// The feed hold's braking being followed (see [`Planner::hold`]).
@@ -168,7 +168,7 @@ impl Planner {
             stats: PlanStats::default(),
             window_limited: false,
             landing: None,
-            landing_binding: Verdict::Safe,
+            landing_binding: Bound::Free,
             last_jerk: 0.0,
             hold_brake: None,
             marks: VecDeque::new(),

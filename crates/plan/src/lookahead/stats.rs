@@ -58,13 +58,49 @@ impl PlanStats {
     }
 }
 
+/// The kind of limit that bound a period of motion (see [`Binding`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Bound {
+    Free,
+    Feed,
+    Geometry,
+    Junction,
+    Stop,
+    Window,
+}
+
 impl Planner {
+    /// The kind of limit of `why`, while the interval it names is in the window.
+    pub(super) fn bound_by(&self, why: Verdict) -> Bound {
+        match why {
+            Verdict::Safe | Verdict::Limit => Bound::Free,
+            Verdict::Stop { window: true, .. } => Bound::Window,
+            Verdict::Stop { window: false, .. } => Bound::Stop,
+            Verdict::Ceiling { q, .. } => {
+                let iv: &Interval = self.win.get(q);
+                if iv.length() == 0.0 {
+                    Bound::Junction
+                } else if self.win.ceiling(q) < iv.geometric_mm_s {
+                    Bound::Feed
+                } else {
+                    Bound::Geometry
+                }
+            }
+        }
+    }
+
     /// Adds `h` seconds of motion to the binding kind of `why`.
     pub(super) fn account(&mut self, why: Verdict, h: f64) {
+        let bound = self.bound_by(why);
+        self.count(bound, h);
+    }
+
+    /// Adds `h` seconds of motion to `bound`.
+    pub(super) fn count(&mut self, bound: Bound, h: f64) {
         let b = &mut self.stats.binding;
-        match why {
-            Verdict::Safe | Verdict::Limit => b.free_s += h,
-            Verdict::Stop { window: true, .. } => {
+        match bound {
+            Bound::Free => b.free_s += h,
+            Bound::Window => {
                 b.window_s += h;
                 if !self.window_limited
                     && self.stats.window_limited_lines.len() < MAX_WINDOW_LIMITED_LINES
@@ -75,17 +111,10 @@ impl Planner {
                 self.window_limited = true;
                 return;
             }
-            Verdict::Stop { window: false, .. } => b.stop_s += h,
-            Verdict::Ceiling { q, .. } => {
-                let iv: &Interval = self.win.get(q);
-                if iv.length() == 0.0 {
-                    b.junction_s += h
-                } else if self.win.ceiling(q) < iv.geometric_mm_s {
-                    b.feed_s += h
-                } else {
-                    b.geometry_s += h
-                }
-            }
+            Bound::Stop => b.stop_s += h,
+            Bound::Junction => b.junction_s += h,
+            Bound::Feed => b.feed_s += h,
+            Bound::Geometry => b.geometry_s += h,
         }
         self.window_limited = false;
     }

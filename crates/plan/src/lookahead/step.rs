@@ -127,7 +127,7 @@ impl Planner {
             self.stats.steps += 1;
             let t0 = self.t;
             self.continue_landing(active, h);
-            self.account(self.landing_binding, self.t - t0);
+            self.count(self.landing_binding, self.t - t0);
             return;
         }
         let i0 = self.cur_iv;
@@ -146,8 +146,8 @@ impl Planner {
         } else if let Some(found) = self.highest_safe(j_lo, j_hi, top, h, floor) {
             (found.jerk, found.binding)
         } else if self.land_on_stop(i0, h) {
-            self.account(top, h);
-            self.landing_binding = top;
+            self.landing_binding = self.bound_by(top);
+            self.count(self.landing_binding, h);
             return;
         } else {
             self.stats.record_recovery(self.t);
@@ -165,16 +165,16 @@ impl Planner {
                 }),
                 _ => None,
             };
+            self.landing_binding = self.bound_by(top);
             let t0 = self.t;
             self.recover(h, ahead);
-            self.account(top, self.t - t0);
-            self.landing_binding = top;
+            self.count(self.landing_binding, self.t - t0);
             return;
         };
         self.fresh_cut = None;
         if j < j_hi && self.follow_boundary(i0, binding, h, floor) {
-            self.account(binding, h);
-            self.landing_binding = binding;
+            self.landing_binding = self.bound_by(binding);
+            self.count(self.landing_binding, h);
             return;
         }
         let periods = if cruise {
