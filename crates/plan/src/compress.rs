@@ -219,8 +219,8 @@ impl Compressor {
         }
     }
 
-    /// Emits a run that continues no spline: fitted whole, else as two halves fitted apart
-    /// (each at least [`MIN_RUN`] lines), else unchanged.
+    /// Emits a run that continues no spline: fitted whole, else as two halves (each at least
+    /// [`MIN_RUN`] lines, see [`Compressor::emit_halves`]), else unchanged.
     fn emit_fresh(&mut self, mut run: Vec<Segment>, cut: bool) {
         if run.len() < MIN_RUN {
             self.out.extend(run);
@@ -230,10 +230,28 @@ impl Compressor {
             self.emit_fitted(f, run);
         } else if run.len() >= 2 * MIN_RUN {
             let second = run.split_off(run.len() / 2);
-            self.emit_fresh(run, false);
-            self.emit_fresh(second, cut);
+            self.emit_halves(run, second, cut);
         } else {
             self.out.extend(run);
+        }
+    }
+
+    /// Emits a run whose spline does not keep the band in two parts that meet with continuous
+    /// tangent and curvature: the first part's spline cut at a knot and continued by the
+    /// second's, as a long run is cut. Where the first part has no knot to cut at, the parts
+    /// are fitted apart and meet at a blended corner between their straight ends; a smooth
+    /// path got there a blend of a few degrees, a curvature spike where it has none.
+    fn emit_halves(&mut self, first: Vec<Segment>, second: Vec<Segment>, cut: bool) {
+        match fit_run(&first, None, true) {
+            Some(f) if f.next.is_some() => {
+                self.emit_fitted(f, first);
+                self.run.extend(second);
+                self.emit(cut);
+            }
+            _ => {
+                self.emit_fresh(first, false);
+                self.emit_fresh(second, cut);
+            }
         }
     }
 

@@ -502,7 +502,7 @@ fn specs(families: &[Family], seeds: u64) -> Vec<CamSpec> {
 /// step-overs, the corners of the cornered family), where blends are no ripple.
 ///
 /// Held on every family, seeds 1 and 2, mm and inch (at most 0.074 × the peak). Seeds 1 to 30
-/// (`CONTOUR_RIPPLE_SEEDS=30`): 290 of 300 cases hold; in the 10 left, all in inch, the twins'
+/// (`CONTOUR_RIPPLE_SEEDS=30`): 291 of 300 cases hold; in the 9 left, all in inch, the twins'
 /// fits get different knots.
 #[test]
 fn the_smoothed_path_has_no_rounding_ripple() {
@@ -748,4 +748,24 @@ fn assert_consistent_passes(seeds: &[u64]) {
 #[test]
 fn neighbouring_raster_passes_get_consistent_fits() {
     assert_consistent_passes(&[1, 2, 3, 4]);
+}
+
+/// Rule: where a run's spline cannot keep the band whole, its two halves meet with continuous
+/// tangent and curvature, not at a corner. The cornered lobes in inch of seed 6 have such a
+/// run from 25.2 to 31.7 mm (no programmed junction there turns more than 3.5°); its halves
+/// used to meet at a blend between straight ends whose curvature reached 0.52/mm, where the
+/// lobe's own is 0.23/mm and the whole program's peak 0.32/mm. The executed curvature there
+/// now stays below 0.35/mm.
+#[test]
+fn the_halves_of_a_run_that_does_not_fit_whole_meet_without_a_corner() {
+    let s = in_units(spec(Family::Cornered, 6), true);
+    let p = plan(&s, &builtin());
+    let executed = Along::new(&p.executed);
+    let peak = (0..=300)
+        .map(|k| executed.curvature(26.5 + 0.01 * k as f64))
+        .fold(0.0, f64::max);
+    assert!(
+        peak < 0.35,
+        "curvature {peak:.3}/mm between 26.5 and 29.5 mm"
+    );
 }
