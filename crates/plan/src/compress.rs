@@ -219,16 +219,23 @@ impl Compressor {
         }
     }
 
-    /// Emits a run that continues no spline: fitted whole, else as two halves (each at least
-    /// [`MIN_RUN`] lines, see [`Compressor::emit_halves`]), else unchanged.
-    fn emit_fresh(&mut self, mut run: Vec<Segment>, cut: bool) {
+    /// Emits a run that continues no spline: fitted whole, else as described at
+    /// [`Compressor::emit_unfitted`].
+    fn emit_fresh(&mut self, run: Vec<Segment>, cut: bool) {
         if run.len() < MIN_RUN {
             self.out.extend(run);
             return;
         }
-        if let Some(f) = fit_run(&run, None, cut) {
-            self.emit_fitted(f, run);
-        } else if run.len() >= 2 * MIN_RUN {
+        match fit_run(&run, None, cut) {
+            Some(f) => self.emit_fitted(f, run),
+            None => self.emit_unfitted(run, cut),
+        }
+    }
+
+    /// Emits a run whose spline does not keep the band: as two halves (each at least
+    /// [`MIN_RUN`] lines, see [`Compressor::emit_halves`]), else unchanged.
+    fn emit_unfitted(&mut self, mut run: Vec<Segment>, cut: bool) {
+        if run.len() >= 2 * MIN_RUN {
             let second = run.split_off(run.len() / 2);
             self.emit_halves(run, second, cut);
         } else {
@@ -236,19 +243,25 @@ impl Compressor {
         }
     }
 
-    /// Emits a run whose spline does not keep the band in two parts that meet with continuous
-    /// tangent and curvature: the first part's spline cut at a knot and continued by the
-    /// second's, as a long run is cut. Where the first part has no knot to cut at, the parts
-    /// are fitted apart and meet at a blended corner between their straight ends; a smooth
-    /// path got there a blend of a few degrees, a curvature spike where it has none.
+    /// Emits the two halves of a run whose spline does not keep the band, so that they meet
+    /// with continuous tangent and curvature: the first half's spline cut at a knot and
+    /// continued by the second's, as a long run is cut. Where the first half has no knot to
+    /// cut at, the halves are fitted apart and meet at a blended corner between their straight
+    /// ends; a smooth path got there a blend of a few degrees, a curvature spike where it has
+    /// none.
     fn emit_halves(&mut self, first: Vec<Segment>, second: Vec<Segment>, cut: bool) {
         match fit_run(&first, None, true) {
-            Some(f) if f.next.is_some() => {
+            Some(f) => {
+                let continued = f.next.is_some();
                 self.emit_fitted(f, first);
-                self.run.extend(second);
-                self.emit(cut);
+                if continued {
+                    self.run.extend(second);
+                    self.emit(cut);
+                } else {
+                    self.emit_fresh(second, cut);
+                }
             }
-            _ => {
+            None => {
                 self.emit_fresh(first, false);
                 self.emit_fresh(second, cut);
             }

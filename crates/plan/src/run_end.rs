@@ -320,7 +320,8 @@ mod tests {
 
     /// The straight end of a circle rounded to 4 decimals of an inch is as long as that of
     /// the exact circle, within one line: the fitted cubic judges it, not the rounded
-    /// vertices, whose noise alone nearly fills the allowance (radius 3 to 200 mm).
+    /// vertices, whose noise alone nearly fills the allowance (radius 3 to 200 mm); the exact
+    /// circle's vertices stay within the allowance itself.
     #[test]
     fn the_rounding_does_not_choose_the_straight_ends_length() {
         for radius_mm in [3.0, 10.0, 20.0, 50.0, 200.0] {
@@ -331,6 +332,12 @@ mod tests {
                 "radius {radius_mm}: {} lines rounded, {} exact",
                 rounded.lines,
                 exact.lines
+            );
+            // Without rounding the vertices lie on the cubic: they keep its allowance.
+            assert!(
+                exact.deviation_mm <= 0.0025,
+                "radius {radius_mm}: {}",
+                exact.deviation_mm
             );
         }
     }

@@ -95,6 +95,13 @@ impl Planner {
         self.count(bound, h);
     }
 
+    /// Adds `h` seconds of motion to `bound` for a step that may start a braking followed
+    /// over later periods, which are counted to the same ([`Planner::landing_binding`]).
+    pub(super) fn count_first_period(&mut self, bound: Bound, h: f64) {
+        self.landing_binding = bound;
+        self.count(bound, h);
+    }
+
     /// Adds `h` seconds of motion to `bound`.
     pub(super) fn count(&mut self, bound: Bound, h: f64) {
         let b = &mut self.stats.binding;

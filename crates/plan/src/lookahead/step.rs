@@ -146,8 +146,7 @@ impl Planner {
         } else if let Some(found) = self.highest_safe(j_lo, j_hi, top, h, floor) {
             (found.jerk, found.binding)
         } else if self.land_on_stop(i0, h) {
-            self.landing_binding = self.bound_by(top);
-            self.count(self.landing_binding, h);
+            self.count_first_period(self.bound_by(top), h);
             return;
         } else {
             self.stats.record_recovery(self.t);
@@ -165,16 +164,16 @@ impl Planner {
                 }),
                 _ => None,
             };
-            self.landing_binding = self.bound_by(top);
+            // Resolved before the step: the interval `top` names may be released by it.
+            let bound = self.bound_by(top);
             let t0 = self.t;
             self.recover(h, ahead);
-            self.count(self.landing_binding, self.t - t0);
+            self.count_first_period(bound, self.t - t0);
             return;
         };
         self.fresh_cut = None;
         if j < j_hi && self.follow_boundary(i0, binding, h, floor) {
-            self.landing_binding = self.bound_by(binding);
-            self.count(self.landing_binding, h);
+            self.count_first_period(self.bound_by(binding), h);
             return;
         }
         let periods = if cruise {
