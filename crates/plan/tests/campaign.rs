@@ -8,8 +8,8 @@
 //! [`ten_thousand_cases_keep_every_limit`] runs seeds `0..10_000` (about 85 s of CPU in the
 //! dev profile, 45 s on two idle cores); [`two_hundred_thousand_cases_keep_every_limit`]
 //! (ignored) seeds `0..200_000`, or the range in `CAMPAIGN_SEEDS=START..END`. Both skip exactly
-//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 39 fail, about
-//! 0.04 %); [`known_failures_still_fail`] (ignored) runs those and says which pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
+//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 16 fail, about
+//! 0.02 %); [`known_failures_still_fail`] (ignored) runs those and says which pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
 //!
 //! ```text
 //! contour-samples campaign /tmp/c.ngc --seed N      # writes /tmp/c.ngc and /tmp/c.toml
@@ -26,20 +26,26 @@
 //!   ([`an_override_on_a_rapid_keeps_the_corner_stop`],
 //!   [`an_override_on_feed_lines_keeps_the_corner_stop`],
 //!   [`an_override_to_zero_the_motion_cannot_brake_for_waits`],
-//!   [`an_override_raise_keeps_the_landing_on_a_stop`]), or without controls
+//!   [`an_override_raise_keeps_the_landing_on_a_stop`],
+//!   [`a_deferred_override_cut_keeps_the_landing_it_dropped`],
+//!   [`override_cuts_in_a_row_keep_no_stale_landing`]), or without controls
 //!   ([`a_nurbs_into_a_line_stops_at_the_corner`], [`a_rapid_into_an_arc_stops_at_the_corner`]);
 //! - a recovery braking (no safe jerk) that runs past a stop or the end
 //!   ([`a_rest_to_rest_arc_stops_at_its_end`],
 //!   [`a_rapid_blended_into_a_short_last_line_stops_at_its_end`],
 //!   [`brisk_corner_lines_stop_at_their_end`], [`a_hold_on_an_arc_stops_at_its_end`],
-//!   [`a_tiny_helix_with_falling_ceilings_stops_at_its_end`]);
+//!   [`a_tiny_helix_with_falling_ceilings_stops_at_its_end`]), or a resume during a hold's
+//!   braking that gives the braking up where nothing else is safe
+//!   ([`a_resume_during_a_holds_braking_keeps_the_corner_stop`],
+//!   [`a_resume_during_a_holds_braking_on_rapids_keeps_the_corner_stop`]);
 //! - jerk over the limit on NURBS ([`a_degree_2_bspline_keeps_the_jerk_limit`],
 //!   [`a_degree_4_nurbs_with_a_double_knot_keeps_the_jerk_limit`],
 //!   [`a_g5_2_of_degree_2_keeps_the_jerk_limit`],
 //!   [`a_bspline_after_an_exact_stop_keeps_the_jerk_limit`]) and on lines
 //!   ([`cornered_lines_keep_the_jerk_limit`], [`an_override_on_short_lines_keeps_the_jerk_limit`]);
 //! - acceleration over the limit under BRISK ([`brisk_curves_keep_the_acceleration_limit`]);
-//! - a plan that never ends after a resume ([`a_resume_during_a_holds_braking_ends`]).
+//! - a plan that never ends after a resume ([`a_resume_during_a_holds_braking_ends`],
+//!   [`a_landing_to_rest_from_creep_ends`]).
 
 #[path = "campaign/known.rs"]
 mod known;
@@ -351,6 +357,31 @@ fn an_override_to_zero_the_motion_cannot_brake_for_waits() {
     );
 }
 
+/// Seed 12737 (inch, jerk 8880 mm/s³): an override cut to 36 % while a G0 accelerates on a
+/// landing, 0.39 mm before a 76° corner into a G1; no step was safe from there, the cut was
+/// deferred but the landing it had dropped was not taken up again, and the recovery braked
+/// for a stop past the corner, which it passed at 7.8 mm/s: jerk X 36 269 x at t = 0.068 s.
+/// A deferred cut now goes on with the braking it dropped.
+#[test]
+fn a_deferred_override_cut_keeps_the_landing_it_dropped() {
+    assert_regression_passes(
+        "override_cut_while_accelerating_into_a_corner",
+        &[overridden(0.0205, 0.363)],
+    );
+}
+
+/// Seed 1134: two override cuts 20 ms apart on a G0 that brakes to its end. A cut counts as
+/// followed after the first step (here a landing on the stop): kept as fresh, the second
+/// cut took up the first one's stale landing, and the motion reversed: jerk X 1631 x at
+/// t = 0.086 s.
+#[test]
+fn override_cuts_in_a_row_keep_no_stale_landing() {
+    assert_regression_passes(
+        "override_cuts_in_a_row_on_a_rapid",
+        &[overridden(0.0395, 0.841), overridden(0.0595, 0.584)],
+    );
+}
+
 /// Seed 5250: an override raise to 104 % while a G0 accelerates along a landing on the exact
 /// stop after the first G61 line; the raise dropped the landing, which the budgets at the
 /// stop could not rebuild, and the recovery braking passed the stops of four lines at
@@ -408,6 +439,29 @@ fn a_hold_on_an_arc_stops_at_its_end() {
     );
 }
 
+/// Seed 10387 (250 µs): a hold at 14 ms while a G1 accelerates towards a sharp corner 0.17 mm
+/// on, a resume at 25 ms during the hold's braking. Given up there, the braking left a state
+/// from which no step was safe, and the recovery, at the jerk of the corner's intervals
+/// (4045 mm/s³, a fifth of the line's), passed the corner at 3.8 mm/s: jerk Y 1381 x at
+/// t = 0.061 s. Where no step is safe after a resume, the hold's braking now goes on.
+#[test]
+fn a_resume_during_a_holds_braking_keeps_the_corner_stop() {
+    assert_regression_passes(
+        "resume_during_a_holds_braking_before_a_stop",
+        &held(0.0142, 0.0247),
+    );
+}
+
+/// Seed 29623: the same on three G0 lines with corners between them: jerk X 8416 x at
+/// t = 0.102 s.
+#[test]
+fn a_resume_during_a_holds_braking_on_rapids_keeps_the_corner_stop() {
+    assert_regression_passes(
+        "resume_during_a_holds_braking_on_rapids",
+        &held(0.0258, 0.0452),
+    );
+}
+
 /// Seed 6983: a rational BSPLINE SD=2 of four blocks at F145 (a curvature step at each knot):
 /// jerk Y 1.0226 x at t = 0.1384 s.
 #[test]
@@ -445,6 +499,17 @@ fn a_resume_during_a_holds_braking_ends() {
         "hold_on_lines_never_ends",
         &held(0.16766059668900457, 0.19129838932599696),
     );
+}
+
+/// Seed 82587: an override cut, then a hold and a resume during its braking near the end of
+/// a BSPLINE; the motion crept up to the end, and the landing on it from 0.2 µm/s cruised at
+/// 1e-13 mm/s for 775 000 s: still not done after 60 s. A landing to rest from creep ends at rest, and a move from rest reaches the
+/// stop.
+#[test]
+fn a_landing_to_rest_from_creep_ends() {
+    let mut controls = vec![overridden(0.2231, 0.774)];
+    controls.extend(held(0.3019, 0.3310));
+    assert_regression_passes("resume_near_the_end_creeps_onto_it", &controls);
 }
 
 /// Seed 18950: a G06.2 P4 into a G1 that turns by 110°; one recovery step at 0.147 s, whose

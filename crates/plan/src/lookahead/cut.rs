@@ -12,20 +12,44 @@ use crate::brake::{Brake, shortest};
 /// Lower ceilings an override cut's braking retargets to at most, one after the other.
 const MAX_CUT_TARGETS: usize = 4;
 
+/// An override cut that no step has followed yet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct FreshCut {
+    /// The factor in effect before it (the highest, over cuts in a row).
+    pub(super) before: f64,
+    /// The braking being followed when it came, which the factor before it was safe for.
+    pub(super) dropped: Option<Landing>,
+}
+
+impl FreshCut {
+    /// The cut from factor `before`, dropping braking `dropped`, after `earlier` (a cut no
+    /// step followed either): the first cut's factor and braking are the ones to go back to.
+    pub(super) fn after(earlier: Option<FreshCut>, before: f64, dropped: Option<Landing>) -> Self {
+        match earlier {
+            Some(e) => FreshCut {
+                before: e.before.max(before),
+                dropped: e.dropped.or(dropped),
+            },
+            None => FreshCut { before, dropped },
+        }
+    }
+}
+
 impl Planner {
     /// Defers a fresh override cut (one no step has followed yet) that leaves no safe step:
     /// the motion goes on under the factor in effect before it, which its plan is safe for,
-    /// until it can follow the cut ([`Planner::retry_deferred_cut`]). False when there is no
-    /// fresh cut.
+    /// with the braking it was following, until it can follow the cut
+    /// ([`Planner::retry_deferred_cut`]). False when there is no fresh cut.
     pub(super) fn defer_cut(&mut self) -> bool {
-        let Some(before) = self.fresh_cut.take() else {
+        let Some(fresh) = self.fresh_cut.take() else {
             return false;
         };
         if self.deferred_cut.is_some() {
             return false;
         }
         self.deferred_cut = Some(self.win.factor());
-        self.win.set_factor(before);
+        self.win.set_factor(fresh.before);
+        self.landing = self.landing.or(fresh.dropped);
         true
     }
 

@@ -57,6 +57,7 @@ use alloc::collections::VecDeque;
 use alloc::sync::Arc;
 use alloc::vec::Vec;
 use contour_gcode::command::PathControl;
+use cut::FreshCut;
 use state::{Dwell, HoldBrake, Landing};
 use stats::Bound;
 
@@ -125,6 +126,9 @@ pub struct Planner {
     last_jerk: f64,
     /// The feed hold's braking being followed (see [`Planner::hold`]).
     hold_brake: Option<HoldBrake>,
+    /// The hold's braking a resume gave up: the first step after the resume goes on with it
+    /// where no other step is safe.
+    resumed_brake: Option<Landing>,
     /// I/O events waiting for their piece, in order.
     marks: VecDeque<io::Mark>,
     /// Dwells and waits received; those the motion has passed.
@@ -132,8 +136,8 @@ pub struct Planner {
     dwells_done: usize,
     /// The simulated inputs M66 waits on.
     inputs: Arc<Inputs>,
-    /// The override factor in effect before a cut no step has followed yet.
-    fresh_cut: Option<f64>,
+    /// A cut no step has followed yet: the factor before it and the braking it dropped.
+    fresh_cut: Option<FreshCut>,
     /// An override cut deferred because no braking could follow it safely when it came
     /// ([`Planner::retry_deferred_cut`]): its factor.
     deferred_cut: Option<f64>,
@@ -171,6 +175,7 @@ impl Planner {
             landing_binding: Bound::Free,
             last_jerk: 0.0,
             hold_brake: None,
+            resumed_brake: None,
             marks: VecDeque::new(),
             dwells_pushed: 0,
             dwells_done: 0,
@@ -274,7 +279,9 @@ impl Planner {
 
     /// Sets the feed override (0 to 2; 1 = 100 %). Rapids are not affected. A raise keeps the
     /// braking being followed, which stays safe under higher ceilings (dropped, a landing on
-    /// a stop could no longer be rebuilt within the budgets at the stop).
+    /// a stop could no longer be rebuilt within the budgets at the stop). A cut drops it, but
+    /// keeps it for as long as no step has followed the cut: a cut that is deferred, or undone
+    /// by a raise, goes on with it.
     pub fn set_override(&mut self, factor: f64) {
         let f = if factor.is_finite() {
             factor.clamp(0.0, crate::ceiling::MAX_OVERRIDE)
@@ -282,11 +289,14 @@ impl Planner {
             1.0
         };
         let before = self.win.factor();
-        self.fresh_cut = (f < before).then(|| self.fresh_cut.map_or(before, |b| b.max(before)));
+        let earlier = self.fresh_cut.take();
         self.deferred_cut = None;
         self.win.set_factor(f);
         if f < before {
-            self.landing = None;
+            self.fresh_cut = Some(FreshCut::after(earlier, before, self.landing.take()));
+        } else if let Some(cut) = earlier.filter(|c| f >= c.before) {
+            // Back to the factor before a cut no step followed: its braking is safe again.
+            self.landing = self.landing.or(cut.dropped);
         }
     }
 
@@ -294,14 +304,18 @@ impl Planner {
     pub fn hold(&mut self) {
         self.hold = true;
         self.fresh_cut = None;
+        self.resumed_brake = None;
         self.landing = None;
     }
 
     /// Continues after a hold (from where the motion stands: during the hold's braking, the
-    /// braking is given up from there).
+    /// braking is given up from there, unless no step from there is safe; then it goes on).
     pub fn resume(&mut self) {
         self.hold = false;
-        self.hold_brake = None;
+        self.resumed_brake = self
+            .hold_brake
+            .take()
+            .map(|b| b.as_landing(self.s, self.v, self.a));
     }
 
     /// Controlled stop; everything not executed yet is dropped and the planner finishes.

@@ -57,7 +57,6 @@ impl Planner {
             // Well above the ceiling (an override cut): commit to the shortest braking to it
             // (or below it, see `safe_cut_braking`), followed exactly.
             if let Some(committed) = self.safe_cut_braking(c, budget, h) {
-                self.fresh_cut = None;
                 self.continue_landing(committed, h);
                 return;
             }

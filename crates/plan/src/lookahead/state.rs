@@ -107,6 +107,23 @@ pub(super) struct HoldBrake {
     pub(super) lands: Option<Arrival>,
 }
 
+impl HoldBrake {
+    /// The braking left, from path position `s` (mm) at speed `v` (mm/s) and acceleration
+    /// `a` (mm/s²), as a landing: on its arrival, else at rest where it ends.
+    pub(super) fn as_landing(&self, s: f64, v: f64, a: f64) -> Landing {
+        let (at, speed) = match self.lands {
+            Some(arrival) => (arrival.at, arrival.speed),
+            None => (s + self.brake.distance(v, a), 0.0),
+        };
+        Landing {
+            brake: self.brake,
+            at,
+            speed,
+            stop: self.lands.is_some() && speed == 0.0,
+        }
+    }
+}
+
 /// A dwell waiting at a path position.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Dwell {

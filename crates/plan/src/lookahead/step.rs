@@ -29,21 +29,33 @@ pub(super) struct JerkRange {
 }
 
 impl Planner {
-    /// One step; false when nothing can be planned now.
+    /// One step; false when nothing can be planned now. A cut that no step could follow was
+    /// deferred within the step, and the braking a resume gave up was taken up if it had to
+    /// be: after a step, both are done with.
     pub(super) fn step(&mut self) -> bool {
-        // A landing on a stop within a rounding error of it, or no landing.
-        let settles = self
-            .landing
-            .is_none_or(|l| l.speed == 0.0 && (l.at - self.s).abs() <= 1e-9);
+        let stepped = self.step_once();
+        if stepped {
+            self.fresh_cut = None;
+            self.resumed_brake = None;
+        }
+        stepped
+    }
+
+    fn step_once(&mut self) -> bool {
+        // No landing, or a landing to rest.
+        let settles = self.landing.is_none_or(|l| l.speed == 0.0);
         if settles
             && (self.v != 0.0 || self.a != 0.0)
             && self.v.abs() <= CREEP_MM_S
             && self.a.abs() <= CREEP_MM_S2
         {
-            // A braking that ends within creep of rest (or a landing there, whose gentlest
-            // profile would hold that state for hours) is at rest: left moving, the steps
-            // would keep that acceleration and creep on without end.
-            if let Some(l) = self.landing.take() {
+            // A braking that ends within creep of rest (or a landing to rest from creep, whose
+            // gentlest profile would hold that state for days) is at rest: left moving, the
+            // steps would keep that acceleration and creep on without end. A stop within a
+            // rounding error is reached there; one further on, by a move from rest.
+            if let Some(l) = self.landing.take()
+                && (l.at - self.s).abs() <= 1e-9
+            {
                 self.s = l.at;
             }
             self.hold_brake = None;
@@ -145,6 +157,12 @@ impl Planner {
             (0.0, top)
         } else if let Some(found) = self.highest_safe(j_lo, j_hi, top, h, floor) {
             (found.jerk, found.binding)
+        } else if let Some(resumed) = self.resumed_brake.take() {
+            // Resumed during the hold's braking where no step is safe: the braking goes on.
+            let t0 = self.t;
+            self.continue_landing(resumed, h);
+            self.count_first_period(self.bound_by(top), self.t - t0);
+            return;
         } else if self.land_on_stop(i0, h) {
             self.count_first_period(self.bound_by(top), h);
             return;
@@ -171,7 +189,6 @@ impl Planner {
             self.count_first_period(bound, self.t - t0);
             return;
         };
-        self.fresh_cut = None;
         if j < j_hi && self.follow_boundary(i0, binding, h, floor) {
             self.count_first_period(self.bound_by(binding), h);
             return;
