@@ -8,8 +8,8 @@
 //! [`ten_thousand_cases_keep_every_limit`] runs seeds `0..10_000` (about 85 s of CPU in the
 //! dev profile, 45 s on two idle cores); [`two_hundred_thousand_cases_keep_every_limit`]
 //! (ignored) seeds `0..200_000`, or the range in `CAMPAIGN_SEEDS=START..END`. Both skip exactly
-//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 16 fail, about
-//! 0.02 %); [`known_failures_still_fail`] (ignored) runs those and says which pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
+//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 11 fail, about
+//! 0.01 %); [`known_failures_still_fail`] (ignored) runs those and says which pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
 //!
 //! ```text
 //! contour-samples campaign /tmp/c.ngc --seed N      # writes /tmp/c.ngc and /tmp/c.toml
@@ -34,7 +34,8 @@
 //!   ([`a_rest_to_rest_arc_stops_at_its_end`],
 //!   [`a_rapid_blended_into_a_short_last_line_stops_at_its_end`],
 //!   [`brisk_corner_lines_stop_at_their_end`], [`a_hold_on_an_arc_stops_at_its_end`],
-//!   [`a_tiny_helix_with_falling_ceilings_stops_at_its_end`]), or a resume during a hold's
+//!   [`a_tiny_helix_with_falling_ceilings_stops_at_its_end`],
+//!   [`arcs_into_a_tiny_arc_stop_at_the_end`]), or a resume during a hold's
 //!   braking that gives the braking up where nothing else is safe
 //!   ([`a_resume_during_a_holds_braking_keeps_the_corner_stop`],
 //!   [`a_resume_during_a_holds_braking_on_rapids_keeps_the_corner_stop`]);
@@ -418,6 +419,17 @@ fn a_rapid_blended_into_a_short_last_line_stops_at_its_end() {
 #[test]
 fn a_tiny_helix_with_falling_ceilings_stops_at_its_end() {
     assert_regression_passes("tiny_helix_falling_ceilings_overrun_the_end", &[]);
+}
+
+/// Seed 70409: a G18 arc into a G19 arc of radius 0.05 mm, the end of the program. The
+/// ceilings fall towards the junction faster than a braking at the arc's tangential budget
+/// (127 mm/s²) follows them; no speed arrives safe, and the braking to rest at that budget
+/// passed the end by 0.026 mm: jerk Y 262 x, acceleration 16 x. A braking to rest that would
+/// pass a stop or the end now brakes as hard as each interval allows, under SOFT as under
+/// BRISK.
+#[test]
+fn arcs_into_a_tiny_arc_stop_at_the_end() {
+    assert_regression_passes("arcs_into_a_tiny_arc_overrun_the_end", &[]);
 }
 
 /// Seed 5615: four G1 lines under BRISK and G641 ADIS=0.4157. The motion falls off the

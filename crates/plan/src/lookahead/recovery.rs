@@ -1,9 +1,9 @@
 //! The step when no jerk is safe (the override was cut, the window changed under a running
 //! plan, or the discrete steps fell off a braking boundary by a hair): brake towards the
 //! current ceiling at the limits, or follow the braking to the binding constraint's speed,
-//! never reversing. Under BRISK, where even the shortest braking at the budgets up to a stop
-//! would pass it, brake as hard as each interval allows: the intervals beyond the tightest
-//! one may allow more.
+//! never reversing. Where even the shortest braking to rest at the budgets up to a stop (or
+//! the end of the path) would pass it, brake as hard as each interval allows: the intervals
+//! beyond the tightest one may allow more.
 
 use super::Planner;
 use super::bisect::{Until, bisect};
@@ -92,9 +92,10 @@ impl Planner {
                         // No speed arrives safe: come to rest as soon as the budgets allow.
                         let brake = shortest(self.v, self.a, 0.0, budget.accel, budget.jerk);
                         let at = self.s + brake.distance(self.v, self.a);
-                        if self.brisk() && ahead.stop_at.is_some_and(|stop| at > stop + 1e-9) {
-                            // That passes the stop: under BRISK, brake as hard as each
-                            // interval allows instead.
+                        let stop = ahead.stop_at.unwrap_or(f64::INFINITY).min(self.path_end);
+                        if at > stop + 1e-9 {
+                            // That passes the stop or the end of the path: brake as hard as
+                            // each interval allows instead.
                             self.emergency_step(h);
                             return;
                         }
@@ -151,14 +152,6 @@ impl Planner {
         if self.v <= 1e-9 && self.a <= 0.0 {
             self.close_at_rest();
         }
-    }
-
-    /// Whether the segment being run is under BRISK (its acceleration may change within one
-    /// period).
-    fn brisk(&self) -> bool {
-        self.segs
-            .get(self.cur_seg - self.seg_base)
-            .is_some_and(|held| !held.seg.modes.soft)
     }
 
     /// Brakes as hard as the limits of the intervals the step reaches allow, never
