@@ -8,7 +8,7 @@
 //! [`ten_thousand_cases_keep_every_limit`] runs seeds `0..10_000` (about 85 s of CPU in the
 //! dev profile, 45 s on two idle cores); [`two_hundred_thousand_cases_keep_every_limit`]
 //! (ignored) seeds `0..200_000`, or the range in `CAMPAIGN_SEEDS=START..END`. Both skip exactly
-//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 11 fail, about
+//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 10 fail, about
 //! 0.01 %); [`known_failures_still_fail`] (ignored) runs those and says which pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
 //!
 //! ```text
@@ -35,7 +35,8 @@
 //!   [`a_rapid_blended_into_a_short_last_line_stops_at_its_end`],
 //!   [`brisk_corner_lines_stop_at_their_end`], [`a_hold_on_an_arc_stops_at_its_end`],
 //!   [`a_tiny_helix_with_falling_ceilings_stops_at_its_end`],
-//!   [`arcs_into_a_tiny_arc_stop_at_the_end`]), or a resume during a hold's
+//!   [`arcs_into_a_tiny_arc_stop_at_the_end`],
+//!   [`a_cruise_into_a_short_last_line_stops_at_its_end`]), or a resume during a hold's
 //!   braking that gives the braking up where nothing else is safe
 //!   ([`a_resume_during_a_holds_braking_keeps_the_corner_stop`],
 //!   [`a_resume_during_a_holds_braking_on_rapids_keeps_the_corner_stop`]);
@@ -430,6 +431,18 @@ fn a_tiny_helix_with_falling_ceilings_stops_at_its_end() {
 #[test]
 fn arcs_into_a_tiny_arc_stop_at_the_end() {
     assert_regression_passes("arcs_into_a_tiny_arc_overrun_the_end", &[]);
+}
+
+/// Seed 91758 (jerk 220 000 mm/s³, 125 µs): ten G1 lines, the last one 0.015 mm, every
+/// interval's ceiling the feed (3.93 mm/s). A cruise ended one step before the last line,
+/// whose braking from the feed to the end fits with 0.2 µm to spare when it starts exactly
+/// where the line does; the steps reach that point only on their grid, braking could not
+/// start in time, and the motion passed the end and reversed: jerk X 47 x at t = 0.131 s.
+/// The last member of the chain now dominates the end only when its braking fits started a
+/// period late.
+#[test]
+fn a_cruise_into_a_short_last_line_stops_at_its_end() {
+    assert_regression_passes("cruise_into_a_short_last_line_overruns_the_end", &[]);
 }
 
 /// Seed 5615: four G1 lines under BRISK and G641 ADIS=0.4157. The motion falls off the

@@ -221,11 +221,13 @@ impl Planner {
         };
         if prev != i && prev_flat() {
             // The last member dominates the end of the window when braking from its ceiling
-            // fits in the distance to the end.
+            // fits in the distance to the end, started up to a period late: the steps reach
+            // the member's start only on their grid.
             let pi = self.win.get(prev);
             let (pa, pj) = self.win.range_budget(prev);
             let gap = self.path_end - pi.s0;
-            if brake_distance(self.win.ceiling(prev), 0.0, 0.0, pa, pj) <= gap {
+            let c = self.win.ceiling(prev);
+            if brake_distance(c, 0.0, 0.0, pa, pj) <= gap - margin(c) {
                 return Verdict::Safe;
             }
         }
