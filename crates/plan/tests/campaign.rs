@@ -8,7 +8,7 @@
 //! [`ten_thousand_cases_keep_every_limit`] runs seeds `0..10_000` (about 85 s of CPU in the
 //! dev profile, 45 s on two idle cores); [`two_hundred_thousand_cases_keep_every_limit`]
 //! (ignored) seeds `0..200_000`, or the range in `CAMPAIGN_SEEDS=START..END`. Both skip exactly
-//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 10 fail, about
+//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 9 fail, about
 //! 0.01 %); [`known_failures_still_fail`] (ignored) runs those and says which pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
 //!
 //! ```text
@@ -41,6 +41,7 @@
 //!   ([`a_resume_during_a_holds_braking_keeps_the_corner_stop`],
 //!   [`a_resume_during_a_holds_braking_on_rapids_keeps_the_corner_stop`]);
 //! - jerk over the limit on NURBS ([`a_degree_2_bspline_keeps_the_jerk_limit`],
+//!   [`a_hold_before_falling_ceilings_keeps_the_jerk_limit`],
 //!   [`a_degree_4_nurbs_with_a_double_knot_keeps_the_jerk_limit`],
 //!   [`a_g5_2_of_degree_2_keeps_the_jerk_limit`],
 //!   [`a_bspline_after_an_exact_stop_keeps_the_jerk_limit`]) and on lines
@@ -443,6 +444,23 @@ fn arcs_into_a_tiny_arc_stop_at_the_end() {
 #[test]
 fn a_cruise_into_a_short_last_line_stops_at_its_end() {
     assert_regression_passes("cruise_into_a_short_last_line_overruns_the_end", &[]);
+}
+
+/// Seed 59496: a hold on a G06.2 P4 NURBS whose ceilings fall towards a knot faster than a
+/// braking from zero acceleration follows them (1.207 mm/s, then 1.188 mm/s 0.14 µm later).
+/// The hold's braking landed on the first at zero acceleration, where no braking met the
+/// second, and the braking to rest from there crossed the knot too fast: jerk Z 97 x at
+/// t = 0.7045 s. Where the hold's braking would do that, the hold now takes the plan's
+/// lowest safe jerk for a period and tries again.
+#[test]
+fn a_hold_before_falling_ceilings_keeps_the_jerk_limit() {
+    assert_regression_passes(
+        "hold_before_falling_ceilings_on_a_nurbs",
+        &[TimedControl {
+            at_s: 0.6721,
+            control: Control::Hold,
+        }],
+    );
 }
 
 /// Seed 5615: four G1 lines under BRISK and G641 ADIS=0.4157. The motion falls off the

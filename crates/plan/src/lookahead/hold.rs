@@ -1,19 +1,31 @@
 //! The feed hold's braking: to rest along the path as fast as the limits allow, landing on
 //! the first ceiling it would otherwise cross too fast, handed out a piece's worth per step.
 
+use super::bisect::{Until, bisect};
+use super::safety::Verdict;
 use super::state::{Arrival, Budget, HoldBrake};
+use super::step::JerkRange;
 use super::{MAX_PIECE_S, Planner, REL_EPS};
 use crate::brake::{Brake, landing, shortest};
+
+/// Halvings of the search for the lowest safe jerk of [`Planner::hardest_safe_step`].
+const HARDEST_STEP_HALVINGS: usize = 24;
 
 impl Planner {
     /// Brakes to rest as fast as the limits allow (feed hold), [`MAX_PIECE_S`] of the braking
     /// per step, so that a control request during the braking (resume, abort, override) acts
     /// as soon as elsewhere. The braking is chosen at its first step and followed to its end
     /// (an abort during it keeps it); the pieces are those of the braking in one go, split.
+    /// Until a braking meets every ceiling on its way, each step is a period at the plan's
+    /// lowest safe jerk instead.
     pub(super) fn brake_to_rest(&mut self) {
         let HoldBrake { mut brake, lands } = match self.hold_brake.take() {
             Some(b) => b,
-            None => self.hold_braking(),
+            None => match self.hold_braking() {
+                Some(b) => b,
+                None if self.hardest_safe_step() => return,
+                None => self.plain_hold_braking().0,
+            },
         };
         if let Some(phase) = brake.phases.iter_mut().find(|p| p.0 > 0.0) {
             // No sliver of a phase is left for a step of its own.
@@ -45,13 +57,53 @@ impl Planner {
         }
     }
 
+    /// The hold's braking: [`Planner::plain_hold_braking`], unless that crosses a ceiling
+    /// too fast with no landing on it, or lands on a lower ceiling from which no step is
+    /// safe (ceilings that fall faster than a braking from zero acceleration follows);
+    /// `None` then.
+    fn hold_braking(&self) -> Option<HoldBrake> {
+        let (hold, lands_fully) = self.plain_hold_braking();
+        let arrives_safe = hold.lands.is_none_or(|l| {
+            l.speed == 0.0 || self.arrival_at_is_safe(l.at, l.speed, self.m.period_s)
+        });
+        (lands_fully && arrives_safe).then_some(hold)
+    }
+
+    /// One period at the lowest safe jerk (the plan's own steps are safe from here); false
+    /// when no jerk is safe.
+    fn hardest_safe_step(&mut self) -> bool {
+        let h = self.m.period_s;
+        let JerkRange { lo, hi } = self.jerk_range(h);
+        let floor = Budget::from(self.win.min_budget());
+        let lowest = if self.check(lo, h, floor) == Verdict::Safe {
+            lo
+        } else {
+            let top = self.check(hi, h, floor);
+            let Some(found) = self.highest_safe(lo, hi, top, h, floor) else {
+                return false;
+            };
+            let unsafe_at = |j: f64| self.check(j, h, floor) != Verdict::Safe;
+            bisect(
+                lo,
+                found.jerk,
+                Until::Steps(HARDEST_STEP_HALVINGS),
+                unsafe_at,
+            )
+            .1
+        };
+        self.stats.steps += 1;
+        self.advance(lowest, h, false);
+        true
+    }
+
     /// The shortest braking to rest from the current state within the budgets of the
     /// intervals it crosses (the axis limits where they are infinite), or of the whole window
     /// should that not settle. When it would cross a ceiling too fast (an exact stop or a
     /// sharp corner: a point of ceiling 0; the end of the path; a junction cap, a curve), the
     /// braking that lands on the first such ceiling within the budgets up to it (the one the
-    /// planner was following or would have followed), with where it lands.
-    fn hold_braking(&self) -> HoldBrake {
+    /// planner was following or would have followed), with where it lands; false with it when
+    /// there is no such landing.
+    fn plain_hold_braking(&self) -> (HoldBrake, bool) {
         let axis_min = |x: &[f64; 6]| {
             x.iter()
                 .copied()
@@ -125,7 +177,7 @@ impl Planner {
             });
         }
         let Some(arrival) = hit else {
-            return HoldBrake { brake, lands: None };
+            return (HoldBrake { brake, lands: None }, true);
         };
         let lands = landing(
             v,
@@ -136,11 +188,14 @@ impl Planner {
             budget.jerk,
         );
         match lands {
-            Some(l) => HoldBrake {
-                brake: l,
-                lands: Some(arrival),
-            },
-            None => HoldBrake { brake, lands: None },
+            Some(l) => (
+                HoldBrake {
+                    brake: l,
+                    lands: Some(arrival),
+                },
+                true,
+            ),
+            None => (HoldBrake { brake, lands: None }, false),
         }
     }
 }
