@@ -304,13 +304,18 @@ fn overridden(at_s: f64, factor: f64) -> TimedControl {
     }
 }
 
+/// A hold at `at_s`.
+fn hold_at(at_s: f64) -> TimedControl {
+    TimedControl {
+        at_s,
+        control: Control::Hold,
+    }
+}
+
 /// A hold at `hold_s` and a resume at `resume_s`.
 fn held(hold_s: f64, resume_s: f64) -> [TimedControl; 2] {
     [
-        TimedControl {
-            at_s: hold_s,
-            control: Control::Hold,
-        },
+        hold_at(hold_s),
         TimedControl {
             at_s: resume_s,
             control: Control::Resume,
@@ -456,10 +461,7 @@ fn a_cruise_into_a_short_last_line_stops_at_its_end() {
 fn a_hold_before_falling_ceilings_keeps_the_jerk_limit() {
     assert_regression_passes(
         "hold_before_falling_ceilings_on_a_nurbs",
-        &[TimedControl {
-            at_s: 0.6721,
-            control: Control::Hold,
-        }],
+        &[hold_at(0.6721)],
     );
 }
 
@@ -546,8 +548,8 @@ fn a_resume_during_a_holds_braking_ends() {
 
 /// Seed 82587: an override cut, then a hold and a resume during its braking near the end of
 /// a BSPLINE; the motion crept up to the end, and the landing on it from 0.2 µm/s cruised at
-/// 1e-13 mm/s for 775 000 s: still not done after 60 s. A landing to rest from creep ends at rest, and a move from rest reaches the
-/// stop.
+/// 1e-13 mm/s for 775 000 s: still not done after 60 s. A landing to rest from creep ends at
+/// rest, and a move from rest reaches the stop.
 #[test]
 fn a_landing_to_rest_from_creep_ends() {
     let mut controls = vec![overridden(0.2231, 0.774)];

@@ -21,11 +21,13 @@ impl Planner {
     pub(super) fn brake_to_rest(&mut self) {
         let HoldBrake { mut brake, lands } = match self.hold_brake.take() {
             Some(b) => b,
-            None => match self.hold_braking() {
-                Some(b) => b,
-                None if self.hardest_safe_step() => return,
-                None => self.plain_hold_braking().0,
-            },
+            None => {
+                let (braking, meets_ceilings) = self.hold_braking();
+                if !meets_ceilings && self.hardest_safe_step() {
+                    return;
+                }
+                braking
+            }
         };
         if let Some(phase) = brake.phases.iter_mut().find(|p| p.0 > 0.0) {
             // No sliver of a phase is left for a step of its own.
@@ -55,18 +57,6 @@ impl Planner {
                 self.close_at_rest();
             }
         }
-    }
-
-    /// The hold's braking: [`Planner::plain_hold_braking`], unless that crosses a ceiling
-    /// too fast with no landing on it, or lands on a lower ceiling from which no step is
-    /// safe (ceilings that fall faster than a braking from zero acceleration follows);
-    /// `None` then.
-    fn hold_braking(&self) -> Option<HoldBrake> {
-        let (hold, lands_fully) = self.plain_hold_braking();
-        let arrives_safe = hold.lands.is_none_or(|l| {
-            l.speed == 0.0 || self.arrival_at_is_safe(l.at, l.speed, self.m.period_s)
-        });
-        (lands_fully && arrives_safe).then_some(hold)
     }
 
     /// One period at the lowest safe jerk (the plan's own steps are safe from here); false
@@ -101,9 +91,11 @@ impl Planner {
     /// should that not settle. When it would cross a ceiling too fast (an exact stop or a
     /// sharp corner: a point of ceiling 0; the end of the path; a junction cap, a curve), the
     /// braking that lands on the first such ceiling within the budgets up to it (the one the
-    /// planner was following or would have followed), with where it lands; false with it when
-    /// there is no such landing.
-    fn plain_hold_braking(&self) -> (HoldBrake, bool) {
+    /// planner was following or would have followed), with where it lands. With it, whether
+    /// it meets every ceiling on its way: false when there is no such landing, or when it
+    /// lands on a lower ceiling from which no step is safe (ceilings that fall faster than a
+    /// braking from zero acceleration follows).
+    fn hold_braking(&self) -> (HoldBrake, bool) {
         let axis_min = |x: &[f64; 6]| {
             x.iter()
                 .copied()
@@ -193,7 +185,8 @@ impl Planner {
                     brake: l,
                     lands: Some(arrival),
                 },
-                true,
+                arrival.speed == 0.0
+                    || self.arrival_at_is_safe(arrival.at, arrival.speed, self.m.period_s),
             ),
             None => (HoldBrake { brake, lands: None }, false),
         }
