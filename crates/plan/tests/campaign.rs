@@ -8,7 +8,7 @@
 //! [`ten_thousand_cases_keep_every_limit`] runs seeds `0..10_000` (about 85 s of CPU in the
 //! dev profile, 45 s on two idle cores); [`two_hundred_thousand_cases_keep_every_limit`]
 //! (ignored) seeds `0..200_000`, or the range in `CAMPAIGN_SEEDS=START..END`. Both skip exactly
-//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 9 fail, about
+//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 12 fail, about
 //! 0.01 %); [`known_failures_still_fail`] (ignored) runs those and says which pass now. A failure prints the seed, the machine and the program, and how to reproduce it:
 //!
 //! ```text
@@ -599,4 +599,17 @@ fn cornered_lines_keep_the_jerk_limit() {
 #[ignore = "fails: acceleration X 1.037 x under BRISK on an arc, a BSPLINE and lines"]
 fn brisk_curves_keep_the_acceleration_limit() {
     assert_regression_passes("brisk_arc_and_bspline_acceleration", &[]);
+}
+
+/// Seed 14324 (shrunk to lines alone: in mm, then in inch): an override to 0 and, 20 ms
+/// later, to 129.5 % while the motion brakes on the first inch line: jerk X 488 x at
+/// t = 0.1235 s. The full seed passed while its arcs kept shares of the floors; the shrunk
+/// case has no arc and fails either way.
+#[test]
+#[ignore = "fails: jerk X 488 x the limit after an override to 0 and a raise on inch lines"]
+fn an_override_to_zero_then_a_raise_on_inch_lines_keeps_the_limits() {
+    assert_regression_passes(
+        "override_zero_then_raise_on_inch_lines",
+        &[overridden(0.1018, 0.0), overridden(0.1219, 1.295)],
+    );
 }

@@ -14,7 +14,9 @@
 //!   `3 |K_i| c s̈ + |K'_i| c³ ≤ (1 − ρ) J_i` at the interval's budget speed `c`;
 //! - the tangential jerk limit is what is left: `|T_i| s⃛ ≤ J_i − |K'_i| c³ − 3 |K_i| c s̈`;
 //! - where that leaves the jerk too little, the acceleration limit is held down for it, and
-//!   only where no split keeps both shares is the ceiling lowered (the `share` module).
+//!   only where no split keeps both shares is the ceiling lowered (the `share` module);
+//! - on an arc, the budget speed and split are instead the ones that run the arc fastest from
+//!   rest to rest at its feed (the `guide` module).
 //!
 //! Near a curvature step (a knot inside a curve, or a junction with the segment before or
 //! after it), the acceleration step takes up to [`CURVATURE_STEP_SHARE`] of the sampled jerk,
@@ -31,11 +33,13 @@ use crate::path::Segment;
 use alloc::vec::Vec;
 use contour_gcode::command::{Dynamics, Feed};
 use contour_geom::Derivs;
+use guide::{Choice, arc_guide};
 pub use share::MIN_SHARE;
 use share::Shares;
 pub use steps::{CURVATURE_STEP_SHARE, JunctionStep, curvature_step_cap};
 use steps::{StepZone, step_zone, zone_half_width_mm};
 
+mod guide;
 mod share;
 mod steps;
 
@@ -301,6 +305,12 @@ pub fn segment_intervals(
     }
     breaks.sort_by(f64::total_cmp);
     breaks.dedup();
+    let is_arc = matches!(seg.curve.geometry(), contour_geom::Geometry::Arc(_));
+    let choice = if is_arc && seg.modes.soft {
+        arc_guide(seg, len, feed, rapid, (&vel, &acc, &jerk), m)
+    } else {
+        Choice::Floors
+    };
     let mut knot = knots.iter().peekable();
     let mut prev = seg.curve.derivs_at_s(0.0);
     let mut tail_index = None;
@@ -375,6 +385,8 @@ pub fn segment_intervals(
                 &kept,
                 seg.modes.soft,
                 m,
+                len,
+                choice,
             )?);
         }
     }
@@ -382,6 +394,43 @@ pub fn segment_intervals(
         index: tail_index.unwrap_or(out.len()),
         exit_zone: exit.is_some(),
     })
+}
+
+/// The ceiling (mm/s) that the axis limits and the chord tolerance leave on a stretch with
+/// maxima `mx`, before any share is kept for speed changes.
+fn geometric_ceiling(
+    mx: &Maxima,
+    vel: &[f64; 6],
+    acc: &[f64; 6],
+    jerk: &[f64; 6],
+    soft: bool,
+    m: &MachineLimits,
+) -> Result<f64, LimitError> {
+    let mut c = f64::INFINITY;
+    for i in 0..6 {
+        let moves = mx.t[i] > 1e-12 || mx.k[i] > 1e-12 || mx.k3[i] > 1e-12;
+        if !moves {
+            continue;
+        }
+        if !(vel[i] > 0.0 && acc[i] > 0.0 && jerk[i] > 0.0) {
+            return Err(LimitError::MissingAxis);
+        }
+        if mx.t[i] > 1e-12 {
+            c = c.min(vel[i] / mx.t[i]);
+        }
+        if mx.k[i] > 0.0 {
+            c = c.min(libm::sqrt(acc[i] * (1.0 - RESERVE * mx.t[i]) / mx.k[i]));
+        }
+        if soft && mx.k3[i] > 0.0 {
+            c = c.min(libm::cbrt(jerk[i] * (1.0 - 2.0 * RESERVE) / mx.k3[i]));
+        }
+    }
+    let rho = if mx.kappa > 0.0 { 1.0 / mx.kappa } else { 0.0 };
+    if mx.kappa > 0.0 && m.chord_mm > 0.0 && rho > m.chord_mm {
+        let half = libm::sqrt((2.0 * rho * m.chord_mm - m.chord_mm * m.chord_mm).max(0.0));
+        c = c.min(2.0 * half / m.period_s);
+    }
+    Ok(c)
 }
 
 /// Angle between unit vectors `a` and `b`, radians.
@@ -416,31 +465,10 @@ fn interval(
     jerk: &[f64; 6],
     soft: bool,
     m: &MachineLimits,
+    len_mm: f64,
+    choice: Choice,
 ) -> Result<Interval, LimitError> {
-    let mut c = f64::INFINITY;
-    for i in 0..6 {
-        let moves = mx.t[i] > 1e-12 || mx.k[i] > 1e-12 || mx.k3[i] > 1e-12;
-        if !moves {
-            continue;
-        }
-        if !(vel[i] > 0.0 && acc[i] > 0.0 && jerk[i] > 0.0) {
-            return Err(LimitError::MissingAxis);
-        }
-        if mx.t[i] > 1e-12 {
-            c = c.min(vel[i] / mx.t[i]);
-        }
-        if mx.k[i] > 0.0 {
-            c = c.min(libm::sqrt(acc[i] * (1.0 - RESERVE * mx.t[i]) / mx.k[i]));
-        }
-        if soft && mx.k3[i] > 0.0 {
-            c = c.min(libm::cbrt(jerk[i] * (1.0 - 2.0 * RESERVE) / mx.k3[i]));
-        }
-    }
-    let rho = if mx.kappa > 0.0 { 1.0 / mx.kappa } else { 0.0 };
-    if mx.kappa > 0.0 && m.chord_mm > 0.0 && rho > m.chord_mm {
-        let half = libm::sqrt((2.0 * rho * m.chord_mm - m.chord_mm * m.chord_mm).max(0.0));
-        c = c.min(2.0 * half / m.period_s);
-    }
+    let mut c = geometric_ceiling(mx, vel, acc, jerk, soft, m)?;
     let top = if rapid { c } else { c.min(feed * MAX_OVERRIDE) };
     let shares = Shares {
         mx,
@@ -448,8 +476,13 @@ fn interval(
         jerk,
         soft,
         period_s: m.period_s,
+        feed_mm_s: if rapid { f64::INFINITY } else { feed },
+        stretch_mm: len_mm,
     };
-    let (budget, b) = shares.at_most(top);
+    let (budget, b) = match choice {
+        Choice::Floors => shares.at_most(top),
+        Choice::Guided { speed_mm_s, most } => shares.guided(top, speed_mm_s, &most),
+    };
     c = c.min(budget);
     let (a, j) = (b.accel_mm_s2, b.jerk_mm_s3);
     let usable = |x: f64| x.is_finite() && x > 0.0;

@@ -7,12 +7,27 @@
 //! as long as `s̈` keeps [`MIN_SHARE`] of its own floor; only where no such split exists is the
 //! ceiling lowered. The floors are the interval's budgets at rest: what its tangent leaves
 //! of the axis limits with no curvature terms (`min_i A_i/|T_i|`, and the jerk alike).
+//!
+//! [`Shares::fastest`] chooses by time instead: the budget speed and split with which a
+//! rest-to-rest run over the stretch at the feed takes least (closed-form S-curve), searched
+//! over speeds down to a quarter of the top and, at each, over the acceleration.
 
 use super::{Maxima, RESERVE};
+use crate::scurve::{Kinematics, rest_to_rest};
 
 /// Smallest share of the acceleration and jerk floors an interval keeps for speed changes;
 /// tighter curves get a lower ceiling instead.
 pub const MIN_SHARE: f64 = 0.25;
+
+/// Smallest share of the floors [`Shares::fastest`] keeps: budgets far below those leave a
+/// braking so long that the motion near them must slow down for it well before.
+const FASTEST_MIN_SHARE: f64 = 0.1;
+/// Budget speeds [`Shares::fastest`] scans, less one.
+const SPEED_STEPS: usize = 12;
+/// Golden-section steps of [`Shares::fastest`] after its scan.
+const GOLDEN_STEPS: usize = 8;
+/// Fractions `2^(−k/2)` of the largest acceleration [`Shares::fastest`] tries at each speed.
+const SPLIT_FRACTIONS: usize = 9;
 
 /// Tangential acceleration (mm/s²) and jerk (mm/s³) limits of an interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,6 +50,10 @@ pub(super) struct Shares<'a> {
     pub(super) soft: bool,
     /// Interpolation period, s.
     pub(super) period_s: f64,
+    /// Programmed feed, mm/s (infinite for rapids).
+    pub(super) feed_mm_s: f64,
+    /// Length of the stretch the budgets serve (the segment's), mm.
+    pub(super) stretch_mm: f64,
 }
 
 impl Shares<'_> {
@@ -115,6 +134,137 @@ impl Shares<'_> {
             accel_mm_s2: a,
             jerk_mm_s3: j,
         })
+    }
+
+    /// Time (s) to run the stretch from rest to rest at the feed, with ceiling `c` (mm/s)
+    /// and budgets `b`.
+    pub(super) fn run_time(&self, c: f64, b: &Budgets) -> f64 {
+        let v = c.min(self.feed_mm_s);
+        if !(v > 0.0 && b.accel_mm_s2 > 0.0 && b.jerk_mm_s3 > 0.0) {
+            return f64::INFINITY;
+        }
+        let k = Kinematics {
+            v_max: v,
+            a_max: b.accel_mm_s2,
+            j_max: b.jerk_mm_s3,
+        };
+        rest_to_rest(self.stretch_mm, &k).duration()
+    }
+
+    /// The split at speed `c` (mm/s) that runs the stretch fastest, and its time (s), among
+    /// those that keep at least `least`: the largest acceleration, fractions of it, and per
+    /// axis the acceleration `a` that makes `v/a + a/j(a)` least with the jerk
+    /// `j(a) = J0 − βa` that axis leaves.
+    fn fastest_split(&self, c: f64, least: &Budgets) -> (f64, Budgets) {
+        let top_a = self.accel(c);
+        let mut best = (
+            f64::INFINITY,
+            Budgets {
+                accel_mm_s2: 0.0,
+                jerk_mm_s3: 0.0,
+            },
+        );
+        if top_a.is_nan() || top_a <= 0.0 {
+            return best;
+        }
+        let v = c.min(self.feed_mm_s);
+        let mx = self.mx;
+        let per_axis = (0..6).filter(|&i| mx.t[i] > 1e-12).map(|i| {
+            let j0 = (self.jerk[i] - mx.k3[i] * c * c * c) / mx.t[i];
+            let beta = 3.0 * mx.k[i] * c / mx.t[i];
+            j0 / (beta + libm::sqrt(j0.max(0.0) / v))
+        });
+        let fractions = (0..SPLIT_FRACTIONS).map(|k| top_a * libm::exp2(-0.5 * k as f64));
+        for a in fractions.chain(per_axis) {
+            if !(a >= least.accel_mm_s2 && a <= top_a) {
+                continue;
+            }
+            let b = Budgets {
+                accel_mm_s2: a,
+                jerk_mm_s3: self.jerk_left(c, a),
+            };
+            if b.jerk_mm_s3 < least.jerk_mm_s3 {
+                continue;
+            }
+            let t = self.run_time(c, &b);
+            if t < best.0 {
+                best = (t, b);
+            }
+        }
+        best
+    }
+
+    /// The budget speed (mm/s, at most `top`) and budgets that run the stretch fastest from
+    /// rest to rest, down to a quarter of `top`: a scan, then a golden-section search in the
+    /// best bracket.
+    pub(super) fn fastest(&self, top: f64) -> (f64, Budgets) {
+        if !self.soft {
+            return self.at_most(top);
+        }
+        let floors = self.floors();
+        let least = Budgets {
+            accel_mm_s2: FASTEST_MIN_SHARE * floors.accel_mm_s2,
+            jerk_mm_s3: FASTEST_MIN_SHARE * floors.jerk_mm_s3,
+        };
+        let speed = |k: usize| top * (1.0 - 0.75 * k as f64 / SPEED_STEPS as f64);
+        let mut best = (f64::INFINITY, top, self.floors());
+        let mut best_k = 0;
+        for k in 0..=SPEED_STEPS {
+            let (t, b) = self.fastest_split(speed(k), &least);
+            if t < best.0 {
+                best = (t, speed(k), b);
+                best_k = k;
+            }
+        }
+        if !best.0.is_finite() {
+            return self.at_most(top);
+        }
+        // Golden-section search between the neighbours of the best speed scanned.
+        let (mut lo, mut hi) = (
+            speed((best_k + 1).min(SPEED_STEPS)),
+            speed(best_k.saturating_sub(1)),
+        );
+        let r = 0.5 * (libm::sqrt(5.0) - 1.0);
+        let at = |c: f64, best: &mut (f64, f64, Budgets)| {
+            let (t, b) = self.fastest_split(c, &least);
+            if t < best.0 {
+                *best = (t, c, b);
+            }
+            t
+        };
+        let (mut x1, mut x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
+        let (mut f1, mut f2) = (at(x1, &mut best), at(x2, &mut best));
+        for _ in 0..GOLDEN_STEPS {
+            if f1 < f2 {
+                hi = x2;
+                (x2, f2) = (x1, f1);
+                x1 = hi - r * (hi - lo);
+                f1 = at(x1, &mut best);
+            } else {
+                lo = x1;
+                (x1, f1) = (x2, f2);
+                x2 = lo + r * (hi - lo);
+                f2 = at(x2, &mut best);
+            }
+        }
+        (best.1, best.2)
+    }
+
+    /// The budget speed `min(top, speed)` (mm/s) with at most the budgets `most` there;
+    /// [`Shares::at_most`] if that leaves none.
+    pub(super) fn guided(&self, top: f64, speed: f64, most: &Budgets) -> (f64, Budgets) {
+        let c = top.min(speed);
+        let a = most.accel_mm_s2.min(self.accel(c));
+        let j = self.jerk_left(c, a);
+        if a > 0.0 && j > 0.0 {
+            let b = Budgets {
+                accel_mm_s2: a,
+                jerk_mm_s3: j,
+            };
+            (c, b)
+        } else {
+            self.at_most(top)
+        }
     }
 
     /// The budget speed (mm/s, at most `top`) and its budgets: `top` if a split keeps both
