@@ -34,6 +34,30 @@ const USAGE: &str = "usage: contour-samples dense OUT.ngc [--blocks N]\n\
   smooth    one smooth rest-to-rest path of a family and seed (default 1) on a random machine,\n\
   \x20         written as campaign writes; measure it with contour plan --optimum";
 
+/// Why a command failed: its arguments (the usage follows the message) or writing a file.
+enum Fault {
+    Usage(String),
+    Io(String),
+}
+
+impl From<String> for Fault {
+    fn from(message: String) -> Fault {
+        Fault::Usage(message)
+    }
+}
+
+impl From<&str> for Fault {
+    fn from(message: &str) -> Fault {
+        Fault::Usage(message.to_owned())
+    }
+}
+
+/// Prints a line of the report on stdout; a reader that has gone (`| head`) does not fail
+/// the command, whose files are written by then.
+fn say(line: std::fmt::Arguments<'_>) {
+    let _ = writeln!(std::io::stdout(), "{line}");
+}
+
 /// Options and the output path after the command word.
 struct Args<'a> {
     rest: std::slice::Iter<'a, String>,
@@ -82,32 +106,36 @@ impl<'a> Args<'a> {
 fn write_file<T>(
     path: &Path,
     write: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<T>,
-) -> Result<T, String> {
+) -> Result<T, Fault> {
+    let io = |at: &Path, e: std::io::Error| Fault::Io(format!("{}: {e}", at.display()));
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     }
-    let file = File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let file = File::create(path).map_err(|e| io(path, e))?;
     let mut w = BufWriter::new(file);
     write(&mut w)
         .and_then(|n| w.flush().map(|()| n))
-        .map_err(|e| format!("{}: {e}", path.display()))
+        .map_err(|e| io(path, e))
 }
 
-fn dense(mut args: Args<'_>) -> Result<(), String> {
+fn dense(mut args: Args<'_>) -> Result<(), Fault> {
     let mut blocks = contour_samples::DEFAULT_DENSE_BLOCKS;
     while let Some((name, inline)) = args.next_option()? {
         match name {
             "blocks" => blocks = args.parse(name, inline)?,
-            _ => return Err(format!("unknown option '--{name}'")),
+            _ => return Err(Fault::Usage(format!("unknown option '--{name}'"))),
         }
     }
     let path = args.out.ok_or("missing output file OUT.ngc")?;
     let bytes = write_file(&path, |w| contour_samples::dense_finishing(w, blocks))?;
-    println!("wrote {}: {blocks} blocks, {bytes} bytes", path.display());
+    say(format_args!(
+        "wrote {}: {blocks} blocks, {bytes} bytes",
+        path.display()
+    ));
     Ok(())
 }
 
-fn cam(mut args: Args<'_>) -> Result<(), String> {
+fn cam(mut args: Args<'_>) -> Result<(), Fault> {
     let mut family = None;
     let mut spec = CamSpec::new(Family::Raster, 1);
     while let Some((name, inline)) = args.next_option()? {
@@ -133,18 +161,18 @@ fn cam(mut args: Args<'_>) -> Result<(), String> {
             "feed" => spec.feed_mm_per_min = args.parse(name, inline)?,
             "blocks" => spec.blocks_hint = args.parse(name, inline)?,
             "exact" | "inch" if inline.is_some() => {
-                return Err(format!("--{name} takes no value"));
+                return Err(Fault::Usage(format!("--{name} takes no value")));
             }
             "exact" => spec.rounded = false,
             "inch" => spec.inch = true,
-            _ => return Err(format!("unknown option '--{name}'")),
+            _ => return Err(Fault::Usage(format!("unknown option '--{name}'"))),
         }
     }
     spec.family = family.ok_or("missing --family")?;
     spec.validate()?;
     let path = args.out.ok_or("missing output file OUT.ngc")?;
     let s = write_file(&path, |w| cam::write_cam(&spec, w))?;
-    println!(
+    say(format_args!(
         "wrote {}: {} lines, {} feed blocks, {:.1} mm path, segments {:.4}-{:.4} mm, {} bytes",
         path.display(),
         s.lines,
@@ -153,18 +181,18 @@ fn cam(mut args: Args<'_>) -> Result<(), String> {
         s.min_segment_mm,
         s.max_segment_mm,
         s.bytes
-    );
+    ));
     Ok(())
 }
 
-fn campaign(mut args: Args<'_>) -> Result<(), String> {
+fn campaign(mut args: Args<'_>) -> Result<(), Fault> {
     let mut seed = 1u64;
     let mut machine = None;
     while let Some((name, inline)) = args.next_option()? {
         match name {
             "seed" => seed = args.parse(name, inline)?,
             "machine" => machine = Some(PathBuf::from(args.value(name, inline)?)),
-            _ => return Err(format!("unknown option '--{name}'")),
+            _ => return Err(Fault::Usage(format!("unknown option '--{name}'"))),
         }
     }
     let (path, machine) = outputs(args.out, machine)?;
@@ -173,22 +201,22 @@ fn campaign(mut args: Args<'_>) -> Result<(), String> {
     write_file(&machine, |w| {
         w.write_all(c.machine.to_toml_string().as_bytes())
     })?;
-    println!(
+    say(format_args!(
         "wrote {} ({}, {} code lines, about {:.3} s of motion) and its machine {}",
         path.display(),
         c.dialect.name(),
         c.code_lines,
         c.estimate_s,
         machine.display()
-    );
+    ));
     for control in &c.controls {
-        println!("  the campaign test applies: {control}");
+        say(format_args!("  the campaign test applies: {control}"));
     }
-    println!(
+    say(format_args!(
         "check: contour simulate --verify --machine {} {}",
         machine.display(),
         path.display()
-    );
+    ));
     Ok(())
 }
 
@@ -202,7 +230,7 @@ fn outputs(out: Option<PathBuf>, machine: Option<PathBuf>) -> Result<(PathBuf, P
     Ok((path, machine))
 }
 
-fn smooth(mut args: Args<'_>) -> Result<(), String> {
+fn smooth(mut args: Args<'_>) -> Result<(), Fault> {
     let (mut seed, mut family, mut machine) = (1u64, None, None);
     while let Some((name, inline)) = args.next_option()? {
         match name {
@@ -214,7 +242,7 @@ fn smooth(mut args: Args<'_>) -> Result<(), String> {
                 })?);
             }
             "machine" => machine = Some(PathBuf::from(args.value(name, inline)?)),
-            _ => return Err(format!("unknown option '--{name}'")),
+            _ => return Err(Fault::Usage(format!("unknown option '--{name}'"))),
         }
     }
     let family = family.ok_or("missing --family")?;
@@ -224,22 +252,22 @@ fn smooth(mut args: Args<'_>) -> Result<(), String> {
     write_file(&machine, |w| {
         w.write_all(c.machine.to_toml_string().as_bytes())
     })?;
-    println!(
+    say(format_args!(
         "wrote {} ({}: {}) and its machine {}",
         path.display(),
         c.dialect.name(),
         c.description,
         machine.display()
-    );
-    println!(
+    ));
+    say(format_args!(
         "measure: contour plan --optimum --machine {} {}",
         machine.display(),
         path.display()
-    );
+    ));
     Ok(())
 }
 
-fn run(args: &[String]) -> Result<(), String> {
+fn run(args: &[String]) -> Result<(), Fault> {
     let mut rest = args.iter();
     let command = rest.next().map(String::as_str);
     let args = Args { rest, out: None };
@@ -249,11 +277,11 @@ fn run(args: &[String]) -> Result<(), String> {
         Some("campaign") => campaign(args),
         Some("smooth") => smooth(args),
         Some("-h" | "--help") => {
-            println!("{USAGE}");
+            say(format_args!("{USAGE}"));
             Ok(())
         }
-        Some(other) => Err(format!("unknown command '{other}'")),
-        None => Err(String::from("missing command")),
+        Some(other) => Err(Fault::Usage(format!("unknown command '{other}'"))),
+        None => Err(Fault::Usage(String::from("missing command"))),
     }
 }
 
@@ -261,9 +289,13 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
+        Err(Fault::Usage(e)) => {
             eprintln!("contour-samples: {e}\n{USAGE}");
             ExitCode::from(2)
+        }
+        Err(Fault::Io(e)) => {
+            eprintln!("contour-samples: {e}");
+            ExitCode::from(1)
         }
     }
 }
