@@ -3,7 +3,8 @@
 //!
 //! Most curves keep shares of the floors ([`Shares::at_most`]): the motion passes them at
 //! speed, and the budgets serve the speed changes around them. An arc's curvature is the same
-//! all along it, and the budget speed that runs it fastest is found once for the whole arc
+//! all along it; where it binds below the feed at the highest override, the budget speed
+//! that runs the arc fastest is found once for the whole arc
 //! ([`Shares::fastest`]: the least time from rest to rest over its length at the feed, with
 //! the budgets each speed leaves), where that is faster than the kept shares; each interval
 //! then takes that speed and those budgets, or less where its own maxima leave less
@@ -32,8 +33,9 @@ pub(super) enum Choice {
     },
 }
 
-/// The [`Choice::Guided`] of an arc, [`Shares::fastest`] over its maxima sampled at
-/// [`GUIDE_SAMPLES`] points, where it runs the arc faster than the kept shares do.
+/// The [`Choice::Guided`] of an arc whose curvature binds below the highest override's feed,
+/// [`Shares::fastest`] over its maxima sampled at [`GUIDE_SAMPLES`] points, where it runs the
+/// arc faster than the kept shares do.
 pub(super) fn arc_guide(
     seg: &Segment,
     len: f64,
@@ -51,6 +53,10 @@ pub(super) fn arc_guide(
         return Choice::Floors;
     };
     let feed_mm_s = if rapid { f64::INFINITY } else { feed };
+    if feed_mm_s * MAX_OVERRIDE <= c {
+        // The feed binds at every override: the ceiling keeps the override's headroom.
+        return Choice::Floors;
+    }
     let shares = Shares {
         mx: &mx,
         acc,
