@@ -45,7 +45,8 @@
 //!   [`a_degree_4_nurbs_with_a_double_knot_keeps_the_jerk_limit`],
 //!   [`a_g5_2_of_degree_2_keeps_the_jerk_limit`],
 //!   [`a_bspline_after_an_exact_stop_keeps_the_jerk_limit`]) and on lines
-//!   ([`cornered_lines_keep_the_jerk_limit`], [`an_override_on_short_lines_keeps_the_jerk_limit`]);
+//!   ([`cornered_lines_keep_the_jerk_limit`], [`an_override_on_short_lines_keeps_the_jerk_limit`],
+//!   [`an_override_to_zero_then_a_raise_on_inch_lines_keeps_the_limits`]);
 //! - acceleration over the limit under BRISK ([`brisk_curves_keep_the_acceleration_limit`]);
 //! - a plan that never ends after a resume ([`a_resume_during_a_holds_braking_ends`],
 //!   [`a_landing_to_rest_from_creep_ends`]).
