@@ -91,8 +91,15 @@ fn cases() -> impl Strategy<Value = Case> {
         })
 }
 
+/// `x` in G-code, a decimal that reads back as `x` exactly: the shortest one, or below 1e-4
+/// (where `{:?}` writes an exponent, which G-code does not allow) 40 places.
 fn num(x: f64) -> String {
-    format!("{x:?}")
+    let short = format!("{x:?}");
+    if !short.contains('e') {
+        return short;
+    }
+    let fixed = format!("{x:.40}");
+    String::from(fixed.trim_end_matches('0'))
 }
 
 /// The program of `case` and the start point; `None` when the polygon is too thin.
