@@ -207,7 +207,7 @@ impl Shares<'_> {
             jerk_mm_s3: FASTEST_MIN_SHARE * floors.jerk_mm_s3,
         };
         let speed = |k: usize| top * (1.0 - 0.75 * k as f64 / SPEED_STEPS as f64);
-        let mut best = (f64::INFINITY, top, self.floors());
+        let mut best = (f64::INFINITY, top, floors);
         let mut best_k = 0;
         for k in 0..=SPEED_STEPS {
             let (t, b) = self.fastest_split(speed(k), &least);
