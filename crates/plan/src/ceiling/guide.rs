@@ -11,7 +11,7 @@
 //! ([`Shares::guided`]), so that the budgets do not vary along the arc. Any choice is safe:
 //! the budgets hold at the budget speed and below it.
 
-use super::share::Budgets;
+use super::share::{Budgets, Run};
 use super::{MAX_OVERRIDE, MachineLimits, Maxima, Shares, geometric_ceiling};
 use crate::path::Segment;
 
@@ -57,19 +57,21 @@ pub(super) fn arc_guide(
         // The feed binds at every override: the ceiling keeps the override's headroom.
         return Choice::Floors;
     }
+    // Below, the curvature binds: `c` is the arc's top speed.
     let shares = Shares {
         mx: &mx,
         acc,
         jerk,
         soft: true,
         period_s: m.period_s,
+    };
+    let run = Run {
         feed_mm_s,
         stretch_mm: len,
     };
-    let top = c.min(feed_mm_s * MAX_OVERRIDE);
-    let (speed_mm_s, most) = shares.fastest(top);
-    let (kept_speed, kept) = shares.at_most(top);
-    if shares.run_time(speed_mm_s, &most) < shares.run_time(kept_speed, &kept) {
+    let (speed_mm_s, most) = shares.fastest(&run, c);
+    let (kept_speed, kept) = shares.at_most(c);
+    if run.time(speed_mm_s, &most) < run.time(kept_speed, &kept) {
         Choice::Guided { speed_mm_s, most }
     } else {
         Choice::Floors

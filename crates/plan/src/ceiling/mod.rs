@@ -385,7 +385,6 @@ pub fn segment_intervals(
                 &kept,
                 seg.modes.soft,
                 m,
-                len,
                 choice,
             )?);
         }
@@ -465,7 +464,6 @@ fn interval(
     jerk: &[f64; 6],
     soft: bool,
     m: &MachineLimits,
-    len_mm: f64,
     choice: Choice,
 ) -> Result<Interval, LimitError> {
     let mut c = geometric_ceiling(mx, vel, acc, jerk, soft, m)?;
@@ -476,8 +474,6 @@ fn interval(
         jerk,
         soft,
         period_s: m.period_s,
-        feed_mm_s: if rapid { f64::INFINITY } else { feed },
-        stretch_mm: len_mm,
     };
     let (budget, b) = match choice {
         Choice::Floors => shares.at_most(top),

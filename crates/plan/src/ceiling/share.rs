@@ -9,7 +9,7 @@
 //! of the axis limits with no curvature terms (`min_i A_i/|T_i|`, and the jerk alike).
 //!
 //! [`Shares::fastest`] chooses by time instead: the budget speed and split with which a
-//! rest-to-rest run over the stretch at the feed takes least (closed-form S-curve), searched
+//! rest-to-rest [`Run`] over a stretch at a feed takes least (closed-form S-curve), searched
 //! over speeds down to a quarter of the top and, at each, over the acceleration.
 
 use super::{Maxima, RESERVE};
@@ -50,10 +50,31 @@ pub(super) struct Shares<'a> {
     pub(super) soft: bool,
     /// Interpolation period, s.
     pub(super) period_s: f64,
+}
+
+/// The run [`Shares::fastest`] times: a stretch from rest to rest at a feed.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Run {
     /// Programmed feed, mm/s (infinite for rapids).
     pub(super) feed_mm_s: f64,
-    /// Length of the stretch the budgets serve (the segment's), mm.
+    /// Length of the stretch, mm.
     pub(super) stretch_mm: f64,
+}
+
+impl Run {
+    /// Time (s) of the run with ceiling `c` (mm/s) and budgets `b`.
+    pub(super) fn time(&self, c: f64, b: &Budgets) -> f64 {
+        let v = c.min(self.feed_mm_s);
+        if !(v > 0.0 && b.accel_mm_s2 > 0.0 && b.jerk_mm_s3 > 0.0) {
+            return f64::INFINITY;
+        }
+        let k = Kinematics {
+            v_max: v,
+            a_max: b.accel_mm_s2,
+            j_max: b.jerk_mm_s3,
+        };
+        rest_to_rest(self.stretch_mm, &k).duration()
+    }
 }
 
 impl Shares<'_> {
@@ -136,26 +157,11 @@ impl Shares<'_> {
         })
     }
 
-    /// Time (s) to run the stretch from rest to rest at the feed, with ceiling `c` (mm/s)
-    /// and budgets `b`.
-    pub(super) fn run_time(&self, c: f64, b: &Budgets) -> f64 {
-        let v = c.min(self.feed_mm_s);
-        if !(v > 0.0 && b.accel_mm_s2 > 0.0 && b.jerk_mm_s3 > 0.0) {
-            return f64::INFINITY;
-        }
-        let k = Kinematics {
-            v_max: v,
-            a_max: b.accel_mm_s2,
-            j_max: b.jerk_mm_s3,
-        };
-        rest_to_rest(self.stretch_mm, &k).duration()
-    }
-
-    /// The split at speed `c` (mm/s) that runs the stretch fastest, and its time (s), among
+    /// The split at speed `c` (mm/s) with which `run` takes least, and its time (s), among
     /// those that keep at least `least`: the largest acceleration, fractions of it, and per
     /// axis the acceleration `a` that makes `v/a + a/j(a)` least with the jerk
     /// `j(a) = J0 − βa` that axis leaves.
-    fn fastest_split(&self, c: f64, least: &Budgets) -> (f64, Budgets) {
+    fn fastest_split(&self, run: &Run, c: f64, least: &Budgets) -> (f64, Budgets) {
         let top_a = self.accel(c);
         let mut best = (
             f64::INFINITY,
@@ -167,7 +173,7 @@ impl Shares<'_> {
         if top_a.is_nan() || top_a <= 0.0 {
             return best;
         }
-        let v = c.min(self.feed_mm_s);
+        let v = c.min(run.feed_mm_s);
         let mx = self.mx;
         let per_axis = (0..6).filter(|&i| mx.t[i] > 1e-12).map(|i| {
             let j0 = (self.jerk[i] - mx.k3[i] * c * c * c) / mx.t[i];
@@ -186,7 +192,7 @@ impl Shares<'_> {
             if b.jerk_mm_s3 < least.jerk_mm_s3 {
                 continue;
             }
-            let t = self.run_time(c, &b);
+            let t = run.time(c, &b);
             if t < best.0 {
                 best = (t, b);
             }
@@ -194,13 +200,10 @@ impl Shares<'_> {
         best
     }
 
-    /// The budget speed (mm/s, at most `top`) and budgets that run the stretch fastest from
-    /// rest to rest, down to a quarter of `top`: a scan, then a golden-section search in the
-    /// best bracket.
-    pub(super) fn fastest(&self, top: f64) -> (f64, Budgets) {
-        if !self.soft {
-            return self.at_most(top);
-        }
+    /// The budget speed (mm/s, at most `top`) and budgets with which `run` takes least, down
+    /// to a quarter of `top` (under SOFT): a scan, then a golden-section search in the best
+    /// bracket.
+    pub(super) fn fastest(&self, run: &Run, top: f64) -> (f64, Budgets) {
         let floors = self.floors();
         let least = Budgets {
             accel_mm_s2: FASTEST_MIN_SHARE * floors.accel_mm_s2,
@@ -210,7 +213,7 @@ impl Shares<'_> {
         let mut best = (f64::INFINITY, top, floors);
         let mut best_k = 0;
         for k in 0..=SPEED_STEPS {
-            let (t, b) = self.fastest_split(speed(k), &least);
+            let (t, b) = self.fastest_split(run, speed(k), &least);
             if t < best.0 {
                 best = (t, speed(k), b);
                 best_k = k;
@@ -226,7 +229,7 @@ impl Shares<'_> {
         );
         let r = 0.5 * (libm::sqrt(5.0) - 1.0);
         let at = |c: f64, best: &mut (f64, f64, Budgets)| {
-            let (t, b) = self.fastest_split(c, &least);
+            let (t, b) = self.fastest_split(run, c, &least);
             if t < best.0 {
                 *best = (t, c, b);
             }
