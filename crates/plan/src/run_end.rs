@@ -18,8 +18,11 @@ use contour_geom::{AXES, Point};
 pub(crate) const CHORD_MM: f64 = 2.0;
 /// The stretch of vertices the curvature is first estimated on, mm.
 const FIRST_WINDOW_MM: f64 = 2.0;
-/// Shortest and longest stretch of vertices the tangent is fitted to, mm.
-const WINDOW_MM: [f64; 2] = [0.5, 4.0];
+/// Shortest and longest stretch of vertices the tangent is fitted to, mm. Where the curvature
+/// is low the window is the longest: the tangent's rounding noise falls with its length, and
+/// the spline, which leaves along the tangent with zero curvature, bends to the data within
+/// its first span by as much as the tangent is off.
+const WINDOW_MM: [f64; 2] = [0.5, 8.0];
 /// How far a circle of the estimated curvature may stray from the fitted polynomial over the
 /// window, mm: the window is as long as that allows.
 const MODEL_ERROR_MM: f64 = 0.0005;

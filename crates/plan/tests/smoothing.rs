@@ -10,7 +10,7 @@
 //! same bounds. (`contour plan` gives the same duration to the last bit, checked on a sample.)
 //!
 //! `cargo test -p contour-plan --test smoothing -- --nocapture` prints the figures;
-//! `CONTOUR_RIPPLE_SEEDS=N` runs the no-ripple rule on seeds 1 to N instead of 1 and 2.
+//! `CONTOUR_RIPPLE_SEEDS=N` runs the no-ripple rule on seeds 1 to N instead of 1 to 10.
 
 mod common;
 
@@ -476,10 +476,10 @@ fn assert_no_ripple(specs: &[CamSpec]) {
     );
 }
 
-/// Seeds of the no-ripple rule: 1 to `CONTOUR_RIPPLE_SEEDS` (2 unless set).
+/// Seeds of the no-ripple rule: 1 to `CONTOUR_RIPPLE_SEEDS` (10 unless set).
 fn ripple_seeds() -> u64 {
     let seeds = std::env::var("CONTOUR_RIPPLE_SEEDS").ok();
-    seeds.and_then(|s| s.parse().ok()).unwrap_or(2)
+    seeds.and_then(|s| s.parse().ok()).unwrap_or(10)
 }
 
 /// `families` × seeds 1 to `seeds` × mm and inch.
@@ -501,9 +501,10 @@ fn specs(families: &[Family], seeds: u64) -> Vec<CamSpec> {
 /// exact program's junctions turning more than 20°: the plunge and the retract, the raster's
 /// step-overs, the corners of the cornered family), where blends are no ripple.
 ///
-/// Held on every family, seeds 1 and 2, mm and inch (at most 0.074 × the peak). Seeds 1 to 30
-/// (`CONTOUR_RIPPLE_SEEDS=30`): 291 of 300 cases hold; in the 9 left, all in inch, the twins'
-/// fits get different knots.
+/// Held on every family, seeds 1 to 10, mm and inch (with a straight end's tangent fitted
+/// over at most 4 mm, constant-step seeds 3, 5 and 10 in inch fail it). Seeds 1 to 100
+/// (`CONTOUR_RIPPLE_SEEDS=100`): 977 of 1000 cases hold; of the 23 left, 22 are in inch,
+/// where the curvature's rise from zero after a straight end still changes with the rounding.
 #[test]
 fn the_smoothed_path_has_no_rounding_ripple() {
     assert_no_ripple(&specs(&Family::ALL, ripple_seeds()));
