@@ -7,8 +7,10 @@
 //! same point, tangent and curvature). The other control points minimise
 //! `Σ |C(t_i) − Q_i|² + Σ_k λ_k ∫ |C'''(t)|² dt` (the curvature rate, per span `k`): far
 //! fewer control points than vertices, so the rounding noise of the vertices averages out
-//! instead of entering the curvature; the small penalty keeps spans with few vertices well
-//! posed.
+//! instead of entering the curvature. The penalty's smoothing length is a share of the run's
+//! uniform span, the same on the halved end spans, which hold few points and otherwise
+//! followed the noise; where that cannot keep the band, the fit is made again with each
+//! span's own length.
 //!
 //! Deviation: on line `i` the spline point `C(t)` is paired with the line's point `L(t)`
 //! at the same parameter. `C − L` is `C`'s deviation from its own linear interpolant between
@@ -55,8 +57,20 @@ const POINTS_PER_SPAN_MIN: f64 = 1.0;
 /// those spans follow it within the band at the count the rest of the run needs, where
 /// whole ones made their error choose the count, and the rounding noise with it.
 const HALVED_ENDS_FROM: usize = 3;
-/// Smoothing length of the curvature-rate penalty, in lengths of its span.
-const PENALTY_SHARE: f64 = 0.5;
+/// Smoothing length of the curvature-rate penalty, in lengths of the span it is measured by
+/// ([`Smoothing`]).
+const PENALTY_SHARE: f64 = 0.7;
+
+/// Which span length sets the smoothing length of each span's curvature-rate penalty.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Smoothing {
+    /// The uniform span of the run, also for the halved end spans; a span halved for the band
+    /// keeps the smaller of its parent's length and its own. The end spans, which hold few
+    /// points, are smoothed as much as the rest and follow the rounding noise less.
+    RunWide,
+    /// Each span's own length: the fallback where the run-wide smoothing cannot keep the band.
+    OwnSpan,
+}
 
 /// How the spline starts.
 #[derive(Debug, Clone)]
@@ -135,6 +149,11 @@ impl Problem<'_> {
 /// when the band cannot be kept (too short a polyline, or spans would get shorter than
 /// `min_span_mm`, or a fixed start span leaves the band).
 pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
+    fit_smoothed(p, Smoothing::RunWide).or_else(|| fit_smoothed(p, Smoothing::OwnSpan))
+}
+
+/// [`fit`] with the penalty's smoothing length taken as `smoothing` says.
+fn fit_smoothed(p: &Problem<'_>, smoothing: Smoothing) -> Option<Fitted> {
     let params = p.params;
     let total = *params.last()?;
     let fixed: &[f64] = match p.start {
@@ -178,7 +197,9 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
     let mut before_mm = f64::INFINITY;
     let mut last: Option<Trial> = None;
     for _ in 0..UNIFORM_ROUNDS {
-        let trial = Trial::of(p, clamped(&uniform(count), total), density)?;
+        let knots = clamped(&uniform(count), total);
+        let lengths = smoothing_lengths(&knots, fixed.len(), free_mm / count as f64, smoothing);
+        let trial = Trial::of(p, knots, &lengths, density)?;
         let deviation_mm = trial.shape_mm;
         last = Some(trial);
         if deviation_mm <= target_mm || deviation_mm > 0.8 * before_mm {
@@ -193,10 +214,13 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
         last = None;
     }
     let mut inner = uniform(count);
+    let uniform_mm = free_mm / count as f64;
+    let mut lengths =
+        smoothing_lengths(&clamped(&inner, total), fixed.len(), uniform_mm, smoothing);
     for _ in 0..MAX_ROUNDS {
         let trial = match last.take() {
             Some(t) => t,
-            None => Trial::of(p, clamped(&inner, total), density)?,
+            None => Trial::of(p, clamped(&inner, total), &lengths, density)?,
         };
         if trial.over.is_empty() {
             let nurbs = Nurbs::non_rational(DEGREE, trial.knots, trial.points).ok()?;
@@ -207,19 +231,43 @@ pub(crate) fn fit(p: &Problem<'_>) -> Option<Fitted> {
         }
         let halved = spans_to_halve(&inner, total, &trial.over, fixed.len(), p.min_span_mm)?;
         let mut refined = Vec::with_capacity(inner.len() + halved.len());
+        let mut refined_lengths = Vec::with_capacity(lengths.len() + halved.len());
         for span in 0..=inner.len() {
             let a = if span == 0 { 0.0 } else { inner[span - 1] };
             let b = inner.get(span).copied().unwrap_or(total);
             if halved.binary_search(&span).is_ok() {
                 refined.push(0.5 * (a + b));
+                let half = lengths[span].min(0.5 * (b - a));
+                refined_lengths.extend([half, half]);
+            } else {
+                refined_lengths.push(lengths[span]);
             }
             if span < inner.len() {
                 refined.push(b);
             }
         }
         inner = refined;
+        lengths = refined_lengths;
     }
     None
+}
+
+/// The span length that sets each span's penalty on `knots` before any span is halved for
+/// the band, mm: `uniform_mm` under [`Smoothing::RunWide`], except for the first `fixed`
+/// spans (a cut spline's, kept as they are), which take their own.
+fn smoothing_lengths(
+    knots: &[f64],
+    fixed: usize,
+    uniform_mm: f64,
+    smoothing: Smoothing,
+) -> Vec<f64> {
+    let spans = knots.len() - 2 * DEGREE - 1;
+    (0..spans)
+        .map(|k| match smoothing {
+            Smoothing::RunWide if k >= fixed => uniform_mm,
+            _ => knots[DEGREE + k + 1] - knots[DEGREE + k],
+        })
+        .collect()
 }
 
 /// The spans to halve (sorted) where the spans `over` (sorted) leave the band, with
@@ -278,9 +326,9 @@ struct Trial {
 }
 
 impl Trial {
-    /// The fit of `p` on `knots`.
-    fn of(p: &Problem<'_>, knots: Vec<f64>, density: f64) -> Option<Trial> {
-        let points = solve(p, &knots, density)?;
+    /// The fit of `p` on `knots`, each span's penalty set by its length in `smoothing_mm`.
+    fn of(p: &Problem<'_>, knots: Vec<f64>, smoothing_mm: &[f64], density: f64) -> Option<Trial> {
+        let points = solve(p, &knots, smoothing_mm, density)?;
         let d = deviation(p, &knots, &points);
         Some(Trial {
             knots,
@@ -313,8 +361,9 @@ fn clamped(inner: &[f64], total: f64) -> Vec<f64> {
     knots
 }
 
-/// The control points: the fixed ends, and the least-squares solution in between.
-fn solve(p: &Problem<'_>, knots: &[f64], density: f64) -> Option<Vec<Point>> {
+/// The control points: the fixed ends, and the least-squares solution in between, with the
+/// penalty of span `k` set by the length `smoothing_mm[k]`.
+fn solve(p: &Problem<'_>, knots: &[f64], smoothing_mm: &[f64], density: f64) -> Option<Vec<Point>> {
     let n = knots.len() - DEGREE - 1;
     let spans = n - DEGREE;
     let span_len = |k: usize| knots[DEGREE + k + 1] - knots[DEGREE + k];
@@ -379,7 +428,8 @@ fn solve(p: &Problem<'_>, knots: &[f64], density: f64) -> Option<Vec<Point>> {
     for k in DEGREE..DEGREE + spans {
         let (a, b) = (knots[k], knots[k + 1]);
         let d = basis(knots, k, 0.5 * (a + b));
-        let weight = density * libm::pow(PENALTY_SHARE * (b - a), 6.0) * (b - a);
+        let length = PENALTY_SHARE * smoothing_mm[k - DEGREE];
+        let weight = density * libm::pow(length, 6.0) * (b - a);
         row(weight, k - DEGREE, &d[3], &zero, &points);
     }
     let solved = sys.solve()?;
