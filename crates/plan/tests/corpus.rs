@@ -55,15 +55,11 @@ const KNOWN_FAILURES: &[(&str, &str)] = &[];
 const KNOWN_LOW_JERK_FAILURES: &[(&str, &str)] = &[
     (
         "linuxcnc/nurbs/G6/Curva_Scrool_M_m1.ngc",
-        "jerk X 1.579 x the limit at t = 2.5281 s",
-    ),
-    (
-        "linuxcnc/nurbs/G6/Curva_Stella_m2-zx.ngc",
-        "jerk Z 1.119 x the limit at t = 2.8120 s",
+        "jerk X 1.542 x the limit at t = 2.5064 s",
     ),
     (
         "linuxcnc/trajectory-planner/violation_checks/tangent_lines_smooth.ngc",
-        "velocity X 1.00008 x the limit at t = 0.1651 s",
+        "acceleration X 1.00089 x the limit at t = 0.2082 s: a recovery's braking to rest keeps the budget where it starts",
     ),
 ];
 
