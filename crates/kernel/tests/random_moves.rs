@@ -216,11 +216,11 @@ fn router() -> Machine {
 }
 
 /// Found by this test (seed-dependent): a rapid along Y after four moves under exact stop on
-/// the small router runs at 1.0000010 × the Y velocity limit (the planner's doing: the
-/// kernel's samples equal `plan_all`'s).
+/// the small router reached 1.0000010 × the Y velocity limit. It passes since the arcs' axis
+/// speed limits bound the tangent between its five samples an interval, which can miss its
+/// peak.
 #[test]
-#[ignore = "known planner failure: velocity 1.0000010 x on a rapid"]
-fn known_failure_a_rapid_after_arcs_over_the_velocity_limit() {
+fn a_rapid_after_arcs_keeps_the_velocity_limit() {
     let steps = vec![
         (
             Step::Line([21.124292281339358, 0.0, 0.0], None),

@@ -614,3 +614,12 @@ fn an_override_to_zero_then_a_raise_on_inch_lines_keeps_the_limits() {
         &[overridden(0.1018, 0.0), overridden(0.1219, 1.295)],
     );
 }
+
+/// Seeds 67524 and 82718: a BRISK G18 arc at F50643 (velocity Z 1.0000034 x at t = 0.0968 s)
+/// and a BRISK BSPLINE SD=3 (velocity X 1.000003 x at t = 0.1353 s): the axis speed limits
+/// took `|T_i|` from five samples an interval, and the tangent peaked between two of them.
+#[test]
+fn curves_keep_the_axis_speed_limits_between_samples() {
+    assert_regression_passes("brisk_xz_arc_axis_speed", &[]);
+    assert_regression_passes("brisk_bspline_axis_speed", &[]);
+}

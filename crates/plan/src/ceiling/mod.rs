@@ -166,6 +166,14 @@ impl Maxima {
         self.kappa = self.kappa.max(libm::sqrt(kk));
     }
 
+    /// Raises `|T_i|` by what it can exceed its samples by between two of them `step_mm`
+    /// apart: `T_i'' = K'_i`, so by at most `step² / 8 · max |K'_i|`.
+    fn bound_tangent_between(&mut self, step_mm: f64) {
+        for i in 0..6 {
+            self.t[i] += step_mm * step_mm / 8.0 * self.k3[i];
+        }
+    }
+
     fn widen(&mut self, factor: f64) {
         for i in 0..6 {
             self.k[i] *= factor;
@@ -365,6 +373,7 @@ pub fn segment_intervals(
                     mx.add(d);
                 }
                 mx.widen(1.02);
+                mx.bound_tangent_between((b - a) / 4.0);
             }
             prev = next;
             let mid = 0.5 * (a + b);
