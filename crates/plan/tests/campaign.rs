@@ -595,9 +595,10 @@ fn cornered_lines_keep_the_jerk_limit() {
 }
 
 /// Seed 25668: under BRISK, a G19 G3 arc, a BSPLINE SD=2 and three G1 lines; 67 recovery steps
-/// from 0.094 s: acceleration X 1.037 x at t = 0.096 s.
+/// from 0.094 s: acceleration X 1.037 x at t = 0.096 s. It passes since the axis speed limits
+/// bound the tangent between samples; with the campaign's controls the seed still fails
+/// (acceleration X 1.014 x at t = 0.108 s).
 #[test]
-#[ignore = "fails: acceleration X 1.037 x under BRISK on an arc, a BSPLINE and lines"]
 fn brisk_curves_keep_the_acceleration_limit() {
     assert_regression_passes("brisk_arc_and_bspline_acceleration", &[]);
 }
