@@ -64,9 +64,9 @@ const PENALTY_SHARE: f64 = 0.7;
 /// Which span length sets the smoothing length of each span's curvature-rate penalty.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Smoothing {
-    /// The uniform span of the run, also for the halved end spans; a span halved for the band
-    /// keeps the smaller of its parent's length and its own. The end spans, which hold few
-    /// points, are smoothed as much as the rest and follow the rounding noise less.
+    /// The uniform span of the run, also for the halved end spans (a span halved for the band
+    /// takes its own). The end spans, which hold few points, are smoothed as much as the rest
+    /// and follow the rounding noise less.
     RunWide,
     /// Each span's own length: the fallback where the run-wide smoothing cannot keep the band.
     OwnSpan,
@@ -237,8 +237,7 @@ fn fit_smoothed(p: &Problem<'_>, smoothing: Smoothing) -> Option<Fitted> {
             let b = inner.get(span).copied().unwrap_or(total);
             if halved.binary_search(&span).is_ok() {
                 refined.push(0.5 * (a + b));
-                let half = lengths[span].min(0.5 * (b - a));
-                refined_lengths.extend([half, half]);
+                refined_lengths.extend([0.5 * (b - a); 2]);
             } else {
                 refined_lengths.push(lengths[span]);
             }
