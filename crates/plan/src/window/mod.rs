@@ -273,7 +273,7 @@ impl Window {
             }
             let old = node.a_eff;
             node.a_eff = val;
-            self.log(Change::AccelEntry { idx: i, old });
+            self.log_accel_entry(i, old);
         }
     }
 

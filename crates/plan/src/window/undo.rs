@@ -36,6 +36,9 @@ pub(super) struct Checkpoint {
     pub(super) log: Vec<Change>,
     /// False once an override rebuilt the chain: the log no longer applies.
     pub(super) replayable: bool,
+    /// The acceleration entries of the intervals from this global index up to `at` are
+    /// logged as they were at the checkpoint.
+    pub(super) accel_saved_from: usize,
 }
 
 impl Window {
@@ -46,6 +49,7 @@ impl Window {
             at: self.end(),
             log: Vec::new(),
             replayable: true,
+            accel_saved_from: self.end(),
         });
     }
 
@@ -63,6 +67,19 @@ impl Window {
     pub(super) fn log(&mut self, change: Change) {
         if let Some(c) = &mut self.undo {
             c.log.push(change);
+        }
+    }
+
+    /// Records that the acceleration entry of interval `idx` was `old` before it was lowered,
+    /// when a checkpoint is set and that matters to a rollback: only for intervals before the
+    /// checkpoint (a rollback drops the others), once each. Lowerings walk back from the end
+    /// without gaps, so the intervals saved are always those from `accel_saved_from` on.
+    pub(super) fn log_accel_entry(&mut self, idx: usize, old: f64) {
+        if let Some(c) = &mut self.undo
+            && idx < c.accel_saved_from
+        {
+            c.accel_saved_from = idx;
+            c.log.push(Change::AccelEntry { idx, old });
         }
     }
 
@@ -247,6 +264,34 @@ mod tests {
             }
             prop_assert_eq!(view(&w), view(&reference));
         }
+    }
+
+    /// 4 000 tiny intervals after a checkpoint, each with a lower acceleration budget than
+    /// the one before, lower the acceleration entries of all before them: logging every
+    /// lowering took 24 million changes (gigabytes on a real path of 80 000); each interval's
+    /// entry is logged once, and only before the checkpoint.
+    #[test]
+    fn the_log_grows_with_the_intervals_not_with_their_lowerings() {
+        let n = 4000;
+        let raw: Vec<_> = (0..2 * n)
+            .map(|k| (1e-5, 5.0, 5000.0 - k as f64 * 0.5, 1e3))
+            .collect();
+        let ivs = intervals(&raw);
+        let mut w = Window::new(1.0, 125e-6);
+        for iv in &ivs[..n] {
+            w.push(*iv);
+        }
+        w.checkpoint();
+        for iv in &ivs[n..] {
+            w.push(*iv);
+        }
+        let logged = w.undo.as_ref().map_or(0, |c| c.log.len());
+        assert!(logged <= 12 * n, "{logged} changes logged");
+        assert!(
+            w.accel_entry(0) < 5000.0 - 0.5 * n as f64,
+            "{}",
+            w.accel_entry(0)
+        );
     }
 
     #[test]
