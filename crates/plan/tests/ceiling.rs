@@ -1,13 +1,13 @@
 //! The intervals' ceilings and budgets: whatever split of the axis limits an interval takes
 //! (kept shares, or the one that runs an arc or a curve from rest fastest), its budgets hold
-//! at its budget speed on every point of it, and a rest-to-rest arc on a low-jerk machine
-//! runs near its jerk-limited optimum.
+//! at its budget speed on every point of it (also where the curvature rate peaks between
+//! samples), and a rest-to-rest arc on a low-jerk machine runs near its jerk-limited optimum.
 
 mod common;
 
 use contour_plan::ceiling::{MachineLimits, Part, SegmentEnds, segment_intervals};
-use contour_plan::offline::plan_all;
-use contour_plan::{Limits, Path};
+use contour_plan::offline::{Input, plan_all};
+use contour_plan::{Limits, Path, Segment};
 use proptest::prelude::*;
 
 /// A machine with per-axis acceleration (mm/s²) and jerk (mm/s³) limits, 250 mm/s.
@@ -24,34 +24,62 @@ fn machine(acc: [f64; 3], jerk: [f64; 3]) -> MachineLimits {
     }
 }
 
-/// Checks, at both ends and the middle of every interval of `path`'s first segment, that the
-/// interval's budgets at its budget speed keep each axis's acceleration and jerk.
-fn assert_budgets_hold(path: &Path, m: &MachineLimits) {
-    let seg = &path.segments[0];
-    let ends = SegmentEnds::default();
-    let mut ivs = Vec::new();
-    segment_intervals(seg, 0.0, m, &ends, Part::Whole, &mut ivs).unwrap();
-    for iv in ivs.iter().filter(|iv| iv.length() > 0.0) {
-        let (c, a, j) = (iv.budget_mm_s, iv.accel_mm_s2, iv.jerk_mm_s3);
-        assert!(iv.geometric_mm_s <= c * (1.0 + 1e-12), "{iv:?}");
-        for s in [iv.s0, 0.5 * (iv.s0 + iv.s1), iv.s1] {
-            let d = seg.curve.derivs_at_s(s);
-            for i in 0..3 {
-                let acc = d.d1[i].abs() * a + d.d2[i].abs() * c * c;
-                let jerk =
-                    d.d1[i].abs() * j + 3.0 * d.d2[i].abs() * c * a + d.d3[i].abs() * c * c * c;
-                let (al, jl) = (m.limits.acceleration[i], m.limits.jerk[i]);
-                assert!(
-                    acc <= al * (1.0 + 1e-9),
-                    "axis {i} at {s}: a {acc} > {al}, {iv:?}"
-                );
-                assert!(
-                    jerk <= jl * (1.0 + 1e-9),
-                    "axis {i} at {s}: j {jerk} > {jl}, {iv:?}"
-                );
+/// Checks, at both ends and `points` evenly spaced points inside every interval of every
+/// segment, that the interval's budgets at its budget speed keep each axis's acceleration and
+/// jerk.
+fn assert_budgets_hold_at<'a>(
+    segments: impl IntoIterator<Item = &'a Segment>,
+    m: &MachineLimits,
+    points: usize,
+) {
+    for seg in segments {
+        let ends = SegmentEnds::default();
+        let mut ivs = Vec::new();
+        segment_intervals(seg, 0.0, m, &ends, Part::Whole, &mut ivs).unwrap();
+        for iv in ivs.iter().filter(|iv| iv.length() > 0.0) {
+            let (c, a, j) = (iv.budget_mm_s, iv.accel_mm_s2, iv.jerk_mm_s3);
+            assert!(iv.geometric_mm_s <= c * (1.0 + 1e-12), "{iv:?}");
+            // A hair inside both ends (at a knot the derivatives step, and an interval holds
+            // those of its own span), and `points` points between.
+            let inside = (0..points).map(|k| (k as f64 + 0.5) / points as f64);
+            for f in [1e-9, 1.0 - 1e-9].into_iter().chain(inside) {
+                let s = iv.s0 + (iv.s1 - iv.s0) * f;
+                let d = seg.curve.derivs_at_s(s);
+                for i in 0..3 {
+                    let acc = d.d1[i].abs() * a + d.d2[i].abs() * c * c;
+                    let jerk =
+                        d.d1[i].abs() * j + 3.0 * d.d2[i].abs() * c * a + d.d3[i].abs() * c * c * c;
+                    let (al, jl) = (m.limits.acceleration[i], m.limits.jerk[i]);
+                    assert!(
+                        acc <= al * (1.0 + 1e-9),
+                        "axis {i} at {s}: a {acc} > {al}, {iv:?}"
+                    );
+                    assert!(
+                        jerk <= jl * (1.0 + 1e-9),
+                        "axis {i} at {s}: j {jerk} > {jl}, {iv:?}"
+                    );
+                }
             }
         }
     }
+}
+
+/// [`assert_budgets_hold_at`] at both ends and the middle of every interval of `path`'s first
+/// segment.
+fn assert_budgets_hold(path: &Path, m: &MachineLimits) {
+    assert_budgets_hold_at(&path.segments[..1], m, 1);
+}
+
+/// The segments of `program` as the planner sees them: NURBS cut at their knots.
+fn planned_segments(program: &str) -> Vec<Segment> {
+    let inputs = common::inputs(program.as_bytes());
+    inputs
+        .into_iter()
+        .filter_map(|input| match input {
+            Input::Segment(seg) => Some(seg),
+            _ => None,
+        })
+        .collect()
 }
 
 proptest! {
@@ -105,4 +133,32 @@ fn a_rest_to_rest_helix_on_a_low_jerk_machine_runs_near_its_optimum() {
     let inputs = common::inputs(program.as_bytes());
     let planned_s = plan_all(inputs, m, 1000).unwrap().duration_s;
     assert!(planned_s < 1.7, "planned {planned_s} s, optimum 1.071 s");
+}
+
+/// A rational cubic BSPLINE with weights from 0.37 to 2.6 (campaign seed 46220): just after
+/// its fourth knot `|K'_x|` peaks at 27.8 /mm² between an interval's samples, which show at
+/// most 10.2, and the motion's X jerk reached 1.29 x its limit there.
+#[test]
+fn budgets_hold_where_the_curvature_rate_peaks_between_samples() {
+    let program = "G71 G90 G17 G94 SOFT G61 F3780.56
+G0 X0.0676 Y-0.0896 Z0.0024
+BSPLINE SD=3 X0.0748 Y-0.0338 Z0.0024 PL=1.742 PW=1.119
+X0.0883 Y0.0707 Z0.0024 PL=2.782 PW=0.503
+X0.0684 Y0.4765 Z0.0024 PL=1.358 PW=0.598
+X0.1484 Y1.0685 Z0.0024 PL=1.717 PW=1.845
+X0.1674 Y1.1655 Z0.0024 PL=1.04 PW=0.501
+X0.1805 Y1.263 Z0.0024 PL=0.614 PW=2.6
+X0.2828 Y1.8838 Z0.0024 PL=1.614 PW=0.374
+M30
+";
+    let m = MachineLimits {
+        limits: Limits {
+            velocity: [116.0, 99.8, 110.0, 0.0, 0.0, 0.0],
+            rapid: [111.0, 94.0, 66.7, 0.0, 0.0, 0.0],
+            acceleration: [5010.0, 6910.0, 7950.0, 0.0, 0.0, 0.0],
+            jerk: [48200.0, 42900.0, 56900.0, 0.0, 0.0, 0.0],
+        },
+        ..common::machine()
+    };
+    assert_budgets_hold_at(&planned_segments(program), &m, 64);
 }

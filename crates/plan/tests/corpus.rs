@@ -52,16 +52,10 @@ const KNOWN_FAILURES: &[(&str, &str)] = &[];
 
 /// Corpus programs that fail today on the low-jerk machine ([`low_jerk`]), with the violation
 /// (built for the machine).
-const KNOWN_LOW_JERK_FAILURES: &[(&str, &str)] = &[
-    (
-        "linuxcnc/nurbs/G6/Curva_Scrool_M_m1.ngc",
-        "jerk X 1.542 x the limit at t = 2.5064 s",
-    ),
-    (
-        "linuxcnc/trajectory-planner/violation_checks/tangent_lines_smooth.ngc",
-        "acceleration X 1.00089 x the limit at t = 0.2082 s: a recovery's braking to rest keeps the budget where it starts",
-    ),
-];
+const KNOWN_LOW_JERK_FAILURES: &[(&str, &str)] = &[(
+    "linuxcnc/trajectory-planner/violation_checks/tangent_lines_smooth.ngc",
+    "acceleration X 1.00089 x the limit at t = 0.2082 s: a recovery's braking to rest keeps the budget where it starts",
+)];
 
 /// A machine the corpus runs on, with the programs known to fail on it.
 struct CorpusMachine {

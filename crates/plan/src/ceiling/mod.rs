@@ -4,8 +4,9 @@
 //! Along a curve with unit tangent `T = dC/ds`, curvature vector `K = d²C/ds²` and
 //! `K' = d³C/ds³`, axis `i` sees velocity `T_i ṡ`, acceleration `T_i s̈ + K_i ṡ²` and jerk
 //! `T_i s⃛ + 3 K_i ṡ s̈ + K'_i ṡ³`. Per interval (maxima of `|T_i|`, `|K_i|`, `|K'_i|` sampled
-//! at both ends and the middle, with a 2 % margin, on intervals that turn by at most
-//! [`MAX_TURN_RAD`]):
+//! at both ends and three points between, with a 2 % margin, on intervals that turn by at
+//! most [`MAX_TURN_RAD`]; at a knot each interval samples its own span's side; where `K_i`
+//! changes between samples faster than their `|K'_i|` allow, the interval is halved):
 //! - the speed ceiling keeps `|T_i| ṡ ≤ V_i`, `|K_i| ṡ² ≤ A_i (1 − ρ|T_i|)`,
 //!   `|K'_i| ṡ³ ≤ J_i (1 − 2ρ)` and the chord error at the interpolation period within
 //!   tolerance, with `ρ` = [`RESERVE`] so that some acceleration and jerk is always left for
@@ -51,6 +52,10 @@ pub const MAX_INTERVAL_MM: f64 = 0.25;
 pub const MAX_TURN_RAD: f64 = 0.05;
 /// Most halvings of an interval that turns more than [`MAX_TURN_RAD`].
 pub const MAX_HALVINGS: u32 = 40;
+/// Most halvings of an interval whose curvature rate peaks between its samples.
+pub const MAX_RATE_HALVINGS: u32 = 6;
+/// Intervals shorter than this (mm) are not halved for their curvature rate.
+pub const MIN_RATE_INTERVAL_MM: f64 = 1e-3;
 /// Intervals shorter than this (mm) are not halved.
 pub const MIN_INTERVAL_MM: f64 = 1e-9;
 /// Highest feed override, as a factor.
@@ -171,6 +176,17 @@ impl Maxima {
     fn bound_tangent_between(&mut self, step_mm: f64) {
         for i in 0..6 {
             self.t[i] += step_mm * step_mm / 8.0 * self.k3[i];
+        }
+    }
+
+    /// Raises `|K'_i|` to at least the rate at which `K_i` changes between neighbouring
+    /// samples `step_mm` apart, which `|K'_i|` reaches between them (mean value theorem).
+    fn cover_curvature_rates(&mut self, samples: &[&Derivs; 5], step_mm: f64) {
+        for pair in samples.windows(2) {
+            for i in 0..6 {
+                let rate = libm::fabs(pair[1].d2[i] - pair[0].d2[i]) / step_mm;
+                self.k3[i] = self.k3[i].max(rate);
+            }
         }
     }
 
@@ -308,9 +324,10 @@ pub fn segment_intervals(
     // Every knot span starts an interval: the third derivative of a spline (and with it the
     // jerk from the curvature rate) steps at knots, which sampling inside a longer interval
     // can miss.
-    for piece in 1..seg.curve.piece_count() {
-        breaks.push(seg.curve.piece_s_range(piece).0);
-    }
+    let piece_starts: Vec<f64> = (1..seg.curve.piece_count())
+        .map(|piece| seg.curve.piece_s_range(piece).0)
+        .collect();
+    breaks.extend(&piece_starts);
     breaks.sort_by(f64::total_cmp);
     breaks.dedup();
     let is_arc = matches!(seg.curve.geometry(), contour_geom::Geometry::Arc(_));
@@ -349,7 +366,11 @@ pub fn segment_intervals(
         }
         pending.push((a, b, 0));
         while let Some((a, b, depth)) = pending.pop() {
-            let next = seg.curve.derivs_at_s(b);
+            // At a knot the derivatives step: this interval ends with those of the span
+            // before it, the next starts with those of the span after it.
+            let at_knot = piece_starts.binary_search_by(|x| x.total_cmp(&b)).is_ok();
+            let side_mm = 1e-9 * len.max(1.0);
+            let next = seg.curve.derivs_at_s(if at_knot { b - side_mm } else { b });
             let mut mx = Maxima::default();
             mx.add(&prev);
             mx.add(&next);
@@ -363,7 +384,14 @@ pub fn segment_intervals(
                     turn += angle(t, &d.d1);
                     t = &d.d1;
                 }
-                if turn > MAX_TURN_RAD && depth < MAX_HALVINGS && b - a > MIN_INTERVAL_MM {
+                let samples = [&prev, &inner[0], &inner[1], &inner[2], &next];
+                let unresolved = depth < MAX_RATE_HALVINGS
+                    && b - a > MIN_RATE_INTERVAL_MM
+                    && curvature_rate_unresolved(&samples, (b - a) / 4.0);
+                if (turn > MAX_TURN_RAD || unresolved)
+                    && depth < MAX_HALVINGS
+                    && b - a > MIN_INTERVAL_MM
+                {
                     let m = 0.5 * (a + b);
                     pending.push((m, b, depth + 1));
                     pending.push((a, m, depth + 1));
@@ -372,10 +400,15 @@ pub fn segment_intervals(
                 for d in &inner {
                     mx.add(d);
                 }
+                mx.cover_curvature_rates(&samples, (b - a) / 4.0);
                 mx.widen(1.02);
                 mx.bound_tangent_between((b - a) / 4.0);
             }
-            prev = next;
+            prev = if at_knot {
+                seg.curve.derivs_at_s(b + side_mm)
+            } else {
+                next
+            };
             let mid = 0.5 * (a + b);
             let mut kept = jerk;
             for z in zones.iter().filter(|z| z.covers(mid)) {
@@ -439,6 +472,20 @@ fn geometric_ceiling(
         c = c.min(2.0 * half / m.period_s);
     }
     Ok(c)
+}
+
+/// True where the curvature changes between two neighbouring samples (`step_mm` apart) by
+/// more than the larger of their `|K'_i|` allows (with a 2 % margin): by the mean value
+/// theorem `|K'_i|` then peaks between them above both samples, and the interval's maxima
+/// would miss it.
+fn curvature_rate_unresolved(samples: &[&Derivs; 5], step_mm: f64) -> bool {
+    samples.windows(2).any(|pair| {
+        (0..6).any(|i| {
+            let rate = libm::fabs(pair[1].d2[i] - pair[0].d2[i]) / step_mm;
+            let sampled = libm::fabs(pair[0].d3[i]).max(libm::fabs(pair[1].d3[i]));
+            rate > 1.02 * sampled + 1e-9
+        })
+    })
 }
 
 /// Angle between unit vectors `a` and `b`, radians.
