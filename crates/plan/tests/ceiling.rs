@@ -162,3 +162,31 @@ M30
     };
     assert_budgets_hold_at(&planned_segments(program), &m, 64);
 }
+
+/// A full circle of radius 9.36 mm (`contour-samples smooth --family arc --seed 13`): its
+/// pieces' ends meet within 7e-15 mm of an interval end, and a sample taken a hair before
+/// such a knot fell outside that sliver interval, whose curvature rate then came out huge
+/// (ceiling 0.4 mm/s, everywhere else 58 mm/s).
+#[test]
+fn sliver_intervals_at_knots_keep_the_curves_ceiling() {
+    let program = "G21 G90 G17 G94 G61 F71045.3\nG3 X0 Y0 Z0 I9.3048 J0.9872\nM30\n";
+    let m = MachineLimits {
+        limits: Limits {
+            velocity: [99.6, 120.0, 141.0, 0.0, 0.0, 0.0],
+            rapid: [99.6, 120.0, 141.0, 0.0, 0.0, 0.0],
+            acceleration: [662.0, 601.0, 500.0, 0.0, 0.0, 0.0],
+            jerk: [31_300.0, 48_500.0, 34_500.0, 0.0, 0.0, 0.0],
+        },
+        ..common::machine()
+    };
+    for seg in &planned_segments(program) {
+        let mut ivs = Vec::new();
+        segment_intervals(seg, 0.0, &m, &SegmentEnds::default(), Part::Whole, &mut ivs).unwrap();
+        let lowest = ivs
+            .iter()
+            .filter(|iv| iv.length() > 0.0)
+            .map(|iv| iv.geometric_mm_s)
+            .fold(f64::INFINITY, f64::min);
+        assert!(lowest > 50.0, "lowest ceiling {lowest} mm/s");
+    }
+}

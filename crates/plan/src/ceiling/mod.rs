@@ -180,11 +180,12 @@ impl Maxima {
     }
 
     /// Raises `|K'_i|` to at least the rate at which `K_i` changes between neighbouring
-    /// samples `step_mm` apart, which `|K'_i|` reaches between them (mean value theorem).
-    fn cover_curvature_rates(&mut self, samples: &[&Derivs; 5], step_mm: f64) {
-        for pair in samples.windows(2) {
+    /// samples (at path positions `positions`, mm), which `|K'_i|` reaches between them (mean
+    /// value theorem).
+    fn cover_curvature_rates(&mut self, samples: &[&Derivs; 5], positions: &[f64; 5]) {
+        for k in 0..4 {
             for i in 0..6 {
-                let rate = libm::fabs(pair[1].d2[i] - pair[0].d2[i]) / step_mm;
+                let rate = curvature_rate(samples, positions, k, i);
                 self.k3[i] = self.k3[i].max(rate);
             }
         }
@@ -368,9 +369,16 @@ pub fn segment_intervals(
         while let Some((a, b, depth)) = pending.pop() {
             // At a knot the derivatives step: this interval ends with those of the span
             // before it, the next starts with those of the span after it.
-            let at_knot = piece_starts.binary_search_by(|x| x.total_cmp(&b)).is_ok();
+            // (Intervals too short to hold a sample that close to their end keep the knot's:
+            // the one before them has sampled the span a hair from it.)
             let side_mm = 1e-9 * len.max(1.0);
-            let next = seg.curve.derivs_at_s(if at_knot { b - side_mm } else { b });
+            let at_knot = piece_starts.binary_search_by(|x| x.total_cmp(&b)).is_ok();
+            let end_mm = if at_knot && b - a > 400.0 * side_mm {
+                b - side_mm
+            } else {
+                b
+            };
+            let next = seg.curve.derivs_at_s(end_mm);
             let mut mx = Maxima::default();
             mx.add(&prev);
             mx.add(&next);
@@ -385,9 +393,17 @@ pub fn segment_intervals(
                     t = &d.d1;
                 }
                 let samples = [&prev, &inner[0], &inner[1], &inner[2], &next];
+                let positions = [0.0, 0.25, 0.5, 0.75].map(|f| a + f * (b - a));
+                let positions = [
+                    positions[0],
+                    positions[1],
+                    positions[2],
+                    positions[3],
+                    end_mm,
+                ];
                 let unresolved = depth < MAX_RATE_HALVINGS
                     && b - a > MIN_RATE_INTERVAL_MM
-                    && curvature_rate_unresolved(&samples, (b - a) / 4.0);
+                    && curvature_rate_unresolved(&samples, &positions);
                 if (turn > MAX_TURN_RAD || unresolved)
                     && depth < MAX_HALVINGS
                     && b - a > MIN_INTERVAL_MM
@@ -400,11 +416,11 @@ pub fn segment_intervals(
                 for d in &inner {
                     mx.add(d);
                 }
-                mx.cover_curvature_rates(&samples, (b - a) / 4.0);
+                mx.cover_curvature_rates(&samples, &positions);
                 mx.widen(1.02);
                 mx.bound_tangent_between((b - a) / 4.0);
             }
-            prev = if at_knot {
+            prev = if end_mm < b {
                 seg.curve.derivs_at_s(b + side_mm)
             } else {
                 next
@@ -474,16 +490,26 @@ fn geometric_ceiling(
     Ok(c)
 }
 
-/// True where the curvature changes between two neighbouring samples (`step_mm` apart) by
-/// more than the larger of their `|K'_i|` allows (with a 2 % margin): by the mean value
-/// theorem `|K'_i|` then peaks between them above both samples, and the interval's maxima
-/// would miss it.
-fn curvature_rate_unresolved(samples: &[&Derivs; 5], step_mm: f64) -> bool {
-    samples.windows(2).any(|pair| {
+/// The rate (1/mm²) at which `K_i` changes between samples `k` and `k + 1`; 0 for samples
+/// closer than [`MIN_INTERVAL_MM`], where the rounding of `K_i` would make the rate.
+fn curvature_rate(samples: &[&Derivs; 5], positions: &[f64; 5], k: usize, i: usize) -> f64 {
+    let apart_mm = positions[k + 1] - positions[k];
+    if apart_mm > MIN_INTERVAL_MM {
+        libm::fabs(samples[k + 1].d2[i] - samples[k].d2[i]) / apart_mm
+    } else {
+        0.0
+    }
+}
+
+/// True where the curvature changes between two neighbouring samples (at path positions
+/// `positions`, mm) by more than the larger of their `|K'_i|` allows (with a 2 % margin): by
+/// the mean value theorem `|K'_i|` then peaks between them above both samples, and the
+/// interval's maxima would miss it.
+fn curvature_rate_unresolved(samples: &[&Derivs; 5], positions: &[f64; 5]) -> bool {
+    (0..4).any(|k| {
         (0..6).any(|i| {
-            let rate = libm::fabs(pair[1].d2[i] - pair[0].d2[i]) / step_mm;
-            let sampled = libm::fabs(pair[0].d3[i]).max(libm::fabs(pair[1].d3[i]));
-            rate > 1.02 * sampled + 1e-9
+            let sampled = libm::fabs(samples[k].d3[i]).max(libm::fabs(samples[k + 1].d3[i]));
+            curvature_rate(samples, positions, k, i) > 1.02 * sampled + 1e-9
         })
     })
 }
