@@ -5,23 +5,36 @@
 
 mod common;
 
-use contour_plan::ceiling::{MachineLimits, Part, SegmentEnds, segment_intervals};
+use contour_plan::ceiling::{Interval, MachineLimits, Part, SegmentEnds, segment_intervals};
 use contour_plan::offline::{Input, plan_all};
 use contour_plan::{Limits, Path, Segment};
 use proptest::prelude::*;
 
 /// A machine with per-axis acceleration (mm/s²) and jerk (mm/s³) limits, 250 mm/s.
 fn machine(acc: [f64; 3], jerk: [f64; 3]) -> MachineLimits {
-    let v = [250.0, 250.0, 250.0, 0.0, 0.0, 0.0];
+    machine_with([250.0; 3], [250.0; 3], acc, jerk)
+}
+
+/// A machine with per-axis feed and rapid speed (mm/s), acceleration (mm/s²) and jerk (mm/s³)
+/// limits.
+fn machine_with(vel: [f64; 3], rapid: [f64; 3], acc: [f64; 3], jerk: [f64; 3]) -> MachineLimits {
+    let axes = |x: [f64; 3]| [x[0], x[1], x[2], 0.0, 0.0, 0.0];
     MachineLimits {
         limits: Limits {
-            velocity: v,
-            rapid: v,
-            acceleration: [acc[0], acc[1], acc[2], 0.0, 0.0, 0.0],
-            jerk: [jerk[0], jerk[1], jerk[2], 0.0, 0.0, 0.0],
+            velocity: axes(vel),
+            rapid: axes(rapid),
+            acceleration: axes(acc),
+            jerk: axes(jerk),
         },
         ..common::machine()
     }
+}
+
+/// The intervals of `seg` alone (no junction steps at its ends).
+fn intervals_of(seg: &Segment, m: &MachineLimits) -> Vec<Interval> {
+    let mut ivs = Vec::new();
+    segment_intervals(seg, 0.0, m, &SegmentEnds::default(), Part::Whole, &mut ivs).unwrap();
+    ivs
 }
 
 /// Checks, at both ends and `points` evenly spaced points inside every interval of every
@@ -33,10 +46,7 @@ fn assert_budgets_hold_at<'a>(
     points: usize,
 ) {
     for seg in segments {
-        let ends = SegmentEnds::default();
-        let mut ivs = Vec::new();
-        segment_intervals(seg, 0.0, m, &ends, Part::Whole, &mut ivs).unwrap();
-        for iv in ivs.iter().filter(|iv| iv.length() > 0.0) {
+        for iv in intervals_of(seg, m).iter().filter(|iv| iv.length() > 0.0) {
             let (c, a, j) = (iv.budget_mm_s, iv.accel_mm_s2, iv.jerk_mm_s3);
             assert!(iv.geometric_mm_s <= c * (1.0 + 1e-12), "{iv:?}");
             // A hair inside both ends (at a knot the derivatives step, and an interval holds
@@ -119,15 +129,8 @@ proptest! {
 fn a_rest_to_rest_helix_on_a_low_jerk_machine_runs_near_its_optimum() {
     let program =
         "G21 G90 G19 G94 G64 F18135.89\nG2 X0 Y-15.9628 Z-49.567 J-0.6026 K-27.1598\nM30\n";
-    let m = MachineLimits {
-        limits: Limits {
-            velocity: [156.0, 188.0, 202.0, 0.0, 0.0, 0.0],
-            rapid: [156.0, 188.0, 202.0, 0.0, 0.0, 0.0],
-            acceleration: [5090.0, 3190.0, 4720.0, 0.0, 0.0, 0.0],
-            jerk: [5000.0, 5000.0, 5000.0, 0.0, 0.0, 0.0],
-        },
-        ..common::machine()
-    };
+    let speed = [156.0, 188.0, 202.0];
+    let m = machine_with(speed, speed, [5090.0, 3190.0, 4720.0], [5000.0; 3]);
     let path = common::programmed(program.as_bytes());
     assert_budgets_hold(&path, &m);
     let inputs = common::inputs(program.as_bytes());
@@ -151,15 +154,12 @@ X0.1805 Y1.263 Z0.0024 PL=0.614 PW=2.6
 X0.2828 Y1.8838 Z0.0024 PL=1.614 PW=0.374
 M30
 ";
-    let m = MachineLimits {
-        limits: Limits {
-            velocity: [116.0, 99.8, 110.0, 0.0, 0.0, 0.0],
-            rapid: [111.0, 94.0, 66.7, 0.0, 0.0, 0.0],
-            acceleration: [5010.0, 6910.0, 7950.0, 0.0, 0.0, 0.0],
-            jerk: [48200.0, 42900.0, 56900.0, 0.0, 0.0, 0.0],
-        },
-        ..common::machine()
-    };
+    let m = machine_with(
+        [116.0, 99.8, 110.0],
+        [111.0, 94.0, 66.7],
+        [5010.0, 6910.0, 7950.0],
+        [48200.0, 42900.0, 56900.0],
+    );
     assert_budgets_hold_at(&planned_segments(program), &m, 64);
 }
 
@@ -170,19 +170,15 @@ M30
 #[test]
 fn sliver_intervals_at_knots_keep_the_curves_ceiling() {
     let program = "G21 G90 G17 G94 G61 F71045.3\nG3 X0 Y0 Z0 I9.3048 J0.9872\nM30\n";
-    let m = MachineLimits {
-        limits: Limits {
-            velocity: [99.6, 120.0, 141.0, 0.0, 0.0, 0.0],
-            rapid: [99.6, 120.0, 141.0, 0.0, 0.0, 0.0],
-            acceleration: [662.0, 601.0, 500.0, 0.0, 0.0, 0.0],
-            jerk: [31_300.0, 48_500.0, 34_500.0, 0.0, 0.0, 0.0],
-        },
-        ..common::machine()
-    };
+    let speed = [99.6, 120.0, 141.0];
+    let m = machine_with(
+        speed,
+        speed,
+        [662.0, 601.0, 500.0],
+        [31_300.0, 48_500.0, 34_500.0],
+    );
     for seg in &planned_segments(program) {
-        let mut ivs = Vec::new();
-        segment_intervals(seg, 0.0, &m, &SegmentEnds::default(), Part::Whole, &mut ivs).unwrap();
-        let lowest = ivs
+        let lowest = intervals_of(seg, &m)
             .iter()
             .filter(|iv| iv.length() > 0.0)
             .map(|iv| iv.geometric_mm_s)

@@ -179,14 +179,13 @@ impl Maxima {
         }
     }
 
-    /// Raises `|K'_i|` to at least the rate at which `K_i` changes between neighbouring
-    /// samples (at path positions `positions`, mm), which `|K'_i|` reaches between them (mean
-    /// value theorem).
-    fn cover_curvature_rates(&mut self, samples: &[&Derivs; 5], positions: &[f64; 5]) {
-        for k in 0..4 {
-            for i in 0..6 {
-                let rate = curvature_rate(samples, positions, k, i);
-                self.k3[i] = self.k3[i].max(rate);
+    /// Raises `|K'_i|` to at least the rates at which `K_i` changes between neighbouring
+    /// samples ([`curvature_rates`]), which `|K'_i|` reaches between them (mean value
+    /// theorem).
+    fn cover_curvature_rates(&mut self, rates: &CurvatureRates) {
+        for pair in rates {
+            for (k3, rate) in self.k3.iter_mut().zip(pair) {
+                *k3 = k3.max(*rate);
             }
         }
     }
@@ -281,10 +280,14 @@ pub fn segment_intervals(
     } else {
         feed * MAX_OVERRIDE
     };
+    // How far from a knot its two sides are evaluated, mm.
+    let side_mm = 1e-9 * len.max(1.0);
     for piece in 1..seg.curve.piece_count() {
         let (s, _) = seg.curve.piece_s_range(piece);
-        let h = 1e-9 * len.max(1.0);
-        let (l, r) = (seg.curve.derivs_at_s(s - h), seg.curve.derivs_at_s(s + h));
+        let (l, r) = (
+            seg.curve.derivs_at_s(s - side_mm),
+            seg.curve.derivs_at_s(s + side_mm),
+        );
         let turn: f64 = l.d1.iter().zip(&r.d1).map(|(x, y)| x * y).sum();
         if turn < 1.0 - 1e-9 {
             return Err(LimitError::CornerInsideCurve);
@@ -371,7 +374,6 @@ pub fn segment_intervals(
             // before it, the next starts with those of the span after it.
             // (Intervals too short to hold a sample that close to their end keep the knot's:
             // the one before them has sampled the span a hair from it.)
-            let side_mm = 1e-9 * len.max(1.0);
             let at_knot = piece_starts.binary_search_by(|x| x.total_cmp(&b)).is_ok();
             let end_mm = if at_knot && b - a > 400.0 * side_mm {
                 b - side_mm
@@ -383,7 +385,8 @@ pub fn segment_intervals(
             mx.add(&prev);
             mx.add(&next);
             if !straight {
-                let inner = [0.25, 0.5, 0.75].map(|f| seg.curve.derivs_at_s(a + f * (b - a)));
+                let inner_mm = [0.25, 0.5, 0.75].map(|f| a + f * (b - a));
+                let inner = inner_mm.map(|s| seg.curve.derivs_at_s(s));
                 // The tangent turns faster than the interval count assumed (near a vanishing
                 // parametric speed the curvature peaks within micrometres): halve.
                 let mut turn = 0.0;
@@ -393,17 +396,11 @@ pub fn segment_intervals(
                     t = &d.d1;
                 }
                 let samples = [&prev, &inner[0], &inner[1], &inner[2], &next];
-                let positions = [0.0, 0.25, 0.5, 0.75].map(|f| a + f * (b - a));
-                let positions = [
-                    positions[0],
-                    positions[1],
-                    positions[2],
-                    positions[3],
-                    end_mm,
-                ];
+                let positions = [a, inner_mm[0], inner_mm[1], inner_mm[2], end_mm];
+                let rates = curvature_rates(&samples, &positions);
                 let unresolved = depth < MAX_RATE_HALVINGS
                     && b - a > MIN_RATE_INTERVAL_MM
-                    && curvature_rate_unresolved(&samples, &positions);
+                    && curvature_rate_unresolved(&samples, &rates);
                 if (turn > MAX_TURN_RAD || unresolved)
                     && depth < MAX_HALVINGS
                     && b - a > MIN_INTERVAL_MM
@@ -416,7 +413,7 @@ pub fn segment_intervals(
                 for d in &inner {
                     mx.add(d);
                 }
-                mx.cover_curvature_rates(&samples, &positions);
+                mx.cover_curvature_rates(&rates);
                 mx.widen(1.02);
                 mx.bound_tangent_between((b - a) / 4.0);
             }
@@ -490,26 +487,33 @@ fn geometric_ceiling(
     Ok(c)
 }
 
-/// The rate (1/mm²) at which `K_i` changes between samples `k` and `k + 1`; 0 for samples
-/// closer than [`MIN_INTERVAL_MM`], where the rounding of `K_i` would make the rate.
-fn curvature_rate(samples: &[&Derivs; 5], positions: &[f64; 5], k: usize, i: usize) -> f64 {
-    let apart_mm = positions[k + 1] - positions[k];
-    if apart_mm > MIN_INTERVAL_MM {
-        libm::fabs(samples[k + 1].d2[i] - samples[k].d2[i]) / apart_mm
-    } else {
-        0.0
-    }
+/// Per pair of neighbouring samples, per axis: the rate (1/mm²) at which `K_i` changes.
+type CurvatureRates = [[f64; 6]; 4];
+
+/// The [`CurvatureRates`] of samples at path positions `positions` (mm); 0 for samples closer
+/// than [`MIN_INTERVAL_MM`], where the rounding of `K_i` would make the rate.
+fn curvature_rates(samples: &[&Derivs; 5], positions: &[f64; 5]) -> CurvatureRates {
+    core::array::from_fn(|k| {
+        let apart_mm = positions[k + 1] - positions[k];
+        core::array::from_fn(|i| {
+            if apart_mm > MIN_INTERVAL_MM {
+                libm::fabs(samples[k + 1].d2[i] - samples[k].d2[i]) / apart_mm
+            } else {
+                0.0
+            }
+        })
+    })
 }
 
-/// True where the curvature changes between two neighbouring samples (at path positions
-/// `positions`, mm) by more than the larger of their `|K'_i|` allows (with a 2 % margin): by
-/// the mean value theorem `|K'_i|` then peaks between them above both samples, and the
-/// interval's maxima would miss it.
-fn curvature_rate_unresolved(samples: &[&Derivs; 5], positions: &[f64; 5]) -> bool {
+/// True where the curvature changes between two neighbouring samples faster (`rates`) than
+/// the larger of their `|K'_i|` allows (with a 2 % margin): by the mean value theorem
+/// `|K'_i|` then peaks between them above both samples, and the interval's maxima would miss
+/// it.
+fn curvature_rate_unresolved(samples: &[&Derivs; 5], rates: &CurvatureRates) -> bool {
     (0..4).any(|k| {
         (0..6).any(|i| {
             let sampled = libm::fabs(samples[k].d3[i]).max(libm::fabs(samples[k + 1].d3[i]));
-            curvature_rate(samples, positions, k, i) > 1.02 * sampled + 1e-9
+            rates[k][i] > 1.02 * sampled + 1e-9
         })
     })
 }
