@@ -47,6 +47,23 @@ impl Brake {
         0.0
     }
 
+    /// Where the speed peaks along the braking from speed `v0` (mm/s) and acceleration `a0`
+    /// (mm/s²): the distance (mm) and the speed (mm/s) where the acceleration first reaches
+    /// zero (at the start when `a0 <= 0`: from there the speed only falls).
+    pub fn peak(&self, v0: f64, a0: f64) -> (f64, f64) {
+        let (mut s, mut v, mut a) = (0.0, v0, a0);
+        for &(tau, j) in &self.phases {
+            if a <= 0.0 {
+                break;
+            }
+            let t = if j < 0.0 { tau.min(-a / j) } else { tau };
+            s += t * (v + t * (a / 2.0 + t * j / 6.0));
+            v += t * (a + t * j / 2.0);
+            a += t * j;
+        }
+        (s, v)
+    }
+
     /// Total duration, s.
     pub fn duration(&self) -> f64 {
         self.phases.iter().map(|p| p.0).sum()

@@ -624,3 +624,24 @@ fn curves_keep_the_axis_speed_limits_between_samples() {
     assert_regression_passes("brisk_xz_arc_axis_speed", &[]);
     assert_regression_passes("brisk_bspline_axis_speed", &[]);
 }
+
+/// Seed 56017 (inch lines blended at G64): an override to 0 while braking at -125 mm/s² for
+/// a 2.70 mm/s blend ceiling 0.2 mm ahead, which the plan meets only at the next line's
+/// larger budget. Under the cut every ceiling is 0, so the braking to rest at the budget it
+/// was in looked clear, and it entered the blend at 3.54 mm/s: jerk X 1.34 x at t = 0.172 s.
+/// A braking after a cut now keeps every geometric ceiling it crosses (else the cut waits).
+#[test]
+fn an_override_to_zero_keeps_the_blend_ceilings_ahead() {
+    assert_regression_passes(
+        "override_to_zero_braking_into_a_blend",
+        &[overridden(0.1461, 0.0), overridden(0.1636, 0.433)],
+    );
+}
+
+/// Seed 57152 (inch lines, G64, no controls): a recovery committed to the braking to the
+/// binding constraint's speed, which entered a blend between it and the constraint above
+/// the blend's ceiling: jerk Y 1.019 x at t = 0.114 s.
+#[test]
+fn a_recovery_braking_keeps_the_blend_ceilings_on_its_way() {
+    assert_regression_passes("recovery_braking_into_a_blend_on_inch_lines", &[]);
+}

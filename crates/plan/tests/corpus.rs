@@ -52,10 +52,7 @@ const KNOWN_FAILURES: &[(&str, &str)] = &[];
 
 /// Corpus programs that fail today on the low-jerk machine ([`low_jerk`]), with the violation
 /// (built for the machine).
-const KNOWN_LOW_JERK_FAILURES: &[(&str, &str)] = &[(
-    "linuxcnc/trajectory-planner/violation_checks/tangent_lines_smooth.ngc",
-    "acceleration X 1.00089 x the limit at t = 0.2082 s: a recovery's braking to rest keeps the budget where it starts",
-)];
+const KNOWN_LOW_JERK_FAILURES: &[(&str, &str)] = &[];
 
 /// A machine the corpus runs on, with the programs known to fail on it.
 struct CorpusMachine {

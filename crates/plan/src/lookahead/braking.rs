@@ -39,13 +39,16 @@ impl Planner {
             let brake = self.braking_within(speed, budget);
             let at = self.s + brake.distance(self.v, self.a);
             let passes_no_lower = self.lowest_ceiling_until(self.cur_iv + 1, at) >= speed;
-            (brake.ends_at(self.v, self.a, speed) && passes_no_lower && clear(&brake, at))
-                .then_some(Landing {
-                    brake,
-                    at,
-                    speed,
-                    stop: false,
-                })
+            (brake.ends_at(self.v, self.a, speed)
+                && passes_no_lower
+                && self.keeps_geometric_ceilings(&brake, at)
+                && clear(&brake, at))
+            .then_some(Landing {
+                brake,
+                at,
+                speed,
+                stop: false,
+            })
         };
         let first = braking(target)?;
         if self.arrival_at_is_safe(first.at, target, h) {

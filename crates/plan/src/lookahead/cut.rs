@@ -124,7 +124,7 @@ impl Planner {
         let clear = |_: &Brake, at: f64| self.lowest_ceiling_until(self.cur_iv + 1, at) >= c;
         let brake = shortest(self.v, self.a, c, budget.accel, budget.jerk);
         let at = self.s + brake.distance(self.v, self.a);
-        clear(&brake, at).then_some(Landing {
+        (clear(&brake, at) && self.keeps_geometric_ceilings(&brake, at)).then_some(Landing {
             brake,
             at,
             speed: c,

@@ -2,8 +2,9 @@
 //! ceiling and the smallest budgets up to a position, the jerk an acceleration is ramped out
 //! with.
 
-use super::Planner;
 use super::state::Budget;
+use super::{Planner, REL_EPS};
+use crate::brake::Brake;
 
 impl Planner {
     /// Index of the interval containing `s`, searching forward from `from`.
@@ -29,6 +30,38 @@ impl Planner {
             i += 1;
         }
         c
+    }
+
+    /// The braking `brake` from the current state, ending at path position `at` (mm), crosses
+    /// every interval within its geometric ceiling (the curve's and the junctions' limits,
+    /// without the feed): a braking after an override cut runs above the lowered feed
+    /// ceilings, which it brings the speed down to, but never above what the axes allow.
+    pub(super) fn keeps_geometric_ceilings(&self, brake: &Brake, at: f64) -> bool {
+        let (s, v, a) = (self.s, self.v, self.a);
+        let (peak_mm, peak_speed) = brake.peak(v, a);
+        let peak_at = s + peak_mm;
+        let mut i = self.cur_iv;
+        while i < self.win.end() && self.win.get(i).s0 < at {
+            let iv = self.win.get(i);
+            let allowed = iv.geometric_mm_s * (1.0 + REL_EPS) + 1e-9;
+            if allowed < peak_speed {
+                let entry = if iv.s0 > s {
+                    brake.speed_after(v, a, iv.s0 - s)
+                } else {
+                    0.0
+                };
+                let inside = if iv.s0 <= peak_at && peak_at < iv.s1 {
+                    peak_speed
+                } else {
+                    0.0
+                };
+                if entry.max(inside) > allowed {
+                    return false;
+                }
+            }
+            i += 1;
+        }
+        true
     }
 
     /// Smallest tangential budgets of the intervals from the current one up to path position
