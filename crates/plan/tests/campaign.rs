@@ -645,3 +645,13 @@ fn an_override_to_zero_keeps_the_blend_ceilings_ahead() {
 fn a_recovery_braking_keeps_the_blend_ceilings_on_its_way() {
     assert_regression_passes("recovery_braking_into_a_blend_on_inch_lines", &[]);
 }
+
+/// Seed 75885 (Siemens lines blended at G64, DYNNORM): accelerating at 95 mm/s² in a blend
+/// of ceiling 2.17 mm/s whose next lower ceiling lay beyond the longest braking, the check
+/// pruned the walk before testing the ramp-out, which at the next blends' 4 000 mm/s³ tops
+/// out at 2.7 mm/s, above a 2.38 mm/s blend between: the motion entered it at 2.77 mm/s,
+/// jerk X 1.05 x at t = 0.195 s. The ramp-out is now checked before the walk is pruned.
+#[test]
+fn a_ramp_out_keeps_the_blend_ceilings_before_the_pruned_chain() {
+    assert_regression_passes("ramp_out_past_the_pruned_chain_into_blends", &[]);
+}

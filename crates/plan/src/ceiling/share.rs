@@ -4,9 +4,11 @@
 //! At budget speed `c` the tangential jerk left, `min_i (J_i − |K'_i| c³ − 3 |K_i| c s̈)/|T_i|`,
 //! shrinks as the tangential acceleration budget `s̈` grows. Where the largest `s̈` would leave
 //! less than [`MIN_SHARE`] of the jerk floor, `s̈` is held down until the jerk keeps that share,
-//! as long as `s̈` keeps [`MIN_SHARE`] of its own floor; only where no such split exists is the
-//! ceiling lowered. The floors are the interval's budgets at rest: what its tangent leaves
-//! of the axis limits with no curvature terms (`min_i A_i/|T_i|`, and the jerk alike).
+//! as long as `s̈` keeps [`MIN_SHARE`] of its own floor, or at least `√(v · J_floor)`: the
+//! acceleration that a speed change from rest to `v` reaches at the jerk floor (more buys no
+//! speed change below `v` any time). Only where no such split exists is the ceiling lowered.
+//! The floors are the interval's budgets at rest: what its tangent leaves of the axis limits
+//! with no curvature terms (`min_i A_i/|T_i|`, and the jerk alike).
 //!
 //! [`Shares::fastest`] chooses by time instead: the budget speed and split with which a
 //! rest-to-rest [`Run`] over a stretch at a feed takes least (closed-form S-curve), searched
@@ -141,10 +143,11 @@ impl Shares<'_> {
     }
 
     /// The budgets at path speed `v` (mm/s): the largest acceleration, held down where that
-    /// would leave the jerk less than its share; `None` if no acceleration keeps both shares.
+    /// would leave the jerk less than its share; `None` if no acceleration keeps both shares
+    /// (the acceleration's share at most `√(v · J_floor)`).
     fn split(&self, v: f64, floors: &Budgets) -> Option<Budgets> {
-        let a_floor = MIN_SHARE * floors.accel_mm_s2;
         let j_floor = MIN_SHARE * floors.jerk_mm_s3;
+        let a_floor = (MIN_SHARE * floors.accel_mm_s2).min(libm::sqrt(v * floors.jerk_mm_s3));
         let mut a = self.accel(v);
         let mut j = self.jerk_left(v, a);
         if j < j_floor && self.soft {

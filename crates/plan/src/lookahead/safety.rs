@@ -171,18 +171,20 @@ impl Planner {
         while q != END {
             let qi = self.win.get(q);
             let d = qi.s0 - s1;
-            if d - v1 * h - 1e-9 >= prune {
-                return Verdict::Safe;
-            }
             let c = self.win.ceiling(q);
             // The ramp-out may reach into q: its jerk limit counts too.
             let rjq = rj.min(qi.jerk_mm_s3);
+            // Checked before the member's distance prunes: the ceilings the ramp-out rises
+            // against lie before it.
             if !skip
                 && a1 > 0.0
                 && half_a2 > (lowest - v1) * rjq
                 && let Some(verdict) = self.ramp_overshoot(i, step, rjq, q, &mut ramp)
             {
                 return verdict;
+            }
+            if d - v1 * h - 1e-9 >= prune {
+                return Verdict::Safe;
             }
             if !skip && brake_distance(v1, a1, c, ra, rjq) > (d - margin(c)).max(0.0) {
                 let budget = Budget {
