@@ -655,3 +655,21 @@ fn a_recovery_braking_keeps_the_blend_ceilings_on_its_way() {
 fn a_ramp_out_keeps_the_blend_ceilings_before_the_pruned_chain() {
     assert_regression_passes("ramp_out_past_the_pruned_chain_into_blends", &[]);
 }
+
+/// Seed 51149 (Fanuc lines blended at G64): a hold while accelerating at 52 mm/s² at
+/// 1.83 mm/s, 0.12 mm before a blend of ceiling 2.04 mm/s. The hold's braking looked only
+/// at ceilings below the speed it started at, but ramping the acceleration out first took
+/// the speed to 2.40 mm/s, and the braking (taken up again after the resume) entered the
+/// blend at 2.38 mm/s: jerk Y 1.02 x at t = 0.167 s. It now looks at ceilings below the
+/// braking's peak speed.
+#[test]
+fn a_hold_while_accelerating_keeps_the_blend_ceilings_ahead() {
+    assert_regression_passes(
+        "hold_while_accelerating_into_a_lower_blend",
+        &[
+            held(0.06874737299898923, 0.1082762364024431),
+            held(0.127158767308434, 0.150158275582178),
+        ]
+        .concat(),
+    );
+}

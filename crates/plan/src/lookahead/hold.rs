@@ -128,8 +128,9 @@ impl Planner {
             while i < self.win.end() && self.win.get(i).s0 <= end {
                 let iv = self.win.get(i);
                 let c = self.win.ceiling(i);
+                // The speed still rises while a positive acceleration is ramped out.
                 let too_fast = |b: &Brake| {
-                    c < v
+                    c < b.peak(v, a).1.max(v)
                         && iv.s0 >= s
                         && b.speed_after(v, a, iv.s0 - s) > c * (1.0 + REL_EPS) + 1e-9
                 };
