@@ -14,6 +14,15 @@ pub struct Brake {
     pub phases: [(f64, f64); 3],
 }
 
+/// The highest speed along a braking ([`Brake::peak`]) and where it is reached.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Peak {
+    /// Distance from the braking's start, mm.
+    pub distance_mm: f64,
+    /// The speed there, mm/s.
+    pub speed_mm_s: f64,
+}
+
 impl Brake {
     /// Distance covered from speed `v0`, acceleration `a0`, mm.
     pub fn distance(&self, v0: f64, a0: f64) -> f64 {
@@ -48,9 +57,9 @@ impl Brake {
     }
 
     /// Where the speed peaks along the braking from speed `v0` (mm/s) and acceleration `a0`
-    /// (mm/s²): the distance (mm) and the speed (mm/s) where the acceleration first reaches
-    /// zero (at the start when `a0 <= 0`: from there the speed only falls).
-    pub fn peak(&self, v0: f64, a0: f64) -> (f64, f64) {
+    /// (mm/s²): where the acceleration first reaches zero (at the start when `a0 <= 0`: from
+    /// there the speed only falls).
+    pub fn peak(&self, v0: f64, a0: f64) -> Peak {
         let (mut s, mut v, mut a) = (0.0, v0, a0);
         for &(tau, j) in &self.phases {
             if a <= 0.0 {
@@ -61,7 +70,10 @@ impl Brake {
             v += t * (a + t * j / 2.0);
             a += t * j;
         }
-        (s, v)
+        Peak {
+            distance_mm: s,
+            speed_mm_s: v,
+        }
     }
 
     /// Total duration, s.

@@ -123,14 +123,15 @@ impl Planner {
         // with a braking `b`, only up to the first ceiling it would cross too fast, and that
         // ceiling.
         let budgets = |end: f64, b: Option<&Brake>| {
+            // The speed still rises while a positive acceleration is ramped out.
+            let top = b.map_or(v, |b| b.peak(v, a).speed_mm_s.max(v));
             let (mut ra, mut rj, mut hit) = (f64::INFINITY, f64::INFINITY, None);
             let mut i = here;
             while i < self.win.end() && self.win.get(i).s0 <= end {
                 let iv = self.win.get(i);
                 let c = self.win.ceiling(i);
-                // The speed still rises while a positive acceleration is ramped out.
                 let too_fast = |b: &Brake| {
-                    c < b.peak(v, a).1.max(v)
+                    c < top
                         && iv.s0 >= s
                         && b.speed_after(v, a, iv.s0 - s) > c * (1.0 + REL_EPS) + 1e-9
                 };

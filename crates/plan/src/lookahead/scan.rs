@@ -38,8 +38,8 @@ impl Planner {
     /// ceilings, which it brings the speed down to, but never above what the axes allow.
     pub(super) fn keeps_geometric_ceilings(&self, brake: &Brake, at: f64) -> bool {
         let (s, v, a) = (self.s, self.v, self.a);
-        let (peak_mm, peak_speed) = brake.peak(v, a);
-        let peak_at = s + peak_mm;
+        let peak = brake.peak(v, a);
+        let (peak_at, peak_speed) = (s + peak.distance_mm, peak.speed_mm_s);
         let mut i = self.cur_iv;
         while i < self.win.end() && self.win.get(i).s0 < at {
             let iv = self.win.get(i);
