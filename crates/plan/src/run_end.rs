@@ -35,6 +35,9 @@ pub(crate) struct StraightEnd {
     pub direction: Point,
     pub length_mm: f64,
     pub deviation_mm: f64,
+    /// The programmed path's curvature where the spline meets the straight end (half way
+    /// along it), from the fitted cubic, 1/mm; 0 when no cubic could be fitted.
+    pub curvature_per_mm: f64,
 }
 
 impl StraightEnd {
@@ -74,6 +77,7 @@ pub(crate) fn straight_end(vertices: &[Point], max_lines: usize, allowed_mm: f64
         direction: unit(&sub(&vertices[1], &vertices[0])),
         length_mm: norm(&sub(&vertices[1], &vertices[0])),
         deviation_mm: 0.0,
+        curvature_per_mm: 0.0,
     };
     let Some(tangent) = tangent else {
         return along_itself;
@@ -185,6 +189,21 @@ impl Polynomial {
     }
 
     /// The curvature at the start, 1/mm.
+    /// The curvature at chord length `s`, 1/mm.
+    fn curvature_at(&self, s: f64) -> f64 {
+        let d1: Point = core::array::from_fn(|i| {
+            self.c[0][i] + s * (2.0 * self.c[1][i] + 3.0 * s * self.c[2][i])
+        });
+        let d2: Point = core::array::from_fn(|i| 2.0 * self.c[1][i] + 6.0 * s * self.c[2][i]);
+        let speed2 = dot(&d1, &d1);
+        if speed2 <= 0.0 {
+            return 0.0;
+        }
+        let along = dot(&d2, &d1) / speed2;
+        let normal: Point = core::array::from_fn(|i| d2[i] - along * d1[i]);
+        norm(&normal) / speed2
+    }
+
     fn curvature_per_mm(&self) -> f64 {
         2.0 * self.bend_at(0.0) / dot(&self.c[0], &self.c[0])
     }
@@ -227,6 +246,7 @@ impl Polynomial {
                 direction,
                 length_mm,
                 deviation_mm,
+                curvature_per_mm: self.curvature_at(0.5 * length_mm),
             },
             smooth_deviation_mm,
         })

@@ -82,6 +82,15 @@ impl Entry<'_> {
         }
     }
 
+    /// The programmed path's curvature where the spline starts, 1/mm (0 for a continued one,
+    /// whose first spans are kept).
+    fn curvature_per_mm(&self) -> f64 {
+        match self {
+            Entry::Continued(_) => 0.0,
+            Entry::Straight(e) => e.curvature_per_mm,
+        }
+    }
+
     /// How far the straight end strays from the lines it replaces, mm.
     fn deviation_mm(&self) -> f64 {
         match self {
@@ -157,6 +166,7 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
         end_direction: exit.direction.map(|c| -c),
         band_mm,
         ends,
+        end_curvatures_per_mm: [entry.curvature_per_mm(), exit.curvature_per_mm],
         span_mm: SPAN_MM.max(POINTS_PER_SPAN * spacing),
         min_span_mm: spacing,
     })?;

@@ -505,23 +505,26 @@ fn specs(families: &[Family], seeds: u64) -> Vec<CamSpec> {
 /// step-overs, the corners of the cornered family), where blends are no ripple.
 ///
 /// Held on every family, seeds 1 to 5, mm and inch. Seeds 1 to 100
-/// (`CONTOUR_RIPPLE_SEEDS=100`): 993 of 1000 cases hold (the worst, cornered lobes in inch,
-/// seed 6, at 0.21 × the peak: the twins' fits there get other uniform spans).
+/// (`CONTOUR_RIPPLE_SEEDS=100`): 997 of 1000 cases hold (the worst, cornered lobes in inch,
+/// seed 53, at 0.113 × the peak, in the last spans before a real corner, where the twins'
+/// fits get 25 and 23 uniform spans).
 #[test]
 fn the_smoothed_path_has_no_rounding_ripple() {
     assert_ripple_within(&specs(&Family::ALL, ripple_seeds()), 0.1);
 }
 
 /// Rule: on seeds 1 to 30 of every family, mm and inch, the rounded program's executed
-/// curvature strays from its exact twin's by at most a quarter of the peak, and by at most
-/// 0.055 × the peak in nine cases of ten (measured: worst 0.214, 90th percentile 0.044). A
-/// run fitted as two halves in one twin and whole in the other goes far beyond the first
-/// (1.07 × with a run-wide smoothing that had no fallback); the end spans smoothed by their
-/// own length, and the straight ends' tangent fitted over at most 4 mm, fail the second
-/// (0.066 and 0.072).
+/// curvature strays from its exact twin's by at most 0.15 × the peak, and by at most
+/// 0.055 × the peak in nine cases of ten (measured: worst 0.105, 90th percentile 0.047). A
+/// run fitted as two halves in one twin and whole in the other fails the first (cornered
+/// lobes, seed 6: 0.21 × where halving the last spans could not keep the band in one twin;
+/// 1.07 × with a run-wide smoothing that had no fallback), as do uniform spans chosen by
+/// the growth's overshoot instead of the fewest that do (0.148 on a constant-step program);
+/// the end spans smoothed by their own length, and the straight ends' tangent fitted over at
+/// most 4 mm, fail the second (0.066 and 0.072).
 #[test]
 fn the_rounding_ripple_stays_small_on_thirty_seeds() {
-    let mut shares = assert_ripple_within(&specs(&Family::ALL, 30), 0.25);
+    let mut shares = assert_ripple_within(&specs(&Family::ALL, 30), 0.15);
     shares.sort_by(f64::total_cmp);
     let p90 = shares[shares.len() * 9 / 10];
     assert!(p90 <= 0.055, "90th percentile {p90:.3} × the peak");
