@@ -505,9 +505,9 @@ fn specs(families: &[Family], seeds: u64) -> Vec<CamSpec> {
 /// step-overs, the corners of the cornered family), where blends are no ripple.
 ///
 /// Held on every family, seeds 1 to 5, mm and inch. Seeds 1 to 100
-/// (`CONTOUR_RIPPLE_SEEDS=100`): 997 of 1000 cases hold (the worst, cornered lobes in inch,
-/// seed 53, at 0.113 × the peak, in the last spans before a real corner, where the twins'
-/// fits get 25 and 23 uniform spans).
+/// (`CONTOUR_RIPPLE_SEEDS=100`): 999 of 1000 cases hold (the one that does not, a
+/// constant-step program in inch, seed 93, at 0.142 × its low peak of 0.0063/mm, in the last
+/// spans before the run's end).
 #[test]
 fn the_smoothed_path_has_no_rounding_ripple() {
     assert_ripple_within(&specs(&Family::ALL, ripple_seeds()), 0.1);
@@ -515,7 +515,7 @@ fn the_smoothed_path_has_no_rounding_ripple() {
 
 /// Rule: on seeds 1 to 30 of every family, mm and inch, the rounded program's executed
 /// curvature strays from its exact twin's by at most 0.15 × the peak, and by at most
-/// 0.055 × the peak in nine cases of ten (measured: worst 0.105, 90th percentile 0.047). A
+/// 0.055 × the peak in nine cases of ten (measured: worst 0.097, 90th percentile 0.044). A
 /// run fitted as two halves in one twin and whole in the other fails the first (cornered
 /// lobes, seed 6: 0.21 × where halving the last spans could not keep the band in one twin;
 /// 1.07 × with a run-wide smoothing that had no fallback), as do uniform spans chosen by

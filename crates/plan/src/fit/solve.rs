@@ -7,8 +7,9 @@ use alloc::vec::Vec;
 use contour_geom::{AXES, Point};
 
 /// Smoothing length of the curvature-rate penalty, in lengths of the span it is measured by
-/// (`Smoothing`).
-const PENALTY_SHARE: f64 = 0.7;
+/// (`Smoothing`). Rounded programs and their exact twins: 0.7 left the largest curvature gap
+/// above a tenth of the peak on 1.4 % of the cases, 0.9 on 0.9 %, 1.0 on 1.2 %.
+const PENALTY_SHARE: f64 = 0.9;
 
 /// The control points: the fixed ends, and the least-squares solution in between, with the
 /// penalty of span `k` set by the length `smoothing_mm[k]`.
