@@ -10,8 +10,11 @@
 //!
 //! `a_eff[i]` is the largest |acceleration| at the start of interval `i` from which every later
 //! interval's acceleration limit can be met with the jerk available (at most the interval's
-//! budget speed): a backward pass `a_eff[i] = min(A_i, a_eff[i+1] + J_i ℓ_i / c_i)` that stops
-//! as soon as a value does not change.
+//! budget speed): `a_eff[i] = min(A_i, a_eff[i+1] + J_i ℓ_i / c_i)`, that is
+//! `min over k ≥ i of (A_k + R_k) − R_i` with `R_i` the sum of `J ℓ / c` over the intervals
+//! before `i`. A sliding minimum of `A_k + R_k` answers it in O(log n) for any `i`; a backward
+//! pass that lowered every earlier entry took quadratic time where the limits fall slowly
+//! along thousands of tiny intervals.
 //!
 //! A chain member that can be met by braking from the previous member's ceiling (with zero
 //! acceleration there) is *dominated*: whoever can meet the previous one can meet it, so the
@@ -51,9 +54,29 @@ struct Node {
     /// Lowest ceiling strictly between this interval and its next lower one (infinite when
     /// they are adjacent); NaN while the next lower one is not known yet.
     between: f64,
-    a_eff: f64,
+    /// `R_i`: the sum of `J ℓ / c` over the intervals appended before this one, mm/s².
+    ramp_before: f64,
     /// Braking from this interval's ceiling meets the next lower one's.
     dominated: bool,
+}
+
+/// Which sliding-window minima: of the acceleration budgets, of the jerk budgets, or of
+/// `A_k + R_k` (the acceleration entries, see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Minimum {
+    Accel,
+    Jerk,
+    Entry,
+}
+
+/// `J ℓ / c` of an interval: by how much the acceleration may fall over it at its jerk
+/// budget and budget speed, mm/s² (0 for an interval of no length).
+fn ramp(iv: &Interval) -> f64 {
+    if iv.length() > 0.0 {
+        iv.jerk_mm_s3 * iv.length() / iv.budget_mm_s
+    } else {
+        0.0
+    }
 }
 
 /// Dropped intervals are compacted away once they are this many and half of the storage.
@@ -71,6 +94,10 @@ pub struct Window {
     /// (global index, budget), increasing budgets from front to back.
     min_accel: VecDeque<(usize, f64)>,
     min_jerk: VecDeque<(usize, f64)>,
+    /// Sliding minima of `A_k + R_k` (see the module docs), increasing from front to back.
+    min_entry: VecDeque<(usize, f64)>,
+    /// `R` of the next interval to be appended, mm/s².
+    ramp_end: f64,
     factor: f64,
     period_s: f64,
     /// The appends since the checkpoint, if one is set ([`Window::rollback`]).
@@ -88,6 +115,8 @@ impl Clone for Window {
             stack: self.stack.clone(),
             min_accel: self.min_accel.clone(),
             min_jerk: self.min_jerk.clone(),
+            min_entry: self.min_entry.clone(),
+            ramp_end: self.ramp_end,
             factor: self.factor,
             period_s: self.period_s,
             undo: self.undo.clone(),
@@ -105,6 +134,8 @@ impl Window {
             stack: Vec::new(),
             min_accel: VecDeque::new(),
             min_jerk: VecDeque::new(),
+            min_entry: VecDeque::new(),
+            ramp_end: 0.0,
             factor,
             period_s,
             undo: None,
@@ -190,7 +221,13 @@ impl Window {
     /// Largest |acceleration| at the start of interval `idx` from which every later interval's
     /// acceleration limit can be met with the jerk available, mm/s².
     pub fn accel_entry(&self, idx: usize) -> f64 {
-        self.node(idx).a_eff
+        let node = self.node(idx);
+        let first_after = self.min_entry.partition_point(|e| e.0 < idx);
+        let ahead = self
+            .min_entry
+            .get(first_after)
+            .map_or(f64::INFINITY, |e| e.1);
+        node.iv.accel_mm_s2.min(ahead - node.ramp_before)
     }
 
     /// Appends an interval.
@@ -201,15 +238,16 @@ impl Window {
             next_lower: END,
             range: (f64::NAN, f64::NAN),
             between: f64::NAN,
-            a_eff: iv.accel_mm_s2,
+            ramp_before: self.ramp_end,
             dominated: false,
         });
         self.log(Change::Appended);
         let x = self.end() - 1;
-        self.push_minimum(false, x, iv.accel_mm_s2);
-        self.push_minimum(true, x, iv.jerk_mm_s3);
+        self.push_minimum(Minimum::Accel, x, iv.accel_mm_s2);
+        self.push_minimum(Minimum::Jerk, x, iv.jerk_mm_s3);
+        self.push_minimum(Minimum::Entry, x, iv.accel_mm_s2 + self.ramp_end);
+        self.ramp_end += ramp(&iv);
         self.link(x);
-        self.smooth_back(x);
     }
 
     fn link(&mut self, x: usize) {
@@ -255,28 +293,6 @@ impl Window {
         self.log(Change::Stacked);
     }
 
-    fn smooth_back(&mut self, x: usize) {
-        let mut i = x;
-        while i > self.base {
-            i -= 1;
-            let next = self.node(i + 1).a_eff;
-            let node = self.node_mut(i);
-            let iv = &node.iv;
-            let val = if iv.length() > 0.0 {
-                iv.accel_mm_s2
-                    .min(next + iv.jerk_mm_s3 * iv.length() / iv.budget_mm_s)
-            } else {
-                iv.accel_mm_s2.min(next)
-            };
-            if val >= node.a_eff {
-                break;
-            }
-            let old = node.a_eff;
-            node.a_eff = val;
-            self.log_accel_entry(i, old);
-        }
-    }
-
     /// Drops intervals before global index `idx`.
     pub fn release_before(&mut self, idx: usize) {
         let idx = idx.min(self.end());
@@ -291,7 +307,7 @@ impl Window {
             self.nodes.drain(..dropped);
             self.first = self.base;
         }
-        for mins in [&mut self.min_accel, &mut self.min_jerk] {
+        for mins in [&mut self.min_accel, &mut self.min_jerk, &mut self.min_entry] {
             while mins.front().is_some_and(|&(k, _)| k < self.base) {
                 mins.pop_front();
             }
@@ -321,23 +337,23 @@ impl Window {
         }
     }
 
-    /// The sliding-window minima of the jerk (`jerk`) or acceleration budgets.
-    fn minima(&mut self, jerk: bool) -> &mut VecDeque<(usize, f64)> {
-        if jerk {
-            &mut self.min_jerk
-        } else {
-            &mut self.min_accel
+    /// The sliding-window minima of one kind.
+    fn minima(&mut self, kind: Minimum) -> &mut VecDeque<(usize, f64)> {
+        match kind {
+            Minimum::Accel => &mut self.min_accel,
+            Minimum::Jerk => &mut self.min_jerk,
+            Minimum::Entry => &mut self.min_entry,
         }
     }
 
-    /// Appends `(idx, value)` to the monotone deque of the jerk or acceleration minima.
-    fn push_minimum(&mut self, jerk: bool, idx: usize, value: f64) {
-        while let Some(&entry) = self.minima(jerk).back().filter(|e| e.1 >= value) {
-            self.minima(jerk).pop_back();
-            self.log(Change::MinPopped { jerk, entry });
+    /// Appends `(idx, value)` to the monotone deque of the minima of `kind`.
+    fn push_minimum(&mut self, kind: Minimum, idx: usize, value: f64) {
+        while let Some(&entry) = self.minima(kind).back().filter(|e| e.1 >= value) {
+            self.minima(kind).pop_back();
+            self.log(Change::MinPopped { kind, entry });
         }
-        self.minima(jerk).push_back((idx, value));
-        self.log(Change::MinPushed { jerk });
+        self.minima(kind).push_back((idx, value));
+        self.log(Change::MinPushed { kind });
     }
 
     /// Smallest budgets (acceleration mm/s², jerk mm/s³) over the whole window; infinite

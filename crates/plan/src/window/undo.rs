@@ -6,7 +6,7 @@
 //! intervals are not undone). An override rebuilds the chain, after which a rollback
 //! rebuilds the window's structures from its intervals instead.
 
-use super::{END, Entry, Window};
+use super::{END, Entry, Minimum, Window};
 use alloc::vec::Vec;
 
 /// One change an append made to the window.
@@ -20,12 +20,10 @@ pub(super) enum Change {
     Popped(Entry),
     /// The budgets of the stack's top entry before they were lowered.
     TopBudgets(Entry),
-    /// The acceleration entry of an interval before it was lowered.
-    AccelEntry { idx: usize, old: f64 },
-    /// An entry dropped from the back of the acceleration (`jerk` false) or jerk minima.
-    MinPopped { jerk: bool, entry: (usize, f64) },
+    /// An entry dropped from the back of the minima of `kind`.
+    MinPopped { kind: Minimum, entry: (usize, f64) },
     /// An entry appended to the back of those minima.
-    MinPushed { jerk: bool },
+    MinPushed { kind: Minimum },
 }
 
 /// The changes made since the checkpoint.
@@ -36,9 +34,6 @@ pub(super) struct Checkpoint {
     pub(super) log: Vec<Change>,
     /// False once an override rebuilt the chain: the log no longer applies.
     pub(super) replayable: bool,
-    /// The acceleration entries of the intervals from this global index up to `at` are
-    /// logged as they were at the checkpoint.
-    pub(super) accel_saved_from: usize,
 }
 
 impl Window {
@@ -49,7 +44,6 @@ impl Window {
             at: self.end(),
             log: Vec::new(),
             replayable: true,
-            accel_saved_from: self.end(),
         });
     }
 
@@ -67,19 +61,6 @@ impl Window {
     pub(super) fn log(&mut self, change: Change) {
         if let Some(c) = &mut self.undo {
             c.log.push(change);
-        }
-    }
-
-    /// Records that the acceleration entry of interval `idx` was `old` before it was lowered,
-    /// when a checkpoint is set and that matters to a rollback: only for intervals before the
-    /// checkpoint (a rollback drops the others), once each. Lowerings walk back from the end
-    /// without gaps, so the intervals saved are always those from `accel_saved_from` on.
-    pub(super) fn log_accel_entry(&mut self, idx: usize, old: f64) {
-        if let Some(c) = &mut self.undo
-            && idx < c.accel_saved_from
-        {
-            c.accel_saved_from = idx;
-            c.log.push(Change::AccelEntry { idx, old });
         }
     }
 
@@ -107,7 +88,9 @@ impl Window {
     fn undo_change(&mut self, change: Change) {
         match change {
             Change::Appended => {
-                self.nodes.pop();
+                if let Some(node) = self.nodes.pop() {
+                    self.ramp_end = node.ramp_before;
+                }
             }
             Change::Stacked => {
                 self.stack.pop();
@@ -127,18 +110,13 @@ impl Window {
                     *top = old;
                 }
             }
-            Change::AccelEntry { idx, old } => {
-                if idx >= self.base {
-                    self.node_mut(idx).a_eff = old;
-                }
-            }
-            Change::MinPopped { jerk, entry } => {
+            Change::MinPopped { kind, entry } => {
                 if entry.0 >= self.base {
-                    self.minima(jerk).push_back(entry);
+                    self.minima(kind).push_back(entry);
                 }
             }
-            Change::MinPushed { jerk } => {
-                self.minima(jerk).pop_back();
+            Change::MinPushed { kind } => {
+                self.minima(kind).pop_back();
             }
         }
     }
@@ -146,25 +124,19 @@ impl Window {
     /// Drops the intervals from global index `at` on and rebuilds the chain, the acceleration
     /// entries and the minima from the intervals left.
     fn rebuild_until(&mut self, at: usize) {
-        self.nodes.truncate(at - self.first);
-        let mut next = f64::INFINITY;
-        for x in (self.base..self.end()).rev() {
-            let node = self.node_mut(x);
-            let iv = &node.iv;
-            node.a_eff = if iv.length() > 0.0 {
-                iv.accel_mm_s2
-                    .min(next + iv.jerk_mm_s3 * iv.length() / iv.budget_mm_s)
-            } else {
-                iv.accel_mm_s2.min(next)
-            };
-            next = node.a_eff;
+        if at < self.end() {
+            self.ramp_end = self.node(at).ramp_before;
         }
+        self.nodes.truncate(at - self.first);
         self.min_accel.clear();
         self.min_jerk.clear();
+        self.min_entry.clear();
         for x in self.base..self.end() {
-            let iv = self.node(x).iv;
-            self.push_minimum(false, x, iv.accel_mm_s2);
-            self.push_minimum(true, x, iv.jerk_mm_s3);
+            let node = self.node(x);
+            let (iv, ramp_before) = (node.iv, node.ramp_before);
+            self.push_minimum(Minimum::Accel, x, iv.accel_mm_s2);
+            self.push_minimum(Minimum::Jerk, x, iv.jerk_mm_s3);
+            self.push_minimum(Minimum::Entry, x, iv.accel_mm_s2 + ramp_before);
         }
         self.set_factor(self.factor);
     }
@@ -266,10 +238,39 @@ mod tests {
         }
     }
 
+    proptest! {
+        /// Each acceleration entry is the backward recursion's
+        /// `a_eff[i] = min(A_i, a_eff[i+1] + J_i ℓ_i / c_i)` over the intervals held, after
+        /// releases too.
+        #[test]
+        fn the_acceleration_entry_is_the_backward_recursion(
+            raw in prop::collection::vec(raw(), 1..200),
+            release in 0.0..1.0f64,
+        ) {
+            let ivs = intervals(&raw);
+            let mut w = Window::new(1.0, 125e-6);
+            for iv in &ivs {
+                w.push(*iv);
+            }
+            w.release_before((release * ivs.len() as f64) as usize);
+            let mut next = f64::INFINITY;
+            for i in (w.base()..w.end()).rev() {
+                let iv = &ivs[i];
+                let expected = iv.accel_mm_s2.min(next + super::super::ramp(iv));
+                let got = w.accel_entry(i);
+                prop_assert!(
+                    (got - expected).abs() <= 1e-9 * expected.abs().max(1.0) || got == expected,
+                    "interval {}: {} against {}", i, got, expected
+                );
+                next = expected;
+            }
+        }
+    }
+
     /// 4 000 tiny intervals after a checkpoint, each with a lower acceleration budget than
-    /// the one before, lower the acceleration entries of all before them: logging every
-    /// lowering took 24 million changes (gigabytes on a real path of 80 000); each interval's
-    /// entry is logged once, and only before the checkpoint.
+    /// the one before, lower the acceleration entries of all before them: the log holds a
+    /// bounded number of changes per append (logging every lowering took 24 million changes,
+    /// gigabytes on a real path of 80 000).
     #[test]
     fn the_log_grows_with_the_intervals_not_with_their_lowerings() {
         let n = 4000;
