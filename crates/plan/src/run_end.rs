@@ -188,7 +188,6 @@ impl Polynomial {
         norm(&core::array::from_fn(|i| half[i] - along * a[i]))
     }
 
-    /// The curvature at the start, 1/mm.
     /// The curvature at chord length `s`, 1/mm.
     fn curvature_at(&self, s: f64) -> f64 {
         let d1: Point = core::array::from_fn(|i| {
@@ -204,8 +203,9 @@ impl Polynomial {
         norm(&normal) / speed2
     }
 
+    /// The curvature at the start, 1/mm.
     fn curvature_per_mm(&self) -> f64 {
-        2.0 * self.bend_at(0.0) / dot(&self.c[0], &self.c[0])
+        self.curvature_at(0.0)
     }
 
     /// The longest chord from the start, up to `up_to_mm`, that stays within `allowed_mm` of

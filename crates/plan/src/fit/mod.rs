@@ -188,7 +188,7 @@ fn fit_smoothed(p: &Problem<'_>, smoothing: Smoothing) -> Option<Fitted> {
     }
     let density = (p.vertices.len() - 1) as f64 / total;
     // `count` uniform spans after the fixed ones, the first (at a straight end) and the last
-    // of them halved.
+    // of them split at the end span's length ([`end_span_mm`]).
     let uniform = |count: usize| -> Vec<f64> {
         let mut inner: Vec<f64> = Vec::with_capacity(count + 8);
         let mut at = 0.0;
@@ -209,12 +209,19 @@ fn fit_smoothed(p: &Problem<'_>, smoothing: Smoothing) -> Option<Fitted> {
         }
         inner
     };
+    // The interior knots of `count` uniform spans and the penalty lengths on them.
+    let spans = |count: usize| -> (Vec<f64>, Vec<f64>) {
+        let inner = uniform(count);
+        let uniform_mm = free_mm / count as f64;
+        let lengths =
+            smoothing_lengths(&clamped(&inner, total), fixed.len(), uniform_mm, smoothing);
+        (inner, lengths)
+    };
     // Uniform spans, shortened while the fit uses more than its share of the band (a cubic
     // fit's error falls with the fourth power of the span) and that still helps.
     let try_count = |count: usize| -> Option<Trial> {
-        let knots = clamped(&uniform(count), total);
-        let lengths = smoothing_lengths(&knots, fixed.len(), free_mm / count as f64, smoothing);
-        Trial::of(p, knots, &lengths, density)
+        let (inner, lengths) = spans(count);
+        Trial::of(p, clamped(&inner, total), &lengths, density)
     };
     let mut count = (libm::ceil(free_mm / p.span_mm) as usize).max(needed);
     let target_mm = UNIFORM_SHARE * p.band_mm;
@@ -257,25 +264,19 @@ fn fit_smoothed(p: &Problem<'_>, smoothing: Smoothing) -> Option<Fitted> {
     // Where halving the spans over the band cannot keep it (they would get too short), a
     // few more uniform spans: a run one twin of a rounded program fits and the other does
     // not was otherwise fitted in two halves, with other spans all along.
+    let refined = Refined {
+        problem: p,
+        total,
+        fixed: fixed.len(),
+        density,
+    };
     for extra in 0..=EXTRA_COUNTS {
         let count = count + extra;
         if extra > 0 && free_mm / (count as f64) < POINTS_PER_SPAN_MIN * p.min_span_mm {
             break;
         }
-        let inner = uniform(count);
-        let lengths = smoothing_lengths(
-            &clamped(&inner, total),
-            fixed.len(),
-            free_mm / count as f64,
-            smoothing,
-        );
+        let (inner, lengths) = spans(count);
         let first = if extra == 0 { last.take() } else { None };
-        let refined = Refined {
-            problem: p,
-            total,
-            fixed: fixed.len(),
-            density,
-        };
         if let Some(fitted) = refined.fit(inner, lengths, first) {
             return Some(fitted);
         }

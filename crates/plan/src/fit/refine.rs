@@ -23,10 +23,9 @@ impl Refined<'_> {
         &self,
         mut inner: Vec<f64>,
         mut lengths: Vec<f64>,
-        first: Option<Trial>,
+        mut first: Option<Trial>,
     ) -> Option<Fitted> {
         let (p, total) = (self.problem, self.total);
-        let mut first = first;
         for _ in 0..MAX_ROUNDS {
             let trial = match first.take() {
                 Some(t) => t,
