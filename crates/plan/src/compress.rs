@@ -17,6 +17,16 @@
 //! some spans before the end, and the next run's fit starts with the cut spline's first
 //! three control points and two spans, so the two meet with continuous tangent and curvature.
 //!
+//! Where a run meets a programmed line (a feed line under blending, at least
+//! [`MIN_MOVABLE_MM`] long, that is not part of a run), their shared vertex moves to where the
+//! cubic fitted to the run's first (last) millimetres puts it, by at most a quarter of the band
+//! (`run_end.rs`): the rounding moves that vertex by up to a few micrometres, and a path pinned
+//! to it bends into it over the run's last millimetre or two by a tenth of a gentle run's
+//! curvature. The line follows the move, its blend tolerance and band lowered by it, as for a
+//! merged tiny line (below); the straight end's blend tolerance is lowered by it too. Such a
+//! line is held back until what follows it is emitted (the blending waits for that anyway).
+//! A vertex next to anything else (a rapid, an arc, a stop, another run) stays.
+//!
 //! Before all that, a tiny line `t` between two longer lines `a` and `b` (CAM rounding noise:
 //! a zigzag of a micrometre or two) is merged away: `b` is made to start where `t` starts, at
 //! the end of `a`. Blending both of `t`'s corners would give two blends at most `|t|` long,
@@ -28,12 +38,13 @@
 //! Only tiny lines are held back for this, until the next segment arrives.
 
 use crate::path::Segment;
+use crate::point::norm;
 use crate::point::{dot, sub, unit};
-use crate::run_spline::{Fitted, Lead, fit_run};
+use crate::run_spline::{Fitted, Lead, Movable, fit_run};
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 use contour_gcode::command::{Feed, Modes, PathControl};
-use contour_geom::{Curve, Geometry, Line};
+use contour_geom::{Curve, Geometry, Line, Point};
 
 /// Longest line taken into a run, mm.
 const MAX_LINE_MM: f64 = 5.0;
@@ -49,6 +60,8 @@ const MAX_RUN: usize = 1000;
 const TINY_SHARE: f64 = 0.5;
 /// Shortest neighbour of a line merged away, in lengths of that line.
 const MERGE_RATIO: f64 = 2.0;
+/// Shortest line beside a run whose shared vertex with it may move, mm.
+const MIN_MOVABLE_MM: f64 = 1.0;
 
 /// What the smoothing did so far.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -74,6 +87,14 @@ pub struct Compressor {
     /// Set while `run` continues a spline that was cut at [`MAX_RUN`] lines.
     lead: Option<Lead>,
     out: VecDeque<Segment>,
+    /// The last segment of `out` is a programmed line whose end the next run's fit may move
+    /// ([`movable`]): it is held back until what follows it is emitted.
+    movable_back: bool,
+    /// The segment that ends the current run, which cannot join a run, is such a line: its
+    /// start may move.
+    movable_next: bool,
+    /// Where the run just emitted moved its last vertex to, for the line after it.
+    moved_end: Option<Point>,
     stats: SmoothingStats,
 }
 
@@ -110,11 +131,15 @@ impl Compressor {
             self.take(tiny);
         }
         self.emit(false);
+        self.movable_back = false;
         self.before = None;
     }
 
     /// The next segment ready for blending.
     pub fn pop(&mut self) -> Option<Segment> {
+        if self.movable_back && self.out.len() == 1 {
+            return None;
+        }
         self.out.pop_front()
     }
 
@@ -173,8 +198,14 @@ impl Compressor {
             modes: seg.modes,
         });
         if !fits(&seg) {
+            self.movable_next = movable(&seg);
             self.emit(false);
-            self.out.push_back(seg);
+            self.movable_next = false;
+            let seg = match self.moved_end.take() {
+                Some(to) => moved(&seg, to, seg.end).unwrap_or(seg),
+                None => seg,
+            };
+            self.push_raw(alloc::vec![seg]);
             return;
         }
         if let Some(last) = self.run.last()
@@ -198,13 +229,18 @@ impl Compressor {
             self.emit_fresh(run, cut);
             return;
         };
-        match fit_run(&run, Some(&lead), cut) {
+        let movable = Movable {
+            start: false,
+            end: self.movable_next,
+        };
+        match fit_run(&run, Some(&lead), cut, movable) {
             Some(f) => self.emit_fitted(f, run),
             None => {
                 // The continued spline does not fit: end the cut one as it was checked, then
                 // start afresh with the lines it does not cover.
                 self.stats.lines_in += lead.covered;
                 self.stats.curves_out += 1;
+                self.movable_back = false;
                 self.out.push_back(Segment {
                     curve: Curve::from(lead.rest),
                     end: lead.rest_end,
@@ -219,14 +255,28 @@ impl Compressor {
         }
     }
 
+    /// Pushes programmed segments unchanged; the last of them is held back when a run after it
+    /// may move its end.
+    fn push_raw(&mut self, segs: Vec<Segment>) {
+        if segs.is_empty() {
+            return;
+        }
+        self.movable_back = segs.last().is_some_and(movable);
+        self.out.extend(segs);
+    }
+
     /// Emits a run that continues no spline: fitted whole, else as described at
     /// [`Compressor::emit_unfitted`].
     fn emit_fresh(&mut self, run: Vec<Segment>, cut: bool) {
         if run.len() < MIN_RUN {
-            self.out.extend(run);
+            self.push_raw(run);
             return;
         }
-        match fit_run(&run, None, cut) {
+        let movable = Movable {
+            start: self.movable_back,
+            end: self.movable_next,
+        };
+        match fit_run(&run, None, cut, movable) {
             Some(f) => self.emit_fitted(f, run),
             None => self.emit_unfitted(run, cut),
         }
@@ -239,7 +289,7 @@ impl Compressor {
             let second = run.split_off(run.len() / 2);
             self.emit_halves(run, second, cut);
         } else {
-            self.out.extend(run);
+            self.push_raw(run);
         }
     }
 
@@ -250,10 +300,13 @@ impl Compressor {
     /// ends; a smooth path got there a blend of a few degrees, a curvature spike where it has
     /// none.
     fn emit_halves(&mut self, first: Vec<Segment>, second: Vec<Segment>, cut: bool) {
-        match fit_run(&first, None, true) {
+        // The first half ends at the second's first vertex, which stays.
+        let end_movable = core::mem::take(&mut self.movable_next);
+        match fit_run(&first, None, true, Movable::default()) {
             Some(f) => {
                 let continued = f.next.is_some();
                 self.emit_fitted(f, first);
+                self.movable_next = end_movable;
                 if continued {
                     self.run.extend(second);
                     self.emit(cut);
@@ -263,6 +316,7 @@ impl Compressor {
             }
             None => {
                 self.emit_fresh(first, false);
+                self.movable_next = end_movable;
                 self.emit_fresh(second, cut);
             }
         }
@@ -274,6 +328,15 @@ impl Compressor {
         self.stats.lines_in += run.len() - covered;
         self.stats.curves_out += 1;
         self.stats.max_deviation_mm = self.stats.max_deviation_mm.max(f.deviation_mm);
+        if let (Some(to), true) = (f.moved[0], self.movable_back)
+            && let Some(before) = self.out.back_mut()
+            && let Some(line) = before.line()
+            && let Some(ended) = moved(before, line.start(), to)
+        {
+            *before = ended;
+        }
+        self.movable_back = false;
+        self.moved_end = f.moved[1];
         self.out.extend(f.head);
         self.out.push_back(f.spline);
         self.out.extend(f.tail);
@@ -282,6 +345,42 @@ impl Compressor {
             self.lead = Some(next);
         }
     }
+}
+
+/// A programmed line beside a run whose shared vertex with the run may move ([`Movable`]): a
+/// feed move under blending with smoothing on, at least [`MIN_MOVABLE_MM`] long.
+fn movable(seg: &Segment) -> bool {
+    let Some(l) = seg.line() else {
+        return false;
+    };
+    matches!(seg.feed, Feed::Velocity(_))
+        && seg.modes.smoothing_mm > 0.0
+        && matches!(seg.modes.path, PathControl::Blend { .. })
+        && !seg.modes.exact_stop_here
+        && l.length() >= MIN_MOVABLE_MM
+}
+
+/// `seg` (a line) from `start` to `end`, which lie at most `d` from its programmed ends: its
+/// blend tolerance and smoothing band are lowered by `d`, as for a merged tiny line (see the
+/// module docs).
+fn moved(seg: &Segment, start: Point, end: Point) -> Option<Segment> {
+    let line = seg.line()?;
+    let d = norm(&sub(&start, &line.start())).max(norm(&sub(&end, &line.end())));
+    let PathControl::Blend { kind, tolerance_mm } = seg.modes.path else {
+        return None;
+    };
+    let mut modes = seg.modes;
+    modes.path = PathControl::Blend {
+        kind,
+        tolerance_mm: tolerance_mm - d,
+    };
+    modes.smoothing_mm = (modes.smoothing_mm - d).max(0.0);
+    Some(Segment {
+        curve: Curve::from(Line::new(start, end).ok()?),
+        end,
+        modes,
+        ..seg.clone()
+    })
 }
 
 /// A line that may join a run: a feed move (not rapid, not inverse time) with smoothing on.
@@ -366,6 +465,82 @@ mod tests {
             ));
         }
         text + "M2\n"
+    }
+
+    /// A 10 mm line, then an arc of radius 20 mm in 0.05 mm chords from `start` (tangent
+    /// +X, turning left), then a 10 mm line along its end tangent: coordinates rounded to 3
+    /// decimals, G64 P0.01.
+    fn rounded_arc_between_lines(start: [f64; 2]) -> String {
+        let round = |v: f64| libm::round(v * 1000.0) / 1000.0;
+        let point = |a: f64| {
+            [
+                start[0] + 20.0 * libm::sin(a),
+                start[1] + 20.0 * (1.0 - libm::cos(a)),
+            ]
+        };
+        let mut text = format!(
+            "G21 G90 G64 P0.01 G0 X{:.3} Y{:.3}\nG1 F3000 X{:.3} Y{:.3}\n",
+            round(start[0] - 10.0),
+            round(start[1]),
+            round(start[0]),
+            round(start[1])
+        );
+        let n = 300;
+        for k in 1..=n {
+            let p = point(0.05 * k as f64 / 20.0);
+            text.push_str(&format!("X{:.3} Y{:.3}\n", round(p[0]), round(p[1])));
+        }
+        let end = 0.05 * n as f64 / 20.0;
+        let p = point(end);
+        text.push_str(&format!(
+            "X{:.3} Y{:.3}\nM2\n",
+            round(p[0] + 10.0 * libm::cos(end)),
+            round(p[1] + 10.0 * libm::sin(end))
+        ));
+        text
+    }
+
+    /// Where a run of dense lines meets a programmed line, their shared vertex moves to where
+    /// the run's fitted cubic puts it: nearer the curve the rounded vertices sample than the
+    /// rounded vertex itself (on 15 or more of 20 starts off the rounding grid; 17 measured),
+    /// by at most a quarter of the band, with the line's blend tolerance lowered by the move
+    /// and the path continuous.
+    #[test]
+    fn a_runs_end_vertex_moves_to_the_fitted_curve() {
+        let (mut nearer, mut total) = (0, 0);
+        for k in 0..20 {
+            let start = [0.0004 - 0.00004 * k as f64, -0.00045 + 0.00003 * k as f64];
+            let (programmed, out) = compressed(&rounded_arc_between_lines(start));
+            let rounded = programmed.segments[1].end;
+            let line = &out[1];
+            let corner = line.end;
+            let to_end = norm(&sub(&line.curve.point_at_s(line.curve.length()), &corner));
+            assert!(to_end < 1e-12, "{to_end}");
+            assert!(
+                matches!(out[2].curve.geometry(), Geometry::Line(_)),
+                "the head"
+            );
+            for w in out.windows(2) {
+                let gap = norm(&sub(&w[0].end, &w[1].curve.point_at_s(0.0)));
+                assert!(gap < 1e-12, "gap {gap}");
+            }
+            let moved = norm(&sub(&corner, &rounded));
+            let band_mm = programmed.segments[1].modes.smoothing_mm;
+            assert!(moved > 0.0 && moved <= 0.25 * band_mm, "moved {moved} mm");
+            let PathControl::Blend { tolerance_mm, .. } = line.modes.path else {
+                panic!("blending");
+            };
+            assert!(
+                (tolerance_mm - (0.01 - moved)).abs() < 1e-12,
+                "{tolerance_mm}"
+            );
+            let truth = [start[0], start[1], 0.0, 0.0, 0.0, 0.0];
+            total += 1;
+            if norm(&sub(&corner, &truth)) < norm(&sub(&rounded, &truth)) {
+                nearer += 1;
+            }
+        }
+        assert!(nearer >= 15, "{nearer} of {total} nearer the curve");
     }
 
     #[test]

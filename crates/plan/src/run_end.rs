@@ -9,7 +9,8 @@
 //! follows a curvature that changes along the window, as at the end of a lobe whose curvature
 //! falls to zero at a corner: a quadratic there fits the mean curvature of the window and
 //! tilts its tangent by up to 1.5°, which the spline then has to bend back from inside the
-//! band.
+//! band. Where the path beyond the end vertex can follow a move ([`Corner::Free`]), the cubic
+//! is not held to pass through the vertex, and the straight end starts where it puts it.
 
 use crate::point::{distance_to_segment, dot, norm, sub, unit};
 use contour_geom::{AXES, Point};
@@ -31,6 +32,9 @@ const MODEL_ERROR_MM: f64 = 0.0005;
 /// from the end vertex into the run), `length_mm` long, within `deviation_mm` of the lines'
 /// vertices it replaces.
 pub(crate) struct StraightEnd {
+    /// Where it starts: the end vertex, or where the fitted cubic puts it when the vertex may
+    /// move ([`Corner::Free`]).
+    pub corner: Point,
     pub lines: usize,
     pub direction: Point,
     pub length_mm: f64,
@@ -41,10 +45,10 @@ pub(crate) struct StraightEnd {
 }
 
 impl StraightEnd {
-    /// The end of the straight end's first half from `from` (the run's end vertex): where the
-    /// spline starts (or ends).
-    pub(crate) fn half_way(&self, from: &Point) -> Point {
-        core::array::from_fn(|i| from[i] + 0.5 * self.length_mm * self.direction[i])
+    /// The end of the straight end's first half from its corner: where the spline starts (or
+    /// ends).
+    pub(crate) fn half_way(&self) -> Point {
+        core::array::from_fn(|i| self.corner[i] + 0.5 * self.length_mm * self.direction[i])
     }
 }
 
@@ -60,6 +64,19 @@ struct Judged {
 /// polynomial may: the rounding of the coordinates on top of the polynomial's deviation.
 const VERTEX_SHARE: f64 = 2.0;
 
+/// Whether a run's end vertex stays where it is programmed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Corner {
+    /// It stays: the path beyond it cannot follow a move.
+    Pinned,
+    /// It may move, by at most this far (mm), to where the cubic fitted to the run's vertices
+    /// puts it: a programmed line beyond it follows. The path passes through the vertex, which
+    /// the rounding of the coordinates moves by up to a few micrometres, and bending into it
+    /// over the run's last millimetre or two otherwise takes a tenth of a gentle run's
+    /// curvature.
+    Free(f64),
+}
+
 /// The straight end over the first of `vertices` (a run's vertices, in the direction the end
 /// is taken): as long as the fitted cubic stays within `allowed_mm` of it (at the vertices'
 /// chord lengths), at most `max_lines` lines and [`CHORD_MM`], shorter while a vertex strays
@@ -68,11 +85,17 @@ const VERTEX_SHARE: f64 = 2.0;
 /// the coordinates. The tangent is fitted to up to `2 · max_lines` lines, over a
 /// window as long as the curvature (first estimated by a quadratic) allows
 /// ([`MODEL_ERROR_MM`]).
-pub(crate) fn straight_end(vertices: &[Point], max_lines: usize, allowed_mm: f64) -> StraightEnd {
+pub(crate) fn straight_end(
+    vertices: &[Point],
+    max_lines: usize,
+    allowed_mm: f64,
+    corner: Corner,
+) -> StraightEnd {
     let max_lines = max_lines.max(1).min(vertices.len() - 1);
     let window = &vertices[..=(2 * max_lines).min(vertices.len() - 1)];
-    let tangent = fitted(window, 3);
+    let tangent = fitted(window, 3, corner);
     let along_itself = StraightEnd {
+        corner: vertices[0],
         lines: 1,
         direction: unit(&sub(&vertices[1], &vertices[0])),
         length_mm: norm(&sub(&vertices[1], &vertices[0])),
@@ -105,63 +128,84 @@ pub(crate) fn straight_end(vertices: &[Point], max_lines: usize, allowed_mm: f64
 }
 
 /// The polynomial of `degree` fitted to the first of `vertices` over a window as long as the
-/// curvature there (estimated by a quadratic over [`FIRST_WINDOW_MM`]) allows.
-fn fitted(vertices: &[Point], degree: usize) -> Option<Polynomial> {
-    let first = Polynomial::fit(vertices, FIRST_WINDOW_MM, 2)?;
+/// curvature there (estimated by a quadratic over [`FIRST_WINDOW_MM`]) allows, through the
+/// first vertex unless the `corner` is free to move (and the fit moves it at most that far).
+fn fitted(vertices: &[Point], degree: usize, corner: Corner) -> Option<Polynomial> {
+    let first = Polynomial::fit(vertices, FIRST_WINDOW_MM, 2, false)?;
     let curvature = first.curvature_per_mm();
     let window_mm = libm::pow(
         8.0 * MODEL_ERROR_MM / (curvature * curvature * curvature),
         0.25,
     );
-    Polynomial::fit(
-        vertices,
-        window_mm.clamp(WINDOW_MM[0], WINDOW_MM[1]),
-        degree,
-    )
+    let window_mm = window_mm.clamp(WINDOW_MM[0], WINDOW_MM[1]);
+    let through = Polynomial::fit(vertices, window_mm, degree, false);
+    let Corner::Free(most_mm) = corner else {
+        return through;
+    };
+    Polynomial::fit(vertices, window_mm, degree, true)
+        .filter(|p| norm(&p.offset) <= most_mm)
+        .or(through)
 }
 
 /// Most coefficients of a [`Polynomial`] (a cubic).
 const MAX_DEGREE: usize = 3;
+/// Most unknowns of its fit: the coefficients and the offset.
+const MAX_UNKNOWNS: usize = MAX_DEGREE + 1;
 
-/// `p(s) = p_0 + Σ_k c_k·s^k` (k = 1 ..= degree, degree 2 or 3) in the chord length `s` from
-/// the first vertex, through it.
+/// `p(s) = p_0 + o + Σ_k c_k·s^k` (k = 1 ..= degree, degree 2 or 3) in the chord length `s`
+/// from the first vertex `p_0`, through it unless fitted with an offset `o`.
 struct Polynomial {
     /// `c_1 ..= c_3` (zero above the degree).
     c: [Point; MAX_DEGREE],
+    /// `o`: where the polynomial starts, from the first vertex.
+    offset: Point,
 }
 
 impl Polynomial {
-    /// The least-squares polynomial of `degree` (2 or 3) through the first of `vertices`,
-    /// fitted to those within `window_mm` of chord length (at least `degree + 1`); `None`
-    /// when there are too few or they leave it undetermined.
-    fn fit(vertices: &[Point], window_mm: f64, degree: usize) -> Option<Polynomial> {
+    /// The least-squares polynomial of `degree` (2 or 3) through the first of `vertices`, or
+    /// with an offset from it (`offset`), fitted to those within `window_mm` of chord length
+    /// (at least `degree + 1` after the first); `None` when there are too few or they leave it
+    /// undetermined.
+    fn fit(vertices: &[Point], window_mm: f64, degree: usize, offset: bool) -> Option<Polynomial> {
         let degree = degree.clamp(1, MAX_DEGREE);
-        // Normal equations: a[j][k] = Σ s^(j+k+2), rhs[j] = Σ s^(j+1)·d, j, k < degree.
-        let mut a = [[0.0; MAX_DEGREE]; MAX_DEGREE];
-        let mut rhs = [[0.0; AXES]; MAX_DEGREE];
+        // Unknowns: the offset (when fitted), then c_1 ..= c_degree. Normal equations:
+        // a[j][k] = Σ φ_j φ_k, rhs[j] = Σ φ_j·d, φ the powers of s the unknowns multiply.
+        let first = usize::from(!offset);
+        let n = degree + 1 - first;
+        let mut a = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
+        let mut rhs = [[0.0; AXES]; MAX_UNKNOWNS];
+        let mut add = |s: f64, d: &Point| {
+            let powers = [1.0, s, s * s, s * s * s];
+            let phi = &powers[first..first + n];
+            for j in 0..n {
+                for k in 0..n {
+                    a[j][k] += phi[j] * phi[k];
+                }
+                for (r, x) in rhs[j].iter_mut().zip(d) {
+                    *r += phi[j] * x;
+                }
+            }
+        };
+        if offset {
+            add(0.0, &[0.0; AXES]);
+        }
         let (mut s, mut taken) = (0.0, 0);
         for w in vertices.windows(2) {
             s += norm(&sub(&w[1], &w[0]));
             if s > window_mm && taken > degree {
                 break;
             }
-            let d = sub(&w[1], &vertices[0]);
             taken += 1;
-            let powers = [s, s * s, s * s * s];
-            for j in 0..degree {
-                for k in 0..degree {
-                    a[j][k] += powers[j] * powers[k];
-                }
-                for (r, x) in rhs[j].iter_mut().zip(&d) {
-                    *r += powers[j] * x;
-                }
-            }
+            add(s, &sub(&w[1], &vertices[0]));
         }
         if taken <= degree {
             return None;
         }
-        let c = solve_normal(a, rhs, degree)?;
-        Some(Polynomial { c })
+        let solved = solve_normal(a, rhs, n)?;
+        let mut c = [[0.0; AXES]; MAX_DEGREE];
+        c[..degree].copy_from_slice(&solved[1 - first..n]);
+        let offset = if offset { solved[0] } else { [0.0; AXES] };
+        Some(Polynomial { c, offset })
     }
 
     /// The unit tangent at half of `length_mm`; `None` where it vanishes.
@@ -176,7 +220,7 @@ impl Polynomial {
     /// The point at chord length `s` from `start` (the first vertex).
     fn point_at(&self, start: &Point, s: f64) -> Point {
         core::array::from_fn(|i| {
-            start[i] + s * (self.c[0][i] + s * (self.c[1][i] + s * self.c[2][i]))
+            start[i] + self.offset[i] + s * (self.c[0][i] + s * (self.c[1][i] + s * self.c[2][i]))
         })
     }
 
@@ -219,29 +263,32 @@ impl Polynomial {
         within(start.max(self.bend_at(within(start))))
     }
 
-    /// The straight end from the first of `vertices` to the last along the tangent half way,
-    /// with its deviation from the vertices; `None` where the tangent vanishes or turns back.
+    /// The straight end from the polynomial's start (the first of `vertices`, moved by the
+    /// offset) to the last vertex along the tangent half way, with its deviation from the
+    /// vertices; `None` where the tangent vanishes or turns back.
     fn straight_end(&self, vertices: &[Point]) -> Option<Judged> {
-        let (start, end) = (&vertices[0], &vertices[vertices.len() - 1]);
-        let direction = self.direction_half_way(norm(&sub(end, start)))?;
-        let length_mm = dot(&sub(end, start), &direction);
+        let (first, end) = (&vertices[0], &vertices[vertices.len() - 1]);
+        let corner: Point = core::array::from_fn(|i| first[i] + self.offset[i]);
+        let direction = self.direction_half_way(norm(&sub(end, &corner)))?;
+        let length_mm = dot(&sub(end, &corner), &direction);
         if length_mm <= 0.0 {
             return None;
         }
-        let to: Point = core::array::from_fn(|i| start[i] + length_mm * direction[i]);
+        let to: Point = core::array::from_fn(|i| corner[i] + length_mm * direction[i]);
         let deviation_mm = vertices[1..]
             .iter()
-            .map(|p| distance_to_segment(p, start, &to))
+            .map(|p| distance_to_segment(p, &corner, &to))
             .fold(0.0, f64::max);
         let mut s = 0.0;
         let mut smooth_deviation_mm: f64 = 0.0;
         for w in vertices.windows(2) {
             s += norm(&sub(&w[1], &w[0]));
-            let on = self.point_at(start, s);
-            smooth_deviation_mm = smooth_deviation_mm.max(distance_to_segment(&on, start, &to));
+            let on = self.point_at(first, s);
+            smooth_deviation_mm = smooth_deviation_mm.max(distance_to_segment(&on, &corner, &to));
         }
         Some(Judged {
             end: StraightEnd {
+                corner,
                 lines: vertices.len() - 1,
                 direction,
                 length_mm,
@@ -257,10 +304,10 @@ impl Polynomial {
 /// by Gaussian elimination with partial pivoting; `None` when a pivot vanishes against the
 /// matrix's scale.
 fn solve_normal(
-    mut a: [[f64; MAX_DEGREE]; MAX_DEGREE],
-    mut rhs: [Point; MAX_DEGREE],
+    mut a: [[f64; MAX_UNKNOWNS]; MAX_UNKNOWNS],
+    mut rhs: [Point; MAX_UNKNOWNS],
     n: usize,
-) -> Option<[Point; MAX_DEGREE]> {
+) -> Option<[Point; MAX_UNKNOWNS]> {
     let scale = (0..n).map(|j| a[j][j]).fold(0.0, f64::max);
     for col in 0..n {
         let pivot = (col..n).max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))?;
@@ -282,7 +329,7 @@ fn solve_normal(
             }
         }
     }
-    let mut c = [[0.0; AXES]; MAX_DEGREE];
+    let mut c = [[0.0; AXES]; MAX_UNKNOWNS];
     for row in (0..n).rev() {
         for i in 0..AXES {
             let known: f64 = (row + 1..n).map(|k| a[row][k] * c[k][i]).sum();
@@ -326,7 +373,7 @@ mod tests {
     fn the_fitted_tangent_averages_the_rounding() {
         for radius_mm in [3.0, 10.0, 50.0, 200.0] {
             let vertices = rounded_arc(radius_mm, 0.00254, 200);
-            let e = straight_end(&vertices, 50, 0.0025);
+            let e = straight_end(&vertices, 50, 0.0025, Corner::Pinned);
             let chord_worst = 2.0 * core::f64::consts::SQRT_2 * 0.00254 / e.length_mm;
             assert!(
                 tangent_error(&e, radius_mm) < 0.1 * chord_worst,
@@ -348,8 +395,18 @@ mod tests {
     #[test]
     fn the_rounding_does_not_choose_the_straight_ends_length() {
         for radius_mm in [3.0, 10.0, 20.0, 50.0, 200.0] {
-            let rounded = straight_end(&rounded_arc(radius_mm, 0.00254, 200), 50, 0.0025);
-            let exact = straight_end(&rounded_arc(radius_mm, 1e-12, 200), 50, 0.0025);
+            let rounded = straight_end(
+                &rounded_arc(radius_mm, 0.00254, 200),
+                50,
+                0.0025,
+                Corner::Pinned,
+            );
+            let exact = straight_end(
+                &rounded_arc(radius_mm, 1e-12, 200),
+                50,
+                0.0025,
+                Corner::Pinned,
+            );
             assert!(
                 rounded.lines.abs_diff(exact.lines) <= 1,
                 "radius {radius_mm}: {} lines rounded, {} exact",
@@ -393,13 +450,13 @@ mod tests {
     fn the_fitted_tangent_follows_a_curvature_that_falls_to_zero() {
         for rate in [0.02, 0.05, 0.08] {
             let vertices = lobe_end(rate, 60);
-            let e = straight_end(&vertices, 30, 0.0025);
+            let e = straight_end(&vertices, 30, 0.0025, Corner::Pinned);
             let half = 0.5 * e.length_mm;
             let truth = 0.5 * rate * half * half;
             let angle = |d: &Point| libm::atan2(d[1], d[0]);
             let error = (angle(&e.direction) - truth).abs();
             assert!(error < 0.01f64.to_radians(), "rate {rate}: {error} rad");
-            let quadratic = fitted(&vertices[..=60], 2).unwrap();
+            let quadratic = fitted(&vertices[..=60], 2, Corner::Pinned).unwrap();
             let tilt = (angle(&quadratic.direction_half_way(e.length_mm).unwrap()) - truth).abs();
             assert!(
                 tilt > 0.3f64.to_radians(),
@@ -415,7 +472,7 @@ mod tests {
         let vertices: Vec<Point> = (0..=100)
             .map(|i| [0.05 * i as f64, 0.0, 0.0, 0.0, 0.0, 0.0])
             .collect();
-        let e = straight_end(&vertices, 50, 0.0025);
+        let e = straight_end(&vertices, 50, 0.0025, Corner::Pinned);
         assert_eq!(e.lines, 40);
         assert!((e.length_mm - 2.0).abs() < 1e-9);
         assert_eq!(e.deviation_mm, 0.0);

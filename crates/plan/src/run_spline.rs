@@ -10,12 +10,14 @@
 //! band lowered by that deviation where it follows the straight end's half (from its midpoint
 //! to the vertex where the lines it replaces end), and the whole band elsewhere: a
 //! band lowered all along by a deviation at one end gave a rounded program and its exact twin
-//! (whose straight ends differ by a micrometre or two) other spans mid-run.
+//! (whose straight ends differ by a micrometre or two) other spans mid-run. Where the run's end
+//! vertex may move ([`Movable`]), the straight end starts where the fitted cubic puts it, and
+//! its blend tolerance is lowered by the larger of its deviation and the move.
 
 use crate::fit::{Joint, OffLines, Problem, Start, chord_params};
 use crate::path::Segment;
 use crate::point::{lerp, norm, sub};
-use crate::run_end::{StraightEnd, straight_end};
+use crate::run_end::{Corner, StraightEnd, straight_end};
 use alloc::vec::Vec;
 use contour_gcode::command::PathControl;
 use contour_geom::{Curve, Line, Nurbs, Point};
@@ -30,6 +32,16 @@ const DATA_STEP_MM: f64 = 0.25;
 const CONTINUED_SPANS: usize = 3;
 /// Largest deviation of a straight end from the lines it replaces, as a share of the band.
 const CHORD_SHARE: f64 = 0.25;
+/// Farthest a run's end vertex may move ([`Corner::Free`]), as a share of the band.
+const CORNER_SHARE: f64 = 0.25;
+
+/// Whether beyond a run's first and last vertex lies a programmed line that follows a move
+/// of that vertex (a line of the run's feed under blending): then the vertex may move.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Movable {
+    pub start: bool,
+    pub end: bool,
+}
 
 /// The rest of a spline cut at a knot, which the next run's spline continues.
 #[derive(Debug)]
@@ -57,6 +69,8 @@ pub(crate) struct Fitted {
     pub next: Option<Lead>,
     /// The largest distance of the spline from the programmed lines, mm.
     pub deviation_mm: f64,
+    /// Where the run's first and last vertex moved to ([`Movable`]), if they did.
+    pub moved: [Option<Point>; 2],
 }
 
 /// How a run's spline starts: continuing a cut spline, or from a straight end.
@@ -74,11 +88,11 @@ impl Entry<'_> {
         }
     }
 
-    /// Where the spline starts, `first` being the run's first vertex.
-    fn point(&self, first: &Point) -> Point {
+    /// Where the spline starts.
+    fn point(&self) -> Point {
         match self {
             Entry::Continued(l) => l.start_point,
-            Entry::Straight(e) => e.half_way(first),
+            Entry::Straight(e) => e.half_way(),
         }
     }
 
@@ -102,11 +116,17 @@ impl Entry<'_> {
 
 /// The spline of a run of lines (continuing `lead` when given), with its straight ends or,
 /// with `cut`, cut at a knot some spans before its end; `None` when the band cannot be kept.
+/// The run's first and last vertex move where `movable` says they may.
 ///
 /// The polyline fitted: the start (the midpoint of the start chord, or where the continued
 /// spline was cut), the vertices, the midpoint of the end chord; lines longer than
 /// [`DATA_STEP_MM`] get points in between, so that the fit follows them too.
-pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option<Fitted> {
+pub(crate) fn fit_run(
+    run: &[Segment],
+    lead: Option<&Lead>,
+    cut: bool,
+    movable: Movable,
+) -> Option<Fitted> {
     let (first, last) = (&run[0], &run[run.len() - 1]);
     let band_mm = first.modes.smoothing_mm;
     let corners: Vec<Point> = core::iter::once(first.line()?.start())
@@ -115,18 +135,32 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
     let n = run.len();
     let max_chord = n / 4;
     let allowed_mm = CHORD_SHARE * band_mm;
+    let corner = |free: bool| match free {
+        true => Corner::Free(CORNER_SHARE * band_mm),
+        false => Corner::Pinned,
+    };
     let entry = match lead {
         Some(l) => Entry::Continued(l),
-        None => Entry::Straight(straight_end(&corners, max_chord, allowed_mm)),
+        None => Entry::Straight(straight_end(
+            &corners,
+            max_chord,
+            allowed_mm,
+            corner(movable.start),
+        )),
     };
     let reversed: Vec<Point> = corners.iter().rev().copied().collect();
-    let exit = straight_end(&reversed, max_chord, allowed_mm);
+    let exit = straight_end(
+        &reversed,
+        max_chord,
+        allowed_mm,
+        corner(movable.end && !cut),
+    );
     let (ka, kb) = (entry.lines(), exit.lines);
     if ka + kb >= n {
         return None;
     }
-    let start_point = entry.point(&corners[0]);
-    let end_point = exit.half_way(&corners[n]);
+    let start_point = entry.point();
+    let end_point = exit.half_way();
     let chord_deviation_mm = entry.deviation_mm().max(exit.deviation_mm);
     let mut vertices: Vec<Point> = Vec::with_capacity(n + 2);
     vertices.push(start_point);
@@ -185,18 +219,36 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
             ..s.clone()
         })
     };
+    // A straight end strays from the lines it replaces by its deviation from their vertices
+    // after the first, and by how far its corner moved from the first.
+    let off_mm =
+        |e: &StraightEnd, vertex: &Point| e.deviation_mm.max(norm(&sub(&e.corner, vertex)));
+    let head_off_mm = match &entry {
+        Entry::Continued(_) => 0.0,
+        Entry::Straight(e) => off_mm(e, &corners[0]),
+    };
+    let tail_off_mm = off_mm(&exit, &corners[n]);
     let head = match &entry {
         Entry::Continued(_) => None,
-        Entry::Straight(e) => straight(first, corners[0], start_point, e.deviation_mm),
+        Entry::Straight(e) => straight(first, e.corner, start_point, head_off_mm),
     };
-    let tail = straight(last, end_point, last.end, exit.deviation_mm);
+    let tail = straight(last, end_point, exit.corner, tail_off_mm);
+    let moved = [
+        match &entry {
+            Entry::Straight(e) if e.corner != corners[0] => Some(e.corner),
+            _ => None,
+        },
+        (exit.corner != corners[n]).then_some(exit.corner),
+    ];
     let segment = |curve: Curve, end: Point| Segment {
         curve,
         end,
         ..first.clone()
     };
     let nurbs = fitted.nurbs;
-    let deviation_mm = fitted.deviation_mm + chord_deviation_mm;
+    let deviation_mm = (fitted.deviation_mm + chord_deviation_mm)
+        .max(head_off_mm)
+        .max(tail_off_mm);
     // A cut stays off the chords: the next run starts on a programmed line.
     let lines = Span {
         from: params[corner_ends[0]],
@@ -210,6 +262,7 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
             tail,
             next: None,
             deviation_mm,
+            moved,
         });
     };
     let tau = nurbs.knots()[at];
@@ -250,6 +303,7 @@ pub(crate) fn fit_run(run: &[Segment], lead: Option<&Lead>, cut: bool) -> Option
             tail,
         }),
         deviation_mm,
+        moved,
     })
 }
 

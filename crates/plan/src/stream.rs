@@ -306,18 +306,24 @@ mod tests {
         assert_eq!(stream.moves(), programmed.segments.len());
     }
 
+    /// A move is given out once the segment after it is known. A feed line under blending
+    /// is known once the segment after it is, too: a run of dense lines after it may move
+    /// their shared vertex (`compress`).
     #[test]
     fn a_move_is_given_out_once_the_next_one_is_known() {
         let mut stream = StreamBuilder::new();
-        for c in commands("G21 G90 G64 P0.1 F600\nG1 X10\nG1 X10 Y10\n") {
+        for c in commands("G21 G90 G64 P0.1 F600\nG1 X10\nG1 X10 Y10\nG1 X20 Y10\n") {
             stream.command(&c, 0.01).unwrap();
         }
-        // X10 is final (trimmed, then its corner blend); X10 Y10 waits for what follows.
+        // X10 is final (trimmed, then its corner blend); X10 Y10 waits for X20 Y10, which
+        // waits for what follows it.
         assert!(matches!(stream.pop(), Some(Input::Segment(_))));
         assert!(matches!(stream.pop(), Some(Input::Segment(_))));
         assert!(stream.pop().is_none());
         stream.finish();
-        assert!(matches!(stream.pop(), Some(Input::Segment(_))));
+        for _ in 0..3 {
+            assert!(matches!(stream.pop(), Some(Input::Segment(_))));
+        }
         assert!(stream.pop().is_none());
     }
 }

@@ -223,12 +223,15 @@ fn rounded_except_long_lines_ends(text: &str, decimals: usize, long: f64) -> Str
 }
 
 /// Rule: what is left of the ripple is the rounding of the vertices a run of dense lines
-/// ends at. On the constant-step programs in inch whose rounded twin strays furthest
-/// (0.12-0.17 × the peak, in the last spans of a run that ends at a long line), the same
-/// program rounded everywhere but at the two ends of each long line keeps within 0.1 ×
-/// the peak (measured 0.014-0.058): the path must pass through such a vertex, rounded by up
-/// to 0.0013 mm, and bending into it over the run's last millimetre or two takes
-/// `2 e / d²` of curvature, about a tenth of these programs' low peaks (0.006-0.03 /mm).
+/// ends at. On the constant-step programs in inch whose rounded twin strayed furthest
+/// (0.12-0.17 × the peak, in the last spans of a run that ends at a long line or a rapid),
+/// the same program rounded everywhere but at the two ends of each long line keeps within
+/// 0.1 × the peak (measured 0.003-0.058). The path passes through such a vertex, which the
+/// rounding moves by up to 0.0013 mm; bending into it over the run's last millimetre or two
+/// takes `2 e / d²` of curvature, about a tenth of these programs' low peaks (0.006-0.03
+/// /mm). Where a feed line follows, the smoothing now moves the vertex to the fitted curve
+/// (seeds 204, 252, 288: 0.053-0.070); before a rapid it stays (seeds 93 and 226: 0.145 and
+/// 0.174).
 #[test]
 fn the_ripple_left_is_the_rounding_of_the_runs_end_vertices() {
     let m = builtin();
