@@ -17,15 +17,16 @@
 //! some spans before the end, and the next run's fit starts with the cut spline's first
 //! three control points and two spans, so the two meet with continuous tangent and curvature.
 //!
-//! Where a run meets a programmed line (a feed line under blending, at least
-//! [`MIN_MOVABLE_MM`] long, that is not part of a run), their shared vertex moves to where the
-//! cubic fitted to the run's first (last) millimetres puts it, by at most a quarter of the band
-//! (`run_end.rs`): the rounding moves that vertex by up to a few micrometres, and a path pinned
-//! to it bends into it over the run's last millimetre or two by a tenth of a gentle run's
-//! curvature. The line follows the move, its blend tolerance and band lowered by it, as for a
-//! merged tiny line (below); the straight end's blend tolerance is lowered by it too. Such a
-//! line is held back until what follows it is emitted (the blending waits for that anyway).
-//! A vertex next to anything else (a rapid, an arc, a stop, another run) stays.
+//! Where a run meets a programmed line (a feed line under blending, at least 1 mm long, that
+//! is not part of a run), their shared vertex moves to where the cubic fitted to the run's
+//! first (last) millimetres puts it, by at most a quarter of the band and of the line's own
+//! blend tolerance and band (`run_end.rs`): the rounding moves that vertex by up to a few
+//! micrometres, and a path pinned to it bends into it over the run's last millimetre or two by
+//! a tenth of a gentle run's curvature. The line follows the move, its blend tolerance and
+//! band lowered by it, as for a merged tiny line (below); the straight end's blend tolerance
+//! is lowered by it too. Such a line is held back until what follows it is emitted (the
+//! blending waits for that anyway). A vertex next to anything else (a rapid, an arc, a stop,
+//! another run) stays.
 //!
 //! Before all that, a tiny line `t` between two longer lines `a` and `b` (CAM rounding noise:
 //! a zigzag of a micrometre or two) is merged away: `b` is made to start where `t` starts, at
@@ -87,12 +88,13 @@ pub struct Compressor {
     /// Set while `run` continues a spline that was cut at [`MAX_RUN`] lines.
     lead: Option<Lead>,
     out: VecDeque<Segment>,
-    /// The last segment of `out` is a programmed line whose end the next run's fit may move
-    /// ([`movable`]): it is held back until what follows it is emitted.
-    movable_back: bool,
-    /// The segment that ends the current run, which cannot join a run, is such a line: its
-    /// start may move.
-    movable_next: bool,
+    /// How far the end of the last segment of `out`, a programmed line, may move when the
+    /// next run's fit moves it ([`movable_mm`]; 0: it may not): while it may, it is held back
+    /// until what follows it is emitted.
+    movable_back: f64,
+    /// The same for the start of the segment that ends the current run, when it cannot join
+    /// a run.
+    movable_next: f64,
     /// Where the run just emitted moved its last vertex to, for the line after it.
     moved_end: Option<Point>,
     stats: SmoothingStats,
@@ -131,13 +133,13 @@ impl Compressor {
             self.take(tiny);
         }
         self.emit(false);
-        self.movable_back = false;
+        self.movable_back = 0.0;
         self.before = None;
     }
 
     /// The next segment ready for blending.
     pub fn pop(&mut self) -> Option<Segment> {
-        if self.movable_back && self.out.len() == 1 {
+        if self.movable_back > 0.0 && self.out.len() == 1 {
             return None;
         }
         self.out.pop_front()
@@ -198,9 +200,9 @@ impl Compressor {
             modes: seg.modes,
         });
         if !fits(&seg) {
-            self.movable_next = movable(&seg);
+            self.movable_next = movable_mm(&seg);
             self.emit(false);
-            self.movable_next = false;
+            self.movable_next = 0.0;
             let seg = match self.moved_end.take() {
                 Some(to) => moved(&seg, to, seg.end).unwrap_or(seg),
                 None => seg,
@@ -230,8 +232,8 @@ impl Compressor {
             return;
         };
         let movable = Movable {
-            start: false,
-            end: self.movable_next,
+            start_mm: 0.0,
+            end_mm: self.movable_next,
         };
         match fit_run(&run, Some(&lead), cut, movable) {
             Some(f) => self.emit_fitted(f, run),
@@ -240,7 +242,7 @@ impl Compressor {
                 // start afresh with the lines it does not cover.
                 self.stats.lines_in += lead.covered;
                 self.stats.curves_out += 1;
-                self.movable_back = false;
+                self.movable_back = 0.0;
                 self.out.push_back(Segment {
                     curve: Curve::from(lead.rest),
                     end: lead.rest_end,
@@ -261,7 +263,7 @@ impl Compressor {
         if segs.is_empty() {
             return;
         }
-        self.movable_back = segs.last().is_some_and(movable);
+        self.movable_back = segs.last().map_or(0.0, movable_mm);
         self.out.extend(segs);
     }
 
@@ -273,8 +275,8 @@ impl Compressor {
             return;
         }
         let movable = Movable {
-            start: self.movable_back,
-            end: self.movable_next,
+            start_mm: self.movable_back,
+            end_mm: self.movable_next,
         };
         match fit_run(&run, None, cut, movable) {
             Some(f) => self.emit_fitted(f, run),
@@ -328,14 +330,14 @@ impl Compressor {
         self.stats.lines_in += run.len() - covered;
         self.stats.curves_out += 1;
         self.stats.max_deviation_mm = self.stats.max_deviation_mm.max(f.deviation_mm);
-        if let (Some(to), true) = (f.moved[0], self.movable_back)
+        if let (Some(to), true) = (f.moved[0], self.movable_back > 0.0)
             && let Some(before) = self.out.back_mut()
             && let Some(line) = before.line()
             && let Some(ended) = moved(before, line.start(), to)
         {
             *before = ended;
         }
-        self.movable_back = false;
+        self.movable_back = 0.0;
         self.moved_end = f.moved[1];
         self.out.extend(f.head);
         self.out.push_back(f.spline);
@@ -347,17 +349,22 @@ impl Compressor {
     }
 }
 
-/// A programmed line beside a run whose shared vertex with the run may move ([`Movable`]): a
-/// feed move under blending with smoothing on, at least [`MIN_MOVABLE_MM`] long.
-fn movable(seg: &Segment) -> bool {
-    let Some(l) = seg.line() else {
-        return false;
+/// How far a programmed line beside a run can follow a move of their shared vertex
+/// ([`Movable`]), mm: the smaller of its blend tolerance and band for a feed line under
+/// blending with smoothing on, at least [`MIN_MOVABLE_MM`] long; 0 for anything else.
+fn movable_mm(seg: &Segment) -> f64 {
+    let (Some(l), PathControl::Blend { tolerance_mm, .. }) = (seg.line(), seg.modes.path) else {
+        return 0.0;
     };
-    matches!(seg.feed, Feed::Velocity(_))
+    let movable = matches!(seg.feed, Feed::Velocity(_))
         && seg.modes.smoothing_mm > 0.0
-        && matches!(seg.modes.path, PathControl::Blend { .. })
         && !seg.modes.exact_stop_here
-        && l.length() >= MIN_MOVABLE_MM
+        && l.length() >= MIN_MOVABLE_MM;
+    if movable {
+        tolerance_mm.min(seg.modes.smoothing_mm).max(0.0)
+    } else {
+        0.0
+    }
 }
 
 /// `seg` (a line) from `start` to `end`, which lie at most `d` from its programmed ends: its

@@ -32,15 +32,17 @@ const DATA_STEP_MM: f64 = 0.25;
 const CONTINUED_SPANS: usize = 3;
 /// Largest deviation of a straight end from the lines it replaces, as a share of the band.
 const CHORD_SHARE: f64 = 0.25;
-/// Farthest a run's end vertex may move ([`Corner::Free`]), as a share of the band.
+/// Farthest a run's end vertex may move ([`Corner::Free`]), as a share of the band (or of
+/// what the line beyond it allows, when that is less).
 const CORNER_SHARE: f64 = 0.25;
 
-/// Whether beyond a run's first and last vertex lies a programmed line that follows a move
-/// of that vertex (a line of the run's feed under blending): then the vertex may move.
+/// How far the programmed line beyond a run's first and last vertex can follow a move of that
+/// vertex, mm: the smaller of that line's blend tolerance and band, 0 where no such line is
+/// (a line of the run's feed under blending; see `compress`).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct Movable {
-    pub start: bool,
-    pub end: bool,
+    pub start_mm: f64,
+    pub end_mm: f64,
 }
 
 /// The rest of a spline cut at a knot, which the next run's spline continues.
@@ -135,8 +137,8 @@ pub(crate) fn fit_run(
     let n = run.len();
     let max_chord = n / 4;
     let allowed_mm = CHORD_SHARE * band_mm;
-    let corner = |free: bool| match free {
-        true => Corner::Free(CORNER_SHARE * band_mm),
+    let corner = |line_mm: f64| match line_mm > 0.0 {
+        true => Corner::Free(CORNER_SHARE * band_mm.min(line_mm)),
         false => Corner::Pinned,
     };
     let entry = match lead {
@@ -145,7 +147,7 @@ pub(crate) fn fit_run(
             &corners,
             max_chord,
             allowed_mm,
-            corner(movable.start),
+            corner(movable.start_mm),
         )),
     };
     let reversed: Vec<Point> = corners.iter().rev().copied().collect();
@@ -153,7 +155,7 @@ pub(crate) fn fit_run(
         &reversed,
         max_chord,
         allowed_mm,
-        corner(movable.end && !cut),
+        corner(if cut { 0.0 } else { movable.end_mm }),
     );
     let (ka, kb) = (entry.lines(), exit.lines);
     if ka + kb >= n {
