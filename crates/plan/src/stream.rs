@@ -9,7 +9,9 @@
 //! [`blend::blend_corners`], keeps what belongs to the current move, and cuts long NURBS with
 //! [`blend::split_curves`], as the builder does. The inputs are the builder's, segment for
 //! segment and bit for bit (tested below), so a streamed program plans exactly as
-//! `contour simulate` plans it.
+//! `contour simulate` plans it. "Known" is as the smoothing gives moves out
+//! ([`Compressor`]): a run of dense lines when it ends, a long feed line when what follows it
+//! is emitted (a run after it may move their shared vertex).
 
 use crate::blend;
 use crate::ceiling::MachineLimits;
@@ -23,8 +25,8 @@ use alloc::vec::Vec;
 use contour_gcode::command::{Command, Event};
 use contour_geom::Geometry;
 
-/// Turns interpreter commands into planner inputs one move behind the input (see the module
-/// docs). Holds at most two moves plus the inputs not yet taken.
+/// Turns interpreter commands into planner inputs one move behind what the smoothing gives out
+/// (see the module docs). Holds at most two moves plus the inputs not yet taken.
 #[derive(Debug, Default)]
 pub struct StreamBuilder {
     compressor: Compressor,
