@@ -39,8 +39,7 @@
 //! Only tiny lines are held back for this, until the next segment arrives.
 
 use crate::path::Segment;
-use crate::point::norm;
-use crate::point::{dot, sub, unit};
+use crate::point::{dot, norm, sub, unit};
 use crate::run_spline::{Fitted, Lead, Movable, fit_run};
 use alloc::collections::VecDeque;
 use alloc::vec::Vec;
@@ -176,20 +175,7 @@ impl Compressor {
         if !(b.feed == t.feed && b.modes == t.modes && lb.length() >= MERGE_RATIO * lt.length()) {
             return None;
         }
-        let PathControl::Blend { kind, tolerance_mm } = b.modes.path else {
-            return None;
-        };
-        let mut modes = b.modes;
-        modes.path = PathControl::Blend {
-            kind,
-            tolerance_mm: tolerance_mm - lt.length(),
-        };
-        modes.smoothing_mm = (modes.smoothing_mm - lt.length()).max(0.0);
-        Some(Segment {
-            curve: Curve::from(Line::new(lt.start(), lb.end()).ok()?),
-            modes,
-            ..b.clone()
-        })
+        moved(b, lt.start(), lb.end(), lt.length())
     }
 
     /// Takes the next segment into the runs.
@@ -204,7 +190,10 @@ impl Compressor {
             self.emit(false);
             self.movable_next = 0.0;
             let seg = match self.moved_end.take() {
-                Some(to) => moved(&seg, to, seg.end).unwrap_or(seg),
+                Some(to) => seg
+                    .line()
+                    .and_then(|l| moved(&seg, to, seg.end, norm(&sub(&to, &l.start()))))
+                    .unwrap_or(seg),
                 None => seg,
             };
             self.push_raw(alloc::vec![seg]);
@@ -330,10 +319,11 @@ impl Compressor {
         self.stats.lines_in += run.len() - covered;
         self.stats.curves_out += 1;
         self.stats.max_deviation_mm = self.stats.max_deviation_mm.max(f.deviation_mm);
-        if let (Some(to), true) = (f.moved[0], self.movable_back > 0.0)
+        // Only a run after a held line moves its first vertex.
+        if let Some(to) = f.moved[0]
             && let Some(before) = self.out.back_mut()
             && let Some(line) = before.line()
-            && let Some(ended) = moved(before, line.start(), to)
+            && let Some(ended) = moved(before, line.start(), to, norm(&sub(&to, &line.end())))
         {
             *before = ended;
         }
@@ -367,21 +357,19 @@ fn movable_mm(seg: &Segment) -> f64 {
     }
 }
 
-/// `seg` (a line) from `start` to `end`, which lie at most `d` from its programmed ends: its
-/// blend tolerance and smoothing band are lowered by `d`, as for a merged tiny line (see the
-/// module docs).
-fn moved(seg: &Segment, start: Point, end: Point) -> Option<Segment> {
-    let line = seg.line()?;
-    let d = norm(&sub(&start, &line.start())).max(norm(&sub(&end, &line.end())));
+/// `seg` (a line under blending) from `start` to `end`, which lie at most `by_mm` from its
+/// programmed path: its blend tolerance and smoothing band are lowered by `by_mm` (see the
+/// module docs); `None` when it is not under blending or the line vanishes.
+fn moved(seg: &Segment, start: Point, end: Point, by_mm: f64) -> Option<Segment> {
     let PathControl::Blend { kind, tolerance_mm } = seg.modes.path else {
         return None;
     };
     let mut modes = seg.modes;
     modes.path = PathControl::Blend {
         kind,
-        tolerance_mm: tolerance_mm - d,
+        tolerance_mm: tolerance_mm - by_mm,
     };
-    modes.smoothing_mm = (modes.smoothing_mm - d).max(0.0);
+    modes.smoothing_mm = (modes.smoothing_mm - by_mm).max(0.0);
     Some(Segment {
         curve: Curve::from(Line::new(start, end).ok()?),
         end,

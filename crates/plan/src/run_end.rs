@@ -138,13 +138,13 @@ fn fitted(vertices: &[Point], degree: usize, corner: Corner) -> Option<Polynomia
         0.25,
     );
     let window_mm = window_mm.clamp(WINDOW_MM[0], WINDOW_MM[1]);
-    let through = Polynomial::fit(vertices, window_mm, degree, false);
+    let through = || Polynomial::fit(vertices, window_mm, degree, false);
     let Corner::Free(most_mm) = corner else {
-        return through;
+        return through();
     };
     Polynomial::fit(vertices, window_mm, degree, true)
         .filter(|p| norm(&p.offset) <= most_mm)
-        .or(through)
+        .or_else(through)
 }
 
 /// Most coefficients of a [`Polynomial`] (a cubic).

@@ -29,10 +29,10 @@ mod common;
 use common::machine;
 use contour_gcode::config::InterpConfig;
 use contour_gcode::{Output, Program};
-use contour_plan::ceiling::{DynamicsTable, MachineLimits};
+use contour_plan::ceiling::MachineLimits;
 use contour_plan::lookahead::Planner;
 use contour_plan::offline::{Builder, Input, plan_all, sample, sample_count};
-use contour_plan::{Limits, Piece, blend, verify};
+use contour_plan::{Piece, blend, verify};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::Mutex;
@@ -70,24 +70,12 @@ fn builtin() -> CorpusMachine {
     }
 }
 
-/// A gentle machine: X, Y 250 mm/s, 2000 mm/s², 50 000 mm/s³; Z 150, 1500, 30 000; 125 µs,
-/// no DYN factors, a 1 µm chord error.
+/// A gentle machine ([`common::low_jerk_machine`]): X, Y 250 mm/s, 2000 mm/s², 50 000 mm/s³;
+/// Z 150, 1500, 30 000; 125 µs, no DYN factors, a 1 µm chord error.
 fn low_jerk() -> CorpusMachine {
-    let (xy, z) = ([250.0, 2000.0, 50_000.0], [150.0, 1500.0, 30_000.0]);
-    let axes = |k: usize| [xy[k], xy[k], z[k], 0.0, 0.0, 0.0];
     CorpusMachine {
         name: "low-jerk",
-        limits: MachineLimits {
-            limits: Limits {
-                velocity: axes(0),
-                rapid: axes(0),
-                acceleration: axes(1),
-                jerk: axes(2),
-            },
-            dynamics: DynamicsTable::default(),
-            period_s: 125e-6,
-            chord_mm: 0.001,
-        },
+        limits: common::low_jerk_machine(),
         known_failures: KNOWN_LOW_JERK_FAILURES,
     }
 }

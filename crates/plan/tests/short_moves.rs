@@ -16,18 +16,7 @@ use contour_plan::{Kinematics, Limits, rest_to_rest, verify};
 /// The built-in machine, and one with X, Y 250 mm/s, 2000 mm/s², 50 000 mm/s³ and Z 150 mm/s,
 /// 1500 mm/s², 30 000 mm/s³.
 fn machines() -> [MachineLimits; 2] {
-    let (xy, z) = ([250.0, 2000.0, 50_000.0], [150.0, 1500.0, 30_000.0]);
-    let axes = |k: usize| [xy[k], xy[k], z[k], 0.0, 0.0, 0.0];
-    let low_jerk = MachineLimits {
-        limits: Limits {
-            velocity: axes(0),
-            rapid: axes(0),
-            acceleration: axes(1),
-            jerk: axes(2),
-        },
-        ..common::machine()
-    };
-    [common::machine(), low_jerk]
+    [common::machine(), common::low_jerk_machine()]
 }
 
 /// The limits along unit direction `t`: each axis's limit over its share of the direction.

@@ -11,11 +11,11 @@ use contour_gcode::command::Feed;
 use contour_gcode::config::{DEFAULT_ARC_RADIUS_TOLERANCE_MM, InterpConfig};
 use contour_gcode::{Dialect, Output, Program};
 use contour_geom::{Curve, Point};
+use contour_plan::Path;
 use contour_plan::ceiling::{DynamicsTable, MachineLimits};
 use contour_plan::compress::SmoothingStats;
 use contour_plan::offline::{Builder, Input, Offline, plan_all, sample, sample_count};
 use contour_plan::path::segment_starts;
-use contour_plan::{Limits, Path};
 use contour_samples::cam::{CamDialect, CamSpec, Family, cam_program};
 
 /// Path blocks of the generated programs: small, so that a debug build stays fast.
@@ -50,15 +50,8 @@ pub fn builtin() -> Machine {
 
 /// A gentle machine: X, Y 250 mm/s, 2000 mm/s², 50 000 mm/s³; Z 150, 1500, 30 000; 125 µs.
 pub fn low_jerk() -> Machine {
-    let (xy, z) = ([250.0, 2000.0, 50_000.0], [150.0, 1500.0, 30_000.0]);
-    let axes = |k: usize| [xy[k], xy[k], z[k], 0.0, 0.0, 0.0];
     let limits = MachineLimits {
-        limits: Limits {
-            velocity: axes(0),
-            rapid: axes(0),
-            acceleration: axes(1),
-            jerk: axes(2),
-        },
+        limits: common::low_jerk_limits(),
         ..builtin().limits
     };
     Machine {

@@ -33,6 +33,28 @@ pub fn limits() -> Limits {
     }
 }
 
+/// The low-jerk machine's X, Y, Z limits: X, Y 250 mm/s, 2000 mm/s², 50 000 mm/s³; Z 150 mm/s,
+/// 1500 mm/s², 30 000 mm/s³.
+pub fn low_jerk_limits() -> Limits {
+    let (xy, z) = ([250.0, 2000.0, 50_000.0], [150.0, 1500.0, 30_000.0]);
+    let axes = |k: usize| [xy[k], xy[k], z[k], 0.0, 0.0, 0.0];
+    Limits {
+        velocity: axes(0),
+        rapid: axes(0),
+        acceleration: axes(1),
+        jerk: axes(2),
+    }
+}
+
+/// The low-jerk machine: [`low_jerk_limits`], no DYN factors, the built-in machine's period
+/// and chord error.
+pub fn low_jerk_machine() -> MachineLimits {
+    MachineLimits {
+        limits: low_jerk_limits(),
+        ..machine()
+    }
+}
+
 /// The checked-in sample programs (`gcode-samples/`, without the README and subfolders).
 pub fn sample_programs() -> Vec<std::path::PathBuf> {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../gcode-samples");
