@@ -20,7 +20,7 @@
 //! braking and once accelerating. The approach speed is the lower of the lines' ceilings and
 //! of the speeds from which each line can stop within its length.
 
-use crate::ceiling::{Interval, MachineLimits, Part, SegmentEnds, segment_intervals};
+use crate::ceiling::{Interval, MachineLimits, Part, Reach, SegmentEnds, segment_intervals};
 use crate::path::Segment;
 use alloc::vec::Vec;
 
@@ -152,7 +152,16 @@ fn line_limits(s: &Segment, m: &MachineLimits) -> Option<Interval> {
 /// The planner's intervals of `s`, without its point caps.
 fn intervals(s: &Segment, m: &MachineLimits) -> Option<Vec<Interval>> {
     let mut out = Vec::new();
-    segment_intervals(s, 0.0, m, &SegmentEnds::default(), Part::Whole, &mut out).ok()?;
+    segment_intervals(
+        s,
+        0.0,
+        m,
+        &SegmentEnds::default(),
+        &Reach::UNBOUNDED,
+        Part::Whole,
+        &mut out,
+    )
+    .ok()?;
     out.retain(|iv| iv.length() > 0.0);
     (!out.is_empty()).then_some(out)
 }

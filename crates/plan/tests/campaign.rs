@@ -596,11 +596,42 @@ fn cornered_lines_keep_the_jerk_limit() {
 
 /// Seed 25668: under BRISK, a G19 G3 arc, a BSPLINE SD=2 and three G1 lines; 67 recovery steps
 /// from 0.094 s: acceleration X 1.037 x at t = 0.096 s. It passes since the axis speed limits
-/// bound the tangent between samples; with the campaign's controls the seed still fails
-/// (acceleration X 1.014 x at t = 0.108 s).
+/// bound the tangent between samples.
 #[test]
 fn brisk_curves_keep_the_acceleration_limit() {
     assert_regression_passes("brisk_arc_and_bspline_acceleration", &[]);
+}
+
+/// Seed 25668 whole, with the campaign's hold, resume and raise to 136.8 %: acceleration X
+/// 1.026 x at t = 0.108 s, where a recovery came to rest at the acceleration budget of the
+/// constraint ahead, above those of the blends it crossed.
+#[test]
+fn brisk_curves_with_a_hold_and_a_raise_keep_the_acceleration_limit() {
+    let [hold, resume] = held(0.0277, 0.0369);
+    assert_regression_passes(
+        "brisk_curves_with_a_hold_and_a_raise",
+        &[hold, resume, overridden(0.0479, 1.368)],
+    );
+}
+
+/// Seed 49899: Siemens G1 lines blended at G641 after a rapid from rest; a recovery at
+/// 0.076 s came to rest at -583 mm/s² through blends whose budget is 206 mm/s²:
+/// acceleration X 1.027 x at t = 0.0925 s. A recovery's braking to rest now keeps the
+/// acceleration budgets of every interval it crosses.
+#[test]
+fn a_recovery_to_rest_keeps_the_acceleration_budgets_it_crosses() {
+    assert_regression_passes("blended_lines_after_a_rapid_from_rest", &[]);
+}
+
+/// Seed 24302: a rational degree-2 G06.2 whose parametric speed vanishes at its end, where
+/// the ceilings fall to 0.6 mm/s over the last 5 µm before a stop. A recovery landed on
+/// 0.284 mm/s 0.37 µm before the stop, a speed it can brake from only within 0.38 µm: the
+/// arrival was checked with the jerk of the interval it lands in, where the step after it
+/// reaches the next, lower one. The motion came to rest 20 nm short at -187 mm/s² and
+/// crept on: jerk X 2.04 x at t = 0.0855 s.
+#[test]
+fn a_landing_before_a_vanishing_curve_end_stops_on_it() {
+    assert_regression_passes("rational_g06_2_with_a_vanishing_end_speed", &[]);
 }
 
 /// Seed 14324 (shrunk to lines alone: in mm, then in inch): an override to 0 and, 20 ms

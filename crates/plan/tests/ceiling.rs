@@ -5,7 +5,7 @@
 
 mod common;
 
-use contour_plan::ceiling::{Interval, MachineLimits, Part, SegmentEnds, segment_intervals};
+use contour_plan::ceiling::{Interval, MachineLimits, Part, Reach, SegmentEnds, segment_intervals};
 use contour_plan::offline::{Input, plan_all};
 use contour_plan::{Limits, Path, Segment};
 use proptest::prelude::*;
@@ -33,7 +33,16 @@ fn machine_with(vel: [f64; 3], rapid: [f64; 3], acc: [f64; 3], jerk: [f64; 3]) -
 /// The intervals of `seg` alone (no junction steps at its ends).
 fn intervals_of(seg: &Segment, m: &MachineLimits) -> Vec<Interval> {
     let mut ivs = Vec::new();
-    segment_intervals(seg, 0.0, m, &SegmentEnds::default(), Part::Whole, &mut ivs).unwrap();
+    segment_intervals(
+        seg,
+        0.0,
+        m,
+        &SegmentEnds::default(),
+        &Reach::UNBOUNDED,
+        Part::Whole,
+        &mut ivs,
+    )
+    .unwrap();
     ivs
 }
 

@@ -208,6 +208,45 @@ pub struct SegmentEnds {
     pub exit: Option<JunctionStep>,
 }
 
+/// How fast the motion can be anywhere after the last point it stopped at: the tangential
+/// acceleration `s̈ = a · T` is at most `|a| ≤ |A|` (the norm of the axis acceleration
+/// limits), so `ṡ ≤ √(2 |A| (s − s_stop))` whatever the feed, its override or a hold. An
+/// interval's budgets need only hold up to that speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reach {
+    /// Path position of the last stop, mm.
+    pub stop_mm: f64,
+    /// The norm of the axis acceleration limits (under the largest dynamics factor), mm/s².
+    pub accel_mm_s2: f64,
+}
+
+impl Reach {
+    /// No bound: for a segment planned without the path before it.
+    pub const UNBOUNDED: Reach = Reach {
+        stop_mm: f64::NEG_INFINITY,
+        accel_mm_s2: f64::INFINITY,
+    };
+
+    /// The bound after a stop at `stop_mm` on machine `m`.
+    pub fn after_stop(stop_mm: f64, m: &MachineLimits) -> Reach {
+        let factor = m.dynamics.factors.iter().fold(1.0, |f: f64, d| f.max(d.0));
+        let norm = libm::sqrt(m.limits.acceleration.iter().map(|a| a * a).sum::<f64>());
+        Reach {
+            stop_mm,
+            accel_mm_s2: REACH_MARGIN * factor * norm,
+        }
+    }
+
+    /// The fastest the motion can be at path position `s_mm`, mm/s.
+    pub fn speed_at(&self, s_mm: f64) -> f64 {
+        libm::sqrt(2.0 * self.accel_mm_s2 * (s_mm - self.stop_mm).max(0.0))
+    }
+}
+
+/// Margin on the acceleration of [`Reach`] over the axis limits (the verifier's tolerance
+/// on them, and rounding).
+const REACH_MARGIN: f64 = 1.01;
+
 /// Which of a segment's intervals [`segment_intervals`] appends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Part {
@@ -230,12 +269,13 @@ pub struct Tail {
 
 /// The intervals of `seg`, which starts at path position `s_start` (mm), appended to `out`:
 /// all of them or its tail only (`part`), with the zones of the curvature steps at its
-/// junctions (`ends`).
+/// junctions (`ends`), and budgets that hold up to the speed the motion can `reach`.
 pub fn segment_intervals(
     seg: &Segment,
     s_start: f64,
     m: &MachineLimits,
     ends: &SegmentEnds,
+    reach: &Reach,
     part: Part,
     out: &mut Vec<Interval>,
 ) -> Result<Tail, LimitError> {
@@ -434,6 +474,7 @@ pub fn segment_intervals(
                 s_start + b,
                 &mx,
                 feed,
+                reach.speed_at(s_start + b),
                 rapid,
                 &vel,
                 &acc,
@@ -544,6 +585,7 @@ fn interval(
     s1: f64,
     mx: &Maxima,
     feed: f64,
+    reach_mm_s: f64,
     rapid: bool,
     vel: &[f64; 6],
     acc: &[f64; 6],
@@ -553,7 +595,8 @@ fn interval(
     choice: Choice,
 ) -> Result<Interval, LimitError> {
     let mut c = geometric_ceiling(mx, vel, acc, jerk, soft, m)?;
-    let top = if rapid { c } else { c.min(feed * MAX_OVERRIDE) };
+    let unreached = if rapid { c } else { c.min(feed * MAX_OVERRIDE) };
+    let top = unreached.min(reach_mm_s);
     let shares = Shares {
         mx,
         acc,
@@ -565,7 +608,11 @@ fn interval(
         Choice::Floors => shares.at_most(top),
         Choice::Guided { speed_mm_s, most } => shares.guided(top, speed_mm_s, &most),
     };
-    c = c.min(budget);
+    // Where the budgets hold up to the reachable speed, that speed is never passed: the
+    // ceiling stays.
+    if budget < top || top >= unreached {
+        c = c.min(budget);
+    }
     let (a, j) = (b.accel_mm_s2, b.jerk_mm_s3);
     let usable = |x: f64| x.is_finite() && x > 0.0;
     if !(usable(c) && usable(a) && usable(j) && feed > 0.0) {

@@ -36,7 +36,10 @@ impl Planner {
             } else {
                 MAX_PIECE_S
             };
-            self.advance(phase.1, run, lands.is_some());
+            // The braking ends at rest: where it ends a hair past a segment end (a corner
+            // it lands on, or one its own braking distance reaches), that is the rounding of
+            // its distance, and the motion stays on the segment.
+            self.advance(phase.1, run, true);
             phase.0 -= run;
         }
         if brake.phases.iter().any(|p| p.0 > 0.0) {

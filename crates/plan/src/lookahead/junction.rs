@@ -58,8 +58,15 @@ impl Planner {
             exit: Some(step),
         };
         let mut ivs = Vec::new();
-        let Ok(tail) = segment_intervals(&prev.seg, prev.s0, &self.m, &ends, Part::Tail, &mut ivs)
-        else {
+        let Ok(tail) = segment_intervals(
+            &prev.seg,
+            prev.s0,
+            &self.m,
+            &ends,
+            &prev.reach,
+            Part::Tail,
+            &mut ivs,
+        ) else {
             return;
         };
         if !tail.exit_zone {
@@ -145,6 +152,7 @@ impl Planner {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ceiling::Reach;
     use crate::lookahead::fixture::{inputs, machine, place};
     use crate::offline::Input;
 
@@ -202,7 +210,16 @@ mod tests {
         let mut alone = Vec::new();
         let m = machine();
         let ends = SegmentEnds::default();
-        segment_intervals(&arc, end, &m, &ends, Part::Whole, &mut alone).unwrap();
+        segment_intervals(
+            &arc,
+            end,
+            &m,
+            &ends,
+            &Reach::UNBOUNDED,
+            Part::Whole,
+            &mut alone,
+        )
+        .unwrap();
         let first = alone.iter().find(|iv| iv.length() > 0.0).unwrap();
         assert!(entry.length() < first.length());
         assert!(

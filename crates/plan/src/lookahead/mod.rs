@@ -46,7 +46,8 @@ mod step;
 pub use stats::{Binding, MAX_WINDOW_LIMITED_LINES, PlanStats};
 
 use crate::ceiling::{
-    JunctionStep, LimitError, MachineLimits, Part, SegmentEnds, point_cap, segment_intervals,
+    Interval, JunctionStep, LimitError, MachineLimits, Part, Reach, SegmentEnds, point_cap,
+    segment_intervals,
 };
 use crate::io::Inputs;
 use crate::offline::Input;
@@ -86,6 +87,8 @@ struct Held {
     entry: Option<JunctionStep>,
     /// Global window index of the first interval of its tail ([`crate::ceiling::Tail`]).
     tail_iv: usize,
+    /// The speed the motion can reach on it.
+    reach: Reach,
 }
 
 /// The jerk-limited lookahead planner (see the module docs).
@@ -102,6 +105,8 @@ pub struct Planner {
     path_end: f64,
     /// A stop is required at the current path end (M0, G9, exact-stop mode, dwell).
     stop_at_end: bool,
+    /// Path position of the last stop the path requires (its start at first), mm.
+    last_stop_mm: f64,
     dwells: VecDeque<Dwell>,
     finished: bool,
     // State of the motion at time t.
@@ -156,6 +161,7 @@ impl Planner {
             win: Window::new(1.0, m.period_s),
             path_end: 0.0,
             stop_at_end: false,
+            last_stop_mm: 0.0,
             dwells: VecDeque::new(),
             finished: false,
             t: 0.0,
@@ -215,8 +221,12 @@ impl Planner {
         } else if self.stop_at_end {
             ivs.push(point_cap(s0, 0.0));
         }
-        let tail =
-            segment_intervals(&seg, s0, &self.m, &ends, Part::Whole, &mut ivs).map_err(err)?;
+        if ivs.first().is_some_and(Interval::is_stop) {
+            self.last_stop_mm = s0;
+        }
+        let reach = Reach::after_stop(self.last_stop_mm, &self.m);
+        let tail = segment_intervals(&seg, s0, &self.m, &ends, &reach, Part::Whole, &mut ivs)
+            .map_err(err)?;
         self.stop_at_end = false;
         if let Some(step) = ends.entry {
             self.rewrite_tail(step);
@@ -238,6 +248,7 @@ impl Planner {
             s0,
             entry: ends.entry,
             tail_iv,
+            reach,
         });
         Ok(())
     }

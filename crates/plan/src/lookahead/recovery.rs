@@ -89,10 +89,32 @@ impl Planner {
                 let committed = match safe {
                     Some(found) => found,
                     None => {
-                        // No speed arrives safe: come to rest as soon as the budgets allow.
-                        let brake = shortest(self.v, self.a, 0.0, budget.accel, budget.jerk);
-                        let at = self.s + brake.distance(self.v, self.a);
+                        // No speed arrives safe: come to rest as soon as the budgets allow,
+                        // within the acceleration budgets of all it crosses up to the stop
+                        // where such a braking exists.
+                        let (v, a) = (self.v, self.a);
                         let stop = ahead.stop_at.unwrap_or(f64::INFINITY).min(self.path_end);
+                        let within = self.settled_braking(
+                            budget,
+                            |end| {
+                                let crossed = if end < stop {
+                                    self.budgets_until(end)
+                                } else {
+                                    self.budgets_before(stop)
+                                };
+                                Budget {
+                                    accel: crossed.accel,
+                                    jerk: budget.jerk,
+                                }
+                            },
+                            |ra, rj| shortest(v, a, 0.0, ra, rj),
+                        );
+                        let brake = if within.ends_at(v, a, 0.0) {
+                            within
+                        } else {
+                            shortest(v, a, 0.0, budget.accel, budget.jerk)
+                        };
+                        let at = self.s + brake.distance(v, a);
                         if at > stop + 1e-9 {
                             // That passes the stop or the end of the path: brake as hard as
                             // each interval allows instead.

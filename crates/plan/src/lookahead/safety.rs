@@ -364,9 +364,8 @@ impl Planner {
                 }
             }
         }
-        let jerk = (from..=i)
-            .map(|k| self.win.get(k).jerk_mm_s3)
-            .fold(f64::INFINITY, f64::min);
+        // The braking a step from there may take: within every interval that step reaches.
+        let jerk = self.step_limits_from(arrival, from, h).jerk;
         [0.0, -jerk]
             .into_iter()
             .any(|j| self.check_from(arrival, from, j, h, floor) == Verdict::Safe)

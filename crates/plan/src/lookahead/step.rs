@@ -253,10 +253,22 @@ impl Planner {
         JerkRange { lo, hi }
     }
 
-    /// Tangential acceleration and jerk limits for a step from the current state.
+    /// Tangential acceleration and jerk limits for a step of `h` seconds from the current
+    /// state.
     pub(super) fn step_limits(&self, h: f64) -> Budget {
-        let reach = self.s + h * (self.v + h * (self.a.abs() + h * 1e7));
-        let mut i = self.cur_iv;
+        let now = State {
+            s: self.s,
+            v: self.v,
+            a: self.a,
+        };
+        self.step_limits_from(now, self.cur_iv, h)
+    }
+
+    /// Tangential acceleration and jerk limits for a step of `h` seconds from `from` (in
+    /// interval `i`): the smallest of every interval it can reach.
+    pub(super) fn step_limits_from(&self, from: State, i: usize, h: f64) -> Budget {
+        let reach = from.s + h * (from.v + h * (from.a.abs() + h * 1e7));
+        let mut i = i;
         let mut a = f64::INFINITY;
         let mut j = f64::INFINITY;
         while i < self.win.end() {
