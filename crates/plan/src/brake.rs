@@ -158,6 +158,14 @@ pub fn shortest(v0: f64, a0: f64, v1: f64, a_max: f64, j_max: f64) -> Brake {
     with_peak(v0, a0, v1, peak.min(no_hold).max(1e-300), j_max)
 }
 
+/// The shortest braking from `(v0, a0)` to `v1` whose deceleration is within `a_max` after
+/// its first phase: one already beyond it (the budget of a stretch ahead) is brought back to
+/// it at `j_max` first. The same as [`shortest`] where `-a0 <= a_max`.
+pub fn shortest_within(v0: f64, a0: f64, v1: f64, a_max: f64, j_max: f64) -> Brake {
+    let no_hold = libm::sqrt((j_max * (v0 - v1) + a0 * a0 / 2.0).max(0.0));
+    with_peak(v0, a0, v1, a_max.min(no_hold).max(1e-300), j_max)
+}
+
 /// The shortest jerk-limited speed-up from `(v0, a0)` to `v1 > v0` with zero acceleration at
 /// its end: the braking from `−v0` to `−v1` mirrored.
 pub fn speed_up(v0: f64, a0: f64, v1: f64, a_max: f64, j_max: f64) -> Brake {

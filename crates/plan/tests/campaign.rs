@@ -624,6 +624,16 @@ fn a_recovery_to_rest_keeps_the_acceleration_budgets_it_crosses() {
     assert_regression_passes("blended_lines_after_a_rapid_from_rest", &[]);
 }
 
+/// Seed 76181: G1 lines blended at G64 after a G19 arc; a recovery at 0.2135 s decelerating
+/// at -532 mm/s², the budget of its line, followed the shortest braking to a ceiling beyond
+/// a blend whose budget is 498 mm/s²: the shortest braking held the deceleration it had
+/// into the blend, acceleration Y 1.032 x at t = 0.2185 s. A braking within the budgets it
+/// crosses now brings a deceleration beyond them back first.
+#[test]
+fn a_braking_into_a_blend_comes_within_its_budget_first() {
+    assert_regression_passes("braking_into_a_blend_beyond_its_budget", &[]);
+}
+
 /// Seed 24302: a rational degree-2 G06.2 whose parametric speed vanishes at its end, where
 /// the ceilings fall to 0.6 mm/s over the last 5 µm before a stop. A recovery landed on
 /// 0.284 mm/s 0.37 µm before the stop, a speed it can brake from only within 0.38 µm: the

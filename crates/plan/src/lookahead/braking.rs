@@ -5,7 +5,7 @@
 use super::Planner;
 use super::bisect::{Until, bisect};
 use super::state::{Budget, Landing};
-use crate::brake::{Brake, shortest};
+use crate::brake::{Brake, shortest_within};
 
 /// Bisection steps for the speed a braking brakes to when arriving at its target would not be
 /// safe ([`Planner::safe_braking`]): to 1/1024 of the target, as more only costs planning
@@ -89,7 +89,7 @@ impl Planner {
         self.settled_braking(
             budget,
             |end| self.budgets_until(end),
-            |ra, rj| shortest(v, a, target, ra, rj),
+            |ra, rj| shortest_within(v, a, target, ra, rj),
         )
     }
 
