@@ -8,7 +8,7 @@
 //! [`ten_thousand_cases_keep_every_limit`] runs seeds `0..10_000` (about 85 s of CPU in the
 //! dev profile, 45 s on two idle cores); [`two_hundred_thousand_cases_keep_every_limit`]
 //! (ignored) seeds `0..200_000`, or the range in `CAMPAIGN_SEEDS=START..END`. Both skip exactly
-//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 4 fail, 0.004 %);
+//! the seeds of [`KNOWN_FAILURES`] (none today; of seeds `10_000..100_000`, 3 fail, 0.003 %);
 //! [`known_failures_still_fail`] (ignored) runs those and says which pass now. A failure
 //! prints the seed, the machine and the program, and how to reproduce it:
 //!
