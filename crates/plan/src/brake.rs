@@ -153,9 +153,7 @@ pub fn longest_braking(v0: f64, a0: f64, a_max: f64, j_max: f64) -> f64 {
 /// The shortest braking from `(v0, a0)` to `v1` (only meaningful when braking is needed, see
 /// [`brake_distance`]).
 pub fn shortest(v0: f64, a0: f64, v1: f64, a_max: f64, j_max: f64) -> Brake {
-    let peak = a_max.max(-a0);
-    let no_hold = libm::sqrt((j_max * (v0 - v1) + a0 * a0 / 2.0).max(0.0));
-    with_peak(v0, a0, v1, peak.min(no_hold).max(1e-300), j_max)
+    shortest_within(v0, a0, v1, a_max.max(-a0), j_max)
 }
 
 /// The shortest braking from `(v0, a0)` to `v1` whose deceleration is within `a_max` after

@@ -54,6 +54,8 @@
 
 #[path = "campaign/known.rs"]
 mod known;
+#[path = "campaign/reach.rs"]
+mod reach;
 #[path = "campaign/run.rs"]
 mod run;
 #[path = "campaign/shrink.rs"]

@@ -96,16 +96,9 @@ impl Planner {
                         let stop = ahead.stop_at.unwrap_or(f64::INFINITY).min(self.path_end);
                         let within = self.settled_braking(
                             budget,
-                            |end| {
-                                let crossed = if end < stop {
-                                    self.budgets_until(end)
-                                } else {
-                                    self.budgets_before(stop)
-                                };
-                                Budget {
-                                    accel: crossed.accel,
-                                    jerk: budget.jerk,
-                                }
+                            |end| Budget {
+                                accel: self.budgets_while(|s0| s0 <= end && s0 < stop).accel,
+                                jerk: budget.jerk,
                             },
                             |ra, rj| shortest(v, a, 0.0, ra, rj),
                         );

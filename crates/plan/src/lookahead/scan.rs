@@ -70,15 +70,9 @@ impl Planner {
         self.budgets_while(|s0| s0 <= end)
     }
 
-    /// Smallest tangential budgets of the intervals from the current one that start before
-    /// path position `end` (mm): of the path up to a stop at `end`, not after it.
-    pub(super) fn budgets_before(&self, end: f64) -> Budget {
-        self.budgets_while(|s0| s0 < end)
-    }
-
     /// Smallest tangential budgets of the intervals from the current one on, while their
     /// start (mm) is `within`.
-    fn budgets_while(&self, within: impl Fn(f64) -> bool) -> Budget {
+    pub(super) fn budgets_while(&self, within: impl Fn(f64) -> bool) -> Budget {
         let (mut ra, mut rj) = (f64::INFINITY, f64::INFINITY);
         let mut i = self.cur_iv;
         while i < self.win.end() && within(self.win.get(i).s0) {

@@ -6,26 +6,19 @@
 //! and three points inside, and near a stop: the budgets of a curve that starts at rest are
 //! those of the speed it can reach there, not of its ceiling.
 
-use contour_gcode::{Output, Program};
+use super::run::read;
 use contour_machine::Machine;
 use contour_plan::Piece;
 use contour_plan::ceiling::{MachineLimits, Part, Reach, SegmentEnds, segment_intervals};
-use contour_plan::offline::{Builder, Input, plan_all};
+use contour_plan::offline::{Input, plan_all};
 use contour_samples::campaign::case;
 use std::sync::Arc;
 
 /// The planner inputs of `program` on `machine`, as `contour plan` reads them.
 fn inputs(program: &str, machine: &Machine) -> Vec<Input> {
-    let text = program.as_bytes();
-    let dialect = contour_gcode::dialect::detect(text);
-    let mut b = Builder::for_machine(machine.planner_limits());
-    for o in Program::new(text, dialect, machine.interp_config()) {
-        if let Output::Command(c) = o {
-            b.command(&c, machine.gcode.arc_radius_tolerance_mm)
-                .unwrap();
-        }
-    }
-    b.finish().1
+    read(program, machine)
+        .expect("the campaign's programs are accepted")
+        .1
 }
 
 /// `|A|` of `m` under its largest dynamics factor, mm/s².
